@@ -1,0 +1,100 @@
+#pragma once
+/// An immutable hand: URDF kinematics and collision geometry plus the hand description
+/// (actuated DOFs, coupling, breakaway, pre-grasps, materials, palm frame). Shared between
+/// threads; every query carries its own HandState (the Model/Data split of Pinocchio).
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <primgrasp/hands/pregrasp.hpp>
+#include <primgrasp/objects/material.hpp>
+#include <primgrasp/objects/triangle_mesh.hpp>
+#include <string>
+#include <vector>
+
+namespace primgrasp {
+
+/// One collision shape of a link, in the link frame.
+struct LinkShape {
+  enum class Type { Box, Cylinder, Capsule, Sphere };
+  Type type = Type::Box;
+  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  ///< full edge lengths (Box)
+  double radius = 0.0;                                  ///< Cylinder, Capsule, Sphere
+  double length = 0.0;  ///< Cylinder, Capsule: along the shape's z, between the cap centres
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in link frame
+};
+
+struct HandLink {
+  std::string name;
+  int parent_joint = -1;          ///< index into joints(); -1 for the root link
+  std::vector<LinkShape> shapes;  ///< may be empty (a link without collision geometry)
+  TriangleMesh mesh;              ///< all shapes tessellated, in the link frame
+  Material material = Material::Plastic;
+  double mass = 0.0;   ///< kg
+  int finger = -1;     ///< index into dofs() of the finger DOF that moves it; -1 if none
+};
+
+enum class JointType { Revolute, Prismatic, Fixed };
+
+struct HandJoint {
+  std::string name;
+  JointType type = JointType::Fixed;
+  int parent_link = -1;
+  int child_link = -1;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< child joint frame in parent link
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           ///< unit, in the joint frame
+  double lower = 0.0, upper = 0.0;  ///< rad or m
+  int dof = -1;            ///< the actuated DOF driving it; -1 for a fixed joint
+  double multiplier = 1.0;  ///< joint = offset + multiplier * dof (URDF mimic, or the description)
+  double offset = 0.0;
+  bool breakaway = false;  ///< latches when its link is blocked while the DOF closes on
+};
+
+/// An actuated degree of freedom (a motor).
+struct HandDof {
+  std::string name;           ///< "spread", "f1", ...
+  double lower = 0.0, upper = 0.0;
+  bool closes = true;         ///< a finger DOF that closing moves (false: spread, held)
+  std::vector<int> joints;    ///< joints it drives, proximal first
+};
+
+struct PregraspPosture {
+  Pregrasp kind = Pregrasp::Cylindrical;
+  Eigen::VectorXd dofs;  ///< DOF values (fingers open)
+};
+
+class HandState;
+
+class HandModel {
+ public:
+  /// Loads a hand description (JSON, documented in hands/README.md) and the URDF it names
+  /// (relative to the description). Throws InputError "<file>: <element>: <problem>".
+  static HandModel load(const std::filesystem::path& description_file);
+  /// The Barrett BH8-282 shipped with primgrasp (found in the source or install tree).
+  static HandModel barrett();
+
+  const std::string& name() const;
+  const std::vector<HandLink>& links() const;
+  const std::vector<HandJoint>& joints() const;
+  const std::vector<HandDof>& dofs() const;
+  const std::vector<PregraspPosture>& pregrasps() const;
+  std::optional<int> link_index(const std::string& name) const;
+  std::optional<int> joint_index(const std::string& name) const;
+  std::optional<int> dof_index(const std::string& name) const;
+  /// The posture of a pre-grasp; throws InputError when this hand does not have it.
+  const PregraspPosture& pregrasp(Pregrasp kind) const;
+
+  /// Joint values for DOF values: coupling (multiplier, offset) then joint limits.
+  Eigen::VectorXd joint_values(const Eigen::VectorXd& dofs) const;
+  /// Pose of every link in the palm frame (origin at the palm surface centre, +z approach).
+  std::vector<Eigen::Isometry3d> link_poses(const Eigen::VectorXd& joint_values) const;
+
+  /// A state at the given DOF values, no latches.
+  HandState state_at(const Eigen::VectorXd& dofs) const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<const Impl> impl_;
+};
+
+}  // namespace primgrasp

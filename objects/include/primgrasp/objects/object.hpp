@@ -1,0 +1,45 @@
+#pragma once
+/// An object to grasp: primitives and/or a mesh, a mass, a material.
+#include <filesystem>
+#include <optional>
+#include <primgrasp/objects/mass_properties.hpp>
+#include <primgrasp/objects/material.hpp>
+#include <primgrasp/objects/primitives.hpp>
+#include <primgrasp/objects/triangle_mesh.hpp>
+#include <string>
+#include <vector>
+
+namespace primgrasp {
+
+/// A mesh body of an object as the scene file names it.
+struct MeshBody {
+  std::filesystem::path file;  ///< as written in the scene (relative to the scene file)
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< mesh frame in the object frame
+  double scale = 1.0;
+  TriangleMesh mesh;  ///< loaded, scaled and posed: in the object frame
+};
+
+/// An object. With primitives and a mesh, the primitives drive candidate sampling and the mesh
+/// is the body that collides and is scored; with primitives alone, their union is the body.
+struct Object {
+  std::string name;
+  std::vector<Primitive> primitives;
+  std::optional<MeshBody> mesh;
+  double mass = 0.1;                              ///< kg, > 0
+  std::optional<Eigen::Vector3d> center_of_mass;  ///< overrides the uniform-density one
+  Material material = Material::Plastic;
+};
+
+/// The body that collides: the mesh when there is one, else the union of the tessellated
+/// primitives (overlaps allowed: collision only needs the surface).
+TriangleMesh collision_mesh(const Object& object, const TessellationRequest& request = {});
+
+/// Volume and uniform-density centre of mass of the body (the union of primitives counts
+/// overlaps once), the centre_of_mass override when given, and the max radius about it.
+MassProperties mass_properties(const Object& object);
+
+/// Signed distance to the object's body: min over its primitives, or over the mesh (exact
+/// point-triangle distance, sign from the mesh's orientation). Used to check contacts.
+double signed_distance(const Object& object, const Eigen::Vector3d& p);
+
+}  // namespace primgrasp

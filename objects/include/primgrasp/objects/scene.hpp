@@ -1,0 +1,42 @@
+#pragma once
+/// The scene file (design.md section 2): a table and objects, read and written as JSON.
+#include <filesystem>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <primgrasp/objects/object.hpp>
+#include <string>
+#include <vector>
+
+namespace primgrasp {
+
+/// The table plane n . x + d = 0 with n unit, pointing up (away from the table).
+struct Table {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double offset = 0.0;
+};
+
+struct Scene {
+  std::string frame = "table";  ///< the frame every pose is in ("table", "camera", "object")
+  std::optional<Table> table;
+  std::vector<Object> objects;
+};
+
+/// Reads a scene file, loading the meshes it names (relative to the file). Throws InputError
+/// "<file>: <json path>: <problem>" on any bad field (missing, mistyped, non-finite, rule).
+Scene load_scene(const std::filesystem::path& file);
+
+/// The scene as the JSON of the scene file (mesh bodies by file name, pose and scale).
+nlohmann::json scene_to_json(const Scene& scene);
+
+/// Parses scene JSON; `source` names the input in messages, `base_dir` resolves mesh files.
+Scene scene_from_json(const nlohmann::json& json, const std::string& source,
+                      const std::filesystem::path& base_dir);
+
+/// Writes scene_to_json through a temporary file renamed into place.
+void save_scene(const Scene& scene, const std::filesystem::path& file);
+
+/// One primitive as scene-file JSON, and back (throws InputError naming `where`).
+nlohmann::json primitive_to_json(const Primitive& primitive);
+Primitive primitive_from_json(const nlohmann::json& json, const std::string& where);
+
+}  // namespace primgrasp

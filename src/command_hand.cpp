@@ -1,0 +1,8 @@
+#include "commands.hpp"
+
+namespace primgrasp::cli {
+
+// Not written yet: the subcommand is registered by the issue that builds it.
+void add_hand_command(CLI::App& /*app*/) {}
+
+}  // namespace primgrasp::cli

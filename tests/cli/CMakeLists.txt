@@ -1,0 +1,5 @@
+# End-to-end tests of the primgrasp command (run as a child process).
+primgrasp_add_test_suite(cli primgrasp::objects)
+if(TARGET cli_tests)
+  add_dependencies(cli_tests primgrasp)
+endif()

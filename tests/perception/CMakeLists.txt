@@ -1,0 +1,1 @@
+primgrasp_add_test_suite(perception primgrasp::perception primgrasp::camera)

@@ -1,0 +1,1 @@
+primgrasp_add_test_suite(planner primgrasp::planner)
