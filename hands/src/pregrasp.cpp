@@ -4,10 +4,14 @@ namespace primgrasp {
 
 std::string pregrasp_name(Pregrasp pregrasp) {
   switch (pregrasp) {
-    case Pregrasp::Cylindrical: return "cylindrical";
-    case Pregrasp::Spherical: return "spherical";
-    case Pregrasp::Pinch: return "pinch";
-    case Pregrasp::Hook: return "hook";
+    case Pregrasp::Cylindrical:
+      return "cylindrical";
+    case Pregrasp::Spherical:
+      return "spherical";
+    case Pregrasp::Pinch:
+      return "pinch";
+    case Pregrasp::Hook:
+      return "hook";
   }
   return "unknown";
 }

@@ -19,7 +19,7 @@ struct LinkShape {
   enum class Type { Box, Cylinder, Capsule, Sphere };
   Type type = Type::Box;
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  ///< full edge lengths (Box)
-  double radius = 0.0;                                  ///< Cylinder, Capsule, Sphere
+  double radius = 0.0;                                 ///< Cylinder, Capsule, Sphere
   double length = 0.0;  ///< Cylinder, Capsule: along the shape's z, between the cap centres
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in link frame
 };
@@ -30,8 +30,8 @@ struct HandLink {
   std::vector<LinkShape> shapes;  ///< may be empty (a link without collision geometry)
   TriangleMesh mesh;              ///< all shapes tessellated, in the link frame
   Material material = Material::Plastic;
-  double mass = 0.0;   ///< kg
-  int finger = -1;     ///< index into dofs() of the finger DOF that moves it; -1 if none
+  double mass = 0.0;  ///< kg
+  int finger = -1;    ///< index into dofs() of the finger DOF that moves it; -1 if none
 };
 
 enum class JointType { Revolute, Prismatic, Fixed };
@@ -43,8 +43,8 @@ struct HandJoint {
   int child_link = -1;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< child joint frame in parent link
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           ///< unit, in the joint frame
-  double lower = 0.0, upper = 0.0;  ///< rad or m
-  int dof = -1;            ///< the actuated DOF driving it; -1 for a fixed joint
+  double lower = 0.0, upper = 0.0;                           ///< rad or m
+  int dof = -1;             ///< the actuated DOF driving it; -1 for a fixed joint
   double multiplier = 1.0;  ///< joint = offset + multiplier * dof (URDF mimic, or the description)
   double offset = 0.0;
   bool breakaway = false;  ///< latches when its link is blocked while the DOF closes on
@@ -52,10 +52,22 @@ struct HandJoint {
 
 /// An actuated degree of freedom (a motor).
 struct HandDof {
-  std::string name;           ///< "spread", "f1", ...
+  std::string name;  ///< "spread", "f1", ...
   double lower = 0.0, upper = 0.0;
-  bool closes = true;         ///< a finger DOF that closing moves (false: spread, held)
-  std::vector<int> joints;    ///< joints it drives, proximal first
+  bool closes = true;  ///< a finger DOF that closing moves (false: spread, held)
+  /// +1: closing increases the DOF (Barrett fingers), -1: closing decreases it (a gripper's
+  /// opening); 0 when the DOF does not close (spread).
+  int closing_sign = 1;
+  std::vector<int> joints;  ///< joints it drives, proximal first
+  /// The DOF value of the open hand: the end of its range away from closing (lower for
+  /// closing_sign +1, upper for -1; 0 clamped to the range for a DOF that does not close).
+  double open_value() const;
+};
+
+/// A point on a finger that the CLI and reports show, e.g. the middle of a fingertip's end.
+struct Fingertip {
+  int link = -1;                                    ///< index into links()
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< m, in the link frame
 };
 
 struct PregraspPosture {
@@ -78,22 +90,43 @@ class HandModel {
   const std::vector<HandJoint>& joints() const;
   const std::vector<HandDof>& dofs() const;
   const std::vector<PregraspPosture>& pregrasps() const;
+  /// The fingertips the description names (or, when it names none, the origin of every leaf
+  /// link moved by a closing DOF).
+  const std::vector<Fingertip>& fingertips() const;
+  /// The files it was loaded from.
+  const std::filesystem::path& description_file() const;
+  const std::filesystem::path& urdf_file() const;
+  /// Index of the palm link (the hand frame is fixed to it).
+  int palm_link() const;
   std::optional<int> link_index(const std::string& name) const;
   std::optional<int> joint_index(const std::string& name) const;
   std::optional<int> dof_index(const std::string& name) const;
   /// The posture of a pre-grasp; throws InputError when this hand does not have it.
   const PregraspPosture& pregrasp(Pregrasp kind) const;
 
-  /// Joint values for DOF values: coupling (multiplier, offset) then joint limits.
+  /// Joint values for DOF values: DOF limits, coupling (multiplier, offset), then joint limits.
+  /// Joints no DOF drives (fixed ones, or movable ones the description leaves out) are held at
+  /// 0 clamped to their limits. Throws InputError when dofs has the wrong size.
   Eigen::VectorXd joint_values(const Eigen::VectorXd& dofs) const;
-  /// Pose of every link in the palm frame (origin at the palm surface centre, +z approach).
+  /// The value of one joint for a value of its DOF (coupling, then the joint's limits); the
+  /// joint's rest value (see joint_values) when no DOF drives it.
+  double coupled_joint_value(int joint, double dof_value) const;
+  /// Pose of every link in the hand frame (origin at the palm surface centre, +z approach),
+  /// indexed like links(). Links are ordered parents first (links()[0] is the root).
   std::vector<Eigen::Isometry3d> link_poses(const Eigen::VectorXd& joint_values) const;
+  /// The same without allocating once `poses` has the capacity: for the inner loops of the
+  /// contact simulator. Throws InputError when joint_values has the wrong size.
+  void link_poses(const Eigen::VectorXd& joint_values, std::vector<Eigen::Isometry3d>& poses) const;
+  /// Position of fingertip `tip` in the hand frame, given link_poses().
+  Eigen::Vector3d fingertip_position(const std::vector<Eigen::Isometry3d>& poses, int tip) const;
 
   /// A state at the given DOF values, no latches.
   HandState state_at(const Eigen::VectorXd& dofs) const;
 
- private:
+  /// Opaque: defined in the module's sources (public only so its loader can build one).
   struct Impl;
+
+ private:
   std::shared_ptr<const Impl> impl_;
 };
 

@@ -1,0 +1,140 @@
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/hands/hand_state.hpp>
+#include <primgrasp/objects/error.hpp>
+
+#include "hand_model_impl.hpp"
+
+namespace primgrasp {
+
+namespace {
+
+std::optional<int> find(const std::unordered_map<std::string, int>& map, const std::string& key) {
+  const auto it = map.find(key);
+  if (it == map.end()) return std::nullopt;
+  return it->second;
+}
+
+void check_size(const Eigen::VectorXd& values, std::size_t expected, const char* what,
+                const std::string& hand) {
+  if (values.size() != static_cast<Eigen::Index>(expected))
+    throw InputError("hand '" + hand + "': " + what + ": expected " + std::to_string(expected) +
+                     " values, got " + std::to_string(values.size()));
+}
+
+}  // namespace
+
+double HandDof::open_value() const {
+  if (closing_sign > 0) return lower;
+  if (closing_sign < 0) return upper;
+  return std::clamp(0.0, lower, upper);
+}
+
+const std::string& HandModel::name() const { return impl_->name; }
+const std::vector<HandLink>& HandModel::links() const { return impl_->links; }
+const std::vector<HandJoint>& HandModel::joints() const { return impl_->joints; }
+const std::vector<HandDof>& HandModel::dofs() const { return impl_->dofs; }
+const std::vector<PregraspPosture>& HandModel::pregrasps() const { return impl_->pregrasps; }
+const std::vector<Fingertip>& HandModel::fingertips() const { return impl_->fingertips; }
+const std::filesystem::path& HandModel::description_file() const { return impl_->description_file; }
+const std::filesystem::path& HandModel::urdf_file() const { return impl_->urdf_file; }
+int HandModel::palm_link() const { return impl_->palm_link; }
+
+std::optional<int> HandModel::link_index(const std::string& name) const {
+  return find(impl_->link_by_name, name);
+}
+std::optional<int> HandModel::joint_index(const std::string& name) const {
+  return find(impl_->joint_by_name, name);
+}
+std::optional<int> HandModel::dof_index(const std::string& name) const {
+  return find(impl_->dof_by_name, name);
+}
+
+const PregraspPosture& HandModel::pregrasp(Pregrasp kind) const {
+  for (const PregraspPosture& p : impl_->pregrasps)
+    if (p.kind == kind) return p;
+  std::string have;
+  for (const PregraspPosture& p : impl_->pregrasps)
+    have += (have.empty() ? "" : ", ") + pregrasp_name(p.kind);
+  throw InputError("hand '" + impl_->name + "': has no pre-grasp '" + pregrasp_name(kind) +
+                   "' (it has: " + (have.empty() ? "none" : have) + ")");
+}
+
+double HandModel::coupled_joint_value(int joint, double dof_value) const {
+  const HandJoint& j = impl_->joints[static_cast<std::size_t>(joint)];
+  if (j.dof < 0) return impl_->rest_value[static_cast<std::size_t>(joint)];
+  const HandDof& d = impl_->dofs[static_cast<std::size_t>(j.dof)];
+  const double dof = std::clamp(dof_value, d.lower, d.upper);
+  return std::clamp(j.offset + j.multiplier * dof, j.lower, j.upper);
+}
+
+Eigen::VectorXd HandModel::joint_values(const Eigen::VectorXd& dofs) const {
+  check_size(dofs, impl_->dofs.size(), "dofs", impl_->name);
+  Eigen::VectorXd q(static_cast<Eigen::Index>(impl_->joints.size()));
+  for (std::size_t j = 0; j < impl_->joints.size(); ++j) {
+    const int dof = impl_->joints[j].dof;
+    q[static_cast<Eigen::Index>(j)] =
+        coupled_joint_value(static_cast<int>(j), dof < 0 ? 0.0 : dofs[dof]);
+  }
+  return q;
+}
+
+std::vector<Eigen::Isometry3d> HandModel::link_poses(const Eigen::VectorXd& joint_values) const {
+  std::vector<Eigen::Isometry3d> poses;
+  link_poses(joint_values, poses);
+  return poses;
+}
+
+void HandModel::link_poses(const Eigen::VectorXd& joint_values,
+                           std::vector<Eigen::Isometry3d>& poses) const {
+  const Impl& m = *impl_;
+  check_size(joint_values, m.joints.size(), "joint values", m.name);
+  poses.resize(m.links.size());
+  poses[0] = m.T_hand_root;
+  for (std::size_t k = 1; k < m.links.size(); ++k) {
+    const HandJoint& j = m.joints[k - 1];
+    const double q = joint_values[static_cast<Eigen::Index>(k - 1)];
+    Eigen::Isometry3d& pose = poses[k];
+    pose = poses[static_cast<std::size_t>(j.parent_link)] * j.origin;
+    switch (j.type) {
+      case JointType::Revolute:
+        pose.linear() = pose.linear() * Eigen::AngleAxisd(q, j.axis).toRotationMatrix();
+        break;
+      case JointType::Prismatic:
+        pose.translation() += pose.linear() * (q * j.axis);
+        break;
+      case JointType::Fixed:
+        break;
+    }
+  }
+}
+
+Eigen::Vector3d HandModel::fingertip_position(const std::vector<Eigen::Isometry3d>& poses,
+                                              int tip) const {
+  const Fingertip& f = impl_->fingertips[static_cast<std::size_t>(tip)];
+  return poses[static_cast<std::size_t>(f.link)] * f.point;
+}
+
+HandState HandModel::state_at(const Eigen::VectorXd& dofs) const { return HandState(*this, dofs); }
+
+HandModel HandModel::barrett() {
+  const std::filesystem::path relative = std::filesystem::path("barrett") / "bh8_282.hand.json";
+  std::vector<std::filesystem::path> dirs;
+  if (const char* env = std::getenv("PRIMGRASP_HANDS_DIR"); env != nullptr && *env != '\0')
+    dirs.emplace_back(env);
+  dirs.emplace_back(PRIMGRASP_SOURCE_HANDS_DIR);
+  dirs.emplace_back(PRIMGRASP_INSTALL_HANDS_DIR);
+  std::string tried;
+  for (const auto& dir : dirs) {
+    const auto file = dir / relative;
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(file, ec)) return load(file);
+    tried += (tried.empty() ? "" : ", ") + file.string();
+  }
+  throw InputError("Barrett hand: " + relative.string() +
+                   " not found (set PRIMGRASP_HANDS_DIR); tried " + tried);
+}
+
+}  // namespace primgrasp

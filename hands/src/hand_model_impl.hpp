@@ -1,0 +1,32 @@
+#pragma once
+// Private: the shared, immutable body of a HandModel (hand_model.cpp reads it, load_hand.cpp
+// builds it).
+#include <primgrasp/hands/hand_model.hpp>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace primgrasp {
+
+struct HandModel::Impl {
+  std::string name;
+  std::filesystem::path description_file;
+  std::filesystem::path urdf_file;
+  int palm_link = 0;
+  /// Links parents first (depth-first from the root, children by name); links[k] for k >= 1
+  /// hangs from joints[k - 1], so one forward pass over the joints gives every pose.
+  std::vector<HandLink> links;
+  std::vector<HandJoint> joints;
+  std::vector<HandDof> dofs;
+  std::vector<PregraspPosture> pregrasps;
+  std::vector<Fingertip> fingertips;
+  /// Pose of the root link in the hand frame (the palm frame of the description).
+  Eigen::Isometry3d T_hand_root = Eigen::Isometry3d::Identity();
+  /// Value of each joint that no DOF drives.
+  std::vector<double> rest_value;
+  std::unordered_map<std::string, int> link_by_name;
+  std::unordered_map<std::string, int> joint_by_name;
+  std::unordered_map<std::string, int> dof_by_name;
+};
+
+}  // namespace primgrasp
