@@ -544,7 +544,17 @@ void read_pregrasps(const Description& d, HandModel::Impl& hand) {
 
 }  // namespace
 
-HandModel HandModel::load(const fs::path& description_file) {
+HandModel HandModel::load(const fs::path& file) {
+  fs::path description_file = file;
+  if (file.extension() == ".urdf") {
+    description_file = file.parent_path() / (file.stem().string() + ".hand.json");
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) throw InputError(file.string() + ": URDF file not found");
+    if (!fs::is_regular_file(description_file, ec))
+      throw InputError(file.string() + ": no hand description " +
+                       description_file.filename().string() +
+                       " beside it (a URDF loads as a hand with its description)");
+  }
   auto hand = std::make_shared<Impl>();
   Description d;
   d.file = description_file;

@@ -80,7 +80,9 @@ class HandState;
 class HandModel {
  public:
   /// Loads a hand description (JSON, documented in hands/README.md) and the URDF it names
-  /// (relative to the description). Throws InputError "<file>: <element>: <problem>".
+  /// (relative to the description). A path ending in ".urdf" stands for the description beside
+  /// it with the same stem ("x.urdf" -> "x.hand.json"). Throws InputError
+  /// "<file>: <element>: <problem>".
   static HandModel load(const std::filesystem::path& description_file);
   /// The Barrett BH8-282 shipped with primgrasp (found in the source or install tree).
   static HandModel barrett();
