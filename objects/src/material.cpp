@@ -1,7 +1,6 @@
-#include <primgrasp/objects/material.hpp>
-
 #include <algorithm>
 #include <array>
+#include <primgrasp/objects/material.hpp>
 #include <utility>
 
 namespace primgrasp {

@@ -6,7 +6,7 @@
 namespace primgrasp {
 
 struct MassProperties {
-  double volume = 0.0;                                      ///< m^3
+  double volume = 0.0;                                       ///< m^3
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();  ///< uniform density
   /// Largest distance from the centre of mass to the surface (m): GraspIt!'s "max radius",
   /// the torque scale rho of the grasp wrench space.

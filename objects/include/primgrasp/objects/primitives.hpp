@@ -17,8 +17,8 @@ struct Sphere {
 struct Cylinder {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit
-  double radius = 0.0;                               ///< m, > 0
-  double height = 0.0;                               ///< m, > 0, full length along the axis
+  double radius = 0.0;                              ///< m, > 0
+  double height = 0.0;                              ///< m, > 0, full length along the axis
 };
 
 /// A solid cone frustum: the part of the infinite cone with apex `apex`, axis `axis` (pointing
@@ -28,15 +28,15 @@ struct Cylinder {
 struct Cone {
   Eigen::Vector3d apex = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit, apex -> base
-  double half_angle = 0.0;                           ///< rad, in (0, pi/2)
-  double offset = 0.0;                               ///< m, >= 0, apex -> near cap
-  double height = 0.0;                               ///< m, > 0, near cap -> far cap
+  double half_angle = 0.0;                          ///< rad, in (0, pi/2)
+  double offset = 0.0;                              ///< m, >= 0, apex -> near cap
+  double height = 0.0;                              ///< m, > 0, near cap -> far cap
 };
 
 /// A solid box. `size` holds the full edge lengths along the box's own x, y, z axes.
 struct Box {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< m, each > 0
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();                   ///< m, each > 0
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< box frame in object frame
 };
 
@@ -48,8 +48,8 @@ struct PlanePatch {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, points out of the object
   Eigen::Vector3d x_axis = Eigen::Vector3d::UnitX();  ///< unit, perpendicular to normal
-  double width = 0.0;                                  ///< m, > 0, along x_axis
-  double height = 0.0;                                 ///< m, > 0, along normal x x_axis
+  double width = 0.0;                                 ///< m, > 0, along x_axis
+  double height = 0.0;                                ///< m, > 0, along normal x x_axis
 };
 
 /// Thickness of the slab that stands for a plane patch as a body (m).
@@ -84,6 +84,13 @@ double volume(const Primitive& primitive);
 
 /// Analytic centroid of the solid (the cone frustum's too); the centre for a plane patch.
 Eigen::Vector3d centroid(const Primitive& primitive);
+
+/// Axis-aligned bounds of the solid (of the slab for a plane patch), tight for every type.
+Eigen::AlignedBox3d bounding_box(const Primitive& primitive);
+
+/// The slab that stands for a plane patch as a body: the face on the +normal side, the box
+/// extending kPlanePatchThickness behind it.
+Box plane_patch_slab(const PlanePatch& plane);
 
 /// Largest distance from `point` to the primitive's surface (e.g. GraspIt!'s max radius about
 /// the centre of mass), analytic.

@@ -28,4 +28,27 @@ Eigen::Vector3d face_normal(const TriangleMesh& mesh, int t);
 /// Axis-aligned bounds.
 Eigen::AlignedBox3d bounds(const TriangleMesh& mesh);
 
+/// True when every edge is shared by exactly two triangles that run along it in opposite
+/// directions (a closed, consistently oriented 2-manifold surface) and no triangle is
+/// degenerate in its indices.
+bool is_closed(const TriangleMesh& mesh);
+
+/// Number of distinct undirected edges (for Euler's V - E + F).
+int count_edges(const TriangleMesh& mesh);
+
+/// Volume enclosed, by the divergence theorem: positive for an outward-oriented closed mesh.
+double signed_volume(const TriangleMesh& mesh);
+
+/// The point of the triangle (a, b, c) nearest to p.
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                          const Eigen::Vector3d& c, const Eigen::Vector3d& p);
+
+/// Generalised winding number of the mesh about p (sum of signed solid angles / 4 pi): 1 inside
+/// a closed outward mesh, 0 outside, in between near the holes of an open one.
+double winding_number(const TriangleMesh& mesh, const Eigen::Vector3d& p);
+
+/// Signed distance from p to the mesh surface: the exact distance to the nearest triangle,
+/// negative where the winding number exceeds 1/2 (inside).
+double signed_distance(const TriangleMesh& mesh, const Eigen::Vector3d& p);
+
 }  // namespace primgrasp
