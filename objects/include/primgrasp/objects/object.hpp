@@ -5,6 +5,7 @@
 #include <primgrasp/objects/mass_properties.hpp>
 #include <primgrasp/objects/material.hpp>
 #include <primgrasp/objects/primitives.hpp>
+#include <primgrasp/objects/tessellate.hpp>
 #include <primgrasp/objects/triangle_mesh.hpp>
 #include <string>
 #include <vector>
@@ -36,7 +37,19 @@ TriangleMesh collision_mesh(const Object& object, const TessellationRequest& req
 
 /// Volume and uniform-density centre of mass of the body (the union of primitives counts
 /// overlaps once), the centre_of_mass override when given, and the max radius about it.
+/// Primitives: the analytic sums, less the doubly counted overlap, which is integrated on a fine
+/// deterministic grid over the overlap region only (exact when no two primitives' bounds meet);
+/// a plane patch counts as its slab. A closed mesh: the divergence theorem. An open mesh (a
+/// scan): the best estimate there is, the solid swept from its area centroid to its surface
+/// (the holes closed by cones to that point), see mass_properties_of_open_mesh.
+/// Throws InputError when the object has neither primitives nor a mesh.
 MassProperties mass_properties(const Object& object);
+
+/// Mass properties of a mesh that need not be closed: tetrahedra from the area-weighted
+/// centroid of the surface to every triangle, their signed sum taken by absolute value; the
+/// centre of mass is the area centroid where that sum vanishes (a flat patch). max_radius is
+/// over the vertices. Equals mass_properties(mesh) for a closed outward mesh.
+MassProperties mass_properties_of_open_mesh(const TriangleMesh& mesh);
 
 /// Signed distance to the object's body: min over its primitives, or over the mesh (exact
 /// point-triangle distance, sign from the mesh's orientation). Used to check contacts.
