@@ -94,18 +94,24 @@ void HandModel::link_poses(const Eigen::VectorXd& joint_values,
   poses.resize(m.links.size());
   poses[0] = m.T_hand_root;
   for (std::size_t k = 1; k < m.links.size(); ++k) {
-    const HandJoint& j = m.joints[k - 1];
+    const Impl::KinematicStep& step = m.steps[k - 1];
     const double q = joint_values[static_cast<Eigen::Index>(k - 1)];
+    const Eigen::Isometry3d& parent = poses[static_cast<std::size_t>(step.parent_link)];
     Eigen::Isometry3d& pose = poses[k];
-    pose = poses[static_cast<std::size_t>(j.parent_link)] * j.origin;
-    switch (j.type) {
-      case JointType::Revolute:
-        pose.linear() = pose.linear() * Eigen::AngleAxisd(q, j.axis).toRotationMatrix();
+    pose.translation() = parent.translation() + parent.linear() * step.t0;
+    switch (step.type) {
+      case JointType::Revolute: {
+        const double c = std::cos(q), s = std::sin(q);
+        const Eigen::Matrix3d local = c * step.R0 + s * step.B + (1.0 - c) * step.C;
+        pose.linear().noalias() = parent.linear() * local;
         break;
+      }
       case JointType::Prismatic:
-        pose.translation() += pose.linear() * (q * j.axis);
+        pose.translation().noalias() += parent.linear() * (q * step.R0_axis);
+        pose.linear().noalias() = parent.linear() * step.R0;
         break;
       case JointType::Fixed:
+        pose.linear().noalias() = parent.linear() * step.R0;
         break;
     }
   }

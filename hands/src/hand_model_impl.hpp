@@ -22,6 +22,19 @@ struct HandModel::Impl {
   std::vector<Fingertip> fingertips;
   /// Pose of the root link in the hand frame (the palm frame of the description).
   Eigen::Isometry3d T_hand_root = Eigen::Isometry3d::Identity();
+  /// joints[k] prepared for link_poses: a revolute joint's rotation in the parent link is
+  /// R0 Rot(axis, q) = c R0 + s B + (1 - c) C with c, s = cos q, sin q (Rodrigues), so one
+  /// posture costs one sin/cos pair and two 3x3 products per joint.
+  struct KinematicStep {
+    JointType type = JointType::Fixed;
+    int parent_link = 0;
+    Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();   ///< origin rotation
+    Eigen::Matrix3d B = Eigen::Matrix3d::Zero();        ///< R0 [axis]x
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();        ///< R0 axis axis^T
+    Eigen::Vector3d t0 = Eigen::Vector3d::Zero();       ///< origin translation
+    Eigen::Vector3d R0_axis = Eigen::Vector3d::Zero();  ///< prismatic: R0 axis
+  };
+  std::vector<KinematicStep> steps;
   /// Value of each joint that no DOF drives.
   std::vector<double> rest_value;
   std::unordered_map<std::string, int> link_by_name;

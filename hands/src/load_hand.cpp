@@ -580,6 +580,19 @@ HandModel HandModel::load(const fs::path& file) {
   read_fingertips(d, *hand);
   read_pregrasps(d, *hand);
   for (HandLink& link : hand->links) link.mesh = link_mesh(link.shapes);
+  for (const HandJoint& j : hand->joints) {
+    Impl::KinematicStep step;
+    step.type = j.type;
+    step.parent_link = j.parent_link;
+    step.R0 = j.origin.linear();
+    step.t0 = j.origin.translation();
+    Eigen::Matrix3d cross;
+    cross << 0, -j.axis.z(), j.axis.y(), j.axis.z(), 0, -j.axis.x(), -j.axis.y(), j.axis.x(), 0;
+    step.B = step.R0 * cross;
+    step.C = step.R0 * j.axis * j.axis.transpose();
+    step.R0_axis = step.R0 * j.axis;
+    hand->steps.push_back(step);
+  }
   HandModel model;
   model.impl_ = std::move(hand);
   return model;
