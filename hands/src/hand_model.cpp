@@ -27,8 +27,9 @@ void check_size(const Eigen::VectorXd& values, std::size_t expected, const char*
 }  // namespace
 
 double HandDof::open_value() const {
-  if (closing_sign > 0) return lower;
-  if (closing_sign < 0) return upper;
+  // An unbounded DOF (a continuous joint) has no open end: 0 then.
+  if (closing_sign > 0 && std::isfinite(lower)) return lower;
+  if (closing_sign < 0 && std::isfinite(upper)) return upper;
   return std::clamp(0.0, lower, upper);
 }
 

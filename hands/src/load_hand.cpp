@@ -122,6 +122,18 @@ Eigen::Vector3d vector3(const Description& d, const json& value, const std::stri
   return {value[0].get<double>(), value[1].get<double>(), value[2].get<double>()};
 }
 
+/// A misspelt optional field would be silently ignored: refuse fields we do not know.
+void check_fields(const Description& d, const json& object, const std::string& where,
+                  const std::vector<std::string>& known) {
+  for (auto it = object.begin(); it != object.end(); ++it)
+    if (std::find(known.begin(), known.end(), it.key()) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      d.fail(where.empty() ? it.key() : where + "." + it.key(),
+             "unknown field (known: " + list + ")");
+    }
+}
+
 /// The URDF as our tree: links parents first, joints[k - 1] the parent joint of links[k].
 void build_tree(const fs::path& urdf_file, const urdf::ModelInterface& urdf,
                 HandModel::Impl& hand) {
@@ -268,6 +280,7 @@ void read_dofs(const Description& d, const fs::path& urdf_file, const urdf::Mode
     const std::string where = "dofs[" + std::to_string(i) + "]";
     const json& entry = dofs[i];
     if (!entry.is_object()) d.fail(where, "must be an object");
+    check_fields(d, entry, where, {"name", "joints", "closing", "breakaway", "lower", "upper"});
     HandDof dof;
     dof.name = d.string(entry, "name", where);
     if (hand.dof_by_name.count(dof.name))
@@ -566,6 +579,9 @@ HandModel HandModel::load(const fs::path& file) {
   }
   if (!d.root.is_object()) throw InputError(description_file.string() + ": must be a JSON object");
   hand->description_file = description_file;
+  check_fields(
+      d, d.root, "",
+      {"name", "urdf", "palm_link", "palm_frame", "dofs", "fingertips", "materials", "pregrasps"});
   hand->name = d.string(d.root, "name", "");
   const fs::path urdf_file = description_file.parent_path() / d.string(d.root, "urdf", "");
   hand->urdf_file = urdf_file;

@@ -160,3 +160,19 @@ TEST(HandLoadErrors, MimicOfAJointAnotherDofDrives) {
 
 }  // namespace
 }  // namespace primgrasp
+
+namespace primgrasp {
+namespace {
+
+TEST(HandLoadErrors, UnknownFieldIsRefusedNotIgnored) {
+  BrokenBarrett b("unknown_field");
+  replace(b.description, "\"fingertips\":", "\"fingertip\":");
+  EXPECT_THAT(b.message(),
+              AllOf(HasSubstr("bh8_282.hand.json: fingertip:"), HasSubstr("unknown field")));
+  BrokenBarrett c("unknown_dof_field");
+  replace(c.description, "\"breakaway\": [\"bh_j12_joint\"]", "\"break_away\": [\"bh_j12_joint\"]");
+  EXPECT_THAT(c.message(), AllOf(HasSubstr("dofs[1].break_away"), HasSubstr("unknown field")));
+}
+
+}  // namespace
+}  // namespace primgrasp

@@ -60,7 +60,8 @@ struct HandDof {
   int closing_sign = 1;
   std::vector<int> joints;  ///< joints it drives, proximal first
   /// The DOF value of the open hand: the end of its range away from closing (lower for
-  /// closing_sign +1, upper for -1; 0 clamped to the range for a DOF that does not close).
+  /// closing_sign +1, upper for -1; 0 clamped to the range for a DOF that does not close or
+  /// whose open end is unbounded).
   double open_value() const;
 };
 
