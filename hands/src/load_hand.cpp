@@ -307,6 +307,7 @@ void read_dofs(const Description& d, const fs::path& urdf_file, const urdf::Mode
       if (jentry.is_string()) {
         name = jentry.get<std::string>();
       } else if (jentry.is_object()) {
+        check_fields(d, jentry, jwhere, {"joint", "multiplier", "offset"});
         name = d.string(jentry, "joint", jwhere);
         Coupling c;
         c.multiplier =
@@ -441,6 +442,7 @@ void read_palm(const Description& d, const fs::path& urdf_file, HandModel::Impl&
   Eigen::Isometry3d T_palm_hand = Eigen::Isometry3d::Identity();
   const json& frame = d.member(d.root, "palm_frame", "", json::value_t::object, false);
   if (!frame.is_null()) {
+    check_fields(d, frame, "palm_frame", {"position", "orientation"});
     T_palm_hand.translation() = vector3(
         d, d.member(frame, "position", "palm_frame", json::value_t::array), "palm_frame.position");
     const json& q = d.member(frame, "orientation", "palm_frame", json::value_t::array);
@@ -469,6 +471,7 @@ void check_collision_geometry(const fs::path& urdf_file, const HandModel::Impl& 
 void read_materials(const Description& d, HandModel::Impl& hand) {
   const json& materials = d.member(d.root, "materials", "", json::value_t::object, false);
   if (materials.is_null()) return;
+  check_fields(d, materials, "materials", {"default", "links"});
   auto parse = [&](const json& value, const std::string& element) {
     if (!value.is_string()) d.fail(element, "must be a material name");
     const auto m = parse_material(value.get<std::string>());
@@ -506,6 +509,7 @@ void read_fingertips(const Description& d, HandModel::Impl& hand) {
   for (std::size_t i = 0; i < tips.size(); ++i) {
     const std::string where = "fingertips[" + std::to_string(i) + "]";
     if (!tips[i].is_object()) d.fail(where, "must be {link, point}");
+    check_fields(d, tips[i], where, {"link", "point"});
     const std::string link = d.string(tips[i], "link", where);
     const auto found = hand.link_by_name.find(link);
     if (found == hand.link_by_name.end()) d.fail(where + ".link", "no link '" + link + "'");
@@ -522,6 +526,7 @@ void read_pregrasps(const Description& d, HandModel::Impl& hand) {
   for (std::size_t i = 0; i < pregrasps.size(); ++i) {
     const std::string where = "pregrasps[" + std::to_string(i) + "]";
     if (!pregrasps[i].is_object()) d.fail(where, "must be {name, dofs}");
+    check_fields(d, pregrasps[i], where, {"name", "dofs"});
     const std::string name = d.string(pregrasps[i], "name", where);
     const auto kind = parse_pregrasp(name);
     if (!kind)
