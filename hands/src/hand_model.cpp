@@ -118,6 +118,10 @@ void HandModel::link_poses(const Eigen::VectorXd& joint_values,
   }
 }
 
+std::vector<Eigen::Isometry3d> HandModel::link_poses_for_dofs(const Eigen::VectorXd& dofs) const {
+  return link_poses(joint_values(dofs));
+}
+
 Eigen::Vector3d HandModel::fingertip_position(const std::vector<Eigen::Isometry3d>& poses,
                                               int tip) const {
   const Fingertip& f = impl_->fingertips[static_cast<std::size_t>(tip)];

@@ -61,6 +61,18 @@ TEST(CliHand, AcceptsAUrdfWithItsDescriptionBeside) {
   EXPECT_NEAR(json["pregrasps"][0]["fingertips"][0]["position"][1].get<double>(), 0.0425, 1e-12);
 }
 
+TEST(CliHand, OutputFileGetsTheJson) {
+  const std::string file = ::testing::TempDir() + "primgrasp_cli_hand.json";
+  std::remove(file.c_str());
+  const auto run = run_cli("hand --json -o '" + file + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_TRUE(run.out.empty());
+  std::ifstream in(file);
+  const auto json = nlohmann::json::parse(in);
+  EXPECT_EQ(json["hand"], "barrett_bh8_282");
+  EXPECT_EQ(json["pregrasps"].size(), 4u);
+}
+
 TEST(CliHand, MissingFileIsOneLineAndStatus2) {
   const auto run = run_cli("hand /nonexistent/hand.urdf");
   EXPECT_EQ(run.status, 2);

@@ -147,6 +147,15 @@ TEST(BarrettKinematics, Fingers1And2OpposeEachOtherAtSpread90) {
   }
 }
 
+TEST(BarrettKinematics, DofAndJointFormsOfForwardKinematicsAgree) {
+  const HandModel& hand = barrett();
+  const Eigen::VectorXd v = dofs(0.4, 0.3, 1.2, 2.0);
+  const auto a = hand.link_poses_for_dofs(v);
+  const auto b = hand.link_poses(hand.joint_values(v));
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k].matrix(), b[k].matrix());
+}
+
 TEST(BarrettKinematics, AllFingersOnTheThumbSideAtSpread180) {
   const HandModel& hand = barrett();
   const auto poses = hand.link_poses(hand.joint_values(dofs(kPi, 0, 0, 0)));

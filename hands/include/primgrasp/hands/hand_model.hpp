@@ -120,6 +120,8 @@ class HandModel {
   /// The same without allocating once `poses` has the capacity: for the inner loops of the
   /// contact simulator. Throws InputError when joint_values has the wrong size.
   void link_poses(const Eigen::VectorXd& joint_values, std::vector<Eigen::Isometry3d>& poses) const;
+  /// Forward kinematics for DOF values: link_poses(joint_values(dofs)).
+  std::vector<Eigen::Isometry3d> link_poses_for_dofs(const Eigen::VectorXd& dofs) const;
   /// Position of fingertip `tip` in the hand frame, given link_poses().
   Eigen::Vector3d fingertip_position(const std::vector<Eigen::Isometry3d>& poses, int tip) const;
 
