@@ -22,7 +22,12 @@ struct Scene {
 };
 
 /// Reads a scene file, loading the meshes it names (relative to the file). Throws InputError
-/// "<file>: <json path>: <problem>" on any bad field (missing, mistyped, non-finite, rule).
+/// "<file>: <json path>: <problem>" on any bad field (missing, mistyped, non-finite, rule),
+/// e.g. "scene.json: objects[0].primitives[1].radius: must be positive, got -0.02".
+/// Directions (axes, normals) and quaternions need only be non-zero: they are normalised when
+/// their norm is off by more than 1e-12 (and kept bit for bit otherwise, so a written scene
+/// reads back exactly). Unknown fields of objects and primitives are errors (typos); unknown
+/// top-level fields are ignored (a result file can be read as a scene).
 Scene load_scene(const std::filesystem::path& file);
 
 /// The scene as the JSON of the scene file (mesh bodies by file name, pose and scale).
@@ -34,6 +39,11 @@ Scene scene_from_json(const nlohmann::json& json, const std::string& source,
 
 /// Writes scene_to_json through a temporary file renamed into place.
 void save_scene(const Scene& scene, const std::filesystem::path& file);
+
+/// A mesh file as a scene: one object named after the file's stem, the mesh (scaled by
+/// `scale`, e.g. 0.001 for millimetres) as its body, no primitives, frame "object", no table.
+/// Throws InputError as load_mesh does.
+Scene scene_from_mesh_file(const std::filesystem::path& file, double scale = 1.0);
 
 /// One primitive as scene-file JSON, and back (throws InputError naming `where`).
 nlohmann::json primitive_to_json(const Primitive& primitive);
