@@ -254,6 +254,26 @@ Primitive transformed(const Primitive& primitive, const Eigen::Isometry3d& T) {
       primitive);
 }
 
+Primitive scaled(const Primitive& primitive, double f) {
+  return std::visit(
+      Overloaded{[&](const Sphere& s) -> Primitive {
+                   return Sphere{f * s.center, f * s.radius};
+                 },
+                 [&](const Cylinder& c) -> Primitive {
+                   return Cylinder{f * c.center, c.axis, f * c.radius, f * c.height};
+                 },
+                 [&](const Cone& c) -> Primitive {
+                   return Cone{f * c.apex, c.axis, c.half_angle, f * c.offset, f * c.height};
+                 },
+                 [&](const Box& b) -> Primitive {
+                   return Box{f * b.center, f * b.size, b.orientation};
+                 },
+                 [&](const PlanePatch& p) -> Primitive {
+                   return PlanePatch{f * p.center, p.normal, p.x_axis, f * p.width, f * p.height};
+                 }},
+      primitive);
+}
+
 Box plane_patch_slab(const PlanePatch& p) {
   Eigen::Matrix3d R;
   R.col(0) = p.x_axis;

@@ -364,6 +364,21 @@ void save_scene(const Scene& scene, const fs::path& file) {
   }
 }
 
+Scene scaled(const Scene& scene, double factor) {
+  Scene out = scene;
+  if (out.table) out.table->offset *= factor;
+  for (Object& o : out.objects) {
+    for (Primitive& p : o.primitives) p = scaled(p, factor);
+    if (o.center_of_mass) *o.center_of_mass *= factor;
+    if (o.mesh) {
+      o.mesh->mesh = transformed(o.mesh->mesh, Eigen::Isometry3d::Identity(), factor);
+      o.mesh->pose.translation() *= factor;
+      o.mesh->scale *= factor;
+    }
+  }
+  return out;
+}
+
 Scene scene_from_mesh_file(const fs::path& file, double scale) {
   Scene scene;
   scene.frame = "object";

@@ -68,6 +68,10 @@ void validate(Primitive& primitive, const std::string& where, bool normalize = f
 /// The same primitive moved by the rigid transform `T_new_old`.
 Primitive transformed(const Primitive& primitive, const Eigen::Isometry3d& T_new_old);
 
+/// The same primitive with every length (positions, sizes, offsets) multiplied by `factor`
+/// about the origin; angles and directions unchanged (e.g. 0.001 to read millimetres).
+Primitive scaled(const Primitive& primitive, double factor);
+
 /// Signed distance from p to the surface: negative inside, positive outside, exact (not a
 /// bound) for every type.
 double signed_distance(const Primitive& primitive, const Eigen::Vector3d& p);

@@ -45,6 +45,11 @@ void save_scene(const Scene& scene, const std::filesystem::path& file);
 /// Throws InputError as load_mesh does.
 Scene scene_from_mesh_file(const std::filesystem::path& file, double scale = 1.0);
 
+/// The scene with every length multiplied by `factor` (the CLI's `--units mm` gives 0.001):
+/// primitives, centres of mass, the table offset, and mesh bodies (their vertices, pose
+/// translation and scale). Masses and angles are unchanged.
+Scene scaled(const Scene& scene, double factor);
+
 /// One primitive as scene-file JSON, and back (throws InputError naming `where`).
 nlohmann::json primitive_to_json(const Primitive& primitive);
 Primitive primitive_from_json(const nlohmann::json& json, const std::string& where);
