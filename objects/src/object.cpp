@@ -20,45 +20,80 @@ struct Moments {
 };
 
 // The part counted more than once when the primitives' volumes are summed: the integral of
-// (n(x) - 1)+ with n(x) the number of bodies containing x. Only cells where two bodies' bounds
-// meet can hold any. Each cell's share of a body is its signed distance ramped over one cell
-// width, which makes the sum accurate to second order in the cell size.
+// (n(x) - 1)+ with n(x) the number of bodies containing x, over the region where two bodies'
+// bounds meet. Cubes are subdivided only where a body's surface may pass through them (every
+// signed distance is exact, so 1-Lipschitz: a cube of circumradius r whose centre is farther
+// than r from a surface lies wholly on one side). At the finest cubes each body's share is its
+// signed distance ramped over one cube width, which makes the sum accurate to second order.
+class OverlapIntegrator {
+ public:
+  OverlapIntegrator(const std::vector<Primitive>& bodies, double leaf)
+      : bodies_(bodies), leaf_(leaf), distances_(bodies.size()) {}
+
+  void integrate(const Eigen::Vector3d& centre, double size, Moments& out) {
+    const double reach = 0.5 * size * std::sqrt(3.0) + 0.5 * leaf_;
+    int inside = 0, undecided = 0;
+    for (size_t b = 0; b < bodies_.size(); ++b) {
+      const double d = signed_distance(bodies_[b], centre);
+      distances_[b] = d;
+      if (d < -reach)
+        ++inside;
+      else if (d <= reach)
+        ++undecided;
+    }
+    if (inside + undecided < 2) return;
+    const double cube = size * size * size;
+    if (undecided == 0) {
+      out.volume += (inside - 1) * cube;
+      out.first += (inside - 1) * cube * centre;
+      return;
+    }
+    if (size <= leaf_ * 1.000001) {
+      double sum = 0.0, largest = 0.0;
+      for (size_t b = 0; b < bodies_.size(); ++b) {
+        const double share = std::clamp(0.5 - distances_[b] / leaf_, 0.0, 1.0);
+        sum += share;
+        largest = std::max(largest, share);
+      }
+      out.volume += (sum - largest) * cube;
+      out.first += (sum - largest) * cube * centre;
+      return;
+    }
+    const double q = 0.25 * size;
+    for (int i = 0; i < 8; ++i)
+      integrate(centre + q * Eigen::Vector3d((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1),
+                0.5 * size, out);
+  }
+
+ private:
+  const std::vector<Primitive>& bodies_;
+  double leaf_;
+  std::vector<double> distances_;  // scratch, overwritten at every cube
+};
+
 Moments overlap_excess(const std::vector<Primitive>& bodies) {
+  Eigen::AlignedBox3d region;  // empty
   std::vector<Eigen::AlignedBox3d> bounds;
   for (const Primitive& b : bodies) bounds.push_back(bounding_box(b));
-  Eigen::AlignedBox3d region;  // empty
   for (size_t i = 0; i < bodies.size(); ++i)
     for (size_t j = i + 1; j < bodies.size(); ++j) {
       const Eigen::AlignedBox3d both = bounds[i].intersection(bounds[j]);
-      if (!both.isEmpty()) region.extend(both);
+      // Bounds that only touch (e.g. two parts meeting at a face) hold no overlap volume.
+      if (!both.isEmpty() && both.sizes().minCoeff() > 1e-9) region.extend(both);
     }
   Moments excess;
   if (region.isEmpty()) return excess;
   const Eigen::Vector3d size = region.sizes();
-  // About 80 cells along the longest side and at least 16 across the thinnest, at most ~2M.
-  double h = std::min(size.maxCoeff() / 80.0, std::max(size.minCoeff(), 1e-6) / 16.0);
-  auto cells = [&](double cell) {
-    return ((size / cell).array().ceil().max(1.0)).cast<long>().eval();
-  };
-  while (cells(h).prod() > 2000000) h *= 1.25;
-  const Eigen::Array<long, 3, 1> n = cells(h);
-  const double cell_volume = h * h * h;
-  for (long i = 0; i < n[0]; ++i)
-    for (long j = 0; j < n[1]; ++j)
-      for (long k = 0; k < n[2]; ++k) {
-        const Eigen::Vector3d x = region.min() + h * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
-        double sum = 0.0, largest = 0.0;
-        for (size_t b = 0; b < bodies.size(); ++b) {
-          if (bounds[b].exteriorDistance(x) > h) continue;
-          const double share = std::clamp(0.5 - signed_distance(bodies[b], x) / h, 0.0, 1.0);
-          sum += share;
-          largest = std::max(largest, share);
-        }
-        const double extra = sum - largest;
-        if (extra <= 0.0) continue;
-        excess.volume += extra * cell_volume;
-        excess.first += extra * cell_volume * x;
-      }
+  // Finest cubes: 1/128 of the longest side, and at least 16 across the thinnest.
+  const double leaf = std::min(size.maxCoeff() / 128.0, size.minCoeff() / 16.0);
+  const double top = leaf * 16.0;  // top cubes of 16^3 leaves, refined only near surfaces
+  const Eigen::Array3i n = (size.array() / top).ceil().max(1.0).cast<int>();
+  OverlapIntegrator integrator(bodies, leaf);
+  for (int i = 0; i < n[0]; ++i)
+    for (int j = 0; j < n[1]; ++j)
+      for (int k = 0; k < n[2]; ++k)
+        integrator.integrate(region.min() + top * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5), top,
+                             excess);
   return excess;
 }
 

@@ -42,7 +42,7 @@ TEST(ObjectMassProperties, OverlapCountsOnce) {
   const double expected = vc + vs - cap;
   const MassProperties mp = mass_properties(o);
   // The grid integrates only the 0.85 cm^3 cap: 1 % of it is 1e-4 of the whole.
-  EXPECT_NEAR(mp.volume / expected, 1.0, 1e-4);
+  EXPECT_NEAR(mp.volume / expected, 1.0, 2e-5);
   const double z = (vc * 0.075 + vs * 0.17 - cap * cap_z) / expected;
   EXPECT_NEAR(mp.center_of_mass.z(), z, 2e-5);
   EXPECT_NEAR(mp.center_of_mass.head<2>().norm(), 0.0, 1e-9);
