@@ -2,6 +2,7 @@
 // file: their primitives, volume, centre of mass and max radius (the torque scale).
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -30,6 +31,14 @@ std::string scientific(double value) {
 }
 
 std::vector<double> as_vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// For the table: rounding noise (-1e-19) would print as "-0.0000".
+std::vector<double> for_table(const Eigen::Vector3d& v) {
+  std::vector<double> out = as_vector(v);
+  for (double& x : out)
+    if (std::abs(x) < 5e-9) x = 0.0;
+  return out;
+}
 
 // "radius 0.0350 height 0.1500 ..." from the primitive's scene-file JSON, in its field order.
 std::string parameters(const Primitive& p) {
@@ -96,7 +105,7 @@ void run_info(const InfoOptions& options) {
     }
     out["objects"].push_back(jo);
     objects.add_row({object.name, body, fixed(object.mass, 3), material_name(object.material),
-                     scientific(mp.volume), fixed(as_vector(mp.center_of_mass), 4),
+                     scientific(mp.volume), fixed(for_table(mp.center_of_mass), 4),
                      fixed(mp.max_radius, 4)});
   }
   std::string text;

@@ -180,6 +180,10 @@ TEST(MaxDistanceToSurface, AnalyticCases) {
   EXPECT_NEAR(max_distance_to_surface(c, {0.01, 0, 0.04}), std::hypot(0.04, 0.08), 1e-15);
   const Box b{{0, 0, 0}, {0.06, 0.08, 0.1}, Eigen::Quaterniond::Identity()};
   EXPECT_NEAR(max_distance_to_surface(b, {0, 0, 0}), std::sqrt(0.0009 + 0.0016 + 0.0025), 1e-15);
+  // Plane patch: the far corner of its slab.
+  const PlanePatch pl{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.2, 0.1};
+  EXPECT_NEAR(max_distance_to_surface(pl, {0, 0, 0}),
+              std::sqrt(0.01 + 0.0025 + kPlanePatchThickness * kPlanePatchThickness), 1e-15);
   // Full cone about its centroid: the base rim (r = h tan a at h/4 below) or the apex (3h/4).
   const Cone k{{0, 0, 0}, {0, 0, 1}, 0.2, 0.0, 0.2};
   const double r = 0.2 * std::tan(0.2);

@@ -58,7 +58,7 @@ TEST(Tessellate, FaceNormalsPointAwayFromAnInteriorPoint) {
 TEST(Tessellate, VolumeWithinHalfPercentAtDefaultResolution) {
   std::mt19937_64 rng(13);
   for (int kind = 0; kind < kPrimitiveKinds; ++kind)
-    for (int i = 0; i < 12; ++i) {
+    for (int i = 0; i < 40; ++i) {
       const Primitive p = random_primitive(kind, rng);
       const double analytic = body_volume(p);
       const double meshed = signed_volume(tessellate(p));

@@ -7,7 +7,10 @@
 namespace primgrasp {
 
 /// Reads every mesh of the file into one triangle mesh (node transforms applied, polygons
-/// triangulated, identical vertices joined), each vertex multiplied by `scale`.
+/// triangulated, vertices at identical positions welded across meshes so a closed surface
+/// stays closed; points and lines dropped), each vertex multiplied by `scale`. An open surface
+/// (a scan) loads too: is_closed() tells. A binary PLY whose first data byte is a whitespace
+/// byte is refused (assimp 5.2 misreads it and aborts); save_mesh never writes one.
 /// Throws InputError "<file>: <problem>" when the file is missing, unreadable or has no
 /// triangles, or scale is not finite and positive.
 TriangleMesh load_mesh(const std::filesystem::path& file, double scale = 1.0);
