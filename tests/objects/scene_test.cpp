@@ -271,3 +271,50 @@ TEST(Scene, NonUnitDirectionsAreNormalised) {
 
 }  // namespace
 }  // namespace primgrasp
+
+namespace primgrasp {
+namespace {
+
+TEST(Scene, ScaledMultipliesEveryLengthOnly) {
+  const Scene mm = scene_from_json(nlohmann::json::parse(R"({"table":{"normal":[0,0,1],"offset":-5},
+      "objects":[{"name":"toy","mass":0.2,"center_of_mass":[0,0,60],"primitives":[
+        {"type":"cone","apex":[0,0,140],"axis":[0,0,-1],"half_angle":0.4,"offset":30,"height":110},
+        {"type":"box","center":[0,0,50],"size":[60,80,100]}]}]})"),
+                                   "mm.json", ".");
+  const Scene m = scaled(mm, 1e-3);
+  EXPECT_DOUBLE_EQ(m.table->offset, -0.005);
+  EXPECT_EQ(m.objects[0].mass, 0.2);
+  EXPECT_DOUBLE_EQ(m.objects[0].center_of_mass->z(), 0.06);
+  const Cone& cone = std::get<Cone>(m.objects[0].primitives[0]);
+  EXPECT_EQ(cone.half_angle, 0.4);
+  EXPECT_DOUBLE_EQ(cone.offset, 0.03);
+  EXPECT_DOUBLE_EQ(cone.apex.z(), 0.14);
+  EXPECT_DOUBLE_EQ(std::get<Box>(m.objects[0].primitives[1]).size.y(), 0.08);
+}
+
+TEST(Scene, MeshPoseRoundTripsToRounding) {
+  // The pose is held as a matrix: its quaternion comes back to rounding, position exactly.
+  const fs::path dir = temp_dir() / "pose";
+  fs::create_directories(dir);
+  save_mesh(tessellate(Box{{0, 0, 0}, {0.1, 0.2, 0.3}, {1, 0, 0, 0}}), dir / "b.obj", "obj");
+  std::ofstream(dir / "s.json") << R"({"objects":[{"name":"b","mesh":"b.obj","scale":2,
+      "pose":{"position":[0.1,0.2,0.3],"orientation":[0.1,0.2,0.3,0.9]}}]})";
+  const Scene scene = load_scene(dir / "s.json");
+  save_scene(scene, dir / "t.json");
+  const Scene back = load_scene(dir / "t.json");
+  const MeshBody &a = *scene.objects[0].mesh, &b = *back.objects[0].mesh;
+  EXPECT_EQ(a.pose.translation(), b.pose.translation());
+  EXPECT_LT((a.pose.linear() - b.pose.linear()).norm(), 1e-15);
+  EXPECT_EQ(a.scale, b.scale);
+  EXPECT_EQ(a.file, b.file);
+  ASSERT_EQ(a.mesh.vertices.size(), b.mesh.vertices.size());
+  EXPECT_LT((a.mesh.vertices[0] - b.mesh.vertices[0]).norm(), 1e-15);
+  // The box, scaled by 2, then turned and moved (the OBJ holds single precision).
+  EXPECT_NEAR(mass_properties(scene.objects[0]).volume, 8 * 0.006, 0.048 * 1e-6);
+  EXPECT_LT(
+      (mass_properties(scene.objects[0]).center_of_mass - Eigen::Vector3d(0.1, 0.2, 0.3)).norm(),
+      1e-7);
+}
+
+}  // namespace
+}  // namespace primgrasp
