@@ -36,6 +36,8 @@ void collect(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d& T_
   const Eigen::Matrix4d T = T_parent * to_eigen(node.mTransformation);
   for (unsigned m = 0; m < node.mNumMeshes; ++m) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
+    // SortByPType put points and lines in meshes of their own: their vertices are no surface.
+    if ((mesh.mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) continue;
     std::vector<int> vertex_index(mesh.mNumVertices);
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       const aiVector3D& a = mesh.mVertices[v];

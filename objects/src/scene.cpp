@@ -302,6 +302,7 @@ Scene load_scene(const fs::path& file) {
   const std::string name = file.string();
   std::error_code ec;
   if (!fs::exists(file, ec)) throw InputError(name + ": no such file");
+  if (fs::is_directory(file, ec)) throw InputError(name + ": is a directory, not a scene file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(name + ": cannot open for reading");
   json j;
