@@ -12,21 +12,48 @@ struct WrenchSpaceRequest {
   int cone_edges = 8;  ///< edges of each linearised friction cone (>= 3)
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();  ///< object frame
   double max_radius = 1.0;  ///< torque scale rho (m), > 0: torque = (p - c) x f / rho
+  /// The origin counts as strictly inside the hull when every facet hyperplane is farther
+  /// than this from it (wrench units, i.e. N for a unit normal force). Guards against hulls
+  /// that are flat up to roundoff.
+  double force_closure_margin = 1e-10;
 };
 
 struct GraspQuality {
   bool force_closure = false;  ///< origin strictly inside the hull
   double epsilon = 0.0;        ///< distance from the origin to the nearest facet; 0 without FC
   double volume = 0.0;         ///< hull volume; 0 when there is no full-dimensional hull
-  /// Unit outward normal of the nearest facet (for checks); zero when there is no hull.
+  /// Unit outward normal of the facet whose hyperplane has the largest offset (the nearest
+  /// facet when the origin is inside; the most separating one when it is outside), for
+  /// checks; zero when there is no full-dimensional hull.
   Eigen::Matrix<double, 6, 1> nearest_facet_normal = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
-/// The 6-D wrenches of the cone edges of all contacts (unit normal force), in columns.
+/// The 6-D wrenches of the cone edges of all contacts, in columns, contact by contact.
+///
+/// Each contact pushes on the object with a unit normal force along -normal (into the
+/// surface), so edge k of contact i is f = -n + mu (cos a_k t1 + sin a_k t2), a_k = 2 pi k / m,
+/// m = cone_edges: its normal component is 1 and its length sqrt(1 + mu^2), as GraspIt! builds
+/// its cones (not normalised to unit length). The wrench is (f, (p - c) x f / rho).
+///
+/// t1 is the tangential part of, in this order, the first that is not (nearly) parallel to n:
+/// the contact's own `tangent`; p - c; p_j - p_i for the other contacts j = i+1, i+2, ...
+/// (cyclic); the coordinate axis least aligned with n. Every choice but the last moves with
+/// the grasp, so the quality is invariant under a rigid motion of contacts and centre of mass.
+/// t2 = n x t1. Throws InputError for cone_edges < 3, max_radius <= 0, a negative or
+/// non-finite mu, a zero or non-finite normal, a non-finite position or centre of mass.
 Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Contact>& contacts,
                                                           const WrenchSpaceRequest& request);
 
-/// Quality of a grasp. Degenerate input (no contacts, fewer than 7 wrenches, a flat set)
+/// Quality of the convex hull of given 6-D wrenches (columns): force closure, epsilon,
+/// volume, nearest facet. Fewer than 7 wrenches or a flat set (the centred wrenches span
+/// fewer than 6 dimensions, relative tolerance 1e-9) give the zero quality without calling
+/// qhull; qhull's own failures give it too. Nothing is printed. Thread-safe (one qhull
+/// instance per call). Uses request.force_closure_margin only.
+GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches,
+                                 const WrenchSpaceRequest& request = {});
+
+/// Quality of a grasp: wrench_hull_quality(contact_wrenches(contacts, request), request).
+/// Degenerate input (no contacts, fewer than 7 wrenches, a flat set such as two contacts)
 /// gives force_closure = false, epsilon = 0 and no output from qhull. Thread-safe.
 GraspQuality grasp_quality(const std::vector<Contact>& contacts,
                            const WrenchSpaceRequest& request = {});

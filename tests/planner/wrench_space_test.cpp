@@ -1,0 +1,438 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/planner/wrench_space.hpp>
+#include <random>
+#include <thread>
+#include <vector>
+
+namespace primgrasp {
+namespace {
+
+using ::testing::HasSubstr;
+using Wrenches = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+using Wrench = Eigen::Matrix<double, 6, 1>;
+
+Eigen::Vector3d random_unit(std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+}
+
+Eigen::Isometry3d random_motion(std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> shift(-1.0, 1.0);
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  motion.linear() = Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng))
+                        .normalized()
+                        .toRotationMatrix();
+  motion.translation() = Eigen::Vector3d(shift(rng), shift(rng), shift(rng));
+  return motion;
+}
+
+/// A random grasp: `count` contacts on a sphere of radius 5 cm about the origin, outward
+/// normals, the centre of mass somewhat off the centre (so p - c is not along the normals).
+struct RandomGrasp {
+  std::vector<Contact> contacts;
+  WrenchSpaceRequest request;
+};
+
+RandomGrasp random_grasp(std::mt19937_64& rng, int count, double mu) {
+  RandomGrasp grasp;
+  const double radius = 0.05;
+  for (int i = 0; i < count; ++i) {
+    Contact contact;
+    contact.normal = random_unit(rng);
+    contact.position = radius * contact.normal;
+    contact.mu = mu;
+    grasp.contacts.push_back(contact);
+  }
+  grasp.request.center_of_mass = 0.01 * random_unit(rng);
+  grasp.request.max_radius = radius + 0.01;
+  return grasp;
+}
+
+/// Four contacts at the vertices of a regular tetrahedron inscribed in a sphere (radius r,
+/// centre `center`), outward normals.
+std::vector<Contact> tetrahedron_contacts(double r, const Eigen::Vector3d& center, double mu) {
+  const double s = 1.0 / std::sqrt(3.0);
+  const std::vector<Eigen::Vector3d> directions = {
+      {s, s, s}, {s, -s, -s}, {-s, s, -s}, {-s, -s, s}};
+  std::vector<Contact> contacts;
+  for (const Eigen::Vector3d& d : directions) {
+    Contact contact;
+    contact.position = center + r * d;
+    contact.normal = d;
+    contact.mu = mu;
+    contacts.push_back(contact);
+  }
+  return contacts;
+}
+
+std::vector<Contact> moved(const std::vector<Contact>& contacts, const Eigen::Isometry3d& T) {
+  std::vector<Contact> result = contacts;
+  for (Contact& contact : result) {
+    contact.position = T * contact.position;
+    contact.normal = T.linear() * contact.normal;
+    contact.tangent = T.linear() * contact.tangent;
+  }
+  return result;
+}
+
+/// Support function of the wrench set: h(u) = max_i w_i . u.
+double support(const Wrenches& wrenches, const Wrench& u) {
+  return (u.transpose() * wrenches).maxCoeff();
+}
+
+TEST(WrenchSpace, ConeEdgesHaveUnitNormalForceAndTorqueAboutCenterOfMass) {
+  Contact contact;
+  contact.position = Eigen::Vector3d(0.03, -0.02, 0.05);
+  contact.normal = Eigen::Vector3d(0.0, 0.0, 2.0);  // not unit: normalised
+  contact.mu = 0.7;
+  WrenchSpaceRequest request;
+  request.center_of_mass = Eigen::Vector3d(0.01, 0.01, 0.0);
+  request.max_radius = 0.08;
+  request.cone_edges = 6;
+  const Wrenches wrenches = contact_wrenches({contact, contact}, request);
+  ASSERT_EQ(wrenches.cols(), 12);
+  const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d lever = (contact.position - request.center_of_mass) / 0.08;
+  Eigen::Vector3d tangential_sum = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::Vector3d f = wrenches.col(k).head<3>();
+    EXPECT_NEAR(f.dot(-n), 1.0, 1e-15);  // unit normal force into the object
+    EXPECT_NEAR((f + n).norm(), 0.7, 1e-15);
+    EXPECT_LT((wrenches.col(k).tail<3>() - lever.cross(f)).norm(), 1e-15);
+    tangential_sum += f + n;
+  }
+  EXPECT_LT(tangential_sum.norm(), 1e-14);  // evenly spaced edges
+  // The first edge lies along the tangential part of p - c (documented choice).
+  const Eigen::Vector3d first = (wrenches.col(0).head<3>() + n).normalized();
+  EXPECT_LT((first - Eigen::Vector3d(0.02, -0.03, 0.0).normalized()).norm(), 1e-12);
+}
+
+TEST(WrenchSpace, ExplicitTangentSetsFirstEdge) {
+  Contact contact;
+  contact.normal = Eigen::Vector3d::UnitX();
+  contact.position = Eigen::Vector3d(0.05, 0.0, 0.0);
+  contact.tangent = Eigen::Vector3d(0.3, 0.0, 1.0);  // tangential part is +z
+  contact.mu = 0.5;
+  const Wrenches wrenches = contact_wrenches({contact}, {});
+  EXPECT_LT((wrenches.col(0).head<3>() - Eigen::Vector3d(-1.0, 0.0, 0.5)).norm(), 1e-15);
+}
+
+TEST(WrenchSpace, TetrahedronOnSphereIsForceClosure) {
+  for (double mu : {0.5, 0.3, 1.0}) {
+    const std::vector<Contact> contacts = tetrahedron_contacts(0.04, Eigen::Vector3d::Zero(), mu);
+    WrenchSpaceRequest request;
+    request.max_radius = 0.04;
+    const GraspQuality quality = grasp_quality(contacts, request);
+    EXPECT_TRUE(quality.force_closure) << "mu " << mu;
+    EXPECT_GT(quality.epsilon, 1e-3) << "mu " << mu;
+    EXPECT_GT(quality.volume, 0.0);
+    EXPECT_NEAR(quality.nearest_facet_normal.norm(), 1.0, 1e-12);
+  }
+}
+
+TEST(WrenchSpace, TwoContactsNeverGiveForceClosure) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> mu(0.0, 2.0);
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  for (int trial = 0; trial < 200; ++trial) {
+    RandomGrasp grasp = random_grasp(rng, 2, mu(rng));
+    if (trial % 2 == 0) {  // antipodal: the best two-finger grasp there is
+      grasp.contacts[1].position = -grasp.contacts[0].position;
+      grasp.contacts[1].normal = -grasp.contacts[0].normal;
+    }
+    grasp.request.cone_edges = 4 + trial % 13;
+    const GraspQuality quality = grasp_quality(grasp.contacts, grasp.request);
+    EXPECT_FALSE(quality.force_closure) << "trial " << trial;
+    EXPECT_EQ(quality.epsilon, 0.0);
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}
+
+TEST(WrenchSpace, DegenerateInputGivesZeroQualityAndPrintsNothing) {
+  std::mt19937_64 rng(11);
+  std::vector<std::vector<Contact>> cases;
+  cases.push_back({});                                          // no contacts
+  cases.push_back(random_grasp(rng, 1, 0.5).contacts);          // one cone: 3-D
+  cases.push_back(tetrahedron_contacts(0.04, {0, 0, 0}, 0.0));  // frictionless: 4 wrenches
+  std::vector<Contact> coplanar;  // three contacts on a plane, normals in it: flat torques
+  for (int i = 0; i < 3; ++i) {
+    Contact contact;
+    const double angle = 2.0 * M_PI * i / 3.0;
+    contact.normal = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
+    contact.position = 0.05 * contact.normal;
+    contact.mu = 0.0;
+    coplanar.push_back(contact);
+  }
+  cases.push_back(coplanar);
+  std::vector<Contact> repeated(5, random_grasp(rng, 1, 0.4).contacts[0]);  // one point, 5 times
+  cases.push_back(repeated);
+
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    WrenchSpaceRequest request;
+    request.max_radius = 0.05;
+    const GraspQuality quality = grasp_quality(cases[i], request);
+    EXPECT_FALSE(quality.force_closure) << "case " << i;
+    EXPECT_EQ(quality.epsilon, 0.0) << "case " << i;
+    EXPECT_EQ(quality.volume, 0.0) << "case " << i;
+    EXPECT_TRUE(quality.nearest_facet_normal.isZero()) << "case " << i;
+  }
+  // Raw wrench sets: fewer than 7, all equal, on a 5-D hyperplane through the origin.
+  EXPECT_FALSE(wrench_hull_quality(Wrenches::Identity(6, 6)).force_closure);
+  EXPECT_FALSE(wrench_hull_quality(Wrenches::Ones(6, 20)).force_closure);
+  Wrenches flat = Wrenches::Random(6, 30);
+  flat.row(3).setZero();
+  EXPECT_EQ(wrench_hull_quality(flat).volume, 0.0);
+  // Nearly flat, thickness 1e-13: qhull either refuses or builds a sliver; never FC.
+  flat.row(3) = 1e-13 * Eigen::RowVectorXd::Random(30);
+  EXPECT_FALSE(wrench_hull_quality(flat).force_closure);
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}
+
+TEST(WrenchSpace, OriginOutsideGivesVolumeButNoForceClosure) {
+  // All contacts on the upper half of a sphere, pushing down: the net force always points
+  // down, so the origin is outside a full-dimensional hull.
+  std::vector<Contact> contacts;
+  for (int i = 0; i < 5; ++i) {
+    Contact contact;
+    const double angle = 2.0 * M_PI * i / 5.0;
+    contact.normal =
+        Eigen::Vector3d(0.3 * std::cos(angle), 0.3 * std::sin(angle), 1.0).normalized();
+    contact.position = 0.05 * contact.normal;
+    contact.mu = 0.3;
+    contacts.push_back(contact);
+  }
+  WrenchSpaceRequest request;
+  request.max_radius = 0.05;
+  request.center_of_mass = Eigen::Vector3d(0.002, -0.001, 0.0);
+  const GraspQuality quality = grasp_quality(contacts, request);
+  EXPECT_FALSE(quality.force_closure);
+  EXPECT_EQ(quality.epsilon, 0.0);
+  EXPECT_GT(quality.volume, 0.0);
+  EXPECT_NEAR(quality.nearest_facet_normal.norm(), 1.0, 1e-12);
+}
+
+TEST(WrenchSpace, CrossPolytopeAnalytic) {
+  // Hull of +-e_i in 6-D: 64 facets s . x = 1 (s in {-1,1}^6), at distance 1/sqrt(6) from
+  // the origin; volume 2^6 / 6!. Shifted by t (|t|_1 < 1) the nearest facet is at
+  // (1 - |t|_1) / sqrt(6).
+  Wrenches points(6, 12);
+  points << Eigen::Matrix<double, 6, 6>::Identity(), -Eigen::Matrix<double, 6, 6>::Identity();
+  GraspQuality quality = wrench_hull_quality(points);
+  EXPECT_TRUE(quality.force_closure);
+  EXPECT_NEAR(quality.epsilon, 1.0 / std::sqrt(6.0), 1e-12);
+  EXPECT_NEAR(quality.volume, 64.0 / 720.0, 1e-12);
+
+  Wrench t;
+  t << 0.1, -0.05, 0.2, 0.0, -0.15, 0.1;  // |t|_1 = 0.6
+  quality = wrench_hull_quality(points.colwise() + t);
+  EXPECT_TRUE(quality.force_closure);
+  EXPECT_NEAR(quality.epsilon, 0.4 / std::sqrt(6.0), 1e-12);
+  EXPECT_NEAR(quality.volume, 64.0 / 720.0, 1e-12);
+  // Facet s . (x - t) = 1 is at (1 + s . t) / sqrt(6): the nearest has s = -sign(t).
+  Wrench s = -t.cwiseSign();
+  s(3) = quality.nearest_facet_normal(3) > 0 ? 1.0 : -1.0;  // t_4 = 0: either facet is nearest
+  EXPECT_LT((quality.nearest_facet_normal - s / std::sqrt(6.0)).norm(), 1e-12);
+
+  quality = wrench_hull_quality(points.colwise() + 2.0 * t);  // |2t|_1 > 1: origin outside
+  EXPECT_FALSE(quality.force_closure);
+  EXPECT_NEAR(quality.volume, 64.0 / 720.0, 1e-12);
+}
+
+TEST(WrenchSpace, HypercubeAnalytic) {
+  // The 64 vertices of [-1, 1]^6: epsilon 1, volume 2^6.
+  Wrenches points(6, 64);
+  for (int v = 0; v < 64; ++v) {
+    for (int d = 0; d < 6; ++d) points(d, v) = (v >> d) & 1 ? 1.0 : -1.0;
+  }
+  const GraspQuality quality = wrench_hull_quality(points);
+  EXPECT_TRUE(quality.force_closure);
+  EXPECT_NEAR(quality.epsilon, 1.0, 1e-12);
+  EXPECT_NEAR(quality.volume, 64.0, 1e-9);
+  EXPECT_NEAR(quality.nearest_facet_normal.cwiseAbs().maxCoeff(), 1.0, 1e-12);
+}
+
+TEST(WrenchSpace, EpsilonInvariantUnderRigidMotion) {
+  std::mt19937_64 rng(2024);
+  std::uniform_int_distribution<int> count(3, 5);
+  std::uniform_real_distribution<double> mu(0.2, 1.0);
+  int force_closures = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    const RandomGrasp grasp = random_grasp(rng, count(rng), mu(rng));
+    const GraspQuality reference = grasp_quality(grasp.contacts, grasp.request);
+    force_closures += reference.force_closure;
+    const Eigen::Isometry3d T = random_motion(rng);
+    WrenchSpaceRequest request = grasp.request;
+    request.center_of_mass = T * grasp.request.center_of_mass;
+    const GraspQuality quality = grasp_quality(moved(grasp.contacts, T), request);
+    ASSERT_EQ(quality.force_closure, reference.force_closure) << "trial " << trial;
+    // 1e-9 relative: qhull's facet planes carry roundoff of order 1e-15 of the wrench size.
+    EXPECT_NEAR(quality.epsilon, reference.epsilon, 1e-9 * reference.epsilon) << trial;
+    EXPECT_NEAR(quality.volume, reference.volume, 1e-9 * reference.volume) << trial;
+  }
+  EXPECT_GT(force_closures, 30);  // the property was exercised on real hulls
+
+  // Contacts whose p - c lies along the normal (a sphere about its centre): the cone
+  // orientation falls back to the direction to the next contact, which moves too.
+  const std::vector<Contact> tetrahedron = tetrahedron_contacts(0.04, {0.1, 0.2, 0.3}, 0.5);
+  WrenchSpaceRequest request;
+  request.center_of_mass = Eigen::Vector3d(0.1, 0.2, 0.3);
+  request.max_radius = 0.04;
+  const GraspQuality reference = grasp_quality(tetrahedron, request);
+  ASSERT_TRUE(reference.force_closure);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Isometry3d T = random_motion(rng);
+    WrenchSpaceRequest moved_request = request;
+    moved_request.center_of_mass = T * request.center_of_mass;
+    const GraspQuality quality = grasp_quality(moved(tetrahedron, T), moved_request);
+    EXPECT_NEAR(quality.epsilon, reference.epsilon, 1e-9 * reference.epsilon);
+  }
+}
+
+TEST(WrenchSpace, ExplicitTangentsMoveWithTheGrasp) {
+  std::mt19937_64 rng(5);
+  int checked = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    RandomGrasp grasp = random_grasp(rng, 4, 0.6);
+    for (Contact& contact : grasp.contacts) contact.tangent = random_unit(rng);
+    const GraspQuality reference = grasp_quality(grasp.contacts, grasp.request);
+    if (!reference.force_closure) continue;
+    ++checked;
+    const Eigen::Isometry3d T = random_motion(rng);
+    WrenchSpaceRequest request = grasp.request;
+    request.center_of_mass = T * request.center_of_mass;
+    const GraspQuality quality = grasp_quality(moved(grasp.contacts, T), request);
+    EXPECT_NEAR(quality.epsilon, reference.epsilon, 1e-9 * reference.epsilon);
+  }
+  EXPECT_GT(checked, 5);
+}
+
+TEST(WrenchSpace, EpsilonNonDecreasingInMu) {
+  // A smaller cone's edges are convex combinations of a larger one's edges and its axis (the
+  // mean of the edges), so the hull only grows with mu.
+  std::mt19937_64 rng(99);
+  int grew = 0;
+  for (int trial = 0; trial < 16; ++trial) {
+    RandomGrasp grasp = random_grasp(rng, 3 + trial % 2, 0.0);
+    double previous_epsilon = 0.0;
+    double previous_volume = 0.0;
+    for (double mu = 0.1; mu <= 1.5; mu += 0.2) {
+      for (Contact& contact : grasp.contacts) contact.mu = mu;
+      const GraspQuality quality = grasp_quality(grasp.contacts, grasp.request);
+      EXPECT_GE(quality.epsilon, previous_epsilon - 1e-12) << "trial " << trial << " mu " << mu;
+      EXPECT_GE(quality.volume, previous_volume * (1.0 - 1e-9)) << "trial " << trial;
+      grew += quality.epsilon > previous_epsilon + 1e-6;
+      previous_epsilon = quality.epsilon;
+      previous_volume = quality.volume;
+    }
+  }
+  EXPECT_GT(grew, 15);
+}
+
+TEST(WrenchSpace, SupportFunctionConfirmsHull) {
+  // Independent of qhull: the ball of radius epsilon lies in the hull, so the support
+  // function h(u) is at least epsilon in every direction; along the nearest facet's normal
+  // it equals epsilon (the facet's vertices are wrenches).
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; checked < 4 && trial < 50; ++trial) {
+    const RandomGrasp grasp = random_grasp(rng, 3 + trial % 3, 0.5);
+    const GraspQuality quality = grasp_quality(grasp.contacts, grasp.request);
+    if (!quality.force_closure) continue;
+    ++checked;
+    const Wrenches wrenches = contact_wrenches(grasp.contacts, grasp.request);
+    EXPECT_NEAR(support(wrenches, quality.nearest_facet_normal), quality.epsilon, 1e-9);
+    double smallest = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 100000 / 4; ++i) {
+      Wrench u;
+      for (int d = 0; d < 6; ++d) u(d) = normal(rng);
+      smallest = std::min(smallest, support(wrenches, u.normalized()));
+    }
+    EXPECT_GE(smallest, quality.epsilon - 1e-12) << "trial " << trial;
+  }
+  EXPECT_EQ(checked, 4);
+  // The tetrahedron grasp too, with all 1e5 directions.
+  const std::vector<Contact> contacts = tetrahedron_contacts(0.04, Eigen::Vector3d::Zero(), 0.5);
+  WrenchSpaceRequest request;
+  request.max_radius = 0.04;
+  const GraspQuality quality = grasp_quality(contacts, request);
+  const Wrenches wrenches = contact_wrenches(contacts, request);
+  EXPECT_NEAR(support(wrenches, quality.nearest_facet_normal), quality.epsilon, 1e-9);
+  for (int i = 0; i < 100000; ++i) {
+    Wrench u;
+    for (int d = 0; d < 6; ++d) u(d) = normal(rng);
+    ASSERT_GE(support(wrenches, u.normalized()), quality.epsilon - 1e-12) << "direction " << i;
+  }
+}
+
+TEST(WrenchSpace, ConcurrentCallsMatchSerialCalls) {
+  std::mt19937_64 rng(123);
+  std::vector<RandomGrasp> grasps;
+  for (int i = 0; i < 30; ++i) grasps.push_back(random_grasp(rng, 2 + i % 3, 0.5));
+  std::vector<GraspQuality> serial;
+  for (const RandomGrasp& grasp : grasps) {
+    serial.push_back(grasp_quality(grasp.contacts, grasp.request));
+  }
+  constexpr int kThreads = 4;
+  std::vector<std::vector<GraspQuality>> parallel(kThreads,
+                                                  std::vector<GraspQuality>(grasps.size()));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      for (int repeat = 0; repeat < 2; ++repeat) {
+        for (std::size_t k = 0; k < grasps.size(); ++k) {
+          // Each thread walks the grasps in its own order (reversed or rotated).
+          const std::size_t n = grasps.size();
+          const std::size_t i = t % 2 == 0 ? (k + 7 * t + repeat) % n : n - 1 - k;
+          parallel[t][i] = grasp_quality(grasps[i].contacts, grasps[i].request);
+        }
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  for (int t = 0; t < kThreads; ++t) {
+    for (std::size_t i = 0; i < grasps.size(); ++i) {
+      EXPECT_EQ(parallel[t][i].force_closure, serial[i].force_closure);
+      EXPECT_EQ(parallel[t][i].epsilon, serial[i].epsilon);  // bit for bit
+      EXPECT_EQ(parallel[t][i].volume, serial[i].volume);
+      EXPECT_EQ(parallel[t][i].nearest_facet_normal, serial[i].nearest_facet_normal);
+    }
+  }
+}
+
+TEST(WrenchSpace, BadArgumentsThrowWithMessage) {
+  const std::vector<Contact> contacts = tetrahedron_contacts(0.04, Eigen::Vector3d::Zero(), 0.5);
+  WrenchSpaceRequest request;
+  request.cone_edges = 2;
+  EXPECT_THAT(
+      [&] { grasp_quality(contacts, request); },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("cone_edges: must be at least 3, got 2")));
+  request = {};
+  request.max_radius = 0.0;
+  EXPECT_THAT([&] { grasp_quality(contacts, request); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("max_radius: must be positive")));
+  std::vector<Contact> bad = contacts;
+  bad[2].mu = -0.1;
+  EXPECT_THAT(
+      [&] { grasp_quality(bad, {}); },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("contacts[2].mu: must be finite and >= 0")));
+  bad = contacts;
+  bad[1].normal.setZero();
+  EXPECT_THAT([&] { grasp_quality(bad, {}); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("contacts[1].normal: must be finite and non-zero")));
+}
+
+}  // namespace
+}  // namespace primgrasp
