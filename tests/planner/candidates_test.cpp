@@ -1,0 +1,263 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/planner/candidates.hpp>
+#include <random>
+#include <set>
+
+#include "../objects/random_primitives.hpp"
+
+namespace primgrasp {
+namespace {
+
+using ::testing::HasSubstr;
+
+CandidateRequest with_density(int density) {
+  CandidateRequest request;
+  request.density = density;
+  return request;
+}
+
+Cone full_cone(double base_radius, double height) {
+  Cone cone;
+  cone.half_angle = std::atan2(base_radius, height);
+  cone.height = height;
+  return cone;
+}
+
+std::size_t count(const Primitive& primitive, int density) {
+  return sample_candidates(primitive, with_density(density)).size();
+}
+
+TEST(Candidates, CylinderCountsMatchGraspIt) {
+  const Cylinder cylinder{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 0.05, 0.1};
+  // Mode 2: P = 3, S = 8, R = 4: ends 2 x 4 + sides 3 x 8 x 2 thumbs = 56, GraspIt!'s count.
+  EXPECT_EQ(count(cylinder, 2), 56u);
+  // Mode 1: P = 1, S = 4, R = 2: 2 x 2 + 1 x 4 x 2 = 12.
+  EXPECT_EQ(count(cylinder, 1), 12u);
+  // Mode 3: P = 2 (100/80) + 3 = 5, S = 16 (50/50) + 16 = 32, R = 4, flips: 8 + 5 x 32 x 4.
+  EXPECT_EQ(count(cylinder, 3), 648u);
+}
+
+TEST(Candidates, SphereCountsWithoutGraspItsDuplicateAzimuths) {
+  const Sphere sphere{Eigen::Vector3d::Zero(), 0.04};
+  // Mode 2, S = 8, R = 4: poles + rings at 45, 90, 135 deg with int(8 sin theta) + 1 = 6, 9, 6
+  // azimuths = 23 directions, 92 candidates. GraspIt! gets 104 because its azimuth loop runs
+  // to 2 pi inclusive and repeats phi = 0 on each of the 3 rings (26 directions x 4 rolls).
+  EXPECT_EQ(count(sphere, 2), 92u);
+  EXPECT_EQ(count(sphere, 2) + 3 * 4, 104u);
+  // Mode 1, S = 4, R = 2: poles + the equator with 5 azimuths = 7 directions.
+  EXPECT_EQ(count(sphere, 1), 14u);
+  // Mode 3, S = 16 (40/50) + 16 = 16, R = 4: 7 rings of 7, 12, 15, 17, 15, 12, 7 + 2 poles.
+  EXPECT_EQ(count(sphere, 3), (2u + 85u) * 4u);
+}
+
+TEST(Candidates, BoxCountsMatchGraspIt) {
+  const Box box{Eigen::Vector3d::Zero(), Eigen::Vector3d(0.06, 0.08, 0.1),
+                Eigen::Quaterniond::Identity()};
+  // Mode 2: grid 1, 1, 3 along x, y, z: faces +-x 1x3, +-y 3x1, +-z 1x1 = 14 points, 2 thumbs.
+  EXPECT_EQ(count(box, 2), 28u);
+  EXPECT_EQ(count(box, 1), 12u);  // 6 faces x 1 x 2 thumbs
+  // Mode 3: grid 3, 3, 5: faces 3x5, 5x3, 3x3 twice = 78 points, 4 thumbs.
+  EXPECT_EQ(count(box, 3), 312u);
+}
+
+TEST(Candidates, ConeCountsMatchGraspIt) {
+  const Cone cone = full_cone(0.04, 0.1);
+  // Mode 2: slant 107.7 mm -> P = 3, S = 8, R = 4: ends 8 + sides 3 x 8 x 2 + rim 8 x 2 = 72.
+  EXPECT_EQ(count(cone, 2), 72u);
+  EXPECT_EQ(count(cone, 1), 4u + 4u * 2u + 4u * 2u);  // P 1, S 4, R 2
+  // Mode 3: P = 2 (107/80) + 3 = 5, S = 16, R = 4, flips: 8 + 5 x 16 x 4 + 16 x 4.
+  EXPECT_EQ(count(cone, 3), 392u);
+}
+
+TEST(Candidates, PlanePatchCounts) {
+  const PlanePatch patch{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
+                         Eigen::Vector3d::UnitX(), 0.1, 0.06};
+  EXPECT_EQ(count(patch, 2), 3u * 1u * 2u);  // grid 3 x 1, 2 thumbs
+  EXPECT_EQ(count(patch, 1), 2u);
+  EXPECT_EQ(count(patch, 3), 5u * 3u * 4u);
+}
+
+TEST(Candidates, SizeGatesCompareDiametersWithTheSpan) {
+  // Radius 0.1 m: a 200 mm diameter is beyond the 180 mm span (GraspIt! let radii up to
+  // 180 mm through). The side grasps with the thumb along the 0.1 m axis remain.
+  const Cylinder wide{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 0.1, 0.1};
+  const auto wide_candidates = sample_candidates(wide);
+  ASSERT_FALSE(wide_candidates.empty());
+  for (const GraspCandidate& c : wide_candidates) {
+    EXPECT_THAT(c.label, HasSubstr("axial")) << c.label;
+  }
+  // Radius 0.085 m still fits.
+  const Cylinder fits{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 0.085, 0.1};
+  EXPECT_EQ(sample_candidates(fits).size(), 56u);  // S = 8 (85/100) + 8 = 8
+  EXPECT_TRUE(sample_candidates(Sphere{Eigen::Vector3d::Zero(), 0.1}).empty());
+  EXPECT_FALSE(sample_candidates(Sphere{Eigen::Vector3d::Zero(), 0.085}).empty());
+  // A short cylinder (a coin): no wrap, the fingers need 28 mm.
+  const Cylinder coin{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 0.02, 0.01};
+  for (const GraspCandidate& c : sample_candidates(coin)) {
+    EXPECT_THAT(c.label, ::testing::Not(HasSubstr("wrap"))) << c.label;
+  }
+  // A box 0.25 m long in x: no thumb along x.
+  const Box bar{Eigen::Vector3d::Zero(), Eigen::Vector3d(0.25, 0.05, 0.05),
+                Eigen::Quaterniond::Identity()};
+  for (const GraspCandidate& c : sample_candidates(bar)) {
+    EXPECT_LT(std::abs(c.thumb_direction().x()), 1e-12) << c.label;
+  }
+}
+
+/// Checks every documented property of one candidate of `primitive`.
+void expect_well_formed(const GraspCandidate& c, const Primitive& primitive,
+                        const CandidateRequest& request) {
+  SCOPED_TRACE(c.label);
+  const Eigen::Matrix3d R = c.start_pose.linear();
+  EXPECT_TRUE((R.transpose() * R).isIdentity(1e-12));
+  EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+  EXPECT_NEAR(c.approach().norm(), 1.0, 1e-12);
+  EXPECT_NEAR(c.thumb_direction().dot(c.approach()), 0.0, 1e-12);
+  // The start is `standoff` before the surface point on the approach line ...
+  EXPECT_LT((c.start_pose.translation() + request.standoff * c.approach() - c.surface_point).norm(),
+            1e-12);
+  // ... the surface point is on the surface, the start is exactly standoff from the solid
+  // (so no part of the ray before the surface point touches it: it lies in that ball) and
+  // the ray enters the solid right after the surface point.
+  EXPECT_NEAR(signed_distance(primitive, c.surface_point), 0.0, 1e-9);
+  EXPECT_NEAR(signed_distance(primitive, c.start_pose.translation()), request.standoff, 1e-9);
+  EXPECT_LT(signed_distance(primitive, c.surface_point + 1e-4 * c.approach()), -1e-6);
+  EXPECT_GT(signed_distance(primitive, c.surface_point - 1e-4 * c.approach()), 0.99e-4);
+}
+
+TEST(Candidates, EveryCandidateApproachesTheSurfaceFromTheStandoff) {
+  std::mt19937_64 rng(17);
+  int checked = 0;
+  for (int type = 0; type < 6; ++type) {
+    for (int trial = 0; trial < 8; ++trial) {
+      const Primitive primitive = testing::random_primitive(type, rng, 0.02, 0.25);
+      for (int density : {1, 2, 3}) {
+        const CandidateRequest request = with_density(density);
+        for (const GraspCandidate& c : sample_candidates(primitive, request)) {
+          expect_well_formed(c, primitive, request);
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 5000);
+}
+
+TEST(Candidates, PregraspsFollowThePrimitive) {
+  const Sphere sphere{Eigen::Vector3d(0, 0, 0.1), 0.04};
+  const auto sphere_candidates = sample_candidates(sphere);
+  for (const GraspCandidate& c : sphere_candidates) EXPECT_EQ(c.pregrasp, Pregrasp::Spherical);
+  // The first comes from the top (the sampling frame's z is up).
+  EXPECT_LT((sphere_candidates.front().approach() - Eigen::Vector3d(0, 0, -1)).norm(), 1e-12);
+  EXPECT_EQ(sphere_candidates.front().label, "sphere pole top r0");
+
+  const Cylinder cylinder{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 0.05, 0.1};
+  for (const GraspCandidate& c : sample_candidates(cylinder)) {
+    const bool end = c.label.rfind("cylinder end", 0) == 0;
+    EXPECT_EQ(c.pregrasp, end ? Pregrasp::Spherical : Pregrasp::Cylindrical) << c.label;
+    if (c.label.find("wrap") != std::string::npos) {  // thumb tangential: across the axis
+      EXPECT_NEAR(c.thumb_direction().z(), 0.0, 1e-12);
+      EXPECT_NEAR(c.thumb_direction().dot(c.surface_point.normalized()), 0.0, 1e-12);
+    }
+    if (c.label.find("axial") != std::string::npos) {
+      EXPECT_NEAR(std::abs(c.thumb_direction().z()), 1.0, 1e-12);
+    }
+  }
+  const Box box{Eigen::Vector3d::Zero(), Eigen::Vector3d(0.06, 0.08, 0.1),
+                Eigen::Quaterniond::Identity()};
+  for (const GraspCandidate& c : sample_candidates(box)) {
+    EXPECT_EQ(c.pregrasp, Pregrasp::Cylindrical);
+    EXPECT_NEAR(c.thumb_direction().cwiseAbs().maxCoeff(), 1.0, 1e-12);  // along a box axis
+  }
+  // The box's start offset uses its half extent: the +z face is 50 mm from the centre.
+  const auto box_candidates = sample_candidates(box);
+  for (const GraspCandidate& c : box_candidates) {
+    if (c.label.rfind("box face +z", 0) == 0) {
+      EXPECT_NEAR(c.start_pose.translation().z(), 0.05 + 0.08, 1e-12);
+    }
+  }
+}
+
+TEST(Candidates, RigidMotionMovesTheCandidates) {
+  std::mt19937_64 rng(3);
+  for (int type = 0; type < 6; ++type) {
+    for (int trial = 0; trial < 5; ++trial) {
+      const Primitive primitive = testing::random_primitive(type, rng, 0.02, 0.2);
+      const Eigen::Isometry3d T = testing::random_motion(rng);
+      CandidateRequest request = with_density(1 + trial % 3);
+      const auto original = sample_candidates(primitive, request);
+      request.sampling_frame = T.linear() * request.sampling_frame;
+      const auto moved = sample_candidates(transformed(primitive, T), request);
+      ASSERT_EQ(moved.size(), original.size()) << type_name(primitive);
+      for (std::size_t i = 0; i < moved.size(); ++i) {
+        SCOPED_TRACE(original[i].label);
+        EXPECT_EQ(moved[i].label, original[i].label);
+        EXPECT_EQ(moved[i].pregrasp, original[i].pregrasp);
+        EXPECT_NEAR(moved[i].roll, original[i].roll, 1e-12);
+        EXPECT_TRUE(moved[i].start_pose.isApprox(T * original[i].start_pose, 1e-9));
+        EXPECT_LT((moved[i].surface_point - T * original[i].surface_point).norm(), 1e-9);
+      }
+    }
+  }
+}
+
+TEST(Candidates, NoTwoCandidatesAreIdentical) {
+  std::mt19937_64 rng(8);
+  for (int type = 0; type < 6; ++type) {
+    for (int density : {1, 2, 3}) {
+      const Primitive primitive = testing::random_primitive(type, rng, 0.03, 0.17);
+      const auto candidates = sample_candidates(primitive, with_density(density));
+      std::set<std::string> labels;
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        EXPECT_TRUE(labels.insert(candidates[i].label).second) << candidates[i].label;
+        for (std::size_t j = i + 1; j < candidates.size(); ++j) {
+          const bool same_pose = candidates[i].start_pose.isApprox(candidates[j].start_pose, 1e-9);
+          EXPECT_FALSE(same_pose && candidates[i].pregrasp == candidates[j].pregrasp)
+              << candidates[i].label << " and " << candidates[j].label;
+        }
+      }
+    }
+  }
+}
+
+TEST(Candidates, ObjectCandidatesRecordThePrimitiveIndex) {
+  Object bottle;
+  bottle.primitives.push_back(
+      Cylinder{Eigen::Vector3d(0, 0, 0.075), Eigen::Vector3d::UnitZ(), 0.035, 0.15});
+  bottle.primitives.push_back(Sphere{Eigen::Vector3d(0, 0, 0.17), 0.03});
+  const auto all = sample_candidates(bottle);
+  const std::size_t cylinder_count = sample_candidates(bottle.primitives[0]).size();
+  ASSERT_EQ(all.size(), cylinder_count + sample_candidates(bottle.primitives[1]).size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(all[i].primitive_index, i < cylinder_count ? 0u : 1u);
+  }
+}
+
+TEST(Candidates, BadRequestsThrowWithMessage) {
+  const Sphere sphere{Eigen::Vector3d::Zero(), 0.04};
+  EXPECT_THAT([&] { sample_candidates(sphere, with_density(4)); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("candidates: density: must be 1, 2 or 3, got 4")));
+  CandidateRequest request;
+  request.standoff = -0.01;
+  EXPECT_THAT([&] { sample_candidates(sphere, request); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("standoff: must be finite and >= 0")));
+  request = {};
+  request.sampling_frame = 2.0 * Eigen::Matrix3d::Identity();
+  EXPECT_THAT(
+      [&] { sample_candidates(sphere, request); },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("sampling_frame: must be a rotation")));
+  EXPECT_THAT(
+      [&] {
+        sample_candidates(Sphere{Eigen::Vector3d::Zero(), -0.04});
+      },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("radius")));
+}
+
+}  // namespace
+}  // namespace primgrasp
