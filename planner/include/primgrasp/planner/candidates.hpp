@@ -3,9 +3,8 @@
 /// GraspIt!'s grasp_planner does it, with its quirks fixed).
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <optional>
 #include <primgrasp/hands/pregrasp.hpp>
-// object.hpp names TessellationRequest without including its header (objects helper told).
-#include <primgrasp/objects/tessellate.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <primgrasp/objects/primitives.hpp>
 #include <string>
@@ -19,7 +18,8 @@ namespace primgrasp {
 /// +z the approach direction, +y = -thumb direction (the Barrett thumb, finger 3, lies on the
 /// palm's -y side), x = y cross z. The approach ray from the palm origin along +z meets the
 /// primitive's surface first at `surface_point`, exactly `standoff` (default 80 mm) ahead:
-/// start position = surface_point - standoff * approach.
+/// start position = surface_point - standoff * approach (the heuristic's raised top grasps
+/// start higher, see heuristic_grasp()).
 struct GraspCandidate {
   Eigen::Isometry3d start_pose = Eigen::Isometry3d::Identity();  ///< palm frame, object frame
   Pregrasp pregrasp = Pregrasp::Cylindrical;
@@ -31,6 +31,10 @@ struct GraspCandidate {
   std::size_t primitive_index = 0;  ///< index in Object::primitives (0 for a lone primitive)
   std::string label;                ///< e.g. "cylinder side p1 s3 wrap"; unique per primitive
   Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();  ///< where the approach ray hits
+  /// Limit (m) of the palm's travel along +z from the start pose; empty (every Miller
+  /// candidate): approach until contact. The thesis heuristic sets it for its raised top
+  /// grasps, so the hand closes above a small object instead of descending to the table.
+  std::optional<double> max_approach;
 
   Eigen::Vector3d approach() const { return start_pose.linear().col(2); }
   Eigen::Vector3d thumb_direction() const { return -start_pose.linear().col(1); }
