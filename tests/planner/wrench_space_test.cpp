@@ -195,6 +195,10 @@ TEST(WrenchSpace, DegenerateInputGivesZeroQualityAndPrintsNothing) {
   // Nearly flat, thickness 1e-13: qhull either refuses or builds a sliver; never FC.
   flat.row(3) = 1e-13 * Eigen::RowVectorXd::Random(30);
   EXPECT_FALSE(wrench_hull_quality(flat).force_closure);
+  // Thickness 1e-8 passes the flatness check and reaches qhull, which must stay silent;
+  // whatever it builds is no thicker than the input.
+  flat.row(3) = 1e-8 * Eigen::RowVectorXd::Random(30);
+  EXPECT_LT(wrench_hull_quality(flat).epsilon, 1e-8);
   EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 }
