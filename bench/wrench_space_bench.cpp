@@ -57,6 +57,18 @@ void BM_HullOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_HullOnly)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond);
 
+void BM_OriginOutsideCheck(benchmark::State& state) {
+  const std::vector<Contact> contacts = cylinder_contacts(static_cast<int>(state.range(0)));
+  const primgrasp::WrenchSpaceRequest request = cylinder_request();
+  bool outside = false;
+  for (auto _ : state) {
+    outside = primgrasp::origin_outside_wrench_hull(contacts, request);
+    benchmark::DoNotOptimize(outside);
+  }
+  state.counters["outside"] = outside;
+}
+BENCHMARK(BM_OriginOutsideCheck)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "min_norm_point.hpp"
+
 extern "C" {
 #include <libqhull_r/libqhull_r.h>
 }
@@ -182,9 +184,32 @@ GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>&
   return quality;
 }
 
+double wrench_hull_distance(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches) {
+  return detail::min_norm_distance(wrenches);
+}
+
+namespace {
+
+bool outside(const Wrenches& wrenches) {
+  if (wrenches.cols() < 7 || !wrenches.allFinite() || !spans_six_dimensions(wrenches)) {
+    return true;
+  }
+  const double scale = std::sqrt(wrenches.colwise().squaredNorm().maxCoeff());
+  return detail::min_norm_distance(wrenches) > 1e-9 * scale;
+}
+
+}  // namespace
+
+bool origin_outside_wrench_hull(const std::vector<Contact>& contacts,
+                                const WrenchSpaceRequest& request) {
+  return outside(contact_wrenches(contacts, request));
+}
+
 GraspQuality grasp_quality(const std::vector<Contact>& contacts,
                            const WrenchSpaceRequest& request) {
-  return wrench_hull_quality(contact_wrenches(contacts, request), request);
+  const Wrenches wrenches = contact_wrenches(contacts, request);
+  if (request.skip_hull_without_force_closure && outside(wrenches)) return {};
+  return wrench_hull_quality(wrenches, request);
 }
 
 }  // namespace primgrasp

@@ -380,6 +380,75 @@ TEST(WrenchSpace, SupportFunctionConfirmsHull) {
   }
 }
 
+TEST(WrenchSpace, HullDistanceAnalytic) {
+  // Hypercube [-1, 1]^6 shifted by 2 e_1: nearest point (1, 0, ..., 0), distance 1; shifted by
+  // 2 (e_1 + e_2): nearest (1, 1, 0, ...), distance sqrt 2; unshifted: the origin is inside.
+  Wrenches cube(6, 64);
+  for (int v = 0; v < 64; ++v) {
+    for (int d = 0; d < 6; ++d) cube(d, v) = (v >> d) & 1 ? 1.0 : -1.0;
+  }
+  EXPECT_EQ(wrench_hull_distance(cube), 0.0);
+  Wrench shift = Wrench::Zero();
+  shift(0) = 2.0;
+  EXPECT_NEAR(wrench_hull_distance(cube.colwise() + shift), 1.0, 1e-12);
+  shift(1) = 2.0;
+  EXPECT_NEAR(wrench_hull_distance(cube.colwise() + shift), std::sqrt(2.0), 1e-12);
+  // A segment from (1, -1, 0..) to (1, 1, 0..): nearest its middle.
+  Wrenches segment = Wrenches::Zero(6, 2);
+  segment(0, 0) = segment(0, 1) = 1.0;
+  segment(1, 0) = -1.0;
+  segment(1, 1) = 1.0;
+  EXPECT_NEAR(wrench_hull_distance(segment), 1.0, 1e-12);
+  EXPECT_EQ(wrench_hull_distance(Wrenches(6, 0)), std::numeric_limits<double>::infinity());
+}
+
+TEST(WrenchSpace, HullDistanceAgreesWithQhull) {
+  // Force closure (qhull) -> distance 0; a facet plane separating the origin by o > 0 ->
+  // distance >= o (the hull lies behind that plane).
+  std::mt19937_64 rng(77);
+  int inside = 0;
+  int outside = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const RandomGrasp grasp = random_grasp(rng, 3 + trial % 2, 0.2 + 0.01 * trial);
+    const GraspQuality quality = grasp_quality(grasp.contacts, grasp.request);
+    const Wrenches wrenches = contact_wrenches(grasp.contacts, grasp.request);
+    const double distance = wrench_hull_distance(wrenches);
+    if (quality.force_closure) {
+      ++inside;
+      EXPECT_EQ(distance, 0.0) << trial;
+      EXPECT_FALSE(origin_outside_wrench_hull(grasp.contacts, grasp.request)) << trial;
+      continue;
+    }
+    ASSERT_FALSE(quality.nearest_facet_normal.isZero());
+    const double separation = -support(wrenches, quality.nearest_facet_normal);
+    if (separation > 1e-6) {
+      ++outside;
+      EXPECT_GE(distance, separation - 1e-12) << trial;
+      EXPECT_TRUE(origin_outside_wrench_hull(grasp.contacts, grasp.request)) << trial;
+    }
+  }
+  EXPECT_GT(inside, 10);
+  EXPECT_GT(outside, 10);
+  // Degenerate sets are "outside": no force closure possible.
+  EXPECT_TRUE(origin_outside_wrench_hull({}, {}));
+  EXPECT_TRUE(origin_outside_wrench_hull(random_grasp(rng, 2, 0.5).contacts, {}));
+}
+
+TEST(WrenchSpace, SkippingTheHullKeepsForceClosureQuality) {
+  std::mt19937_64 rng(78);
+  for (int trial = 0; trial < 30; ++trial) {
+    RandomGrasp grasp = random_grasp(rng, 3 + trial % 2, 0.5);
+    const GraspQuality full = grasp_quality(grasp.contacts, grasp.request);
+    grasp.request.skip_hull_without_force_closure = true;
+    const GraspQuality fast = grasp_quality(grasp.contacts, grasp.request);
+    EXPECT_EQ(fast.force_closure, full.force_closure);
+    EXPECT_EQ(fast.epsilon, full.epsilon);
+    if (full.force_closure) {
+      EXPECT_EQ(fast.volume, full.volume);
+    }
+  }
+}
+
 TEST(WrenchSpace, ConcurrentCallsMatchSerialCalls) {
   std::mt19937_64 rng(123);
   std::vector<RandomGrasp> grasps;

@@ -16,6 +16,10 @@ struct WrenchSpaceRequest {
   /// than this from it (wrench units, i.e. N for a unit normal force). Guards against hulls
   /// that are flat up to roundoff.
   double force_closure_margin = 1e-10;
+  /// Skip qhull when the origin lies outside the hull (found without it, see
+  /// origin_outside_wrench_hull()): such grasps then get the zero quality, volume 0
+  /// included. For callers that keep only force-closure grasps (the planner's ranking).
+  bool skip_hull_without_force_closure = false;
 };
 
 struct GraspQuality {
@@ -51,6 +55,18 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Cont
 /// instance per call). Uses request.force_closure_margin only.
 GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches,
                                  const WrenchSpaceRequest& request = {});
+
+/// Distance from the origin to the convex hull of the wrenches (columns); 0 when the origin
+/// lies in the hull (up to roundoff, about 1e-12 of the largest wrench), infinity for none.
+/// Wolfe's minimum-norm-point algorithm: no hull, microseconds. Thread-safe.
+double wrench_hull_distance(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches);
+
+/// True when the grasp certainly lacks force closure because the origin lies outside the hull
+/// of its wrenches (distance above 1e-9 of the largest wrench), or there are fewer than 7
+/// wrenches, or they are flat. False does not mean force closure: the origin may lie on the
+/// boundary. A cheap test for loops such as the simulator's back-off, before grasp_quality().
+bool origin_outside_wrench_hull(const std::vector<Contact>& contacts,
+                                const WrenchSpaceRequest& request = {});
 
 /// Quality of a grasp: wrench_hull_quality(contact_wrenches(contacts, request), request).
 /// Degenerate input (no contacts, fewer than 7 wrenches, a flat set such as two contacts)

@@ -1,0 +1,103 @@
+#include "min_norm_point.hpp"
+
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace primgrasp::detail {
+namespace {
+
+using Points = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+using Point = Eigen::Matrix<double, 6, 1>;
+
+/// Barycentric coefficients of the point of the affine hull of the columns `set` nearest the
+/// origin: s_0 + D c with D = [s_i - s_0], c the least-squares solution (rank-revealing, so
+/// a set that is affinely dependent through roundoff still gives a solution).
+Eigen::VectorXd affine_min_norm(const Points& points, const std::vector<int>& set) {
+  const int k = static_cast<int>(set.size());
+  Eigen::VectorXd mu(k);
+  if (k == 1) {
+    mu(0) = 1.0;
+    return mu;
+  }
+  const Point s0 = points.col(set[0]);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> D(6, k - 1);
+  for (int i = 1; i < k; ++i) D.col(i - 1) = points.col(set[i]) - s0;
+  const Eigen::VectorXd c = D.colPivHouseholderQr().solve(-s0);
+  mu(0) = 1.0 - c.sum();
+  mu.tail(k - 1) = c;
+  return mu;
+}
+
+}  // namespace
+
+double min_norm_distance(const Points& points) {
+  const Eigen::Index n = points.cols();
+  if (n == 0) return std::numeric_limits<double>::infinity();
+  const double scale2 = points.colwise().squaredNorm().maxCoeff();
+  // Wolfe's tolerances, relative to the largest point: stop when no point improves the
+  // current one by more than 1e-12 of it; weights below 1e-12 leave the active set.
+  const double stop = 1e-12 * scale2;
+  const double weight_floor = 1e-12;
+
+  Eigen::Index start = 0;
+  points.colwise().squaredNorm().minCoeff(&start);
+  std::vector<int> set = {static_cast<int>(start)};
+  Eigen::VectorXd lambda = Eigen::VectorXd::Ones(1);
+  Point x = points.col(start);
+
+  // Each major cycle strictly decreases |x| in exact arithmetic; the cap guards roundoff.
+  for (int major = 0; major < 1000; ++major) {
+    const double x2 = x.squaredNorm();
+    if (x2 <= stop) return 0.0;  // the origin is (numerically) in the hull
+    Eigen::Index best = 0;
+    const double most_opposite = (points.transpose() * x).minCoeff(&best);
+    if (x2 - most_opposite <= stop) break;                            // x is the nearest point
+    if (std::find(set.begin(), set.end(), best) != set.end()) break;  // stalled by roundoff
+    if (set.size() == 7) break;  // 7 affinely independent points span 6-D: cannot grow
+    set.push_back(static_cast<int>(best));
+    lambda.conservativeResize(lambda.size() + 1);
+    lambda(lambda.size() - 1) = 0.0;
+
+    // Minor cycles: move to the affine minimiser of the set, or as far towards it as the
+    // simplex allows, dropping the vertices whose weight reaches zero.
+    for (int minor = 0; minor < 8; ++minor) {
+      const Eigen::VectorXd mu = affine_min_norm(points, set);
+      if (mu.minCoeff() > weight_floor) {
+        lambda = mu;
+        break;
+      }
+      double theta = 1.0;
+      for (Eigen::Index i = 0; i < mu.size(); ++i) {
+        if (mu(i) <= weight_floor && lambda(i) - mu(i) > 0.0) {
+          theta = std::min(theta, lambda(i) / (lambda(i) - mu(i)));
+        }
+      }
+      lambda = (1.0 - theta) * lambda + theta * mu;
+      std::vector<int> kept_set;
+      std::vector<double> kept_lambda;
+      for (Eigen::Index i = 0; i < lambda.size(); ++i) {
+        if (lambda(i) > weight_floor) {
+          kept_set.push_back(set[i]);
+          kept_lambda.push_back(lambda(i));
+        }
+      }
+      if (kept_set.empty()) {  // roundoff: keep the newest point alone
+        kept_set = {set.back()};
+        kept_lambda = {1.0};
+      }
+      set = kept_set;
+      lambda = Eigen::Map<const Eigen::VectorXd>(kept_lambda.data(), kept_lambda.size());
+      lambda /= lambda.sum();
+    }
+    Point next = Point::Zero();
+    for (std::size_t i = 0; i < set.size(); ++i) next += lambda(i) * points.col(set[i]);
+    if (next.squaredNorm() >= x2) break;  // no progress: roundoff floor reached
+    x = next;
+  }
+  return x.norm();
+}
+
+}  // namespace primgrasp::detail
