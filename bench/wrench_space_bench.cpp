@@ -1,6 +1,7 @@
 // Grasp wrench space: the 6-D hull of 3, 4 and 6 contacts with 8-edge cones, as a Barrett
 // grasp on an upright cylinder (r 35 mm, h 150 mm) makes them. GraspIt! spends 11.9 ms per
-// hull on this kind of machine.
+// hull on this kind of machine. BM_EpsilonWithoutVolume: the same epsilon from the expanding
+// polytope; BM_OriginOutsideCheck: the certain no-force-closure test alone.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -21,11 +22,12 @@ Contact on_cylinder(double azimuth_deg, double z) {
   return contact;
 }
 
-/// Thumb opposite two fingers; the fourth is the palm; 5 and 6 the fingers' inner links.
+/// Thumb at 180 deg, fingertips at +-60 deg and heights +-20 mm (3 contacts); plus the palm
+/// side at 90 deg (4); plus two inner links (6).
 std::vector<Contact> cylinder_contacts(int count) {
-  const std::vector<Contact> all = {on_cylinder(180.0, 0.0),    on_cylinder(40.0, 0.025),
-                                    on_cylinder(-40.0, -0.025), on_cylinder(90.0, 0.005),
-                                    on_cylinder(70.0, 0.02),    on_cylinder(-70.0, -0.02)};
+  const std::vector<Contact> all = {on_cylinder(180.0, 0.0),   on_cylinder(60.0, 0.02),
+                                    on_cylinder(-60.0, -0.02), on_cylinder(90.0, 0.0),
+                                    on_cylinder(120.0, 0.01),  on_cylinder(-120.0, -0.01)};
   return std::vector<Contact>(all.begin(), all.begin() + count);
 }
 
@@ -68,6 +70,20 @@ void BM_OriginOutsideCheck(benchmark::State& state) {
   state.counters["outside"] = outside;
 }
 BENCHMARK(BM_OriginOutsideCheck)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMicrosecond);
+
+void BM_EpsilonWithoutVolume(benchmark::State& state) {
+  const std::vector<Contact> contacts = cylinder_contacts(static_cast<int>(state.range(0)));
+  primgrasp::WrenchSpaceRequest request = cylinder_request();
+  request.compute_volume = false;
+  primgrasp::GraspQuality quality;
+  for (auto _ : state) {
+    quality = primgrasp::grasp_quality(contacts, request);
+    benchmark::DoNotOptimize(quality);
+  }
+  state.counters["epsilon"] = quality.epsilon;
+  state.counters["force_closure"] = quality.force_closure;
+}
+BENCHMARK(BM_EpsilonWithoutVolume)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

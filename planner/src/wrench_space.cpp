@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "expanding_polytope.hpp"
 #include "min_norm_point.hpp"
 
 extern "C" {
@@ -208,7 +209,20 @@ bool origin_outside_wrench_hull(const std::vector<Contact>& contacts,
 GraspQuality grasp_quality(const std::vector<Contact>& contacts,
                            const WrenchSpaceRequest& request) {
   const Wrenches wrenches = contact_wrenches(contacts, request);
-  if (request.skip_hull_without_force_closure && outside(wrenches)) return {};
+  const bool skip_outside = request.skip_hull_without_force_closure || !request.compute_volume;
+  if (skip_outside && outside(wrenches)) return {};
+  if (!request.compute_volume) {
+    if (const auto facet = detail::nearest_hull_facet(wrenches)) {
+      GraspQuality quality;
+      quality.nearest_facet_normal = facet->normal;
+      quality.force_closure = facet->offset > request.force_closure_margin;
+      quality.epsilon = quality.force_closure ? facet->offset : 0.0;
+      return quality;
+    }
+    GraspQuality quality = wrench_hull_quality(wrenches, request);
+    quality.volume = 0.0;  // as documented for this mode, whichever method answered
+    return quality;
+  }
   return wrench_hull_quality(wrenches, request);
 }
 

@@ -449,10 +449,54 @@ TEST(WrenchSpace, SkippingTheHullKeepsForceClosureQuality) {
   }
 }
 
+TEST(WrenchSpace, EpsilonWithoutVolumeEqualsQhulls) {
+  // The expanding polytope against qhull's whole hull: same force closure, epsilon within
+  // 1e-9 relative, same nearest facet; checked by the support function too.
+  std::mt19937_64 rng(404);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int force_closures = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    RandomGrasp grasp = random_grasp(rng, 3 + trial % 4, 0.2 + 0.008 * trial);
+    const GraspQuality full = grasp_quality(grasp.contacts, grasp.request);
+    grasp.request.compute_volume = false;
+    const GraspQuality fast = grasp_quality(grasp.contacts, grasp.request);
+    ASSERT_EQ(fast.force_closure, full.force_closure) << trial;
+    EXPECT_EQ(fast.volume, 0.0);
+    if (!full.force_closure) {
+      EXPECT_EQ(fast.epsilon, 0.0);
+      continue;
+    }
+    ++force_closures;
+    EXPECT_NEAR(fast.epsilon, full.epsilon, 1e-9 * full.epsilon) << trial;
+    const Wrenches wrenches = contact_wrenches(grasp.contacts, grasp.request);
+    EXPECT_NEAR(support(wrenches, fast.nearest_facet_normal), fast.epsilon, 1e-9) << trial;
+    for (int i = 0; i < 2000; ++i) {
+      Wrench u;
+      for (int d = 0; d < 6; ++d) u(d) = normal(rng);
+      ASSERT_GE(support(wrenches, u.normalized()), fast.epsilon - 1e-12) << trial;
+    }
+    // Under a rigid motion too.
+    const Eigen::Isometry3d T = random_motion(rng);
+    WrenchSpaceRequest request = grasp.request;
+    request.center_of_mass = T * request.center_of_mass;
+    EXPECT_NEAR(grasp_quality(moved(grasp.contacts, T), request).epsilon, fast.epsilon,
+                1e-9 * fast.epsilon);
+  }
+  EXPECT_GT(force_closures, 30);
+  // Degenerate input stays degenerate.
+  WrenchSpaceRequest request;
+  request.compute_volume = false;
+  EXPECT_FALSE(grasp_quality({}, request).force_closure);
+  EXPECT_FALSE(grasp_quality(random_grasp(rng, 2, 0.8).contacts, request).force_closure);
+}
+
 TEST(WrenchSpace, ConcurrentCallsMatchSerialCalls) {
   std::mt19937_64 rng(123);
   std::vector<RandomGrasp> grasps;
-  for (int i = 0; i < 30; ++i) grasps.push_back(random_grasp(rng, 2 + i % 3, 0.5));
+  for (int i = 0; i < 30; ++i) {
+    grasps.push_back(random_grasp(rng, 2 + i % 3, 0.5));
+    grasps.back().request.compute_volume = i % 2 == 0;  // both methods
+  }
   std::vector<GraspQuality> serial;
   for (const RandomGrasp& grasp : grasps) {
     serial.push_back(grasp_quality(grasp.contacts, grasp.request));

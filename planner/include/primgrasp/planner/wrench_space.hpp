@@ -20,6 +20,12 @@ struct WrenchSpaceRequest {
   /// origin_outside_wrench_hull()): such grasps then get the zero quality, volume 0
   /// included. For callers that keep only force-closure grasps (the planner's ranking).
   bool skip_hull_without_force_closure = false;
+  /// The volume needs the whole hull (qhull, milliseconds). Without it (false), epsilon and
+  /// the nearest facet come from an expanding polytope that builds only the part of the hull
+  /// near the origin (tenths of a millisecond; equal to qhull's epsilon within 1e-9 relative,
+  /// see the tests); volume is then 0, and the origin-outside test runs first. qhull is the
+  /// fallback when the expansion breaks down numerically.
+  bool compute_volume = true;
 };
 
 struct GraspQuality {
