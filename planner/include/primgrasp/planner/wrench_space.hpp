@@ -1,6 +1,8 @@
 #pragma once
 /// Grasp wrench space (L1, design.md section 5): friction cones as edges, wrenches about the
-/// centre of mass scaled by 1/max radius, the 6-D convex hull through re-entrant qhull.
+/// centre of mass scaled by 1/max radius, the 6-D convex hull through re-entrant qhull (for
+/// epsilon alone, optionally an expanding polytope; for a certain "no force closure", the
+/// minimum-norm point).
 #include <Eigen/Core>
 #include <primgrasp/planner/contact.hpp>
 #include <vector>
