@@ -1,6 +1,8 @@
 #pragma once
 /// Grasp wrench space (L1, design.md section 5): friction cones as edges, wrenches about the
-/// centre of mass scaled by 1/max radius, the 6-D convex hull through re-entrant qhull.
+/// centre of mass scaled by 1/max radius, the 6-D convex hull through re-entrant qhull (for
+/// epsilon alone, optionally an expanding polytope; for a certain "no force closure", the
+/// minimum-norm point).
 #include <Eigen/Core>
 #include <primgrasp/planner/contact.hpp>
 #include <vector>
@@ -12,21 +14,70 @@ struct WrenchSpaceRequest {
   int cone_edges = 8;  ///< edges of each linearised friction cone (>= 3)
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();  ///< object frame
   double max_radius = 1.0;  ///< torque scale rho (m), > 0: torque = (p - c) x f / rho
+  /// The origin counts as strictly inside the hull when every facet hyperplane is farther
+  /// than this from it (wrench units, i.e. N for a unit normal force). Guards against hulls
+  /// that are flat up to roundoff.
+  double force_closure_margin = 1e-10;
+  /// Skip qhull when the origin lies outside the hull (found without it, see
+  /// origin_outside_wrench_hull()): such grasps then get the zero quality, volume 0
+  /// included. For callers that keep only force-closure grasps (the planner's ranking).
+  bool skip_hull_without_force_closure = false;
+  /// The volume needs the whole hull (qhull, milliseconds). Without it (false), epsilon and
+  /// the nearest facet come from an expanding polytope that builds only the part of the hull
+  /// near the origin (tenths of a millisecond; equal to qhull's epsilon within 1e-9 relative,
+  /// see the tests); volume is then 0, and the origin-outside test runs first. qhull is the
+  /// fallback when the expansion breaks down numerically.
+  bool compute_volume = true;
 };
 
 struct GraspQuality {
   bool force_closure = false;  ///< origin strictly inside the hull
   double epsilon = 0.0;        ///< distance from the origin to the nearest facet; 0 without FC
   double volume = 0.0;         ///< hull volume; 0 when there is no full-dimensional hull
-  /// Unit outward normal of the nearest facet (for checks); zero when there is no hull.
+  /// Unit outward normal of the facet whose hyperplane has the largest offset (the nearest
+  /// facet when the origin is inside; the most separating one when it is outside), for
+  /// checks; zero when there is no full-dimensional hull.
   Eigen::Matrix<double, 6, 1> nearest_facet_normal = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
-/// The 6-D wrenches of the cone edges of all contacts (unit normal force), in columns.
+/// The 6-D wrenches of the cone edges of all contacts, in columns, contact by contact.
+///
+/// Each contact pushes on the object with a unit normal force along -normal (into the
+/// surface), so edge k of contact i is f = -n + mu (cos a_k t1 + sin a_k t2), a_k = 2 pi k / m,
+/// m = cone_edges: its normal component is 1 and its length sqrt(1 + mu^2), as GraspIt! builds
+/// its cones (not normalised to unit length). The wrench is (f, (p - c) x f / rho).
+///
+/// t1 is the tangential part of, in this order, the first that is not (nearly) parallel to n:
+/// the contact's own `tangent`; p - c; p_j - p_i for the other contacts j = i+1, i+2, ...
+/// (cyclic); the coordinate axis least aligned with n. Every choice but the last moves with
+/// the grasp, so the quality is invariant under a rigid motion of contacts and centre of mass.
+/// t2 = n x t1. Throws InputError for cone_edges < 3, max_radius <= 0, a negative or
+/// non-finite mu, a zero or non-finite normal, a non-finite position or centre of mass.
 Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Contact>& contacts,
                                                           const WrenchSpaceRequest& request);
 
-/// Quality of a grasp. Degenerate input (no contacts, fewer than 7 wrenches, a flat set)
+/// Quality of the convex hull of given 6-D wrenches (columns): force closure, epsilon,
+/// volume, nearest facet. Fewer than 7 wrenches or a flat set (the centred wrenches span
+/// fewer than 6 dimensions, relative tolerance 1e-9) give the zero quality without calling
+/// qhull; qhull's own failures give it too. Nothing is printed. Thread-safe (one qhull
+/// instance per call). Uses request.force_closure_margin only.
+GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches,
+                                 const WrenchSpaceRequest& request = {});
+
+/// Distance from the origin to the convex hull of the wrenches (columns); 0 when the origin
+/// lies in the hull (up to roundoff, about 1e-12 of the largest wrench), infinity for none.
+/// Wolfe's minimum-norm-point algorithm: no hull, microseconds. Thread-safe.
+double wrench_hull_distance(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches);
+
+/// True when the grasp certainly lacks force closure because the origin lies outside the hull
+/// of its wrenches (distance above 1e-9 of the largest wrench), or there are fewer than 7
+/// wrenches, or they are flat. False does not mean force closure: the origin may lie on the
+/// boundary. A cheap test for loops such as the simulator's back-off, before grasp_quality().
+bool origin_outside_wrench_hull(const std::vector<Contact>& contacts,
+                                const WrenchSpaceRequest& request = {});
+
+/// Quality of a grasp: wrench_hull_quality(contact_wrenches(contacts, request), request).
+/// Degenerate input (no contacts, fewer than 7 wrenches, a flat set such as two contacts)
 /// gives force_closure = false, epsilon = 0 and no output from qhull. Thread-safe.
 GraspQuality grasp_quality(const std::vector<Contact>& contacts,
                            const WrenchSpaceRequest& request = {});
