@@ -1,8 +1,241 @@
+// primgrasp render: the virtual depth camera on a scene file, one view or an arc of views.
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <primgrasp/camera/cloud_io.hpp>
+#include <primgrasp/camera/look_at.hpp>
+#include <primgrasp/camera/render.hpp>
+#include <primgrasp/camera/view_arc.hpp>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/scene.hpp>
+#include <sstream>
+
 #include "commands.hpp"
+#include "output.hpp"
 
 namespace primgrasp::cli {
 
-// Not written yet: the subcommand is registered by the issue that builds it.
-void add_render_command(CLI::App& /*app*/) {}
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RenderOptions {
+  std::string scene;
+  std::vector<double> camera;
+  std::vector<double> look_at;
+  std::string output;
+  std::string frame = "camera";
+  std::uint64_t seed = 1;
+  bool no_noise = false;
+  CameraIntrinsics intrinsics;
+  double min_depth = 0.3;
+  double max_depth = 5.0;
+  std::vector<double> table_size = {1.2, 1.0};
+  int threads = 0;
+  bool compressed = false;
+  int views = 0;
+  double arc_radius = 1.0;
+  double arc_elevation_deg = 35.0;
+  double arc_azimuth_deg = -90.0;
+  double arc_span_deg = 90.0;
+};
+
+Eigen::Vector3d vector_of(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+nlohmann::json pose_json(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  return {{"position", {T.translation().x(), T.translation().y(), T.translation().z()}},
+          {"orientation", {q.x(), q.y(), q.z(), q.w()}}};
+}
+
+std::string summary(const fs::path& file, const RenderedCloud& rendered) {
+  std::size_t finite = 0;
+  for (const int label : rendered.hit_object) finite += label != kHitNone;
+  std::ostringstream out;
+  out << "primgrasp render: wrote " << file.string() << " (" << rendered.cloud.width << " x "
+      << rendered.cloud.height << ", " << finite << " points)";
+  return out.str();
+}
+
+void run_render(const RenderOptions& options) {
+  const Scene scene = load_scene(options.scene);
+  RenderRequest request;
+  request.intrinsics = options.intrinsics;
+  request.min_depth = options.min_depth;
+  request.max_depth = options.max_depth;
+  request.frame = options.frame == "scene" ? CloudFrame::Scene : CloudFrame::Camera;
+  request.noise = !options.no_noise;
+  request.seed = options.seed;
+  request.table.length = options.table_size[0];
+  request.table.width = options.table_size[1];
+  request.threads = options.threads;
+  validate(request.intrinsics, "--width/--height/--fx/--fy/--cx/--cy");
+  const PcdEncoding encoding =
+      options.compressed ? PcdEncoding::BinaryCompressed : PcdEncoding::Binary;
+  const Eigen::Vector3d up =
+      scene.table ? Eigen::Vector3d(scene.table->normal.normalized()) : Eigen::Vector3d::UnitZ();
+  // Look at the given point, else at the objects' centre, else at the scene origin.
+  const Eigen::Vector3d target = !options.look_at.empty()
+                                     ? vector_of(options.look_at)
+                                     : objects_center(scene).value_or(Eigen::Vector3d::Zero());
+
+  if (options.views == 0) {
+    if (options.camera.empty())
+      throw InputError(
+          "--camera: required (x,y,z of the camera in the scene frame) unless "
+          "--views N is given");
+    request.T_scene_camera = look_at(vector_of(options.camera), target, up);
+    const RenderedCloud rendered = render(scene, request);
+    save_cloud(rendered.cloud, options.output, encoding);
+    std::cerr << summary(options.output, rendered) << '\n';
+    return;
+  }
+
+  if (!options.camera.empty())
+    throw InputError("--camera: not with --views (the arc places the cameras)");
+  ViewArc arc;
+  arc.target = target;
+  arc.up = up;
+  arc.radius = options.arc_radius;
+  arc.elevation = options.arc_elevation_deg * M_PI / 180.0;
+  arc.azimuth = options.arc_azimuth_deg * M_PI / 180.0;
+  arc.span = options.arc_span_deg * M_PI / 180.0;
+  const std::vector<Eigen::Isometry3d> poses = view_arc_poses(arc, options.views);
+
+  // -o DIR/ (or an existing folder): DIR/view_000.pcd ... and DIR/views.json;
+  // -o PREFIX: PREFIX_000.pcd ... and PREFIX.json.
+  const std::string& out = options.output;
+  const bool into_folder = (!out.empty() && out.back() == '/') || fs::is_directory(out);
+  fs::path folder, manifest;
+  std::string stem;
+  if (into_folder) {
+    folder = fs::path(out);
+    std::error_code error;
+    fs::create_directories(folder, error);
+    if (error) throw InputError("-o " + out + ": cannot create the folder: " + error.message());
+    manifest = folder / "views.json";
+    stem = "view";
+  } else {
+    folder = fs::path(out).parent_path();
+    stem = fs::path(out).filename().string();
+    manifest = fs::path(out + ".json");
+  }
+  nlohmann::json views = nlohmann::json::array();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    std::ostringstream name_stream;
+    name_stream << stem << '_' << std::setw(3) << std::setfill('0') << i << ".pcd";
+    const std::string name = name_stream.str();
+    request.T_scene_camera = poses[i];
+    request.seed = options.seed + i;  // each view its own noise, reproducibly
+    const RenderedCloud rendered = render(scene, request);
+    save_cloud(rendered.cloud, folder / name, encoding);
+    std::cerr << summary(folder / name, rendered) << '\n';
+    views.push_back({{"file", name}, {"seed", request.seed}, {"pose", pose_json(poses[i])}});
+  }
+  const CameraIntrinsics& K = request.intrinsics;
+  const nlohmann::json json = {{"scene", options.scene},
+                               {"frame", options.frame},
+                               {"noise", request.noise},
+                               {"intrinsics",
+                                {{"width", K.width},
+                                 {"height", K.height},
+                                 {"fx", K.fx},
+                                 {"fy", K.fy},
+                                 {"cx", K.cx},
+                                 {"cy", K.cy}}},
+                               {"arc",
+                                {{"target", {target.x(), target.y(), target.z()}},
+                                 {"radius", arc.radius},
+                                 {"elevation_deg", options.arc_elevation_deg},
+                                 {"azimuth_deg", options.arc_azimuth_deg},
+                                 {"span_deg", options.arc_span_deg}}},
+                               {"views", views}};
+  write_output(manifest.string(), json.dump(2) + "\n");
+  std::cerr << "primgrasp render: wrote " << manifest.string() << " (" << poses.size()
+            << " views)\n";
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+  auto options = std::make_shared<RenderOptions>();
+  CLI::App* render_command = app.add_subcommand(
+      "render",
+      "Render a scene file with the virtual depth camera (Kinect-like) into PCD point clouds");
+  render_command->add_option("scene", options->scene, "scene file (.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  render_command->add_option("--camera", options->camera, "camera position x,y,z (scene frame, m)")
+      ->delimiter(',')
+      ->expected(3);
+  render_command
+      ->add_option("--look-at", options->look_at,
+                   "point x,y,z the camera looks at (default: the objects' centre)")
+      ->delimiter(',')
+      ->expected(3);
+  render_command
+      ->add_option("-o,--output", options->output,
+                   "CLOUD.pcd; with --views: a folder DIR/ (DIR/view_000.pcd.., DIR/views.json) "
+                   "or a PREFIX (PREFIX_000.pcd.., PREFIX.json)")
+      ->required();
+  render_command
+      ->add_option("--frame", options->frame,
+                   "camera: points in the camera frame (VIEWPOINT identity, as a sensor gives "
+                   "them); scene: in the scene frame with VIEWPOINT = camera pose")
+      ->check(CLI::IsMember({"camera", "scene"}))
+      ->capture_default_str();
+  render_command->add_option("--seed", options->seed, "noise seed")->capture_default_str();
+  render_command->add_flag("--no-noise", options->no_noise, "exact depths, no sensor noise");
+  render_command->add_option("--width", options->intrinsics.width, "image width (pixels)")
+      ->capture_default_str();
+  render_command->add_option("--height", options->intrinsics.height, "image height (pixels)")
+      ->capture_default_str();
+  render_command->add_option("--fx", options->intrinsics.fx, "focal length (pixels)")
+      ->capture_default_str();
+  render_command->add_option("--fy", options->intrinsics.fy, "focal length (pixels)")
+      ->capture_default_str();
+  render_command->add_option("--cx", options->intrinsics.cx, "principal point (pixels)")
+      ->capture_default_str();
+  render_command->add_option("--cy", options->intrinsics.cy, "principal point (pixels)")
+      ->capture_default_str();
+  render_command->add_option("--min-depth", options->min_depth, "nearest depth seen (m)")
+      ->capture_default_str();
+  render_command->add_option("--max-depth", options->max_depth, "farthest depth seen (m)")
+      ->capture_default_str();
+  render_command
+      ->add_option("--table-size", options->table_size,
+                   "table top length,width (m), centred under the objects")
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str();
+  render_command->add_option("--threads", options->threads, "threads (0: all cores)")
+      ->capture_default_str();
+  render_command->add_flag("--compressed", options->compressed,
+                           "write PCL's binary_compressed PCD (smaller) instead of binary");
+  render_command
+      ->add_option("--views", options->views,
+                   "render N views on an arc around and above the target (see --arc-*) and "
+                   "write a manifest JSON of files and camera poses")
+      ->check(CLI::PositiveNumber);
+  render_command
+      ->add_option("--arc-radius", options->arc_radius, "arc: camera distance to the target (m)")
+      ->capture_default_str();
+  render_command
+      ->add_option("--arc-elevation", options->arc_elevation_deg,
+                   "arc: camera height angle above the table plane (deg)")
+      ->capture_default_str();
+  render_command
+      ->add_option("--arc-azimuth", options->arc_azimuth_deg,
+                   "arc: azimuth of the middle view about the table normal, from scene +x (deg; "
+                   "-90: the scene's -y side)")
+      ->capture_default_str();
+  render_command
+      ->add_option("--arc-span", options->arc_span_deg,
+                   "arc: azimuth from first to last view (deg)")
+      ->capture_default_str();
+  render_command->callback([options] { run_render(*options); });
+}
 
 }  // namespace primgrasp::cli
