@@ -44,7 +44,7 @@ struct RenderOptions {
 
 Eigen::Vector3d vector_of(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
-nlohmann::json pose_json(const Eigen::Isometry3d& T) {
+nlohmann::ordered_json pose_json(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
   return {{"position", {T.translation().x(), T.translation().y(), T.translation().z()}},
           {"orientation", {q.x(), q.y(), q.z(), q.w()}}};
@@ -71,7 +71,12 @@ void run_render(const RenderOptions& options) {
   request.table.length = options.table_size[0];
   request.table.width = options.table_size[1];
   request.threads = options.threads;
-  validate(request.intrinsics, "--width/--height/--fx/--fy/--cx/--cy");
+  try {
+    validate(request.intrinsics, "intrinsics");
+  } catch (const InputError& e) {
+    // "intrinsics.fx: ..." -> "--fx: ...": name the option the user typed.
+    throw InputError("--" + std::string(e.what()).substr(std::string("intrinsics.").size()));
+  }
   const PcdEncoding encoding =
       options.compressed ? PcdEncoding::BinaryCompressed : PcdEncoding::Binary;
   const Eigen::Vector3d up =
@@ -122,7 +127,7 @@ void run_render(const RenderOptions& options) {
     stem = fs::path(out).filename().string();
     manifest = fs::path(out + ".json");
   }
-  nlohmann::json views = nlohmann::json::array();
+  nlohmann::ordered_json views = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < poses.size(); ++i) {
     std::ostringstream name_stream;
     name_stream << stem << '_' << std::setw(3) << std::setfill('0') << i << ".pcd";
@@ -135,23 +140,23 @@ void run_render(const RenderOptions& options) {
     views.push_back({{"file", name}, {"seed", request.seed}, {"pose", pose_json(poses[i])}});
   }
   const CameraIntrinsics& K = request.intrinsics;
-  const nlohmann::json json = {{"scene", options.scene},
-                               {"frame", options.frame},
-                               {"noise", request.noise},
-                               {"intrinsics",
-                                {{"width", K.width},
-                                 {"height", K.height},
-                                 {"fx", K.fx},
-                                 {"fy", K.fy},
-                                 {"cx", K.cx},
-                                 {"cy", K.cy}}},
-                               {"arc",
-                                {{"target", {target.x(), target.y(), target.z()}},
-                                 {"radius", arc.radius},
-                                 {"elevation_deg", options.arc_elevation_deg},
-                                 {"azimuth_deg", options.arc_azimuth_deg},
-                                 {"span_deg", options.arc_span_deg}}},
-                               {"views", views}};
+  const nlohmann::ordered_json json = {{"scene", options.scene},
+                                       {"frame", options.frame},
+                                       {"noise", request.noise},
+                                       {"intrinsics",
+                                        {{"width", K.width},
+                                         {"height", K.height},
+                                         {"fx", K.fx},
+                                         {"fy", K.fy},
+                                         {"cx", K.cx},
+                                         {"cy", K.cy}}},
+                                       {"arc",
+                                        {{"target", {target.x(), target.y(), target.z()}},
+                                         {"radius", arc.radius},
+                                         {"elevation_deg", options.arc_elevation_deg},
+                                         {"azimuth_deg", options.arc_azimuth_deg},
+                                         {"span_deg", options.arc_span_deg}}},
+                                       {"views", views}};
   write_output(manifest.string(), json.dump(2) + "\n");
   std::cerr << "primgrasp render: wrote " << manifest.string() << " (" << poses.size()
             << " views)\n";
