@@ -127,6 +127,13 @@ void run_render(const RenderOptions& options) {
     stem = fs::path(out).filename().string();
     manifest = fs::path(out + ".json");
   }
+  // The scene as seen from the manifest's folder, like the view files.
+  auto scene_relative_to = [&](const fs::path& file) {
+    std::error_code error;
+    const fs::path relative =
+        fs::relative(fs::absolute(options.scene), fs::absolute(file).parent_path(), error);
+    return error || relative.empty() ? options.scene : relative.string();
+  };
   nlohmann::ordered_json views = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < poses.size(); ++i) {
     std::ostringstream name_stream;
@@ -140,7 +147,7 @@ void run_render(const RenderOptions& options) {
     views.push_back({{"file", name}, {"seed", request.seed}, {"pose", pose_json(poses[i])}});
   }
   const CameraIntrinsics& K = request.intrinsics;
-  const nlohmann::ordered_json json = {{"scene", options.scene},
+  const nlohmann::ordered_json json = {{"scene", scene_relative_to(manifest)},
                                        {"frame", options.frame},
                                        {"noise", request.noise},
                                        {"intrinsics",

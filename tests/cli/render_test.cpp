@@ -30,8 +30,8 @@ std::string bottle() {
 }
 
 const std::string kQvga =
-    " --width 160 --height 120 --fx 131.25 --fy 131.25 --cx 79.625 "
-    "--cy 59.625";
+    " --width 160 --height 120 --fx 131.25 --fy 131.25 --cx 79.5 "
+    "--cy 59.5";
 
 int count_lines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));

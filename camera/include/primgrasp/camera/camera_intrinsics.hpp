@@ -21,7 +21,7 @@ struct CameraIntrinsics {
 void validate(const CameraIntrinsics& intrinsics, const std::string& where = "intrinsics");
 
 /// The intrinsics scaled to width x height = (scale * width, scale * height) (e.g. 0.5 for
-/// QVGA: 320x240, fx 262.5, cx 159.75); the principal point keeps its place in the image.
+/// QVGA: 320x240, fx 262.5, cx 159.5); the principal point keeps its place in the image.
 CameraIntrinsics scaled(const CameraIntrinsics& intrinsics, double scale);
 
 }  // namespace primgrasp
