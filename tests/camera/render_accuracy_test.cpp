@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <primgrasp/camera/look_at.hpp>
 #include <primgrasp/camera/render.hpp>
@@ -81,7 +82,7 @@ TEST(RenderAccuracy, CameraFramePointsAreTheSceneFramePointsMovedIntoTheCamera) 
 }
 
 // Many seeded random viewpoints and primitive types: the analytic surface every time.
-TEST(RenderAccuracy, RandomViewpointsOfCylinderBoxAndSphereStayOnTheSurface) {
+TEST(RenderAccuracy, RandomViewpointsOfEveryPrimitiveTypeStayOnTheSurface) {
   Scene scene;
   scene.table = Table{};
   scene.objects.push_back(testing::object_of(
@@ -93,8 +94,23 @@ TEST(RenderAccuracy, RandomViewpointsOfCylinderBoxAndSphereStayOnTheSurface) {
   scene.objects.push_back(testing::object_of("box", box));
   scene.objects.push_back(
       testing::object_of("ball", Sphere{Eigen::Vector3d(0, -0.12, 0.04), 0.04}));
+  Cone cone;  // a lampshade-like frustum standing on its wide end
+  cone.apex = Eigen::Vector3d(0.05, 0.14, 0.16);
+  cone.axis = -Eigen::Vector3d::UnitZ();
+  cone.half_angle = 0.35;
+  cone.offset = 0.04;
+  cone.height = 0.12;
+  scene.objects.push_back(testing::object_of("cone", cone));
+  PlanePatch panel;  // a thin upright face
+  panel.center = Eigen::Vector3d(-0.2, -0.1, 0.06);
+  panel.normal = Eigen::Vector3d(1, 1, 0).normalized();
+  panel.x_axis = Eigen::Vector3d(1, -1, 0).normalized();
+  panel.width = 0.1;
+  panel.height = 0.1;
+  scene.objects.push_back(testing::object_of("panel", panel));
 
   const Primitive table = testing::table_top_box(*objects_center(scene));
+  std::vector<long> seen(scene.objects.size(), 0);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> azimuth(-M_PI, M_PI), elevation(0.2, 1.3),
       distance(0.5, 1.5);
@@ -121,7 +137,38 @@ TEST(RenderAccuracy, RandomViewpointsOfCylinderBoxAndSphereStayOnTheSurface) {
           << "sample " << sample << " pixel " << i << " object " << label;
     }
     EXPECT_GT(on_objects, 50) << "sample " << sample;
+    for (std::size_t object = 0; object < scene.objects.size(); ++object)
+      seen[object] += std::count(rendered.hit_object.begin(), rendered.hit_object.end(),
+                                 static_cast<int>(object));
   }
+  for (std::size_t object = 0; object < scene.objects.size(); ++object)
+    EXPECT_GT(seen[object], 100) << scene.objects[object].name << " was hardly seen";
+}
+
+TEST(RenderAccuracy, MeshBodyPointsLieOnTheMeshTriangles) {
+  // A mesh body is its triangles: a box as a mesh (exact) must render onto the box's faces.
+  Box box;
+  box.center = Eigen::Vector3d(0, 0, 0.05);
+  box.size = Eigen::Vector3d(0.08, 0.12, 0.1);
+  box.orientation = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ());
+  Object object;
+  object.name = "mesh box";
+  object.mesh = MeshBody{};
+  object.mesh->mesh = tessellate(box);
+  Scene scene;
+  scene.objects.push_back(object);
+  RenderRequest request = noise_free({0.5, -0.4, 0.35}, {0, 0, 0.05});
+  request.intrinsics = scaled(request.intrinsics, 0.5);
+  request.frame = CloudFrame::Scene;
+  const RenderedCloud rendered = render(scene, request);
+  int on_box = 0;
+  for (std::size_t i = 0; i < rendered.cloud.size(); ++i) {
+    if (rendered.hit_object[i] != 0) continue;
+    ++on_box;
+    const Eigen::Vector3d p = rendered.cloud.points[i].getVector3fMap().cast<double>();
+    EXPECT_NEAR(signed_distance(Primitive(box), p), 0.0, kOnSurface) << "pixel " << i;
+  }
+  EXPECT_GT(on_box, 1000);
 }
 
 }  // namespace

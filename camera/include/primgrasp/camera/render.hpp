@@ -1,10 +1,6 @@
 #pragma once
 /// The virtual depth camera: ray casts (Bullet) from a pinhole camera into a scene of objects
 /// and a finite table top, giving an organized point cloud as a real RGB-D sensor would.
-// clang-format off
-// First: object.hpp (via scene.hpp) uses TessellationRequest without including its header.
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -14,6 +10,7 @@
 #include <primgrasp/camera/camera_intrinsics.hpp>
 #include <primgrasp/camera/depth_noise.hpp>
 #include <primgrasp/objects/scene.hpp>
+#include <primgrasp/objects/tessellate.hpp>
 #include <vector>
 
 namespace primgrasp {
