@@ -28,7 +28,23 @@ BENCHMARK(BM_RenderBottleVga)
     ->Arg(2)
     ->ArgName("threads")
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
+
+// The fixed cost of a render without its rays: checks, tessellation, BVH build (one pixel).
+void BM_RenderBottleSetup(benchmark::State& state) {
+  const primgrasp::Scene scene =
+      primgrasp::load_scene(PRIMGRASP_BENCH_SOURCE_DIR "/examples/scenes/bottle.json");
+  primgrasp::RenderRequest request;
+  request.T_scene_camera = primgrasp::look_at({0.6, -0.6, 0.5}, {0, 0, 0.1});
+  request.intrinsics.width = request.intrinsics.height = 1;
+  request.threads = 1;
+  for (auto _ : state) {
+    const primgrasp::RenderedCloud rendered = primgrasp::render(scene, request);
+    benchmark::DoNotOptimize(rendered.cloud.points.data());
+  }
+}
+BENCHMARK(BM_RenderBottleSetup)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
