@@ -1,0 +1,101 @@
+#pragma once
+/// The FCL scene of one grasp simulation: the hand's links posed from a HandState and a palm
+/// pose, the shared object model, and the table. Everything is in the object frame. A
+/// ContactWorld is per-call state; the HandCollisionModel and GraspObject it reads are
+/// immutable and may be shared between threads.
+// object.hpp uses TessellationRequest without including its header: include it first.
+#include <Eigen/Geometry>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/hands/hand_state.hpp>
+#include <primgrasp/objects/scene.hpp>
+#include <primgrasp/objects/tessellate.hpp>
+#include <primgrasp/planner/contact.hpp>
+#include <primgrasp/planner/grasp_object.hpp>
+#include <vector>
+
+namespace primgrasp {
+
+/// Which FCL geometry stands for a hand link.
+enum class LinkGeometry {
+  Primitives,  ///< FCL boxes, cylinders, capsules, spheres from HandLink::shapes (default)
+  Meshes,      ///< an OBBRSS hierarchy of HandLink::mesh per link
+};
+
+/// The immutable FCL geometry of a hand's links (link frames). Cheap to build with
+/// LinkGeometry::Primitives; build once and share when using meshes.
+class HandCollisionModel {
+ public:
+  explicit HandCollisionModel(const HandModel& hand,
+                              LinkGeometry geometry = LinkGeometry::Primitives);
+
+  const HandModel& hand() const;
+  LinkGeometry geometry() const;
+  /// False for a link without collision geometry (it never touches anything).
+  bool has_geometry(int link) const;
+  /// Largest distance (m) of the link's geometry from its frame origin (on its parent joint's
+  /// axis): the lever arm of the link's own joint.
+  double reach(int link) const;
+
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// The nearest points between one link and the object.
+struct LinkObjectDistance {
+  /// m, >= 0: FCL's distance between the link and the object's mesh; 0 when they intersect.
+  double distance = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d p_object = Eigen::Vector3d::Zero();  ///< on the object mesh, object frame
+  Eigen::Vector3d p_link = Eigen::Vector3d::Zero();    ///< on the link, object frame
+  int triangle = -1;                                   ///< object mesh triangle of p_object
+};
+
+class ContactWorld {
+ public:
+  /// `table` is in the object frame (n . x + d = 0, n up); nullopt: no table.
+  ContactWorld(const GraspObject& object, const HandCollisionModel& hand,
+               const std::optional<Table>& table = std::nullopt);
+
+  const GraspObject& object() const { return *object_; }
+  const HandCollisionModel& hand() const { return *hand_; }
+  const std::optional<Table>& table() const { return table_; }
+
+  /// Poses every link: palm frame in the object frame, and the hand's joint values.
+  void set_configuration(const Eigen::Isometry3d& T_object_palm, const HandState& state);
+  /// Moves the palm, keeping the joint values of the last set_configuration.
+  void set_palm_pose(const Eigen::Isometry3d& T_object_palm);
+  const Eigen::Isometry3d& palm_pose() const { return T_object_palm_; }
+  /// Link frame in the object frame.
+  const Eigen::Isometry3d& link_pose(int link) const { return T_object_link_[link]; }
+
+  /// A cheap lower bound (m, >= 0) of distance_to_object(link): the link's bounding sphere
+  /// against the object's bounding box. +inf for a link without geometry.
+  double object_distance_lower_bound(int link) const;
+  /// Exact distance and nearest points (FCL). +inf for a link without geometry.
+  LinkObjectDistance distance_to_object(int link) const;
+  /// Signed distance (m) of the link to the table plane: negative when it is below. +inf
+  /// without a table or link geometry.
+  double distance_to_table(int link) const;
+  /// True when the link intersects the object's surface or lies (partly) inside it.
+  bool collides_with_object(int link) const;
+
+  /// The contact of a link at the nearest points `d`: position on the object surface, normal
+  /// out of the object, mu from the materials or `mu_override`.
+  Contact contact(int link, const LinkObjectDistance& d,
+                  const std::optional<double>& mu_override = std::nullopt) const;
+
+ private:
+  const GraspObject* object_;
+  const HandCollisionModel* hand_;
+  std::optional<Table> table_;
+  Eigen::Isometry3d T_object_palm_ = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Isometry3d> T_palm_link_;
+  std::vector<Eigen::Isometry3d> T_object_link_;
+};
+
+}  // namespace primgrasp

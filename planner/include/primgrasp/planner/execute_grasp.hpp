@@ -1,0 +1,71 @@
+#pragma once
+/// One grasp executed in the contact simulator, as GraspIt! does it: approach to contact,
+/// close the fingers with their coupling and breakaway, score the contacts; without force
+/// closure back off and close again.
+// object.hpp uses TessellationRequest without including its header: include it first.
+#include <Eigen/Geometry>
+#include <optional>
+#include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/hands/hand_state.hpp>
+#include <primgrasp/hands/pregrasp.hpp>
+#include <primgrasp/objects/object.hpp>
+#include <primgrasp/objects/scene.hpp>
+#include <primgrasp/objects/tessellate.hpp>
+#include <primgrasp/planner/contact.hpp>
+#include <primgrasp/planner/contact_world.hpp>
+#include <primgrasp/planner/grasp_object.hpp>
+#include <primgrasp/planner/wrench_space.hpp>
+#include <string>
+#include <vector>
+
+namespace primgrasp {
+
+/// Options of one grasp execution. Lengths in metres, angles in radians; everything in the
+/// object frame.
+struct GraspRequest {
+  Pregrasp pregrasp = Pregrasp::Cylindrical;  ///< the hand's posture before closing
+  /// DOF values of the open hand instead of the pre-grasp's (size = the hand's DOFs).
+  std::optional<Eigen::VectorXd> pregrasp_dofs;
+  Eigen::Isometry3d start_pose = Eigen::Isometry3d::Identity();  ///< palm frame in the object frame
+  double contact_band = 2e-4;  ///< a link touches when closer than this (m), > 0
+  double max_travel = 0.2;     ///< farthest approach along the palm's +z (m), > 0
+  int max_backoffs = 20;       ///< re-closings after backing off without force closure (GraspIt!)
+  double backoff_step = 4e-3;  ///< back-off distance along -approach per re-closing (m), > 0
+  double merge_radius = 3e-3;  ///< contacts of one link closer than this merge (m), >= 0
+  std::optional<double> mu;    ///< friction of every contact, > 0; nullopt: material table
+  std::optional<Table> table;  ///< the table plane in the object frame; nullopt: none
+  int cone_edges = 8;          ///< edges of each linearised friction cone, >= 3
+};
+
+struct GraspOutcome {
+  bool made_contact = false;  ///< the approach reached the object within max_travel
+  /// Empty when the grasp was executed; else why it was refused ("start pose in collision:
+  /// link 'palm' intersects the object", "hand touches the table: ...").
+  std::string rejected;
+  HandState final_state;   ///< DOFs, joints and latches at the end
+  Eigen::VectorXd dofs;    ///< final actuated values (as final_state.dofs())
+  Eigen::VectorXd joints;  ///< final joint values (as final_state.joints())
+  Eigen::Isometry3d palm_pose = Eigen::Isometry3d::Identity();  ///< final, object frame
+  std::vector<Contact> contacts;                                ///< with the object, at the end
+  std::vector<int> contact_links;                               ///< hand link index of each contact
+  GraspQuality quality;                                         ///< of `contacts`
+  int closings = 0;            ///< finger closings carried out (1 + back-offs tried)
+  int backoffs = 0;            ///< back-off steps of the reported grasp
+  double travel = 0.0;         ///< approach distance (m) from start_pose to contact
+  bool touched_table = false;  ///< a link was stopped by the table while closing
+};
+
+/// Executes a grasp on a prebuilt object model. Reads only const, shared models: safe to call
+/// from many threads on one GraspObject and one HandModel. Deterministic. Without force
+/// closure after every back-off, reports the first closing (the hand at contact). Throws
+/// InputError naming the request field on a bad request.
+GraspOutcome execute_grasp(const GraspObject& object, const HandModel& hand,
+                           const GraspRequest& request);
+/// The same with a prebuilt hand collision model (saves building the link geometry).
+GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& hand,
+                           const GraspRequest& request);
+/// Convenience: builds the object model on every call.
+GraspOutcome execute_grasp(const Object& object, const HandModel& hand,
+                           const GraspRequest& request);
+
+}  // namespace primgrasp

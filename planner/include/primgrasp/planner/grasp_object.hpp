@@ -1,0 +1,55 @@
+#pragma once
+/// The immutable collision model of one object: its body as an FCL bounding-volume hierarchy
+/// (OBBRSS) built once, its mass properties and material. Shared between calls and threads;
+/// every simulation keeps its own state (ContactWorld).
+// object.hpp uses TessellationRequest without including its header: include it first.
+#include <Eigen/Geometry>
+#include <memory>
+#include <primgrasp/objects/mass_properties.hpp>
+#include <primgrasp/objects/object.hpp>
+#include <primgrasp/objects/tessellate.hpp>
+#include <primgrasp/objects/triangle_mesh.hpp>
+
+namespace primgrasp {
+
+/// Options of building a GraspObject.
+struct GraspObjectRequest {
+  /// Tessellation of primitive bodies (objects without a mesh). Finer than the default of
+  /// tessellate(): the simulator stops links 0.1..0.2 mm off the mesh, and the mesh lies up to
+  /// max_chord_error inside a convex primitive, so 0.1 mm keeps links outside the true surface.
+  TessellationRequest tessellation{1e-4, 16};
+};
+
+/// An object prepared for grasp simulation, in the object frame.
+class GraspObject {
+ public:
+  /// Builds the collision mesh (the object's mesh, else its tessellated primitives), its FCL
+  /// hierarchy and the mass properties. Throws InputError when the object has no body.
+  explicit GraspObject(const Object& object, const GraspObjectRequest& request = {});
+
+  const Object& object() const;
+  /// The body that collides (object frame), outward oriented.
+  const TriangleMesh& mesh() const;
+  /// Volume, centre of mass (the object's override when given) and max radius (torque scale).
+  const MassProperties& mass_properties() const;
+  /// Axis-aligned bounds of the collision mesh (object frame).
+  const Eigen::AlignedBox3d& bounds() const;
+  /// True when the object has no mesh: normals and surface points then come from the
+  /// primitives themselves (exact), not from the tessellation.
+  bool from_primitives() const;
+
+  /// The surface point nearest to `p_object` and its unit normal out of the object, given the
+  /// mesh point `p_mesh` and mesh triangle FCL reported (the triangle's normal for a mesh body;
+  /// the nearest primitive's own surface and normal for a primitive body).
+  void surface_point_and_normal(const Eigen::Vector3d& p_mesh, int triangle,
+                                Eigen::Vector3d& p_surface, Eigen::Vector3d& n_surface) const;
+
+  /// Implementation (FCL types); defined in the planner's sources only.
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::shared_ptr<const Impl> impl_;
+};
+
+}  // namespace primgrasp

@@ -1,0 +1,97 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <primgrasp/planner/approach_to_contact.hpp>
+#include <vector>
+
+namespace primgrasp {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
+                                   const Eigen::Isometry3d& T_object_palm_start,
+                                   const ApproachRequest& request) {
+  ApproachResult result;
+  result.palm_pose = T_object_palm_start;
+  world.set_configuration(T_object_palm_start, state);
+  const HandCollisionModel& hand = world.hand();
+  const std::vector<HandLink>& links = hand.hand().links();
+  const int n = static_cast<int>(links.size());
+
+  for (int l = 0; l < n; ++l) {
+    if (!hand.has_geometry(l)) continue;
+    if (world.collides_with_object(l)) {
+      result.rejected =
+          "start pose in collision: link '" + links[l].name + "' intersects the object";
+      return result;
+    }
+    if (world.distance_to_table(l) <= 0.0) {
+      result.rejected = "start pose in collision: link '" + links[l].name + "' is below the table";
+      return result;
+    }
+  }
+
+  const Eigen::Vector3d z = T_object_palm_start.linear().col(2);  // the approach, object frame
+  // How fast the table distance shrinks per metre of travel (0 when moving away or no table).
+  const double table_rate = world.table() ? std::max(0.0, -world.table()->normal.dot(z)) : 0.0;
+  const double half_band = 0.5 * request.contact_band;
+
+  // Lower bounds on each link's object distance: the last exact value minus the travel since
+  // (a translation by s moves every point by s), refreshed with the bounding-sphere bound.
+  std::vector<double> exact(n, kInf);
+  std::vector<double> exact_at(n, 0.0);
+  std::vector<int> order(n);
+
+  for (result.steps = 0; result.steps < request.max_steps; ++result.steps) {
+    double d_object = kInf;
+    int nearest = -1;
+    double d_table = kInf;
+    int table_link = -1;
+    std::vector<double> bound(n, kInf);
+    for (int l = 0; l < n; ++l) {
+      if (!hand.has_geometry(l)) continue;
+      bound[l] =
+          std::max(world.object_distance_lower_bound(l), exact[l] - (result.travel - exact_at[l]));
+      if (table_rate > 0.0) {
+        const double t = world.distance_to_table(l);
+        if (t < d_table) d_table = t, table_link = l;
+      }
+    }
+    // Exact distances, nearest bound first, only while a link could beat the best so far.
+    for (int l = 0; l < n; ++l) order[l] = l;
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return bound[a] < bound[b] || (bound[a] == bound[b] && a < b); });
+    for (int l : order) {
+      if (bound[l] >= d_object || bound[l] == kInf) break;
+      const double d = world.distance_to_object(l).distance;
+      exact[l] = d;
+      exact_at[l] = result.travel;
+      if (d < d_object) d_object = d, nearest = l;
+    }
+    result.distance = d_object;
+    result.touching_link = nearest;
+
+    if (d_table < request.contact_band) {
+      result.rejected = "hand touches the table: link '" + links[table_link].name +
+                        "' reaches the table after " + std::to_string(result.travel) +
+                        " m of approach";
+      return result;
+    }
+    if (d_object < request.contact_band) {
+      result.made_contact = true;
+      return result;
+    }
+    double step = d_object - half_band;
+    if (table_rate > 0.0) step = std::min(step, (d_table - half_band) / table_rate);
+    if (result.travel >= request.max_travel) return result;
+    step = std::min(step, request.max_travel - result.travel);
+    result.travel += step;
+    result.palm_pose.translation() = T_object_palm_start.translation() + result.travel * z;
+    world.set_palm_pose(result.palm_pose);
+  }
+  return result;
+}
+
+}  // namespace primgrasp

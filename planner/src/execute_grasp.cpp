@@ -1,0 +1,129 @@
+#include <cmath>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/planner/approach_to_contact.hpp>
+#include <primgrasp/planner/close_fingers.hpp>
+#include <primgrasp/planner/execute_grasp.hpp>
+#include <sstream>
+
+namespace primgrasp {
+
+namespace {
+
+std::string number(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
+void check_positive(double value, const char* field) {
+  if (!(std::isfinite(value) && value > 0.0))
+    throw InputError(std::string("GraspRequest.") + field + ": must be finite and positive, got " +
+                     number(value));
+}
+
+void validate(const GraspRequest& request, const HandModel& hand) {
+  check_positive(request.contact_band, "contact_band");
+  check_positive(request.max_travel, "max_travel");
+  check_positive(request.backoff_step, "backoff_step");
+  if (!(std::isfinite(request.merge_radius) && request.merge_radius >= 0.0))
+    throw InputError("GraspRequest.merge_radius: must be finite and >= 0, got " +
+                     number(request.merge_radius));
+  if (request.max_backoffs < 0)
+    throw InputError("GraspRequest.max_backoffs: must be >= 0, got " +
+                     std::to_string(request.max_backoffs));
+  if (request.cone_edges < 3)
+    throw InputError("GraspRequest.cone_edges: must be >= 3, got " +
+                     std::to_string(request.cone_edges));
+  if (request.mu) check_positive(*request.mu, "mu");
+  const Eigen::Matrix4d& m = request.start_pose.matrix();
+  if (!m.allFinite()) throw InputError("GraspRequest.start_pose: must be finite");
+  const Eigen::Matrix3d R = request.start_pose.linear();
+  if (!(R.transpose() * R).isIdentity(1e-6) || R.determinant() < 0.0)
+    throw InputError("GraspRequest.start_pose: rotation must be orthonormal and right-handed");
+  if (request.pregrasp_dofs &&
+      request.pregrasp_dofs->size() != static_cast<Eigen::Index>(hand.dofs().size()))
+    throw InputError("GraspRequest.pregrasp_dofs: must have " + std::to_string(hand.dofs().size()) +
+                     " values (the hand's DOFs), got " +
+                     std::to_string(request.pregrasp_dofs->size()));
+  if (request.pregrasp_dofs && !request.pregrasp_dofs->allFinite())
+    throw InputError("GraspRequest.pregrasp_dofs: must be finite");
+  if (request.table) {
+    if (!request.table->normal.allFinite() || request.table->normal.norm() < 1e-9 ||
+        !std::isfinite(request.table->offset))
+      throw InputError("GraspRequest.table: normal must be finite and non-zero, offset finite");
+  }
+}
+
+}  // namespace
+
+GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& collision,
+                           const GraspRequest& request) {
+  const HandModel& hand = collision.hand();
+  validate(request, hand);
+  GraspOutcome outcome;
+  const Eigen::VectorXd open =
+      request.pregrasp_dofs ? *request.pregrasp_dofs : hand.pregrasp(request.pregrasp).dofs;
+  const HandState open_state = hand.state_at(open);
+  outcome.final_state = open_state;
+  outcome.palm_pose = request.start_pose;
+
+  ContactWorld world(object, collision, request.table);
+  ApproachRequest approach_request;
+  approach_request.contact_band = request.contact_band;
+  approach_request.max_travel = request.max_travel;
+  const ApproachResult approach =
+      approach_to_contact(world, open_state, request.start_pose, approach_request);
+  outcome.travel = approach.travel;
+  outcome.palm_pose = approach.palm_pose;
+  if (!approach.rejected.empty()) {
+    outcome.rejected = approach.rejected;
+  } else if (approach.made_contact) {
+    outcome.made_contact = true;
+    CloseRequest close_request;
+    close_request.contact_band = request.contact_band;
+    close_request.merge_radius = request.merge_radius;
+    close_request.mu = request.mu;
+    WrenchSpaceRequest quality_request;
+    quality_request.cone_edges = request.cone_edges;
+    quality_request.center_of_mass = object.mass_properties().center_of_mass;
+    quality_request.max_radius = object.mass_properties().max_radius;
+    const Eigen::Vector3d z = approach.palm_pose.linear().col(2);
+
+    for (int backoff = 0; backoff <= request.max_backoffs; ++backoff) {
+      // Backing off stays on the approach path, which conservative advancement proved free.
+      const double back = backoff * request.backoff_step;
+      if (backoff > 0 && back > approach.travel + 1e-12) break;
+      Eigen::Isometry3d pose = approach.palm_pose;
+      pose.translation() -= back * z;
+      world.set_configuration(pose, open_state);
+      const CloseResult closed = close_fingers(world, open_state, close_request);
+      const GraspQuality quality = grasp_quality(closed.contacts, quality_request);
+      ++outcome.closings;
+      if (backoff == 0 || quality.force_closure) {
+        outcome.final_state = closed.state;
+        outcome.palm_pose = pose;
+        outcome.contacts = closed.contacts;
+        outcome.contact_links = closed.contact_links;
+        outcome.quality = quality;
+        outcome.backoffs = backoff;
+        outcome.touched_table = closed.touched_table;
+      }
+      if (quality.force_closure) break;
+    }
+  }
+  outcome.dofs = outcome.final_state.dofs();
+  outcome.joints = outcome.final_state.joints();
+  return outcome;
+}
+
+GraspOutcome execute_grasp(const GraspObject& object, const HandModel& hand,
+                           const GraspRequest& request) {
+  return execute_grasp(object, HandCollisionModel(hand), request);
+}
+
+GraspOutcome execute_grasp(const Object& object, const HandModel& hand,
+                           const GraspRequest& request) {
+  return execute_grasp(GraspObject(object), HandCollisionModel(hand), request);
+}
+
+}  // namespace primgrasp
