@@ -3,7 +3,10 @@
 /// pose, the shared object model, and the table. Everything is in the object frame. A
 /// ContactWorld is per-call state; the HandCollisionModel and GraspObject it reads are
 /// immutable and may be shared between threads.
+// clang-format off
 // object.hpp uses TessellationRequest without including its header: include it first.
+#include <primgrasp/objects/tessellate.hpp>
+// clang-format on
 #include <Eigen/Geometry>
 #include <limits>
 #include <memory>
@@ -11,7 +14,6 @@
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/hands/hand_state.hpp>
 #include <primgrasp/objects/scene.hpp>
-#include <primgrasp/objects/tessellate.hpp>
 #include <primgrasp/planner/contact.hpp>
 #include <primgrasp/planner/grasp_object.hpp>
 #include <vector>
