@@ -1,0 +1,206 @@
+// The FCL scene of hand, object and table: distances against analytic values, bounds,
+// collision, contact normals.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/planner/approach_to_contact.hpp>
+#include <primgrasp/planner/contact_world.hpp>
+#include <random>
+
+#include "grasp_fixtures.hpp"
+
+namespace primgrasp {
+namespace {
+
+using testing::barrett;
+using ::testing::HasSubstr;
+
+Eigen::Isometry3d random_pose(std::mt19937_64& rng, double spread) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-spread, spread);
+  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+  q.normalize();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = q.toRotationMatrix();
+  T.translation() = Eigen::Vector3d(u(rng), u(rng), u(rng));
+  return T;
+}
+
+/// Exact distance from a box link shape (posed) to a sphere: point-box distance minus radius.
+double box_sphere_distance(const LinkShape& s, const Eigen::Isometry3d& T_object_shape,
+                           const Sphere& sphere) {
+  const Eigen::Vector3d c = T_object_shape.inverse() * sphere.center;
+  const Eigen::Vector3d h = 0.5 * s.box_size;
+  const Eigen::Vector3d q = c.cwiseMax(-h).cwiseMin(h);
+  return (c - q).norm() - sphere.radius;
+}
+
+TEST(ContactWorld, LinkDistanceMatchesAnalyticBoxToSphere) {
+  // Tessellated sphere lies within the chord error (0.1 mm) inside the true one: the mesh
+  // distance is the analytic one plus [0, 1e-4].
+  const Sphere sphere{{0.01, -0.02, 0.03}, 0.04};
+  const GraspObject model(testing::object_of(sphere));
+  const HandCollisionModel hand(barrett());
+  ContactWorld world(model, hand);
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Spherical).dofs);
+  std::mt19937_64 rng(1);
+  int checked = 0;
+  for (int i = 0; i < 200; ++i) {
+    world.set_configuration(random_pose(rng, 0.15), state);
+    for (size_t l = 0; l < barrett().links().size(); ++l) {
+      const HandLink& link = barrett().links()[l];
+      if (link.shapes.size() != 1 || link.shapes[0].type != LinkShape::Type::Box) continue;
+      const double analytic =
+          box_sphere_distance(link.shapes[0], world.link_pose(l) * link.shapes[0].origin, sphere);
+      if (analytic <= 1e-3) continue;  // intersecting: distance is 0 by contract
+      const double d = world.distance_to_object(static_cast<int>(l)).distance;
+      EXPECT_GE(d, analytic - 1e-6) << i << " " << link.name;
+      EXPECT_LE(d, analytic + 1e-4 + 1e-6) << i << " " << link.name;
+      EXPECT_LE(world.object_distance_lower_bound(static_cast<int>(l)), d + 1e-12);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 500);
+}
+
+TEST(ContactWorld, NearestPointsLieOnObjectAndLinkAndContactNormalPointsOut) {
+  const Sphere sphere{{0, 0, 0}, 0.05};
+  const Object object = testing::object_of(sphere);
+  const GraspObject model(object);
+  const HandCollisionModel hand(barrett());
+  ContactWorld world(model, hand);
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  std::mt19937_64 rng(2);
+  for (int i = 0; i < 100; ++i) {
+    world.set_configuration(random_pose(rng, 0.2), state);
+    const int palm = *barrett().link_index("bh_palm_link");
+    const LinkObjectDistance d = world.distance_to_object(palm);
+    if (d.distance <= 1e-3) continue;
+    EXPECT_NEAR((d.p_link - d.p_object).norm(), d.distance, 1e-6);
+    EXPECT_LT(std::abs(signed_distance(object, d.p_object)), 1.01e-4);
+    const Contact c = world.contact(palm, d);
+    EXPECT_NEAR(c.position.norm(), sphere.radius, 1e-9);  // projected on the true sphere
+    EXPECT_GT(c.normal.dot(c.position.normalized()), 1 - 1e-9);
+    // Plastic palm on a plastic object.
+    EXPECT_DOUBLE_EQ(c.mu, friction_coefficient(Material::Plastic, Material::Plastic));
+    EXPECT_DOUBLE_EQ(world.contact(palm, d, 0.7).mu, 0.7);
+  }
+}
+
+TEST(ContactWorld, DistanceInvariantUnderRigidMotionOfEverything) {
+  const Box box{{0.02, 0.01, -0.03}, {0.06, 0.08, 0.1}, Eigen::Quaterniond::Identity()};
+  const GraspObject model(testing::object_of(box));
+  const HandCollisionModel hand(barrett());
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Pinch).dofs);
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < 30; ++i) {
+    const Eigen::Isometry3d motion = random_pose(rng, 0.5);
+    const GraspObject moved(testing::object_of(transformed(Primitive(box), motion)));
+    ContactWorld a(model, hand), b(moved, hand);
+    const Eigen::Isometry3d T_palm = random_pose(rng, 0.2);
+    a.set_configuration(T_palm, state);
+    b.set_configuration(motion * T_palm, state);
+    for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
+      if (!hand.has_geometry(l)) continue;
+      const double da = a.distance_to_object(l).distance, db = b.distance_to_object(l).distance;
+      EXPECT_NEAR(da, db, 1e-6) << i << " " << l;  // a box's mesh is exact: no chord error
+    }
+  }
+}
+
+TEST(ContactWorld, TableDistanceIsTheLowestPointOfTheLink) {
+  const GraspObject model(testing::ball());
+  const HandCollisionModel hand(barrett());
+  const Table table{Eigen::Vector3d(0.3, -0.2, 1).normalized(), -0.05};
+  ContactWorld world(model, hand, table);
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Hook).dofs);
+  std::mt19937_64 rng(4);
+  for (int i = 0; i < 50; ++i) {
+    world.set_configuration(random_pose(rng, 0.3), state);
+    for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
+      const HandLink& link = barrett().links()[l];
+      if (!hand.has_geometry(l)) continue;
+      // Sampled surface points: never below the analytic value, and close to it (1 mm grid).
+      double lowest = std::numeric_limits<double>::infinity();
+      for (const LinkShape& s : link.shapes)
+        for (const Eigen::Vector3d& p : testing::shape_surface_points(s, 1e-3))
+          lowest = std::min(lowest, table.normal.dot(world.link_pose(l) * p) + table.offset);
+      const double d = world.distance_to_table(l);
+      EXPECT_LE(d, lowest + 1e-9) << link.name;
+      EXPECT_GE(d, lowest - 1e-3) << link.name;
+    }
+  }
+}
+
+TEST(ContactWorld, PrimitiveAndMeshLinkGeometryAgree) {
+  const GraspObject model(testing::upright_cylinder());
+  const HandCollisionModel primitives(barrett(), LinkGeometry::Primitives);
+  const HandCollisionModel meshes(barrett(), LinkGeometry::Meshes);
+  ContactWorld a(model, primitives), b(model, meshes);
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Spherical).dofs);
+  std::mt19937_64 rng(5);
+  for (int i = 0; i < 30; ++i) {
+    const Eigen::Isometry3d T = random_pose(rng, 0.2);
+    a.set_configuration(T, state);
+    b.set_configuration(T, state);
+    for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
+      if (!primitives.has_geometry(l)) continue;
+      const double da = a.distance_to_object(l).distance, db = b.distance_to_object(l).distance;
+      if (da < 1e-3) continue;
+      // The link meshes are the shapes tessellated (chord error of the hands module).
+      EXPECT_NEAR(da, db, 1e-3) << i << " " << barrett().links()[l].name;
+    }
+  }
+}
+
+TEST(ContactWorld, CollisionWhenCrossingOrInside) {
+  const Object box = testing::object_of(Box{{0, 0, 0}, {0.4, 0.4, 0.4}});
+  const GraspObject model(box);
+  const HandCollisionModel hand(barrett());
+  ContactWorld world(model, hand);
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  const int palm = *barrett().link_index("bh_palm_link");
+  world.set_configuration(testing::palm_pose({0, 0, 0}, {0, 0, 1}, {1, 0, 0}), state);
+  EXPECT_TRUE(world.collides_with_object(palm));  // wholly inside
+  world.set_configuration(testing::palm_pose({0, 0, 0.2}, {0, 0, 1}, {1, 0, 0}), state);
+  EXPECT_TRUE(world.collides_with_object(palm));  // crossing the top face
+  world.set_configuration(testing::palm_pose({0, 0, 0.3}, {0, 0, 1}, {1, 0, 0}), state);
+  EXPECT_FALSE(world.collides_with_object(palm));
+}
+
+TEST(ApproachToContact, StopsInTheContactBandOnAFace) {
+  // Straight down onto a box top face: the hand ends 0 < d < band above it, and the travel is
+  // the gap, whichever link touches first.
+  const Object box = testing::object_of(Box{{0, 0, 0}, {0.4, 0.4, 0.1}});
+  const GraspObject model(box);
+  const HandCollisionModel hand(barrett());
+  ContactWorld world(model, hand);
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  for (double band : {2e-4, 1e-3}) {
+    ApproachRequest request;
+    request.contact_band = band;
+    const ApproachResult r = approach_to_contact(
+        world, state, testing::palm_pose({0, 0, 0.3}, {0, 0, -1}, {1, 0, 0}), request);
+    ASSERT_TRUE(r.made_contact) << r.rejected;
+    EXPECT_GT(r.distance, 0.0);
+    EXPECT_LT(r.distance, band);
+    EXPECT_LT(r.steps, 20);  // a face head-on converges in a step or two
+  }
+}
+
+TEST(GraspObject, ObjectWithoutBodyIsRefused) {
+  Object empty;
+  empty.name = "nothing";
+  try {
+    GraspObject model(empty);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'nothing'"));
+    EXPECT_THAT(e.what(), HasSubstr("neither primitives nor a mesh"));
+  }
+}
+
+}  // namespace
+}  // namespace primgrasp

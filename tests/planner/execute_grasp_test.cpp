@@ -1,0 +1,299 @@
+// The contact simulator with the Barrett hand: approach, closing with coupling and breakaway,
+// back-off, contacts and force closure (issue 4 acceptance).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+// clang-format off
+#include <primgrasp/objects/tessellate.hpp>  // before scene.hpp, which misses it
+// clang-format on
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/scene.hpp>
+#include <primgrasp/planner/execute_grasp.hpp>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "grasp_fixtures.hpp"
+#include "test_data.hpp"
+
+namespace primgrasp {
+namespace {
+
+using testing::ball;
+using testing::barrett;
+using testing::deepest_penetration;
+using ::testing::HasSubstr;
+using testing::palm_pose;
+using testing::upright_cylinder;
+
+// The band is 0.2 mm; links stop 0.1..0.2 mm off the mesh, which lies within the 0.1 mm
+// chord error inside a primitive: 0.2 mm allows for both.
+constexpr double kMaxPenetration = 2e-4;
+
+/// Side grasp of the upright cylinder: approach along +x at mid-height, 80 mm off the surface,
+/// palm x along the cylinder axis so the fingers wrap around it.
+GraspRequest cylinder_side_request() {
+  GraspRequest request;
+  request.pregrasp = Pregrasp::Cylindrical;
+  request.start_pose = palm_pose({-0.035 - 0.08, 0, 0.075}, {1, 0, 0}, {0, 0, 1});
+  return request;
+}
+
+/// Top grasp of the ball: approach along -z from 80 mm above its top.
+GraspRequest ball_top_request() {
+  GraspRequest request;
+  request.pregrasp = Pregrasp::Spherical;
+  request.start_pose = palm_pose({0, 0, 0.08 + 0.08}, {0, 0, -1}, {1, 0, 0});
+  return request;
+}
+
+/// The fingers (by the DOF moving a link) that have a contact.
+std::set<std::string> touching_fingers(const GraspOutcome& outcome, const HandModel& hand) {
+  std::set<std::string> fingers;
+  for (int l : outcome.contact_links) {
+    const int dof = hand.links()[l].finger;
+    if (dof >= 0) fingers.insert(hand.dofs()[dof].name);
+  }
+  return fingers;
+}
+
+void expect_contacts_on_surface(const GraspOutcome& outcome, const Object& object) {
+  ASSERT_EQ(object.primitives.size(), 1u);
+  for (const Contact& c : outcome.contacts) {
+    // Position on the surface within 1 mm, normal the primitive's outward normal there.
+    EXPECT_LT(std::abs(signed_distance(object, c.position)), 1e-3) << c.link;
+    const Eigen::Vector3d n = outward_normal(object.primitives[0], c.position);
+    EXPECT_GT(c.normal.dot(n), std::cos(2.0 * M_PI / 180.0)) << c.link;
+    EXPECT_NEAR(c.normal.norm(), 1.0, 1e-9);
+    EXPECT_GT(c.mu, 0.0);
+  }
+}
+
+TEST(ExecuteGrasp, CylinderFromTheSideTouchesWithEveryFingerInForceClosure) {
+  const Object cylinder = upright_cylinder();
+  const GraspObject model(cylinder);
+  const GraspOutcome outcome = execute_grasp(model, barrett(), cylinder_side_request());
+  ASSERT_TRUE(outcome.rejected.empty()) << outcome.rejected;
+  ASSERT_TRUE(outcome.made_contact);
+  EXPECT_NEAR(outcome.travel, 0.08, 0.03);  // knuckles stand a little proud of the palm
+  EXPECT_EQ(touching_fingers(outcome, barrett()), (std::set<std::string>{"f1", "f2", "f3"}));
+  EXPECT_TRUE(outcome.quality.force_closure);
+  EXPECT_GT(outcome.quality.epsilon, 0.0);
+  EXPECT_GE(outcome.closings, 1);
+  EXPECT_LE(deepest_penetration(cylinder, barrett(), outcome.palm_pose, outcome.joints),
+            kMaxPenetration);
+  expect_contacts_on_surface(outcome, cylinder);
+  // Spread is held at the pre-grasp's value.
+  EXPECT_EQ(outcome.dofs[*barrett().dof_index("spread")],
+            barrett().pregrasp(Pregrasp::Cylindrical).dofs[*barrett().dof_index("spread")]);
+}
+
+TEST(ExecuteGrasp, SphereFromTheTopTouchesWithAllThreeFingers) {
+  const Object sphere = ball();
+  const GraspObject model(sphere);
+  const GraspOutcome outcome = execute_grasp(model, barrett(), ball_top_request());
+  ASSERT_TRUE(outcome.rejected.empty()) << outcome.rejected;
+  ASSERT_TRUE(outcome.made_contact);
+  EXPECT_EQ(touching_fingers(outcome, barrett()), (std::set<std::string>{"f1", "f2", "f3"}));
+  EXPECT_LE(deepest_penetration(sphere, barrett(), outcome.palm_pose, outcome.joints),
+            kMaxPenetration);
+  expect_contacts_on_surface(outcome, sphere);
+}
+
+TEST(ExecuteGrasp, NoLinkPenetratesOverManyRandomSideApproaches) {
+  // Seeded random heights and azimuths around the cylinder, and rolls about the approach.
+  const Object cylinder = upright_cylinder();
+  const GraspObject model(cylinder);
+  const HandCollisionModel hand(barrett());
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> azimuth(0, 2 * M_PI), height(0.03, 0.12), roll(0, M_PI);
+  for (int i = 0; i < 20; ++i) {
+    const double a = azimuth(rng), r = roll(rng);
+    const Eigen::Vector3d inward(-std::cos(a), -std::sin(a), 0);
+    const Eigen::Vector3d up(0, 0, 1);
+    const Eigen::Vector3d x = std::cos(r) * up + std::sin(r) * inward.cross(up);
+    GraspRequest request;
+    request.pregrasp = i % 2 ? Pregrasp::Spherical : Pregrasp::Cylindrical;
+    request.start_pose = palm_pose(Eigen::Vector3d(0, 0, height(rng)) - 0.12 * inward, inward, x);
+    request.max_backoffs = 2;
+    const GraspOutcome outcome = execute_grasp(model, hand, request);
+    ASSERT_TRUE(outcome.rejected.empty()) << i << ": " << outcome.rejected;
+    EXPECT_TRUE(outcome.made_contact) << i;
+    EXPECT_LE(deepest_penetration(cylinder, barrett(), outcome.palm_pose, outcome.joints),
+              kMaxPenetration)
+        << i;
+    expect_contacts_on_surface(outcome, cylinder);
+  }
+}
+
+TEST(ExecuteGrasp, StartPoseInCollisionIsRejected) {
+  GraspRequest request = cylinder_side_request();
+  request.start_pose.translation() = Eigen::Vector3d(-0.02, 0, 0.075);  // palm inside
+  const GraspOutcome outcome = execute_grasp(upright_cylinder(), barrett(), request);
+  EXPECT_FALSE(outcome.made_contact);
+  EXPECT_THAT(outcome.rejected, HasSubstr("start pose in collision"));
+  EXPECT_THAT(outcome.rejected, HasSubstr("intersects the object"));
+  EXPECT_EQ(outcome.closings, 0);
+}
+
+TEST(ExecuteGrasp, HandWhollyInsideTheObjectIsRejected) {
+  // No triangle is crossed: the inside test must catch it.
+  Object big = testing::object_of(Box{{0, 0, 0}, {1, 1, 1}});
+  GraspRequest request;
+  request.start_pose = palm_pose({0, 0, 0}, {0, 0, 1}, {1, 0, 0});
+  const GraspOutcome outcome = execute_grasp(big, barrett(), request);
+  EXPECT_THAT(outcome.rejected, HasSubstr("start pose in collision"));
+}
+
+TEST(ExecuteGrasp, ApproachIntoTheTableIsRejected) {
+  // Aimed down beside the ball: the hand misses it and would be driven into the table.
+  GraspRequest request = ball_top_request();
+  request.start_pose.translation() = Eigen::Vector3d(0.2, 0, 0.2);
+  request.table = Table{{0, 0, 1}, 0.0};
+  const GraspOutcome outcome = execute_grasp(ball(), barrett(), request);
+  EXPECT_FALSE(outcome.made_contact);
+  EXPECT_THAT(outcome.rejected, HasSubstr("hand touches the table"));
+}
+
+TEST(ExecuteGrasp, StartBelowTheTableIsRejected) {
+  GraspRequest request = cylinder_side_request();
+  request.table = Table{{0, 0, 1}, -0.1};  // the table plane at z = 0.1 cuts the palm
+  const GraspOutcome outcome = execute_grasp(upright_cylinder(), barrett(), request);
+  EXPECT_THAT(outcome.rejected, HasSubstr("below the table"));
+}
+
+TEST(ExecuteGrasp, TableDoesNotRejectAGraspClearOfIt) {
+  GraspRequest request = cylinder_side_request();
+  request.table = Table{{0, 0, 1}, 0.0};
+  const GraspOutcome outcome = execute_grasp(upright_cylinder(), barrett(), request);
+  EXPECT_TRUE(outcome.rejected.empty()) << outcome.rejected;
+  EXPECT_TRUE(outcome.made_contact);
+}
+
+TEST(ExecuteGrasp, MissingTheObjectMakesNoContact) {
+  GraspRequest request = cylinder_side_request();
+  request.start_pose.translation().z() = 0.5;  // passes above the cylinder
+  const GraspOutcome outcome = execute_grasp(upright_cylinder(), barrett(), request);
+  EXPECT_TRUE(outcome.rejected.empty());
+  EXPECT_FALSE(outcome.made_contact);
+  EXPECT_NEAR(outcome.travel, request.max_travel, 1e-12);
+  EXPECT_TRUE(outcome.contacts.empty());
+}
+
+TEST(ExecuteGrasp, SameCallTwiceGivesIdenticalOutput) {
+  const GraspObject model(upright_cylinder());
+  const GraspRequest request = cylinder_side_request();
+  const GraspOutcome a = execute_grasp(model, barrett(), request);
+  GraspOutcome b;
+  // The second call from another thread: no hidden state between calls or threads.
+  std::thread([&] { b = execute_grasp(model, barrett(), request); }).join();
+  EXPECT_EQ(a.dofs, b.dofs);
+  EXPECT_EQ(a.joints, b.joints);
+  EXPECT_EQ(a.palm_pose.matrix(), b.palm_pose.matrix());
+  ASSERT_EQ(a.contacts.size(), b.contacts.size());
+  for (size_t i = 0; i < a.contacts.size(); ++i) {
+    EXPECT_EQ(a.contacts[i].link, b.contacts[i].link);
+    EXPECT_EQ(a.contacts[i].position, b.contacts[i].position);
+    EXPECT_EQ(a.contacts[i].normal, b.contacts[i].normal);
+  }
+  EXPECT_EQ(a.quality.epsilon, b.quality.epsilon);
+  EXPECT_EQ(a.quality.volume, b.quality.volume);
+  EXPECT_EQ(a.closings, b.closings);
+}
+
+TEST(ExecuteGrasp, BreakawayOnALargeBoxFace) {
+  // A box 200 mm across the fingers' closing plane, deep and tall: the palm lands on its face,
+  // the inner links close onto the face near its edges and latch, the fingertips hang past
+  // the edges and keep closing.
+  const Object box = testing::object_of(Box{{0.15, 0, 0}, {0.3, 0.2, 0.3}});
+  GraspRequest request;
+  request.pregrasp = Pregrasp::Cylindrical;
+  request.start_pose = palm_pose({-0.08, 0, 0}, {1, 0, 0}, {0, 0, 1});
+  request.max_backoffs = 0;
+  const GraspOutcome outcome = execute_grasp(box, barrett(), request);
+  ASSERT_TRUE(outcome.made_contact) << outcome.rejected;
+  const HandModel& hand = barrett();
+  int latched = 0;
+  for (const char* finger : {"f1", "f2", "f3"}) {
+    const HandDof& dof = hand.dofs()[*hand.dof_index(finger)];
+    const int inner = dof.joints[0], outer = dof.joints[1];
+    if (!outcome.final_state.latched(inner)) continue;
+    ++latched;
+    const HandJoint& o = hand.joints()[outer];
+    // Beyond the coupled value: the outer kept closing after the inner stopped.
+    EXPECT_GT(outcome.joints[outer], o.offset + outcome.joints[inner] / 3.0 + 1e-3) << finger;
+    EXPECT_GT(outcome.dofs[*hand.dof_index(finger)], outcome.joints[inner] + 1e-3) << finger;
+  }
+  EXPECT_EQ(latched, 3);
+  EXPECT_LE(deepest_penetration(box, barrett(), outcome.palm_pose, outcome.joints),
+            kMaxPenetration);
+}
+
+TEST(ExecuteGrasp, BackOffWithoutForceClosureClosesAgain) {
+  // On a ball from the top with the cylindrical pre-grasp and mu tiny the grasp has no force
+  // closure: every back-off is tried.
+  GraspRequest request = ball_top_request();
+  request.max_backoffs = 3;
+  request.backoff_step = 4e-3;
+  request.mu = 1e-3;
+  request.pregrasp = Pregrasp::Hook;
+  const GraspOutcome outcome = execute_grasp(ball(), barrett(), request);
+  ASSERT_TRUE(outcome.made_contact);
+  EXPECT_FALSE(outcome.quality.force_closure);
+  EXPECT_EQ(outcome.closings, 4);
+  EXPECT_EQ(outcome.backoffs, 0);  // without force closure the first closing is reported
+  for (const Contact& c : outcome.contacts) EXPECT_EQ(c.mu, 1e-3);
+}
+
+TEST(ExecuteGrasp, BadRequestThrowsNamingTheField) {
+  const GraspObject model(ball());
+  GraspRequest request = ball_top_request();
+  request.contact_band = -1;
+  try {
+    execute_grasp(model, barrett(), request);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("GraspRequest.contact_band"));
+    EXPECT_THAT(e.what(), HasSubstr("-1"));
+  }
+  request = ball_top_request();
+  request.max_backoffs = -2;
+  EXPECT_THROW(
+      try { execute_grasp(model, barrett(), request); } catch (const InputError& e) {
+        EXPECT_THAT(e.what(), HasSubstr("max_backoffs: must be >= 0, got -2"));
+        throw;
+      },
+      InputError);
+  request = ball_top_request();
+  request.pregrasp_dofs = Eigen::VectorXd::Zero(2);
+  EXPECT_THROW(
+      try { execute_grasp(model, barrett(), request); } catch (const InputError& e) {
+        EXPECT_THAT(e.what(), HasSubstr("pregrasp_dofs: must have 4 values"));
+        throw;
+      },
+      InputError);
+}
+
+TEST(ExecuteGrasp, GraspItMugFromTheSide) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  const Scene scene = load_scene(data / "graspit_mug" / "mug_scene.json");
+  ASSERT_EQ(scene.objects.size(), 1u);
+  const Object& mug = scene.objects[0];
+  const GraspObject model(mug);
+  // The mug's axis is y; approach its body along -x from the side opposite the handle.
+  GraspRequest request;
+  request.start_pose = palm_pose({0.003 + 0.05 + 0.08, -0.01, 0}, {-1, 0, 0}, {0, 1, 0});
+  const GraspOutcome outcome = execute_grasp(model, barrett(), request);
+  ASSERT_TRUE(outcome.made_contact) << outcome.rejected;
+  EXPECT_FALSE(outcome.contacts.empty());
+  for (const Contact& c : outcome.contacts) {
+    EXPECT_LT(std::abs(signed_distance(mug, c.position)), 1e-3) << c.link;
+    EXPECT_NEAR(c.mu, 0.3,
+                1e-12 + (c.link == "bh_palm_link" ? 0.1 : 0.0));  // wood / plastic on glass
+  }
+}
+
+}  // namespace
+}  // namespace primgrasp
