@@ -52,8 +52,8 @@ ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
     std::vector<double> bound(n, kInf);
     for (int l = 0; l < n; ++l) {
       if (!hand.has_geometry(l)) continue;
-      bound[l] =
-          std::max(world.object_distance_lower_bound(l), exact[l] - (result.travel - exact_at[l]));
+      bound[l] = world.object_distance_lower_bound(l);
+      if (exact[l] < kInf) bound[l] = std::max(bound[l], exact[l] - (result.travel - exact_at[l]));
       if (table_rate > 0.0) {
         const double t = world.distance_to_table(l);
         if (t < d_table) d_table = t, table_link = l;

@@ -38,8 +38,8 @@ double box_sphere_distance(const LinkShape& s, const Eigen::Isometry3d& T_object
 }
 
 TEST(ContactWorld, LinkDistanceMatchesAnalyticBoxToSphere) {
-  // Tessellated sphere lies within the chord error (0.1 mm) inside the true one: the mesh
-  // distance is the analytic one plus [0, 1e-4].
+  // The tessellated sphere lies within the chord error (0.1 mm) of the true one, on either
+  // side (its rings keep the area): the mesh distance is the analytic one within 1e-4.
   const Sphere sphere{{0.01, -0.02, 0.03}, 0.04};
   const GraspObject model(testing::object_of(sphere));
   const HandCollisionModel hand(barrett());
@@ -56,7 +56,7 @@ TEST(ContactWorld, LinkDistanceMatchesAnalyticBoxToSphere) {
           box_sphere_distance(link.shapes[0], world.link_pose(l) * link.shapes[0].origin, sphere);
       if (analytic <= 1e-3) continue;  // intersecting: distance is 0 by contract
       const double d = world.distance_to_object(static_cast<int>(l)).distance;
-      EXPECT_GE(d, analytic - 1e-6) << i << " " << link.name;
+      EXPECT_GE(d, analytic - 1e-4 - 1e-6) << i << " " << link.name;
       EXPECT_LE(d, analytic + 1e-4 + 1e-6) << i << " " << link.name;
       EXPECT_LE(world.object_distance_lower_bound(static_cast<int>(l)), d + 1e-12);
       ++checked;
@@ -182,7 +182,7 @@ TEST(ApproachToContact, StopsInTheContactBandOnAFace) {
     ApproachRequest request;
     request.contact_band = band;
     const ApproachResult r = approach_to_contact(
-        world, state, testing::palm_pose({0, 0, 0.3}, {0, 0, -1}, {1, 0, 0}), request);
+        world, state, testing::palm_pose({0, 0, 0.2}, {0, 0, -1}, {1, 0, 0}), request);
     ASSERT_TRUE(r.made_contact) << r.rejected;
     EXPECT_GT(r.distance, 0.0);
     EXPECT_LT(r.distance, band);

@@ -9,6 +9,7 @@
 #include <primgrasp/objects/tessellate.hpp>  // before scene.hpp, which misses it
 // clang-format on
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/scene.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
 #include <set>
@@ -60,12 +61,14 @@ std::set<std::string> touching_fingers(const GraspOutcome& outcome, const HandMo
 }
 
 void expect_contacts_on_surface(const GraspOutcome& outcome, const Object& object) {
-  ASSERT_EQ(object.primitives.size(), 1u);
   for (const Contact& c : outcome.contacts) {
-    // Position on the surface within 1 mm, normal the primitive's outward normal there.
+    // Position on the surface within 1 mm.
     EXPECT_LT(std::abs(signed_distance(object, c.position)), 1e-3) << c.link;
-    const Eigen::Vector3d n = outward_normal(object.primitives[0], c.position);
-    EXPECT_GT(c.normal.dot(n), std::cos(2.0 * M_PI / 180.0)) << c.link;
+    // Normal out of the object: 1 mm along it is 1 mm outside, 1 mm against it is not outside
+    // (at an edge, where either adjacent face's normal is right, it is on the other face).
+    const double eps = 1e-3;
+    EXPECT_GT(signed_distance(object, c.position + eps * c.normal), 0.9 * eps) << c.link;
+    EXPECT_LE(signed_distance(object, c.position - eps * c.normal), 1e-9) << c.link;
     EXPECT_NEAR(c.normal.norm(), 1.0, 1e-9);
     EXPECT_GT(c.mu, 0.0);
   }
@@ -278,9 +281,13 @@ TEST(ExecuteGrasp, BadRequestThrowsNamingTheField) {
 
 TEST(ExecuteGrasp, GraspItMugFromTheSide) {
   PRIMGRASP_REQUIRE_DATA(data);
-  const Scene scene = load_scene(data / "graspit_mug" / "mug_scene.json");
-  ASSERT_EQ(scene.objects.size(), 1u);
-  const Object& mug = scene.objects[0];
+  // The mug as its scene file describes it (mesh body, glass, centre of mass at the origin).
+  Object mug;
+  mug.name = "graspit_mug";
+  mug.mesh = MeshBody{"graspit_mug.ply", Eigen::Isometry3d::Identity(), 1.0,
+                      load_mesh(data / "graspit_mug" / "graspit_mug.ply")};
+  mug.material = Material::Glass;
+  mug.center_of_mass = Eigen::Vector3d::Zero();
   const GraspObject model(mug);
   // The mug's axis is y; approach its body along -x from the side opposite the handle.
   GraspRequest request;
