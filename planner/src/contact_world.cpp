@@ -225,18 +225,31 @@ LinkObjectDistance ContactWorld::distance_to_object(int link) const {
   LinkObjectDistance best;
   const LinkCollision& lc = hand_->impl().links[link];
   static const fcl::DistanceRequestd request = distance_request();
-  const auto& bvh = object_->impl().bvh;
+  const GraspObject::Impl& body = object_->impl();
   const fcl::Transform3d identity = fcl::Transform3d::Identity();
   for (const ShapeGeometry& g : lc.shapes) {
-    fcl::DistanceResultd result;
     const fcl::Transform3d T = T_object_link_[link] * g.origin;
-    fcl::distance(&bvh, identity, g.fcl.get(), T, request, result);
-    const double d = std::max(0.0, result.min_distance);
-    if (d < best.distance) {
-      best.distance = d;
-      best.p_object = result.nearest_points[0];
-      best.p_link = result.nearest_points[1];
-      best.triangle = static_cast<int>(result.b1);
+    auto consider = [&](const fcl::DistanceResultd& result, int triangle, int primitive) {
+      const double d = std::max(0.0, result.min_distance);
+      if (d < best.distance) {
+        best.distance = d;
+        best.p_object = result.nearest_points[0];
+        best.p_link = result.nearest_points[1];
+        best.triangle = triangle;
+        best.primitive = primitive;
+      }
+    };
+    if (body.pieces.empty()) {
+      fcl::DistanceResultd result;
+      fcl::distance(body.bvh.get(), identity, g.fcl.get(), T, request, result);
+      consider(result, static_cast<int>(result.b1), -1);
+      continue;
+    }
+    for (size_t k = 0; k < body.pieces.size(); ++k) {
+      const GraspObject::Impl::Piece& piece = body.pieces[k];
+      fcl::DistanceResultd result;
+      fcl::distance(piece.geometry.get(), piece.pose, g.fcl.get(), T, request, result);
+      consider(result, -1, static_cast<int>(k));
     }
   }
   return best;
@@ -261,15 +274,21 @@ double ContactWorld::distance_to_table(int link) const {
 bool ContactWorld::collides_with_object(int link) const {
   const LinkCollision& lc = hand_->impl().links[link];
   if (lc.shapes.empty() || object_distance_lower_bound(link) > 0.0) return false;
-  const auto& bvh = object_->impl().bvh;
+  const GraspObject::Impl& body = object_->impl();
   const fcl::Transform3d identity = fcl::Transform3d::Identity();
+  fcl::CollisionRequestd request;
+  request.gjk_solver_type = fcl::GST_INDEP;
   for (const ShapeGeometry& g : lc.shapes) {
     const fcl::Transform3d T = T_object_link_[link] * g.origin;
-    fcl::CollisionRequestd request;
-    request.gjk_solver_type = fcl::GST_INDEP;
     fcl::CollisionResultd result;
-    if (fcl::collide(&bvh, identity, g.fcl.get(), T, request, result) > 0) return true;
-    // A shape wholly inside the body crosses no triangle: test its centre.
+    if (body.pieces.empty()) {
+      if (fcl::collide(body.bvh.get(), identity, g.fcl.get(), T, request, result) > 0) return true;
+    } else {
+      for (const GraspObject::Impl::Piece& piece : body.pieces)
+        if (fcl::collide(piece.geometry.get(), piece.pose, g.fcl.get(), T, request, result) > 0)
+          return true;
+    }
+    // A shape wholly inside a mesh crosses no triangle: test its centre.
     const Eigen::Vector3d centre =
         g.mesh ? Eigen::Vector3d(T * lc.sphere_center) : Eigen::Vector3d(T.translation());
     if (signed_distance(object_->object(), centre) < 0.0) return true;
@@ -281,7 +300,7 @@ Contact ContactWorld::contact(int link, const LinkObjectDistance& d,
                               const std::optional<double>& mu_override) const {
   Contact c;
   c.link = hand_->hand().links()[link].name;
-  object_->surface_point_and_normal(d.p_object, d.triangle, c.position, c.normal);
+  object_->surface_point_and_normal(d.p_object, d.triangle, d.primitive, c.position, c.normal);
   c.mu = mu_override
              ? *mu_override
              : friction_coefficient(hand_->impl().links[link].material, object_->object().material);

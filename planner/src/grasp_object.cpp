@@ -1,3 +1,8 @@
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cone.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+
 #include <cmath>
 #include <limits>
 #include <primgrasp/objects/error.hpp>
@@ -8,6 +13,64 @@
 #include "grasp_object_impl.hpp"
 
 namespace primgrasp {
+
+namespace {
+
+std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> make_bvh(const TriangleMesh& mesh) {
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+  bvh->addSubModel(vertices, triangles);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  return bvh;
+}
+
+/// A frame whose z is `axis` (unit), at `origin`.
+Eigen::Isometry3d frame_along(const Eigen::Vector3d& axis, const Eigen::Vector3d& origin) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+  T.translation() = origin;
+  return T;
+}
+
+/// The FCL shape of a primitive (geometry frame in the object frame); a frustum, which FCL has
+/// no shape for, as its tessellation.
+GraspObject::Impl::Piece piece_of(const Primitive& primitive, const TessellationRequest& tess) {
+  GraspObject::Impl::Piece piece;
+  if (const auto* s = std::get_if<Sphere>(&primitive)) {
+    piece.geometry = std::make_shared<fcl::Sphered>(s->radius);
+    piece.pose.translation() = s->center;
+  } else if (const auto* c = std::get_if<Cylinder>(&primitive)) {
+    piece.geometry = std::make_shared<fcl::Cylinderd>(c->radius, c->height);
+    piece.pose = frame_along(c->axis, c->center);
+  } else if (const auto* b = std::get_if<Box>(&primitive)) {
+    piece.geometry = std::make_shared<fcl::Boxd>(b->size);
+    piece.pose.linear() = b->orientation.normalized().toRotationMatrix();
+    piece.pose.translation() = b->center;
+  } else if (const auto* p = std::get_if<PlanePatch>(&primitive)) {
+    // The slab behind the face (kPlanePatchThickness), as tessellate() makes it.
+    piece.geometry = std::make_shared<fcl::Boxd>(p->width, p->height, kPlanePatchThickness);
+    piece.pose.linear().col(0) = p->x_axis;
+    piece.pose.linear().col(1) = p->normal.cross(p->x_axis);
+    piece.pose.linear().col(2) = p->normal;
+    piece.pose.translation() = p->center - 0.5 * kPlanePatchThickness * p->normal;
+  } else if (const auto* k = std::get_if<Cone>(&primitive); k && k->offset == 0.0) {
+    // FCL's cone: apex at +lz/2 on its z, base at -lz/2; ours points from the apex inwards.
+    piece.geometry = std::make_shared<fcl::Coned>(std::tan(k->half_angle) * k->height, k->height);
+    piece.pose = frame_along(-k->axis, k->apex + 0.5 * k->height * k->axis);
+  } else {
+    piece.geometry = make_bvh(tessellate(primitive, tess));
+  }
+  piece.bounds = primgrasp::bounds(tessellate(primitive, tess));
+  return piece;
+}
+
+}  // namespace
 
 GraspObject::GraspObject(const Object& object, const GraspObjectRequest& request) {
   if (object.primitives.empty() && !object.mesh)
@@ -22,14 +85,17 @@ GraspObject::GraspObject(const Object& object, const GraspObjectRequest& request
   impl->mass = primgrasp::mass_properties(object);
   impl->bounds = primgrasp::bounds(impl->mesh);
 
-  std::vector<fcl::Vector3d> vertices(impl->mesh.vertices.begin(), impl->mesh.vertices.end());
-  std::vector<fcl::Triangle> triangles;
-  triangles.reserve(impl->mesh.triangles.size());
-  for (const Eigen::Vector3i& t : impl->mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
-  impl->bvh.beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-  impl->bvh.addSubModel(vertices, triangles);
-  impl->bvh.endModel();
-  impl->bvh.computeLocalAABB();
+  impl->bvh = make_bvh(impl->mesh);
+  if (impl->from_primitives && request.exact_primitives) {
+    impl->bounds.setEmpty();
+    for (const Primitive& primitive : object.primitives) {
+      impl->pieces.push_back(piece_of(primitive, request.tessellation));
+      impl->bounds.extend(impl->pieces.back().bounds);
+    }
+    // The tessellation may lie a chord error inside the true surface: pad the bounds.
+    impl->bounds.extend(impl->bounds.min() - Eigen::Vector3d::Constant(1e-3));
+    impl->bounds.extend(impl->bounds.max() + Eigen::Vector3d::Constant(1e-3));
+  }
   impl_ = std::move(impl);
 }
 
@@ -38,11 +104,18 @@ const TriangleMesh& GraspObject::mesh() const { return impl_->mesh; }
 const MassProperties& GraspObject::mass_properties() const { return impl_->mass; }
 const Eigen::AlignedBox3d& GraspObject::bounds() const { return impl_->bounds; }
 bool GraspObject::from_primitives() const { return impl_->from_primitives; }
+bool GraspObject::exact_primitives() const { return !impl_->pieces.empty(); }
 
 void GraspObject::surface_point_and_normal(const Eigen::Vector3d& p_mesh, int triangle,
-                                           Eigen::Vector3d& p_surface,
+                                           int primitive, Eigen::Vector3d& p_surface,
                                            Eigen::Vector3d& n_surface) const {
   const Impl& m = *impl_;
+  if (m.from_primitives && primitive >= 0 &&
+      primitive < static_cast<int>(m.object.primitives.size())) {
+    p_surface = closest_surface_point(m.object.primitives[primitive], p_mesh);
+    n_surface = outward_normal(m.object.primitives[primitive], p_mesh);
+    return;
+  }
   if (m.from_primitives) {
     // The primitive whose surface passes nearest to the mesh point: its analytic surface point
     // and normal are exact where the tessellation is only within the chord error.

@@ -54,7 +54,8 @@ struct LinkObjectDistance {
   double distance = std::numeric_limits<double>::infinity();
   Eigen::Vector3d p_object = Eigen::Vector3d::Zero();  ///< on the object mesh, object frame
   Eigen::Vector3d p_link = Eigen::Vector3d::Zero();    ///< on the link, object frame
-  int triangle = -1;                                   ///< object mesh triangle of p_object
+  int triangle = -1;   ///< object mesh triangle of p_object (mesh bodies)
+  int primitive = -1;  ///< object primitive of p_object (exact primitive bodies)
 };
 
 class ContactWorld {

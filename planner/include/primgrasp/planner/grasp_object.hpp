@@ -20,6 +20,10 @@ struct GraspObjectRequest {
   /// tessellate(): the simulator stops links 0.1..0.2 mm off the mesh, and the mesh lies up to
   /// max_chord_error inside a convex primitive, so 0.1 mm keeps links outside the true surface.
   TessellationRequest tessellation{1e-4, 16};
+  /// Objects without a mesh collide as FCL primitive shapes (sphere, cylinder, box, full cone,
+  /// a plane patch's slab; a cone frustum as its own tessellation): exact and several times
+  /// faster than the tessellated hierarchy. false: every body collides as the OBBRSS mesh.
+  bool exact_primitives = true;
 };
 
 /// An object prepared for grasp simulation, in the object frame.
@@ -40,10 +44,14 @@ class GraspObject {
   /// primitives themselves (exact), not from the tessellation.
   bool from_primitives() const;
 
-  /// The surface point nearest to `p_object` and its unit normal out of the object, given the
-  /// mesh point `p_mesh` and mesh triangle FCL reported (the triangle's normal for a mesh body;
-  /// the nearest primitive's own surface and normal for a primitive body).
-  void surface_point_and_normal(const Eigen::Vector3d& p_mesh, int triangle,
+  /// True when the body collides as FCL primitive shapes (see GraspObjectRequest).
+  bool exact_primitives() const;
+
+  /// The surface point and its unit normal out of the object for a nearest point `p_body`
+  /// FCL reported on the body: on mesh triangle `triangle` (mesh bodies: the triangle's
+  /// normal), or on primitive `primitive` (-1: the primitive whose surface passes nearest);
+  /// for a primitive body the primitive's own surface point and normal, which are exact.
+  void surface_point_and_normal(const Eigen::Vector3d& p_body, int triangle, int primitive,
                                 Eigen::Vector3d& p_surface, Eigen::Vector3d& n_surface) const;
 
   /// Implementation (FCL types); defined in the planner's sources only.

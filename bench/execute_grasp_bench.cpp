@@ -1,0 +1,188 @@
+// Grasp execution in the contact simulator (approach + close + quality, with back-offs) of the
+// Barrett hand on a cylinder, a sphere, a box and GraspIt!'s mug, single thread, and its parts
+// alone. GraspIt! spends 17.3 ms per closing (autoGrasp) on this kind of machine; the target is
+// 5,000 executions per second per core.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+// clang-format off
+#include <primgrasp/objects/tessellate.hpp>  // before object.hpp, which misses it
+// clang-format on
+#include <primgrasp/objects/mesh_io.hpp>
+#include <primgrasp/planner/approach_to_contact.hpp>
+#include <primgrasp/planner/close_fingers.hpp>
+#include <primgrasp/planner/execute_grasp.hpp>
+
+namespace {
+
+using namespace primgrasp;
+
+Eigen::Isometry3d palm_pose(const Eigen::Vector3d& position, const Eigen::Vector3d& approach,
+                            const Eigen::Vector3d& palm_x) {
+  const Eigen::Vector3d z = approach.normalized();
+  const Eigen::Vector3d x = (palm_x - palm_x.dot(z) * z).normalized();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = x;
+  T.linear().col(1) = z.cross(x);
+  T.linear().col(2) = z;
+  T.translation() = position;
+  return T;
+}
+
+Object object_of(const Primitive& primitive) {
+  Object o;
+  o.name = type_name(primitive);
+  o.primitives.push_back(primitive);
+  return o;
+}
+
+/// An object, its prebuilt model and a grasp request 80 mm off its surface.
+struct Case {
+  std::unique_ptr<GraspObject> object;
+  GraspRequest request;
+};
+
+const HandModel& hand() {
+  static const HandModel barrett = HandModel::barrett();
+  return barrett;
+}
+
+const HandCollisionModel& hand_collision() {
+  static const HandCollisionModel model(hand());
+  return model;
+}
+
+/// 0 cylinder r 35 h 150 from the side; 1 sphere r 40 from the top; 2 box 60 x 80 x 100 on its
+/// 80 x 100 face; 3 GraspIt!'s mug from the side opposite its handle (needs PRIMGRASP_DATA).
+const Case* grasp_case(int which) {
+  static std::unique_ptr<Case> cases[4];
+  if (cases[which]) return cases[which].get();
+  auto c = std::make_unique<Case>();
+  switch (which) {
+    case 0:
+      c->object =
+          std::make_unique<GraspObject>(object_of(Cylinder{{0, 0, 0.075}, {0, 0, 1}, 0.035, 0.15}));
+      c->request.pregrasp = Pregrasp::Cylindrical;
+      c->request.start_pose = palm_pose({-0.115, 0, 0.075}, {1, 0, 0}, {0, 0, 1});
+      break;
+    case 1:
+      c->object = std::make_unique<GraspObject>(object_of(Sphere{{0, 0, 0.04}, 0.04}));
+      c->request.pregrasp = Pregrasp::Spherical;
+      c->request.start_pose = palm_pose({0, 0, 0.16}, {0, 0, -1}, {1, 0, 0});
+      break;
+    case 2:
+      c->object = std::make_unique<GraspObject>(object_of(Box{{0, 0, 0.05}, {0.06, 0.08, 0.1}}));
+      c->request.pregrasp = Pregrasp::Cylindrical;
+      c->request.start_pose = palm_pose({-0.03 - 0.08, 0, 0.05}, {1, 0, 0}, {0, 0, 1});
+      break;
+    case 3: {
+      const char* data = std::getenv("PRIMGRASP_DATA");
+      if (data == nullptr || *data == '\0') return nullptr;
+      Object mug;
+      mug.name = "graspit_mug";
+      const std::filesystem::path file =
+          std::filesystem::path(data) / "graspit_mug" / "graspit_mug.ply";
+      mug.mesh = MeshBody{file, Eigen::Isometry3d::Identity(), 1.0, load_mesh(file)};
+      mug.material = Material::Glass;
+      mug.center_of_mass = Eigen::Vector3d::Zero();
+      c->object = std::make_unique<GraspObject>(mug);
+      c->request.pregrasp = Pregrasp::Cylindrical;
+      c->request.start_pose = palm_pose({0.053 + 0.08, -0.01, 0}, {-1, 0, 0}, {0, 1, 0});
+      break;
+    }
+  }
+  cases[which] = std::move(c);
+  return cases[which].get();
+}
+
+const char* kNames[] = {"cylinder", "sphere", "box", "graspit_mug"};
+
+void BM_ExecuteGrasp(benchmark::State& state) {
+  const Case* c = grasp_case(static_cast<int>(state.range(0)));
+  if (c == nullptr) {
+    state.SkipWithError("PRIMGRASP_DATA is not set: the mug is skipped");
+    return;
+  }
+  state.SetLabel(kNames[state.range(0)]);
+  int closings = 0;
+  bool force_closure = false;
+  for (auto _ : state) {
+    const GraspOutcome outcome = execute_grasp(*c->object, hand_collision(), c->request);
+    closings = outcome.closings;
+    force_closure = outcome.quality.force_closure;
+    benchmark::DoNotOptimize(outcome.quality.epsilon);
+  }
+  state.counters["closings"] = closings;
+  state.counters["force_closure"] = force_closure;
+  state.counters["executions_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ExecuteGrasp)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
+void BM_Approach(benchmark::State& state) {
+  const Case* c = grasp_case(static_cast<int>(state.range(0)));
+  if (c == nullptr) return state.SkipWithError("PRIMGRASP_DATA is not set");
+  state.SetLabel(kNames[state.range(0)]);
+  const HandState open = hand().state_at(hand().pregrasp(c->request.pregrasp).dofs);
+  ContactWorld world(*c->object, hand_collision(), c->request.table);
+  for (auto _ : state) {
+    const ApproachResult r = approach_to_contact(world, open, c->request.start_pose);
+    benchmark::DoNotOptimize(r.travel);
+  }
+}
+BENCHMARK(BM_Approach)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
+void BM_CloseFingers(benchmark::State& state) {
+  const Case* c = grasp_case(static_cast<int>(state.range(0)));
+  if (c == nullptr) return state.SkipWithError("PRIMGRASP_DATA is not set");
+  state.SetLabel(kNames[state.range(0)]);
+  const HandState open = hand().state_at(hand().pregrasp(c->request.pregrasp).dofs);
+  ContactWorld world(*c->object, hand_collision(), c->request.table);
+  const ApproachResult r = approach_to_contact(world, open, c->request.start_pose);
+  int steps = 0;
+  for (auto _ : state) {
+    world.set_configuration(r.palm_pose, open);
+    const CloseResult closed = close_fingers(world, open);
+    steps = closed.steps;
+    benchmark::DoNotOptimize(closed.contacts.data());
+  }
+  state.counters["steps"] = steps;
+}
+BENCHMARK(BM_CloseFingers)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
+void BM_Quality(benchmark::State& state) {
+  const Case* c = grasp_case(static_cast<int>(state.range(0)));
+  if (c == nullptr) return state.SkipWithError("PRIMGRASP_DATA is not set");
+  state.SetLabel(kNames[state.range(0)]);
+  GraspRequest once = c->request;
+  once.max_backoffs = 0;
+  const GraspOutcome outcome = execute_grasp(*c->object, hand_collision(), once);
+  WrenchSpaceRequest request;
+  request.center_of_mass = c->object->mass_properties().center_of_mass;
+  request.max_radius = c->object->mass_properties().max_radius;
+  for (auto _ : state) benchmark::DoNotOptimize(grasp_quality(outcome.contacts, request).epsilon);
+  state.counters["contacts"] = static_cast<double>(outcome.contacts.size());
+}
+BENCHMARK(BM_Quality)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
+/// Link geometry as FCL primitives (default) against BVH meshes of the link meshes.
+void BM_CloseFingersLinkGeometry(benchmark::State& state) {
+  const Case* c = grasp_case(0);
+  const HandCollisionModel model(hand(),
+                                 state.range(0) ? LinkGeometry::Meshes : LinkGeometry::Primitives);
+  state.SetLabel(state.range(0) ? "meshes" : "primitives");
+  const HandState open = hand().state_at(hand().pregrasp(c->request.pregrasp).dofs);
+  ContactWorld world(*c->object, model, c->request.table);
+  const ApproachResult r = approach_to_contact(world, open, c->request.start_pose);
+  for (auto _ : state) {
+    world.set_configuration(r.palm_pose, open);
+    benchmark::DoNotOptimize(close_fingers(world, open).steps);
+  }
+}
+BENCHMARK(BM_CloseFingersLinkGeometry)->DenseRange(0, 1)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
