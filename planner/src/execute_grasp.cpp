@@ -97,6 +97,9 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
       pose.translation() -= back * z;
       world.set_configuration(pose, open_state);
       const CloseResult closed = close_fingers(world, open_state, close_request);
+      // After the first closing only a force-closure grasp can be reported: skip the hull of
+      // the others (the origin outside it is found without qhull).
+      quality_request.skip_hull_without_force_closure = backoff > 0;
       const GraspQuality quality = grasp_quality(closed.contacts, quality_request);
       ++outcome.closings;
       if (backoff == 0 || quality.force_closure) {
