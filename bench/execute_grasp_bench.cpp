@@ -121,6 +121,20 @@ void BM_ExecuteGrasp(benchmark::State& state) {
 }
 BENCHMARK(BM_ExecuteGrasp)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 
+/// The same with epsilon alone (no hull volume): the planner's ranking needs epsilon first.
+void BM_ExecuteGraspEpsilonOnly(benchmark::State& state) {
+  const Case* c = grasp_case(static_cast<int>(state.range(0)));
+  if (c == nullptr) return state.SkipWithError("PRIMGRASP_DATA is not set");
+  state.SetLabel(kNames[state.range(0)]);
+  GraspRequest request = c->request;
+  request.compute_volume = false;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(execute_grasp(*c->object, hand_collision(), request).quality.epsilon);
+  state.counters["executions_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ExecuteGraspEpsilonOnly)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
 void BM_Approach(benchmark::State& state) {
   const Case* c = grasp_case(static_cast<int>(state.range(0)));
   if (c == nullptr) return state.SkipWithError("PRIMGRASP_DATA is not set");
@@ -162,10 +176,13 @@ void BM_Quality(benchmark::State& state) {
   WrenchSpaceRequest request;
   request.center_of_mass = c->object->mass_properties().center_of_mass;
   request.max_radius = c->object->mass_properties().max_radius;
+  request.compute_volume = state.range(1) != 0;
   for (auto _ : state) benchmark::DoNotOptimize(grasp_quality(outcome.contacts, request).epsilon);
   state.counters["contacts"] = static_cast<double>(outcome.contacts.size());
 }
-BENCHMARK(BM_Quality)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Quality)
+    ->ArgsProduct({{0, 1, 2, 3}, {1, 0}})  // second argument: with the hull volume
+    ->Unit(benchmark::kMicrosecond);
 
 /// Link geometry as FCL primitives (default) against BVH meshes of the link meshes.
 void BM_CloseFingersLinkGeometry(benchmark::State& state) {

@@ -85,6 +85,7 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
     close_request.mu = request.mu;
     WrenchSpaceRequest quality_request;
     quality_request.cone_edges = request.cone_edges;
+    quality_request.compute_volume = request.compute_volume;
     quality_request.center_of_mass = object.mass_properties().center_of_mass;
     quality_request.max_radius = object.mass_properties().max_radius;
     const Eigen::Vector3d z = approach.palm_pose.linear().col(2);

@@ -37,6 +37,9 @@ struct GraspRequest {
   std::optional<double> mu;    ///< friction of every contact, > 0; nullopt: material table
   std::optional<Table> table;  ///< the table plane in the object frame; nullopt: none
   int cone_edges = 8;          ///< edges of each linearised friction cone, >= 3
+  /// Also the hull volume (qhull); false: epsilon alone by the faster expanding polytope,
+  /// volume 0 (WrenchSpaceRequest::compute_volume).
+  bool compute_volume = true;
 };
 
 struct GraspOutcome {
