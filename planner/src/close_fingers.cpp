@@ -48,12 +48,6 @@ std::vector<MovedLink> moved_links(const HandCollisionModel& collision, int dof)
   return moved;
 }
 
-/// Nearest obstacle of a link: the object (exact) or the table.
-struct Obstacle {
-  double distance = kInf;
-  bool table = false;
-};
-
 }  // namespace
 
 void collect_contacts(const ContactWorld& world, const CloseRequest& request,
@@ -93,74 +87,95 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start,
   const double band = request.contact_band;
   const double half_band = 0.5 * band;
 
-  auto obstacle = [&](int link) {
-    Obstacle o;
-    const double t = world.distance_to_table(link);
-    if (world.object_distance_lower_bound(link) < t) {
-      o.distance = world.distance_to_object(link).distance;
-    } else {
-      o.distance = world.object_distance_lower_bound(link);
-    }
-    if (t <= o.distance) o.distance = t, o.table = true;
-    return o;
-  };
-
   for (int f = 0; f < static_cast<int>(dofs.size()); ++f) {
     if (!dofs[f].closes) continue;
     const std::vector<MovedLink> moved = moved_links(collision, f);
-    std::vector<Obstacle> obstacles(moved.size());
+    const size_t n = moved.size();
+    // Per moved link: the last exact object distance and how far the link may have moved
+    // since (sum of the motion bounds of the steps taken): exact - moved is a lower bound that
+    // saves FCL queries for links that do not limit the step.
+    std::vector<double> exact(n, kInf), moved_since(n, 0.0), obstacle(n, kInf), rate(n, 0.0);
+    std::vector<char> is_exact(n, 0), moving(n, 0), on_table(n, 0);
+    auto make_exact = [&](size_t i) {
+      exact[i] = world.distance_to_object(moved[i].link).distance;
+      moved_since[i] = 0.0;
+      is_exact[i] = 1;
+      const double t = world.distance_to_table(moved[i].link);
+      obstacle[i] = std::min(exact[i], t);
+      on_table[i] = t <= exact[i];
+    };
     for (int step = 0; step < request.max_steps_per_dof; ++step) {
-      // Distances of the links that still move; block and latch.
-      bool stopped = false;
-      double max_step = dofs[f].upper - result.state.dofs()[f];
-      bool any_moving = false;
-      for (size_t i = 0; i < moved.size() && !stopped; ++i) {
-        const MovedLink& m = moved[i];
-        bool moving = false;
-        for (const ChainJoint& c : m.chain) moving |= !result.state.latched(c.joint);
-        if (!moving) continue;
-        obstacles[i] = obstacle(m.link);
-        if (obstacles[i].distance < band) {
-          result.touched_table |= obstacles[i].table;
-          // Blocked: breakaway joints latch (the link stays, the rest of the finger closes
-          // on); any other joint moving the link stops the finger.
-          bool all_breakaway = true;
-          for (const ChainJoint& c : m.chain)
-            if (!result.state.latched(c.joint) && !joints[c.joint].breakaway) all_breakaway = false;
-          if (!all_breakaway) {
-            stopped = true;
-            break;
-          }
-          for (const ChainJoint& c : m.chain)
-            if (!result.state.latched(c.joint)) result.state.latch(hand, c.joint);
-          continue;
-        }
-        double rate = 0.0;  // m per unit DOF
-        for (const ChainJoint& c : m.chain)
+      // Lower bounds of every moving link's obstacle distance.
+      for (size_t i = 0; i < n; ++i) {
+        moving[i] = 0;
+        for (const ChainJoint& c : moved[i].chain) moving[i] |= !result.state.latched(c.joint);
+        if (!moving[i]) continue;
+        rate[i] = 0.0;  // m per unit DOF
+        for (const ChainJoint& c : moved[i].chain)
           if (!result.state.latched(c.joint))
-            rate += std::abs(joints[c.joint].multiplier) * c.lever;
-        if (rate <= 0.0) continue;
-        any_moving = true;
-        max_step = std::min(max_step, (obstacles[i].distance - half_band) / rate);
+            rate[i] += std::abs(joints[c.joint].multiplier) * c.lever;
+        if (moved_since[i] == 0.0 && exact[i] < kInf) continue;  // still exact
+        is_exact[i] = 0;
+        double lower = world.object_distance_lower_bound(moved[i].link);
+        if (exact[i] < kInf) lower = std::max(lower, exact[i] - moved_since[i]);
+        const double t = world.distance_to_table(moved[i].link);
+        obstacle[i] = std::min(lower, t);
+        on_table[i] = t <= lower;
       }
-      if (stopped || !any_moving || max_step <= 0.0) break;
+      // Exact distances where a link may be blocked or limits the step, until the limiting
+      // link's value is exact.
+      double max_step = kInf;
+      for (;;) {
+        for (size_t i = 0; i < n; ++i)
+          if (moving[i] && !is_exact[i] && obstacle[i] < band) make_exact(i);
+        max_step = dofs[f].upper - result.state.dofs()[f];
+        int limiting = -1;
+        for (size_t i = 0; i < n; ++i) {
+          if (!moving[i] || rate[i] <= 0.0 || obstacle[i] < band) continue;
+          const double s = (obstacle[i] - half_band) / rate[i];
+          if (s < max_step) max_step = s, limiting = static_cast<int>(i);
+        }
+        if (limiting < 0 || is_exact[limiting] || on_table[limiting]) break;
+        make_exact(static_cast<size_t>(limiting));
+      }
+      // Blocked links: breakaway joints latch (the link stays, the rest of the finger closes
+      // on); any other joint moving the link stops the finger.
+      bool stopped = false, latched_now = false;
+      for (size_t i = 0; i < n && !stopped; ++i) {
+        if (!moving[i] || obstacle[i] >= band) continue;
+        result.touched_table |= on_table[i] != 0;
+        bool all_breakaway = true;
+        for (const ChainJoint& c : moved[i].chain)
+          if (!result.state.latched(c.joint) && !joints[c.joint].breakaway) all_breakaway = false;
+        if (!all_breakaway) {
+          stopped = true;
+          break;
+        }
+        for (const ChainJoint& c : moved[i].chain)
+          if (!result.state.latched(c.joint)) result.state.latch(hand, c.joint);
+        latched_now = true;
+      }
+      if (stopped) break;
+      if (latched_now) continue;  // the rates changed: size the step again (nothing moved)
+      bool any_moving = false;
+      for (size_t i = 0; i < n; ++i) any_moving |= moving[i] && rate[i] > 0.0;
+      if (!any_moving || max_step <= 0.0) break;
 
       // Take the step; check the joints' actual motion against the bound (limits and latches
       // only make it smaller, but the hand's own coupling has the last word).
       const Eigen::VectorXd before = result.state.joints();
       HandState next = result.state;
+      std::vector<double> motion(n, 0.0);
       double delta = max_step;
       for (int tries = 0; tries < 30; ++tries) {
         next = result.state;
         next.set_dof(hand, f, result.state.dofs()[f] + delta);
         bool ok = true;
-        for (size_t i = 0; i < moved.size() && ok; ++i) {
-          double motion = 0.0;
+        for (size_t i = 0; i < n; ++i) {
+          motion[i] = 0.0;
           for (const ChainJoint& c : moved[i].chain)
-            motion += std::abs(next.joints()[c.joint] - before[c.joint]) * c.lever;
-          bool moving = false;
-          for (const ChainJoint& c : moved[i].chain) moving |= !result.state.latched(c.joint);
-          if (moving && motion > obstacles[i].distance - half_band + 1e-12) ok = false;
+            motion[i] += std::abs(next.joints()[c.joint] - before[c.joint]) * c.lever;
+          if (moving[i] && motion[i] > obstacle[i] - half_band + 1e-12) ok = false;
         }
         if (ok) break;
         delta *= 0.5;
@@ -168,6 +183,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start,
       const bool joints_moved = (next.joints() - before).cwiseAbs().maxCoeff() > 0.0;
       result.state = next;
       ++result.steps;
+      for (size_t i = 0; i < n; ++i) moved_since[i] += motion[i];
       world.set_configuration(T_object_palm, result.state);
       if (!joints_moved) break;  // every joint of the finger at a limit
     }
