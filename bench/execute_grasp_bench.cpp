@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <string>
 // clang-format off
 #include <primgrasp/objects/tessellate.hpp>  // before object.hpp, which misses it
 // clang-format on
@@ -184,12 +185,15 @@ BENCHMARK(BM_Quality)
     ->ArgsProduct({{0, 1, 2, 3}, {1, 0}})  // second argument: with the hull volume
     ->Unit(benchmark::kMicrosecond);
 
-/// Link geometry as FCL primitives (default) against BVH meshes of the link meshes.
+/// Link geometry as FCL primitives (default) against BVH meshes of the link meshes, on the
+/// cylinder (exact FCL shape) and the mug (mesh hierarchy).
 void BM_CloseFingersLinkGeometry(benchmark::State& state) {
-  const Case* c = grasp_case(0);
+  const Case* c = grasp_case(static_cast<int>(state.range(0)));
+  if (c == nullptr) return state.SkipWithError("PRIMGRASP_DATA is not set");
   const HandCollisionModel model(hand(),
-                                 state.range(0) ? LinkGeometry::Meshes : LinkGeometry::Primitives);
-  state.SetLabel(state.range(0) ? "meshes" : "primitives");
+                                 state.range(1) ? LinkGeometry::Meshes : LinkGeometry::Primitives);
+  state.SetLabel(std::string(kNames[state.range(0)]) +
+                 (state.range(1) ? " meshes" : " primitives"));
   const HandState open = hand().state_at(hand().pregrasp(c->request.pregrasp).dofs);
   ContactWorld world(*c->object, model, c->request.table);
   const ApproachResult r = approach_to_contact(world, open, c->request.start_pose);
@@ -198,7 +202,9 @@ void BM_CloseFingersLinkGeometry(benchmark::State& state) {
     benchmark::DoNotOptimize(close_fingers(world, open).steps);
   }
 }
-BENCHMARK(BM_CloseFingersLinkGeometry)->DenseRange(0, 1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CloseFingersLinkGeometry)
+    ->ArgsProduct({{0, 3}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
