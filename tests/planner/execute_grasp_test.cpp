@@ -175,6 +175,27 @@ TEST(ExecuteGrasp, TableDoesNotRejectAGraspClearOfIt) {
   EXPECT_TRUE(outcome.made_contact);
 }
 
+TEST(ExecuteGrasp, TableBlocksClosingFingers) {
+  // A low box taken from the top: the fingertips close down past its sides onto the table,
+  // which stops them; no link goes below the table.
+  const Object box = testing::object_of(Box{{0, 0, 0.015}, {0.05, 0.05, 0.03}});
+  GraspRequest request;
+  request.pregrasp = Pregrasp::Cylindrical;
+  request.start_pose = palm_pose({0, 0, 0.03 + 0.08}, {0, 0, -1}, {1, 0, 0});
+  request.table = Table{{0, 0, 1}, 0.0};
+  request.max_backoffs = 0;
+  const GraspOutcome outcome = execute_grasp(box, barrett(), request);
+  ASSERT_TRUE(outcome.made_contact) << outcome.rejected;
+  EXPECT_TRUE(outcome.touched_table);
+  const std::vector<Eigen::Isometry3d> T_palm_link = barrett().link_poses(outcome.joints);
+  for (size_t l = 0; l < barrett().links().size(); ++l)
+    for (const LinkShape& s : barrett().links()[l].shapes)
+      for (const Eigen::Vector3d& p : testing::shape_surface_points(s, 1e-3))
+        EXPECT_GT((outcome.palm_pose * T_palm_link[l] * p).z(), 0.0) << barrett().links()[l].name;
+  EXPECT_LE(deepest_penetration(box, barrett(), outcome.palm_pose, outcome.joints),
+            kMaxPenetration);
+}
+
 TEST(ExecuteGrasp, MissingTheObjectMakesNoContact) {
   GraspRequest request = cylinder_side_request();
   request.start_pose.translation().z() = 0.5;  // passes above the cylinder
