@@ -5,6 +5,7 @@
 #include <primgrasp/objects/mass_properties.hpp>
 #include <primgrasp/objects/material.hpp>
 #include <primgrasp/objects/primitives.hpp>
+#include <primgrasp/objects/tessellate.hpp>
 #include <primgrasp/objects/triangle_mesh.hpp>
 #include <string>
 #include <vector>
