@@ -1,0 +1,22 @@
+#pragma once
+/// The input of perception: a point cloud in the camera frame (metres), organized (width x
+/// height, NaN for invalid pixels) or not. The sensor origin is the viewpoint that normals are
+/// oriented to.
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <filesystem>
+
+namespace primgrasp::perception {
+
+using CloudPoint = pcl::PointXYZ;
+using Cloud = pcl::PointCloud<CloudPoint>;
+
+/// Reads a PCD or PLY file (by extension, case-insensitive) through pcl::PCLPointCloud2, so any
+/// field layout with x, y and z works (extra fields such as rgba, label or normals are ignored).
+/// The PCD VIEWPOINT becomes cloud.sensor_origin_ / sensor_orientation_; the organized layout
+/// (width x height) is kept. Throws InputError "<file>: <problem>" when the file cannot be read,
+/// has another extension, or has no x, y or z field.
+Cloud load_cloud(const std::filesystem::path& file);
+
+}  // namespace primgrasp::perception

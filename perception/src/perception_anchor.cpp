@@ -1,2 +1,0 @@
-// Placeholder until the module's first source lands; keeps the library target valid.
-namespace primgrasp { int perception_module_anchor = 0; }

@@ -1,0 +1,244 @@
+#include <algorithm>
+#include <cmath>
+#include <primgrasp/perception/shape_extraction.hpp>
+#include <primgrasp/perception/shape_refinement.hpp>
+
+namespace primgrasp::perception {
+
+namespace {
+
+// Thresholds shared by every candidate of one cluster.
+struct Limits {
+  double epsilon;
+  double cos_alpha;
+  double max_radius;
+  double min_cone_angle;
+  double max_cone_angle;
+  Eigen::Vector3d center;  // of the cluster's bounding box
+  double diagonal;         // of the cluster's bounding box
+};
+
+bool plausible(const ShapeModel& shape, const Limits& limits) {
+  if (const auto* sphere = std::get_if<SphereModel>(&shape)) {
+    return sphere->radius > 0.0 && sphere->radius <= limits.max_radius;
+  }
+  if (const auto* cylinder = std::get_if<CylinderModel>(&shape)) {
+    return cylinder->radius > 0.0 && cylinder->radius <= limits.max_radius &&
+           cylinder->axis.allFinite();
+  }
+  if (const auto* cone = std::get_if<ConeModel>(&shape)) {
+    // A far apex belongs to a cone of tiny angle: that is a cylinder.
+    return cone->half_angle >= limits.min_cone_angle && cone->half_angle <= limits.max_cone_angle &&
+           (cone->apex - limits.center).norm() < 2.0 * limits.diagonal;
+  }
+  return std::get<PlaneModel>(shape).normal.allFinite();
+}
+
+// A candidate from one minimal set drawn from `pool` (thesis 4.2.2-4.2.5); nullopt when the
+// set is degenerate or its own points do not support the shape.
+std::optional<ShapeModel> candidate(ShapeType type, const OrientedPoints& cloud,
+                                    const std::vector<int>& pool, std::mt19937_64& rng,
+                                    const Limits& limits) {
+  std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
+  const int set_size = type == ShapeType::Cone ? 3 : (type == ShapeType::Plane ? 3 : 2);
+  int sample[3];
+  for (int i = 0; i < set_size; ++i) sample[i] = pool[pick(rng)];
+  const auto& P = cloud.points;
+  const auto& N = cloud.normals;
+  std::optional<ShapeModel> shape;
+  switch (type) {
+    case ShapeType::Plane:
+      if (auto m = plane_from_points(P[sample[0]], P[sample[1]], P[sample[2]])) shape = *m;
+      break;
+    case ShapeType::Sphere:
+      if (auto m = sphere_from_pairs(P[sample[0]], N[sample[0]], P[sample[1]], N[sample[1]])) {
+        shape = *m;
+      }
+      break;
+    case ShapeType::Cylinder:
+      if (auto m = cylinder_from_pairs(P[sample[0]], N[sample[0]], P[sample[1]], N[sample[1]])) {
+        shape = *m;
+      }
+      break;
+    case ShapeType::Cone:
+      if (auto m = cone_from_pairs(P[sample[0]], N[sample[0]], P[sample[1]], N[sample[1]],
+                                   P[sample[2]], N[sample[2]])) {
+        shape = *m;
+      }
+      break;
+  }
+  if (!shape || !plausible(*shape, limits)) return std::nullopt;
+  for (int i = 0; i < set_size; ++i) {
+    const bool ok = std::visit(
+        [&](const auto& m) {
+          return supports(m, P[sample[i]], N[sample[i]], limits.epsilon, limits.cos_alpha);
+        },
+        *shape);
+    if (!ok) return std::nullopt;
+  }
+  return shape;
+}
+
+// Support of `shape` among `points`, giving up (returning -1) once more than `max_misses`
+// points have failed: the candidate cannot reach the score it has to beat.
+int support_count(const ShapeModel& shape, const OrientedPoints& cloud,
+                  const std::vector<int>& points, const Limits& limits, int max_misses) {
+  return std::visit(
+      [&](const auto& m) {
+        int hits = 0, misses = 0;
+        for (int i : points) {
+          if (supports(m, cloud.points[i], cloud.normals[i], limits.epsilon, limits.cos_alpha)) {
+            ++hits;
+          } else if (++misses > max_misses) {
+            return -1;
+          }
+        }
+        return hits;
+      },
+      shape);
+}
+
+struct Scored {
+  ShapeModel shape;
+  int score = -1;  // -1: no candidate
+};
+
+// The best candidate of one type: `iterations` minimal sets scored on `sample`, the best
+// `keep` of them counted on all of `pool`.
+Scored best_of_type(ShapeType type, const OrientedPoints& cloud, const std::vector<int>& pool,
+                    const std::vector<int>& sample, int iterations, const Limits& limits,
+                    std::mt19937_64& rng) {
+  constexpr std::size_t keep = 3;
+  std::vector<Scored> top;  // descending score, at most `keep`
+  top.reserve(keep + 1);
+  const int sample_size = static_cast<int>(sample.size());
+  for (int iteration = 0; iteration < iterations; ++iteration) {
+    auto shape = candidate(type, cloud, pool, rng, limits);
+    if (!shape) continue;
+    const int bar = top.size() < keep ? 0 : top.back().score;
+    const int score = support_count(*shape, cloud, sample, limits, sample_size - bar);
+    if (score < 0 || (top.size() >= keep && score <= bar)) continue;
+    std::size_t at = top.size();
+    while (at > 0 && top[at - 1].score < score) --at;
+    top.insert(top.begin() + static_cast<std::ptrdiff_t>(at), Scored{*shape, score});
+    if (top.size() > keep) top.pop_back();
+  }
+  Scored best;
+  for (auto& scored : top) {
+    scored.score = support_count(scored.shape, cloud, pool, limits, static_cast<int>(pool.size()));
+    if (scored.score > best.score) best = scored;
+  }
+  return best;
+}
+
+std::vector<int> random_sample(const std::vector<int>& pool, int size, std::mt19937_64& rng) {
+  std::vector<int> copy = pool;
+  const std::size_t n = std::min<std::size_t>(copy.size(), static_cast<std::size_t>(size));
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uniform_int_distribution<std::size_t> pick(i, copy.size() - 1);
+    std::swap(copy[i], copy[pick(rng)]);
+  }
+  copy.resize(n);
+  return copy;
+}
+
+}  // namespace
+
+std::vector<int> supporting_points(const ShapeModel& model, const OrientedPoints& cloud,
+                                   const std::vector<int>& candidates, double epsilon,
+                                   double alpha) {
+  const double cos_alpha = std::cos(alpha);
+  std::vector<int> inliers;
+  std::visit(
+      [&](const auto& m) {
+        for (int i : candidates) {
+          if (supports(m, cloud.points[i], cloud.normals[i], epsilon, cos_alpha)) {
+            inliers.push_back(i);
+          }
+        }
+      },
+      model);
+  return inliers;
+}
+
+std::vector<ExtractedShape> extract_shapes(const OrientedPoints& cluster,
+                                           const PerceptionRequest& request, std::mt19937_64& rng) {
+  std::vector<ExtractedShape> shapes;
+  const int total = static_cast<int>(cluster.points.size());
+  std::vector<int> remaining;
+  Eigen::AlignedBox3d box;
+  for (int i = 0; i < total; ++i) {
+    box.extend(cluster.points[i]);
+    if (cluster.normals[i].allFinite()) remaining.push_back(i);
+  }
+  if (remaining.size() < 3) return shapes;
+  Limits limits;
+  limits.epsilon = request.epsilon;
+  limits.cos_alpha = std::cos(request.alpha);
+  limits.diagonal = box.diagonal().norm();
+  limits.center = box.center();
+  limits.max_radius = request.max_radius_ratio * limits.diagonal;
+  limits.min_cone_angle = request.min_cone_half_angle;
+  limits.max_cone_angle = request.max_cone_half_angle;
+
+  std::vector<ShapeType> types;
+  if (request.detect_planes) types.push_back(ShapeType::Plane);
+  if (request.detect_spheres) types.push_back(ShapeType::Sphere);
+  if (request.detect_cylinders) types.push_back(ShapeType::Cylinder);
+  if (request.detect_cones) types.push_back(ShapeType::Cone);
+  if (types.empty()) return shapes;
+
+  const double min_remaining = request.th1 * total;
+  const double min_support = request.th2 * total;
+  int failed_rounds = 0;
+  // thesis Algorithm 4.1: until fewer than th1 |P| points remain
+  while (static_cast<double>(remaining.size()) >= min_remaining && remaining.size() >= 3) {
+    const std::vector<int> sample = random_sample(remaining, request.score_sample, rng);
+    Scored chosen;
+    for (ShapeType type : types) {  // simplest first
+      Scored best = best_of_type(type, cluster, remaining, sample, request.iterations, limits, rng);
+      if (best.score < 0) continue;
+      // A more complex type must explain clearly more points (a can is a cylinder, not a
+      // cone of tiny angle; a face is a plane, not a huge sphere).
+      if (chosen.score < 0 || best.score > (1.0 + request.complexity_margin) * chosen.score) {
+        chosen = best;
+      }
+    }
+    if (chosen.score < 0 || chosen.score <= min_support) {
+      if (++failed_rounds >= 2) break;
+      continue;
+    }
+    ShapeModel model = chosen.shape;
+    std::vector<int> inliers =
+        supporting_points(model, cluster, remaining, request.epsilon, request.alpha);
+    if (request.refine) {
+      // Least squares on the inliers, then the inliers of the refined shape; kept when it
+      // explains at least as many points and stays plausible.
+      for (int pass = 0; pass < 2; ++pass) {
+        std::vector<Eigen::Vector3d> points;
+        points.reserve(inliers.size());
+        for (int i : inliers) points.push_back(cluster.points[i]);
+        const ShapeModel refined = refine_shape(model, points, request.refine_iterations);
+        if (!plausible(refined, limits)) break;
+        auto refined_inliers =
+            supporting_points(refined, cluster, remaining, request.epsilon, request.alpha);
+        if (refined_inliers.size() < inliers.size()) break;
+        model = refined;
+        inliers = std::move(refined_inliers);
+      }
+    }
+    if (static_cast<double>(inliers.size()) <= min_support) {
+      if (++failed_rounds >= 2) break;
+      continue;
+    }
+    std::vector<int> rest;
+    rest.reserve(remaining.size() - inliers.size());
+    std::set_difference(remaining.begin(), remaining.end(), inliers.begin(), inliers.end(),
+                        std::back_inserter(rest));
+    remaining = std::move(rest);
+    shapes.push_back({model, std::move(inliers)});
+  }
+  return shapes;
+}
+
+}  // namespace primgrasp::perception
