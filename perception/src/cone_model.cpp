@@ -1,3 +1,4 @@
+#include <Eigen/Geometry>
 #include <cmath>
 #include <primgrasp/perception/cone_model.hpp>
 

@@ -1,3 +1,4 @@
+#include <Eigen/Geometry>
 #include <primgrasp/perception/cylinder_model.hpp>
 
 namespace primgrasp::perception {

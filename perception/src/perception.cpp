@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <primgrasp/perception/box_from_planes.hpp>
 #include <primgrasp/perception/clusters.hpp>
 #include <primgrasp/perception/normals.hpp>
@@ -163,8 +164,20 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
   }
 
   stage = Clock::now();
-  const auto clusters = euclidean_clusters(cloud, above, request.cluster_tolerance,
-                                           request.min_cluster_size, request.max_cluster_size);
+  auto clusters = euclidean_clusters(cloud, above, request.cluster_tolerance,
+                                     request.min_cluster_size, request.max_cluster_size);
+  if (request.max_float_height > 0.0) {
+    const auto floats = [&](const std::vector<int>& cluster) {
+      double lowest = std::numeric_limits<double>::infinity();
+      for (int index : cluster) {
+        const Eigen::Vector3d p =
+            cloud[static_cast<std::size_t>(index)].getVector3fMap().cast<double>();
+        lowest = std::min(lowest, table.plane.normal.dot(p) + table.plane.offset);
+      }
+      return lowest > request.max_float_height;
+    };
+    clusters.erase(std::remove_if(clusters.begin(), clusters.end(), floats), clusters.end());
+  }
   result.times.clusters = elapsed_ms(stage);
   if (clusters.empty()) {
     result.reason = "no cluster of at least " + std::to_string(request.min_cluster_size) +

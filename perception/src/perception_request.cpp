@@ -97,6 +97,7 @@ const std::map<std::string, Setter>& setters() {
       {"cluster_tolerance", number(&PerceptionRequest::cluster_tolerance)},
       {"min_cluster_size", number(&PerceptionRequest::min_cluster_size)},
       {"max_cluster_size", number(&PerceptionRequest::max_cluster_size)},
+      {"max_float_height", number(&PerceptionRequest::max_float_height)},
       {"epsilon", number(&PerceptionRequest::epsilon)},
       {"alpha", number(&PerceptionRequest::alpha)},
       {"th1", number(&PerceptionRequest::th1)},

@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <primgrasp/perception/shape_extraction.hpp>
 #include <primgrasp/perception/shape_refinement.hpp>
 
@@ -142,6 +144,91 @@ std::vector<int> random_sample(const std::vector<int>& pool, int size, std::mt19
   return copy;
 }
 
+struct Polished {
+  bool valid = false;
+  ShapeModel model;
+  std::vector<int> inliers;
+  double quality = 0.0;  // MSAC-style: each inlier weighs by how well it fits
+};
+
+// Sum over the inliers of (1 - (d/epsilon)^2) (1 - (1 - |cos|)/(1 - cos alpha)): the count of
+// inliers, discounted for loose fits, so that a tight cylinder beats a sphere that merely
+// grazes the same band of points.
+double fit_quality(const ShapeModel& model, const OrientedPoints& cloud,
+                   const std::vector<int>& inliers, const Limits& limits) {
+  return std::visit(
+      [&](const auto& m) {
+        double sum = 0.0;
+        for (int i : inliers) {
+          const double d = signed_distance(m, cloud.points[i]) / limits.epsilon;
+          const double c = std::abs(surface_normal(m, cloud.points[i]).dot(cloud.normals[i]));
+          sum += std::max(0.0, 1.0 - d * d) *
+                 std::max(0.0, 1.0 - (1.0 - c) / (1.0 - limits.cos_alpha));
+        }
+        return sum;
+      },
+      model);
+}
+
+// Complexity level of a type: a type nests the lower levels as limits (a plane is a sphere or
+// cylinder of infinite radius, a cylinder a cone of zero angle); sphere and cylinder do not
+// nest each other.
+int complexity_level(ShapeType type) {
+  switch (type) {
+    case ShapeType::Plane:
+      return 0;
+    case ShapeType::Sphere:
+    case ShapeType::Cylinder:
+      return 1;
+    case ShapeType::Cone:
+      return 2;
+  }
+  return 0;
+}
+
+std::vector<int> inliers_of(const ShapeModel& model, const OrientedPoints& cloud,
+                            const std::vector<int>& pool, const Limits& limits) {
+  std::vector<int> inliers;
+  std::visit(
+      [&](const auto& m) {
+        for (int i : pool) {
+          if (supports(m, cloud.points[i], cloud.normals[i], limits.epsilon, limits.cos_alpha)) {
+            inliers.push_back(i);
+          }
+        }
+      },
+      model);
+  return inliers;
+}
+
+// The candidate's inliers among `pool`, and with request.refine, least squares on them and the
+// refined shape's inliers, twice; a refinement is kept when it explains at least as many
+// points and stays plausible.
+Polished polish(const ShapeModel& shape, const OrientedPoints& cloud, const std::vector<int>& pool,
+                const PerceptionRequest& request, const Limits& limits) {
+  Polished out;
+  out.valid = true;
+  out.model = shape;
+  out.inliers = inliers_of(shape, cloud, pool, limits);
+  if (!request.refine) {
+    out.quality = fit_quality(out.model, cloud, out.inliers, limits);
+    return out;
+  }
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<Eigen::Vector3d> points;
+    points.reserve(out.inliers.size());
+    for (int i : out.inliers) points.push_back(cloud.points[i]);
+    const ShapeModel refined = refine_shape(out.model, points, request.refine_iterations);
+    if (!plausible(refined, limits)) break;
+    auto refined_inliers = inliers_of(refined, cloud, pool, limits);
+    if (refined_inliers.size() < out.inliers.size()) break;
+    out.model = refined;
+    out.inliers = std::move(refined_inliers);
+  }
+  out.quality = fit_quality(out.model, cloud, out.inliers, limits);
+  return out;
+}
+
 }  // namespace
 
 std::vector<int> supporting_points(const ShapeModel& model, const OrientedPoints& cloud,
@@ -194,43 +281,35 @@ std::vector<ExtractedShape> extract_shapes(const OrientedPoints& cluster,
   // thesis Algorithm 4.1: until fewer than th1 |P| points remain
   while (static_cast<double>(remaining.size()) >= min_remaining && remaining.size() >= 3) {
     const std::vector<int> sample = random_sample(remaining, request.score_sample, rng);
-    Scored chosen;
-    for (ShapeType type : types) {  // simplest first
-      Scored best = best_of_type(type, cluster, remaining, sample, request.iterations, limits, rng);
+    // The best candidate of each type, refined before the types compete: a rough cylinder
+    // must not lose to a sphere only because RANSAC drew it less well.
+    Polished chosen;
+    double chosen_rank = -1.0;
+    for (ShapeType type : types) {
+      const Scored best =
+          best_of_type(type, cluster, remaining, sample, request.iterations, limits, rng);
       if (best.score < 0) continue;
-      // A more complex type must explain clearly more points (a can is a cylinder, not a
-      // cone of tiny angle; a face is a plane, not a huge sphere).
-      if (chosen.score < 0 || best.score > (1.0 + request.complexity_margin) * chosen.score) {
-        chosen = best;
+      Polished polished = polish(best.shape, cluster, remaining, request, limits);
+      // A more complex type must explain clearly more (a can is a cylinder, not a cone of tiny
+      // angle; a face is a plane, not a huge sphere): its quality is discounted per level.
+      const double rank =
+          polished.quality / std::pow(1.0 + request.complexity_margin, complexity_level(type));
+      if (std::getenv("PRIMGRASP_DEBUG_SHAPES")) {
+        std::fprintf(stderr, "round: remaining %zu type %s score %d polished %zu rank %.1f\n",
+                     remaining.size(), shape_type_name(type).c_str(), best.score,
+                     polished.inliers.size(), rank);
+      }
+      if (rank > chosen_rank) {
+        chosen_rank = rank;
+        chosen = std::move(polished);
       }
     }
-    if (chosen.score < 0 || chosen.score <= min_support) {
+    if (!chosen.valid || static_cast<double>(chosen.inliers.size()) <= min_support) {
       if (++failed_rounds >= 2) break;
       continue;
     }
-    ShapeModel model = chosen.shape;
-    std::vector<int> inliers =
-        supporting_points(model, cluster, remaining, request.epsilon, request.alpha);
-    if (request.refine) {
-      // Least squares on the inliers, then the inliers of the refined shape; kept when it
-      // explains at least as many points and stays plausible.
-      for (int pass = 0; pass < 2; ++pass) {
-        std::vector<Eigen::Vector3d> points;
-        points.reserve(inliers.size());
-        for (int i : inliers) points.push_back(cluster.points[i]);
-        const ShapeModel refined = refine_shape(model, points, request.refine_iterations);
-        if (!plausible(refined, limits)) break;
-        auto refined_inliers =
-            supporting_points(refined, cluster, remaining, request.epsilon, request.alpha);
-        if (refined_inliers.size() < inliers.size()) break;
-        model = refined;
-        inliers = std::move(refined_inliers);
-      }
-    }
-    if (static_cast<double>(inliers.size()) <= min_support) {
-      if (++failed_rounds >= 2) break;
-      continue;
-    }
+    const ShapeModel model = chosen.model;
+    std::vector<int> inliers = std::move(chosen.inliers);
     std::vector<int> rest;
     rest.reserve(remaining.size() - inliers.size());
     std::set_difference(remaining.begin(), remaining.end(), inliers.begin(), inliers.end(),

@@ -1,4 +1,5 @@
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <primgrasp/perception/shape_refinement.hpp>
 

@@ -31,10 +31,14 @@ struct PerceptionRequest {
   double cluster_tolerance = 0.01;  ///< m, Euclidean flood-fill radius
   int min_cluster_size = 50;        ///< points; smaller clusters are dropped
   int max_cluster_size = 1000000;   ///< points; larger clusters are dropped
+  /// m; a cluster whose lowest point is higher above the table floats (stereo artefacts,
+  /// something held over the table) and is dropped. Generous: the lowest *visible* point of a
+  /// large ball is several centimetres up. <= 0 keeps every cluster.
+  double max_float_height = 0.06;
 
   // --- shapes (3.5, thesis Algorithm 4.1)
-  double epsilon = 0.005;  ///< m, a point supports a shape when its distance is below this
-  double alpha = 0.44;     ///< rad (25 deg), ... and its normal deviates less than this
+  double epsilon = 0.004;  ///< m, a point supports a shape when its distance is below this
+  double alpha = 0.35;     ///< rad (20 deg), ... and its normal deviates less than this
   double th1 = 0.3;        ///< stop when fewer than th1 * |cluster| points remain
   double th2 = 0.1;        ///< accept a shape when its support exceeds th2 * |cluster|
   int iterations = 300;    ///< minimal-set samples per shape type per extraction round
