@@ -186,11 +186,16 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
     return result;
   }
 
-  // Object normals only for the object points, neighbours among them (not the table).
+  // Object normals only for the clusters' points, neighbours among them (not the table).
   stage = Clock::now();
+  std::vector<int> object_indices;
+  for (const auto& cluster : clusters) {
+    object_indices.insert(object_indices.end(), cluster.begin(), cluster.end());
+  }
+  std::sort(object_indices.begin(), object_indices.end());
   Cloud object_cloud;
-  object_cloud.reserve(above.size());
-  for (int index : above) object_cloud.push_back(cloud[static_cast<std::size_t>(index)]);
+  object_cloud.reserve(object_indices.size());
+  for (int index : object_indices) object_cloud.push_back(cloud[static_cast<std::size_t>(index)]);
   const auto object_normals =
       estimate_normals(object_cloud, request.normal_neighbours, viewpoint, effective.threads);
   result.times.object_normals = elapsed_ms(stage);
@@ -208,9 +213,10 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
     for (std::size_t c = next++; c < clusters.size(); c = next++) {
       OrientedPoints points;
       for (int index : clusters[c]) {
-        // `above` is sorted: the position of a cloud index in it is its object normal.
+        // `object_indices` is sorted: the position of a cloud index in it is its normal's.
         const auto position = static_cast<std::size_t>(
-            std::lower_bound(above.begin(), above.end(), index) - above.begin());
+            std::lower_bound(object_indices.begin(), object_indices.end(), index) -
+            object_indices.begin());
         points.points.push_back(
             cloud[static_cast<std::size_t>(index)].getVector3fMap().cast<double>());
         points.normals.push_back(
