@@ -1,8 +1,144 @@
+// primgrasp extract CLOUD: perception (design.md section 3) on a PCD/PLY cloud: the table
+// plane and, per object, its primitives in the cloud (camera) frame.
+#include <Eigen/Geometry>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/scene.hpp>
+#include <primgrasp/perception/perception.hpp>
+#include <string>
+#include <vector>
+
 #include "commands.hpp"
+#include "output.hpp"
 
 namespace primgrasp::cli {
+namespace {
 
-// Not written yet: the subcommand is registered by the issue that builds it.
-void add_extract_command(CLI::App& /*app*/) {}
+struct ExtractOptions {
+  std::string cloud;
+  bool json = false;
+  std::string output;
+  std::vector<std::string> params;
+  unsigned long long seed = 1;
+  int threads = 0;
+  bool seed_given = false;
+  bool threads_given = false;
+};
+
+std::vector<double> as_vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// "radius 0.0350 height 0.1500 ..." from the primitive's scene-file JSON, in a fixed order.
+std::string parameters(const Primitive& p) {
+  const nlohmann::json j = primitive_to_json(p);
+  std::string text;
+  for (const char* key : {"center", "apex", "axis", "normal", "x_axis", "radius", "half_angle",
+                          "offset", "width", "height", "size", "orientation"}) {
+    const auto it = j.find(key);
+    if (it == j.end()) continue;
+    if (!text.empty()) text += " ";
+    if (it->is_array()) {
+      text += std::string(key) + " " + fixed(it->get<std::vector<double>>(), 4);
+    } else {
+      text += std::string(key) + " " + fixed(it->get<double>(), 4);
+    }
+  }
+  return text;
+}
+
+void run_extract(const ExtractOptions& options) {
+  perception::PerceptionRequest request;
+  for (const auto& param : options.params) perception::set_param(request, param);
+  if (options.seed_given) request.seed = options.seed;
+  if (options.threads_given) {
+    if (options.threads < 0) {
+      throw InputError("--threads: must not be negative (0 = all cores), got " +
+                       std::to_string(options.threads));
+    }
+    request.threads = options.threads;
+  }
+  const perception::Cloud cloud = perception::load_cloud(options.cloud);
+  const perception::PerceptionResult result = perception::extract(cloud, request);
+
+  nlohmann::json out;
+  out["cloud"] = options.cloud;
+  out["seed"] = request.seed;
+  out["units"] = "SI";
+  out["frame"] = "camera";
+  out["timing_ms"] = {{"perception", result.times.total}};
+  if (result.table) {
+    const Eigen::Quaterniond q(result.T_camera_table.linear());
+    out["table"] = {{"normal", as_vector(result.table->normal)},
+                    {"offset", result.table->offset},
+                    {"points", result.table_indices.size()},
+                    {"pose",
+                     {{"position", as_vector(result.T_camera_table.translation())},
+                      {"orientation", {q.x(), q.y(), q.z(), q.w()}}}}};
+  } else {
+    out["table"] = nullptr;
+  }
+  if (!result.reason.empty()) out["reason"] = result.reason;
+  out["objects"] = nlohmann::json::array();
+  Table table({"object", "points", "#", "type", "inliers", "parameters [m, rad]"});
+  for (std::size_t i = 0; i < result.objects.size(); ++i) {
+    const auto& object = result.objects[i];
+    const std::string name = "object_" + std::to_string(i);
+    nlohmann::json jo;
+    jo["name"] = name;
+    jo["points"] = object.indices.size();
+    jo["primitives"] = nlohmann::json::array();
+    for (std::size_t k = 0; k < object.primitives.size(); ++k) {
+      const auto& detected = object.primitives[k];
+      nlohmann::json jp = primitive_to_json(detected.primitive);
+      jp["inliers"] = detected.inliers;
+      jo["primitives"].push_back(jp);
+      table.add_row({name, std::to_string(object.indices.size()), std::to_string(k),
+                     type_name(detected.primitive), std::to_string(detected.inliers),
+                     parameters(detected.primitive)});
+    }
+    if (object.primitives.empty()) {
+      table.add_row({name, std::to_string(object.indices.size()), "-", "none", "0", ""});
+    }
+    out["objects"].push_back(jo);
+  }
+  std::string text;
+  if (options.json || !options.output.empty()) {
+    text = out.dump(2) + "\n";
+  } else {
+    if (result.table) {
+      text = "table: normal " + fixed(as_vector(result.table->normal), 4) + " offset " +
+             fixed(result.table->offset, 4) + " (" + std::to_string(result.table_indices.size()) +
+             " points)\n";
+    } else {
+      text = "table: none\n";
+    }
+    if (!result.objects.empty()) text += "\n" + table.str();
+  }
+  if (!result.reason.empty()) std::cerr << "primgrasp extract: " << result.reason << '\n';
+  write_output(options.output, text);
+}
+
+}  // namespace
+
+void add_extract_command(CLI::App& app) {
+  auto options = std::make_shared<ExtractOptions>();
+  CLI::App* extract = app.add_subcommand(
+      "extract", "table plane, object clusters and their shape primitives of a cloud (.pcd/.ply)");
+  extract->add_option("cloud", options->cloud, "point cloud (.pcd or .ply, camera frame)")
+      ->required();
+  extract->add_flag("--json", options->json, "JSON on stdout instead of a table");
+  extract->add_option("-o,--output", options->output, "write JSON to this file (atomically)");
+  extract->add_option("--param", options->params,
+                      "perception parameter name=value (repeatable), e.g. epsilon=0.004");
+  CLI::Option* seed = extract->add_option("--seed", options->seed, "RANSAC seed (default 1)");
+  CLI::Option* threads =
+      extract->add_option("--threads", options->threads, "worker threads (0 = all cores)");
+  extract->callback([options, seed, threads] {
+    options->seed_given = seed->count() > 0;
+    options->threads_given = threads->count() > 0;
+    run_extract(*options);
+  });
+}
 
 }  // namespace primgrasp::cli

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/perception/cloud.hpp>
 #include <string>
@@ -23,6 +24,26 @@ Cloud load_cloud(const std::filesystem::path& file) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(file, error)) {
     throw InputError(name + ": cannot read: no such file");
+  }
+  // PCL's readers trust the header; garbage can crash them. Check that it looks like one.
+  {
+    std::ifstream in(file, std::ios::binary);
+    std::string line;
+    bool fields = false, data = false, ply = false;
+    for (int n = 0; n < 64 && std::getline(in, line); ++n) {
+      if (n == 0 && line.rfind("ply", 0) == 0) ply = true;
+      if (line.rfind("FIELDS", 0) == 0) fields = true;
+      if (line.rfind("DATA", 0) == 0) {
+        data = true;
+        break;
+      }
+      if (line.rfind("end_header", 0) == 0) break;
+    }
+    const bool looks_right = extension == ".pcd" ? (fields && data) : ply;
+    if (!looks_right) {
+      throw InputError(name + ": cannot read: not a valid " + extension.substr(1) + " file (no " +
+                       (extension == ".pcd" ? "FIELDS/DATA header" : "ply header") + ")");
+    }
   }
   pcl::PCLPointCloud2 blob;
   Eigen::Vector4f origin = Eigen::Vector4f::Zero();

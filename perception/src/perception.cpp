@@ -7,6 +7,7 @@
 #include <limits>
 #include <primgrasp/perception/box_from_planes.hpp>
 #include <primgrasp/perception/clusters.hpp>
+#include <primgrasp/perception/cylinder_caps.hpp>
 #include <primgrasp/perception/normals.hpp>
 #include <primgrasp/perception/object_points.hpp>
 #include <primgrasp/perception/perception.hpp>
@@ -57,6 +58,35 @@ std::vector<DetectedPrimitive> cluster_primitives(const OrientedPoints& cluster,
     if (shape_type(shape.model) == ShapeType::Plane) planes.push_back(primitives.size());
     primitives.push_back(std::move(detected));
   }
+  // A plane at the end of a cylinder is its cap: one cylinder (a can with its lid).
+  for (auto& cylinder_entry : primitives) {
+    auto* cylinder = std::get_if<Cylinder>(&cylinder_entry.primitive);
+    if (!cylinder) continue;
+    for (auto it = planes.begin(); it != planes.end();) {
+      auto& plane_entry = primitives[*it];
+      const auto& patch = std::get<PlanePatch>(plane_entry.primitive);
+      if (plane_entry.inliers > 0 &&
+          is_cylinder_cap(*cylinder, patch, request.alpha, 2.0 * request.epsilon + 0.005)) {
+        *cylinder = with_cap(*cylinder, patch);
+        cylinder_entry.indices.insert(cylinder_entry.indices.end(), plane_entry.indices.begin(),
+                                      plane_entry.indices.end());
+        std::sort(cylinder_entry.indices.begin(), cylinder_entry.indices.end());
+        cylinder_entry.inliers = static_cast<int>(cylinder_entry.indices.size());
+        plane_entry.inliers = 0;  // merged: dropped below
+        plane_entry.indices.clear();
+        it = planes.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  primitives.erase(std::remove_if(primitives.begin(), primitives.end(),
+                                  [](const DetectedPrimitive& d) { return d.inliers == 0; }),
+                   primitives.end());
+  planes.clear();
+  for (std::size_t k = 0; k < primitives.size(); ++k) {
+    if (std::holds_alternative<PlanePatch>(primitives[k].primitive)) planes.push_back(k);
+  }
   if (request.fit_boxes && planes.size() >= 2) {
     std::vector<PlanePatch> faces;
     std::vector<Eigen::Vector3d> points;
@@ -72,21 +102,15 @@ std::vector<DetectedPrimitive> cluster_primitives(const OrientedPoints& cluster,
         member_faces.push_back(faces[j]);
       }
     }
+    // The member faces' points (cloud index -> position in the sorted cluster).
     std::vector<int> indices;
     for (std::size_t k : members) {
       for (int index : primitives[k].indices) {
         indices.push_back(index);
+        const auto position = std::lower_bound(cloud_indices.begin(), cloud_indices.end(), index) -
+                              cloud_indices.begin();
+        points.push_back(cluster.points[static_cast<std::size_t>(position)]);
       }
-    }
-    for (std::size_t k : members) {
-      for (int index : primitives[k].indices) {
-        (void)index;
-      }
-    }
-    // Points of the member faces, from the cluster (cloud index -> cluster position).
-    for (std::size_t k : members) {
-      const auto& shape = shapes[k];
-      for (int i : shape.inliers) points.push_back(cluster.points[static_cast<std::size_t>(i)]);
     }
     if (auto box = box_from_planes(member_faces, points, request.box_angle, sizes.table,
                                    sizes.max_table_gap)) {

@@ -92,6 +92,7 @@ const std::map<std::string, Setter>& setters() {
       {"plane_normal_angle", number(&PerceptionRequest::plane_normal_angle)},
       {"plane_iterations", number(&PerceptionRequest::plane_iterations)},
       {"plane_sample_points", number(&PerceptionRequest::plane_sample_points)},
+      {"plane_min_fraction", number(&PerceptionRequest::plane_min_fraction)},
       {"prism_min_height", number(&PerceptionRequest::prism_min_height)},
       {"prism_max_height", number(&PerceptionRequest::prism_max_height)},
       {"cluster_tolerance", number(&PerceptionRequest::cluster_tolerance)},
@@ -173,6 +174,8 @@ void validate(const PerceptionRequest& r) {
   require(r.plane_iterations >= 1, "plane_iterations", "must be at least 1", r.plane_iterations);
   require(r.plane_sample_points >= 100, "plane_sample_points", "must be at least 100",
           r.plane_sample_points);
+  require(r.plane_min_fraction >= 0.0 && r.plane_min_fraction <= 1.0, "plane_min_fraction",
+          "must be in [0, 1]", r.plane_min_fraction);
   require(r.prism_min_height >= 0.0, "prism_min_height", "must not be negative",
           r.prism_min_height);
   require(r.prism_max_height > r.prism_min_height, "prism_max_height",

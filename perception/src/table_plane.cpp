@@ -161,7 +161,19 @@ TableDetection detect_table(const Cloud& cloud, const std::vector<int>& valid,
       centroid += p;
     }
   }
-  centroid /= static_cast<double>(std::max<std::size_t>(1, detection.inliers.size()));
+  const double needed = request.plane_min_fraction * static_cast<double>(valid.size());
+  if (static_cast<double>(detection.inliers.size()) < needed || detection.inliers.size() < 3) {
+    std::ostringstream reason;
+    reason << "no dominant plane: the best";
+    if (up) reason << " one within " << request.plane_angle * 180.0 / M_PI << " deg of up";
+    reason << " holds " << detection.inliers.size() << " of " << valid.size()
+           << " points, fewer than plane_min_fraction = " << request.plane_min_fraction;
+    detection.reason = reason.str();
+    detection.inliers.clear();
+    detection.hull_samples.clear();
+    return detection;
+  }
+  centroid /= static_cast<double>(detection.inliers.size());
   const Eigen::Vector3d origin = centroid - signed_distance(plane, centroid) * plane.normal;
   Eigen::Vector3d x_axis = Eigen::Vector3d::UnitX() - plane.normal.x() * plane.normal;
   if (x_axis.norm() < 1e-6) x_axis = plane.normal.unitOrthogonal();

@@ -21,7 +21,10 @@ struct PerceptionRequest {
   double plane_distance = 0.015;     ///< m, a point is on the table when closer than this
   double plane_normal_angle = 0.35;  ///< rad (20 deg), point normal vs table normal for inliers
   int plane_iterations = 200;        ///< RANSAC samples for the table
-  int plane_sample_points = 12000;   ///< the table is searched on about this many points (stride)
+  int plane_sample_points = 6000;    ///< the table is searched on about this many points (stride)
+  /// The table must hold at least this fraction of the finite points (a cloud without a
+  /// dominant plane has no table).
+  double plane_min_fraction = 0.1;
 
   // --- object points (3.3)
   double prism_min_height = 0.01;  ///< m above the table where object points start
