@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <primgrasp/perception/box_from_planes.hpp>
+#include <vector>
 
 namespace primgrasp::perception {
 
@@ -23,12 +25,25 @@ std::optional<Box> box_from_planes(const std::vector<PlanePatch>& faces,
   axes.col(0) = e0;
   axes.col(1) = *e1;
   axes.col(2) = e0.cross(*e1);
-  Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d high = -low;
-  for (const auto& p : points) {
-    const Eigen::Vector3d q = axes.transpose() * p;
-    low = low.cwiseMin(q);
-    high = high.cwiseMax(q);
+  // Extent along each axis: robust percentiles of the points (noise would widen min/max),
+  // then, on a side where a face was fitted, that face's plane itself.
+  Eigen::Vector3d low, high;
+  std::vector<double> along(points.size());
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < points.size(); ++i) along[i] = axes.col(k).dot(points[i]);
+    std::sort(along.begin(), along.end());
+    const std::size_t n = along.size();
+    low(k) = along[static_cast<std::size_t>(0.005 * static_cast<double>(n - 1))];
+    high(k) = along[static_cast<std::size_t>(0.995 * static_cast<double>(n - 1))];
+    for (const auto& face : faces) {
+      const double c = face.normal.dot(axes.col(k));
+      if (std::abs(c) < std::cos(angle_tolerance)) continue;
+      const double q = axes.col(k).dot(face.center);
+      if (c > 0.0)
+        high(k) = q;
+      else
+        low(k) = q;
+    }
   }
   if (table) {
     // The axis closest to the table normal: a box standing on the table reaches down to it.

@@ -214,6 +214,8 @@ Polished polish(const ShapeModel& shape, const OrientedPoints& cloud, const std:
     out.quality = fit_quality(out.model, cloud, out.inliers, limits);
     return out;
   }
+
+  out.quality = fit_quality(out.model, cloud, out.inliers, limits);
   for (int pass = 0; pass < 2; ++pass) {
     std::vector<Eigen::Vector3d> points;
     points.reserve(out.inliers.size());
@@ -221,11 +223,14 @@ Polished polish(const ShapeModel& shape, const OrientedPoints& cloud, const std:
     const ShapeModel refined = refine_shape(out.model, points, request.refine_iterations);
     if (!plausible(refined, limits)) break;
     auto refined_inliers = inliers_of(refined, cloud, pool, limits);
-    if (refined_inliers.size() < out.inliers.size()) break;
+    // Judged by fit quality, not by the bare count: a slightly wrong shape can catch one
+    // more outlier than the least-squares one.
+    const double refined_quality = fit_quality(refined, cloud, refined_inliers, limits);
+    if (refined_quality < out.quality) break;
     out.model = refined;
     out.inliers = std::move(refined_inliers);
+    out.quality = refined_quality;
   }
-  out.quality = fit_quality(out.model, cloud, out.inliers, limits);
   return out;
 }
 

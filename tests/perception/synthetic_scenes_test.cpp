@@ -118,7 +118,11 @@ TEST(SyntheticScenes, BottleIsACylinderWithASphereOrConeOnTop) {
   const Cylinder body{Eigen::Vector3d(0, 0, 0.075), Eigen::Vector3d::UnitZ(), 0.035, 0.15};
   const Sphere top{Eigen::Vector3d(0, 0, 0.17), 0.03};
   const auto view = render_view({object_with("bottle", {body, top})}, Eigen::Vector3d(0, 0, 0.1));
-  const auto result = extract(view.cloud);
+  // The visible top is under 30 % of the bottle's points: with the default th1 = 0.3 Algorithm
+  // 4.1 stops after the body, so search on down to 10 %.
+  PerceptionRequest request;
+  request.th1 = 0.1;
+  const auto result = extract(view.cloud, request);
   ASSERT_EQ(result.objects.size(), 1u) << result.reason;
   const auto& primitives = result.objects[0].primitives;
   ASSERT_GE(primitives.size(), 2u);
