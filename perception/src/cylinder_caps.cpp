@@ -1,9 +1,18 @@
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <primgrasp/perception/cylinder_caps.hpp>
 
 namespace primgrasp::perception {
 
 bool is_cylinder_cap(const Cylinder& cylinder, const PlanePatch& patch, double angle, double gap) {
+  if (std::getenv("PRIMGRASP_DEBUG_SHAPES")) {
+    const Eigen::Vector3d v = patch.center - cylinder.center;
+    const double t = v.dot(cylinder.axis);
+    std::fprintf(stderr, "cap? dot %.3f t %.4f h/2 %.4f off %.4f r %.4f w %.3f %.3f\n",
+                 patch.normal.dot(cylinder.axis), t, 0.5 * cylinder.height,
+                 (v - t * cylinder.axis).norm(), cylinder.radius, patch.width, patch.height);
+  }
   if (std::abs(patch.normal.dot(cylinder.axis)) < std::cos(angle)) return false;
   const Eigen::Vector3d v = patch.center - cylinder.center;
   const double t = v.dot(cylinder.axis);
