@@ -1,25 +1,19 @@
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <primgrasp/perception/cylinder_caps.hpp>
 
 namespace primgrasp::perception {
 
 bool is_cylinder_cap(const Cylinder& cylinder, const PlanePatch& patch, double angle, double gap) {
-  if (std::getenv("PRIMGRASP_DEBUG_SHAPES")) {
-    const Eigen::Vector3d v = patch.center - cylinder.center;
-    const double t = v.dot(cylinder.axis);
-    std::fprintf(stderr, "cap? dot %.3f t %.4f h/2 %.4f off %.4f r %.4f w %.3f %.3f\n",
-                 patch.normal.dot(cylinder.axis), t, 0.5 * cylinder.height,
-                 (v - t * cylinder.axis).norm(), cylinder.radius, patch.width, patch.height);
-  }
   if (std::abs(patch.normal.dot(cylinder.axis)) < std::cos(angle)) return false;
   const Eigen::Vector3d v = patch.center - cylinder.center;
   const double t = v.dot(cylinder.axis);
   const double off_axis = (v - t * cylinder.axis).norm();
   if (off_axis > cylinder.radius) return false;
-  // A cap no wider than the cylinder (the lid of a can, not the table-sized face beside it).
-  if (std::max(patch.width, patch.height) > 2.0 * cylinder.radius + gap) return false;
+  // A cap is a disc of the cylinder's diameter (the lid of a can), in both directions of its
+  // own frame: not a face wider than the cylinder, nor a strip of a box's side.
+  const double diameter = 2.0 * cylinder.radius;
+  if (std::max(patch.width, patch.height) > diameter + gap) return false;
+  if (std::min(patch.width, patch.height) < 0.7 * diameter) return false;
   return std::abs(std::abs(t) - 0.5 * cylinder.height) <= gap;
 }
 
