@@ -1,7 +1,5 @@
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <primgrasp/perception/shape_extraction.hpp>
 #include <primgrasp/perception/shape_refinement.hpp>
 
@@ -288,7 +286,8 @@ std::vector<ExtractedShape> extract_shapes(const OrientedPoints& cluster,
     const std::vector<int> sample = random_sample(remaining, request.score_sample, rng);
     // The best candidate of each type, refined before the types compete: a rough cylinder
     // must not lose to a sphere only because RANSAC drew it less well.
-    Polished chosen;
+    std::vector<Polished> polished_types;  // one per type searched
+    std::size_t chosen_index = 0;
     double chosen_rank = -1.0;
     for (ShapeType type : types) {
       const Scored best =
@@ -299,16 +298,17 @@ std::vector<ExtractedShape> extract_shapes(const OrientedPoints& cluster,
       // angle; a face is a plane, not a huge sphere): its quality is discounted per level.
       const double rank =
           polished.quality / std::pow(1.0 + request.complexity_margin, complexity_level(type));
-      if (std::getenv("PRIMGRASP_DEBUG_SHAPES")) {
-        std::fprintf(stderr, "round: remaining %zu type %s score %d polished %zu rank %.1f\n",
-                     remaining.size(), shape_type_name(type).c_str(), best.score,
-                     polished.inliers.size(), rank);
-      }
       if (rank > chosen_rank) {
         chosen_rank = rank;
-        chosen = std::move(polished);
+        chosen_index = polished_types.size();
       }
+      polished_types.push_back(std::move(polished));
     }
+    if (polished_types.empty()) {
+      if (++failed_rounds >= 2) break;
+      continue;
+    }
+    Polished& chosen = polished_types[chosen_index];
     if (!chosen.valid || static_cast<double>(chosen.inliers.size()) <= min_support) {
       if (++failed_rounds >= 2) break;
       continue;
