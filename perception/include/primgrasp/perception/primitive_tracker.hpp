@@ -1,0 +1,190 @@
+#pragma once
+/// Tracking and validating primitives over several views with known camera poses
+/// (design.md 3.7, thesis 4.3): a particle filter with one group of particles per primitive
+/// hypothesis, new hypotheses from RANSAC (extract()) for objects not yet held.
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <optional>
+#include <primgrasp/objects/primitives.hpp>
+#include <primgrasp/objects/scene.hpp>
+#include <primgrasp/perception/cloud.hpp>
+#include <primgrasp/perception/particle_filter.hpp>
+#include <primgrasp/perception/perception_request.hpp>
+#include <primgrasp/perception/sensor_model.hpp>
+#include <primgrasp/perception/view_manifest.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace primgrasp::perception {
+
+/// Options of the tracker. Lengths in metres, angles in radians.
+struct TrackerRequest {
+  /// Particles per group (per primitive hypothesis), >= 1. Each group keeps this many: groups
+  /// of one object compete through their weights, not by taking each other's particles.
+  int particles_per_group = 500;
+  /// Spread of a new group around the RANSAC primitive (particle 0 is the primitive itself).
+  ParticleNoise initial_noise{2e-3, 0.03, 1e-3, 0.01};
+  /// Motion-model noise added to every particle at each new view (the pose is not exact).
+  ParticleNoise motion_noise{1e-3, 0.01, 5e-4, 5e-3};
+  /// The sensor model's support test (thesis 4.3.2).
+  SupportThresholds support{0.005, 0.44};
+  /// Exponent scale of the tempered normalisation (group_weights()): 0 weighs every supported
+  /// particle alike, 1 (default) gives a particle sqrt(best) points short 1/e of the best's
+  /// weight, larger is greedier. >= 0.
+  double selectivity = 1.0;
+  /// A group with fewer supporting points than this (best particle) counts as not seen in the
+  /// view (out of view or occluded): its particles and weight are kept as they were. >= 1.
+  int min_support = 15;
+  /// Exclusive support: the fraction of a group's points (its best particle's) that no group
+  /// of the same object with more support explains too. A group below exclusive_min weighs 0
+  /// in the view (it explains nothing another hypothesis does not: a plane patch on a
+  /// cylinder, a duplicate); from exclusive_min to exclusive_full its weight rises linearly to
+  /// full. 0 <= exclusive_min < exclusive_full <= 1.
+  double exclusive_min = 0.25;
+  double exclusive_full = 0.6;
+  /// A group whose share of its object's weight stays below drop_weight for drop_after views
+  /// in which it was seen is removed. drop_weight in [0, 1), drop_after >= 1.
+  double drop_weight = 0.05;
+  int drop_after = 2;
+  /// Normals of the view's points near the particles: PCA over this many neighbours (>= 3).
+  int normal_neighbours = 25;
+  /// Points this far outside a group's bounding box still enter its normals' neighbourhoods
+  /// (m, >= 0): normals at the region's edge are then as good as inside.
+  double normal_margin = 0.02;
+  /// RANSAC (extract()) for new objects runs on view 0 and then on every k-th view (k >= 1);
+  /// 0 runs it on the first view only.
+  int detect_every = 1;
+  /// A detected object is new when the centroid of its primitives (inlier-weighted, world
+  /// frame) is farther than this from every tracked object's centroid (m, > 0).
+  double match_distance = 0.05;
+  /// Whether RANSAC boxes become box groups; false drops them (their faces then come as
+  /// planes when request.perception.fit_boxes is false).
+  bool track_boxes = true;
+  /// The RANSAC of new hypotheses (its seed is mixed with the view's number).
+  PerceptionRequest perception;
+  /// Seeds the filter's one std::mt19937_64 (noise, resampling): same views + seed -> same
+  /// estimates, at any thread count.
+  unsigned long long seed = 1;
+  /// Threads for the normals and the sensor model; 0 = all hardware threads.
+  int threads = 0;
+};
+
+/// Throws InputError naming the first field that breaks its rule.
+void validate(const TrackerRequest& request);
+
+/// One hypothesis of an object: its group's best particle.
+struct TrackedPrimitive {
+  Primitive primitive;  ///< world frame
+  /// Share of the object's weight (the group's normalised particle weights summed); the
+  /// shares of one object sum to 1.
+  double weight = 0.0;
+  int support = 0;          ///< points of the last view in which it was seen that support it
+  int views_seen = 0;       ///< views in which it was seen (best support >= min_support)
+  int group = 0;            ///< the group's id, unique within the tracker
+  bool from_ransac = true;  ///< false when added with add_hypothesis()
+};
+
+struct TrackedObject {
+  int id = 0;  ///< unique within the tracker, in order of appearance
+  /// Heaviest first: primitives[0] is the estimate of the object (its best particle).
+  std::vector<TrackedPrimitive> primitives;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< world frame, weight-averaged
+  int first_view = 0;                                  ///< the view that created it
+};
+
+/// Wall-clock milliseconds of one update (for logs and benchmarks; never asserted).
+struct TrackerTimes {
+  double detection = 0.0;  ///< extract() for new objects (0 when not run)
+  double normals = 0.0;
+  double sensor_model = 0.0;
+  double resampling = 0.0;  ///< normalisation, resampling and the motion model's noise
+  double total = 0.0;
+};
+
+/// The tracker of a sequence of views. Holds per-call state only; the request is copied.
+/// Not thread-safe (one tracker per sequence); the work inside an update uses request.threads.
+class PrimitiveTracker {
+ public:
+  /// Throws InputError when the request breaks a rule.
+  explicit PrimitiveTracker(TrackerRequest request = {});
+
+  /// One view as robot code gets it: the cloud in the camera frame and the camera pose in the
+  /// world. Runs the motion model (from the previous pose), RANSAC for new objects when due,
+  /// the sensor model, normalisation and resampling. Throws InputError on a non-finite or
+  /// non-rigid pose.
+  void update(const Cloud& cloud_in_camera, const Eigen::Isometry3d& T_world_camera);
+
+  /// Adds a hypothesis (world frame) to an object (by id), as a new group of particles spread
+  /// by initial_noise around it, or to a new object when object_id is absent; weighed from the
+  /// next update on. Returns the object's id. Throws InputError for an unknown id or an
+  /// invalid primitive. For tests (an injected false hypothesis) and for callers with a prior.
+  int add_hypothesis(const Primitive& primitive_in_world, std::optional<int> object_id = {});
+
+  /// Per object its hypotheses' best particles in the world frame with their weights; objects
+  /// in order of appearance. Empty before the first update.
+  std::vector<TrackedObject> estimates() const;
+
+  /// The table of the last view in which RANSAC found one, world frame.
+  std::optional<Table> table() const { return table_world_; }
+
+  int views() const { return views_; }
+  const TrackerTimes& last_times() const { return times_; }
+
+  /// All particles of a group (world frame), for inspection; empty for an unknown id.
+  std::vector<Primitive> particles(int group) const;
+
+ private:
+  struct Group {
+    int id = 0;
+    std::vector<Primitive> particles;  ///< frame of the last camera
+    Primitive best;                    ///< best particle of the last view in which it was seen
+    double raw_weight = 1.0;           ///< before the per-object normalisation
+    double weight = 0.0;               ///< share of the object
+    int support = 0;
+    int views_seen = 0;
+    int low_views = 0;
+    bool from_ransac = true;
+  };
+  struct ObjectState {
+    int id = 0;
+    int first_view = 0;
+    std::vector<Group> groups;
+  };
+
+  Group new_group(const Primitive& primitive_in_camera, bool from_ransac);
+  void detect_new_objects(const Cloud& cloud);
+  Eigen::Vector3d centroid_in_camera(const ObjectState& object) const;
+
+  TrackerRequest request_;
+  std::mt19937_64 rng_;
+  std::vector<ObjectState> objects_;
+  Eigen::Isometry3d T_world_camera_ = Eigen::Isometry3d::Identity();  ///< of the last view
+  std::optional<Table> table_world_;
+  int views_ = 0;
+  int next_object_ = 0;
+  int next_group_ = 0;
+  TrackerTimes times_;
+};
+
+/// The tracker's outcome over a sequence, world frame.
+struct TrackingResult {
+  std::string frame = "world";  ///< the world frame's name (the manifest's "frame")
+  std::optional<Table> table;   ///< the table of the last view in which it was found
+  std::vector<TrackedObject> objects;
+  std::vector<TrackerTimes> times;  ///< per view
+};
+
+/// Feeds the views in order to one PrimitiveTracker.
+TrackingResult track_views(const std::vector<View>& views, const TrackerRequest& request = {});
+
+/// load_view_sequence() then track_views(); the result carries the manifest's frame name.
+TrackingResult track_views(const std::filesystem::path& manifest,
+                           const TrackerRequest& request = {});
+
+/// The tracked objects as a Scene in the world frame ("object_0", ... by id), with the table:
+/// each object holds its hypotheses of weight >= min_weight (the estimate always), so a
+/// planner does not grasp a rejected one. Objects without primitives are left out.
+Scene to_scene(const TrackingResult& result, double min_weight = 0.1);
+
+}  // namespace primgrasp::perception

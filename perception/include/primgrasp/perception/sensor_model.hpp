@@ -1,0 +1,37 @@
+#pragma once
+/// The sensor model of the particle filter (design.md 3.7, thesis 4.3.2): a particle (a bounded
+/// primitive) weighs as many points of the current view as lie within epsilon of its surface
+/// with a normal that deviates less than alpha from the surface's.
+#include <Eigen/Geometry>
+#include <primgrasp/objects/primitives.hpp>
+#include <primgrasp/perception/shape_extraction.hpp>
+#include <vector>
+
+namespace primgrasp::perception {
+
+/// Thresholds of the support test (the same meaning as PerceptionRequest's).
+struct SupportThresholds {
+  double epsilon = 0.005;  ///< m, |distance to the surface| below this
+  double alpha = 0.44;     ///< rad (25 deg), angle between the normals below this
+};
+
+/// Whether the point p with unit normal n (NaN: none, never supports) supports the particle.
+/// The surfaces are the thesis's (eq. 4.42-4.54) bounded by the primitive's extent: a sphere
+/// whole; a cylinder's or cone's lateral surface between its caps (caps are not counted: the
+/// table or a neighbouring primitive covers them); a plane patch within its rectangle; a box
+/// (not in the thesis) on all six faces. Normals of either sign count (PCA normals have no
+/// reliable side), as in supports().
+bool supports_particle(const Primitive& particle, const Eigen::Vector3d& p,
+                       const Eigen::Vector3d& n, double epsilon, double cos_alpha);
+
+/// The number of points among `candidates` (indices into `view`) that support the particle.
+/// Points outside the particle's bounding box grown by epsilon are skipped before any test.
+int count_support(const Primitive& particle, const OrientedPoints& view,
+                  const std::vector<int>& candidates, const SupportThresholds& thresholds);
+
+/// Those supporting points themselves (indices into `view`, in the order of `candidates`).
+std::vector<int> supporting_indices(const Primitive& particle, const OrientedPoints& view,
+                                    const std::vector<int>& candidates,
+                                    const SupportThresholds& thresholds);
+
+}  // namespace primgrasp::perception

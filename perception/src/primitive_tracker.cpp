@@ -1,0 +1,475 @@
+#include <pcl/common/point_tests.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/perception/normals.hpp>
+#include <primgrasp/perception/perception.hpp>
+#include <primgrasp/perception/primitive_tracker.hpp>
+#include <sstream>
+#include <thread>
+
+namespace primgrasp::perception {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double elapsed_ms(Clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
+}
+
+std::string number_text(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+void require(bool ok, const std::string& field, const std::string& rule, double value) {
+  if (!ok) throw InputError(field + ": " + rule + ", got " + number_text(value));
+}
+
+void validate_noise(const ParticleNoise& noise, const std::string& where) {
+  for (const auto& [name, value] : {std::pair<const char*, double>{"position", noise.position},
+                                    {"angle", noise.angle},
+                                    {"radius", noise.radius},
+                                    {"half_angle", noise.half_angle}}) {
+    require(std::isfinite(value) && value >= 0.0, where + "." + name, "must be finite and >= 0",
+            value);
+  }
+}
+
+// Seed of the RANSAC of one view: the perception seed mixed with the view's number, so each
+// view's hypotheses do not depend on the others.
+unsigned long long view_seed(unsigned long long seed, int view) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(view) + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+Table table_in(const Table& table, const Eigen::Isometry3d& T_new_old) {
+  Table out;
+  out.normal = T_new_old.linear() * table.normal;
+  out.offset = table.offset - out.normal.dot(T_new_old.translation());
+  return out;
+}
+
+Eigen::AlignedBox3d grown(Eigen::AlignedBox3d box, double margin) {
+  box.min().array() -= margin;
+  box.max().array() += margin;
+  return box;
+}
+
+// Runs task(k) for k in [0, count) on `threads` threads; each k on exactly one of them.
+template <typename Task>
+void parallel_for(std::size_t count, int threads, Task&& task) {
+  std::atomic<std::size_t> next{0};
+  auto work = [&]() {
+    for (std::size_t k = next++; k < count; k = next++) task(k);
+  };
+  const int workers = static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(count, 1)));
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (auto& thread : pool) thread.join();
+}
+
+}  // namespace
+
+void validate(const TrackerRequest& r) {
+  require(r.particles_per_group >= 1, "particles_per_group", "must be >= 1", r.particles_per_group);
+  validate_noise(r.initial_noise, "initial_noise");
+  validate_noise(r.motion_noise, "motion_noise");
+  require(std::isfinite(r.support.epsilon) && r.support.epsilon > 0.0, "support.epsilon",
+          "must be positive", r.support.epsilon);
+  require(std::isfinite(r.support.alpha) && r.support.alpha > 0.0 && r.support.alpha < M_PI / 2,
+          "support.alpha", "must be in (0, pi/2)", r.support.alpha);
+  require(std::isfinite(r.selectivity) && r.selectivity >= 0.0, "selectivity", "must be >= 0",
+          r.selectivity);
+  require(r.min_support >= 1, "min_support", "must be >= 1", r.min_support);
+  require(r.exclusive_min >= 0.0 && r.exclusive_min < r.exclusive_full, "exclusive_min",
+          "must be in [0, exclusive_full)", r.exclusive_min);
+  require(r.exclusive_full <= 1.0, "exclusive_full", "must be <= 1", r.exclusive_full);
+  require(r.drop_weight >= 0.0 && r.drop_weight < 1.0, "drop_weight", "must be in [0, 1)",
+          r.drop_weight);
+  require(r.drop_after >= 1, "drop_after", "must be >= 1", r.drop_after);
+  require(r.normal_neighbours >= 3, "normal_neighbours", "must be >= 3", r.normal_neighbours);
+  require(std::isfinite(r.normal_margin) && r.normal_margin >= 0.0, "normal_margin", "must be >= 0",
+          r.normal_margin);
+  require(r.detect_every >= 0, "detect_every", "must be >= 0", r.detect_every);
+  require(std::isfinite(r.match_distance) && r.match_distance > 0.0, "match_distance",
+          "must be positive", r.match_distance);
+  require(r.threads >= 0, "threads", "must be >= 0", r.threads);
+  validate(r.perception);
+}
+
+PrimitiveTracker::PrimitiveTracker(TrackerRequest request)
+    : request_(std::move(request)), rng_(request_.seed) {
+  validate(request_);
+  if (request_.threads == 0) {
+    request_.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  }
+}
+
+PrimitiveTracker::Group PrimitiveTracker::new_group(const Primitive& primitive_in_camera,
+                                                    bool from_ransac) {
+  Group group;
+  group.id = next_group_++;
+  group.best = primitive_in_camera;
+  group.from_ransac = from_ransac;
+  const auto count = static_cast<std::size_t>(request_.particles_per_group);
+  group.particles.reserve(count);
+  group.particles.push_back(primitive_in_camera);  // the hypothesis itself stays in the group
+  while (group.particles.size() < count) {
+    group.particles.push_back(perturbed(primitive_in_camera, request_.initial_noise, rng_));
+  }
+  return group;
+}
+
+int PrimitiveTracker::add_hypothesis(const Primitive& primitive_in_world,
+                                     std::optional<int> object_id) {
+  Primitive primitive = primitive_in_world;
+  validate(primitive, "hypothesis", true);
+  // Particles live in the frame of the last camera (identity before the first view: the
+  // first update's motion model then carries them from the world into that camera).
+  const Primitive in_camera = transformed(primitive, T_world_camera_.inverse());
+  if (!object_id) {
+    ObjectState object;
+    object.id = next_object_++;
+    object.first_view = views_;
+    object.groups.push_back(new_group(in_camera, false));
+    objects_.push_back(std::move(object));
+    return objects_.back().id;
+  }
+  for (auto& object : objects_) {
+    if (object.id == *object_id) {
+      object.groups.push_back(new_group(in_camera, false));
+      return object.id;
+    }
+  }
+  throw InputError("add_hypothesis: object_id: no tracked object has id " +
+                   std::to_string(*object_id));
+}
+
+Eigen::Vector3d PrimitiveTracker::centroid_in_camera(const ObjectState& object) const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (const auto& group : object.groups) total += group.weight;
+  for (const auto& group : object.groups) {
+    const double w = total > 0.0 ? group.weight : 1.0;
+    sum += w * centroid(group.best);
+  }
+  const double norm = total > 0.0 ? total : static_cast<double>(object.groups.size());
+  return norm > 0.0 ? Eigen::Vector3d(sum / norm) : sum;
+}
+
+void PrimitiveTracker::detect_new_objects(const Cloud& cloud) {
+  PerceptionRequest perception = request_.perception;
+  perception.seed = view_seed(perception.seed, views_);
+  perception.threads = request_.threads;
+  const PerceptionResult found = extract(cloud, perception);
+  if (found.table) table_world_ = table_in(*found.table, T_world_camera_);
+  std::vector<Eigen::Vector3d> held;
+  for (const auto& object : objects_) held.push_back(centroid_in_camera(object));
+  for (const auto& detected : found.objects) {
+    std::vector<const DetectedPrimitive*> usable;
+    for (const auto& primitive : detected.primitives) {
+      if (!request_.track_boxes && std::holds_alternative<Box>(primitive.primitive)) continue;
+      usable.push_back(&primitive);
+    }
+    if (usable.empty()) continue;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double inliers = 0.0;
+    for (const auto* primitive : usable) {
+      const double w = std::max(1, primitive->inliers);
+      sum += w * centroid(primitive->primitive);
+      inliers += w;
+    }
+    const Eigen::Vector3d center = sum / inliers;
+    const bool known = std::any_of(held.begin(), held.end(), [&](const Eigen::Vector3d& c) {
+      return (c - center).norm() <= request_.match_distance;
+    });
+    if (known) continue;
+    ObjectState object;
+    object.id = next_object_++;
+    object.first_view = views_;
+    for (const auto* primitive : usable) {
+      object.groups.push_back(new_group(primitive->primitive, true));
+    }
+    held.push_back(center);
+    objects_.push_back(std::move(object));
+  }
+}
+
+void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_world_camera) {
+  validate_pose(T_world_camera, "T_world_camera");
+  const auto start = Clock::now();
+  times_ = TrackerTimes{};
+
+  // --- motion model (thesis 4.3.1): into the new camera frame, plus noise
+  auto stage = Clock::now();
+  const Eigen::Isometry3d M = sensor_motion(T_world_camera_, T_world_camera);
+  for (auto& object : objects_) {
+    for (auto& group : object.groups) {
+      group.best = predicted(group.best, M);
+      for (auto& particle : group.particles) {
+        particle = predicted(particle, M);
+        if (views_ > 0) particle = perturbed(particle, request_.motion_noise, rng_);
+      }
+    }
+  }
+  T_world_camera_ = T_world_camera;
+  times_.resampling += elapsed_ms(stage);
+
+  // --- new hypotheses from RANSAC for objects not yet held
+  const bool detect =
+      views_ == 0 || (request_.detect_every > 0 && views_ % request_.detect_every == 0);
+  if (detect) {
+    stage = Clock::now();
+    detect_new_objects(cloud);
+    times_.detection = elapsed_ms(stage);
+  }
+
+  // --- the view's points near the particles, with normals (computed once per view)
+  stage = Clock::now();
+  const double epsilon = request_.support.epsilon;
+  struct GroupRef {
+    std::size_t object, group;
+    Eigen::AlignedBox3d bounds;  // of all its particles, grown by epsilon
+    std::vector<int> candidates;
+  };
+  std::vector<GroupRef> refs;
+  for (std::size_t o = 0; o < objects_.size(); ++o) {
+    for (std::size_t g = 0; g < objects_[o].groups.size(); ++g) {
+      Eigen::AlignedBox3d bounds;
+      for (const auto& particle : objects_[o].groups[g].particles) {
+        bounds.extend(bounding_box(particle));
+      }
+      refs.push_back({o, g, grown(bounds, epsilon), {}});
+    }
+  }
+  std::vector<Eigen::AlignedBox3d> neighbourhoods;
+  for (const auto& ref : refs) neighbourhoods.push_back(grown(ref.bounds, request_.normal_margin));
+  Cloud near_points;
+  for (const auto& point : cloud.points) {
+    if (!pcl::isFinite(point)) continue;
+    const Eigen::Vector3d p = point.getVector3fMap().cast<double>();
+    for (const auto& box : neighbourhoods) {
+      if (box.contains(p)) {
+        near_points.push_back(point);
+        break;
+      }
+    }
+  }
+  OrientedPoints view;
+  view.points.reserve(near_points.size());
+  for (const auto& point : near_points.points) {
+    view.points.push_back(point.getVector3fMap().cast<double>());
+  }
+  const Eigen::Vector3d viewpoint = cloud.sensor_origin_.head<3>().cast<double>();
+  const auto normals =
+      estimate_normals(near_points, request_.normal_neighbours, viewpoint, request_.threads);
+  view.normals.reserve(normals.size());
+  for (const auto& normal : normals.points) {
+    const Eigen::Vector3d n = normal.getNormalVector3fMap().cast<double>();
+    const double length = n.norm();
+    view.normals.push_back(std::isfinite(length) && length > 0.0
+                               ? Eigen::Vector3d(n / length)
+                               : Eigen::Vector3d::Constant(std::nan("")));
+  }
+  for (auto& ref : refs) {
+    for (std::size_t i = 0; i < view.points.size(); ++i) {
+      if (ref.bounds.contains(view.points[i])) ref.candidates.push_back(static_cast<int>(i));
+    }
+  }
+  times_.normals = elapsed_ms(stage);
+
+  // --- sensor model (thesis 4.3.2): each particle's support, in parallel over particles
+  stage = Clock::now();
+  std::vector<std::vector<int>> support(refs.size());
+  std::vector<std::pair<std::size_t, std::size_t>> tasks;
+  for (std::size_t r = 0; r < refs.size(); ++r) {
+    const auto& group = objects_[refs[r].object].groups[refs[r].group];
+    support[r].assign(group.particles.size(), 0);
+    for (std::size_t i = 0; i < group.particles.size(); ++i) tasks.emplace_back(r, i);
+  }
+  parallel_for(tasks.size(), request_.threads, [&](std::size_t k) {
+    const auto [r, i] = tasks[k];
+    const auto& group = objects_[refs[r].object].groups[refs[r].group];
+    support[r][i] = count_support(group.particles[i], view, refs[r].candidates, request_.support);
+  });
+  times_.sensor_model = elapsed_ms(stage);
+
+  // --- normalisation (thesis 4.3.3) and resampling (4.3.4), per object
+  stage = Clock::now();
+  std::vector<int> claimed(view.points.size(), -1);  // object that explains the point
+  std::size_t r0 = 0;
+  for (std::size_t o = 0; o < objects_.size(); ++o) {
+    auto& object = objects_[o];
+    const std::size_t count = object.groups.size();
+    std::vector<std::vector<double>> weights(count);
+    std::vector<int> best(count, 0);
+    std::vector<std::size_t> order;  // seen groups, most support first
+    for (std::size_t g = 0; g < count; ++g) {
+      const auto& s = support[r0 + g];
+      best[g] = static_cast<int>(std::max_element(s.begin(), s.end()) - s.begin());
+      if (s[static_cast<std::size_t>(best[g])] >= request_.min_support) order.push_back(g);
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return support[r0 + a][static_cast<std::size_t>(best[a])] >
+             support[r0 + b][static_cast<std::size_t>(best[b])];
+    });
+    // Exclusive support: what a hypothesis explains that a better one of the object does not.
+    std::fill(claimed.begin(), claimed.end(), -1);
+    for (std::size_t g : order) {
+      auto& group = object.groups[g];
+      const auto& s = support[r0 + g];
+      const auto b = static_cast<std::size_t>(best[g]);
+      group.best = group.particles[b];
+      group.support = s[b];
+      ++group.views_seen;
+      const auto indices =
+          supporting_indices(group.best, view, refs[r0 + g].candidates, request_.support);
+      int exclusive = 0;
+      for (int index : indices) {
+        if (claimed[static_cast<std::size_t>(index)] < 0) ++exclusive;
+      }
+      for (int index : indices) claimed[static_cast<std::size_t>(index)] = static_cast<int>(g);
+      const double q = indices.empty() ? 0.0 : static_cast<double>(exclusive) / indices.size();
+      const double ramp = std::clamp(
+          (q - request_.exclusive_min) / (request_.exclusive_full - request_.exclusive_min), 0.0,
+          1.0);
+      weights[g] = group_weights(s, request_.selectivity);
+      const double mean =
+          std::accumulate(weights[g].begin(), weights[g].end(), 0.0) / weights[g].size();
+      group.raw_weight = ramp * mean;
+    }
+    double total = 0.0;
+    for (const auto& group : object.groups) total += group.raw_weight;
+    for (auto& group : object.groups) {
+      group.weight = total > 0.0 ? group.raw_weight / total : 1.0 / count;
+    }
+    for (std::size_t g : order) {
+      auto& group = object.groups[g];
+      group.low_views = group.weight < request_.drop_weight ? group.low_views + 1 : 0;
+      const double sum = std::accumulate(weights[g].begin(), weights[g].end(), 0.0);
+      if (!(sum > 0.0)) continue;
+      const auto chosen = systematic_resample(weights[g], group.particles.size(), rng_);
+      std::vector<Primitive> resampled;
+      resampled.reserve(chosen.size());
+      for (std::size_t i : chosen) resampled.push_back(group.particles[i]);
+      group.particles = std::move(resampled);
+    }
+    r0 += count;
+    // Drop rejected hypotheses, never the object's last one.
+    std::vector<Group> kept;
+    for (auto& group : object.groups) {
+      if (group.low_views < request_.drop_after) kept.push_back(std::move(group));
+    }
+    if (kept.empty()) {
+      auto heaviest =
+          std::max_element(object.groups.begin(), object.groups.end(),
+                           [](const Group& a, const Group& b) { return a.weight < b.weight; });
+      kept.push_back(std::move(*heaviest));
+    }
+    if (kept.size() != object.groups.size()) {
+      total = 0.0;
+      for (const auto& group : kept) total += group.raw_weight;
+      for (auto& group : kept) {
+        group.weight = total > 0.0 ? group.raw_weight / total : 1.0 / kept.size();
+      }
+    }
+    object.groups = std::move(kept);
+  }
+  times_.resampling += elapsed_ms(stage);
+  ++views_;
+  times_.total = elapsed_ms(start);
+}
+
+std::vector<TrackedObject> PrimitiveTracker::estimates() const {
+  std::vector<TrackedObject> out;
+  for (const auto& object : objects_) {
+    TrackedObject tracked;
+    tracked.id = object.id;
+    tracked.first_view = object.first_view;
+    tracked.centroid = T_world_camera_ * centroid_in_camera(object);
+    for (const auto& group : object.groups) {
+      TrackedPrimitive primitive;
+      primitive.primitive = transformed(group.best, T_world_camera_);
+      primitive.weight = group.weight;
+      primitive.support = group.support;
+      primitive.views_seen = group.views_seen;
+      primitive.group = group.id;
+      primitive.from_ransac = group.from_ransac;
+      tracked.primitives.push_back(std::move(primitive));
+    }
+    std::stable_sort(
+        tracked.primitives.begin(), tracked.primitives.end(),
+        [](const TrackedPrimitive& a, const TrackedPrimitive& b) { return a.weight > b.weight; });
+    out.push_back(std::move(tracked));
+  }
+  return out;
+}
+
+std::vector<Primitive> PrimitiveTracker::particles(int group_id) const {
+  std::vector<Primitive> out;
+  for (const auto& object : objects_) {
+    for (const auto& group : object.groups) {
+      if (group.id != group_id) continue;
+      for (const auto& particle : group.particles) {
+        out.push_back(transformed(particle, T_world_camera_));
+      }
+    }
+  }
+  return out;
+}
+
+TrackingResult track_views(const std::vector<View>& views, const TrackerRequest& request) {
+  PrimitiveTracker tracker(request);
+  TrackingResult result;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    try {
+      tracker.update(views[i].cloud, views[i].T_world_camera);
+    } catch (const InputError& e) {
+      const std::string name =
+          views[i].file.empty() ? "view " + std::to_string(i) : views[i].file.string();
+      throw InputError(name + ": " + e.what());
+    }
+    result.times.push_back(tracker.last_times());
+  }
+  result.objects = tracker.estimates();
+  result.table = tracker.table();
+  return result;
+}
+
+TrackingResult track_views(const std::filesystem::path& manifest, const TrackerRequest& request) {
+  const ViewSequence sequence = load_view_sequence(manifest);
+  TrackingResult result = track_views(sequence.views, request);
+  result.frame = sequence.frame;
+  return result;
+}
+
+Scene to_scene(const TrackingResult& result, double min_weight) {
+  Scene scene;
+  scene.frame = result.frame;
+  scene.table = result.table;
+  for (const auto& tracked : result.objects) {
+    Object object;
+    object.name = "object_" + std::to_string(tracked.id);
+    for (std::size_t k = 0; k < tracked.primitives.size(); ++k) {
+      if (k == 0 || tracked.primitives[k].weight >= min_weight) {
+        object.primitives.push_back(tracked.primitives[k].primitive);
+      }
+    }
+    if (object.primitives.empty()) continue;
+    scene.objects.push_back(std::move(object));
+  }
+  return scene;
+}
+
+}  // namespace primgrasp::perception

@@ -1,0 +1,149 @@
+#include <cmath>
+#include <primgrasp/perception/cone_model.hpp>
+#include <primgrasp/perception/sensor_model.hpp>
+
+namespace primgrasp::perception {
+
+namespace {
+
+template <class... Ts>
+struct Overloaded : Ts... {
+  using Ts::operator()...;
+};
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
+
+// |cos| of the angle between a surface direction (any length > 0) and the unit normal n.
+inline bool normal_agrees(const Eigen::Vector3d& surface, double surface_norm,
+                          const Eigen::Vector3d& n, double cos_alpha) {
+  return std::abs(surface.dot(n)) >= cos_alpha * surface_norm;
+}
+
+// One support test per type, set up once per particle and run per point.
+struct SphereTest {
+  Sphere s;
+  bool operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
+                  double cos_alpha) const {
+    const Eigen::Vector3d v = p - s.center;
+    const double rho = v.norm();  // thesis eq. 4.53-4.54
+    return std::abs(rho - s.radius) < eps && rho > 0.0 && normal_agrees(v, rho, n, cos_alpha);
+  }
+};
+
+struct CylinderTest {
+  Cylinder c;
+  bool operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
+                  double cos_alpha) const {
+    const Eigen::Vector3d v = p - c.center;
+    const double t = v.dot(c.axis);  // thesis eq. 4.42-4.43: projection on the axis
+    if (std::abs(t) > 0.5 * c.height) return false;
+    const Eigen::Vector3d radial = v - t * c.axis;  // eq. 4.50
+    const double rho = radial.norm();
+    return std::abs(rho - c.radius) < eps && rho > 0.0 &&
+           normal_agrees(radial, rho, n, cos_alpha);  // eq. 4.49, 4.51
+  }
+};
+
+struct ConeTest {
+  Cone c;
+  ConeModel model;
+  bool operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
+                  double cos_alpha) const {
+    const double t = (p - c.apex).dot(c.axis);
+    if (t < c.offset || t > c.offset + c.height) return false;
+    if (std::abs(signed_distance(model, p)) >= eps) return false;       // eq. 4.45
+    return normal_agrees(surface_normal(model, p), 1.0, n, cos_alpha);  // eq. 4.46-4.47
+  }
+};
+
+struct PlaneTest {
+  PlanePatch patch;
+  Eigen::Vector3d y_axis;
+  bool operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
+                  double cos_alpha) const {
+    const Eigen::Vector3d v = p - patch.center;
+    if (std::abs(v.dot(patch.normal)) >= eps) return false;  // eq. 4.52
+    if (std::abs(v.dot(patch.x_axis)) > 0.5 * patch.width) return false;
+    if (std::abs(v.dot(y_axis)) > 0.5 * patch.height) return false;
+    return normal_agrees(patch.normal, 1.0, n, cos_alpha);
+  }
+};
+
+struct BoxTest {
+  Primitive box;
+  bool operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
+                  double cos_alpha) const {
+    if (std::abs(signed_distance(box, p)) >= eps) return false;
+    return normal_agrees(outward_normal(box, p), 1.0, n, cos_alpha);
+  }
+};
+
+// Calls f(test) with the test of the particle's type.
+template <typename F>
+auto with_test(const Primitive& particle, F&& f) {
+  return std::visit(Overloaded{[&](const Sphere& s) { return f(SphereTest{s}); },
+                               [&](const Cylinder& c) { return f(CylinderTest{c}); },
+                               [&](const Cone& c) {
+                                 return f(ConeTest{c, ConeModel{c.apex, c.axis, c.half_angle}});
+                               },
+                               [&](const PlanePatch& pl) {
+                                 return f(PlaneTest{pl, pl.normal.cross(pl.x_axis)});
+                               },
+                               [&](const Box& b) { return f(BoxTest{Primitive(b)}); }},
+                    particle);
+}
+
+template <typename Test, typename Visit>
+void for_each_support(const Test& test, const Eigen::AlignedBox3d& bounds,
+                      const OrientedPoints& view, const std::vector<int>& candidates,
+                      const SupportThresholds& thresholds, Visit&& visit) {
+  const double cos_alpha = std::cos(thresholds.alpha);
+  for (int index : candidates) {
+    const auto i = static_cast<std::size_t>(index);
+    const Eigen::Vector3d& p = view.points[i];
+    if (!bounds.contains(p)) continue;
+    const Eigen::Vector3d& n = view.normals[i];
+    if (!std::isfinite(n.x())) continue;  // no normal: cannot support (thesis 4.3.2)
+    if (test(p, n, thresholds.epsilon, cos_alpha)) visit(index);
+  }
+}
+
+Eigen::AlignedBox3d grown_bounds(const Primitive& particle, double epsilon) {
+  Eigen::AlignedBox3d bounds = bounding_box(particle);
+  bounds.min().array() -= epsilon;
+  bounds.max().array() += epsilon;
+  return bounds;
+}
+
+}  // namespace
+
+bool supports_particle(const Primitive& particle, const Eigen::Vector3d& p,
+                       const Eigen::Vector3d& n, double epsilon, double cos_alpha) {
+  if (!n.allFinite()) return false;
+  return with_test(particle, [&](const auto& test) { return test(p, n, epsilon, cos_alpha); });
+}
+
+int count_support(const Primitive& particle, const OrientedPoints& view,
+                  const std::vector<int>& candidates, const SupportThresholds& thresholds) {
+  const Eigen::AlignedBox3d bounds = grown_bounds(particle, thresholds.epsilon);
+  return with_test(particle, [&](const auto& test) {
+    int count = 0;
+    for_each_support(test, bounds, view, candidates, thresholds, [&](int) { ++count; });
+    return count;
+  });
+}
+
+std::vector<int> supporting_indices(const Primitive& particle, const OrientedPoints& view,
+                                    const std::vector<int>& candidates,
+                                    const SupportThresholds& thresholds) {
+  const Eigen::AlignedBox3d bounds = grown_bounds(particle, thresholds.epsilon);
+  std::vector<int> indices;
+  with_test(particle, [&](const auto& test) {
+    for_each_support(test, bounds, view, candidates, thresholds,
+                     [&](int index) { indices.push_back(index); });
+    return 0;
+  });
+  return indices;
+}
+
+}  // namespace primgrasp::perception
