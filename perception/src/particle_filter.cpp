@@ -89,13 +89,13 @@ Primitive predicted(const Primitive& particle_previous, const Eigen::Isometry3d&
   return transformed(particle_previous, M.inverse());
 }
 
-std::vector<double> group_weights(const std::vector<int>& support, double selectivity) {
+std::vector<double> group_weights(const std::vector<double>& support, double selectivity) {
   std::vector<double> weights(support.size(), 0.0);
-  const int best = support.empty() ? 0 : *std::max_element(support.begin(), support.end());
-  if (best <= 0) return weights;
-  const double exponent = selectivity * std::sqrt(static_cast<double>(best));
+  const double best = support.empty() ? 0.0 : *std::max_element(support.begin(), support.end());
+  if (!(best > 0.0)) return weights;
+  const double exponent = selectivity * std::sqrt(best);
   for (std::size_t i = 0; i < support.size(); ++i) {
-    const double ratio = static_cast<double>(support[i]) / best;
+    const double ratio = support[i] / best;
     weights[i] = ratio > 0.0 ? std::pow(ratio, exponent) : 0.0;
   }
   return weights;

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/perception/normals.hpp>
@@ -91,6 +92,12 @@ void validate(const TrackerRequest& r) {
           "support.alpha", "must be in (0, pi/2)", r.support.alpha);
   require(std::isfinite(r.selectivity) && r.selectivity >= 0.0, "selectivity", "must be >= 0",
           r.selectivity);
+  require(std::isfinite(r.extent_margin) && r.extent_margin >= 0.0, "extent_margin", "must be >= 0",
+          r.extent_margin);
+  require(std::isfinite(r.standing_angle) && r.standing_angle >= 0.0, "standing_angle",
+          "must be >= 0", r.standing_angle);
+  require(std::isfinite(r.table_gap) && r.table_gap >= 0.0, "table_gap", "must be >= 0",
+          r.table_gap);
   require(r.min_support >= 1, "min_support", "must be >= 1", r.min_support);
   require(r.exclusive_min >= 0.0 && r.exclusive_min < r.exclusive_full, "exclusive_min",
           "must be in [0, exclusive_full)", r.exclusive_min);
@@ -291,17 +298,18 @@ void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_wor
 
   // --- sensor model (thesis 4.3.2): each particle's support, in parallel over particles
   stage = Clock::now();
-  std::vector<std::vector<int>> support(refs.size());
+  std::vector<std::vector<double>> support(refs.size());
   std::vector<std::pair<std::size_t, std::size_t>> tasks;
   for (std::size_t r = 0; r < refs.size(); ++r) {
     const auto& group = objects_[refs[r].object].groups[refs[r].group];
-    support[r].assign(group.particles.size(), 0);
+    support[r].assign(group.particles.size(), 0.0);
     for (std::size_t i = 0; i < group.particles.size(); ++i) tasks.emplace_back(r, i);
   }
   parallel_for(tasks.size(), request_.threads, [&](std::size_t k) {
     const auto [r, i] = tasks[k];
     const auto& group = objects_[refs[r].object].groups[refs[r].group];
-    support[r][i] = count_support(group.particles[i], view, refs[r].candidates, request_.support);
+    support[r][i] = support_score(group.particles[i], view, refs[r].candidates, request_.support,
+                                  request_.kernel);
   });
   times_.sensor_model = elapsed_ms(stage);
 
@@ -313,25 +321,27 @@ void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_wor
     auto& object = objects_[o];
     const std::size_t count = object.groups.size();
     std::vector<std::vector<double>> weights(count);
-    std::vector<int> best(count, 0);
+    std::vector<std::size_t> best(count, 0);
     std::vector<std::size_t> order;  // seen groups, most support first
     for (std::size_t g = 0; g < count; ++g) {
       const auto& s = support[r0 + g];
-      best[g] = static_cast<int>(std::max_element(s.begin(), s.end()) - s.begin());
-      if (s[static_cast<std::size_t>(best[g])] >= request_.min_support) order.push_back(g);
+      best[g] = static_cast<std::size_t>(std::max_element(s.begin(), s.end()) - s.begin());
+      const int points = count_support(object.groups[g].particles[best[g]], view,
+                                       refs[r0 + g].candidates, request_.support);
+      if (points >= request_.min_support) {
+        object.groups[g].support = points;
+        order.push_back(g);
+      }
     }
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return support[r0 + a][static_cast<std::size_t>(best[a])] >
-             support[r0 + b][static_cast<std::size_t>(best[b])];
+      return support[r0 + a][best[a]] > support[r0 + b][best[b]];
     });
     // Exclusive support: what a hypothesis explains that a better one of the object does not.
     std::fill(claimed.begin(), claimed.end(), -1);
     for (std::size_t g : order) {
       auto& group = object.groups[g];
       const auto& s = support[r0 + g];
-      const auto b = static_cast<std::size_t>(best[g]);
-      group.best = group.particles[b];
-      group.support = s[b];
+      group.best = group.particles[best[g]];
       ++group.views_seen;
       const auto indices =
           supporting_indices(group.best, view, refs[r0 + g].candidates, request_.support);
@@ -364,6 +374,7 @@ void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_wor
       resampled.reserve(chosen.size());
       for (std::size_t i : chosen) resampled.push_back(group.particles[i]);
       group.particles = std::move(resampled);
+      update_extent(group, view, refs[r0 + g].candidates);
     }
     r0 += count;
     // Drop rejected hypotheses, never the object's last one.
@@ -389,6 +400,65 @@ void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_wor
   times_.resampling += elapsed_ms(stage);
   ++views_;
   times_.total = elapsed_ms(start);
+}
+
+void PrimitiveTracker::update_extent(Group& group, const OrientedPoints& view,
+                                     const std::vector<int>& candidates) {
+  if (!(request_.extent_margin > 0.0)) return;
+  const double margin = request_.extent_margin;
+  // The table in the current camera frame, for extending standing shapes down to it.
+  std::optional<Table> table;
+  if (table_world_) table = table_in(*table_world_, T_world_camera_.inverse());
+  // Extent [lo, hi] along `axis` from `origin` of the points supporting `lengthened`.
+  auto extent = [&](const Primitive& lengthened, const Eigen::Vector3d& origin,
+                    const Eigen::Vector3d& axis, double& lo, double& hi) {
+    const auto indices = supporting_indices(lengthened, view, candidates, request_.support);
+    if (static_cast<int>(indices.size()) < request_.min_support) return false;
+    lo = std::numeric_limits<double>::infinity();
+    hi = -lo;
+    for (int index : indices) {
+      const double t = (view.points[static_cast<std::size_t>(index)] - origin).dot(axis);
+      lo = std::min(lo, t);
+      hi = std::max(hi, t);
+    }
+    if (table && std::abs(axis.dot(table->normal)) >= std::cos(request_.standing_angle)) {
+      // The end nearer the table reaches it when within table_gap (the axis meets the plane
+      // at t_table).
+      const double t_table = -(table->normal.dot(origin) + table->offset) / axis.dot(table->normal);
+      if (t_table < lo && lo - t_table <= request_.table_gap) lo = t_table;
+      if (t_table > hi && t_table - hi <= request_.table_gap) hi = t_table;
+    }
+    return hi - lo > request_.support.epsilon;
+  };
+  if (auto* c = std::get_if<Cylinder>(&group.best)) {
+    Cylinder lengthened = *c;
+    lengthened.height += 2.0 * margin;
+    double lo = 0.0, hi = 0.0;
+    if (!extent(lengthened, c->center, c->axis, lo, hi)) return;
+    const double shift = 0.5 * (lo + hi), height = hi - lo;
+    c->center += shift * c->axis;
+    c->height = height;
+    for (auto& particle : group.particles) {
+      auto& p = std::get<Cylinder>(particle);
+      p.center += shift * p.axis;
+      p.height = height;
+    }
+  } else if (auto* k = std::get_if<Cone>(&group.best)) {
+    Cone lengthened = *k;
+    lengthened.offset = std::max(0.0, k->offset - margin);
+    lengthened.height = k->offset + k->height + margin - lengthened.offset;
+    double lo = 0.0, hi = 0.0;
+    if (!extent(lengthened, k->apex, k->axis, lo, hi)) return;
+    lo = std::max(0.0, lo);
+    if (!(hi > lo)) return;
+    k->offset = lo;
+    k->height = hi - lo;
+    for (auto& particle : group.particles) {
+      auto& p = std::get<Cone>(particle);
+      p.offset = lo;
+      p.height = hi - lo;
+    }
+  }
 }
 
 std::vector<TrackedObject> PrimitiveTracker::estimates() const {

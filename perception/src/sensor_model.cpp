@@ -19,36 +19,38 @@ inline bool normal_agrees(const Eigen::Vector3d& surface, double surface_norm,
   return std::abs(surface.dot(n)) >= cos_alpha * surface_norm;
 }
 
-// One support test per type, set up once per particle and run per point.
+// One support test per type, set up once per particle and run per point: the point's
+// |distance| to the surface when it supports the particle, else -1.
 struct SphereTest {
   Sphere s;
-  bool operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
-                  double cos_alpha) const {
+  double operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
+                    double cos_alpha) const {
     const Eigen::Vector3d v = p - s.center;
     const double rho = v.norm();  // thesis eq. 4.53-4.54
-    return std::abs(rho - s.radius) < eps && rho > 0.0 && normal_agrees(v, rho, n, cos_alpha);
+    const double d = std::abs(rho - s.radius);
+    return d < eps && rho > 0.0 && normal_agrees(v, rho, n, cos_alpha) ? d : -1.0;
   }
 };
 
 struct CylinderTest {
   Cylinder c;
-  bool operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
-                  double cos_alpha) const {
+  double operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
+                    double cos_alpha) const {
     const Eigen::Vector3d v = p - c.center;
     const double t = v.dot(c.axis);  // thesis eq. 4.42-4.43: projection on the axis
-    if (std::abs(t) > 0.5 * c.height) return false;
+    if (std::abs(t) > 0.5 * c.height) return -1.0;
     const Eigen::Vector3d radial = v - t * c.axis;  // eq. 4.50
     const double rho = radial.norm();
-    return std::abs(rho - c.radius) < eps && rho > 0.0 &&
-           normal_agrees(radial, rho, n, cos_alpha);  // eq. 4.49, 4.51
+    const double d = std::abs(rho - c.radius);                                           // eq. 4.49
+    return d < eps && rho > 0.0 && normal_agrees(radial, rho, n, cos_alpha) ? d : -1.0;  // 4.51
   }
 };
 
 struct ConeTest {
   Cone c;
   ConeModel model;
-  bool operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
-                  double cos_alpha) const {
+  double operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
+                    double cos_alpha) const {
     const double t = (p - c.apex).dot(c.axis);
     if (t < c.offset || t > c.offset + c.height) return false;
     if (std::abs(signed_distance(model, p)) >= eps) return false;       // eq. 4.45
@@ -59,22 +61,24 @@ struct ConeTest {
 struct PlaneTest {
   PlanePatch patch;
   Eigen::Vector3d y_axis;
-  bool operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
-                  double cos_alpha) const {
+  double operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
+                    double cos_alpha) const {
     const Eigen::Vector3d v = p - patch.center;
-    if (std::abs(v.dot(patch.normal)) >= eps) return false;  // eq. 4.52
-    if (std::abs(v.dot(patch.x_axis)) > 0.5 * patch.width) return false;
-    if (std::abs(v.dot(y_axis)) > 0.5 * patch.height) return false;
-    return normal_agrees(patch.normal, 1.0, n, cos_alpha);
+    const double d = std::abs(v.dot(patch.normal));  // eq. 4.52
+    if (d >= eps) return -1.0;
+    if (std::abs(v.dot(patch.x_axis)) > 0.5 * patch.width) return -1.0;
+    if (std::abs(v.dot(y_axis)) > 0.5 * patch.height) return -1.0;
+    return normal_agrees(patch.normal, 1.0, n, cos_alpha) ? d : -1.0;
   }
 };
 
 struct BoxTest {
   Primitive box;
-  bool operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
-                  double cos_alpha) const {
-    if (std::abs(signed_distance(box, p)) >= eps) return false;
-    return normal_agrees(outward_normal(box, p), 1.0, n, cos_alpha);
+  double operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
+                    double cos_alpha) const {
+    const double d = std::abs(signed_distance(box, p));
+    if (d >= eps) return -1.0;
+    return normal_agrees(outward_normal(box, p), 1.0, n, cos_alpha) ? d : -1.0;
   }
 };
 
@@ -104,7 +108,8 @@ void for_each_support(const Test& test, const Eigen::AlignedBox3d& bounds,
     if (!bounds.contains(p)) continue;
     const Eigen::Vector3d& n = view.normals[i];
     if (!std::isfinite(n.x())) continue;  // no normal: cannot support (thesis 4.3.2)
-    if (test(p, n, thresholds.epsilon, cos_alpha)) visit(index);
+    const double d = test(p, n, thresholds.epsilon, cos_alpha);
+    if (d >= 0.0) visit(index, d);
   }
 }
 
@@ -120,7 +125,8 @@ Eigen::AlignedBox3d grown_bounds(const Primitive& particle, double epsilon) {
 bool supports_particle(const Primitive& particle, const Eigen::Vector3d& p,
                        const Eigen::Vector3d& n, double epsilon, double cos_alpha) {
   if (!n.allFinite()) return false;
-  return with_test(particle, [&](const auto& test) { return test(p, n, epsilon, cos_alpha); });
+  return with_test(particle,
+                   [&](const auto& test) { return test(p, n, epsilon, cos_alpha) >= 0.0; });
 }
 
 int count_support(const Primitive& particle, const OrientedPoints& view,
@@ -128,8 +134,22 @@ int count_support(const Primitive& particle, const OrientedPoints& view,
   const Eigen::AlignedBox3d bounds = grown_bounds(particle, thresholds.epsilon);
   return with_test(particle, [&](const auto& test) {
     int count = 0;
-    for_each_support(test, bounds, view, candidates, thresholds, [&](int) { ++count; });
+    for_each_support(test, bounds, view, candidates, thresholds, [&](int, double) { ++count; });
     return count;
+  });
+}
+
+double support_score(const Primitive& particle, const OrientedPoints& view,
+                     const std::vector<int>& candidates, const SupportThresholds& thresholds,
+                     SupportKernel kernel) {
+  const Eigen::AlignedBox3d bounds = grown_bounds(particle, thresholds.epsilon);
+  const double inverse_square = 1.0 / (thresholds.epsilon * thresholds.epsilon);
+  return with_test(particle, [&](const auto& test) {
+    double score = 0.0;
+    for_each_support(test, bounds, view, candidates, thresholds, [&](int, double d) {
+      score += kernel == SupportKernel::Count ? 1.0 : 1.0 - d * d * inverse_square;
+    });
+    return score;
   });
 }
 
@@ -140,7 +160,7 @@ std::vector<int> supporting_indices(const Primitive& particle, const OrientedPoi
   std::vector<int> indices;
   with_test(particle, [&](const auto& test) {
     for_each_support(test, bounds, view, candidates, thresholds,
-                     [&](int index) { indices.push_back(index); });
+                     [&](int index, double) { indices.push_back(index); });
     return 0;
   });
   return indices;

@@ -74,12 +74,23 @@ ViewSequence load_view_sequence(const std::filesystem::path& manifest) {
   ViewSequence sequence;
   const nlohmann::json* views = &json;
   std::string prefix = "views";
+  bool clouds_in_world = false;
   if (json.is_object()) {
     if (json.contains("frame")) {
-      if (!json["frame"].is_string()) {
-        throw InputError(name + ": frame: must be a string, got " + json["frame"].dump());
+      const nlohmann::json& frame = json["frame"];
+      if (!frame.is_string() || (frame != "camera" && frame != "scene")) {
+        throw InputError(name +
+                         ": frame: must be \"camera\" or \"scene\" (the clouds' frame), got " +
+                         frame.dump());
       }
-      sequence.frame = json["frame"].get<std::string>();
+      clouds_in_world = frame == "scene";
+    }
+    if (json.contains("world_frame")) {
+      if (!json["world_frame"].is_string()) {
+        throw InputError(name + ": world_frame: must be a string, got " +
+                         json["world_frame"].dump());
+      }
+      sequence.frame = json["world_frame"].get<std::string>();
     }
     views = &member(json, "views", name + ": (top level)");
   } else {
@@ -129,6 +140,14 @@ ViewSequence load_view_sequence(const std::filesystem::path& manifest) {
       view.cloud = load_cloud(view.file);
     } catch (const InputError& e) {
       throw InputError(where + ".file: " + e.what());
+    }
+    if (clouds_in_world) {
+      // Into the camera frame, as a sensor gives them (VIEWPOINT identity).
+      const Eigen::Affine3f T_camera_world = view.T_world_camera.inverse().cast<float>();
+      for (auto& point : view.cloud.points)
+        point.getVector3fMap() = T_camera_world * point.getVector3fMap();
+      view.cloud.sensor_origin_ = Eigen::Vector4f(0, 0, 0, 1);
+      view.cloud.sensor_orientation_ = Eigen::Quaternionf::Identity();
     }
     sequence.views.push_back(std::move(view));
   }

@@ -62,7 +62,8 @@ class ViewManifest : public ::testing::Test {
 TEST_F(ViewManifest, ReadsCloudsAndPosesWithQuaternionsInXyzwOrder) {
   // 90 deg about z: [x, y, z, w] = [0, 0, sin 45, cos 45].
   const double h = std::sqrt(0.5);
-  const auto file = write({{"frame", "table"},
+  const auto file = write({{"frame", "camera"},
+                           {"world_frame", "table"},
                            {"views",
                             {view({0.5, -0.2, 0.4}, {0, 0, h, h}),
                              view({0, 0, 1}, {0, 0, 0, 1}, (folder_ / "view_0.pcd").string())}}});
@@ -80,8 +81,25 @@ TEST_F(ViewManifest, ReadsCloudsAndPosesWithQuaternionsInXyzwOrder) {
   EXPECT_TRUE(sequence.views[1].T_world_camera.linear().isIdentity(1e-12));
 }
 
+TEST_F(ViewManifest, SceneFrameCloudsAreMovedIntoTheCameraFrame) {
+  // The camera 1 m above the origin looking down (180 deg about x): world (0.1, 0.2, 0.1)
+  // is camera (0.1, -0.2, 0.9).
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  cloud.push_back({0.1f, 0.2f, 0.1f});
+  save_cloud(cloud, folder_ / "scene_0.pcd");
+  const auto views = perception::load_view_manifest(
+      write({{"frame", "scene"}, {"views", {view({0, 0, 1}, {1, 0, 0, 0}, "scene_0.pcd")}}}));
+  ASSERT_EQ(views[0].cloud.size(), 1u);
+  EXPECT_NEAR(views[0].cloud[0].x, 0.1f, 1e-6);
+  EXPECT_NEAR(views[0].cloud[0].y, -0.2f, 1e-6);
+  EXPECT_NEAR(views[0].cloud[0].z, 0.9f, 1e-6);
+  EXPECT_THAT(error_of({{"frame", "table"}, {"views", {view({0, 0, 0}, {0, 0, 0, 1})}}}),
+              HasSubstr("views.json: frame: must be \"camera\" or \"scene\""));
+}
+
 TEST_F(ViewManifest, AcceptsABareListAndNamesTheWorldFrameWorld) {
-  const auto sequence = perception::load_view_sequence(write({view({0, 0, 0}, {0, 0, 0, 1})}));
+  const auto sequence =
+      perception::load_view_sequence(write(nlohmann::json::array({view({0, 0, 0}, {0, 0, 0, 1})})));
   EXPECT_EQ(sequence.frame, "world");
   EXPECT_EQ(sequence.views.size(), 1u);
 }
@@ -178,7 +196,7 @@ TEST_F(ViewManifest, MissingPoseAndEmptyListAreNamed) {
               HasSubstr("views[0].pose: missing"));
   EXPECT_THAT(error_of({{"views", nlohmann::json::array()}}),
               HasSubstr("views: must hold at least one view"));
-  EXPECT_THAT(error_of({{"frame", "table"}}), HasSubstr("views: missing"));
+  EXPECT_THAT(error_of({{"frame", "camera"}}), HasSubstr("views: missing"));
 }
 
 TEST_F(ViewManifest, InvalidJsonIsNamed) {

@@ -31,12 +31,12 @@ Eigen::Isometry3d sensor_motion(const Eigen::Isometry3d& T_world_previous,
 Primitive predicted(const Primitive& particle_previous, const Eigen::Isometry3d& M);
 
 /// Thesis 4.3.3, the normalisation within a group by its best weight, tempered: with support
-/// counts s_i and the best s_b, w_i = (s_i / s_b)^(selectivity * sqrt(s_b)). s_i / s_b is the
-/// thesis's ratio; the exponent makes a particle that lacks the count's own (Poisson) spread
-/// sqrt(s_b) weigh about 1/e of the best, for small and large groups alike, so resampling
-/// concentrates the group instead of keeping every particle within a few per cent of the best.
-/// All zeros when s_b = 0.
-std::vector<double> group_weights(const std::vector<int>& support, double selectivity);
+/// scores s_i (counts, or kernel-weighted counts) and the best s_b, w_i = (s_i / s_b)^(selectivity
+/// * sqrt(s_b)). s_i / s_b is the thesis's ratio; the exponent makes a particle that lacks the
+/// count's own (Poisson) spread sqrt(s_b) weigh about 1/e of the best, for small and large groups
+/// alike, so resampling concentrates the group instead of keeping every particle within a few per
+/// cent of the best. All zeros when s_b = 0.
+std::vector<double> group_weights(const std::vector<double>& support, double selectivity);
 
 /// Low-variance (systematic) resampling: `count` indices drawn with replacement, index i about
 /// count * weights[i] / sum times, from one uniform draw. Weights >= 0 with a positive sum.

@@ -26,13 +26,29 @@ struct TrackerRequest {
   /// Spread of a new group around the RANSAC primitive (particle 0 is the primitive itself).
   ParticleNoise initial_noise{2e-3, 0.03, 1e-3, 0.01};
   /// Motion-model noise added to every particle at each new view (the pose is not exact).
-  ParticleNoise motion_noise{1e-3, 0.01, 5e-4, 5e-3};
-  /// The sensor model's support test (thesis 4.3.2).
-  SupportThresholds support{0.005, 0.44};
+  /// Small: it also sets how finely the particles sample the optimum, and so the estimate's
+  /// accuracy (0.5 mm, 0.3 deg, 0.2 mm, 0.17 deg).
+  ParticleNoise motion_noise{5e-4, 5e-3, 2e-4, 3e-3};
+  /// The sensor model's support test (thesis 4.3.2). epsilon is below perception's 5 mm: the
+  /// views' noise (about 1-2 mm at 1 m) fits within 3 mm, and a tighter band keeps a
+  /// neighbouring surface (the bottle's shoulder) out of a cylinder's support.
+  SupportThresholds support{0.003, 0.44};
+  /// How supporting points score (Quadratic: closer points count more; Count: the thesis).
+  SupportKernel kernel = SupportKernel::Quadratic;
+  /// Extents (design.md 3.6) follow the views: after each view in which a cylinder or cone
+  /// group is seen, its height (cone: offset and height) becomes the extent along the axis of
+  /// the points that support its best particle lengthened by this much at both ends (m, >= 0),
+  /// so an extent can grow as well as shrink; 0 keeps the extents of RANSAC.
+  double extent_margin = 0.02;
+  /// A cylinder or cone whose axis is within this angle of the table normal (rad) and whose
+  /// lower end is within table_gap (m) of the table is extended down to it, as extract() does.
+  double standing_angle = 0.26;
+  double table_gap = 0.02;
   /// Exponent scale of the tempered normalisation (group_weights()): 0 weighs every supported
-  /// particle alike, 1 (default) gives a particle sqrt(best) points short 1/e of the best's
-  /// weight, larger is greedier. >= 0.
-  double selectivity = 1.0;
+  /// particle alike, 1 gives a particle sqrt(best) points short 1/e of the best's weight, the
+  /// default 2 half that shortfall (a sharper posterior, measured more accurate on rendered
+  /// sequences). >= 0.
+  double selectivity = 2.0;
   /// A group with fewer supporting points than this (best particle) counts as not seen in the
   /// view (out of view or occluded): its particles and weight are kept as they were. >= 1.
   int min_support = 15;
@@ -153,6 +169,7 @@ class PrimitiveTracker {
   };
 
   Group new_group(const Primitive& primitive_in_camera, bool from_ransac);
+  void update_extent(Group& group, const OrientedPoints& view, const std::vector<int>& candidates);
   void detect_new_objects(const Cloud& cloud);
   Eigen::Vector3d centroid_in_camera(const ObjectState& object) const;
 

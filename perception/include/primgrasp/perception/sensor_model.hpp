@@ -15,6 +15,15 @@ struct SupportThresholds {
   double alpha = 0.44;     ///< rad (25 deg), angle between the normals below this
 };
 
+/// How a supporting point counts in a particle's score.
+enum class SupportKernel {
+  Count,      ///< 1 per supporting point: the thesis's count (eq. 4.48)
+  Quadratic,  ///< 1 - (d / epsilon)^2 per supporting point at distance d: the same points,
+              ///< but the score peaks where the surface runs through them instead of being
+              ///< flat wherever they all lie within epsilon, so the best particle is accurate
+              ///< to a fraction of epsilon
+};
+
 /// Whether the point p with unit normal n (NaN: none, never supports) supports the particle.
 /// The surfaces are the thesis's (eq. 4.42-4.54) bounded by the primitive's extent: a sphere
 /// whole; a cylinder's or cone's lateral surface between its caps (caps are not counted: the
@@ -28,6 +37,11 @@ bool supports_particle(const Primitive& particle, const Eigen::Vector3d& p,
 /// Points outside the particle's bounding box grown by epsilon are skipped before any test.
 int count_support(const Primitive& particle, const OrientedPoints& view,
                   const std::vector<int>& candidates, const SupportThresholds& thresholds);
+
+/// The particle's score over `candidates` with the kernel (Count: count_support()).
+double support_score(const Primitive& particle, const OrientedPoints& view,
+                     const std::vector<int>& candidates, const SupportThresholds& thresholds,
+                     SupportKernel kernel);
 
 /// Those supporting points themselves (indices into `view`, in the order of `candidates`).
 std::vector<int> supporting_indices(const Primitive& particle, const OrientedPoints& view,

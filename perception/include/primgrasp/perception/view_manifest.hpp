@@ -2,11 +2,13 @@
 /// A sequence of views: clouds in their camera frames with the camera poses in one world frame,
 /// read from the manifest that `primgrasp render --views N` writes (design.md 3.7):
 ///
-///   { "frame": "table",                       // optional, the world frame's name
-///     "views": [ { "file": "view_0.pcd",      // relative to the manifest's folder
+///   { "frame": "camera",                      // optional: the clouds' frame, "camera" (default)
+///                                             // or "scene" (points already in the world frame)
+///     "views": [ { "file": "view_000.pcd",    // relative to the manifest's folder
 ///                  "pose": { "position": [x, y, z], "orientation": [x, y, z, w] } }, ... ] }
 ///
-/// `pose` is the camera frame (+z forward, +x right, +y down) in the world frame, T_world_camera.
+/// `pose` is the camera frame (+z forward, +x right, +y down) in the world (the rendered
+/// scene's) frame, T_world_camera. Other fields (intrinsics, arc, seeds) are ignored.
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <primgrasp/perception/cloud.hpp>
@@ -28,16 +30,17 @@ struct View {
 
 /// The views of a manifest and the name of its world frame.
 struct ViewSequence {
-  std::string frame = "world";  ///< the manifest's "frame", else "world"
-  std::vector<View> views;      ///< in the manifest's order
+  std::string frame = "world";  ///< the manifest's "world_frame" when given, else "world"
+  std::vector<View> views;      ///< in the manifest's order, clouds in the camera frame
 };
 
-/// Reads the manifest and every cloud it names (PCD or PLY, see load_cloud()). The top level
-/// may also be the bare list of views. Throws InputError "<manifest>: <json path>: <problem>",
+/// Reads the manifest and every cloud it names (PCD or PLY, see load_cloud()); clouds of a
+/// "scene"-frame manifest are moved into their camera frames. The top level may also be the
+/// bare list of views (camera frame). Throws InputError "<manifest>: <json path>: <problem>",
 /// e.g. "views.json: views[2].pose.orientation: must be a unit quaternion [x, y, z, w] (norm
 /// within 0.001 of 1), got norm 1.2", for: a missing or unparsable manifest, no views, a
-/// missing/mistyped field, a position or orientation of the wrong length or with non-finite
-/// numbers, a non-unit quaternion, and a cloud file that is missing or unreadable.
+/// missing/mistyped field, an unknown "frame", a position or orientation of the wrong length or
+/// with non-finite numbers, a non-unit quaternion, and a cloud file that is missing or unreadable.
 ViewSequence load_view_sequence(const std::filesystem::path& manifest);
 
 /// The views of load_view_sequence().
