@@ -247,7 +247,7 @@ void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_wor
   const double epsilon = request_.support.epsilon;
   struct GroupRef {
     std::size_t object, group;
-    Eigen::AlignedBox3d bounds;  // of all its particles, grown by epsilon
+    Eigen::AlignedBox3d bounds;  // holds every point that can support one of its particles
     std::vector<int> candidates;
   };
   std::vector<GroupRef> refs;
@@ -255,9 +255,9 @@ void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_wor
     for (std::size_t g = 0; g < objects_[o].groups.size(); ++g) {
       Eigen::AlignedBox3d bounds;
       for (const auto& particle : objects_[o].groups[g].particles) {
-        bounds.extend(bounding_box(particle));
+        bounds.extend(support_bounds(particle, epsilon));
       }
-      refs.push_back({o, g, grown(bounds, epsilon), {}});
+      refs.push_back({o, g, bounds, {}});
     }
   }
   std::vector<Eigen::AlignedBox3d> neighbourhoods;

@@ -52,9 +52,10 @@ struct ConeTest {
   double operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double eps,
                     double cos_alpha) const {
     const double t = (p - c.apex).dot(c.axis);
-    if (t < c.offset || t > c.offset + c.height) return false;
-    if (std::abs(signed_distance(model, p)) >= eps) return false;       // eq. 4.45
-    return normal_agrees(surface_normal(model, p), 1.0, n, cos_alpha);  // eq. 4.46-4.47
+    if (t < c.offset || t > c.offset + c.height) return -1.0;
+    const double d = std::abs(signed_distance(model, p));  // eq. 4.45
+    if (d >= eps) return -1.0;
+    return normal_agrees(surface_normal(model, p), 1.0, n, cos_alpha) ? d : -1.0;  // 4.46-4.47
   }
 };
 
@@ -113,14 +114,18 @@ void for_each_support(const Test& test, const Eigen::AlignedBox3d& bounds,
   }
 }
 
-Eigen::AlignedBox3d grown_bounds(const Primitive& particle, double epsilon) {
+}  // namespace
+
+// A cone's supporting point between its caps can lie epsilon / cos(half-angle) off its surface
+// radially (epsilon is measured across the slant).
+Eigen::AlignedBox3d support_bounds(const Primitive& particle, double epsilon) {
   Eigen::AlignedBox3d bounds = bounding_box(particle);
-  bounds.min().array() -= epsilon;
-  bounds.max().array() += epsilon;
+  double margin = epsilon;
+  if (const auto* cone = std::get_if<Cone>(&particle)) margin /= std::cos(cone->half_angle);
+  bounds.min().array() -= margin;
+  bounds.max().array() += margin;
   return bounds;
 }
-
-}  // namespace
 
 bool supports_particle(const Primitive& particle, const Eigen::Vector3d& p,
                        const Eigen::Vector3d& n, double epsilon, double cos_alpha) {
@@ -131,7 +136,7 @@ bool supports_particle(const Primitive& particle, const Eigen::Vector3d& p,
 
 int count_support(const Primitive& particle, const OrientedPoints& view,
                   const std::vector<int>& candidates, const SupportThresholds& thresholds) {
-  const Eigen::AlignedBox3d bounds = grown_bounds(particle, thresholds.epsilon);
+  const Eigen::AlignedBox3d bounds = support_bounds(particle, thresholds.epsilon);
   return with_test(particle, [&](const auto& test) {
     int count = 0;
     for_each_support(test, bounds, view, candidates, thresholds, [&](int, double) { ++count; });
@@ -142,7 +147,7 @@ int count_support(const Primitive& particle, const OrientedPoints& view,
 double support_score(const Primitive& particle, const OrientedPoints& view,
                      const std::vector<int>& candidates, const SupportThresholds& thresholds,
                      SupportKernel kernel) {
-  const Eigen::AlignedBox3d bounds = grown_bounds(particle, thresholds.epsilon);
+  const Eigen::AlignedBox3d bounds = support_bounds(particle, thresholds.epsilon);
   const double inverse_square = 1.0 / (thresholds.epsilon * thresholds.epsilon);
   return with_test(particle, [&](const auto& test) {
     double score = 0.0;
@@ -156,7 +161,7 @@ double support_score(const Primitive& particle, const OrientedPoints& view,
 std::vector<int> supporting_indices(const Primitive& particle, const OrientedPoints& view,
                                     const std::vector<int>& candidates,
                                     const SupportThresholds& thresholds) {
-  const Eigen::AlignedBox3d bounds = grown_bounds(particle, thresholds.epsilon);
+  const Eigen::AlignedBox3d bounds = support_bounds(particle, thresholds.epsilon);
   std::vector<int> indices;
   with_test(particle, [&](const auto& test) {
     for_each_support(test, bounds, view, candidates, thresholds,

@@ -172,6 +172,7 @@ TEST(TrackingSensorModel, SupportIsInvariantUnderRigidMotion) {
     }
     const int count = count_support(primitive, view, all_of(view), {});
     EXPECT_GT(count, 100) << type_name(primitive);
+    EXPECT_LT(count, 2900) << type_name(primitive);  // caps, edges and turned normals do not
     for (int sample = 0; sample < 5; ++sample) {
       const Eigen::Isometry3d T = random_pose(rng);
       OrientedPoints moved = view;

@@ -33,6 +33,10 @@ enum class SupportKernel {
 bool supports_particle(const Primitive& particle, const Eigen::Vector3d& p,
                        const Eigen::Vector3d& n, double epsilon, double cos_alpha);
 
+/// A box that holds every point that can support the particle: its bounding box grown by
+/// epsilon (by epsilon / cos(half-angle) for a cone).
+Eigen::AlignedBox3d support_bounds(const Primitive& particle, double epsilon);
+
 /// The number of points among `candidates` (indices into `view`) that support the particle.
 /// Points outside the particle's bounding box grown by epsilon are skipped before any test.
 int count_support(const Primitive& particle, const OrientedPoints& view,
