@@ -45,6 +45,7 @@ void update_after_first_view(benchmark::State& state, bool detect) {
     sum.normals += t.normals;
     sum.sensor_model += t.sensor_model;
     sum.resampling += t.resampling;
+    sum.near_points = t.near_points;
     benchmark::DoNotOptimize(tracker.estimates());
   }
   const double n = static_cast<double>(state.iterations());
@@ -54,6 +55,7 @@ void update_after_first_view(benchmark::State& state, bool detect) {
   state.counters["normals_ms"] = sum.normals / n;
   state.counters["sensor_model_ms"] = sum.sensor_model / n;
   state.counters["resampling_ms"] = sum.resampling / n;
+  state.counters["near_points"] = sum.near_points;
 }
 
 void BM_TrackerUpdateVga(benchmark::State& state) { update_after_first_view(state, false); }

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/perception/normals.hpp>
+#include <primgrasp/perception/organized_normals.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <primgrasp/perception/primitive_tracker.hpp>
 #include <sstream>
@@ -262,32 +263,41 @@ void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_wor
   }
   std::vector<Eigen::AlignedBox3d> neighbourhoods;
   for (const auto& ref : refs) neighbourhoods.push_back(grown(ref.bounds, request_.normal_margin));
-  Cloud near_points;
-  for (const auto& point : cloud.points) {
+  std::vector<int> near_pixels;
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const auto& point = cloud.points[i];
     if (!pcl::isFinite(point)) continue;
     const Eigen::Vector3d p = point.getVector3fMap().cast<double>();
     for (const auto& box : neighbourhoods) {
       if (box.contains(p)) {
-        near_points.push_back(point);
+        near_pixels.push_back(static_cast<int>(i));
         break;
       }
     }
   }
+  times_.near_points = static_cast<int>(near_pixels.size());
   OrientedPoints view;
-  view.points.reserve(near_points.size());
-  for (const auto& point : near_points.points) {
-    view.points.push_back(point.getVector3fMap().cast<double>());
+  view.points.reserve(near_pixels.size());
+  for (int i : near_pixels) {
+    view.points.push_back(
+        cloud.points[static_cast<std::size_t>(i)].getVector3fMap().cast<double>());
   }
   const Eigen::Vector3d viewpoint = cloud.sensor_origin_.head<3>().cast<double>();
-  const auto normals =
-      estimate_normals(near_points, request_.normal_neighbours, viewpoint, request_.threads);
-  view.normals.reserve(normals.size());
-  for (const auto& normal : normals.points) {
-    const Eigen::Vector3d n = normal.getNormalVector3fMap().cast<double>();
-    const double length = n.norm();
-    view.normals.push_back(std::isfinite(length) && length > 0.0
-                               ? Eigen::Vector3d(n / length)
-                               : Eigen::Vector3d::Constant(std::nan("")));
+  if (request_.organized_normals && cloud.height > 1) {
+    view.normals = perception::organized_normals(cloud, near_pixels, viewpoint);
+  } else {
+    Cloud near_points;
+    for (int i : near_pixels) near_points.push_back(cloud.points[static_cast<std::size_t>(i)]);
+    const auto normals =
+        estimate_normals(near_points, request_.normal_neighbours, viewpoint, request_.threads);
+    view.normals.reserve(normals.size());
+    for (const auto& normal : normals.points) {
+      const Eigen::Vector3d n = normal.getNormalVector3fMap().cast<double>();
+      const double length = n.norm();
+      view.normals.push_back(std::isfinite(length) && length > 0.0
+                                 ? Eigen::Vector3d(n / length)
+                                 : Eigen::Vector3d::Constant(std::nan("")));
+    }
   }
   for (auto& ref : refs) {
     for (std::size_t i = 0; i < view.points.size(); ++i) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/perception/organized_normals.hpp>
 #include <primgrasp/perception/particle_filter.hpp>
 #include <primgrasp/perception/primitive_tracker.hpp>
 #include <primgrasp/perception/sensor_model.hpp>
@@ -251,6 +252,33 @@ TEST(TrackerHypotheses, UnknownObjectIdAndInvalidPrimitiveAreNamed) {
   const int id = tracker.add_hypothesis(Sphere{{0, 0, 0}, 0.05});
   EXPECT_EQ(tracker.add_hypothesis(Cylinder{{0, 0, 0}, {0, 0, 1}, 0.02, 0.1}, id), id);
   EXPECT_EQ(tracker.particles(0).size(), 500u);
+}
+
+}  // namespace
+}  // namespace primgrasp
+
+namespace primgrasp {
+namespace {
+
+TEST(TrackingOrganizedNormals, PlaneNormalsFaceTheViewpointAndHolesGiveNaN) {
+  // A 40 x 30 organized cloud of the tilted plane z = 1 + 0.3 x, one pixel a hole.
+  perception::Cloud cloud(40, 30);
+  for (int v = 0; v < 30; ++v) {
+    for (int u = 0; u < 40; ++u) {
+      const double x = (u - 20) * 0.002, y = (v - 15) * 0.002;
+      cloud.at(u, v) = pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y),
+                                     static_cast<float>(1.0 + 0.3 * x));
+    }
+  }
+  cloud.at(5, 5).z = std::nanf("");
+  const Eigen::Vector3d expected = Eigen::Vector3d(0.3, 0, -1).normalized();  // to the origin
+  std::vector<int> pixels = {0, 5 * 40 + 5, 15 * 40 + 20, 29 * 40 + 39};
+  const auto normals = perception::organized_normals(cloud, pixels, Eigen::Vector3d::Zero());
+  ASSERT_EQ(normals.size(), 4u);
+  EXPECT_TRUE(std::isnan(normals[1].x()));
+  for (std::size_t k : {0u, 2u, 3u}) {
+    EXPECT_GT(normals[k].dot(expected), 1.0 - 1e-6) << "pixel " << pixels[k];
+  }
 }
 
 }  // namespace

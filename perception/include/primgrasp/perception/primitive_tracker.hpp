@@ -63,7 +63,11 @@ struct TrackerRequest {
   /// in which it was seen is removed. drop_weight in [0, 1), drop_after >= 1.
   double drop_weight = 0.05;
   int drop_after = 2;
-  /// Normals of the view's points near the particles: PCA over this many neighbours (>= 3).
+  /// Normals of the view's points near the particles. An organized cloud: PCA over the pixel
+  /// window of organized_normals() (half_window = 2: 25 neighbours); else (or when
+  /// organized_normals is false) k-nearest-neighbour PCA (estimate_normals()) over this many
+  /// neighbours (>= 3).
+  bool organized_normals = true;
   int normal_neighbours = 25;
   /// Points this far outside a group's bounding box still enter its normals' neighbourhoods
   /// (m, >= 0): normals at the region's edge are then as good as inside.
@@ -116,6 +120,7 @@ struct TrackerTimes {
   double sensor_model = 0.0;
   double resampling = 0.0;  ///< normalisation, resampling and the motion model's noise
   double total = 0.0;
+  int near_points = 0;  ///< points of the view near some particle (normals, sensor model)
 };
 
 /// The tracker of a sequence of views. Holds per-call state only; the request is copied.
