@@ -1,0 +1,152 @@
+#pragma once
+/// The planning API (design.md section 6): per object of a scene, Miller candidates from all its
+/// primitives, each executed in the contact simulator against the whole object and the table,
+/// ranked by force-closure quality; the thesis heuristic beside it.
+///
+/// Frames: the simulator works in the scene's own frame (the frame of the input: the table
+/// frame of a scene file, the camera frame of a cloud). Each object's body is taken as the
+/// scene gives it (its primitives, or its mesh, already posed in that frame), so every pose,
+/// approach, contact and normal of a PlanResult is in the input frame without a transform.
+// clang-format off
+// object.hpp uses TessellationRequest without including its header: include it first.
+#include <primgrasp/objects/tessellate.hpp>
+// clang-format on
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/hands/pregrasp.hpp>
+#include <primgrasp/objects/scene.hpp>
+#include <primgrasp/planner/contact.hpp>
+#include <primgrasp/planner/execute_grasp.hpp>
+#include <primgrasp/planner/wrench_space.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace primgrasp {
+
+/// Which grasps plan() makes.
+enum class PlanMethod {
+  Planner,    ///< Miller candidates executed and ranked
+  Heuristic,  ///< the thesis heuristic's one grasp per object, executed and scored
+  Both,       ///< both; the heuristic grasp is ranked among the planner's
+};
+
+/// "planner", "heuristic", "both"; parse_plan_method returns nullopt for another name.
+std::string plan_method_name(PlanMethod method);
+std::optional<PlanMethod> parse_plan_method(const std::string& name);
+
+/// Options of plan(). Lengths in metres, angles in radians, in the input (scene) frame.
+struct PlanRequest {
+  PlanMethod method = PlanMethod::Planner;  ///< which grasps to make
+  int density = 2;                          ///< GraspIt!'s candidate density mode, 1..3
+  int top_k = 10;                           ///< planner grasps kept per object, >= 1
+  /// Friction of every contact, > 0; nullopt (default): the material table (hand link
+  /// material against the object's material, design.md section 5).
+  std::optional<double> mu;
+  /// Keep planner grasps without force closure (ranked after all force-closure ones, by
+  /// volume then candidate index); default false: drop them.
+  bool include_without_force_closure = false;
+  int threads = 1;         ///< worker threads over candidates, >= 0; 0 = all cores
+  std::uint64_t seed = 1;  ///< seed of every randomised step (echoed in results; the
+                           ///< sampling and simulator are deterministic today)
+  /// The camera's viewing direction (input frame, any length > 0) for the heuristic; nullopt
+  /// (default): from the input frame's origin to the object's centre of mass when the scene is
+  /// in the camera frame ("camera"), else HeuristicRequest's default (-1, 0, -1) / sqrt 2: a
+  /// camera on the +x side looking down at 45 deg.
+  std::optional<Eigen::Vector3d> view_direction;
+  double standoff = 0.08;  ///< m, >= 0: candidate start, from the primitive's surface
+  /// Knobs of every execution (contact band, travel, back-offs, merge radius, cone edges).
+  /// Its pregrasp, pregrasp_dofs, start_pose, mu and table are set by plan() per candidate.
+  GraspRequest grasp;
+};
+
+/// Throws InputError naming the field ("PlanRequest.top_k: must be >= 1, got 0").
+void validate(const PlanRequest& request);
+
+/// Where a grasp came from.
+enum class GraspMethod { Planner, Heuristic };
+std::string grasp_method_name(GraspMethod method);  ///< "planner", "heuristic"
+
+/// One executed grasp, everything in the input frame.
+struct PlannedGrasp {
+  GraspMethod method = GraspMethod::Planner;
+  Pregrasp pregrasp = Pregrasp::Cylindrical;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< palm frame at the end
+  Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();     ///< unit, the palm's +z
+  std::vector<std::pair<std::string, double>> dofs;        ///< final DOF values, hand order
+  std::vector<std::pair<std::string, double>> joints;      ///< final values by URDF joint name
+  GraspQuality quality;                                    ///< epsilon, volume, force closure
+  std::vector<Contact> contacts;  ///< on the object surface, normals out of the object
+  std::string label;              ///< the candidate's label ("cylinder side p1 s3 wrap")
+  std::size_t candidate = 0;      ///< index in the object's candidate list (planner)
+  int closings = 0;               ///< finger closings of this execution
+  int backoffs = 0;               ///< back-off steps of the reported grasp
+};
+
+/// The order of ranking: force closure first, then epsilon, then volume (both larger first),
+/// then the heuristic before the planner, then the lower candidate index. A total order, so
+/// the ranking is the same at any thread count.
+bool ranks_before(const PlannedGrasp& a, const PlannedGrasp& b);
+
+/// The plan of one object.
+struct ObjectPlan {
+  std::string name;
+  /// The kept grasps, best first: the planner's top_k, and the heuristic grasp (when asked for
+  /// and the simulator executed it, with whatever quality it has) ranked among them.
+  std::vector<PlannedGrasp> grasps;
+  /// The heuristic's grasp when it was asked for and executed (also in `grasps`).
+  std::optional<PlannedGrasp> heuristic;
+  /// Why there is no heuristic grasp although it was asked for (empty otherwise).
+  std::string heuristic_failure;
+  std::size_t candidates = 0;     ///< planner candidates sampled
+  std::size_t executed = 0;       ///< of them, executed to a closing (not refused at the start
+                                  ///< or on the approach, and touching the object)
+  std::size_t closings = 0;       ///< finger closings over all candidates (with back-offs)
+  std::size_t force_closure = 0;  ///< executed grasps with force closure, not touching the table
+  /// Planner grasps (all kept ones, before top_k) that rank before the heuristic grasp; 0
+  /// without one.
+  std::size_t beat_heuristic = 0;
+  std::size_t planner_kept = 0;  ///< planner grasps kept before top_k
+  double planning_ms = 0.0;      ///< wall-clock time of this object (never asserted)
+};
+
+struct PlanResult {
+  std::vector<ObjectPlan> objects;  ///< in the scene's order
+  double planning_ms = 0.0;         ///< wall-clock time of the whole plan
+};
+
+/// Plans every object of `scene` with `hand`. Each object's collision model is built once
+/// (its mesh when it has one, else all its primitives as one body) and shared by the worker
+/// threads; the table, when the scene has one, is an obstacle: grasps whose hand touches it
+/// are dropped. Candidates come from all the object's primitives (an object with a mesh alone:
+/// from the box of its mesh's principal axes, see below). Deterministic: the same result at
+/// any thread count. Throws InputError for a bad request or an object without a body.
+///
+/// A mesh-only object is sampled as the box spanned by its vertices along their principal
+/// axes (PCA of the vertices, the box centred on the extent midpoint), since the planner
+/// samples primitives only.
+PlanResult plan(const Scene& scene, const HandModel& hand, const PlanRequest& request = {});
+
+/// The heuristic against the planner, per object.
+struct ObjectComparison {
+  std::string name;
+  std::optional<PlannedGrasp> heuristic;     ///< the heuristic's grasp, when executed
+  std::string heuristic_failure;             ///< why there is none
+  std::optional<PlannedGrasp> planner_best;  ///< the planner's best grasp, when any
+  std::size_t planner_grasps = 0;            ///< planner grasps kept (before top_k)
+  std::size_t beat_heuristic = 0;            ///< of them, ranking before the heuristic's
+};
+
+struct Comparison {
+  std::vector<ObjectComparison> objects;
+  double planning_ms = 0.0;
+};
+
+/// Plans with method Both (the request's other options as given) and sets heuristic and
+/// planner side by side.
+Comparison compare(const Scene& scene, const HandModel& hand, const PlanRequest& request = {});
+
+}  // namespace primgrasp

@@ -1,0 +1,339 @@
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/planner/candidates.hpp>
+#include <primgrasp/planner/close_fingers.hpp>
+#include <primgrasp/planner/contact_world.hpp>
+#include <primgrasp/planner/grasp_object.hpp>
+#include <primgrasp/planner/heuristic.hpp>
+#include <primgrasp/planner/plan.hpp>
+#include <sstream>
+
+namespace primgrasp {
+
+std::string plan_method_name(PlanMethod method) {
+  switch (method) {
+    case PlanMethod::Planner:
+      return "planner";
+    case PlanMethod::Heuristic:
+      return "heuristic";
+    case PlanMethod::Both:
+      return "both";
+  }
+  return "planner";
+}
+
+std::optional<PlanMethod> parse_plan_method(const std::string& name) {
+  for (PlanMethod m : {PlanMethod::Planner, PlanMethod::Heuristic, PlanMethod::Both})
+    if (plan_method_name(m) == name) return m;
+  return std::nullopt;
+}
+
+std::string grasp_method_name(GraspMethod method) {
+  return method == GraspMethod::Heuristic ? "heuristic" : "planner";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+std::string number(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
+/// The candidates' sampling frame: z along the table normal (so sphere poles and the first
+/// end grasps come from the top), x the input frame's x projected on the table (y when x is
+/// nearly vertical). Identity for a z-up table frame and without a table.
+Eigen::Matrix3d sampling_frame_for(const std::optional<Table>& table) {
+  if (!table) return Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d z = table->normal.normalized();
+  Eigen::Vector3d x = Eigen::Vector3d::UnitX() - z.x() * z;
+  if (x.norm() < 0.3) x = Eigen::Vector3d::UnitY() - z.y() * z;
+  x.normalize();
+  Eigen::Matrix3d frame;
+  frame.col(0) = x;
+  frame.col(1) = z.cross(x);
+  frame.col(2) = z;
+  return frame;
+}
+
+/// The box of a mesh along the principal axes of its vertices: the primitive a mesh-only
+/// object is sampled as.
+Box principal_axes_box(const TriangleMesh& mesh) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& v : mesh.vertices) mean += v;
+  mean /= static_cast<double>(mesh.vertices.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const auto& v : mesh.vertices) covariance += (v - mean) * (v - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  Eigen::Matrix3d axes = solver.eigenvectors();
+  if (axes.determinant() < 0.0) axes.col(0) = -axes.col(0);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const auto& v : mesh.vertices) {
+    const Eigen::Vector3d local = axes.transpose() * (v - mean);
+    lo = lo.cwiseMin(local);
+    hi = hi.cwiseMax(local);
+  }
+  Box box;
+  box.center = mean + axes * (0.5 * (lo + hi));
+  box.size = (hi - lo).cwiseMax(Eigen::Vector3d::Constant(1e-4));
+  box.orientation = Eigen::Quaterniond(axes).normalized();
+  return box;
+}
+
+/// The object the planner samples and executes: as given, or with the box of its mesh as its
+/// one primitive when it has a mesh alone.
+Object planning_object(const Object& object) {
+  Object out = object;
+  if (out.primitives.empty() && out.mesh && !out.mesh->mesh.vertices.empty())
+    out.primitives.push_back(principal_axes_box(out.mesh->mesh));
+  return out;
+}
+
+PlannedGrasp planned_grasp(const GraspOutcome& outcome, const GraspCandidate& candidate,
+                           const HandModel& hand, GraspMethod method, std::size_t index) {
+  PlannedGrasp grasp;
+  grasp.method = method;
+  grasp.pregrasp = candidate.pregrasp;
+  grasp.pose = outcome.palm_pose;
+  grasp.approach = outcome.palm_pose.linear().col(2).normalized();
+  for (std::size_t d = 0; d < hand.dofs().size(); ++d)
+    grasp.dofs.emplace_back(hand.dofs()[d].name, outcome.dofs[static_cast<Eigen::Index>(d)]);
+  for (std::size_t j = 0; j < hand.joints().size(); ++j) {
+    if (hand.joints()[j].type == JointType::Fixed) continue;
+    grasp.joints.emplace_back(hand.joints()[j].name, outcome.joints[static_cast<Eigen::Index>(j)]);
+  }
+  grasp.quality = outcome.quality;
+  grasp.contacts = outcome.contacts;
+  grasp.label = candidate.label;
+  grasp.candidate = index;
+  grasp.closings = outcome.closings;
+  grasp.backoffs = outcome.backoffs;
+  return grasp;
+}
+
+/// Executed to a closing on the object, without the hand touching the table.
+bool executed(const GraspOutcome& outcome) {
+  return outcome.rejected.empty() && outcome.made_contact;
+}
+
+GraspRequest execution_request(const PlanRequest& request, const GraspCandidate& candidate,
+                               const std::optional<Table>& table) {
+  GraspRequest grasp = request.grasp;
+  grasp.pregrasp = candidate.pregrasp;
+  grasp.pregrasp_dofs.reset();
+  grasp.start_pose = candidate.start_pose;
+  grasp.mu = request.mu;
+  grasp.table = table;
+  return grasp;
+}
+
+/// The heuristic's pose executed like a candidate. A raised top grasp (max_approach set)
+/// closes where its approach ends even without touching the object first: the thesis's
+/// hand closes at the raised pose, it does not descend to the table.
+GraspOutcome execute_heuristic(const GraspObject& object, const HandCollisionModel& collision,
+                               const GraspCandidate& candidate, const GraspRequest& base) {
+  GraspRequest request = base;
+  if (candidate.max_approach) request.max_travel = std::max(*candidate.max_approach, 1e-6);
+  GraspOutcome outcome = execute_grasp(object, collision, request);
+  if (!candidate.max_approach || !outcome.rejected.empty() || outcome.made_contact) return outcome;
+  // No contact within max_approach: close at the end of the approach.
+  const HandModel& hand = collision.hand();
+  const HandState open = hand.state_at(hand.pregrasp(request.pregrasp).dofs);
+  ContactWorld world(object, collision, request.table);
+  Eigen::Isometry3d pose = request.start_pose;
+  pose.translation() += *candidate.max_approach * pose.linear().col(2);
+  world.set_configuration(pose, open);
+  CloseRequest close_request;
+  close_request.contact_band = request.contact_band;
+  close_request.merge_radius = request.merge_radius;
+  close_request.mu = request.mu;
+  const CloseResult closed = close_fingers(world, open, close_request);
+  WrenchSpaceRequest quality_request;
+  quality_request.cone_edges = request.cone_edges;
+  quality_request.center_of_mass = object.mass_properties().center_of_mass;
+  quality_request.max_radius = object.mass_properties().max_radius;
+  outcome.made_contact = !closed.contacts.empty();
+  outcome.final_state = closed.state;
+  outcome.dofs = closed.state.dofs();
+  outcome.joints = closed.state.joints();
+  outcome.palm_pose = pose;
+  outcome.contacts = closed.contacts;
+  outcome.contact_links = closed.contact_links;
+  outcome.quality = grasp_quality(closed.contacts, quality_request);
+  outcome.closings = 1;
+  outcome.backoffs = 0;
+  outcome.travel = *candidate.max_approach;
+  outcome.touched_table = closed.touched_table;
+  return outcome;
+}
+
+/// Calls body(i) for i in [0, n) on `threads` workers (0: all cores). Each i writes only its
+/// own slot, so the result does not depend on the thread count.
+template <typename Body>
+void for_each_index(std::size_t n, int threads, const Body& body) {
+  if (threads == 1 || n < 2) {
+    for (std::size_t i = 0; i < n; ++i) body(i);
+    return;
+  }
+  tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t i = range.begin(); i != range.end(); ++i) body(i);
+                      });
+  });
+}
+
+ObjectPlan plan_object(const Object& input_object, const Scene& scene,
+                       const HandCollisionModel& collision, const PlanRequest& request) {
+  const Clock::time_point start = Clock::now();
+  const HandModel& hand = collision.hand();
+  ObjectPlan result;
+  result.name = input_object.name;
+  const Object object = planning_object(input_object);
+  const GraspObject grasp_object(object);
+
+  std::vector<PlannedGrasp> kept;
+  if (request.method != PlanMethod::Heuristic) {
+    CandidateRequest candidate_request;
+    candidate_request.density = request.density;
+    candidate_request.standoff = request.standoff;
+    candidate_request.sampling_frame = sampling_frame_for(scene.table);
+    const std::vector<GraspCandidate> candidates = sample_candidates(object, candidate_request);
+    result.candidates = candidates.size();
+    std::vector<GraspOutcome> outcomes(candidates.size());
+    for_each_index(candidates.size(), request.threads, [&](std::size_t i) {
+      outcomes[i] = execute_grasp(grasp_object, collision,
+                                  execution_request(request, candidates[i], scene.table));
+    });
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      const GraspOutcome& outcome = outcomes[i];
+      result.closings += static_cast<std::size_t>(outcome.closings);
+      if (!executed(outcome)) continue;
+      ++result.executed;
+      if (outcome.touched_table) continue;  // the table is an obstacle: rejected
+      if (outcome.quality.force_closure) ++result.force_closure;
+      if (outcome.quality.force_closure || request.include_without_force_closure)
+        kept.push_back(planned_grasp(outcome, candidates[i], hand, GraspMethod::Planner, i));
+    }
+    std::sort(kept.begin(), kept.end(), ranks_before);
+  }
+
+  if (request.method != PlanMethod::Planner) {
+    HeuristicRequest heuristic_request;
+    heuristic_request.table = scene.table;
+    heuristic_request.standoff = request.standoff;
+    if (request.view_direction) {
+      heuristic_request.viewing_direction = *request.view_direction;
+    } else if (scene.frame == "camera") {
+      const Eigen::Vector3d to_object = grasp_object.mass_properties().center_of_mass;
+      if (to_object.norm() > 1e-9) heuristic_request.viewing_direction = to_object;
+    }
+    const GraspCandidate candidate = heuristic_grasp(object, heuristic_request);
+    const GraspOutcome outcome = execute_heuristic(
+        grasp_object, collision, candidate, execution_request(request, candidate, scene.table));
+    if (!outcome.rejected.empty()) {
+      result.heuristic_failure = outcome.rejected;
+    } else if (outcome.touched_table) {
+      result.heuristic_failure = "the hand touches the table while closing";
+    } else if (!outcome.made_contact) {
+      result.heuristic_failure = "the hand does not reach the object";
+    } else {
+      result.heuristic = planned_grasp(outcome, candidate, hand, GraspMethod::Heuristic, 0);
+      for (const PlannedGrasp& g : kept)
+        if (ranks_before(g, *result.heuristic)) ++result.beat_heuristic;
+    }
+  }
+
+  result.planner_kept = kept.size();
+  if (kept.size() > static_cast<std::size_t>(request.top_k))
+    kept.resize(static_cast<std::size_t>(request.top_k));
+  result.grasps = std::move(kept);
+  if (result.heuristic) {
+    result.grasps.push_back(*result.heuristic);
+    std::stable_sort(result.grasps.begin(), result.grasps.end(), ranks_before);
+  }
+  result.planning_ms = ms_since(start);
+  return result;
+}
+
+}  // namespace
+
+void validate(const PlanRequest& request) {
+  if (request.density < 1 || request.density > 3)
+    throw InputError("PlanRequest.density: must be 1, 2 or 3, got " +
+                     std::to_string(request.density));
+  if (request.top_k < 1)
+    throw InputError("PlanRequest.top_k: must be >= 1, got " + std::to_string(request.top_k));
+  if (request.mu && !(std::isfinite(*request.mu) && *request.mu > 0.0))
+    throw InputError("PlanRequest.mu: must be finite and positive, got " + number(*request.mu));
+  if (request.threads < 0)
+    throw InputError("PlanRequest.threads: must be >= 0 (0 = all cores), got " +
+                     std::to_string(request.threads));
+  if (!(std::isfinite(request.standoff) && request.standoff >= 0.0))
+    throw InputError("PlanRequest.standoff: must be finite and >= 0, got " +
+                     number(request.standoff));
+  if (request.view_direction &&
+      !(request.view_direction->allFinite() && request.view_direction->norm() > 1e-12))
+    throw InputError("PlanRequest.view_direction: must be finite and non-zero");
+}
+
+bool ranks_before(const PlannedGrasp& a, const PlannedGrasp& b) {
+  if (a.quality.force_closure != b.quality.force_closure) return a.quality.force_closure;
+  if (a.quality.epsilon != b.quality.epsilon) return a.quality.epsilon > b.quality.epsilon;
+  if (a.quality.volume != b.quality.volume) return a.quality.volume > b.quality.volume;
+  if (a.method != b.method) return a.method == GraspMethod::Heuristic;
+  return a.candidate < b.candidate;
+}
+
+PlanResult plan(const Scene& scene, const HandModel& hand, const PlanRequest& request) {
+  validate(request);
+  const Clock::time_point start = Clock::now();
+  const HandCollisionModel collision(hand);
+  PlanResult result;
+  result.objects.reserve(scene.objects.size());
+  for (const Object& object : scene.objects)
+    result.objects.push_back(plan_object(object, scene, collision, request));
+  result.planning_ms = ms_since(start);
+  return result;
+}
+
+Comparison compare(const Scene& scene, const HandModel& hand, const PlanRequest& request) {
+  PlanRequest both = request;
+  both.method = PlanMethod::Both;
+  const PlanResult planned = plan(scene, hand, both);
+  Comparison comparison;
+  comparison.planning_ms = planned.planning_ms;
+  for (const ObjectPlan& object : planned.objects) {
+    ObjectComparison row;
+    row.name = object.name;
+    row.heuristic = object.heuristic;
+    row.heuristic_failure = object.heuristic_failure;
+    for (const PlannedGrasp& g : object.grasps)
+      if (g.method == GraspMethod::Planner) {
+        row.planner_best = g;
+        break;
+      }
+    row.planner_grasps = object.planner_kept;
+    row.beat_heuristic = object.beat_heuristic;
+    comparison.objects.push_back(std::move(row));
+  }
+  return comparison;
+}
+
+}  // namespace primgrasp

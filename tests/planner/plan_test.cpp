@@ -1,0 +1,302 @@
+// The planning API end to end on every example scene (issue 5's acceptance), its request
+// checks, determinism over thread counts, and GraspIt!'s mug.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/planner/plan.hpp>
+#include <string>
+#include <vector>
+
+#include "grasp_fixtures.hpp"
+#include "test_data.hpp"
+
+namespace primgrasp {
+namespace {
+
+using testing::barrett;
+using ::testing::HasSubstr;
+
+std::vector<std::filesystem::path> example_scenes() {
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(testing::source_dir() / "examples" / "scenes"))
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+struct PlannedScene {
+  Scene scene;
+  PlanResult result;
+};
+
+/// Every example scene planned once with both methods (shared by the tests below).
+const std::map<std::string, PlannedScene>& planned_examples() {
+  static const std::map<std::string, PlannedScene> planned = [] {
+    std::map<std::string, PlannedScene> out;
+    PlanRequest request;
+    request.method = PlanMethod::Both;
+    for (const auto& file : example_scenes()) {
+      PlannedScene p{load_scene(file), {}};
+      p.result = plan(p.scene, barrett(), request);
+      out.emplace(file.filename().string(), std::move(p));
+    }
+    return out;
+  }();
+  return planned;
+}
+
+/// The full joint vector of a reported grasp, rebuilt from its joints by URDF name.
+Eigen::VectorXd joints_of(const PlannedGrasp& grasp, const HandModel& hand) {
+  Eigen::VectorXd dofs(static_cast<Eigen::Index>(hand.dofs().size()));
+  for (const auto& [name, value] : grasp.dofs) dofs[*hand.dof_index(name)] = value;
+  Eigen::VectorXd joints = hand.joint_values(dofs);
+  for (const auto& [name, value] : grasp.joints) {
+    const auto j = hand.joint_index(name);
+    EXPECT_TRUE(j.has_value()) << name;
+    if (j) joints[*j] = value;
+  }
+  return joints;
+}
+
+/// Lowest signed height (m) of the hand's link geometry above the table plane.
+double lowest_above_table(const Table& table, const HandModel& hand,
+                          const Eigen::Isometry3d& T_object_palm, const Eigen::VectorXd& joints) {
+  const std::vector<Eigen::Isometry3d> T_palm_link = hand.link_poses(joints);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (size_t l = 0; l < hand.links().size(); ++l) {
+    const Eigen::Isometry3d T = T_object_palm * T_palm_link[l];
+    for (const Eigen::Vector3d& v : hand.links()[l].mesh.vertices)
+      lowest = std::min(lowest, table.normal.dot(T * v) + table.offset);
+    for (const LinkShape& s : hand.links()[l].shapes)
+      for (const Eigen::Vector3d& p : testing::shape_surface_points(s, 2e-3))
+        lowest = std::min(lowest, table.normal.dot(T * p) + table.offset);
+  }
+  return lowest;
+}
+
+TEST(Plan, EveryExampleObjectGetsAForceClosureGrasp) {
+  ASSERT_FALSE(example_scenes().empty());
+  for (const auto& [file, p] : planned_examples()) {
+    ASSERT_EQ(p.result.objects.size(), p.scene.objects.size()) << file;
+    for (const ObjectPlan& object : p.result.objects) {
+      EXPECT_GT(object.force_closure, 0u) << file << ": " << object.name;
+      ASSERT_FALSE(object.grasps.empty()) << file << ": " << object.name;
+      EXPECT_TRUE(object.grasps.front().quality.force_closure) << file << ": " << object.name;
+      EXPECT_GT(object.grasps.front().quality.epsilon, 0.0) << file << ": " << object.name;
+      EXPECT_LE(object.executed, object.candidates);
+      EXPECT_GE(object.closings, object.executed);
+    }
+  }
+}
+
+TEST(Plan, GraspsAreRankedAndAtMostTopK) {
+  for (const auto& [file, p] : planned_examples())
+    for (const ObjectPlan& object : p.result.objects) {
+      std::size_t planner = 0;
+      for (std::size_t i = 0; i < object.grasps.size(); ++i) {
+        if (object.grasps[i].method == GraspMethod::Planner) ++planner;
+        if (i > 0)
+          EXPECT_FALSE(ranks_before(object.grasps[i], object.grasps[i - 1]))
+              << file << ": " << object.name << " rank " << i + 1;
+      }
+      EXPECT_LE(planner, 10u) << file << ": " << object.name;  // top_k default
+    }
+}
+
+TEST(Plan, NoGraspTouchesTheTableOrPenetratesTheObject) {
+  const HandModel& hand = barrett();
+  for (const auto& [file, p] : planned_examples()) {
+    for (std::size_t o = 0; o < p.scene.objects.size(); ++o) {
+      const Object& object = p.scene.objects[o];
+      for (const PlannedGrasp& grasp : p.result.objects[o].grasps) {
+        const Eigen::VectorXd joints = joints_of(grasp, hand);
+        // The simulator stops links 0.1..0.2 mm off a mesh that lies up to 0.1 mm inside the
+        // primitives: 0.3 mm of overlap with the exact surface is the most it may show.
+        EXPECT_LT(testing::deepest_penetration(object, hand, grasp.pose, joints), 3e-4)
+            << file << ": " << object.name << " " << grasp.label;
+        if (p.scene.table)
+          EXPECT_GT(lowest_above_table(*p.scene.table, hand, grasp.pose, joints), 0.0)
+              << file << ": " << object.name << " " << grasp.label;
+      }
+    }
+  }
+}
+
+TEST(Plan, ContactsLieOnTheSurfaceWithOutwardNormals) {
+  for (const auto& [file, p] : planned_examples()) {
+    for (std::size_t o = 0; o < p.scene.objects.size(); ++o) {
+      const Object& object = p.scene.objects[o];
+      for (const PlannedGrasp& grasp : p.result.objects[o].grasps) {
+        EXPECT_FALSE(grasp.contacts.empty()) << grasp.label;
+        for (const Contact& c : grasp.contacts) {
+          EXPECT_LT(std::abs(signed_distance(object, c.position)), 1e-3)
+              << file << ": " << object.name << " " << grasp.label << " " << c.link;
+          EXPECT_NEAR(c.normal.norm(), 1.0, 1e-9);
+          // Outward: the signed distance grows along the normal (a derivative above 0.5
+          // allows the normal of one face at an edge).
+          const double h = 1e-3;
+          const double rise = signed_distance(object, c.position + h * c.normal) -
+                              signed_distance(object, c.position - h * c.normal);
+          EXPECT_GT(rise, h) << file << ": " << object.name << " " << grasp.label << " " << c.link;
+        }
+      }
+    }
+  }
+}
+
+TEST(Plan, PlannerBestIsAtLeastTheHeuristic) {
+  for (const auto& [file, p] : planned_examples()) {
+    for (const ObjectPlan& object : p.result.objects) {
+      ASSERT_FALSE(object.grasps.empty());
+      double best_planner = 0.0;
+      for (const PlannedGrasp& g : object.grasps)
+        if (g.method == GraspMethod::Planner)
+          best_planner = std::max(best_planner, g.quality.epsilon);
+      const double heuristic = object.heuristic ? object.heuristic->quality.epsilon : 0.0;
+      std::cout << "[ plan     ] " << file << " " << object.name << ": planner " << best_planner
+                << ", heuristic " << heuristic
+                << (object.heuristic ? "" : " (" + object.heuristic_failure + ")") << "\n";
+      EXPECT_GE(best_planner, heuristic) << file << ": " << object.name;
+      if (!object.heuristic) EXPECT_FALSE(object.heuristic_failure.empty());
+    }
+  }
+}
+
+TEST(Plan, CompareCountsPlannerGraspsBeatingTheHeuristic) {
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/bottle.json");
+  const Comparison comparison = compare(scene, barrett());
+  ASSERT_EQ(comparison.objects.size(), scene.objects.size());
+  const ObjectComparison& row = comparison.objects[0];
+  ASSERT_TRUE(row.planner_best.has_value());
+  EXPECT_EQ(row.planner_best->method, GraspMethod::Planner);
+  EXPECT_LE(row.beat_heuristic, row.planner_grasps);
+  if (row.heuristic) {
+    EXPECT_EQ(row.heuristic->method, GraspMethod::Heuristic);
+    // The best planner grasp beats the heuristic exactly when some planner grasp does.
+    EXPECT_EQ(row.beat_heuristic > 0, ranks_before(*row.planner_best, *row.heuristic));
+  }
+}
+
+TEST(Plan, SameResultAtAnyThreadCount) {
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/bottle.json");
+  PlanRequest one;
+  one.method = PlanMethod::Both;
+  one.include_without_force_closure = true;
+  one.top_k = 1000;
+  PlanRequest two = one;
+  two.threads = 2;
+  const PlanResult a = plan(scene, barrett(), one);
+  const PlanResult b = plan(scene, barrett(), two);
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (std::size_t o = 0; o < a.objects.size(); ++o) {
+    ASSERT_EQ(a.objects[o].grasps.size(), b.objects[o].grasps.size());
+    EXPECT_EQ(a.objects[o].closings, b.objects[o].closings);
+    for (std::size_t i = 0; i < a.objects[o].grasps.size(); ++i) {
+      const PlannedGrasp& x = a.objects[o].grasps[i];
+      const PlannedGrasp& y = b.objects[o].grasps[i];
+      EXPECT_EQ(x.label, y.label);
+      EXPECT_EQ(x.quality.epsilon, y.quality.epsilon);  // bit for bit
+      EXPECT_TRUE(x.pose.matrix() == y.pose.matrix());
+    }
+  }
+}
+
+TEST(Plan, WithoutForceClosureOnlyWhenAsked) {
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/bottle.json");
+  PlanRequest request;
+  request.top_k = 1000;
+  const PlanResult strict = plan(scene, barrett(), request);
+  request.include_without_force_closure = true;
+  const PlanResult all = plan(scene, barrett(), request);
+  for (const PlannedGrasp& g : strict.objects[0].grasps) EXPECT_TRUE(g.quality.force_closure);
+  EXPECT_EQ(strict.objects[0].grasps.size(), strict.objects[0].force_closure);
+  EXPECT_GE(all.objects[0].grasps.size(), strict.objects[0].grasps.size());
+}
+
+TEST(Plan, TopKLimitsThePlannerGrasps) {
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/bottle.json");
+  PlanRequest request;
+  request.top_k = 3;
+  const PlanResult result = plan(scene, barrett(), request);
+  EXPECT_EQ(result.objects[0].grasps.size(), 3u);
+  request.method = PlanMethod::Heuristic;
+  const PlanResult heuristic = plan(scene, barrett(), request);
+  EXPECT_EQ(heuristic.objects[0].candidates, 0u);
+  for (const PlannedGrasp& g : heuristic.objects[0].grasps)
+    EXPECT_EQ(g.method, GraspMethod::Heuristic);
+}
+
+TEST(Plan, MeshOnlyObjectIsSampledFromItsPrincipalBox) {
+  Object box_mesh;
+  box_mesh.name = "carton";
+  MeshBody body;
+  body.mesh = tessellate(Box{{0, 0, 0.05}, {0.06, 0.08, 0.1}, Eigen::Quaterniond::Identity()});
+  box_mesh.mesh = body;
+  Scene scene;
+  scene.table = Table{};
+  scene.objects.push_back(box_mesh);
+  const PlanResult result = plan(scene, barrett());
+  ASSERT_EQ(result.objects.size(), 1u);
+  EXPECT_GT(result.objects[0].candidates, 0u);
+  EXPECT_GT(result.objects[0].force_closure, 0u);
+}
+
+TEST(Plan, BadRequestsNameTheField) {
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/bottle.json");
+  auto message = [&](const PlanRequest& request) {
+    try {
+      plan(scene, barrett(), request);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  PlanRequest r;
+  r.top_k = 0;
+  EXPECT_THAT(message(r), HasSubstr("PlanRequest.top_k: must be >= 1, got 0"));
+  r = {};
+  r.mu = -1.0;
+  EXPECT_THAT(message(r), HasSubstr("PlanRequest.mu: must be finite and positive, got -1"));
+  r = {};
+  r.density = 4;
+  EXPECT_THAT(message(r), HasSubstr("PlanRequest.density: must be 1, 2 or 3, got 4"));
+  r = {};
+  r.threads = -1;
+  EXPECT_THAT(message(r), HasSubstr("PlanRequest.threads: must be >= 0"));
+  r = {};
+  r.view_direction = Eigen::Vector3d::Zero();
+  EXPECT_THAT(message(r), HasSubstr("PlanRequest.view_direction"));
+  EXPECT_EQ(parse_plan_method("both"), PlanMethod::Both);
+  EXPECT_FALSE(parse_plan_method("random").has_value());
+}
+
+TEST(Plan, GraspItMugWithGraspItMaterials) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  const Scene scene = load_scene(data / "graspit_mug" / "mug_scene.json");
+  // The mug is glass; the Barrett description makes its links wood and its palm plastic, so
+  // the material table gives GraspIt!'s 0.3 on the links and 0.2 on the palm.
+  ASSERT_EQ(scene.objects.size(), 1u);
+  ASSERT_EQ(scene.objects[0].material, Material::Glass);
+  EXPECT_DOUBLE_EQ(friction_coefficient(Material::Wood, Material::Glass), 0.3);
+  EXPECT_DOUBLE_EQ(friction_coefficient(Material::Plastic, Material::Glass), 0.2);
+  const PlanResult result = plan(scene, barrett());
+  const ObjectPlan& mug = result.objects[0];
+  EXPECT_GT(mug.force_closure, 0u);
+  ASSERT_FALSE(mug.grasps.empty());
+  for (const Contact& c : mug.grasps.front().contacts)
+    EXPECT_DOUBLE_EQ(c.mu, c.link == "bh_palm_link" ? 0.2 : 0.3) << c.link;
+  std::cout << "[ mug      ] candidates " << mug.candidates << ", executed " << mug.executed
+            << ", closings " << mug.closings << ", force closure " << mug.force_closure
+            << ", best epsilon " << mug.grasps.front().quality.epsilon
+            << " (GraspIt!: 72 candidates, 549 closings, 53 with quality > 0, best 0.128)\n";
+  RecordProperty("mug_best_epsilon", std::to_string(mug.grasps.front().quality.epsilon));
+}
+
+}  // namespace
+}  // namespace primgrasp
