@@ -1,8 +1,207 @@
+// primgrasp plan INPUT / primgrasp compare INPUT: ranked grasps per object of a scene, a mesh
+// or a cloud; the thesis heuristic beside the planner.
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/planner/plan.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "commands.hpp"
+#include "output.hpp"
+#include "plan_input.hpp"
+#include "plan_json.hpp"
 
 namespace primgrasp::cli {
 
-// Not written yet: the subcommand is registered by the issue that builds it.
-void add_plan_commands(CLI::App& /*app*/) {}
+namespace {
+
+struct PlanOptions {
+  std::string input;
+  std::string hand;  ///< description or URDF; empty = the Barrett hand
+  std::string method = "planner";
+  int top_k = 10;
+  int density = 2;
+  std::optional<double> mu;
+  unsigned long long seed = 1;
+  int threads = 1;
+  bool json = false;
+  std::string output;
+  std::string units = "m";
+  bool all = false;
+};
+
+std::string number(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
+/// The flags as a PlanRequest; every bad value is reported with the flag's name.
+PlanRequest plan_request(const PlanOptions& options) {
+  PlanRequest request;
+  const std::optional<PlanMethod> method = parse_plan_method(options.method);
+  if (!method)
+    throw InputError("--method: must be planner, heuristic or both, got '" + options.method + "'");
+  request.method = *method;
+  if (options.top_k < 1)
+    throw InputError("--top-k: must be >= 1, got " + std::to_string(options.top_k));
+  request.top_k = options.top_k;
+  if (options.density < 1 || options.density > 3)
+    throw InputError("--density: must be 1, 2 or 3, got " + std::to_string(options.density));
+  request.density = options.density;
+  if (options.mu && !(std::isfinite(*options.mu) && *options.mu > 0.0))
+    throw InputError("--mu: must be a positive friction coefficient, got " + number(*options.mu));
+  request.mu = options.mu;
+  if (options.threads < 0)
+    throw InputError("--threads: must be >= 0 (0 = all cores), got " +
+                     std::to_string(options.threads));
+  request.threads = options.threads;
+  request.seed = options.seed;
+  request.include_without_force_closure = options.all;
+  if (options.units != "m" && options.units != "mm")
+    throw InputError("--units: must be m or mm, got '" + options.units + "'");
+  return request;
+}
+
+HandModel load_hand(const PlanOptions& options) {
+  return options.hand.empty() ? HandModel::barrett() : HandModel::load(options.hand);
+}
+
+PlanInput read_input(const PlanOptions& options) {
+  PlanInput input =
+      load_plan_input(options.input, options.units == "mm", options.seed, options.threads);
+  if (input.kind == InputKind::Mesh)
+    std::cerr << "primgrasp: " << options.input
+              << ": a mesh alone: candidates from the box of its principal axes\n";
+  if (input.kind == InputKind::Cloud)
+    std::cerr << "primgrasp: " << options.input << ": perception found "
+              << input.scene.objects.size() << " object(s) in " << fixed(input.perception_ms, 1)
+              << " ms" << (input.reason.empty() ? "" : " (" + input.reason + ")") << '\n';
+  return input;
+}
+
+std::vector<double> to_vector(const Eigen::Vector3d& v) {
+  return {clean(v.x()), clean(v.y()), clean(v.z())};
+}
+
+std::string plan_text(const PlanInput& input, const PlanResult& result, const HandModel& hand) {
+  std::ostringstream out;
+  out << "hand " << hand.name() << "; poses of the palm in the " << input.scene.frame
+      << " frame (m)\n";
+  for (const ObjectPlan& object : result.objects) {
+    out << '\n'
+        << object.name << ": " << object.candidates << " candidates, " << object.executed
+        << " executed, " << object.closings << " closings, " << object.force_closure
+        << " with force closure, " << fixed(object.planning_ms, 1) << " ms\n";
+    if (!object.heuristic_failure.empty())
+      out << "heuristic: no grasp: " << object.heuristic_failure << '\n';
+    if (object.grasps.empty()) {
+      out << "no grasp\n";
+      continue;
+    }
+    Table table({"rank", "method", "pregrasp", "epsilon", "volume", "approach", "position"});
+    for (std::size_t g = 0; g < object.grasps.size(); ++g) {
+      const PlannedGrasp& grasp = object.grasps[g];
+      table.add_row({std::to_string(g + 1), grasp_method_name(grasp.method),
+                     pregrasp_name(grasp.pregrasp), fixed(grasp.quality.epsilon),
+                     fixed(grasp.quality.volume, 6), fixed(to_vector(grasp.approach), 3),
+                     fixed(to_vector(grasp.pose.translation()), 4)});
+    }
+    out << table.str();
+  }
+  return out.str();
+}
+
+std::string compare_text(const PlanInput& input, const Comparison& comparison,
+                         const HandModel& hand) {
+  std::ostringstream out;
+  out << "hand " << hand.name() << "; heuristic and planner, poses in the " << input.scene.frame
+      << " frame (m)\n\n";
+  Table table({"object", "method", "pregrasp", "epsilon", "volume", "force closure", "approach",
+               "position", "planner grasps better"});
+  auto row = [&](const std::string& name, const char* method,
+                 const std::optional<PlannedGrasp>& grasp, const std::string& why,
+                 const std::string& better) {
+    if (!grasp) {
+      table.add_row({name, method, "-", fixed(0.0), fixed(0.0, 6), "no", "-", why, better});
+      return;
+    }
+    table.add_row({name, method, pregrasp_name(grasp->pregrasp), fixed(grasp->quality.epsilon),
+                   fixed(grasp->quality.volume, 6), grasp->quality.force_closure ? "yes" : "no",
+                   fixed(to_vector(grasp->approach), 3),
+                   fixed(to_vector(grasp->pose.translation()), 4), better});
+  };
+  for (const ObjectComparison& object : comparison.objects) {
+    row(object.name, "heuristic", object.heuristic,
+        object.heuristic ? "" : "(" + object.heuristic_failure + ")",
+        std::to_string(object.beat_heuristic) + " of " + std::to_string(object.planner_grasps));
+    row("", "planner", object.planner_best, "(no force-closure grasp)", "");
+  }
+  out << table.str();
+  return out.str();
+}
+
+void run(const PlanOptions& options, bool comparing) {
+  const PlanRequest request = plan_request(options);
+  const HandModel hand = load_hand(options);
+  const PlanInput input = read_input(options);
+  std::string json, text;
+  if (comparing) {
+    const Comparison comparison = compare(input.scene, hand, request);
+    json = compare_json(input, comparison, hand, options.seed).dump(2) + "\n";
+    text = compare_text(input, comparison, hand);
+  } else {
+    const PlanResult result = plan(input.scene, hand, request);
+    json = plan_json(input, result, hand, options.seed).dump(2) + "\n";
+    text = plan_text(input, result, hand);
+  }
+  if (!options.output.empty()) write_output(options.output, json);
+  if (options.json)
+    write_output("-", json);
+  else
+    write_output("-", text);
+}
+
+void add_options(CLI::App* command, PlanOptions& options) {
+  command
+      ->add_option("input", options.input,
+                   "a scene (.json), a mesh (.ply .obj .stl .dae .gltf .glb) or a cloud "
+                   "(.pcd, or a .ply without faces)")
+      ->required();
+  command->add_option("--hand", options.hand,
+                      "hand description (.hand.json) or URDF; default: the Barrett BH8-282");
+  command->add_option("--method", options.method, "planner, heuristic or both (default planner)");
+  command->add_option("--top-k", options.top_k, "planner grasps per object (default 10)");
+  command->add_option("--density", options.density, "candidate density 1, 2 or 3 (default 2)");
+  command->add_option("--mu", options.mu,
+                      "friction of every contact (default: the material table)");
+  command->add_option("--seed", options.seed, "seed of every randomised step (default 1)");
+  command->add_option("--threads", options.threads, "worker threads, 0 = all cores (default 1)");
+  command->add_flag("--json", options.json, "JSON on stdout instead of tables");
+  command->add_option("-o,--output", options.output, "also write the JSON to this file");
+  command->add_option("--units", options.units, "lengths of the input: m (default) or mm");
+  command->add_flag("--all", options.all, "keep grasps without force closure");
+}
+
+}  // namespace
+
+void add_plan_commands(CLI::App& app) {
+  auto plan_options = std::make_shared<PlanOptions>();
+  CLI::App* plan_command =
+      app.add_subcommand("plan", "Ranked grasps per object of a scene, a mesh or a cloud");
+  add_options(plan_command, *plan_options);
+  plan_command->callback([plan_options] { run(*plan_options, false); });
+
+  auto compare_options = std::make_shared<PlanOptions>();
+  CLI::App* compare_command = app.add_subcommand(
+      "compare", "The thesis heuristic beside the planner's best grasp, per object");
+  add_options(compare_command, *compare_options);
+  compare_command->callback([compare_options] { run(*compare_options, true); });
+}
 
 }  // namespace primgrasp::cli

@@ -1,0 +1,136 @@
+#include "plan_input.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <fstream>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/perception/cloud.hpp>
+#include <primgrasp/perception/perception.hpp>
+#include <sstream>
+#include <type_traits>
+#include <variant>
+
+namespace primgrasp::cli {
+
+namespace {
+
+std::string lower_extension(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+/// True when a PLY header declares at least one face (a mesh, not a cloud).
+bool ply_has_faces(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot open for reading");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0)
+    throw InputError(file.string() + ": not a PLY file (no 'ply' magic line)");
+  while (std::getline(in, line)) {
+    if (line.rfind("end_header", 0) == 0) return false;
+    std::istringstream words(line);
+    std::string keyword, element;
+    long long count = 0;
+    if (words >> keyword >> element >> count && keyword == "element" && element == "face")
+      return count > 0;
+  }
+  throw InputError(file.string() + ": PLY header has no end_header");
+}
+
+/// The primitive with every length multiplied by `s`.
+Primitive scaled(const Primitive& primitive, double s) {
+  return std::visit(
+      [s](auto p) -> Primitive {
+        using T = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, Sphere>) {
+          p.center *= s, p.radius *= s;
+        } else if constexpr (std::is_same_v<T, Cylinder>) {
+          p.center *= s, p.radius *= s, p.height *= s;
+        } else if constexpr (std::is_same_v<T, Cone>) {
+          p.apex *= s, p.offset *= s, p.height *= s;
+        } else if constexpr (std::is_same_v<T, Box>) {
+          p.center *= s, p.size *= s;
+        } else {
+          p.center *= s, p.width *= s, p.height *= s;
+        }
+        return p;
+      },
+      primitive);
+}
+
+/// A scene file written in millimetres, converted to metres.
+void scale_scene(Scene& scene, double s) {
+  if (scene.table) scene.table->offset *= s;
+  for (Object& object : scene.objects) {
+    for (Primitive& p : object.primitives) p = scaled(p, s);
+    if (object.center_of_mass) *object.center_of_mass *= s;
+    if (object.mesh) {
+      // The loaded mesh is already posed in the object frame: scale it about that origin.
+      for (Eigen::Vector3d& v : object.mesh->mesh.vertices) v *= s;
+      object.mesh->pose.translation() *= s;
+      object.mesh->scale *= s;
+    }
+  }
+}
+
+PlanInput from_cloud(const std::filesystem::path& file, bool millimetres, unsigned long long seed,
+                     int threads) {
+  perception::Cloud cloud = perception::load_cloud(file);
+  if (millimetres) {
+    for (auto& p : cloud.points) p.x *= 1e-3f, p.y *= 1e-3f, p.z *= 1e-3f;
+    cloud.sensor_origin_.head<3>() *= 1e-3f;
+  }
+  perception::PerceptionRequest request;
+  request.seed = seed;
+  request.threads = threads;
+  const auto start = std::chrono::steady_clock::now();
+  const perception::PerceptionResult result = perception::extract(cloud, request);
+  PlanInput input;
+  input.kind = InputKind::Cloud;
+  input.perception_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  input.scene = perception::to_scene(result);
+  input.reason = result.reason;
+  for (const Object& object : input.scene.objects) {
+    // to_scene names the objects "object_<index in result.objects>".
+    const std::size_t index = std::stoul(object.name.substr(object.name.rfind('_') + 1));
+    std::vector<int> inliers;
+    for (const auto& detected : result.objects.at(index).primitives)
+      inliers.push_back(detected.inliers);
+    input.inliers.push_back(std::move(inliers));
+  }
+  return input;
+}
+
+}  // namespace
+
+PlanInput load_plan_input(const std::filesystem::path& file, bool millimetres,
+                          unsigned long long seed, int threads) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw InputError(file.string() + ": no such file");
+  const std::string ext = lower_extension(file);
+  const double scale = millimetres ? 1e-3 : 1.0;
+  if (ext == ".json") {
+    PlanInput input;
+    input.scene = load_scene(file);
+    if (millimetres) scale_scene(input.scene, scale);
+    return input;
+  }
+  const bool mesh = ext == ".obj" || ext == ".stl" || ext == ".dae" || ext == ".gltf" ||
+                    ext == ".glb" || (ext == ".ply" && ply_has_faces(file));
+  if (mesh) {
+    PlanInput input;
+    input.kind = InputKind::Mesh;
+    input.scene = scene_from_mesh_file(file, scale);
+    return input;
+  }
+  if (ext == ".pcd" || ext == ".ply") return from_cloud(file, millimetres, seed, threads);
+  throw InputError(file.string() +
+                   ": unknown input type (expected a scene .json, a mesh .ply/.obj/.stl/.dae/"
+                   ".gltf/.glb or a cloud .pcd/.ply)");
+}
+
+}  // namespace primgrasp::cli

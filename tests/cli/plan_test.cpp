@@ -1,0 +1,222 @@
+// primgrasp plan and compare end to end: the result JSON of design.md section 2 on every
+// example scene, the tables, determinism over thread counts, and one line with exit status 2
+// on bad input.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "run_cli.hpp"
+
+namespace {
+
+using primgrasp::testing::run_cli;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+const std::string kSource = PRIMGRASP_TEST_SOURCE_DIR;
+const std::string kBottle = kSource + "/examples/scenes/bottle.json";
+
+int lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+std::vector<std::string> example_scenes() {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(kSource + "/examples/scenes"))
+    if (entry.path().extension() == ".json") files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+void expect_vector(const nlohmann::json& v, std::size_t size, const std::string& what) {
+  ASSERT_TRUE(v.is_array()) << what;
+  ASSERT_EQ(v.size(), size) << what;
+  for (const auto& x : v) EXPECT_TRUE(x.is_number()) << what;
+}
+
+TEST(CliPlan, JsonHasEveryFieldOfTheDesignOnEveryExampleScene) {
+  for (const std::string& scene : example_scenes()) {
+    const auto run = run_cli("plan '" + scene + "' --json --method both");
+    ASSERT_EQ(run.status, 0) << scene << ": " << run.err;
+    const auto json = nlohmann::json::parse(run.out);
+    EXPECT_EQ(json["hand"], "barrett_bh8_282");
+    EXPECT_EQ(json["seed"], 1);
+    EXPECT_EQ(json["units"], "SI");
+    EXPECT_TRUE(json["timing_ms"]["perception"].is_number());
+    EXPECT_TRUE(json["timing_ms"]["planning"].is_number());
+    EXPECT_TRUE(json["table"].is_object() || json["table"].is_null());
+    ASSERT_FALSE(json["objects"].empty()) << scene;
+    for (const auto& object : json["objects"]) {
+      EXPECT_TRUE(object["name"].is_string());
+      EXPECT_FALSE(object["primitives"].empty());
+      for (const auto& p : object["primitives"]) EXPECT_TRUE(p["type"].is_string());
+      ASSERT_FALSE(object["grasps"].empty()) << scene << ": " << object["name"];
+      bool planner_force_closure = false;
+      int rank = 0;
+      for (const auto& g : object["grasps"]) {
+        EXPECT_EQ(g["rank"], ++rank);
+        EXPECT_TRUE(g["method"] == "planner" || g["method"] == "heuristic");
+        EXPECT_TRUE(g["pregrasp"].is_string());
+        expect_vector(g["pose"]["position"], 3, "position");
+        expect_vector(g["pose"]["orientation"], 4, "orientation");
+        double q2 = 0.0;
+        for (const auto& x : g["pose"]["orientation"]) q2 += x.get<double>() * x.get<double>();
+        EXPECT_NEAR(q2, 1.0, 1e-9);
+        expect_vector(g["approach"], 3, "approach");
+        for (const char* dof : {"spread", "f1", "f2", "f3"})
+          EXPECT_TRUE(g["dofs"][dof].is_number()) << dof;
+        EXPECT_EQ(g["joints"].size(), 8u);  // the Barrett hand's movable joints
+        EXPECT_TRUE(g["quality"]["epsilon"].is_number());
+        EXPECT_TRUE(g["quality"]["volume"].is_number());
+        EXPECT_TRUE(g["quality"]["force_closure"].is_boolean());
+        if (g["method"] == "planner" && g["quality"]["force_closure"] == true)
+          planner_force_closure = true;
+        ASSERT_FALSE(g["contacts"].empty());
+        for (const auto& c : g["contacts"]) {
+          EXPECT_TRUE(c["link"].is_string());
+          expect_vector(c["position"], 3, "contact position");
+          expect_vector(c["normal"], 3, "contact normal");
+        }
+      }
+      EXPECT_TRUE(planner_force_closure) << scene << ": " << object["name"];
+    }
+  }
+}
+
+TEST(CliPlan, TableForPeople) {
+  const auto run = run_cli("plan '" + kBottle + "' --top-k 3");
+  ASSERT_EQ(run.status, 0) << run.err;
+  for (const char* word : {"rank", "method", "pregrasp", "epsilon", "volume", "approach",
+                           "position", "bottle", "candidates", "planner"})
+    EXPECT_THAT(run.out, HasSubstr(word));
+  EXPECT_EQ(run.err, "");  // nothing to report for a scene file
+}
+
+TEST(CliPlan, OutputFileGetsTheJson) {
+  const std::string file = ::testing::TempDir() + "primgrasp_plan_output.json";
+  std::remove(file.c_str());
+  const auto run = run_cli("plan '" + kBottle + "' --top-k 2 -o '" + file + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  std::ifstream in(file);
+  ASSERT_TRUE(in.good());
+  const auto json = nlohmann::json::parse(in);
+  EXPECT_EQ(json["objects"][0]["grasps"].size(), 2u);
+  std::remove(file.c_str());
+}
+
+TEST(CliPlan, OneAndTwoThreadsGiveTheSameJson) {
+  const auto one = run_cli("plan '" + kBottle + "' --json --method both --all --threads 1");
+  const auto two = run_cli("plan '" + kBottle + "' --json --method both --all --threads 2");
+  ASSERT_EQ(one.status, 0) << one.err;
+  ASSERT_EQ(two.status, 0) << two.err;
+  auto a = nlohmann::json::parse(one.out);
+  auto b = nlohmann::json::parse(two.out);
+  a.erase("timing_ms");
+  b.erase("timing_ms");
+  EXPECT_EQ(a.dump(), b.dump());
+}
+
+TEST(CliPlan, MillimetreInputGivesTheSameGraspsInMetres) {
+  // The bottle written in millimetres.
+  const std::string file = ::testing::TempDir() + "primgrasp_bottle_mm.json";
+  {
+    std::ofstream out(file);
+    out << R"({"frame": "table", "table": {"normal": [0, 0, 1], "offset": 0.0},
+      "objects": [{"name": "bottle", "mass": 0.4, "material": "plastic", "primitives": [
+        {"type": "cylinder", "center": [0, 0, 75], "axis": [0, 0, 1], "radius": 35,
+         "height": 150},
+        {"type": "sphere", "center": [0, 0, 170], "radius": 30}]}]})";
+  }
+  const auto mm = run_cli("plan '" + file + "' --units mm --json --top-k 3");
+  const auto m = run_cli("plan '" + kBottle + "' --json --top-k 3");
+  ASSERT_EQ(mm.status, 0) << mm.err;
+  ASSERT_EQ(m.status, 0) << m.err;
+  const auto a = nlohmann::json::parse(mm.out)["objects"][0]["grasps"];
+  const auto b = nlohmann::json::parse(m.out)["objects"][0]["grasps"];
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(a[i]["pose"]["position"][k].get<double>(),
+                  b[i]["pose"]["position"][k].get<double>(), 1e-6);
+  std::remove(file.c_str());
+}
+
+TEST(CliCompare, PrintsHeuristicBesidePlannerBest) {
+  const auto run = run_cli("compare '" + kBottle + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  for (const char* word : {"object", "heuristic", "planner", "epsilon", "planner grasps better",
+                           "bottle", "cylindrical"})
+    EXPECT_THAT(run.out, HasSubstr(word));
+}
+
+TEST(CliCompare, JsonPlannerBestAtLeastTheHeuristicOnEveryExample) {
+  for (const std::string& scene : example_scenes()) {
+    const auto run = run_cli("compare '" + scene + "' --json");
+    ASSERT_EQ(run.status, 0) << scene << ": " << run.err;
+    const auto json = nlohmann::json::parse(run.out);
+    for (const auto& object : json["objects"]) {
+      ASSERT_TRUE(object["planner_best"].is_object()) << scene << ": " << object["name"];
+      const double planner = object["planner_best"]["quality"]["epsilon"];
+      const double heuristic = object["heuristic"].is_object()
+                                   ? object["heuristic"]["quality"]["epsilon"].get<double>()
+                                   : 0.0;
+      EXPECT_GE(planner, heuristic) << scene << ": " << object["name"];
+      EXPECT_LE(object["beat_heuristic"].get<int>(), object["planner_grasps"].get<int>());
+    }
+  }
+}
+
+void expect_one_line_error(const std::string& args, const std::string& what) {
+  const auto run = run_cli(args);
+  EXPECT_EQ(run.status, 2) << args;
+  EXPECT_EQ(lines(run.err), 1) << run.err;
+  EXPECT_THAT(run.err, StartsWith("primgrasp: "));
+  EXPECT_THAT(run.err, HasSubstr(what)) << run.err;
+  EXPECT_EQ(run.out, "");
+}
+
+TEST(CliPlanErrors, MissingScene) {
+  expect_one_line_error("plan /nonexistent/scene.json", "/nonexistent/scene.json: no such file");
+}
+
+TEST(CliPlanErrors, UnknownMethod) {
+  expect_one_line_error("plan '" + kBottle + "' --method random",
+                        "--method: must be planner, heuristic or both, got 'random'");
+}
+
+TEST(CliPlanErrors, TopKZero) {
+  expect_one_line_error("plan '" + kBottle + "' --top-k 0", "--top-k: must be >= 1, got 0");
+}
+
+TEST(CliPlanErrors, NegativeMu) {
+  expect_one_line_error("plan '" + kBottle + "' --mu -1",
+                        "--mu: must be a positive friction coefficient, got -1");
+}
+
+TEST(CliPlanErrors, UnreadableHand) {
+  expect_one_line_error("plan '" + kBottle + "' --hand /nonexistent/hand.hand.json",
+                        "/nonexistent/hand.hand.json");
+}
+
+TEST(CliPlanErrors, CompareChecksItsFlagsToo) {
+  expect_one_line_error("compare '" + kBottle + "' --density 4",
+                        "--density: must be 1, 2 or 3, got 4");
+  expect_one_line_error("compare '" + kBottle + "' --threads -2",
+                        "--threads: must be >= 0 (0 = all cores), got -2");
+}
+
+TEST(CliPlanErrors, UnknownInputType) {
+  const std::string file = ::testing::TempDir() + "primgrasp_plan_input.txt";
+  { std::ofstream(file) << "hello\n"; }
+  expect_one_line_error("plan '" + file + "'", "unknown input type");
+  std::remove(file.c_str());
+}
+
+}  // namespace
