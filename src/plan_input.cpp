@@ -8,8 +8,6 @@
 #include <primgrasp/perception/cloud.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <sstream>
-#include <type_traits>
-#include <variant>
 
 namespace primgrasp::cli {
 
@@ -38,42 +36,6 @@ bool ply_has_faces(const std::filesystem::path& file) {
       return count > 0;
   }
   throw InputError(file.string() + ": PLY header has no end_header");
-}
-
-/// The primitive with every length multiplied by `s`.
-Primitive scaled(const Primitive& primitive, double s) {
-  return std::visit(
-      [s](auto p) -> Primitive {
-        using T = std::decay_t<decltype(p)>;
-        if constexpr (std::is_same_v<T, Sphere>) {
-          p.center *= s, p.radius *= s;
-        } else if constexpr (std::is_same_v<T, Cylinder>) {
-          p.center *= s, p.radius *= s, p.height *= s;
-        } else if constexpr (std::is_same_v<T, Cone>) {
-          p.apex *= s, p.offset *= s, p.height *= s;
-        } else if constexpr (std::is_same_v<T, Box>) {
-          p.center *= s, p.size *= s;
-        } else {
-          p.center *= s, p.width *= s, p.height *= s;
-        }
-        return p;
-      },
-      primitive);
-}
-
-/// A scene file written in millimetres, converted to metres.
-void scale_scene(Scene& scene, double s) {
-  if (scene.table) scene.table->offset *= s;
-  for (Object& object : scene.objects) {
-    for (Primitive& p : object.primitives) p = scaled(p, s);
-    if (object.center_of_mass) *object.center_of_mass *= s;
-    if (object.mesh) {
-      // The loaded mesh is already posed in the object frame: scale it about that origin.
-      for (Eigen::Vector3d& v : object.mesh->mesh.vertices) v *= s;
-      object.mesh->pose.translation() *= s;
-      object.mesh->scale *= s;
-    }
-  }
 }
 
 PlanInput from_cloud(const std::filesystem::path& file, bool millimetres, unsigned long long seed,
@@ -115,8 +77,7 @@ PlanInput load_plan_input(const std::filesystem::path& file, bool millimetres,
   const double scale = millimetres ? 1e-3 : 1.0;
   if (ext == ".json") {
     PlanInput input;
-    input.scene = load_scene(file);
-    if (millimetres) scale_scene(input.scene, scale);
+    input.scene = scaled(load_scene(file), scale);
     return input;
   }
   const bool mesh = ext == ".obj" || ext == ".stl" || ext == ".dae" || ext == ".gltf" ||

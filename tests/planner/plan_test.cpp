@@ -163,7 +163,9 @@ TEST(Plan, PlannerBestIsAtLeastTheHeuristic) {
                 << ", heuristic " << heuristic
                 << (object.heuristic ? "" : " (" + object.heuristic_failure + ")") << "\n";
       EXPECT_GE(best_planner, heuristic) << file << ": " << object.name;
-      if (!object.heuristic) EXPECT_FALSE(object.heuristic_failure.empty());
+      if (!object.heuristic) {
+        EXPECT_FALSE(object.heuristic_failure.empty());
+      }
     }
   }
 }
