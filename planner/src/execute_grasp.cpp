@@ -85,6 +85,7 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
     close_request.mu = request.mu;
     WrenchSpaceRequest quality_request;
     quality_request.cone_edges = request.cone_edges;
+    quality_request.compute_volume = request.compute_volume;
     quality_request.center_of_mass = object.mass_properties().center_of_mass;
     quality_request.max_radius = object.mass_properties().max_radius;
     const Eigen::Vector3d z = approach.palm_pose.linear().col(2);
@@ -97,6 +98,9 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
       pose.translation() -= back * z;
       world.set_configuration(pose, open_state);
       const CloseResult closed = close_fingers(world, open_state, close_request);
+      // After the first closing only a force-closure grasp can be reported: skip the hull of
+      // the others (the origin outside it is found without qhull).
+      quality_request.skip_hull_without_force_closure = backoff > 0;
       const GraspQuality quality = grasp_quality(closed.contacts, quality_request);
       ++outcome.closings;
       if (backoff == 0 || quality.force_closure) {

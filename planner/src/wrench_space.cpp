@@ -10,6 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "expanding_polytope.hpp"
+#include "min_norm_point.hpp"
+
 extern "C" {
 #include <libqhull_r/libqhull_r.h>
 }
@@ -182,9 +185,45 @@ GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>&
   return quality;
 }
 
+double wrench_hull_distance(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches) {
+  return detail::min_norm_distance(wrenches);
+}
+
+namespace {
+
+bool outside(const Wrenches& wrenches) {
+  if (wrenches.cols() < 7 || !wrenches.allFinite() || !spans_six_dimensions(wrenches)) {
+    return true;
+  }
+  const double scale = std::sqrt(wrenches.colwise().squaredNorm().maxCoeff());
+  return detail::min_norm_distance(wrenches) > 1e-9 * scale;
+}
+
+}  // namespace
+
+bool origin_outside_wrench_hull(const std::vector<Contact>& contacts,
+                                const WrenchSpaceRequest& request) {
+  return outside(contact_wrenches(contacts, request));
+}
+
 GraspQuality grasp_quality(const std::vector<Contact>& contacts,
                            const WrenchSpaceRequest& request) {
-  return wrench_hull_quality(contact_wrenches(contacts, request), request);
+  const Wrenches wrenches = contact_wrenches(contacts, request);
+  const bool skip_outside = request.skip_hull_without_force_closure || !request.compute_volume;
+  if (skip_outside && outside(wrenches)) return {};
+  if (!request.compute_volume) {
+    if (const auto facet = detail::nearest_hull_facet(wrenches)) {
+      GraspQuality quality;
+      quality.nearest_facet_normal = facet->normal;
+      quality.force_closure = facet->offset > request.force_closure_margin;
+      quality.epsilon = quality.force_closure ? facet->offset : 0.0;
+      return quality;
+    }
+    GraspQuality quality = wrench_hull_quality(wrenches, request);
+    quality.volume = 0.0;  // as documented for this mode, whichever method answered
+    return quality;
+  }
+  return wrench_hull_quality(wrenches, request);
 }
 
 }  // namespace primgrasp

@@ -195,6 +195,10 @@ TEST(WrenchSpace, DegenerateInputGivesZeroQualityAndPrintsNothing) {
   // Nearly flat, thickness 1e-13: qhull either refuses or builds a sliver; never FC.
   flat.row(3) = 1e-13 * Eigen::RowVectorXd::Random(30);
   EXPECT_FALSE(wrench_hull_quality(flat).force_closure);
+  // Thickness 1e-8 passes the flatness check and reaches qhull, which must stay silent;
+  // whatever it builds is no thicker than the input.
+  flat.row(3) = 1e-8 * Eigen::RowVectorXd::Random(30);
+  EXPECT_LT(wrench_hull_quality(flat).epsilon, 1e-8);
   EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 }
@@ -376,10 +380,123 @@ TEST(WrenchSpace, SupportFunctionConfirmsHull) {
   }
 }
 
+TEST(WrenchSpace, HullDistanceAnalytic) {
+  // Hypercube [-1, 1]^6 shifted by 2 e_1: nearest point (1, 0, ..., 0), distance 1; shifted by
+  // 2 (e_1 + e_2): nearest (1, 1, 0, ...), distance sqrt 2; unshifted: the origin is inside.
+  Wrenches cube(6, 64);
+  for (int v = 0; v < 64; ++v) {
+    for (int d = 0; d < 6; ++d) cube(d, v) = (v >> d) & 1 ? 1.0 : -1.0;
+  }
+  EXPECT_EQ(wrench_hull_distance(cube), 0.0);
+  Wrench shift = Wrench::Zero();
+  shift(0) = 2.0;
+  EXPECT_NEAR(wrench_hull_distance(cube.colwise() + shift), 1.0, 1e-12);
+  shift(1) = 2.0;
+  EXPECT_NEAR(wrench_hull_distance(cube.colwise() + shift), std::sqrt(2.0), 1e-12);
+  // A segment from (1, -1, 0..) to (1, 1, 0..): nearest its middle.
+  Wrenches segment = Wrenches::Zero(6, 2);
+  segment(0, 0) = segment(0, 1) = 1.0;
+  segment(1, 0) = -1.0;
+  segment(1, 1) = 1.0;
+  EXPECT_NEAR(wrench_hull_distance(segment), 1.0, 1e-12);
+  EXPECT_EQ(wrench_hull_distance(Wrenches(6, 0)), std::numeric_limits<double>::infinity());
+}
+
+TEST(WrenchSpace, HullDistanceAgreesWithQhull) {
+  // Force closure (qhull) -> distance 0; a facet plane separating the origin by o > 0 ->
+  // distance >= o (the hull lies behind that plane).
+  std::mt19937_64 rng(77);
+  int inside = 0;
+  int outside = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const RandomGrasp grasp = random_grasp(rng, 3 + trial % 2, 0.2 + 0.01 * trial);
+    const GraspQuality quality = grasp_quality(grasp.contacts, grasp.request);
+    const Wrenches wrenches = contact_wrenches(grasp.contacts, grasp.request);
+    const double distance = wrench_hull_distance(wrenches);
+    if (quality.force_closure) {
+      ++inside;
+      EXPECT_EQ(distance, 0.0) << trial;
+      EXPECT_FALSE(origin_outside_wrench_hull(grasp.contacts, grasp.request)) << trial;
+      continue;
+    }
+    ASSERT_FALSE(quality.nearest_facet_normal.isZero());
+    const double separation = -support(wrenches, quality.nearest_facet_normal);
+    if (separation > 1e-6) {
+      ++outside;
+      EXPECT_GE(distance, separation - 1e-12) << trial;
+      EXPECT_TRUE(origin_outside_wrench_hull(grasp.contacts, grasp.request)) << trial;
+    }
+  }
+  EXPECT_GT(inside, 10);
+  EXPECT_GT(outside, 10);
+  // Degenerate sets are "outside": no force closure possible.
+  EXPECT_TRUE(origin_outside_wrench_hull({}, {}));
+  EXPECT_TRUE(origin_outside_wrench_hull(random_grasp(rng, 2, 0.5).contacts, {}));
+}
+
+TEST(WrenchSpace, SkippingTheHullKeepsForceClosureQuality) {
+  std::mt19937_64 rng(78);
+  for (int trial = 0; trial < 30; ++trial) {
+    RandomGrasp grasp = random_grasp(rng, 3 + trial % 2, 0.5);
+    const GraspQuality full = grasp_quality(grasp.contacts, grasp.request);
+    grasp.request.skip_hull_without_force_closure = true;
+    const GraspQuality fast = grasp_quality(grasp.contacts, grasp.request);
+    EXPECT_EQ(fast.force_closure, full.force_closure);
+    EXPECT_EQ(fast.epsilon, full.epsilon);
+    if (full.force_closure) {
+      EXPECT_EQ(fast.volume, full.volume);
+    }
+  }
+}
+
+TEST(WrenchSpace, EpsilonWithoutVolumeEqualsQhulls) {
+  // The expanding polytope against qhull's whole hull: same force closure, epsilon within
+  // 1e-9 relative, same nearest facet; checked by the support function too.
+  std::mt19937_64 rng(404);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int force_closures = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    RandomGrasp grasp = random_grasp(rng, 3 + trial % 4, 0.2 + 0.008 * trial);
+    const GraspQuality full = grasp_quality(grasp.contacts, grasp.request);
+    grasp.request.compute_volume = false;
+    const GraspQuality fast = grasp_quality(grasp.contacts, grasp.request);
+    ASSERT_EQ(fast.force_closure, full.force_closure) << trial;
+    EXPECT_EQ(fast.volume, 0.0);
+    if (!full.force_closure) {
+      EXPECT_EQ(fast.epsilon, 0.0);
+      continue;
+    }
+    ++force_closures;
+    EXPECT_NEAR(fast.epsilon, full.epsilon, 1e-9 * full.epsilon) << trial;
+    const Wrenches wrenches = contact_wrenches(grasp.contacts, grasp.request);
+    EXPECT_NEAR(support(wrenches, fast.nearest_facet_normal), fast.epsilon, 1e-9) << trial;
+    for (int i = 0; i < 2000; ++i) {
+      Wrench u;
+      for (int d = 0; d < 6; ++d) u(d) = normal(rng);
+      ASSERT_GE(support(wrenches, u.normalized()), fast.epsilon - 1e-12) << trial;
+    }
+    // Under a rigid motion too.
+    const Eigen::Isometry3d T = random_motion(rng);
+    WrenchSpaceRequest request = grasp.request;
+    request.center_of_mass = T * request.center_of_mass;
+    EXPECT_NEAR(grasp_quality(moved(grasp.contacts, T), request).epsilon, fast.epsilon,
+                1e-9 * fast.epsilon);
+  }
+  EXPECT_GT(force_closures, 30);
+  // Degenerate input stays degenerate.
+  WrenchSpaceRequest request;
+  request.compute_volume = false;
+  EXPECT_FALSE(grasp_quality({}, request).force_closure);
+  EXPECT_FALSE(grasp_quality(random_grasp(rng, 2, 0.8).contacts, request).force_closure);
+}
+
 TEST(WrenchSpace, ConcurrentCallsMatchSerialCalls) {
   std::mt19937_64 rng(123);
   std::vector<RandomGrasp> grasps;
-  for (int i = 0; i < 30; ++i) grasps.push_back(random_grasp(rng, 2 + i % 3, 0.5));
+  for (int i = 0; i < 30; ++i) {
+    grasps.push_back(random_grasp(rng, 2 + i % 3, 0.5));
+    grasps.back().request.compute_volume = i % 2 == 0;  // both methods
+  }
   std::vector<GraspQuality> serial;
   for (const RandomGrasp& grasp : grasps) {
     serial.push_back(grasp_quality(grasp.contacts, grasp.request));
