@@ -27,8 +27,9 @@ void check_size(const Eigen::VectorXd& values, std::size_t expected, const char*
 }  // namespace
 
 double HandDof::open_value() const {
-  if (closing_sign > 0) return lower;
-  if (closing_sign < 0) return upper;
+  // An unbounded DOF (a continuous joint) has no open end: 0 then.
+  if (closing_sign > 0 && std::isfinite(lower)) return lower;
+  if (closing_sign < 0 && std::isfinite(upper)) return upper;
   return std::clamp(0.0, lower, upper);
 }
 
@@ -115,6 +116,10 @@ void HandModel::link_poses(const Eigen::VectorXd& joint_values,
         break;
     }
   }
+}
+
+std::vector<Eigen::Isometry3d> HandModel::link_poses_for_dofs(const Eigen::VectorXd& dofs) const {
+  return link_poses(joint_values(dofs));
 }
 
 Eigen::Vector3d HandModel::fingertip_position(const std::vector<Eigen::Isometry3d>& poses,
