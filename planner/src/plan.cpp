@@ -214,6 +214,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
     candidate_request.density = request.density;
     candidate_request.standoff = request.standoff;
     candidate_request.sampling_frame = sampling_frame_for(scene.table);
+    if (request.max_span) candidate_request.max_span = *request.max_span;
     const std::vector<GraspCandidate> candidates = sample_candidates(object, candidate_request);
     result.candidates = candidates.size();
     std::vector<GraspOutcome> outcomes(candidates.size());
@@ -288,6 +289,9 @@ void validate(const PlanRequest& request) {
   if (!(std::isfinite(request.standoff) && request.standoff >= 0.0))
     throw InputError("PlanRequest.standoff: must be finite and >= 0, got " +
                      number(request.standoff));
+  if (request.max_span && !(std::isfinite(*request.max_span) && *request.max_span > 0.0))
+    throw InputError("PlanRequest.max_span: must be finite and positive, got " +
+                     number(*request.max_span));
   if (request.view_direction &&
       !(request.view_direction->allFinite() && request.view_direction->norm() > 1e-12))
     throw InputError("PlanRequest.view_direction: must be finite and non-zero");

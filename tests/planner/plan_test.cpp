@@ -8,6 +8,7 @@
 #include <iostream>
 #include <map>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/planner/candidates.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <string>
 #include <vector>
@@ -101,9 +102,10 @@ TEST(Plan, GraspsAreRankedAndAtMostTopK) {
       std::size_t planner = 0;
       for (std::size_t i = 0; i < object.grasps.size(); ++i) {
         if (object.grasps[i].method == GraspMethod::Planner) ++planner;
-        if (i > 0)
+        if (i > 0) {
           EXPECT_FALSE(ranks_before(object.grasps[i], object.grasps[i - 1]))
               << file << ": " << object.name << " rank " << i + 1;
+        }
       }
       EXPECT_LE(planner, 10u) << file << ": " << object.name;  // top_k default
     }
@@ -120,9 +122,10 @@ TEST(Plan, NoGraspTouchesTheTableOrPenetratesTheObject) {
         // primitives: 0.3 mm of overlap with the exact surface is the most it may show.
         EXPECT_LT(testing::deepest_penetration(object, hand, grasp.pose, joints), 3e-4)
             << file << ": " << object.name << " " << grasp.label;
-        if (p.scene.table)
+        if (p.scene.table) {
           EXPECT_GT(lowest_above_table(*p.scene.table, hand, grasp.pose, joints), 0.0)
               << file << ": " << object.name << " " << grasp.label;
+        }
       }
     }
   }
@@ -247,6 +250,46 @@ TEST(Plan, MeshOnlyObjectIsSampledFromItsPrincipalBox) {
   ASSERT_EQ(result.objects.size(), 1u);
   EXPECT_GT(result.objects[0].candidates, 0u);
   EXPECT_GT(result.objects[0].force_closure, 0u);
+}
+
+TEST(Plan, DiagnosticCountsPerExample) {
+  // Not an acceptance check: prints what happens to each example's candidates.
+  PlanRequest wide;
+  wide.max_span = 0.31;  // the open Barrett hand's fingertip-to-thumb-tip span
+  for (const auto& file : example_scenes()) {
+    const Scene scene = load_scene(file);
+    const PlanResult a = plan(scene, barrett());
+    const PlanResult b = plan(scene, barrett(), wide);
+    for (std::size_t o = 0; o < a.objects.size(); ++o)
+      std::cout << "[ counts   ] " << file.filename().string() << " " << a.objects[o].name
+                << ": candidates " << a.objects[o].candidates << " executed "
+                << a.objects[o].executed << " fc " << a.objects[o].force_closure
+                << " | span 0.31: candidates " << b.objects[o].candidates << " fc "
+                << b.objects[o].force_closure << "\n";
+    EXPECT_EQ(a.objects.size(), scene.objects.size());
+    for (const Object& object : scene.objects) {
+      std::map<std::string, int> why;
+      const GraspObject body(object);
+      CandidateRequest cr;
+      for (const GraspCandidate& c : sample_candidates(object, cr)) {
+        GraspRequest gr;
+        gr.pregrasp = c.pregrasp;
+        gr.start_pose = c.start_pose;
+        gr.table = scene.table;
+        const GraspOutcome out = execute_grasp(body, barrett(), gr);
+        const std::string reason =
+            !out.rejected.empty()      ? out.rejected.substr(0, out.rejected.find(':'))
+            : !out.made_contact        ? "no contact"
+            : out.touched_table        ? "closing touches the table"
+            : out.quality.force_closure ? "force closure"
+                                        : "no force closure";
+        ++why[reason];
+      }
+      std::cout << "[ why      ] " << object.name << ":";
+      for (const auto& [reason, count] : why) std::cout << " " << reason << " " << count << ";";
+      std::cout << "\n";
+    }
+  }
 }
 
 TEST(Plan, BadRequestsNameTheField) {

@@ -58,6 +58,9 @@ struct PlanRequest {
   /// camera on the +x side looking down at 45 deg.
   std::optional<Eigen::Vector3d> view_direction;
   double standoff = 0.08;  ///< m, >= 0: candidate start, from the primitive's surface
+  /// m, > 0: the candidates' size gate, the widest object the open hand closes around;
+  /// nullopt (default): CandidateRequest's default.
+  std::optional<double> max_span;
   /// Knobs of every execution (contact band, travel, back-offs, merge radius, cone edges).
   /// Its pregrasp, pregrasp_dofs, start_pose, mu and table are set by plan() per candidate.
   GraspRequest grasp;
