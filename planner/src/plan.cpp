@@ -182,6 +182,23 @@ GraspOutcome execute_heuristic(const GraspObject& object, const HandCollisionMod
   return outcome;
 }
 
+/// The widest object the open hand closes around: the largest distance between two of its
+/// fingertips at any of its pre-grasps (the open Barrett hand: about 0.31 m from the finger
+/// tips to the thumb tip). CandidateRequest's default when the hand names fewer than two.
+double open_hand_span(const HandModel& hand) {
+  double span = 0.0;
+  for (const PregraspPosture& posture : hand.pregrasps()) {
+    const std::vector<Eigen::Isometry3d> poses = hand.link_poses(hand.joint_values(posture.dofs));
+    std::vector<Eigen::Vector3d> tips;
+    for (std::size_t t = 0; t < hand.fingertips().size(); ++t)
+      tips.push_back(hand.fingertip_position(poses, static_cast<int>(t)));
+    for (std::size_t a = 0; a < tips.size(); ++a)
+      for (std::size_t b = a + 1; b < tips.size(); ++b)
+        span = std::max(span, (tips[a] - tips[b]).norm());
+  }
+  return span > 0.0 ? span : CandidateRequest{}.max_span;
+}
+
 /// Calls body(i) for i in [0, n) on `threads` workers (0: all cores). Each i writes only its
 /// own slot, so the result does not depend on the thread count.
 template <typename Body>
@@ -214,7 +231,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
     candidate_request.density = request.density;
     candidate_request.standoff = request.standoff;
     candidate_request.sampling_frame = sampling_frame_for(scene.table);
-    if (request.max_span) candidate_request.max_span = *request.max_span;
+    candidate_request.max_span = request.max_span ? *request.max_span : open_hand_span(hand);
     const std::vector<GraspCandidate> candidates = sample_candidates(object, candidate_request);
     result.candidates = candidates.size();
     std::vector<GraspOutcome> outcomes(candidates.size());

@@ -252,44 +252,16 @@ TEST(Plan, MeshOnlyObjectIsSampledFromItsPrincipalBox) {
   EXPECT_GT(result.objects[0].force_closure, 0u);
 }
 
-TEST(Plan, DiagnosticCountsPerExample) {
-  // Not an acceptance check: prints what happens to each example's candidates.
-  PlanRequest wide;
-  wide.max_span = 0.31;  // the open Barrett hand's fingertip-to-thumb-tip span
-  for (const auto& file : example_scenes()) {
-    const Scene scene = load_scene(file);
-    const PlanResult a = plan(scene, barrett());
-    const PlanResult b = plan(scene, barrett(), wide);
-    for (std::size_t o = 0; o < a.objects.size(); ++o)
-      std::cout << "[ counts   ] " << file.filename().string() << " " << a.objects[o].name
-                << ": candidates " << a.objects[o].candidates << " executed "
-                << a.objects[o].executed << " fc " << a.objects[o].force_closure
-                << " | span 0.31: candidates " << b.objects[o].candidates << " fc "
-                << b.objects[o].force_closure << "\n";
-    EXPECT_EQ(a.objects.size(), scene.objects.size());
-    for (const Object& object : scene.objects) {
-      std::map<std::string, int> why;
-      const GraspObject body(object);
-      CandidateRequest cr;
-      for (const GraspCandidate& c : sample_candidates(object, cr)) {
-        GraspRequest gr;
-        gr.pregrasp = c.pregrasp;
-        gr.start_pose = c.start_pose;
-        gr.table = scene.table;
-        const GraspOutcome out = execute_grasp(body, barrett(), gr);
-        const std::string reason =
-            !out.rejected.empty()      ? out.rejected.substr(0, out.rejected.find(':'))
-            : !out.made_contact        ? "no contact"
-            : out.touched_table        ? "closing touches the table"
-            : out.quality.force_closure ? "force closure"
-                                        : "no force closure";
-        ++why[reason];
-      }
-      std::cout << "[ why      ] " << object.name << ":";
-      for (const auto& [reason, count] : why) std::cout << " " << reason << " " << count << ";";
-      std::cout << "\n";
-    }
-  }
+TEST(Plan, SoccerBallGetsCandidatesFromTheHandsOwnSpan) {
+  // r 0.11 m: wider than CandidateRequest's fixed 0.18 m gate, within the open Barrett hand's
+  // 0.31 m fingertip-to-thumb span.
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/soccer_ball.json");
+  PlanRequest fixed_gate;
+  fixed_gate.max_span = CandidateRequest{}.max_span;
+  EXPECT_EQ(plan(scene, barrett(), fixed_gate).objects[0].candidates, 0u);
+  const PlanResult result = plan(scene, barrett());
+  EXPECT_GT(result.objects[0].candidates, 0u);
+  EXPECT_GT(result.objects[0].force_closure, 0u);
 }
 
 TEST(Plan, BadRequestsNameTheField) {

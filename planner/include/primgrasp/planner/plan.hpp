@@ -58,8 +58,11 @@ struct PlanRequest {
   /// camera on the +x side looking down at 45 deg.
   std::optional<Eigen::Vector3d> view_direction;
   double standoff = 0.08;  ///< m, >= 0: candidate start, from the primitive's surface
-  /// m, > 0: the candidates' size gate, the widest object the open hand closes around;
-  /// nullopt (default): CandidateRequest's default.
+  /// m, > 0: the candidates' size gate, the widest object the open hand closes around.
+  /// nullopt (default): the hand's own, the largest distance between two of its fingertips at
+  /// any pre-grasp (the open Barrett hand: 0.31 m, fingertips to thumb tip). CandidateRequest's
+  /// fixed 0.18 m (GraspIt!'s limit, now compared with diameters) would leave a soccer ball
+  /// (r 0.11 m) without a candidate although the Barrett hand closes around it.
   std::optional<double> max_span;
   /// Knobs of every execution (contact band, travel, back-offs, merge radius, cone edges).
   /// Its pregrasp, pregrasp_dofs, start_pose, mu and table are set by plan() per candidate.
