@@ -23,9 +23,10 @@ const primgrasp::HandModel& barrett() {
   return hand;
 }
 
-void BM_Plan(benchmark::State& state, const primgrasp::Scene& scene, int threads) {
+void BM_Plan(benchmark::State& state, const primgrasp::Scene& scene, int threads, bool volume) {
   primgrasp::PlanRequest request;
   request.threads = threads;
+  request.grasp.compute_volume = volume;  // false: epsilon alone (no qhull hull volume)
   primgrasp::PlanResult result;
   for (auto _ : state) {
     result = primgrasp::plan(scene, barrett(), request);
@@ -73,13 +74,18 @@ int main(int argc, char** argv) {
   } else {
     std::cerr << "PRIMGRASP_DATA is not set: GraspIt!'s mug is not benchmarked\n";
   }
-  for (const auto& [name, scene] : scenes)
+  for (const auto& [name, scene] : scenes) {
     for (int threads : {1, 2})
       benchmark::RegisterBenchmark(
           ("BM_Plan/" + name + "/threads:" + std::to_string(threads)).c_str(), BM_Plan, scene,
-          threads)
+          threads, true)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
+    benchmark::RegisterBenchmark(("BM_PlanEpsilonOnly/" + name + "/threads:1").c_str(), BM_Plan,
+                                 scene, 1, false)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
