@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/candidates.hpp>
@@ -225,33 +226,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
   const Object object = planning_object(input_object);
   const GraspObject grasp_object(object);
 
-  std::vector<PlannedGrasp> kept;
-  if (request.method != PlanMethod::Heuristic) {
-    CandidateRequest candidate_request;
-    candidate_request.density = request.density;
-    candidate_request.standoff = request.standoff;
-    candidate_request.sampling_frame = sampling_frame_for(scene.table);
-    candidate_request.max_span = request.max_span ? *request.max_span : open_hand_span(hand);
-    const std::vector<GraspCandidate> candidates = sample_candidates(object, candidate_request);
-    result.candidates = candidates.size();
-    std::vector<GraspOutcome> outcomes(candidates.size());
-    for_each_index(candidates.size(), request.threads, [&](std::size_t i) {
-      outcomes[i] = execute_grasp(grasp_object, collision,
-                                  execution_request(request, candidates[i], scene.table));
-    });
-    for (std::size_t i = 0; i < candidates.size(); ++i) {
-      const GraspOutcome& outcome = outcomes[i];
-      result.closings += static_cast<std::size_t>(outcome.closings);
-      if (!executed(outcome)) continue;
-      ++result.executed;
-      if (outcome.touched_table) continue;  // the table is an obstacle: rejected
-      if (outcome.quality.force_closure) ++result.force_closure;
-      if (outcome.quality.force_closure || request.include_without_force_closure)
-        kept.push_back(planned_grasp(outcome, candidates[i], hand, GraspMethod::Planner, i));
-    }
-    std::sort(kept.begin(), kept.end(), ranks_before);
-  }
-
+  // The heuristic first: its epsilon decides which planner grasps need their volume.
   if (request.method != PlanMethod::Planner) {
     HeuristicRequest heuristic_request;
     heuristic_request.table = scene.table;
@@ -273,9 +248,75 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       result.heuristic_failure = "the hand does not reach the object";
     } else {
       result.heuristic = planned_grasp(outcome, candidate, hand, GraspMethod::Heuristic, 0);
+    }
+  }
+
+  std::vector<PlannedGrasp> kept;
+  if (request.method != PlanMethod::Heuristic) {
+    CandidateRequest candidate_request;
+    candidate_request.density = request.density;
+    candidate_request.standoff = request.standoff;
+    candidate_request.sampling_frame = sampling_frame_for(scene.table);
+    candidate_request.max_span = request.max_span ? *request.max_span : open_hand_span(hand);
+    const std::vector<GraspCandidate> candidates = sample_candidates(object, candidate_request);
+    result.candidates = candidates.size();
+    // Pass 1: every candidate, epsilon alone (the hull volume costs most of a closing's time).
+    std::vector<GraspOutcome> outcomes(candidates.size());
+    for_each_index(candidates.size(), request.threads, [&](std::size_t i) {
+      GraspRequest r = execution_request(request, candidates[i], scene.table);
+      r.compute_volume = false;
+      outcomes[i] = execute_grasp(grasp_object, collision, r);
+    });
+    std::vector<std::size_t> keep;
+    std::vector<double> epsilons;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      const GraspOutcome& outcome = outcomes[i];
+      result.closings += static_cast<std::size_t>(outcome.closings);
+      if (!executed(outcome)) continue;
+      ++result.executed;
+      if (outcome.touched_table) continue;  // the table is an obstacle: rejected
+      if (outcome.quality.force_closure) ++result.force_closure;
+      if (outcome.quality.force_closure || request.include_without_force_closure) {
+        keep.push_back(i);
+        epsilons.push_back(outcome.quality.force_closure ? outcome.quality.epsilon : -1.0);
+      }
+    }
+    // Pass 2: the volume (the second ranking key) of the grasps that can still rank in the
+    // top k or against the heuristic: epsilon at least the k-th best's or the heuristic's.
+    double threshold = -1.0;
+    if (epsilons.size() > static_cast<std::size_t>(request.top_k)) {
+      std::vector<double> sorted = epsilons;
+      std::nth_element(sorted.begin(), sorted.begin() + (request.top_k - 1), sorted.end(),
+                       std::greater<double>());
+      threshold = sorted[static_cast<std::size_t>(request.top_k - 1)];
+      if (result.heuristic) {
+        const double h =
+            result.heuristic->quality.force_closure ? result.heuristic->quality.epsilon : -1.0;
+        threshold = std::min(threshold, h);
+      }
+    }
+    std::vector<std::size_t> rescore;
+    for (std::size_t k = 0; k < keep.size(); ++k)
+      if (epsilons[k] >= threshold) rescore.push_back(keep[k]);
+    if (request.grasp.compute_volume) {
+      for_each_index(rescore.size(), request.threads, [&](std::size_t k) {
+        const std::size_t i = rescore[k];
+        const int closings = outcomes[i].closings;
+        outcomes[i] = execute_grasp(grasp_object, collision,
+                                    execution_request(request, candidates[i], scene.table));
+        outcomes[i].closings = closings;
+      });
+    }
+    for (std::size_t i : keep) {
+      const GraspOutcome& outcome = outcomes[i];
+      if (outcome.touched_table || !executed(outcome)) continue;
+      if (outcome.quality.force_closure || request.include_without_force_closure)
+        kept.push_back(planned_grasp(outcome, candidates[i], hand, GraspMethod::Planner, i));
+    }
+    std::sort(kept.begin(), kept.end(), ranks_before);
+    if (result.heuristic)
       for (const PlannedGrasp& g : kept)
         if (ranks_before(g, *result.heuristic)) ++result.beat_heuristic;
-    }
   }
 
   result.planner_kept = kept.size();
