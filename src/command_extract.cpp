@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "command_views.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 
@@ -18,6 +19,7 @@ namespace {
 
 struct ExtractOptions {
   std::string cloud;
+  std::string views;  ///< a manifest of several clouds with camera poses (particle filter)
   bool json = false;
   std::string output;
   std::vector<std::string> params;
@@ -119,14 +121,38 @@ void run_extract(const ExtractOptions& options) {
   write_output(options.output, text);
 }
 
+// `extract --views MANIFEST`: the particle filter over the views, results in the manifest's
+// world frame.
+void run_extract_views(const ExtractOptions& options) {
+  if (!options.params.empty())
+    throw InputError("--param: not used with --views (the tracker has its own defaults)");
+  perception::TrackerRequest request;
+  if (options.seed_given) request.seed = options.seed;
+  if (options.threads_given) {
+    if (options.threads < 0)
+      throw InputError("--threads: must be >= 0 (0 = all cores), got " +
+                       std::to_string(options.threads));
+    request.threads = options.threads;
+  }
+  const perception::TrackingResult result = perception::track_views(options.views, request);
+  const bool as_json = options.json || !options.output.empty();
+  write_output(options.output, as_json ? tracking_result_json(result, request).dump(2) + "\n"
+                                       : tracking_result_table(result));
+}
+
 }  // namespace
 
 void add_extract_command(CLI::App& app) {
   auto options = std::make_shared<ExtractOptions>();
   CLI::App* extract = app.add_subcommand(
       "extract", "table plane, object clusters and their shape primitives of a cloud (.pcd/.ply)");
-  extract->add_option("cloud", options->cloud, "point cloud (.pcd or .ply, camera frame)")
-      ->required();
+  CLI::Option* cloud =
+      extract->add_option("cloud", options->cloud, "point cloud (.pcd or .ply, camera frame)");
+  CLI::Option* views = extract->add_option(
+      "--views", options->views,
+      "manifest (JSON) of several clouds with camera poses: track them with the particle filter");
+  cloud->excludes(views);
+  views->excludes(cloud);
   extract->add_flag("--json", options->json, "JSON on stdout instead of a table");
   extract->add_option("-o,--output", options->output, "write JSON to this file (atomically)");
   extract->add_option("--param", options->params,
@@ -137,6 +163,8 @@ void add_extract_command(CLI::App& app) {
   extract->callback([options, seed, threads] {
     options->seed_given = seed->count() > 0;
     options->threads_given = threads->count() > 0;
+    if (!options->views.empty()) return run_extract_views(*options);
+    if (options->cloud.empty()) throw InputError("extract: give a CLOUD or --views MANIFEST");
     run_extract(*options);
   });
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "command_views.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 #include "plan_input.hpp"
@@ -22,7 +23,8 @@ namespace {
 
 struct PlanOptions {
   std::string input;
-  std::string hand;  ///< description or URDF; empty = the Barrett hand
+  std::string views;  ///< a manifest of several clouds with camera poses (particle filter)
+  std::string hand;   ///< description or URDF; empty = the Barrett hand
   std::string method = "planner";
   int top_k = 10;
   int density = 2;
@@ -73,6 +75,18 @@ HandModel load_hand(const PlanOptions& options) {
 }
 
 PlanInput read_input(const PlanOptions& options) {
+  if (!options.views.empty()) {
+    perception::TrackerRequest request;
+    request.seed = options.seed;
+    request.threads = options.threads;
+    PlanInput input;
+    input.kind = InputKind::Cloud;
+    input.scene = tracked_views_scene(options.views, request);
+    std::cerr << "primgrasp: " << options.views << ": tracking found " << input.scene.objects.size()
+              << " object(s)\n";
+    return input;
+  }
+  if (options.input.empty()) throw InputError("give an INPUT or --views MANIFEST");
   PlanInput input =
       load_plan_input(options.input, options.units == "mm", options.seed, options.threads);
   if (input.kind == InputKind::Mesh)
@@ -168,11 +182,12 @@ void run(const PlanOptions& options, bool comparing) {
 }
 
 void add_options(CLI::App* command, PlanOptions& options) {
-  command
-      ->add_option("input", options.input,
-                   "a scene (.json), a mesh (.ply .obj .stl .dae .gltf .glb) or a cloud "
-                   "(.pcd, or a .ply without faces)")
-      ->required();
+  command->add_option("input", options.input,
+                      "a scene (.json), a mesh (.ply .obj .stl .dae .gltf .glb) or a cloud "
+                      "(.pcd, or a .ply without faces)");
+  command->add_option("--views", options.views,
+                      "manifest (JSON) of several clouds with camera poses: track them with the "
+                      "particle filter, then plan in the manifest's world frame");
   command->add_option("--hand", options.hand,
                       "hand description (.hand.json) or URDF; default: the Barrett BH8-282");
   command->add_option("--method", options.method, "planner, heuristic or both (default planner)");
