@@ -31,24 +31,6 @@ struct ExtractOptions {
 
 std::vector<double> as_vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-// "radius 0.0350 height 0.1500 ..." from the primitive's scene-file JSON, in a fixed order.
-std::string parameters(const Primitive& p) {
-  const nlohmann::json j = primitive_to_json(p);
-  std::string text;
-  for (const char* key : {"center", "apex", "axis", "normal", "x_axis", "radius", "half_angle",
-                          "offset", "width", "height", "size", "orientation"}) {
-    const auto it = j.find(key);
-    if (it == j.end()) continue;
-    if (!text.empty()) text += " ";
-    if (it->is_array()) {
-      text += std::string(key) + " " + fixed(it->get<std::vector<double>>(), 4);
-    } else {
-      text += std::string(key) + " " + fixed(it->get<double>(), 4);
-    }
-  }
-  return text;
-}
-
 void run_extract(const ExtractOptions& options) {
   perception::PerceptionRequest request;
   for (const auto& param : options.params) perception::set_param(request, param);
@@ -97,7 +79,7 @@ void run_extract(const ExtractOptions& options) {
       jo["primitives"].push_back(jp);
       table.add_row({name, std::to_string(object.indices.size()), std::to_string(k),
                      type_name(detected.primitive), std::to_string(detected.inliers),
-                     parameters(detected.primitive)});
+                     primitive_parameters(detected.primitive)});
     }
     if (object.primitives.empty()) {
       table.add_row({name, std::to_string(object.indices.size()), "-", "none", "0", ""});

@@ -40,23 +40,6 @@ std::vector<double> for_table(const Eigen::Vector3d& v) {
   return out;
 }
 
-// "radius 0.0350 height 0.1500 ..." from the primitive's scene-file JSON, in its field order.
-std::string parameters(const Primitive& p) {
-  const nlohmann::json j = primitive_to_json(p);
-  std::string text;
-  for (const char* key : {"center", "apex", "axis", "normal", "x_axis", "radius", "half_angle",
-                          "offset", "width", "height", "size", "orientation"}) {
-    const auto it = j.find(key);
-    if (it == j.end()) continue;
-    if (!text.empty()) text += " ";
-    if (it->is_array())
-      text += std::string(key) + " " + fixed(it->get<std::vector<double>>(), 4);
-    else
-      text += std::string(key) + " " + fixed(it->get<double>(), 4);
-  }
-  return text;
-}
-
 void run_info(const InfoOptions& options) {
   namespace fs = std::filesystem;
   const double unit_scale = options.units == "mm" ? 1e-3 : 1.0;
@@ -89,7 +72,7 @@ void run_info(const InfoOptions& options) {
     for (size_t i = 0; i < object.primitives.size(); ++i) {
       jo["primitives"].push_back(primitive_to_json(object.primitives[i]));
       primitives.add_row({object.name, std::to_string(i), type_name(object.primitives[i]),
-                          parameters(object.primitives[i])});
+                          primitive_parameters(object.primitives[i])});
     }
     std::string body = std::to_string(object.primitives.size()) + " primitive" +
                        (object.primitives.size() == 1 ? "" : "s");

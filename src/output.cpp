@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/scene.hpp>
 #include <sstream>
 #include <system_error>
 #include <unistd.h>
@@ -88,6 +89,22 @@ std::string fixed(const std::vector<double>& values, int digits) {
   std::string s = "[";
   for (size_t i = 0; i < values.size(); ++i) s += (i ? ", " : "") + fixed(values[i], digits);
   return s + "]";
+}
+
+std::string primitive_parameters(const Primitive& primitive) {
+  const nlohmann::json j = primitive_to_json(primitive);
+  std::string text;
+  for (const char* key : {"center", "apex", "axis", "normal", "x_axis", "radius", "half_angle",
+                          "offset", "width", "height", "size", "orientation"}) {
+    const auto it = j.find(key);
+    if (it == j.end()) continue;
+    if (!text.empty()) text += " ";
+    if (it->is_array())
+      text += std::string(key) + " " + fixed(it->get<std::vector<double>>(), 4);
+    else
+      text += std::string(key) + " " + fixed(it->get<double>(), 4);
+  }
+  return text;
 }
 
 }  // namespace primgrasp::cli
