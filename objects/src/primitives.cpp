@@ -4,6 +4,7 @@
 #include <limits>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/primitives.hpp>
+#include <primgrasp/objects/overloaded.hpp>
 
 #include "format_number.hpp"
 
@@ -14,13 +15,6 @@ using detail::format_number;
 using detail::format_vector;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
-
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
 
 /// Any unit vector perpendicular to the unit vector `a`.
 Vector3d any_perpendicular(const Vector3d& a) {

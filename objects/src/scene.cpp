@@ -9,6 +9,7 @@
 #include <primgrasp/objects/scene.hpp>
 #include <sstream>
 #include <system_error>
+#include <primgrasp/objects/overloaded.hpp>
 
 #include "format_number.hpp"
 
@@ -115,13 +116,6 @@ std::string read_string(const json& j, const std::string& path) {
 
 json to_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 json to_json(const Eigen::Quaterniond& q) { return json::array({q.x(), q.y(), q.z(), q.w()}); }
-
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
 
 Table read_table(const json& j, const std::string& path) {
   require_object(j, path);

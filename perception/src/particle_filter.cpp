@@ -1,17 +1,11 @@
 #include <algorithm>
 #include <cmath>
 #include <primgrasp/perception/particle_filter.hpp>
+#include <primgrasp/objects/overloaded.hpp>
 
 namespace primgrasp::perception {
 
 namespace {
-
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
 
 Eigen::Vector3d gaussian3(double sigma, std::mt19937_64& rng) {
   std::normal_distribution<double> normal(0.0, 1.0);

@@ -1,17 +1,11 @@
 #include <cmath>
 #include <primgrasp/perception/cone_model.hpp>
 #include <primgrasp/perception/sensor_model.hpp>
+#include <primgrasp/objects/overloaded.hpp>
 
 namespace primgrasp::perception {
 
 namespace {
-
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
 
 // |cos| of the angle between a surface direction (any length > 0) and the unit normal n.
 inline bool normal_agrees(const Eigen::Vector3d& surface, double surface_norm,
