@@ -18,12 +18,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using testing::run_cli;
 
-fs::path temp_dir() {
-  const fs::path dir =
-      fs::path(::testing::TempDir()) / ("primgrasp_info_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path temp_dir() { return testing::scratch_dir("info"); }
 
 std::string example(const std::string& name) {
   return "'" + (testing::source_dir() / "examples" / "scenes" / name).string() + "'";

@@ -18,12 +18,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using testing::run_cli;
 
-fs::path temp_dir() {
-  const fs::path dir =
-      fs::path(::testing::TempDir()) / ("primgrasp_render_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path temp_dir() { return testing::scratch_dir("render"); }
 
 std::string bottle() {
   return "'" + (testing::source_dir() / "examples" / "scenes" / "bottle.json").string() + "'";

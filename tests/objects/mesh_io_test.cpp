@@ -7,6 +7,7 @@
 #include <primgrasp/objects/mass_properties.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/tessellate.hpp>
+#include "../support/test_data.hpp"
 
 namespace primgrasp {
 namespace {
@@ -15,12 +16,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
-fs::path temp_dir() {
-  const fs::path dir =
-      fs::path(::testing::TempDir()) / ("primgrasp_mesh_io_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path temp_dir() { return testing::scratch_dir("mesh_io"); }
 
 struct Format {
   const char* id;

@@ -10,6 +10,7 @@
 #include <primgrasp/objects/tessellate.hpp>
 
 #include "random_primitives.hpp"
+#include "../support/test_data.hpp"
 
 namespace primgrasp {
 namespace {
@@ -19,12 +20,7 @@ using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
-fs::path temp_dir() {
-  const fs::path dir =
-      fs::path(::testing::TempDir()) / ("primgrasp_scene_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path temp_dir() { return testing::scratch_dir("scene"); }
 
 fs::path write_file(const std::string& name, const std::string& text) {
   const fs::path file = temp_dir() / name;
