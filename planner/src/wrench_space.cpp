@@ -1,4 +1,5 @@
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <cmath>
 #include <cstdio>
@@ -70,21 +71,44 @@ Eigen::Vector3d tangential_direction(const Eigen::Vector3d& v, const Eigen::Vect
   return length > min_length ? Eigen::Vector3d(t / length) : Eigen::Vector3d::Zero();
 }
 
-/// First edge direction of contact i's cone, in the order documented in the header.
+/// First edge direction of contact i's cone, in the order documented in the header. Every
+/// fallback after the contact's own data is a symmetric function of the other contacts, so
+/// the choice does not depend on the order of the contacts.
 Eigen::Vector3d first_tangent(const std::vector<Contact>& contacts, std::size_t i,
                               const Eigen::Vector3d& n, const WrenchSpaceRequest& request) {
   // A direction counts as parallel to n when its tangential part is below 1e-6 of the
   // object's size (rho); far above roundoff, far below any real lever arm.
   const double min_length = 1e-6 * request.max_radius;
-  Eigen::Vector3d t = tangential_direction(contacts[i].tangent, n, 1e-9);
+  const Contact& contact = contacts[i];
+  Eigen::Vector3d t = tangential_direction(contact.tangent, n, 1e-9);
   if (!t.isZero()) return t;
-  t = tangential_direction(contacts[i].position - request.center_of_mass, n, min_length);
+  t = tangential_direction(contact.position - request.center_of_mass, n, min_length);
   if (!t.isZero()) return t;
-  for (std::size_t step = 1; step < contacts.size(); ++step) {
-    const Contact& other = contacts[(i + step) % contacts.size()];
-    t = tangential_direction(other.position - contacts[i].position, n, min_length);
+  if (contacts.size() > 1) {
+    // Offsets d_j = p_j - p_i to the other contacts: their mean; then their mean weighted by
+    // |d_j|^2 / rho^2 (differs from the plain mean when the other contacts balance around
+    // p_i's normal at different distances); then the mean of the other contacts' normals.
+    Eigen::Vector3d mean_offset = Eigen::Vector3d::Zero();
+    Eigen::Vector3d weighted_offset = Eigen::Vector3d::Zero();
+    Eigen::Vector3d mean_normal = Eigen::Vector3d::Zero();
+    const double others = static_cast<double>(contacts.size() - 1);
+    const double rho2 = request.max_radius * request.max_radius;
+    for (std::size_t j = 0; j < contacts.size(); ++j) {
+      if (j == i) continue;
+      const Eigen::Vector3d offset = contacts[j].position - contact.position;
+      mean_offset += offset / others;
+      weighted_offset += offset.squaredNorm() / (rho2 * others) * offset;
+      mean_normal += contacts[j].normal.normalized() / others;
+    }
+    t = tangential_direction(mean_offset, n, min_length);
+    if (!t.isZero()) return t;
+    t = tangential_direction(weighted_offset, n, min_length);
+    if (!t.isZero()) return t;
+    t = tangential_direction(mean_normal, n, 1e-6);
     if (!t.isZero()) return t;
   }
+  // Only a grasp symmetric about this contact's normal (e.g. a regular tetrahedron about the
+  // centre of mass) gets here: no direction that moves with it exists.
   Eigen::Index least_aligned = 0;
   n.cwiseAbs().minCoeff(&least_aligned);
   return tangential_direction(Eigen::Vector3d::Unit(least_aligned), n, 0.0);
@@ -97,13 +121,26 @@ struct FileCloser {
 
 /// Whether the centred wrenches span all 6 dimensions (smallest singular value above 1e-9
 /// of the largest): qhull needs a full-dimensional initial simplex, and a thinner set has an
-/// epsilon of the order of roundoff anyway.
+/// epsilon of the order of roundoff anyway. The singular values are those of the 6 x 6
+/// triangle of a QR of the centred n x 6 matrix (the same values; an SVD of n x 6 costs more).
 bool spans_six_dimensions(const Wrenches& wrenches) {
+  if (wrenches.cols() < 6) return false;
   const Wrench mean = wrenches.rowwise().mean();
-  const Eigen::Matrix<double, Eigen::Dynamic, 6> centred = (wrenches.colwise() - mean).transpose();
-  const Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 6>> svd(centred);
+  const Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, 6>> qr(
+      (wrenches.colwise() - mean).transpose());
+  const Eigen::Matrix<double, 6, 6> triangle =
+      qr.matrixQR().topRows<6>().triangularView<Eigen::Upper>();
+  const Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(triangle);
   const auto& singular = svd.singularValues();  // descending
   return singular(0) > 0.0 && singular(5) > 1e-9 * singular(0);
+}
+
+/// An upper bound on epsilon for a flat set (one spans_six_dimensions() rejects): the
+/// inscribed ball about the origin is no wider than the set along its thinnest direction, so
+/// epsilon <= sigma_6 <= 1e-9 sigma_1 <= 1e-9 sqrt(n) 2 max |w|; doubled for roundoff. A
+/// larger epsilon proves the set full-dimensional without the decomposition.
+double flat_epsilon_bound(const Wrenches& wrenches, double scale) {
+  return 4e-9 * std::sqrt(static_cast<double>(wrenches.cols())) * scale;
 }
 
 }  // namespace
@@ -114,6 +151,13 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Cont
   for (std::size_t i = 0; i < contacts.size(); ++i) check_contact(contacts[i], i);
 
   const int edges = request.cone_edges;
+  std::vector<double> cosines(edges);
+  std::vector<double> sines(edges);
+  for (int k = 0; k < edges; ++k) {
+    const double angle = 2.0 * M_PI * k / edges;
+    cosines[k] = std::cos(angle);
+    sines[k] = std::sin(angle);
+  }
   Wrenches wrenches(6, static_cast<Eigen::Index>(contacts.size()) * edges);
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const Contact& contact = contacts[i];
@@ -122,9 +166,8 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Cont
     const Eigen::Vector3d t2 = n.cross(t1);
     const Eigen::Vector3d lever = (contact.position - request.center_of_mass) / request.max_radius;
     for (int k = 0; k < edges; ++k) {
-      const double angle = 2.0 * M_PI * k / edges;
       // Unit normal force into the object plus the friction edge (GraspIt!'s cone).
-      const Eigen::Vector3d force = -n + contact.mu * (std::cos(angle) * t1 + std::sin(angle) * t2);
+      const Eigen::Vector3d force = -n + contact.mu * (cosines[k] * t1 + sines[k] * t2);
       const Eigen::Index column = static_cast<Eigen::Index>(i) * edges + k;
       wrenches.col(column).head<3>() = force;
       wrenches.col(column).tail<3>() = lever.cross(force);
@@ -191,12 +234,43 @@ double wrench_hull_distance(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wren
 
 namespace {
 
+double largest_norm(const Wrenches& wrenches) {
+  return std::sqrt(wrenches.colwise().squaredNorm().maxCoeff());
+}
+
+/// Wolfe's distance puts the origin outside (above 1e-9 of the largest wrench).
+bool far_from_hull(const Wrenches& wrenches) {
+  return detail::min_norm_distance(wrenches) > 1e-9 * largest_norm(wrenches);
+}
+
 bool outside(const Wrenches& wrenches) {
   if (wrenches.cols() < 7 || !wrenches.allFinite() || !spans_six_dimensions(wrenches)) {
     return true;
   }
-  const double scale = std::sqrt(wrenches.colwise().squaredNorm().maxCoeff());
-  return detail::min_norm_distance(wrenches) > 1e-9 * scale;
+  return far_from_hull(wrenches);
+}
+
+/// grasp_quality() without the volume: outside() first (as documented), then the expanding
+/// polytope; qhull only when the expansion breaks down. The flatness test of outside() runs
+/// only when epsilon is small enough for a flat set (flat_epsilon_bound()): the answer is
+/// the same, the decomposition is skipped for every clear force closure.
+GraspQuality epsilon_without_volume(const Wrenches& wrenches, const WrenchSpaceRequest& request) {
+  if (wrenches.cols() < 7 || !wrenches.allFinite() || far_from_hull(wrenches)) return {};
+  if (const auto facet = detail::nearest_hull_facet(wrenches)) {
+    if (facet->offset <= flat_epsilon_bound(wrenches, largest_norm(wrenches)) &&
+        !spans_six_dimensions(wrenches)) {
+      return {};
+    }
+    GraspQuality quality;
+    quality.nearest_facet_normal = facet->normal;
+    quality.force_closure = facet->offset > request.force_closure_margin;
+    quality.epsilon = quality.force_closure ? facet->offset : 0.0;
+    return quality;
+  }
+  if (!spans_six_dimensions(wrenches)) return {};
+  GraspQuality quality = wrench_hull_quality(wrenches, request);
+  quality.volume = 0.0;  // as documented for this mode, whichever method answered
+  return quality;
 }
 
 }  // namespace
@@ -209,20 +283,8 @@ bool origin_outside_wrench_hull(const std::vector<Contact>& contacts,
 GraspQuality grasp_quality(const std::vector<Contact>& contacts,
                            const WrenchSpaceRequest& request) {
   const Wrenches wrenches = contact_wrenches(contacts, request);
-  const bool skip_outside = request.skip_hull_without_force_closure || !request.compute_volume;
-  if (skip_outside && outside(wrenches)) return {};
-  if (!request.compute_volume) {
-    if (const auto facet = detail::nearest_hull_facet(wrenches)) {
-      GraspQuality quality;
-      quality.nearest_facet_normal = facet->normal;
-      quality.force_closure = facet->offset > request.force_closure_margin;
-      quality.epsilon = quality.force_closure ? facet->offset : 0.0;
-      return quality;
-    }
-    GraspQuality quality = wrench_hull_quality(wrenches, request);
-    quality.volume = 0.0;  // as documented for this mode, whichever method answered
-    return quality;
-  }
+  if (!request.compute_volume) return epsilon_without_volume(wrenches, request);
+  if (request.skip_hull_without_force_closure && outside(wrenches)) return {};
   return wrench_hull_quality(wrenches, request);
 }
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/wrench_space.hpp>
@@ -286,21 +287,121 @@ TEST(WrenchSpace, EpsilonInvariantUnderRigidMotion) {
   }
   EXPECT_GT(force_closures, 30);  // the property was exercised on real hulls
 
-  // Contacts whose p - c lies along the normal (a sphere about its centre): the cone
-  // orientation falls back to the direction to the next contact, which moves too.
-  const std::vector<Contact> tetrahedron = tetrahedron_contacts(0.04, {0.1, 0.2, 0.3}, 0.5);
-  WrenchSpaceRequest request;
-  request.center_of_mass = Eigen::Vector3d(0.1, 0.2, 0.3);
-  request.max_radius = 0.04;
-  const GraspQuality reference = grasp_quality(tetrahedron, request);
-  ASSERT_TRUE(reference.force_closure);
-  for (int trial = 0; trial < 20; ++trial) {
-    const Eigen::Isometry3d T = random_motion(rng);
-    WrenchSpaceRequest moved_request = request;
-    moved_request.center_of_mass = T * request.center_of_mass;
-    const GraspQuality quality = grasp_quality(moved(tetrahedron, T), moved_request);
-    EXPECT_NEAR(quality.epsilon, reference.epsilon, 1e-9 * reference.epsilon);
+  // Lever arms along the normals: see CentredGraspsInvariantUnderRigidMotion.
+}
+
+/// Contacts on a sphere of radius 5 cm about the centre of mass: every lever arm p - c lies
+/// along the normal, so the cone orientation comes from the other contacts.
+RandomGrasp centred_sphere_grasp(std::mt19937_64& rng, int count, double mu) {
+  RandomGrasp grasp = random_grasp(rng, count, mu);
+  const Eigen::Vector3d center(0.1, -0.2, 0.3);
+  for (Contact& contact : grasp.contacts) contact.position += center;
+  grasp.request.center_of_mass = center;
+  grasp.request.max_radius = 0.05;
+  return grasp;
+}
+
+TEST(WrenchSpace, EpsilonIndependentOfContactOrder) {
+  // The cone orientation of a contact whose lever arm is along its normal comes from
+  // symmetric functions of the other contacts: any permutation of the contacts gives the
+  // same hull (up to roundoff), the same force closure and epsilon.
+  std::mt19937_64 rng(606);
+  std::uniform_int_distribution<int> count(3, 6);
+  std::uniform_real_distribution<double> mu(0.2, 1.0);
+  int force_closures = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    RandomGrasp grasp = trial % 3 == 0 ? random_grasp(rng, count(rng), mu(rng))
+                                       : centred_sphere_grasp(rng, count(rng), mu(rng));
+    if (trial % 4 == 1) {  // an antipodal pair: the mean of the others is along a normal
+      grasp.contacts[1].position = 2.0 * grasp.request.center_of_mass - grasp.contacts[0].position;
+      grasp.contacts[1].normal = -grasp.contacts[0].normal;
+    }
+    grasp.request.compute_volume = trial % 10 == 0;  // qhull on some, the polytope on most
+    const GraspQuality reference = grasp_quality(grasp.contacts, grasp.request);
+    force_closures += reference.force_closure;
+    for (int shuffle = 0; shuffle < 4; ++shuffle) {
+      std::vector<Contact> permuted = grasp.contacts;
+      std::shuffle(permuted.begin(), permuted.end(), rng);
+      const GraspQuality quality = grasp_quality(permuted, grasp.request);
+      ASSERT_EQ(quality.force_closure, reference.force_closure) << "trial " << trial;
+      EXPECT_NEAR(quality.epsilon, reference.epsilon, 1e-9 * reference.epsilon) << trial;
+      EXPECT_NEAR(quality.volume, reference.volume, 1e-9 * reference.volume) << trial;
+    }
   }
+  EXPECT_GT(force_closures, 40);
+}
+
+TEST(WrenchSpace, MirroredBoxGraspsScoreAlike) {
+  // A thumb at the centre of one face of a box, two fingers and a third contact on the
+  // opposite face placed symmetrically: the thumb's lever arm is along its normal. The
+  // mirror image of the grasp (y -> -y) is the same grasp with the fingers swapped: the
+  // same epsilon (the cracker box example scored mirrored grasps 17 % apart).
+  const Eigen::Vector3d half(0.03, 0.08, 0.1);
+  auto contact_at = [](const Eigen::Vector3d& position, const Eigen::Vector3d& normal) {
+    Contact contact;
+    contact.position = position;
+    contact.normal = normal;
+    contact.mu = 0.4;
+    return contact;
+  };
+  for (double offset : {0.02, 0.05}) {
+    const Contact thumb = contact_at({half.x(), 0.0, 0.0}, Eigen::Vector3d::UnitX());
+    const Contact left = contact_at({-half.x(), offset, 0.03}, -Eigen::Vector3d::UnitX());
+    const Contact right = contact_at({-half.x(), -offset, 0.03}, -Eigen::Vector3d::UnitX());
+    const Contact palm = contact_at({-half.x(), 0.0, -0.03}, -Eigen::Vector3d::UnitX());
+    WrenchSpaceRequest request;
+    request.max_radius = half.norm();
+    request.compute_volume = false;
+    const GraspQuality a = grasp_quality({thumb, left, right, palm}, request);
+    const GraspQuality b = grasp_quality({thumb, right, left, palm}, request);
+    const GraspQuality c = grasp_quality({palm, left, thumb, right}, request);
+    ASSERT_TRUE(a.force_closure) << offset;
+    EXPECT_NEAR(b.epsilon, a.epsilon, 1e-9 * a.epsilon) << offset;
+    EXPECT_NEAR(c.epsilon, a.epsilon, 1e-9 * a.epsilon) << offset;
+  }
+}
+
+TEST(WrenchSpace, SymmetricGraspFallsBackToCoordinateAxis) {
+  // A regular tetrahedron about the centre of mass is symmetric about every contact's
+  // normal: no direction moves with it, and the documented last resort (the coordinate axis
+  // least aligned with the normal) applies. Still independent of the contact order.
+  const std::vector<Contact> contacts = tetrahedron_contacts(0.04, Eigen::Vector3d::Zero(), 0.5);
+  WrenchSpaceRequest request;
+  request.max_radius = 0.04;
+  const Wrenches wrenches = contact_wrenches(contacts, request);
+  const Eigen::Vector3d n = contacts[0].normal;  // (1, 1, 1) / sqrt 3: ties go to x
+  const Eigen::Vector3d expected = (Eigen::Vector3d::UnitX() - n.x() * n).normalized();
+  EXPECT_LT(((wrenches.col(0).head<3>() + n) / 0.5 - expected).norm(), 1e-12);
+  request.compute_volume = false;
+  const GraspQuality reference = grasp_quality(contacts, request);
+  ASSERT_TRUE(reference.force_closure);
+  std::vector<Contact> permuted = contacts;
+  std::mt19937_64 rng(808);
+  for (int shuffle = 0; shuffle < 6; ++shuffle) {
+    std::shuffle(permuted.begin(), permuted.end(), rng);
+    EXPECT_NEAR(grasp_quality(permuted, request).epsilon, reference.epsilon,
+                1e-9 * reference.epsilon);
+  }
+}
+
+TEST(WrenchSpace, CentredGraspsInvariantUnderRigidMotion) {
+  // Lever arms along the normals: the orientation from the other contacts moves with them.
+  std::mt19937_64 rng(707);
+  int force_closures = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    RandomGrasp grasp = centred_sphere_grasp(rng, 3 + trial % 4, 0.3 + 0.01 * trial);
+    grasp.request.compute_volume = trial % 6 == 0;
+    const GraspQuality reference = grasp_quality(grasp.contacts, grasp.request);
+    force_closures += reference.force_closure;
+    const Eigen::Isometry3d T = random_motion(rng);
+    WrenchSpaceRequest request = grasp.request;
+    request.center_of_mass = T * request.center_of_mass;
+    const GraspQuality quality = grasp_quality(moved(grasp.contacts, T), request);
+    ASSERT_EQ(quality.force_closure, reference.force_closure) << "trial " << trial;
+    EXPECT_NEAR(quality.epsilon, reference.epsilon, 1e-9 * reference.epsilon) << trial;
+    EXPECT_NEAR(quality.volume, reference.volume, 1e-9 * reference.volume) << trial;
+  }
+  EXPECT_GT(force_closures, 20);
 }
 
 TEST(WrenchSpace, ExplicitTangentsMoveWithTheGrasp) {

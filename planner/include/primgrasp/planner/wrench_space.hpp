@@ -47,11 +47,15 @@ struct GraspQuality {
 /// m = cone_edges: its normal component is 1 and its length sqrt(1 + mu^2), as GraspIt! builds
 /// its cones (not normalised to unit length). The wrench is (f, (p - c) x f / rho).
 ///
-/// t1 is the tangential part of, in this order, the first that is not (nearly) parallel to n:
-/// the contact's own `tangent`; p - c; p_j - p_i for the other contacts j = i+1, i+2, ...
-/// (cyclic); the coordinate axis least aligned with n. Every choice but the last moves with
-/// the grasp, so the quality is invariant under a rigid motion of contacts and centre of mass.
-/// t2 = n x t1. Throws InputError for cone_edges < 3, max_radius <= 0, a negative or
+/// t1 is the tangential part of, in this order, the first that is not (nearly) parallel to n
+/// (tangential part below 1e-6 rho; 1e-9 for `tangent`): the contact's own `tangent`; p - c;
+/// then, over the other contacts j with d_j = p_j - p_i, the mean of d_j; the mean of
+/// |d_j|^2 / rho^2 d_j; the mean of their unit normals; and last the coordinate axis least
+/// aligned with n (the first of equals). Every choice but the last moves with the grasp, and
+/// none depends on the order of the contacts, so the quality is invariant under a rigid
+/// motion of contacts and centre of mass and under a permutation of the contacts; only a
+/// grasp symmetric about a contact's normal (a regular tetrahedron about the centre of mass)
+/// reaches the coordinate axis. t2 = n x t1. Throws InputError for cone_edges < 3, max_radius <= 0, a negative or
 /// non-finite mu, a zero or non-finite normal, a non-finite position or centre of mass.
 Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Contact>& contacts,
                                                           const WrenchSpaceRequest& request);
