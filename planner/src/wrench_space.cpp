@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/wrench_space.hpp>
 #include <sstream>
@@ -176,13 +177,12 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Cont
   return wrenches;
 }
 
-GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches,
-                                 const WrenchSpaceRequest& request) {
-  GraspQuality quality;
-  if (wrenches.cols() < 7 || !wrenches.allFinite() || !spans_six_dimensions(wrenches)) {
-    return quality;
-  }
+namespace {
 
+/// The quality from one qhull run with `options` ("qhull ..."), or empty when qhull reports an
+/// error or its hull has no facet (or, with `strict`, no finite positive volume).
+std::optional<GraspQuality> run_qhull(const Wrenches& wrenches, const char* options, bool strict,
+                                      const WrenchSpaceRequest& request) {
   // qhull reads (and with some options rewrites) the coordinates: give it its own copy.
   std::vector<coordT> points(wrenches.data(), wrenches.data() + wrenches.size());
 
@@ -190,18 +190,17 @@ GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>&
   // its messages without a shared file or lock. Messages beyond the buffer are dropped.
   char messages[1024];
   const std::unique_ptr<std::FILE, FileCloser> sink(fmemopen(messages, sizeof messages, "w"));
-  if (!sink) return quality;
+  if (!sink) return std::nullopt;
 
   // One qhull instance per call (reentrant libqhull_r): no global state, no lock.
   const auto qh_storage = std::make_unique<qhT>();
   qhT* qh = qh_storage.get();
   QHULL_LIB_CHECK
   qh_zero(qh, sink.get());
-  // "FA": compute area and volume (qh->totvol). The 6-D defaults apply: 'Qx' exact merges,
-  // 'C-0' roundoff merging, which keep the hull deterministic (no joggle).
-  char options[] = "qhull FA";
+  std::string command = options;  // qh_new_qhull wants a mutable string
   const int exit_code = qh_new_qhull(qh, 6, static_cast<int>(wrenches.cols()), points.data(), False,
-                                     options, nullptr, sink.get());
+                                     command.data(), nullptr, sink.get());
+  std::optional<GraspQuality> result;
   if (exit_code == 0) {
     double largest_offset = -std::numeric_limits<double>::infinity();
     const coordT* nearest_normal = nullptr;
@@ -214,18 +213,38 @@ GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>&
         nearest_normal = facet->normal;
       }
     }
-    if (nearest_normal != nullptr) {
+    const double volume = qh->hasAreaVolume ? qh->totvol : 0.0;
+    const bool sane = std::isfinite(largest_offset) && std::isfinite(volume) && volume > 0.0;
+    if (nearest_normal != nullptr && (sane || !strict)) {
+      GraspQuality quality;
       quality.nearest_facet_normal = Eigen::Map<const Wrench>(nearest_normal);
-      quality.volume = qh->hasAreaVolume ? qh->totvol : 0.0;
+      quality.volume = volume;
       quality.force_closure = largest_offset < -request.force_closure_margin;
       quality.epsilon = quality.force_closure ? -largest_offset : 0.0;
+      result = quality;
     }
   }
   qh_freeqhull(qh, !qh_ALL);
   int long_blocks = 0;
   int long_bytes = 0;
   qh_memfreeshort(qh, &long_blocks, &long_bytes);
-  return quality;
+  return result;
+}
+
+}  // namespace
+
+GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches,
+                                 const WrenchSpaceRequest& request) {
+  if (wrenches.cols() < 7 || !wrenches.allFinite() || !spans_six_dimensions(wrenches)) return {};
+  // "FA": compute area and volume (qh->totvol). First without merging ('Q0') and with
+  // triangulated output ('Qt'): 2-4x faster, and when qhull finds no precision error its
+  // hull is the same (volume and epsilon within 1e-9 relative, see the tests). On an error
+  // (near-degenerate input: coplanar facets) the 6-D defaults, 'Qx' exact merges and 'C-0'
+  // roundoff merging, which keep the hull deterministic (no joggle).
+  if (request.fast_qhull) {
+    if (const auto quality = run_qhull(wrenches, "qhull FA Qt Q0", true, request)) return *quality;
+  }
+  return run_qhull(wrenches, "qhull FA", false, request).value_or(GraspQuality{});
 }
 
 double wrench_hull_distance(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches) {

@@ -591,6 +591,91 @@ TEST(WrenchSpace, EpsilonWithoutVolumeEqualsQhulls) {
   EXPECT_FALSE(grasp_quality(random_grasp(rng, 2, 0.8).contacts, request).force_closure);
 }
 
+/// A grasp of one of the kinds the planner meets: random contacts on a sphere (centre of
+/// mass off the centre); on a sphere about the centre of mass; on a cylinder side about its
+/// axis (normals horizontal, many lever arms along the normals); all in one plane.
+RandomGrasp varied_grasp(std::mt19937_64& rng, int kind, int count, double mu) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  if (kind == 0) return random_grasp(rng, count, mu);
+  if (kind == 1) return centred_sphere_grasp(rng, count, mu);
+  RandomGrasp grasp;
+  for (int i = 0; i < count; ++i) {
+    const double angle = 2.0 * M_PI * unit(rng);
+    Contact contact;
+    contact.normal = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
+    const double height = kind == 2 ? 0.04 * (unit(rng) - 0.5) * (i % 2) : 0.0;
+    contact.position = 0.035 * contact.normal + Eigen::Vector3d(0.0, 0.0, height);
+    contact.mu = mu;
+    grasp.contacts.push_back(contact);
+  }
+  grasp.request.max_radius = 0.05;
+  return grasp;
+}
+
+TEST(WrenchSpace, EpsilonWithoutVolumeEqualsQhullsOnVariedGrasps) {
+  // The stress form of EpsilonWithoutVolumeEqualsQhulls, over the kinds of varied_grasp()
+  // with 3-6 contacts: same force closure, epsilon within 1e-9 relative, the facet supports.
+  std::mt19937_64 rng(909);
+  std::uniform_real_distribution<double> mu(0.1, 1.0);
+  int force_closures = 0;
+  int qhull_failures = 0;
+  for (int trial = 0; trial < 160; ++trial) {
+    RandomGrasp grasp = varied_grasp(rng, trial % 4, 3 + trial % 4, mu(rng));
+    const GraspQuality full = grasp_quality(grasp.contacts, grasp.request);
+    grasp.request.compute_volume = false;
+    const GraspQuality fast = grasp_quality(grasp.contacts, grasp.request);
+    const Wrenches wrenches = contact_wrenches(grasp.contacts, grasp.request);
+    if (fast.force_closure) {  // the facet supports the hull, whatever qhull made of it
+      EXPECT_NEAR(support(wrenches, fast.nearest_facet_normal), fast.epsilon, 1e-9) << trial;
+    }
+    if (full.nearest_facet_normal.isZero() && wrench_hull_distance(wrenches) == 0.0) {
+      ++qhull_failures;  // qhull's own topology error (planar grasps): nothing to compare
+      continue;
+    }
+    ASSERT_EQ(fast.force_closure, full.force_closure) << "trial " << trial;
+    if (!full.force_closure) continue;
+    ++force_closures;
+    EXPECT_NEAR(fast.epsilon, full.epsilon, 1e-9 * full.epsilon) << trial;
+  }
+  EXPECT_GT(force_closures, 40);
+  EXPECT_LT(qhull_failures, 5);
+}
+
+TEST(WrenchSpace, FastQhullOptionsGiveTheDefaultHull) {
+  // qhull without merging ("Qt Q0", with the fallback) against its merged 6-D defaults: the
+  // same volume and epsilon within 1e-9 relative, the same force closure, on 3-8 contacts of
+  // every kind of varied_grasp(), random mu, and a few nearly coplanar sets.
+  std::mt19937_64 rng(1001);
+  std::uniform_real_distribution<double> mu(0.1, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 64; ++trial) {
+    const int count = trial < 56 ? 3 + trial % 4 : 7 + trial % 2;  // few large: slow
+    RandomGrasp grasp = varied_grasp(rng, trial % 4, count, mu(rng));
+    const GraspQuality fast = grasp_quality(grasp.contacts, grasp.request);
+    grasp.request.fast_qhull = false;
+    const GraspQuality reference = grasp_quality(grasp.contacts, grasp.request);
+    ASSERT_EQ(fast.force_closure, reference.force_closure) << "trial " << trial;
+    EXPECT_NEAR(fast.volume, reference.volume, 1e-9 * reference.volume) << trial;
+    EXPECT_NEAR(fast.epsilon, reference.epsilon, 1e-9 * reference.epsilon) << trial;
+    compared += reference.volume > 0.0;
+  }
+  EXPECT_GT(compared, 50);
+  // Nearly flat raw sets (thickness 1e-8 in one coordinate) and the hypercube (every facet
+  // has 32 coplanar vertices): qhull without merging fails there, the fallback answers.
+  Wrenches flat = Wrenches::Random(6, 30);
+  flat.row(3) = 1e-8 * Eigen::RowVectorXd::Random(30);
+  WrenchSpaceRequest reference_request;
+  reference_request.fast_qhull = false;
+  EXPECT_NEAR(wrench_hull_quality(flat).volume, wrench_hull_quality(flat, reference_request).volume,
+              1e-9 * wrench_hull_quality(flat, reference_request).volume);
+  Wrenches cube(6, 64);
+  for (int v = 0; v < 64; ++v) {
+    for (int d = 0; d < 6; ++d) cube(d, v) = (v >> d) & 1 ? 1.0 : -1.0;
+  }
+  EXPECT_NEAR(wrench_hull_quality(cube).volume, 64.0, 1e-9);
+  EXPECT_NEAR(wrench_hull_quality(cube).epsilon, 1.0, 1e-12);
+}
+
 TEST(WrenchSpace, ConcurrentCallsMatchSerialCalls) {
   std::mt19937_64 rng(123);
   std::vector<RandomGrasp> grasps;

@@ -28,6 +28,11 @@ struct WrenchSpaceRequest {
   /// see the tests); volume is then 0, and the origin-outside test runs first. qhull is the
   /// fallback when the expansion breaks down numerically.
   bool compute_volume = true;
+  /// Let qhull try without facet merging first ("Qt Q0", several times faster), falling back
+  /// to its merged 6-D defaults when it reports a precision error or an empty hull. False:
+  /// the defaults only (the reference the tests compare with). Same volume and epsilon
+  /// within 1e-9 relative either way.
+  bool fast_qhull = true;
 };
 
 struct GraspQuality {
@@ -55,8 +60,9 @@ struct GraspQuality {
 /// none depends on the order of the contacts, so the quality is invariant under a rigid
 /// motion of contacts and centre of mass and under a permutation of the contacts; only a
 /// grasp symmetric about a contact's normal (a regular tetrahedron about the centre of mass)
-/// reaches the coordinate axis. t2 = n x t1. Throws InputError for cone_edges < 3, max_radius <= 0, a negative or
-/// non-finite mu, a zero or non-finite normal, a non-finite position or centre of mass.
+/// reaches the coordinate axis. t2 = n x t1. Throws InputError for cone_edges < 3, max_radius <= 0,
+/// a negative or non-finite mu, a zero or non-finite normal, a non-finite position or centre of
+/// mass.
 Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Contact>& contacts,
                                                           const WrenchSpaceRequest& request);
 
