@@ -1,7 +1,9 @@
-// Grasp wrench space: the 6-D hull of 3, 4 and 6 contacts with 8-edge cones, as a Barrett
-// grasp on an upright cylinder (r 35 mm, h 150 mm) makes them. GraspIt! spends 11.9 ms per
-// hull on this kind of machine. BM_EpsilonWithoutVolume: the same epsilon from the expanding
-// polytope; BM_OriginOutsideCheck: the certain no-force-closure test alone.
+// Grasp wrench space: the 6-D hull of 3-6 contacts with 8-edge cones, as a Barrett grasp on
+// an upright cylinder (r 35 mm, h 150 mm) makes them. GraspIt! spends 11.9 ms per hull on
+// this kind of machine. BM_HullOnly: qhull with volume (fast options, default fallback);
+// BM_HullDefaultOptions: qhull's merged 6-D defaults only; BM_EpsilonWithoutVolume: the same
+// epsilon from the expanding polytope; BM_OriginOutsideCheck: the certain no-force-closure
+// test alone; BM_ContactWrenches: building the wrenches alone.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -23,7 +25,7 @@ Contact on_cylinder(double azimuth_deg, double z) {
 }
 
 /// Thumb at 180 deg, fingertips at +-60 deg and heights +-20 mm (3 contacts); plus the palm
-/// side at 90 deg (4); plus two inner links (6).
+/// side at 90 deg (4); plus one (5) or two (6) inner links.
 std::vector<Contact> cylinder_contacts(int count) {
   const std::vector<Contact> all = {on_cylinder(180.0, 0.0),   on_cylinder(60.0, 0.02),
                                     on_cylinder(-60.0, -0.02), on_cylinder(90.0, 0.0),
@@ -48,7 +50,7 @@ void BM_GraspQuality(benchmark::State& state) {
   state.counters["epsilon"] = quality.epsilon;
   state.counters["force_closure"] = quality.force_closure;
 }
-BENCHMARK(BM_GraspQuality)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GraspQuality)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMillisecond);
 
 void BM_HullOnly(benchmark::State& state) {
   const Eigen::Matrix<double, 6, Eigen::Dynamic> wrenches = primgrasp::contact_wrenches(
@@ -57,7 +59,27 @@ void BM_HullOnly(benchmark::State& state) {
     benchmark::DoNotOptimize(primgrasp::wrench_hull_quality(wrenches));
   }
 }
-BENCHMARK(BM_HullOnly)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HullOnly)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMillisecond);
+
+void BM_HullDefaultOptions(benchmark::State& state) {
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> wrenches = primgrasp::contact_wrenches(
+      cylinder_contacts(static_cast<int>(state.range(0))), cylinder_request());
+  primgrasp::WrenchSpaceRequest request;
+  request.fast_qhull = false;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(primgrasp::wrench_hull_quality(wrenches, request));
+  }
+}
+BENCHMARK(BM_HullDefaultOptions)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMillisecond);
+
+void BM_ContactWrenches(benchmark::State& state) {
+  const std::vector<Contact> contacts = cylinder_contacts(static_cast<int>(state.range(0)));
+  const primgrasp::WrenchSpaceRequest request = cylinder_request();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(primgrasp::contact_wrenches(contacts, request));
+  }
+}
+BENCHMARK(BM_ContactWrenches)->Arg(3)->Arg(6)->Unit(benchmark::kMicrosecond);
 
 void BM_OriginOutsideCheck(benchmark::State& state) {
   const std::vector<Contact> contacts = cylinder_contacts(static_cast<int>(state.range(0)));
@@ -69,7 +91,7 @@ void BM_OriginOutsideCheck(benchmark::State& state) {
   }
   state.counters["outside"] = outside;
 }
-BENCHMARK(BM_OriginOutsideCheck)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OriginOutsideCheck)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMicrosecond);
 
 void BM_EpsilonWithoutVolume(benchmark::State& state) {
   const std::vector<Contact> contacts = cylinder_contacts(static_cast<int>(state.range(0)));
@@ -83,7 +105,7 @@ void BM_EpsilonWithoutVolume(benchmark::State& state) {
   state.counters["epsilon"] = quality.epsilon;
   state.counters["force_closure"] = quality.force_closure;
 }
-BENCHMARK(BM_EpsilonWithoutVolume)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EpsilonWithoutVolume)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
