@@ -11,21 +11,26 @@ namespace {
 
 using Points = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 using Point = Eigen::Matrix<double, 6, 1>;
+// At most 7 points are active (affinely independent in 6-D): fixed-capacity storage, so the
+// minor cycles allocate nothing.
+using Weights = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1>;
+using Edges = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
 
 /// Barycentric coefficients of the point of the affine hull of the columns `set` nearest the
 /// origin: s_0 + D c with D = [s_i - s_0], c the least-squares solution (rank-revealing, so
 /// a set that is affinely dependent through roundoff still gives a solution).
-Eigen::VectorXd affine_min_norm(const Points& points, const std::vector<int>& set) {
+Weights affine_min_norm(const Points& points, const std::vector<int>& set) {
   const int k = static_cast<int>(set.size());
-  Eigen::VectorXd mu(k);
+  Weights mu(k);
   if (k == 1) {
     mu(0) = 1.0;
     return mu;
   }
   const Point s0 = points.col(set[0]);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> D(6, k - 1);
+  Edges D(6, k - 1);
   for (int i = 1; i < k; ++i) D.col(i - 1) = points.col(set[i]) - s0;
-  const Eigen::VectorXd c = D.colPivHouseholderQr().solve(-s0);
+  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> c =
+      Eigen::ColPivHouseholderQR<Edges>(D).solve(-s0);
   mu(0) = 1.0 - c.sum();
   mu.tail(k - 1) = c;
   return mu;
@@ -45,7 +50,7 @@ double min_norm_distance(const Points& points) {
   Eigen::Index start = 0;
   points.colwise().squaredNorm().minCoeff(&start);
   std::vector<int> set = {static_cast<int>(start)};
-  Eigen::VectorXd lambda = Eigen::VectorXd::Ones(1);
+  Weights lambda = Weights::Ones(1);
   Point x = points.col(start);
 
   // Each major cycle strictly decreases |x| in exact arithmetic; the cap guards roundoff.
@@ -64,7 +69,7 @@ double min_norm_distance(const Points& points) {
     // Minor cycles: move to the affine minimiser of the set, or as far towards it as the
     // simplex allows, dropping the vertices whose weight reaches zero.
     for (int minor = 0; minor < 8; ++minor) {
-      const Eigen::VectorXd mu = affine_min_norm(points, set);
+      const Weights mu = affine_min_norm(points, set);
       if (mu.minCoeff() > weight_floor) {
         lambda = mu;
         break;
@@ -89,7 +94,7 @@ double min_norm_distance(const Points& points) {
         kept_lambda = {1.0};
       }
       set = kept_set;
-      lambda = Eigen::Map<const Eigen::VectorXd>(kept_lambda.data(), kept_lambda.size());
+      lambda = Eigen::Map<const Weights>(kept_lambda.data(), kept_lambda.size());
       lambda /= lambda.sum();
     }
     Point next = Point::Zero();
