@@ -14,7 +14,8 @@ struct NearestFacet {
 };
 
 /// The boundary facet of conv(points) nearest the origin (for an origin inside: epsilon and
-/// its facet); empty when the points are flat or the expansion breaks down numerically.
+/// its facet); empty when the points are flat, more than 65535, or the expansion breaks down
+/// numerically (the caller then asks qhull).
 std::optional<NearestFacet> nearest_hull_facet(
     const Eigen::Matrix<double, 6, Eigen::Dynamic>& points);
 

@@ -24,14 +24,15 @@ struct WrenchSpaceRequest {
   bool skip_hull_without_force_closure = false;
   /// The volume needs the whole hull (qhull, milliseconds). Without it (false), epsilon and
   /// the nearest facet come from an expanding polytope that builds only the part of the hull
-  /// near the origin (tenths of a millisecond; equal to qhull's epsilon within 1e-9 relative,
+  /// near the origin (tens of microseconds; equal to qhull's epsilon within 1e-9 relative,
   /// see the tests); volume is then 0, and the origin-outside test runs first. qhull is the
   /// fallback when the expansion breaks down numerically.
   bool compute_volume = true;
-  /// Let qhull try without facet merging first ("Qt Q0", several times faster), falling back
-  /// to its merged 6-D defaults when it reports a precision error or an empty hull. False:
-  /// the defaults only (the reference the tests compare with). Same volume and epsilon
-  /// within 1e-9 relative either way.
+  /// Let qhull try without facet merging first ("Qt Q0", 3x faster when it succeeds),
+  /// falling back to its merged 6-D defaults when it reports a precision error or an empty
+  /// hull (near-degenerate sets such as some cylinder grasps: the failed try adds about a
+  /// third). False: the defaults only (the reference the tests compare with). Same volume
+  /// and epsilon within 1e-9 relative either way.
   bool fast_qhull = true;
 };
 
