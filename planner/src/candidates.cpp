@@ -1,4 +1,5 @@
 #include <cmath>
+#include <optional>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/candidates.hpp>
 #include <string>
@@ -293,6 +294,18 @@ void check_request(const CandidateRequest& request) {
           std::to_string(value));
     }
   }
+  if (!std::isfinite(request.open_finger_reach) || request.open_finger_reach <= 0.0) {
+    throw InputError("candidates: open_finger_reach: must be finite and positive, got " +
+                     std::to_string(request.open_finger_reach));
+  }
+  if (!(request.raise_max_tilt >= 0.0 && request.raise_max_tilt < M_PI_2)) {
+    throw InputError("candidates: raise_max_tilt: must be in [0, pi/2), got " +
+                     std::to_string(request.raise_max_tilt));
+  }
+  if (request.table && (!request.table->normal.allFinite() || request.table->normal.norm() < 1e-9 ||
+                        !std::isfinite(request.table->offset))) {
+    throw InputError("candidates: table: normal must be finite and non-zero, offset finite");
+  }
   const Eigen::Matrix3d& F = request.sampling_frame;
   if (!F.allFinite() || !(F.transpose() * F).isIdentity(1e-9) || F.determinant() < 0.0) {
     throw InputError("candidates: sampling_frame: must be a rotation matrix");
@@ -300,6 +313,25 @@ void check_request(const CandidateRequest& request) {
 }
 
 }  // namespace
+
+std::optional<GraspCandidate> raised_variant(const GraspCandidate& candidate, const Table& table,
+                                             double standoff, double open_finger_reach,
+                                             double max_tilt) {
+  const double scale = table.normal.norm();
+  const Vector3d up = table.normal / scale;
+  const Vector3d approach = candidate.approach();
+  const double cos_tilt = -approach.dot(up);
+  if (cos_tilt < std::cos(max_tilt) || cos_tilt <= 0.0) return std::nullopt;
+  const double height = up.dot(candidate.surface_point) + table.offset / scale;
+  const double short_of_surface = open_finger_reach - height / cos_tilt;
+  if (short_of_surface <= 0.0) return std::nullopt;  // the open fingers stay above the table
+  GraspCandidate raised = candidate;
+  raised.start_pose.translation() =
+      candidate.surface_point - (short_of_surface + standoff) * approach;
+  raised.max_approach = standoff;
+  raised.label += " raised";
+  return raised;
+}
 
 std::vector<GraspCandidate> sample_candidates(const Primitive& primitive,
                                               const CandidateRequest& request) {
@@ -323,7 +355,18 @@ std::vector<GraspCandidate> sample_candidates(const Primitive& primitive,
         }
       },
       checked);
-  return sink.take();
+  std::vector<GraspCandidate> sampled = sink.take();
+  if (!request.table) return sampled;
+  std::vector<GraspCandidate> out;
+  out.reserve(sampled.size());
+  for (GraspCandidate& candidate : sampled) {
+    std::optional<GraspCandidate> raised =
+        raised_variant(candidate, *request.table, request.standoff, request.open_finger_reach,
+                       request.raise_max_tilt);
+    out.push_back(std::move(candidate));
+    if (raised) out.push_back(std::move(*raised));
+  }
+  return out;
 }
 
 std::vector<GraspCandidate> sample_candidates(const Object& object,

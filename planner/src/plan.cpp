@@ -143,11 +143,12 @@ GraspRequest execution_request(const PlanRequest& request, const GraspCandidate&
   return grasp;
 }
 
-/// The heuristic's pose executed like a candidate. A raised top grasp (max_approach set)
-/// closes where its approach ends even without touching the object first: the thesis's
-/// hand closes at the raised pose, it does not descend to the table.
-GraspOutcome execute_heuristic(const GraspObject& object, const HandCollisionModel& collision,
-                               const GraspCandidate& candidate, const GraspRequest& base) {
+/// A candidate executed: approach to contact and close (execute_grasp). A raised top grasp
+/// (max_approach set: the heuristic's, and the planner's raised variants) closes where its
+/// approach ends even without touching the object first: the thesis's hand closes at the
+/// raised pose, it does not descend to the table.
+GraspOutcome execute_raised(const GraspObject& object, const HandCollisionModel& collision,
+                            const GraspCandidate& candidate, const GraspRequest& base) {
   GraspRequest request = base;
   if (candidate.max_approach) request.max_travel = std::max(*candidate.max_approach, 1e-6);
   GraspOutcome outcome = execute_grasp(object, collision, request);
@@ -166,6 +167,7 @@ GraspOutcome execute_heuristic(const GraspObject& object, const HandCollisionMod
   const CloseResult closed = close_fingers(world, open, close_request);
   WrenchSpaceRequest quality_request;
   quality_request.cone_edges = request.cone_edges;
+  quality_request.compute_volume = request.compute_volume;
   quality_request.center_of_mass = object.mass_properties().center_of_mass;
   quality_request.max_radius = object.mass_properties().max_radius;
   outcome.made_contact = !closed.contacts.empty();
@@ -217,6 +219,69 @@ void for_each_index(std::size_t n, int threads, const Body& body) {
   });
 }
 
+/// The planner's candidates of a planning object (see plan_candidates()).
+std::vector<GraspCandidate> object_candidates(const Object& object, const Scene& scene,
+                                              const HandModel& hand, const PlanRequest& request) {
+  CandidateRequest candidate_request;
+  candidate_request.density = request.density;
+  candidate_request.standoff = request.standoff;
+  candidate_request.sampling_frame = sampling_frame_for(scene.table);
+  candidate_request.max_span = request.max_span ? *request.max_span : open_hand_span(hand);
+  candidate_request.table = scene.table;  // raised variants of top grasps on low objects
+  return sample_candidates(object, candidate_request);
+}
+
+/// The first two ranking keys of a grasp (ranks_before): force closure, then epsilon.
+struct RankKey {
+  bool force_closure = false;
+  double epsilon = 0.0;
+};
+
+RankKey rank_key(const GraspOutcome& outcome) {
+  return {outcome.quality.force_closure, outcome.quality.epsilon};
+}
+
+/// Whether two keys may swap order once epsilon is recomputed by qhull (pass 1's expanding
+/// polytope agrees with it within 1e-9 relative; the band is 1000 times wider). All grasps
+/// without force closure tie (epsilon 0): their order is the volume's.
+bool may_tie(const RankKey& a, const RankKey& b) {
+  if (a.force_closure != b.force_closure) return false;
+  return std::abs(a.epsilon - b.epsilon) <= 1e-6 * std::max(a.epsilon, b.epsilon) + 1e-12;
+}
+
+/// The kept grasps (indices into outcomes) whose volume the result needs: the top k by
+/// (force closure, epsilon, candidate index), every grasp that may tie with the k-th (the
+/// volume decides which of them is returned), and every grasp that may tie with the heuristic
+/// grasp (the volume decides which ranks first). In the order of `keep`.
+std::vector<std::size_t> needing_volume(const std::vector<std::size_t>& keep,
+                                        const std::vector<GraspOutcome>& outcomes,
+                                        std::size_t top_k,
+                                        const std::optional<RankKey>& heuristic) {
+  std::vector<std::size_t> order(keep.size());
+  for (std::size_t k = 0; k < keep.size(); ++k) order[k] = k;
+  auto before = [&](std::size_t a, std::size_t b) {
+    const RankKey x = rank_key(outcomes[keep[a]]);
+    const RankKey y = rank_key(outcomes[keep[b]]);
+    if (x.force_closure != y.force_closure) return x.force_closure;
+    if (x.epsilon != y.epsilon) return x.epsilon > y.epsilon;
+    return keep[a] < keep[b];
+  };
+  std::sort(order.begin(), order.end(), before);
+  std::vector<bool> needed(keep.size(), false);
+  for (std::size_t r = 0; r < order.size() && r < top_k; ++r) needed[order[r]] = true;
+  std::optional<RankKey> boundary;
+  if (order.size() > top_k) boundary = rank_key(outcomes[keep[order[top_k - 1]]]);
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    const RankKey key = rank_key(outcomes[keep[k]]);
+    if ((boundary && may_tie(key, *boundary)) || (heuristic && may_tie(key, *heuristic)))
+      needed[k] = true;
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < keep.size(); ++k)
+    if (needed[k]) out.push_back(keep[k]);
+  return out;
+}
+
 ObjectPlan plan_object(const Object& input_object, const Scene& scene,
                        const HandCollisionModel& collision, const PlanRequest& request) {
   const Clock::time_point start = Clock::now();
@@ -238,8 +303,8 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       if (to_object.norm() > 1e-9) heuristic_request.viewing_direction = to_object;
     }
     const GraspCandidate candidate = heuristic_grasp(object, heuristic_request);
-    const GraspOutcome outcome = execute_heuristic(
-        grasp_object, collision, candidate, execution_request(request, candidate, scene.table));
+    const GraspOutcome outcome = execute_raised(grasp_object, collision, candidate,
+                                                execution_request(request, candidate, scene.table));
     if (!outcome.rejected.empty()) {
       result.heuristic_failure = outcome.rejected;
     } else if (outcome.touched_table) {
@@ -253,22 +318,16 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
 
   std::vector<PlannedGrasp> kept;
   if (request.method != PlanMethod::Heuristic) {
-    CandidateRequest candidate_request;
-    candidate_request.density = request.density;
-    candidate_request.standoff = request.standoff;
-    candidate_request.sampling_frame = sampling_frame_for(scene.table);
-    candidate_request.max_span = request.max_span ? *request.max_span : open_hand_span(hand);
-    const std::vector<GraspCandidate> candidates = sample_candidates(object, candidate_request);
+    const std::vector<GraspCandidate> candidates = object_candidates(object, scene, hand, request);
     result.candidates = candidates.size();
     // Pass 1: every candidate, epsilon alone (the hull volume costs most of a closing's time).
     std::vector<GraspOutcome> outcomes(candidates.size());
     for_each_index(candidates.size(), request.threads, [&](std::size_t i) {
       GraspRequest r = execution_request(request, candidates[i], scene.table);
       r.compute_volume = false;
-      outcomes[i] = execute_grasp(grasp_object, collision, r);
+      outcomes[i] = execute_raised(grasp_object, collision, candidates[i], r);
     });
     std::vector<std::size_t> keep;
-    std::vector<double> epsilons;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       const GraspOutcome& outcome = outcomes[i];
       result.closings += static_cast<std::size_t>(outcome.closings);
@@ -276,40 +335,33 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       ++result.executed;
       if (outcome.touched_table) continue;  // the table is an obstacle: rejected
       if (outcome.quality.force_closure) ++result.force_closure;
-      if (outcome.quality.force_closure || request.include_without_force_closure) {
-        keep.push_back(i);
-        epsilons.push_back(outcome.quality.force_closure ? outcome.quality.epsilon : -1.0);
-      }
+      if (outcome.quality.force_closure || request.include_without_force_closure) keep.push_back(i);
     }
-    // Pass 2: the volume (the second ranking key) of the grasps that can still rank in the
-    // top k or against the heuristic: epsilon at least the k-th best's or the heuristic's.
-    double threshold = -1.0;
-    if (epsilons.size() > static_cast<std::size_t>(request.top_k)) {
-      std::vector<double> sorted = epsilons;
-      std::nth_element(sorted.begin(), sorted.begin() + (request.top_k - 1), sorted.end(),
-                       std::greater<double>());
-      threshold = sorted[static_cast<std::size_t>(request.top_k - 1)];
-      if (result.heuristic) {
-        const double h =
-            result.heuristic->quality.force_closure ? result.heuristic->quality.epsilon : -1.0;
-        threshold = std::min(threshold, h);
-      }
-    }
-    std::vector<std::size_t> rescore;
-    for (std::size_t k = 0; k < keep.size(); ++k)
-      if (epsilons[k] >= threshold) rescore.push_back(keep[k]);
+    // Pass 2: the volume (the second ranking key, and reported) of the grasps that are
+    // returned or may tie with them, from the contacts pass 1 stored: the same contacts a
+    // re-execution with the volume would find, so the same quality, for one hull each.
     if (request.grasp.compute_volume) {
+      std::optional<RankKey> heuristic_key;
+      if (result.heuristic)
+        heuristic_key =
+            RankKey{result.heuristic->quality.force_closure, result.heuristic->quality.epsilon};
+      const std::vector<std::size_t> rescore =
+          needing_volume(keep, outcomes, static_cast<std::size_t>(request.top_k), heuristic_key);
+      WrenchSpaceRequest quality_request;
+      quality_request.cone_edges = request.grasp.cone_edges;
+      quality_request.center_of_mass = grasp_object.mass_properties().center_of_mass;
+      quality_request.max_radius = grasp_object.mass_properties().max_radius;
+      quality_request.compute_volume = true;
       for_each_index(rescore.size(), request.threads, [&](std::size_t k) {
-        const std::size_t i = rescore[k];
-        const int closings = outcomes[i].closings;
-        outcomes[i] = execute_grasp(grasp_object, collision,
-                                    execution_request(request, candidates[i], scene.table));
-        outcomes[i].closings = closings;
+        GraspOutcome& outcome = outcomes[rescore[k]];
+        WrenchSpaceRequest r = quality_request;
+        // As execute_grasp scores a back-off closing (only force closure can be reported).
+        r.skip_hull_without_force_closure = outcome.backoffs > 0;
+        outcome.quality = grasp_quality(outcome.contacts, r);
       });
     }
     for (std::size_t i : keep) {
       const GraspOutcome& outcome = outcomes[i];
-      if (outcome.touched_table || !executed(outcome)) continue;
       if (outcome.quality.force_closure || request.include_without_force_closure)
         kept.push_back(planned_grasp(outcome, candidates[i], hand, GraspMethod::Planner, i));
     }
@@ -353,6 +405,22 @@ void validate(const PlanRequest& request) {
   if (request.view_direction &&
       !(request.view_direction->allFinite() && request.view_direction->norm() > 1e-12))
     throw InputError("PlanRequest.view_direction: must be finite and non-zero");
+}
+
+std::vector<GraspCandidate> plan_candidates(const Object& object, const Scene& scene,
+                                            const HandModel& hand, const PlanRequest& request) {
+  validate(request);
+  return object_candidates(planning_object(object), scene, hand, request);
+}
+
+GraspRequest candidate_grasp_request(const GraspCandidate& candidate, const Scene& scene,
+                                     const PlanRequest& request) {
+  return execution_request(request, candidate, scene.table);
+}
+
+GraspOutcome execute_candidate(const GraspObject& object, const HandCollisionModel& hand,
+                               const GraspCandidate& candidate, const GraspRequest& request) {
+  return execute_raised(object, hand, candidate, request);
 }
 
 bool ranks_before(const PlannedGrasp& a, const PlannedGrasp& b) {

@@ -141,12 +141,15 @@ TEST(Plan, ContactsLieOnTheSurfaceWithOutwardNormals) {
           EXPECT_LT(std::abs(signed_distance(object, c.position)), 1e-3)
               << file << ": " << object.name << " " << grasp.label << " " << c.link;
           EXPECT_NEAR(c.normal.norm(), 1.0, 1e-9);
-          // Outward: the signed distance grows along the normal (a derivative above 0.5
-          // allows the normal of one face at an edge).
+          // Outward: the signed distance grows along the normal (a derivative of at least
+          // 0.5 allows the normal of one face at an edge; exactly 0.5 on the ridge where two
+          // primitives meet, such as the creme tube's cylinder and nozzle: inside, the point
+          // lies on their shared cap, where the minimum of the primitives' distances is 0).
           const double h = 1e-3;
           const double rise = signed_distance(object, c.position + h * c.normal) -
                               signed_distance(object, c.position - h * c.normal);
-          EXPECT_GT(rise, h) << file << ": " << object.name << " " << grasp.label << " " << c.link;
+          EXPECT_GT(rise, (1.0 - 1e-9) * h)
+              << file << ": " << object.name << " " << grasp.label << " " << c.link;
         }
       }
     }
@@ -188,6 +191,125 @@ TEST(Plan, PlannerBestIsAtLeastTheHeuristic) {
       }
     }
   }
+}
+
+/// The planner grasps plan() returns, for each of `requests` (which differ in top_k and
+/// include_without_force_closure only), against a reference that executes every candidate
+/// with the volume computed in the simulator (qhull at every closing) and ranks them all:
+/// pass 2's volume from the stored contacts of the few grasps it needs must give the same
+/// grasps, in the same order, with the same qualities, poses and contacts.
+void expect_same_as_executing_every_candidate_with_volume(
+    const std::string& file, const std::vector<PlanRequest>& requests) {
+  SCOPED_TRACE(file);
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes" / file);
+  const HandModel& hand = barrett();
+  const HandCollisionModel collision(hand);
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    const GraspObject object(scene.objects[o]);
+    const std::vector<GraspCandidate> candidates =
+        plan_candidates(scene.objects[o], scene, hand, requests.front());
+    std::vector<PlannedGrasp> executed;  // every grasp executed to a closing, off the table
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      const GraspOutcome outcome =
+          execute_candidate(object, collision, candidates[i],
+                            candidate_grasp_request(candidates[i], scene, requests.front()));
+      if (!outcome.rejected.empty() || !outcome.made_contact || outcome.touched_table) continue;
+      PlannedGrasp g;
+      g.quality = outcome.quality;
+      g.candidate = i;
+      g.pose = outcome.palm_pose;
+      g.contacts = outcome.contacts;
+      executed.push_back(g);
+    }
+    std::sort(executed.begin(), executed.end(), ranks_before);
+    for (const PlanRequest& request : requests) {
+      SCOPED_TRACE("top_k " + std::to_string(request.top_k) +
+                   (request.include_without_force_closure ? ", all" : ""));
+      const PlanResult result = plan(scene, hand, request);
+      ASSERT_EQ(candidates.size(), result.objects[o].candidates);
+      std::vector<const PlannedGrasp*> reference;
+      for (const PlannedGrasp& g : executed)
+        if (reference.size() < static_cast<std::size_t>(request.top_k) &&
+            (g.quality.force_closure || request.include_without_force_closure))
+          reference.push_back(&g);
+      std::vector<const PlannedGrasp*> planned;
+      for (const PlannedGrasp& g : result.objects[o].grasps)
+        if (g.method == GraspMethod::Planner) planned.push_back(&g);
+      ASSERT_EQ(planned.size(), reference.size());
+      for (std::size_t r = 0; r < reference.size(); ++r) {
+        const PlannedGrasp& got = *planned[r];
+        const PlannedGrasp& want = *reference[r];
+        SCOPED_TRACE("rank " + std::to_string(r + 1) + ": " + got.label);
+        EXPECT_EQ(got.candidate, want.candidate);
+        EXPECT_EQ(got.quality.force_closure, want.quality.force_closure);
+        EXPECT_EQ(got.quality.epsilon, want.quality.epsilon);  // bit for bit
+        EXPECT_EQ(got.quality.volume, want.quality.volume);
+        if (want.quality.force_closure) {
+          EXPECT_GT(got.quality.volume, 0.0);
+        }
+        EXPECT_TRUE(got.pose.matrix() == want.pose.matrix());
+        ASSERT_EQ(got.contacts.size(), want.contacts.size());
+        for (std::size_t c = 0; c < got.contacts.size(); ++c)
+          EXPECT_TRUE(got.contacts[c].position == want.contacts[c].position);
+      }
+    }
+  }
+}
+
+TEST(Plan, VolumeFromStoredContactsEqualsExecutingWithTheVolume) {
+  PlanRequest request;
+  request.method = PlanMethod::Both;
+  PlanRequest small_k = request;  // the boundary of the top k falls among equal epsilons
+  small_k.top_k = 3;
+  PlanRequest all = request;  // grasps without force closure tie at 0: the volume ranks them
+  all.top_k = 1000;
+  all.include_without_force_closure = true;
+  // bottle: two primitives; spectacle_case: raised variants; cracker_box: a box with many
+  // grasps of equal epsilon by symmetry, where the volume decides the order.
+  expect_same_as_executing_every_candidate_with_volume("bottle.json", {request, all});
+  expect_same_as_executing_every_candidate_with_volume("spectacle_case.json", {request});
+  expect_same_as_executing_every_candidate_with_volume("cracker_box.json", {request, small_k});
+}
+
+TEST(Plan, TopKChangesOnlyHowManyAreReturned) {
+  // With top_k = 1 pass 2 scores only the best grasp and its ties; every kept grasp is still
+  // counted, and the best is the same grasp with the same volume.
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/bottle.json");
+  PlanRequest request;
+  request.top_k = 1;
+  const PlanResult one = plan(scene, barrett(), request);
+  request.top_k = 1000;
+  const PlanResult all = plan(scene, barrett(), request);
+  ASSERT_EQ(one.objects[0].grasps.size(), 1u);
+  EXPECT_EQ(one.objects[0].planner_kept, all.objects[0].planner_kept);
+  EXPECT_GT(all.objects[0].planner_kept, 10u);
+  EXPECT_EQ(one.objects[0].grasps[0].candidate, all.objects[0].grasps[0].candidate);
+  EXPECT_EQ(one.objects[0].grasps[0].quality.volume, all.objects[0].grasps[0].quality.volume);
+}
+
+TEST(Plan, RaisedVariantsCloseAboveTheLyingSpectacleCase) {
+  // The thin case lying on the table (r 25 mm): its straight-down candidates get raised
+  // variants; a raised one closes from above without touching the table and has force
+  // closure, as the heuristic's raised grasp does.
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/spectacle_case.json");
+  const std::vector<GraspCandidate> candidates =
+      plan_candidates(scene.objects[0], scene, barrett(), PlanRequest{});
+  std::size_t raised = 0;
+  for (const GraspCandidate& c : candidates)
+    if (c.max_approach) {
+      ++raised;
+      EXPECT_THAT(c.label, HasSubstr(" raised"));
+      EXPECT_LT(c.approach().z(), -0.99) << c.label;
+    }
+  EXPECT_EQ(raised, 6u);  // 3 planes x (wrap, axial) from the top
+  PlanRequest request;
+  request.top_k = 1000;
+  const PlanResult result = plan(scene, barrett(), request);
+  bool raised_with_force_closure = false;
+  for (const PlannedGrasp& g : result.objects[0].grasps)
+    if (candidates[g.candidate].max_approach && g.quality.force_closure)
+      raised_with_force_closure = true;
+  EXPECT_TRUE(raised_with_force_closure);
 }
 
 TEST(Plan, CompareCountsPlannerGraspsBeatingTheHeuristic) {

@@ -2,11 +2,13 @@
 /// Miller-style grasp candidates sampled from shape primitives (design.md section 6, as
 /// GraspIt!'s grasp_planner does it, with its quirks fixed).
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <primgrasp/hands/pregrasp.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <primgrasp/objects/primitives.hpp>
+#include <primgrasp/objects/scene.hpp>
 #include <string>
 #include <vector>
 
@@ -32,8 +34,10 @@ struct GraspCandidate {
   std::string label;                ///< e.g. "cylinder side p1 s3 wrap"; unique per primitive
   Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();  ///< where the approach ray hits
   /// Limit (m) of the palm's travel along +z from the start pose; empty (every Miller
-  /// candidate): approach until contact. The thesis heuristic sets it for its raised top
-  /// grasps, so the hand closes above a small object instead of descending to the table.
+  /// candidate but a raised variant): approach until contact. Raised top grasps (the thesis
+  /// heuristic's, and the raised variants of CandidateRequest::table) set it, so the hand
+  /// closes above a low object instead of descending onto the table: without a contact within
+  /// max_approach it closes where the approach ends.
   std::optional<double> max_approach;
 
   Eigen::Vector3d approach() const { return start_pose.linear().col(2); }
@@ -72,7 +76,34 @@ struct CandidateRequest {
   /// first pole grasp comes from the top. Rotate it with the object to move the candidates
   /// rigidly with it.
   Eigen::Matrix3d sampling_frame = Eigen::Matrix3d::Identity();
+  /// The table the object stands on (object frame; normal = up, need not be unit); nullopt
+  /// (default): none, and no raised variants (the candidates GraspIt! samples). With a table,
+  /// every candidate that approaches from above (within raise_max_tilt of -up) and whose open
+  /// fingers would reach below the table at the surface point gets a raised variant after it
+  /// (see raised_variant()), as the thesis heuristic raises its top grasps (design.md
+  /// section 7): a thin object lying on the table is then also closed on from above, where
+  /// the approach-to-contact candidate drives its fingers into the table.
+  std::optional<Table> table;
+  /// m, > 0: how far the open fingers reach beyond the palm along the approach (the Barrett
+  /// hand's 107 mm plus 8 mm margin, as HeuristicRequest::open_finger_reach).
+  double open_finger_reach = 0.115;
+  /// rad, in [0, pi/2): the steepest tilt from straight down that gets raised variants.
+  /// Default 30 deg: the straight-down candidates of density 1 and 2 (azimuth steps are 45 deg
+  /// or finer), not the oblique ones, whose low-side finger the margin does not cover.
+  double raise_max_tilt = M_PI / 6.0;
 };
+
+/// The raised variant of a candidate (nullopt when it needs none): when the approach tilts by
+/// a <= max_tilt from -up (cos a = approach . -up) and the open fingertips, reach ahead of the
+/// palm, would go below the table at the surface point (height h above the table below
+/// reach cos a), the palm closes d = reach - h / cos a before the surface point instead, with
+/// its fingertips at the table's height plus the reach's margin: start pose d + standoff
+/// before the surface point on the same approach line, max_approach = standoff (an earlier
+/// contact stops it first), label + " raised". For a straight-down approach this is the
+/// heuristic's rule (heuristic_grasp()). `table.normal` need not be unit.
+std::optional<GraspCandidate> raised_variant(const GraspCandidate& candidate, const Table& table,
+                                             double standoff, double open_finger_reach,
+                                             double max_tilt);
 
 /// Candidates of one primitive, in the primitive's frame (the object frame). Every candidate
 /// gets primitive_index 0. Throws InputError for a density outside 1..3, a negative standoff,

@@ -18,8 +18,10 @@
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/hands/pregrasp.hpp>
 #include <primgrasp/objects/scene.hpp>
+#include <primgrasp/planner/candidates.hpp>
 #include <primgrasp/planner/contact.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
+#include <primgrasp/planner/grasp_object.hpp>
 #include <primgrasp/planner/wrench_space.hpp>
 #include <string>
 #include <utility>
@@ -128,13 +130,41 @@ struct PlanResult {
 /// (its mesh when it has one, else all its primitives as one body) and shared by the worker
 /// threads; the table, when the scene has one, is an obstacle: grasps whose hand touches it
 /// are dropped. Candidates come from all the object's primitives (an object with a mesh alone:
-/// from the box of its mesh's principal axes, see below). Deterministic: the same result at
-/// any thread count. Throws InputError for a bad request or an object without a body.
+/// from the box of its mesh's principal axes, see below), with raised variants of the top
+/// grasps whose open fingers would reach below the table (plan_candidates()). Pass 1 executes
+/// every candidate for epsilon alone; pass 2 computes the hull volume (the second ranking key)
+/// from the stored contacts of the grasps returned and of those whose epsilon may tie with
+/// the k-th's or the heuristic's, the result the same as executing all with the volume.
+/// Deterministic: the same result at any thread count. Throws InputError for a bad request or an
+/// object without a body.
 ///
 /// A mesh-only object is sampled as the box spanned by its vertices along their principal
 /// axes (PCA of the vertices, the box centred on the extent midpoint), since the planner
 /// samples primitives only.
 PlanResult plan(const Scene& scene, const HandModel& hand, const PlanRequest& request = {});
+
+/// The planner's candidates of one object of `scene`, as plan() samples and indexes them
+/// (PlannedGrasp::candidate): from all its primitives (a mesh-only object: its principal-axes
+/// box) at request.density, the sampling frame's z along the table normal, the size gate
+/// request.max_span (default: the open hand's span), and, with a table, the raised variants
+/// of top grasps whose open fingers would reach below it (CandidateRequest::table). Throws
+/// InputError for a bad request.
+std::vector<GraspCandidate> plan_candidates(const Object& object, const Scene& scene,
+                                            const HandModel& hand, const PlanRequest& request = {});
+
+/// The execution request plan() gives a candidate: request.grasp with the candidate's
+/// pre-grasp and start pose, request.mu, the scene's table.
+GraspRequest candidate_grasp_request(const GraspCandidate& candidate, const Scene& scene,
+                                     const PlanRequest& request = {});
+
+/// A candidate executed as plan() executes it: execute_grasp(), except that a candidate with
+/// max_approach (a raised top grasp) travels at most that far and, without a contact on the
+/// way, closes where its approach ends (the thesis's hand closes at the raised pose instead
+/// of descending to the table). Pass 1 of plan() runs it with compute_volume = false; the
+/// grasps it returns get their volume from grasp_quality() of the stored contacts, which
+/// equals this function's quality with compute_volume = true (the tests check it).
+GraspOutcome execute_candidate(const GraspObject& object, const HandCollisionModel& hand,
+                               const GraspCandidate& candidate, const GraspRequest& request);
 
 /// The heuristic against the planner, per object.
 struct ObjectComparison {
