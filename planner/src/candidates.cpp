@@ -227,15 +227,14 @@ void sample(const Cone& cone, const Density& d, CandidateSink& sink) {
 
 /// A grid of n_u x n_v points at -L/2 + k L/(n+1) over a face with centre `center`, unit
 /// in-face axes u, v and extents; cylindrical with the thumb along u (t0) and rotated 90 deg
-/// (t90), plus t180, t270 in mode 3. `thumb_extent(k)` is the object's extent along the thumb
+/// (t90), plus t180, t270 for orientations = 4. `thumb_extent(k)` is the object's extent along the thumb
 /// of orientation k for the size gate.
 template <class ExtentAlongThumb>
-void sample_face(CandidateSink& sink, int mode, const Vector3d& center, const Vector3d& approach,
-                 const Vector3d& u, double extent_u, const Vector3d& v, double extent_v,
-                 const std::string& label, ExtentAlongThumb thumb_extent) {
+void sample_face(CandidateSink& sink, int mode, int orientations, const Vector3d& center,
+                 const Vector3d& approach, const Vector3d& u, double extent_u, const Vector3d& v,
+                 double extent_v, const std::string& label, ExtentAlongThumb thumb_extent) {
   const int n_u = grid_points(mode, extent_u);
   const int n_v = grid_points(mode, extent_v);
-  const int orientations = mode == 3 ? 4 : 2;
   for (int a = 0; a < n_u; ++a) {
     for (int b = 0; b < n_v; ++b) {
       const Vector3d point = center + (-0.5 + (a + 1.0) / (n_u + 1)) * extent_u * u +
@@ -264,7 +263,8 @@ void sample(const Box& box, int mode, CandidateSink& sink) {
       const Vector3d u = R.col(j);
       // Thumb of orientation m: along u for even m, along approach x u (= axis k) for odd m.
       auto extent = [&](int m) { return m % 2 == 0 ? box.size(j) : box.size(k); };
-      sample_face(sink, mode, face_center, approach, u, box.size(j), R.col(k), box.size(k),
+      sample_face(sink, mode, mode == 3 || sink.request().box_face_flips ? 4 : 2, face_center,
+                  approach, u, box.size(j), R.col(k), box.size(k),
                   std::string("box face ") + (sign > 0 ? "+" : "-") + axis_names[i], extent);
     }
   }
@@ -273,8 +273,8 @@ void sample(const Box& box, int mode, CandidateSink& sink) {
 void sample(const PlanePatch& patch, int mode, CandidateSink& sink) {
   const Vector3d y_axis = patch.normal.cross(patch.x_axis);
   auto extent = [&](int m) { return m % 2 == 0 ? patch.width : patch.height; };
-  sample_face(sink, mode, patch.center, -patch.normal, patch.x_axis, patch.width, y_axis,
-              patch.height, "plane", extent);
+  sample_face(sink, mode, mode == 3 ? 4 : 2, patch.center, -patch.normal, patch.x_axis, patch.width,
+              y_axis, patch.height, "plane", extent);
 }
 
 void check_request(const CandidateRequest& request) {

@@ -227,7 +227,8 @@ std::vector<GraspCandidate> object_candidates(const Object& object, const Scene&
   candidate_request.standoff = request.standoff;
   candidate_request.sampling_frame = sampling_frame_for(scene.table);
   candidate_request.max_span = request.max_span ? *request.max_span : open_hand_span(hand);
-  candidate_request.table = scene.table;  // raised variants of top grasps on low objects
+  candidate_request.table = scene.table;    // raised variants of top grasps on low objects
+  candidate_request.box_face_flips = true;  // the hand's roll matters on flat faces
   return sample_candidates(object, candidate_request);
 }
 

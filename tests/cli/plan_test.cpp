@@ -167,11 +167,7 @@ TEST(CliCompare, JsonPlannerBestAtLeastTheHeuristicOnEveryExample) {
       const double heuristic = object["heuristic"].is_object()
                                    ? object["heuristic"]["quality"]["epsilon"].get<double>()
                                    : 0.0;
-      // cracker_box and spectacle_case fall short of the heuristic (open in issue 5; the
-      // planner suite's PlannerBestIsAtLeastTheHeuristic says why): their gap stays bounded.
-      const std::string name = object["name"];
-      const bool known_shortfall = name == "cracker_box" || name == "spectacle_case";
-      EXPECT_GE(planner, (known_shortfall ? 0.6 : 1.0) * heuristic) << scene << ": " << name;
+      EXPECT_GE(planner, heuristic) << scene << ": " << object["name"];
       EXPECT_LE(object["beat_heuristic"].get<int>(), object["planner_grasps"].get<int>());
     }
   }

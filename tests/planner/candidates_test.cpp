@@ -238,6 +238,129 @@ TEST(Candidates, ObjectCandidatesRecordThePrimitiveIndex) {
   }
 }
 
+TEST(Candidates, BoxFaceFlipsDoubleTheBoxOrientations) {
+  const Box box{Eigen::Vector3d::Zero(), Eigen::Vector3d(0.06, 0.08, 0.1),
+                Eigen::Quaterniond::Identity()};
+  CandidateRequest request;
+  request.box_face_flips = true;
+  const auto flipped = sample_candidates(box, request);
+  // GraspIt!'s 28 of mode 2 (BoxCountsMatchGraspIt) and their 180 deg flips.
+  EXPECT_EQ(flipped.size(), 56u);
+  std::set<std::string> labels;
+  for (const GraspCandidate& c : flipped) labels.insert(c.label);
+  for (const GraspCandidate& c : sample_candidates(box)) {
+    const std::string stem = c.label.substr(0, c.label.rfind(" t") + 2);
+    const std::string flip = stem + (c.label.substr(stem.size()) == "0" ? "180" : "270");
+    EXPECT_TRUE(labels.count(c.label)) << c.label;
+    EXPECT_TRUE(labels.count(flip)) << flip;
+  }
+  // Patches keep two orientations below mode 3.
+  const PlanePatch patch{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
+                         Eigen::Vector3d::UnitX(), 0.1, 0.1};
+  EXPECT_EQ(sample_candidates(patch, request).size(), sample_candidates(patch).size());
+}
+
+/// A thin cylinder lying along x on a z-up table at z = 0 (the spectacle case).
+Cylinder lying_case() {
+  return Cylinder{Eigen::Vector3d(0, 0, 0.025), Eigen::Vector3d::UnitX(), 0.025, 0.16};
+}
+
+TEST(Candidates, RaisedVariantsOfTopGraspsOnLowObjects) {
+  CandidateRequest request;
+  const auto plain = sample_candidates(lying_case(), request);
+  for (const GraspCandidate& c : plain) EXPECT_FALSE(c.max_approach.has_value()) << c.label;
+  request.table = Table{};
+  const auto with_table = sample_candidates(lying_case(), request);
+  // Density 2, r 25 mm, h 160 mm: 3 planes x 8 azimuths; the azimuth from the top, wrap and
+  // axial, on each plane gets a variant (the 45 deg ones are steeper than 30 deg).
+  ASSERT_EQ(with_table.size(), plain.size() + 6u);
+  std::size_t p = 0;
+  for (std::size_t i = 0; i < with_table.size(); ++i) {
+    const GraspCandidate& c = with_table[i];
+    if (!c.max_approach) {
+      EXPECT_EQ(c.label, plain[p++].label);  // the originals, in order
+      continue;
+    }
+    const GraspCandidate& original = with_table[i - 1];  // right after its original
+    SCOPED_TRACE(c.label);
+    EXPECT_EQ(c.label, original.label + " raised");
+    EXPECT_DOUBLE_EQ(*c.max_approach, request.standoff);
+    EXPECT_LT(c.approach().z(), -1.0 + 1e-12);
+    EXPECT_TRUE(c.start_pose.linear().isApprox(original.start_pose.linear(), 1e-12));
+    EXPECT_LT((c.surface_point - original.surface_point).norm(), 1e-12);
+    // Closing pose (start + max_approach along the approach): the palm open_finger_reach
+    // above the table, on the original's approach line.
+    const Eigen::Vector3d closing = c.start_pose.translation() + *c.max_approach * c.approach();
+    EXPECT_NEAR(closing.z(), request.open_finger_reach, 1e-12);
+    EXPECT_LT((closing - c.surface_point).cross(c.approach()).norm(), 1e-12);
+  }
+  EXPECT_EQ(p, plain.size());
+}
+
+TEST(Candidates, RaisedVariantRule) {
+  GraspCandidate c;
+  c.surface_point = Eigen::Vector3d(0, 0, 0.05);
+  c.label = "test";
+  const double reach = 0.115;
+  const double tilt = M_PI / 6.0;
+  auto aim = [&](const Eigen::Vector3d& approach) {
+    c.start_pose.linear() =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), approach.normalized())
+            .toRotationMatrix();
+    c.start_pose.translation() = c.surface_point - 0.08 * approach.normalized();
+  };
+  aim(-Eigen::Vector3d::UnitZ());
+  auto raised = raised_variant(c, Table{}, 0.08, reach, tilt);
+  ASSERT_TRUE(raised.has_value());
+  EXPECT_NEAR(raised->start_pose.translation().z(), 0.115 + 0.08, 1e-12);
+  // A high surface point (the fingers stay above the table), a side approach, one tilted past
+  // max_tilt: none.
+  c.surface_point.z() = 0.12;
+  aim(-Eigen::Vector3d::UnitZ());
+  EXPECT_FALSE(raised_variant(c, Table{}, 0.08, reach, tilt).has_value());
+  c.surface_point.z() = 0.05;
+  aim(Eigen::Vector3d::UnitX());
+  EXPECT_FALSE(raised_variant(c, Table{}, 0.08, reach, tilt).has_value());
+  aim(Eigen::Vector3d(1, 0, -1));  // 45 deg
+  EXPECT_FALSE(raised_variant(c, Table{}, 0.08, reach, tilt).has_value());
+  // Tilted by 20 deg: the palm closes where the fingertips, reach ahead, reach the table:
+  // surface height - d cos a ... d = reach - h / cos a before the surface point.
+  const double a = 20.0 * M_PI / 180.0;
+  aim(Eigen::Vector3d(std::sin(a), 0, -std::cos(a)));
+  raised = raised_variant(c, Table{}, 0.08, reach, tilt);
+  ASSERT_TRUE(raised.has_value());
+  const Eigen::Vector3d closing = raised->start_pose.translation() + 0.08 * raised->approach();
+  EXPECT_NEAR(closing.z(), reach * std::cos(a), 1e-12);
+  // A table that is not unit and not at 0: heights are measured from it, in metres.
+  Table tilted_scale{Eigen::Vector3d(0, 0, 2), -0.02};  // z = 0.01 plane
+  aim(-Eigen::Vector3d::UnitZ());
+  raised = raised_variant(c, tilted_scale, 0.08, reach, tilt);
+  ASSERT_TRUE(raised.has_value());
+  EXPECT_NEAR(raised->start_pose.translation().z(), 0.01 + 0.115 + 0.08, 1e-12);
+}
+
+TEST(Candidates, RaisedVariantsMoveWithObjectAndTable) {
+  std::mt19937_64 rng(5);
+  CandidateRequest request;
+  request.table = Table{};
+  const auto original = sample_candidates(lying_case(), request);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::Isometry3d T = testing::random_motion(rng);
+    CandidateRequest moved_request = request;
+    moved_request.sampling_frame = T.linear();
+    moved_request.table = Table{T.linear() * Eigen::Vector3d::UnitZ(), 0.0};
+    moved_request.table->offset = -moved_request.table->normal.dot(T.translation());
+    const auto moved = sample_candidates(transformed(Primitive(lying_case()), T), moved_request);
+    ASSERT_EQ(moved.size(), original.size());
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+      SCOPED_TRACE(original[i].label);
+      EXPECT_EQ(moved[i].label, original[i].label);
+      EXPECT_EQ(moved[i].max_approach.has_value(), original[i].max_approach.has_value());
+      EXPECT_TRUE(moved[i].start_pose.isApprox(T * original[i].start_pose, 1e-9));
+    }
+  }
+}
+
 TEST(Candidates, BadRequestsThrowWithMessage) {
   const Sphere sphere{Eigen::Vector3d::Zero(), 0.04};
   EXPECT_THAT([&] { sample_candidates(sphere, with_density(4)); },
@@ -252,6 +375,20 @@ TEST(Candidates, BadRequestsThrowWithMessage) {
   EXPECT_THAT(
       [&] { sample_candidates(sphere, request); },
       ::testing::ThrowsMessage<InputError>(HasSubstr("sampling_frame: must be a rotation")));
+  request = {};
+  request.open_finger_reach = 0.0;
+  EXPECT_THAT([&] { sample_candidates(sphere, request); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("candidates: open_finger_reach: must be finite and positive, got 0")));
+  request = {};
+  request.raise_max_tilt = 2.0;
+  EXPECT_THAT(
+      [&] { sample_candidates(sphere, request); },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("raise_max_tilt: must be in [0, pi/2)")));
+  request = {};
+  request.table = Table{Eigen::Vector3d::Zero(), 0.0};
+  EXPECT_THAT([&] { sample_candidates(sphere, request); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("candidates: table: normal must be")));
   EXPECT_THAT(
       [&] {
         sample_candidates(Sphere{Eigen::Vector3d::Zero(), -0.04});

@@ -156,18 +156,6 @@ TEST(Plan, ContactsLieOnTheSurfaceWithOutwardNormals) {
   }
 }
 
-// Objects on which the planner's best epsilon is known to fall short of the heuristic's, and
-// why (still open; see the closing note of issue 5).
-const char* known_shortfall_against_heuristic(const std::string& object) {
-  if (object == "cracker_box")
-    return "density 2 lacks the 180-deg flip of the heuristic's thumb, and the first cone edge "
-           "of a contact whose lever arm is along its normal depends on contact order";
-  if (object == "spectacle_case")
-    return "approach-to-contact candidates on a lying thin cylinder close into the table; the "
-           "heuristic closes from a raised pose";
-  return nullptr;
-}
-
 TEST(Plan, PlannerBestIsAtLeastTheHeuristic) {
   for (const auto& [file, p] : planned_examples()) {
     for (const ObjectPlan& object : p.result.objects) {
@@ -180,12 +168,9 @@ TEST(Plan, PlannerBestIsAtLeastTheHeuristic) {
       std::cout << "[ plan     ] " << file << " " << object.name << ": planner " << best_planner
                 << ", heuristic " << heuristic
                 << (object.heuristic ? "" : " (" + object.heuristic_failure + ")") << "\n";
-      if (const char* why = known_shortfall_against_heuristic(object.name)) {
-        // Open in issue 5: the gap is bounded so that it cannot grow unnoticed.
-        EXPECT_GE(best_planner, 0.6 * heuristic) << file << ": " << object.name << ": " << why;
-      } else {
-        EXPECT_GE(best_planner, heuristic) << file << ": " << object.name;
-      }
+      // Issue 5's acceptance, on every object: the cracker box needs the box faces' thumb
+      // flips, the lying spectacle case the raised variants (plan_candidates()).
+      EXPECT_GE(best_planner, heuristic) << file << ": " << object.name;
       if (!object.heuristic) {
         EXPECT_FALSE(object.heuristic_failure.empty());
       }

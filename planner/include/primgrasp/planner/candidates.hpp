@@ -76,6 +76,14 @@ struct CandidateRequest {
   /// first pole grasp comes from the top. Rotate it with the object to move the candidates
   /// rigidly with it.
   Eigen::Matrix3d sampling_frame = Eigen::Matrix3d::Identity();
+  /// Box faces also at density 1 and 2 with the 180 deg flips of both thumb directions (t180,
+  /// t270; density 3 has them anyway). Default false: GraspIt!'s counts. In exact arithmetic
+  /// a flip only mirrors a grasp of the symmetric face grid, but the Barrett hand is not
+  /// symmetric under a half turn about the approach and flat link faces lying on a flat box
+  /// face touch it along a patch whose reported point depends on the hand's roll: the
+  /// flipped grasp scores up to 20 % differently (the cracker box: 0.066 against 0.080).
+  /// plan() sets it.
+  bool box_face_flips = false;
   /// The table the object stands on (object frame; normal = up, need not be unit); nullopt
   /// (default): none, and no raised variants (the candidates GraspIt! samples). With a table,
   /// every candidate that approaches from above (within raise_max_tilt of -up) and whose open

@@ -146,7 +146,9 @@ PlanResult plan(const Scene& scene, const HandModel& hand, const PlanRequest& re
 /// The planner's candidates of one object of `scene`, as plan() samples and indexes them
 /// (PlannedGrasp::candidate): from all its primitives (a mesh-only object: its principal-axes
 /// box) at request.density, the sampling frame's z along the table normal, the size gate
-/// request.max_span (default: the open hand's span), and, with a table, the raised variants
+/// request.max_span (default: the open hand's span), box faces with the 180 deg flips of
+/// their thumbs at every density (CandidateRequest::box_face_flips), and, with a table, the
+/// raised variants
 /// of top grasps whose open fingers would reach below it (CandidateRequest::table). Throws
 /// InputError for a bad request.
 std::vector<GraspCandidate> plan_candidates(const Object& object, const Scene& scene,
