@@ -112,15 +112,21 @@ TEST(CliPlan, OutputFileGetsTheJson) {
 }
 
 TEST(CliPlan, OneAndTwoThreadsGiveTheSameJson) {
-  const auto one = run_cli("plan '" + kBottle + "' --json --method both --all --threads 1");
-  const auto two = run_cli("plan '" + kBottle + "' --json --method both --all --threads 2");
-  ASSERT_EQ(one.status, 0) << one.err;
-  ASSERT_EQ(two.status, 0) << two.err;
-  auto a = nlohmann::json::parse(one.out);
-  auto b = nlohmann::json::parse(two.out);
-  a.erase("timing_ms");
-  b.erase("timing_ms");
-  EXPECT_EQ(a.dump(), b.dump());
+  // The bottle with every grasp; the cracker box (flipped box thumbs, many equal epsilons) and
+  // the spectacle case (raised variants) with their top 10.
+  for (const std::string args :
+       {"'" + kBottle + "' --all", "'" + kSource + "/examples/scenes/cracker_box.json'",
+        "'" + kSource + "/examples/scenes/spectacle_case.json'"}) {
+    const auto one = run_cli("plan " + args + " --json --method both --threads 1");
+    const auto two = run_cli("plan " + args + " --json --method both --threads 2");
+    ASSERT_EQ(one.status, 0) << one.err;
+    ASSERT_EQ(two.status, 0) << two.err;
+    auto a = nlohmann::json::parse(one.out);
+    auto b = nlohmann::json::parse(two.out);
+    a.erase("timing_ms");
+    b.erase("timing_ms");
+    EXPECT_EQ(a.dump(), b.dump()) << args;
+  }
 }
 
 TEST(CliPlan, MillimetreInputGivesTheSameGraspsInMetres) {
