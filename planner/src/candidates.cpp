@@ -1,4 +1,5 @@
 #include <cmath>
+#include <optional>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/candidates.hpp>
 #include <string>
@@ -226,15 +227,14 @@ void sample(const Cone& cone, const Density& d, CandidateSink& sink) {
 
 /// A grid of n_u x n_v points at -L/2 + k L/(n+1) over a face with centre `center`, unit
 /// in-face axes u, v and extents; cylindrical with the thumb along u (t0) and rotated 90 deg
-/// (t90), plus t180, t270 in mode 3. `thumb_extent(k)` is the object's extent along the thumb
+/// (t90), plus t180, t270 for orientations = 4. `thumb_extent(k)` is the object's extent along the thumb
 /// of orientation k for the size gate.
 template <class ExtentAlongThumb>
-void sample_face(CandidateSink& sink, int mode, const Vector3d& center, const Vector3d& approach,
-                 const Vector3d& u, double extent_u, const Vector3d& v, double extent_v,
-                 const std::string& label, ExtentAlongThumb thumb_extent) {
+void sample_face(CandidateSink& sink, int mode, int orientations, const Vector3d& center,
+                 const Vector3d& approach, const Vector3d& u, double extent_u, const Vector3d& v,
+                 double extent_v, const std::string& label, ExtentAlongThumb thumb_extent) {
   const int n_u = grid_points(mode, extent_u);
   const int n_v = grid_points(mode, extent_v);
-  const int orientations = mode == 3 ? 4 : 2;
   for (int a = 0; a < n_u; ++a) {
     for (int b = 0; b < n_v; ++b) {
       const Vector3d point = center + (-0.5 + (a + 1.0) / (n_u + 1)) * extent_u * u +
@@ -263,7 +263,8 @@ void sample(const Box& box, int mode, CandidateSink& sink) {
       const Vector3d u = R.col(j);
       // Thumb of orientation m: along u for even m, along approach x u (= axis k) for odd m.
       auto extent = [&](int m) { return m % 2 == 0 ? box.size(j) : box.size(k); };
-      sample_face(sink, mode, face_center, approach, u, box.size(j), R.col(k), box.size(k),
+      sample_face(sink, mode, mode == 3 || sink.request().box_face_flips ? 4 : 2, face_center,
+                  approach, u, box.size(j), R.col(k), box.size(k),
                   std::string("box face ") + (sign > 0 ? "+" : "-") + axis_names[i], extent);
     }
   }
@@ -272,8 +273,8 @@ void sample(const Box& box, int mode, CandidateSink& sink) {
 void sample(const PlanePatch& patch, int mode, CandidateSink& sink) {
   const Vector3d y_axis = patch.normal.cross(patch.x_axis);
   auto extent = [&](int m) { return m % 2 == 0 ? patch.width : patch.height; };
-  sample_face(sink, mode, patch.center, -patch.normal, patch.x_axis, patch.width, y_axis,
-              patch.height, "plane", extent);
+  sample_face(sink, mode, mode == 3 ? 4 : 2, patch.center, -patch.normal, patch.x_axis, patch.width,
+              y_axis, patch.height, "plane", extent);
 }
 
 void check_request(const CandidateRequest& request) {
@@ -293,6 +294,18 @@ void check_request(const CandidateRequest& request) {
           std::to_string(value));
     }
   }
+  if (!std::isfinite(request.open_finger_reach) || request.open_finger_reach <= 0.0) {
+    throw InputError("candidates: open_finger_reach: must be finite and positive, got " +
+                     std::to_string(request.open_finger_reach));
+  }
+  if (!(request.raise_max_tilt >= 0.0 && request.raise_max_tilt < M_PI_2)) {
+    throw InputError("candidates: raise_max_tilt: must be in [0, pi/2), got " +
+                     std::to_string(request.raise_max_tilt));
+  }
+  if (request.table && (!request.table->normal.allFinite() || request.table->normal.norm() < 1e-9 ||
+                        !std::isfinite(request.table->offset))) {
+    throw InputError("candidates: table: normal must be finite and non-zero, offset finite");
+  }
   const Eigen::Matrix3d& F = request.sampling_frame;
   if (!F.allFinite() || !(F.transpose() * F).isIdentity(1e-9) || F.determinant() < 0.0) {
     throw InputError("candidates: sampling_frame: must be a rotation matrix");
@@ -300,6 +313,25 @@ void check_request(const CandidateRequest& request) {
 }
 
 }  // namespace
+
+std::optional<GraspCandidate> raised_variant(const GraspCandidate& candidate, const Table& table,
+                                             double standoff, double open_finger_reach,
+                                             double max_tilt) {
+  const double scale = table.normal.norm();
+  const Vector3d up = table.normal / scale;
+  const Vector3d approach = candidate.approach();
+  const double cos_tilt = -approach.dot(up);
+  if (cos_tilt < std::cos(max_tilt) || cos_tilt <= 0.0) return std::nullopt;
+  const double height = up.dot(candidate.surface_point) + table.offset / scale;
+  const double short_of_surface = open_finger_reach - height / cos_tilt;
+  if (short_of_surface <= 0.0) return std::nullopt;  // the open fingers stay above the table
+  GraspCandidate raised = candidate;
+  raised.start_pose.translation() =
+      candidate.surface_point - (short_of_surface + standoff) * approach;
+  raised.max_approach = standoff;
+  raised.label += " raised";
+  return raised;
+}
 
 std::vector<GraspCandidate> sample_candidates(const Primitive& primitive,
                                               const CandidateRequest& request) {
@@ -323,7 +355,18 @@ std::vector<GraspCandidate> sample_candidates(const Primitive& primitive,
         }
       },
       checked);
-  return sink.take();
+  std::vector<GraspCandidate> sampled = sink.take();
+  if (!request.table) return sampled;
+  std::vector<GraspCandidate> out;
+  out.reserve(sampled.size());
+  for (GraspCandidate& candidate : sampled) {
+    std::optional<GraspCandidate> raised =
+        raised_variant(candidate, *request.table, request.standoff, request.open_finger_reach,
+                       request.raise_max_tilt);
+    out.push_back(std::move(candidate));
+    if (raised) out.push_back(std::move(*raised));
+  }
+  return out;
 }
 
 std::vector<GraspCandidate> sample_candidates(const Object& object,

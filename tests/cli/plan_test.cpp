@@ -112,15 +112,21 @@ TEST(CliPlan, OutputFileGetsTheJson) {
 }
 
 TEST(CliPlan, OneAndTwoThreadsGiveTheSameJson) {
-  const auto one = run_cli("plan '" + kBottle + "' --json --method both --all --threads 1");
-  const auto two = run_cli("plan '" + kBottle + "' --json --method both --all --threads 2");
-  ASSERT_EQ(one.status, 0) << one.err;
-  ASSERT_EQ(two.status, 0) << two.err;
-  auto a = nlohmann::json::parse(one.out);
-  auto b = nlohmann::json::parse(two.out);
-  a.erase("timing_ms");
-  b.erase("timing_ms");
-  EXPECT_EQ(a.dump(), b.dump());
+  // The bottle with every grasp; the cracker box (flipped box thumbs, many equal epsilons) and
+  // the spectacle case (raised variants) with their top 10.
+  for (const std::string args :
+       {"'" + kBottle + "' --all", "'" + kSource + "/examples/scenes/cracker_box.json'",
+        "'" + kSource + "/examples/scenes/spectacle_case.json'"}) {
+    const auto one = run_cli("plan " + args + " --json --method both --threads 1");
+    const auto two = run_cli("plan " + args + " --json --method both --threads 2");
+    ASSERT_EQ(one.status, 0) << one.err;
+    ASSERT_EQ(two.status, 0) << two.err;
+    auto a = nlohmann::json::parse(one.out);
+    auto b = nlohmann::json::parse(two.out);
+    a.erase("timing_ms");
+    b.erase("timing_ms");
+    EXPECT_EQ(a.dump(), b.dump()) << args;
+  }
 }
 
 TEST(CliPlan, MillimetreInputGivesTheSameGraspsInMetres) {
@@ -167,11 +173,7 @@ TEST(CliCompare, JsonPlannerBestAtLeastTheHeuristicOnEveryExample) {
       const double heuristic = object["heuristic"].is_object()
                                    ? object["heuristic"]["quality"]["epsilon"].get<double>()
                                    : 0.0;
-      // cracker_box and spectacle_case fall short of the heuristic (open in issue 5; the
-      // planner suite's PlannerBestIsAtLeastTheHeuristic says why): their gap stays bounded.
-      const std::string name = object["name"];
-      const bool known_shortfall = name == "cracker_box" || name == "spectacle_case";
-      EXPECT_GE(planner, (known_shortfall ? 0.6 : 1.0) * heuristic) << scene << ": " << name;
+      EXPECT_GE(planner, heuristic) << scene << ": " << object["name"];
       EXPECT_LE(object["beat_heuristic"].get<int>(), object["planner_grasps"].get<int>());
     }
   }
