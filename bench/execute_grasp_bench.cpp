@@ -11,33 +11,16 @@
 // clang-format off
 #include <primgrasp/objects/tessellate.hpp>  // before object.hpp, which misses it
 // clang-format on
-#include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/planner/approach_to_contact.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
 
+// The objects, poses and requests of the simulator tests (no include path needed: relative).
+#include "../tests/planner/grasp_fixtures.hpp"
+
 namespace {
 
 using namespace primgrasp;
-
-Eigen::Isometry3d palm_pose(const Eigen::Vector3d& position, const Eigen::Vector3d& approach,
-                            const Eigen::Vector3d& palm_x) {
-  const Eigen::Vector3d z = approach.normalized();
-  const Eigen::Vector3d x = (palm_x - palm_x.dot(z) * z).normalized();
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = z.cross(x);
-  T.linear().col(2) = z;
-  T.translation() = position;
-  return T;
-}
-
-Object object_of(const Primitive& primitive) {
-  Object o;
-  o.name = type_name(primitive);
-  o.primitives.push_back(primitive);
-  return o;
-}
 
 /// An object, its prebuilt model and a grasp request 80 mm off its surface.
 struct Case {
@@ -45,10 +28,7 @@ struct Case {
   GraspRequest request;
 };
 
-const HandModel& hand() {
-  static const HandModel barrett = HandModel::barrett();
-  return barrett;
-}
+const HandModel& hand() { return testing::barrett(); }
 
 const HandCollisionModel& hand_collision() {
   static const HandCollisionModel model(hand());
@@ -63,34 +43,22 @@ const Case* grasp_case(int which) {
   auto c = std::make_unique<Case>();
   switch (which) {
     case 0:
-      c->object =
-          std::make_unique<GraspObject>(object_of(Cylinder{{0, 0, 0.075}, {0, 0, 1}, 0.035, 0.15}));
-      c->request.pregrasp = Pregrasp::Cylindrical;
-      c->request.start_pose = palm_pose({-0.115, 0, 0.075}, {1, 0, 0}, {0, 0, 1});
+      c->object = std::make_unique<GraspObject>(testing::upright_cylinder());
+      c->request = testing::cylinder_side_request();
       break;
     case 1:
-      c->object = std::make_unique<GraspObject>(object_of(Sphere{{0, 0, 0.04}, 0.04}));
-      c->request.pregrasp = Pregrasp::Spherical;
-      c->request.start_pose = palm_pose({0, 0, 0.16}, {0, 0, -1}, {1, 0, 0});
+      c->object = std::make_unique<GraspObject>(testing::ball());
+      c->request = testing::ball_top_request();
       break;
     case 2:
-      c->object = std::make_unique<GraspObject>(object_of(Box{{0, 0, 0.05}, {0.06, 0.08, 0.1}}));
-      c->request.pregrasp = Pregrasp::Cylindrical;
-      c->request.start_pose = palm_pose({-0.03 - 0.08, 0, 0.05}, {1, 0, 0}, {0, 0, 1});
+      c->object = std::make_unique<GraspObject>(testing::standing_box());
+      c->request = testing::box_side_request();
       break;
     case 3: {
       const char* data = std::getenv("PRIMGRASP_DATA");
       if (data == nullptr || *data == '\0') return nullptr;
-      Object mug;
-      mug.name = "graspit_mug";
-      const std::filesystem::path file =
-          std::filesystem::path(data) / "graspit_mug" / "graspit_mug.ply";
-      mug.mesh = MeshBody{file, Eigen::Isometry3d::Identity(), 1.0, load_mesh(file)};
-      mug.material = Material::Glass;
-      mug.center_of_mass = Eigen::Vector3d::Zero();
-      c->object = std::make_unique<GraspObject>(mug);
-      c->request.pregrasp = Pregrasp::Cylindrical;
-      c->request.start_pose = palm_pose({0.053 + 0.08, -0.01, 0}, {-1, 0, 0}, {0, 1, 0});
+      c->object = std::make_unique<GraspObject>(testing::graspit_mug(data));
+      c->request = testing::mug_side_request();
       break;
     }
   }

@@ -23,7 +23,9 @@ namespace primgrasp {
 namespace {
 
 using testing::ball;
+using testing::ball_top_request;
 using testing::barrett;
+using testing::cylinder_side_request;
 using testing::deepest_penetration;
 using ::testing::HasSubstr;
 using testing::palm_pose;
@@ -32,23 +34,6 @@ using testing::upright_cylinder;
 // The band is 0.2 mm; links stop 0.1..0.2 mm off the mesh, which lies within the 0.1 mm
 // chord error inside a primitive: 0.2 mm allows for both.
 constexpr double kMaxPenetration = 2e-4;
-
-/// Side grasp of the upright cylinder: approach along +x at mid-height, 80 mm off the surface,
-/// palm x along the cylinder axis so the fingers wrap around it.
-GraspRequest cylinder_side_request() {
-  GraspRequest request;
-  request.pregrasp = Pregrasp::Cylindrical;
-  request.start_pose = palm_pose({-0.035 - 0.08, 0, 0.075}, {1, 0, 0}, {0, 0, 1});
-  return request;
-}
-
-/// Top grasp of the ball: approach along -z from 80 mm above its top.
-GraspRequest ball_top_request() {
-  GraspRequest request;
-  request.pregrasp = Pregrasp::Spherical;
-  request.start_pose = palm_pose({0, 0, 0.08 + 0.08}, {0, 0, -1}, {1, 0, 0});
-  return request;
-}
 
 /// The fingers (by the DOF moving a link) that have a contact.
 std::set<std::string> touching_fingers(const GraspOutcome& outcome, const HandModel& hand) {
@@ -302,18 +287,9 @@ TEST(ExecuteGrasp, BadRequestThrowsNamingTheField) {
 
 TEST(ExecuteGrasp, GraspItMugFromTheSide) {
   PRIMGRASP_REQUIRE_DATA(data);
-  // The mug as its scene file describes it (mesh body, glass, centre of mass at the origin).
-  Object mug;
-  mug.name = "graspit_mug";
-  mug.mesh = MeshBody{"graspit_mug.ply", Eigen::Isometry3d::Identity(), 1.0,
-                      load_mesh(data / "graspit_mug" / "graspit_mug.ply")};
-  mug.material = Material::Glass;
-  mug.center_of_mass = Eigen::Vector3d::Zero();
+  const Object mug = testing::graspit_mug(data);
   const GraspObject model(mug);
-  // The mug's axis is y; approach its body along -x from the side opposite the handle.
-  GraspRequest request;
-  request.start_pose = palm_pose({0.003 + 0.05 + 0.08, -0.01, 0}, {-1, 0, 0}, {0, 1, 0});
-  const GraspOutcome outcome = execute_grasp(model, barrett(), request);
+  const GraspOutcome outcome = execute_grasp(model, barrett(), testing::mug_side_request());
   ASSERT_TRUE(outcome.made_contact) << outcome.rejected;
   EXPECT_FALSE(outcome.contacts.empty());
   for (const Contact& c : outcome.contacts) {

@@ -1,11 +1,16 @@
 #pragma once
-// Shared pieces of the simulator tests: the Barrett hand, test objects and palm poses.
+// Shared pieces of the simulator tests and of bench/execute_grasp_bench.cpp (which includes
+// this file by its relative path): the Barrett hand, test objects, palm poses and the grasp
+// requests both use.
 #include <primgrasp/hands/hand_model.hpp>
 // clang-format off
 #include <primgrasp/objects/tessellate.hpp>
 // clang-format on
+#include <filesystem>
+#include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <primgrasp/planner/contact_world.hpp>
+#include <primgrasp/planner/execute_grasp.hpp>
 #include <random>
 #include <vector>
 
@@ -30,6 +35,21 @@ inline Object upright_cylinder() {
 /// A ball r = 40 mm resting on z = 0.
 inline Object ball() { return object_of(Sphere{{0, 0, 0.04}, 0.04}); }
 
+/// A box 60 x 80 x 100 mm (x, y, z) standing on z = 0.
+inline Object standing_box() { return object_of(Box{{0, 0, 0.05}, {0.06, 0.08, 0.1}}); }
+
+/// GraspIt!'s mug as its scene file describes it (mesh body, glass, centre of mass at the
+/// origin; its axis is y), read from `data`, the PRIMGRASP_DATA directory.
+inline Object graspit_mug(const std::filesystem::path& data) {
+  Object mug;
+  mug.name = "graspit_mug";
+  mug.mesh = MeshBody{"graspit_mug.ply", Eigen::Isometry3d::Identity(), 1.0,
+                      load_mesh(data / "graspit_mug" / "graspit_mug.ply")};
+  mug.material = Material::Glass;
+  mug.center_of_mass = Eigen::Vector3d::Zero();
+  return mug;
+}
+
 /// Palm frame with its +z along `approach` and its x along `palm_x` (made perpendicular),
 /// the palm centre at `position`.
 inline Eigen::Isometry3d palm_pose(const Eigen::Vector3d& position, const Eigen::Vector3d& approach,
@@ -42,6 +62,41 @@ inline Eigen::Isometry3d palm_pose(const Eigen::Vector3d& position, const Eigen:
   T.linear().col(2) = z;
   T.translation() = position;
   return T;
+}
+
+/// Side grasp of upright_cylinder(): approach along +x at mid-height, 80 mm off the surface,
+/// palm x along the cylinder axis so the fingers wrap around it.
+inline GraspRequest cylinder_side_request() {
+  GraspRequest request;
+  request.pregrasp = Pregrasp::Cylindrical;
+  request.start_pose = palm_pose({-0.035 - 0.08, 0, 0.075}, {1, 0, 0}, {0, 0, 1});
+  return request;
+}
+
+/// Top grasp of ball(): approach along -z from 80 mm above its top.
+inline GraspRequest ball_top_request() {
+  GraspRequest request;
+  request.pregrasp = Pregrasp::Spherical;
+  request.start_pose = palm_pose({0, 0, 0.08 + 0.08}, {0, 0, -1}, {1, 0, 0});
+  return request;
+}
+
+/// Side grasp of standing_box() on its 80 x 100 face, 80 mm off it, the fingers closing
+/// across its 80 mm.
+inline GraspRequest box_side_request() {
+  GraspRequest request;
+  request.pregrasp = Pregrasp::Cylindrical;
+  request.start_pose = palm_pose({-0.03 - 0.08, 0, 0.05}, {1, 0, 0}, {0, 0, 1});
+  return request;
+}
+
+/// Side grasp of graspit_mug(): its body along -x from the side opposite the handle, 80 mm
+/// off its surface.
+inline GraspRequest mug_side_request() {
+  GraspRequest request;
+  request.pregrasp = Pregrasp::Cylindrical;
+  request.start_pose = palm_pose({0.003 + 0.05 + 0.08, -0.01, 0}, {-1, 0, 0}, {0, 1, 0});
+  return request;
 }
 
 /// Points on the surface of a link shape (link frame), a grid of about `spacing`.
