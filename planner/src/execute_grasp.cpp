@@ -89,6 +89,7 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
     quality_request.center_of_mass = object.mass_properties().center_of_mass;
     quality_request.max_radius = object.mass_properties().max_radius;
     const Eigen::Vector3d z = approach.palm_pose.linear().col(2);
+    const ClosingChains chains(collision);  // config-independent: once for every closing
 
     for (int backoff = 0; backoff <= request.max_backoffs; ++backoff) {
       // Backing off stays on the approach path, which conservative advancement proved free.
@@ -96,8 +97,8 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
       if (backoff > 0 && back > approach.travel + 1e-12) break;
       Eigen::Isometry3d pose = approach.palm_pose;
       pose.translation() -= back * z;
-      world.set_configuration(pose, open_state);
-      const CloseResult closed = close_fingers(world, open_state, close_request);
+      world.set_palm_pose(pose);  // close_fingers poses the links at open_state
+      const CloseResult closed = close_fingers(world, open_state, close_request, chains);
       // After the first closing only a force-closure grasp can be reported: skip the hull of
       // the others (the origin outside it is found without qhull).
       quality_request.skip_hull_without_force_closure = backoff > 0;

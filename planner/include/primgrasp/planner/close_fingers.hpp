@@ -25,6 +25,34 @@ struct CloseResult {
   int steps = 0;                   ///< closing steps taken (all DOFs)
 };
 
+/// What closing needs of a hand that does not depend on its configuration: per DOF the links
+/// it moves, each with the DOF's joints between it and the root and their lever arms (m per
+/// rad, a bound over every configuration). Immutable; build once per hand collision model and
+/// pass it to every closing (execute_grasp builds one per call and reuses it over its
+/// back-offs).
+class ClosingChains {
+ public:
+  explicit ClosingChains(const HandCollisionModel& hand);
+
+  /// One joint of a DOF in the chain of a link it moves.
+  struct ChainJoint {
+    int joint = -1;      ///< index into HandModel::joints()
+    double lever = 0.0;  ///< m per rad (revolute) or 1 (prismatic): bound of its points' motion
+  };
+  /// A link a DOF moves.
+  struct MovedLink {
+    int link = -1;                  ///< index into HandModel::links()
+    std::vector<ChainJoint> chain;  ///< the DOF's joints between the root and the link
+  };
+  /// The links DOF `dof` moves (links with collision geometry only).
+  const std::vector<MovedLink>& moved_links(int dof) const {
+    return per_dof_[static_cast<size_t>(dof)];
+  }
+
+ private:
+  std::vector<std::vector<MovedLink>> per_dof_;
+};
+
 /// Closes the fingers of the hand posed in `world` (its palm pose stays), starting from
 /// `start`. A link moves at most its distance to the obstacles per step: its points move no
 /// farther per unit of DOF than the lever arms from the joint axes bound. An inner link that
@@ -33,6 +61,10 @@ struct CloseResult {
 /// `world` is left posed at the result.
 CloseResult close_fingers(ContactWorld& world, const HandState& start,
                           const CloseRequest& request = {});
+/// The same with the hand's chains built beforehand (`chains` of world.hand()): no
+/// allocation per step, a few per call.
+CloseResult close_fingers(ContactWorld& world, const HandState& start, const CloseRequest& request,
+                          const ClosingChains& chains);
 
 /// The contacts of the hand as posed in `world`: every link within `contact_band` of the
 /// object, nearest points merged per link within `merge_radius`.
