@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <vector>
 
@@ -12,13 +13,18 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Per moved link of the DOF being closed: what the step sizing knows of its distances.
 struct LinkTrack {
-  double exact = kInf;       ///< last exact object distance (m)
-  double moved_since = 0.0;  ///< bound of how far it moved since `exact` was measured (m)
-  double obstacle = kInf;    ///< lower bound of its distance to the object or the table (m)
-  double rate = 0.0;         ///< bound of its points' motion per unit DOF (m)
-  bool is_exact = false;     ///< `obstacle` is exact (no motion since the FCL query)
-  bool moving = false;       ///< some joint of its chain is not latched
-  bool on_table = false;     ///< `obstacle` is the table's distance
+  double exact = kInf;         ///< last exact object distance (m)
+  double moved_since = 0.0;    ///< bound of how far it moved since `exact` was measured (m)
+  double obstacle = kInf;      ///< lower bound of its distance to the object or the table (m)
+  double rate = 0.0;           ///< bound of its points' motion per unit DOF (m)
+  bool is_exact = false;       ///< `obstacle` is exact (no motion since the FCL query)
+  bool moving = false;         ///< some joint of its chain is not latched
+  bool on_table = false;       ///< `obstacle` is the table's distance
+  double object_lower = kInf;  ///< lower bound of its object distance (m)
+  double table = kInf;         ///< its table distance (m), +inf without a table
+  /// Unit, from the object's nearest point to the link's, when `exact` is exact and > 0.
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  bool has_normal = false;
   /// The exact distance measured before `exact` and the DOF values of both (for the rate at
   /// which the distance actually falls).
   double previous_exact = kInf, previous_exact_dof = 0.0, exact_dof = 0.0;
@@ -26,12 +32,61 @@ struct LinkTrack {
   /// whether it is an exact object distance, and the table distance.
   double leap_obstacle = kInf, leap_exact = kInf, leap_table = kInf;
   bool leap_measured = false;
+  Eigen::Vector3d leap_normal = Eigen::Vector3d::Zero();  ///< as `normal`, at the far end
 };
 
 /// A leap is tried only when it is at least this much longer than the conservative step.
 constexpr double kLeapGain = 1.25;
 /// The rate at which a distance fell over the last step, times this, is what a leap assumes.
 constexpr double kLeapFallMargin = 1.5;
+
+/// The support function of a convex primitive: max over its points x of n . x (n unit, object
+/// frame). nullopt for a primitive whose collision geometry is not the exact convex shape.
+std::optional<double> object_support(const Primitive& primitive, const Eigen::Vector3d& n) {
+  if (const auto* s = std::get_if<Sphere>(&primitive)) return n.dot(s->center) + s->radius;
+  if (const auto* c = std::get_if<Cylinder>(&primitive)) {
+    const double a = std::abs(n.dot(c->axis));
+    return n.dot(c->center) + 0.5 * c->height * a + c->radius * std::sqrt(std::max(0.0, 1 - a * a));
+  }
+  if (const auto* b = std::get_if<Box>(&primitive)) {
+    const Eigen::Vector3d local = b->orientation.normalized().toRotationMatrix().transpose() * n;
+    return n.dot(b->center) + 0.5 * local.cwiseAbs().dot(b->size);
+  }
+  if (const auto* p = std::get_if<PlanePatch>(&primitive)) {
+    const Eigen::Vector3d y = p->normal.cross(p->x_axis);
+    return n.dot(p->center - 0.5 * kPlanePatchThickness * p->normal) +
+           0.5 * (p->width * std::abs(n.dot(p->x_axis)) + p->height * std::abs(n.dot(y)) +
+                  kPlanePatchThickness * std::abs(n.dot(p->normal)));
+  }
+  return std::nullopt;
+}
+
+/// Points whose convex hulls, grown by their rounding, hold a shape (link frame).
+void add_support_points(const LinkShape& s, std::vector<ClosingChains::SupportPoint>& points) {
+  switch (s.type) {
+    case LinkShape::Type::Box:
+      for (int i = 0; i < 8; ++i)
+        points.push_back({s.origin * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * s.box_size.x(),
+                                                     (i & 2 ? 0.5 : -0.5) * s.box_size.y(),
+                                                     (i & 4 ? 0.5 : -0.5) * s.box_size.z()),
+                          0.0});
+      break;
+    case LinkShape::Type::Capsule:
+      points.push_back({s.origin * Eigen::Vector3d(0, 0, 0.5 * s.length), s.radius});
+      points.push_back({s.origin * Eigen::Vector3d(0, 0, -0.5 * s.length), s.radius});
+      break;
+    case LinkShape::Type::Sphere:
+      points.push_back({s.origin.translation(), s.radius});
+      break;
+    case LinkShape::Type::Cylinder:
+      for (int i = 0; i < 8; ++i) {
+        const double a = i * M_PI / 4.0, r = s.radius / std::cos(M_PI / 8.0);  // octagon
+        for (double z : {-0.5 * s.length, 0.5 * s.length})
+          points.push_back({s.origin * Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z), 0.0});
+      }
+      break;
+  }
+}
 
 }  // namespace
 
@@ -55,7 +110,11 @@ ClosingChains::ClosingChains(const HandCollisionModel& collision) {
         below += joint.origin.translation().norm();
         if (joint.parent_link < 0) break;
       }
-      if (!m.chain.empty()) per_dof_[static_cast<size_t>(dof)].push_back(std::move(m));
+      if (m.chain.empty()) continue;
+      for (const LinkShape& shape : links[l].shapes) add_support_points(shape, m.support);
+      if (links[l].shapes.empty())
+        for (const Eigen::Vector3d& v : links[l].mesh.vertices) m.support.push_back({v, 0.0});
+      per_dof_[static_cast<size_t>(dof)].push_back(std::move(m));
     }
   }
 }
@@ -101,6 +160,11 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
   const double band = request.contact_band;
   const double half_band = 0.5 * band;
   const bool has_table = world.table().has_value();
+  // The directional bound needs the object convex: one exact convex primitive.
+  const Object& body = world.object().object();
+  const bool convex_object = world.object().exact_primitives() && body.primitives.size() == 1 &&
+                             !body.mesh &&
+                             object_support(body.primitives[0], Eigen::Vector3d::UnitZ());
 
   // Scratch for every DOF, sized once: no allocation per step.
   size_t most_links = 0;
@@ -108,6 +172,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
     most_links = std::max(most_links, chains.moved_links(static_cast<int>(f)).size());
   std::vector<LinkTrack> track(most_links);
   std::vector<double> joints_before(joints.size(), 0.0);
+  std::vector<char> joints_latched_before(joints.size(), 0);
 
   for (int f = 0; f < static_cast<int>(dofs.size()); ++f) {
     if (!dofs[f].closes) continue;
@@ -122,12 +187,74 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       t.previous_exact = t.exact;
       t.previous_exact_dof = t.exact_dof;
       t.exact_dof = result.state.dofs()[f];
-      t.exact = world.distance_to_object(moved[i].link).distance;
+      const LinkObjectDistance d = world.distance_to_object(moved[i].link);
+      t.exact = d.distance;
+      t.has_normal = convex_object && d.distance > 0.0;
+      if (t.has_normal) t.normal = (d.p_link - d.p_object).normalized();
+      t.has_normal = t.has_normal && t.normal.allFinite() && t.normal.squaredNorm() > 0.5;
       t.moved_since = 0.0;
       t.is_exact = true;
-      const double table = has_table ? world.distance_to_table(moved[i].link) : kInf;
-      t.obstacle = std::min(t.exact, table);
-      t.on_table = table <= t.exact;
+      t.object_lower = t.exact;
+      t.table = has_table ? world.distance_to_table(moved[i].link) : kInf;
+      t.obstacle = std::min(t.exact, t.table);
+      t.on_table = t.table <= t.exact;
+    };
+    // Directional bound of a step: the largest DOF step over which no point of link i crosses
+    // the plane n . x = h + half_band, for an obstacle held in n . x <= h (the object, convex,
+    // through its support function; the table). Each chain joint k turns its points by
+    // alpha_k <= |m_k| step; composed distal first, a point's motion along -n is at most
+    // alpha_k (its approach rate about axis k, + its rounding, + the shift of the distal
+    // joints) + alpha_k^2 lever_k / 2, so a point with gap g is safe while
+    // g - A step - B step^2 >= 0, for every step up to that one (the motion is monotone):
+    // tunnelling is impossible. Far tighter than the lever bound when the link sweeps past
+    // the obstacle or meets it at an angle.
+    auto directional_step = [&](size_t i, const Eigen::Vector3d& n, double h) {
+      const ClosingChains::MovedLink& m = moved[i];
+      double B = 0.0, distal = 0.0, fastest = 0.0;
+      for (const ClosingChains::ChainJoint& c : m.chain) {  // distal first
+        if (result.state.latched(c.joint)) continue;
+        const double mk = std::abs(joints[c.joint].multiplier);
+        B += mk * (0.5 * mk * c.lever + distal);
+        distal += mk * c.lever;
+        fastest = std::max(fastest, mk);
+      }
+      if (fastest == 0.0) return kInf;
+      const Eigen::Isometry3d& T = world.link_pose(m.link);
+      double best = 1.0 / fastest;  // joints turn at most 1 rad (the sine bound holds)
+      for (const ClosingChains::SupportPoint& p : m.support) {
+        const Eigen::Vector3d x = T * p.point;
+        const double gap = n.dot(x) - p.round - h - half_band;
+        if (gap <= 0.0) return 0.0;
+        double A = 0.0;
+        for (const ClosingChains::ChainJoint& c : m.chain) {
+          if (result.state.latched(c.joint)) continue;
+          const HandJoint& J = joints[c.joint];
+          const Eigen::Isometry3d& Tj = world.link_pose(J.child_link);
+          const Eigen::Vector3d u = (J.multiplier < 0 ? -1.0 : 1.0) * (Tj.linear() * J.axis);
+          const double w = J.type == JointType::Prismatic
+                               ? n.dot(u)
+                               : n.dot(u.cross(x - Tj.translation())) - p.round;
+          A += std::abs(J.multiplier) * std::max(0.0, -w);
+        }
+        best = std::min(best, 2.0 * gap / (A + std::sqrt(A * A + 4.0 * B * gap)));
+      }
+      return best;
+    };
+    // The step link i certifies: for each obstacle the better of the lever bound and the
+    // directional one, the smaller over the obstacles. `by_table`: the table limits it.
+    auto certified_step = [&](size_t i, bool& by_table) {
+      const LinkTrack& t = track[i];
+      double object_step = (t.object_lower - half_band) / t.rate;
+      if (t.is_exact && t.has_normal && object_step < kInf) {
+        const std::optional<double> h = object_support(body.primitives[0], t.normal);
+        if (h) object_step = std::max(object_step, directional_step(i, t.normal, *h));
+      }
+      double table_step = kInf;
+      if (has_table)
+        table_step = std::max((t.table - half_band) / t.rate,
+                              directional_step(i, world.table()->normal, -world.table()->offset));
+      by_table = table_step < object_step;
+      return std::min(object_step, table_step);
     };
     for (int step = 0; step < request.max_steps_per_dof; ++step) {
       // Lower bounds of every moving link's obstacle distance.
@@ -145,9 +272,10 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
         t.is_exact = false;
         double lower = world.object_distance_lower_bound(moved[i].link);
         if (t.exact < kInf) lower = std::max(lower, t.exact - t.moved_since);
-        const double table = has_table ? world.distance_to_table(moved[i].link) : kInf;
-        t.obstacle = std::min(lower, table);
-        t.on_table = table <= lower;
+        t.object_lower = lower;
+        t.table = has_table ? world.distance_to_table(moved[i].link) : kInf;
+        t.obstacle = std::min(lower, t.table);
+        t.on_table = t.table <= lower;
       }
       // Exact distances where a link may be blocked or limits the step, until the limiting
       // link's value is exact.
@@ -157,13 +285,16 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
           if (track[i].moving && !track[i].is_exact && track[i].obstacle < band) make_exact(i);
         max_step = dofs[f].upper - result.state.dofs()[f];
         int limiting = -1;
+        bool limited_by_table = false;
         for (size_t i = 0; i < n; ++i) {
           const LinkTrack& t = track[i];
           if (!t.moving || t.rate <= 0.0 || t.obstacle < band) continue;
-          const double s = (t.obstacle - half_band) / t.rate;
-          if (s < max_step) max_step = s, limiting = static_cast<int>(i);
+          bool by_table = false;
+          const double s = certified_step(i, by_table);
+          if (s < max_step)
+            max_step = s, limiting = static_cast<int>(i), limited_by_table = by_table;
         }
-        if (limiting < 0 || track[limiting].is_exact || track[limiting].on_table) break;
+        if (limiting < 0 || track[limiting].is_exact || limited_by_table) break;
         make_exact(static_cast<size_t>(limiting));
       }
       // Blocked links: breakaway joints latch (the link stays, the rest of the finger closes
@@ -190,7 +321,10 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       if (!any_moving || max_step <= 0.0) break;
 
       const double dof_before = result.state.dofs()[f];
-      for (int j : dofs[f].joints) joints_before[j] = result.state.joints()[j];
+      for (int j : dofs[f].joints) {
+        joints_before[j] = result.state.joints()[j];
+        joints_latched_before[j] = result.state.latched(j);
+      }
       auto motion_of = [&](size_t i) {
         double motion = 0.0;
         for (const ClosingChains::ChainJoint& c : moved[i].chain)
@@ -239,7 +373,10 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
             leapt = false;  // the table limits: an exact object distance cannot help
             break;
           }
-          t.leap_exact = world.distance_to_object(moved[i].link).distance;
+          const LinkObjectDistance d = world.distance_to_object(moved[i].link);
+          t.leap_exact = d.distance;
+          t.leap_normal = d.distance > 0.0 ? Eigen::Vector3d((d.p_link - d.p_object).normalized())
+                                           : Eigen::Vector3d::Zero();
           t.leap_measured = true;
           t.leap_obstacle = std::min(t.leap_exact, t.leap_table);
           leapt = reach_before + t.leap_obstacle - half_band >= motion;
@@ -258,7 +395,12 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
             t.moved_since = 0.0;
             t.is_exact = true;
             t.obstacle = t.leap_obstacle;
+            t.object_lower = t.leap_exact;
+            t.table = t.leap_table;
             t.on_table = t.leap_table <= t.leap_exact;
+            t.normal = t.leap_normal;
+            t.has_normal = convex_object && t.leap_exact > 0.0 && t.normal.allFinite() &&
+                           t.normal.squaredNorm() > 0.5;
           } else {
             t.moved_since += motion_of(i);
           }
@@ -270,16 +412,20 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
         continue;
       }
 
-      // The conservative step, in place; check the joints' actual motion against the bound
-      // (limits and latches only make it smaller, but the hand's own coupling has the last
-      // word: on a violation go back to the DOF value before the step, which restores its
-      // joints, and halve).
+      // The certified step, in place. Both bounds assume every unlatched joint turns at most
+      // |multiplier| per unit DOF and latched ones not at all (limits only make it less); the
+      // hand's own coupling has the last word: on a violation go back to the DOF value before
+      // the step, which restores its joints, and halve.
       double delta = max_step;
       for (int tries = 0; tries < 30; ++tries) {
         result.state.set_dof(hand, f, dof_before + delta);
         bool ok = true;
-        for (size_t i = 0; i < n && ok; ++i)
-          ok = !track[i].moving || motion_of(i) <= track[i].obstacle - half_band + 1e-12;
+        for (int j : dofs[f].joints) {
+          const double turned = std::abs(result.state.joints()[j] - joints_before[j]);
+          const double allowed =
+              joints_latched_before[j] ? 0.0 : std::abs(joints[j].multiplier) * delta;
+          ok = ok && turned <= allowed * (1 + 1e-9) + 1e-12;
+        }
         if (ok) break;
         result.state.set_dof(hand, f, dof_before);
         delta *= 0.5;

@@ -39,10 +39,18 @@ class ClosingChains {
     int joint = -1;      ///< index into HandModel::joints()
     double lever = 0.0;  ///< m per rad (revolute) or 1 (prismatic): bound of its points' motion
   };
+  /// A point of a link's geometry (link frame): the link lies in the convex hulls of its
+  /// shapes' points, grown by their rounding (m).
+  struct SupportPoint {
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    double round = 0.0;
+  };
   /// A link a DOF moves.
   struct MovedLink {
-    int link = -1;                  ///< index into HandModel::links()
-    std::vector<ChainJoint> chain;  ///< the DOF's joints between the root and the link
+    int link = -1;  ///< index into HandModel::links()
+    std::vector<ChainJoint>
+        chain;  ///< the DOF's joints between the root and the link, distal first
+    std::vector<SupportPoint> support;  ///< of its shapes (or its mesh's vertices)
   };
   /// The links DOF `dof` moves (links with collision geometry only).
   const std::vector<MovedLink>& moved_links(int dof) const {
