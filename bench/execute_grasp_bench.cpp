@@ -110,10 +110,13 @@ void BM_Approach(benchmark::State& state) {
   state.SetLabel(kNames[state.range(0)]);
   const HandState open = hand().state_at(hand().pregrasp(c->request.pregrasp).dofs);
   ContactWorld world(*c->object, hand_collision(), c->request.table);
+  int steps = 0;
   for (auto _ : state) {
     const ApproachResult r = approach_to_contact(world, open, c->request.start_pose);
+    steps = r.steps;
     benchmark::DoNotOptimize(r.travel);
   }
+  state.counters["steps"] = steps;
 }
 BENCHMARK(BM_Approach)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 

@@ -43,14 +43,15 @@ ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
   std::vector<double> exact(n, kInf);
   std::vector<double> exact_at(n, 0.0);
   std::vector<int> order(n);
+  std::vector<double> bound(n, kInf);  // this step's lower bounds, reused: no allocation per step
 
   for (result.steps = 0; result.steps < request.max_steps; ++result.steps) {
     double d_object = kInf;
     int nearest = -1;
     double d_table = kInf;
     int table_link = -1;
-    std::vector<double> bound(n, kInf);
     for (int l = 0; l < n; ++l) {
+      bound[l] = kInf;
       if (!hand.has_geometry(l)) continue;
       bound[l] = world.object_distance_lower_bound(l);
       if (exact[l] < kInf) bound[l] = std::max(bound[l], exact[l] - (result.travel - exact_at[l]));

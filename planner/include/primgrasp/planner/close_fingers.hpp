@@ -62,8 +62,16 @@ class ClosingChains {
 };
 
 /// Closes the fingers of the hand posed in `world` (its palm pose stays), starting from
-/// `start`. A link moves at most its distance to the obstacles per step: its points move no
-/// farther per unit of DOF than the lever arms from the joint axes bound. An inner link that
+/// `start`. Every step is certified free of contact over its whole length (no point of a link
+/// comes closer than half the band to the object or the table, so nothing thin is tunnelled
+/// through) by the best of three bounds: the lever bound (a link moves at most its distance
+/// per step, its points moving no farther per unit of DOF than the lever arms from the joint
+/// axes bound); on an object that is one convex primitive, and on the table, the directional
+/// bound (the link's support points against the obstacle's support plane, with a
+/// second-order bound of their motion); and a leap whose far end's distances, with the lever
+/// bound from both ends, cover it (tried where a distance fell slower than its bound allows).
+/// Steps therefore differ from GraspIt!'s fixed 0.01 rad ones, and a link stops anywhere in
+/// the band, not at a fixed sampling point. An inner link that
 /// blocks latches its breakaway joint and the outer keeps closing; a blocked non-breakaway
 /// link or the DOF's limit stops the finger. Spread (a DOF that does not close) is held.
 /// `world` is left posed at the result.

@@ -60,6 +60,11 @@ struct GraspOutcome {
   bool touched_table = false;  ///< a link was stopped by the table while closing
 };
 
+/// Back-offs are GraspIt!'s: every one re-opens the hand and closes it again from the open
+/// posture, and is counted in `closings`; no closing is skipped or copied from an earlier one
+/// (a back-off pose whose previous closing touched nothing need not touch nothing again: the
+/// fingers sweep a different region of the object). What is reused is configuration-free:
+/// the hand's kinematic chains (ClosingChains), built once per call.
 /// Executes a grasp on a prebuilt object model. Reads only const, shared models: safe to call
 /// from many threads on one GraspObject and one HandModel. Deterministic. Without force
 /// closure after every back-off, reports the first closing (the hand at contact). Throws
