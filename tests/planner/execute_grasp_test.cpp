@@ -116,6 +116,64 @@ TEST(ExecuteGrasp, NoLinkPenetratesOverManyRandomSideApproaches) {
   }
 }
 
+TEST(ExecuteGrasp, FingersClosingOnAThinPlateStopAtItAndStayOnTheirSide) {
+  // A plate 2 mm thick taken from above by its top edge, the fingers closing across its
+  // thickness: long certified steps (directional on a single box, leaps) must never carry a
+  // fingertip through it. Every fingertip ends on the side it started on, touching the plate.
+  const Object plate = testing::object_of(Box{{0, 0, 0.05}, {0.002, 0.2, 0.1}});
+  GraspRequest request;
+  request.pregrasp = Pregrasp::Cylindrical;
+  request.start_pose = palm_pose({0, 0, 0.1 + 0.08}, {0, 0, -1}, {0, 1, 0});
+  request.max_backoffs = 0;
+  const GraspOutcome outcome = execute_grasp(plate, barrett(), request);
+  ASSERT_TRUE(outcome.made_contact) << outcome.rejected;
+  EXPECT_EQ(touching_fingers(outcome, barrett()), (std::set<std::string>{"f1", "f2", "f3"}));
+  const HandModel& hand = barrett();
+  const std::vector<Eigen::Isometry3d> open =
+      hand.link_poses(hand.joint_values(hand.pregrasp(Pregrasp::Cylindrical).dofs));
+  const std::vector<Eigen::Isometry3d> closed = hand.link_poses(outcome.joints);
+  for (int tip = 0; tip < static_cast<int>(hand.fingertips().size()); ++tip) {
+    const double x_open = (outcome.palm_pose * hand.fingertip_position(open, tip)).x();
+    const double x_closed = (outcome.palm_pose * hand.fingertip_position(closed, tip)).x();
+    EXPECT_GT(std::abs(x_open), 0.001) << tip;
+    EXPECT_GT(x_open * x_closed, 0.0) << tip << ": " << x_open << " -> " << x_closed;
+  }
+  EXPECT_LE(deepest_penetration(plate, barrett(), outcome.palm_pose, outcome.joints),
+            kMaxPenetration);
+}
+
+TEST(ExecuteGrasp, NoLinkPenetratesTheBoxOverManyRandomApproaches) {
+  // The directional bound applies on a single box: seeded random faces, points and rolls.
+  const Object box = testing::standing_box();
+  const GraspObject model(box);
+  const HandCollisionModel hand(barrett());
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1, 1), roll(0, M_PI);
+  const Eigen::Vector3d centre(0, 0, 0.05), half(0.03, 0.04, 0.05);
+  for (int i = 0; i < 12; ++i) {
+    const int axis = i % 3;
+    const double side = (i / 3) % 2 ? 1.0 : -1.0;
+    Eigen::Vector3d inward = Eigen::Vector3d::Zero();
+    inward[axis] = -side;
+    Eigen::Vector3d point = centre;
+    for (int k = 0; k < 3; ++k) point[k] += k == axis ? side * half[k] : 0.5 * unit(rng) * half[k];
+    const Eigen::Vector3d a = inward.unitOrthogonal(), b = inward.cross(a);
+    const double r = roll(rng);
+    GraspRequest request;
+    request.pregrasp = i % 2 ? Pregrasp::Spherical : Pregrasp::Cylindrical;
+    request.start_pose =
+        palm_pose(point - 0.08 * inward, inward, std::cos(r) * a + std::sin(r) * b);
+    request.max_backoffs = 1;
+    const GraspOutcome outcome = execute_grasp(model, hand, request);
+    ASSERT_TRUE(outcome.rejected.empty()) << i << ": " << outcome.rejected;
+    EXPECT_TRUE(outcome.made_contact) << i;
+    EXPECT_LE(deepest_penetration(box, barrett(), outcome.palm_pose, outcome.joints),
+              kMaxPenetration)
+        << i;
+    expect_contacts_on_surface(outcome, box);
+  }
+}
+
 TEST(ExecuteGrasp, StartPoseInCollisionIsRejected) {
   GraspRequest request = cylinder_side_request();
   request.start_pose.translation() = Eigen::Vector3d(-0.02, 0, 0.075);  // palm inside
