@@ -208,15 +208,29 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
     // g - A step - B step^2 >= 0, for every step up to that one (the motion is monotone):
     // tunnelling is impossible. Far tighter than the lever bound when the link sweeps past
     // the obstacle or meets it at an angle.
-    auto directional_step = [&](size_t i, const Eigen::Vector3d& n, double h) {
+    // `floor`: the lever bound it would replace, returned when the directional one is no larger.
+    auto directional_step = [&](size_t i, const Eigen::Vector3d& n, double h, double floor) {
       const ClosingChains::MovedLink& m = moved[i];
+      struct Axis {
+        Eigen::Vector3d origin, direction;  // object frame; direction signed by the closing
+        double multiplier;                  // |m_k|
+        bool prismatic;
+      };
+      constexpr size_t kMaxChain = 8;
+      if (m.chain.size() > kMaxChain) return floor;
+      Axis axes[kMaxChain];
+      size_t count = 0;
       double B = 0.0, distal = 0.0, fastest = 0.0;
       for (const ClosingChains::ChainJoint& c : m.chain) {  // distal first
         if (result.state.latched(c.joint)) continue;
-        const double mk = std::abs(joints[c.joint].multiplier);
+        const HandJoint& J = joints[c.joint];
+        const double mk = std::abs(J.multiplier);
         B += mk * (0.5 * mk * c.lever + distal);
         distal += mk * c.lever;
         fastest = std::max(fastest, mk);
+        const Eigen::Isometry3d& Tj = world.link_pose(J.child_link);
+        axes[count++] = {Tj.translation(), (J.multiplier < 0 ? -1.0 : 1.0) * (Tj.linear() * J.axis),
+                         mk, J.type == JointType::Prismatic};
       }
       if (fastest == 0.0) return kInf;
       const Eigen::Isometry3d& T = world.link_pose(m.link);
@@ -224,35 +238,33 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       for (const ClosingChains::SupportPoint& p : m.support) {
         const Eigen::Vector3d x = T * p.point;
         const double gap = n.dot(x) - p.round - h - half_band;
-        if (gap <= 0.0) return 0.0;
+        if (gap <= 0.0) return floor;
         double A = 0.0;
-        for (const ClosingChains::ChainJoint& c : m.chain) {
-          if (result.state.latched(c.joint)) continue;
-          const HandJoint& J = joints[c.joint];
-          const Eigen::Isometry3d& Tj = world.link_pose(J.child_link);
-          const Eigen::Vector3d u = (J.multiplier < 0 ? -1.0 : 1.0) * (Tj.linear() * J.axis);
-          const double w = J.type == JointType::Prismatic
-                               ? n.dot(u)
-                               : n.dot(u.cross(x - Tj.translation())) - p.round;
-          A += std::abs(J.multiplier) * std::max(0.0, -w);
+        for (size_t k = 0; k < count; ++k) {
+          const Axis& a = axes[k];
+          const double w =
+              a.prismatic ? n.dot(a.direction) : n.dot(a.direction.cross(x - a.origin)) - p.round;
+          A += a.multiplier * std::max(0.0, -w);
         }
         best = std::min(best, 2.0 * gap / (A + std::sqrt(A * A + 4.0 * B * gap)));
+        if (best <= floor) return floor;
       }
       return best;
     };
     // The step link i certifies: for each obstacle the better of the lever bound and the
-    // directional one, the smaller over the obstacles. `by_table`: the table limits it.
-    auto certified_step = [&](size_t i, bool& by_table) {
+    // directional one, the smaller over the obstacles; `by_table`: the table limits it. The
+    // directional bounds are only worked out when the lever bound is below `cap` (a step
+    // already certified by another link).
+    auto certified_step = [&](size_t i, double cap, bool& by_table) {
       const LinkTrack& t = track[i];
       double object_step = (t.object_lower - half_band) / t.rate;
-      if (t.is_exact && t.has_normal && object_step < kInf) {
+      double table_step = has_table ? (t.table - half_band) / t.rate : kInf;
+      if (object_step < cap && t.is_exact && t.has_normal) {
         const std::optional<double> h = object_support(body.primitives[0], t.normal);
-        if (h) object_step = std::max(object_step, directional_step(i, t.normal, *h));
+        if (h) object_step = directional_step(i, t.normal, *h, object_step);
       }
-      double table_step = kInf;
-      if (has_table)
-        table_step = std::max((t.table - half_band) / t.rate,
-                              directional_step(i, world.table()->normal, -world.table()->offset));
+      if (table_step < cap)
+        table_step = directional_step(i, world.table()->normal, -world.table()->offset, table_step);
       by_table = table_step < object_step;
       return std::min(object_step, table_step);
     };
@@ -290,7 +302,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
           const LinkTrack& t = track[i];
           if (!t.moving || t.rate <= 0.0 || t.obstacle < band) continue;
           bool by_table = false;
-          const double s = certified_step(i, by_table);
+          const double s = certified_step(i, max_step, by_table);
           if (s < max_step)
             max_step = s, limiting = static_cast<int>(i), limited_by_table = by_table;
         }
