@@ -32,6 +32,7 @@ struct LinkTrack {
   /// whether it is an exact object distance, and the table distance.
   double leap_obstacle = kInf, leap_exact = kInf, leap_table = kInf;
   bool leap_measured = false;
+  LinkObjectDistance nearest, leap_nearest;               ///< of `exact`, of `leap_exact`
   Eigen::Vector3d leap_normal = Eigen::Vector3d::Zero();  ///< as `normal`, at the far end
 };
 
@@ -88,6 +89,45 @@ void add_support_points(const LinkShape& s, std::vector<ClosingChains::SupportPo
   }
 }
 
+/// What a closing knows of a link's object distance at its end, to spare collect_contacts
+/// the FCL queries it would repeat.
+struct KnownDistance {
+  bool valid = false;
+  double lower = 0.0;          ///< m, a lower bound of the distance
+  bool exact = false;          ///< `nearest` is the FCL answer at the final configuration
+  LinkObjectDistance nearest;  ///< when `exact`
+};
+
+/// collect_contacts, skipping links whose known lower bound is outside the band and reusing
+/// the exact answers: the same contacts as querying every link again.
+void collect_contacts_known(const ContactWorld& world, const CloseRequest& request,
+                            const std::vector<KnownDistance>* known, std::vector<Contact>& contacts,
+                            std::vector<int>& contact_links) {
+  contacts.clear();
+  contact_links.clear();
+  const HandCollisionModel& hand = world.hand();
+  const int n = static_cast<int>(hand.hand().links().size());
+  for (int l = 0; l < n; ++l) {
+    if (!hand.has_geometry(l) || world.object_distance_lower_bound(l) >= request.contact_band)
+      continue;
+    const KnownDistance* k = known ? &(*known)[static_cast<size_t>(l)] : nullptr;
+    if (k && k->valid && k->lower >= request.contact_band) continue;
+    const LinkObjectDistance d =
+        k && k->valid && k->exact ? k->nearest : world.distance_to_object(l);
+    if (d.distance >= request.contact_band) continue;
+    Contact c = world.contact(l, d, request.mu);
+    bool merged = false;
+    for (size_t i = 0; i < contacts.size(); ++i)
+      if (contact_links[i] == l &&
+          (contacts[i].position - c.position).norm() < request.merge_radius)
+        merged = true;
+    if (!merged) {
+      contacts.push_back(std::move(c));
+      contact_links.push_back(l);
+    }
+  }
+}
+
 }  // namespace
 
 ClosingChains::ClosingChains(const HandCollisionModel& collision) {
@@ -121,26 +161,7 @@ ClosingChains::ClosingChains(const HandCollisionModel& collision) {
 
 void collect_contacts(const ContactWorld& world, const CloseRequest& request,
                       std::vector<Contact>& contacts, std::vector<int>& contact_links) {
-  contacts.clear();
-  contact_links.clear();
-  const HandCollisionModel& hand = world.hand();
-  const int n = static_cast<int>(hand.hand().links().size());
-  for (int l = 0; l < n; ++l) {
-    if (!hand.has_geometry(l) || world.object_distance_lower_bound(l) >= request.contact_band)
-      continue;
-    const LinkObjectDistance d = world.distance_to_object(l);
-    if (d.distance >= request.contact_band) continue;
-    Contact c = world.contact(l, d, request.mu);
-    bool merged = false;
-    for (size_t i = 0; i < contacts.size(); ++i)
-      if (contact_links[i] == l &&
-          (contacts[i].position - c.position).norm() < request.merge_radius)
-        merged = true;
-    if (!merged) {
-      contacts.push_back(std::move(c));
-      contact_links.push_back(l);
-    }
-  }
+  collect_contacts_known(world, request, nullptr, contacts, contact_links);
 }
 
 CloseResult close_fingers(ContactWorld& world, const HandState& start,
@@ -173,6 +194,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
   std::vector<LinkTrack> track(most_links);
   std::vector<double> joints_before(joints.size(), 0.0);
   std::vector<char> joints_latched_before(joints.size(), 0);
+  std::vector<KnownDistance> known(hand.links().size());
 
   for (int f = 0; f < static_cast<int>(dofs.size()); ++f) {
     if (!dofs[f].closes) continue;
@@ -188,6 +210,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       t.previous_exact_dof = t.exact_dof;
       t.exact_dof = result.state.dofs()[f];
       const LinkObjectDistance d = world.distance_to_object(moved[i].link);
+      t.nearest = d;
       t.exact = d.distance;
       t.has_normal = convex_object && d.distance > 0.0;
       if (t.has_normal) t.normal = (d.p_link - d.p_object).normalized();
@@ -386,6 +409,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
             break;
           }
           const LinkObjectDistance d = world.distance_to_object(moved[i].link);
+          t.leap_nearest = d;
           t.leap_exact = d.distance;
           t.leap_normal = d.distance > 0.0 ? Eigen::Vector3d((d.p_link - d.p_object).normalized())
                                            : Eigen::Vector3d::Zero();
@@ -403,6 +427,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
             t.previous_exact = t.exact;
             t.previous_exact_dof = t.exact_dof;
             t.exact = t.leap_exact;
+            t.nearest = t.leap_nearest;
             t.exact_dof = dof_after;
             t.moved_since = 0.0;
             t.is_exact = true;
@@ -449,8 +474,18 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       if (joints_moved || leap_tried) world.set_configuration(T_object_palm, result.state);
       if (!joints_moved) break;  // every joint of the finger at a limit
     }
+    // What this DOF's closing knows of its links at its end (later DOFs do not move them,
+    // or overwrite this).
+    for (size_t i = 0; i < n; ++i) {
+      const LinkTrack& t = track[i];
+      KnownDistance& k = known[static_cast<size_t>(moved[i].link)];
+      k.valid = t.exact < kInf;
+      k.lower = t.exact - t.moved_since;
+      k.exact = k.valid && t.moved_since == 0.0;
+      if (k.exact) k.nearest = t.nearest;
+    }
   }
-  collect_contacts(world, request, result.contacts, result.contact_links);
+  collect_contacts_known(world, request, &known, result.contacts, result.contact_links);
   return result;
 }
 
