@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <vector>
 
@@ -10,48 +11,98 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// One joint of a DOF in the chain of a link it moves, with the lever arm that bounds how far
-/// the link's points move per unit of that joint.
-struct ChainJoint {
-  int joint = -1;
-  double lever = 0.0;  ///< m per rad (revolute) or 1 (prismatic)
+/// Per moved link of the DOF being closed: what the step sizing knows of its distances.
+struct LinkTrack {
+  double exact = kInf;         ///< last exact object distance (m)
+  double moved_since = 0.0;    ///< bound of how far it moved since `exact` was measured (m)
+  double obstacle = kInf;      ///< lower bound of its distance to the object or the table (m)
+  double rate = 0.0;           ///< bound of its points' motion per unit DOF (m)
+  bool is_exact = false;       ///< `obstacle` is exact (no motion since the FCL query)
+  bool moving = false;         ///< some joint of its chain is not latched
+  bool on_table = false;       ///< `obstacle` is the table's distance
+  double object_lower = kInf;  ///< lower bound of its object distance (m)
+  double table = kInf;         ///< its table distance (m), +inf without a table
+  /// Unit, from the object's nearest point to the link's, when `exact` is exact and > 0.
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  bool has_normal = false;
+  /// The exact distance measured before `exact` and the DOF values of both (for the rate at
+  /// which the distance actually falls).
+  double previous_exact = kInf, previous_exact_dof = 0.0, exact_dof = 0.0;
+  /// At a leap's far end (see close_fingers): the lower bound of the obstacle distance there,
+  /// whether it is an exact object distance, and the table distance.
+  double leap_obstacle = kInf, leap_exact = kInf, leap_table = kInf;
+  bool leap_measured = false;
+  LinkObjectDistance nearest, leap_nearest;               ///< of `exact`, of `leap_exact`
+  Eigen::Vector3d leap_normal = Eigen::Vector3d::Zero();  ///< as `normal`, at the far end
 };
 
-/// A link a DOF moves.
-struct MovedLink {
-  int link = -1;
-  std::vector<ChainJoint> chain;  ///< the DOF's joints between the root and the link
-};
+/// A leap is tried only when it is at least this much longer than the conservative step.
+constexpr double kLeapGain = 1.25;
+/// The rate at which a distance fell over the last step, times this, is what a leap assumes.
+constexpr double kLeapFallMargin = 1.5;
 
-/// The links a DOF moves and their lever arms. Config-independent bound: the distance of a
-/// link's point from an upstream joint axis is at most the sum of the joint-to-joint
-/// distances down the chain plus the link's own reach.
-std::vector<MovedLink> moved_links(const HandCollisionModel& collision, int dof) {
-  const HandModel& hand = collision.hand();
-  const std::vector<HandLink>& links = hand.links();
-  const std::vector<HandJoint>& joints = hand.joints();
-  std::vector<MovedLink> moved;
-  for (int l = 0; l < static_cast<int>(links.size()); ++l) {
-    if (!collision.has_geometry(l)) continue;
-    MovedLink m;
-    m.link = l;
-    double below = collision.reach(l);  // lever from the current joint's origin to the link
-    for (int j = links[l].parent_joint; j >= 0; j = links[joints[j].parent_link].parent_joint) {
-      const HandJoint& joint = joints[j];
-      if (joint.dof == dof && joint.type != JointType::Fixed)
-        m.chain.push_back({j, joint.type == JointType::Prismatic ? 1.0 : below});
-      below += joint.origin.translation().norm();
-      if (joint.parent_link < 0) break;
-    }
-    if (!m.chain.empty()) moved.push_back(std::move(m));
+/// The support function of a convex primitive: max over its points x of n . x (n unit, object
+/// frame). nullopt for a primitive whose collision geometry is not the exact convex shape.
+std::optional<double> object_support(const Primitive& primitive, const Eigen::Vector3d& n) {
+  if (const auto* s = std::get_if<Sphere>(&primitive)) return n.dot(s->center) + s->radius;
+  if (const auto* c = std::get_if<Cylinder>(&primitive)) {
+    const double a = std::abs(n.dot(c->axis));
+    return n.dot(c->center) + 0.5 * c->height * a + c->radius * std::sqrt(std::max(0.0, 1 - a * a));
   }
-  return moved;
+  if (const auto* b = std::get_if<Box>(&primitive)) {
+    const Eigen::Vector3d local = b->orientation.normalized().toRotationMatrix().transpose() * n;
+    return n.dot(b->center) + 0.5 * local.cwiseAbs().dot(b->size);
+  }
+  if (const auto* p = std::get_if<PlanePatch>(&primitive)) {
+    const Eigen::Vector3d y = p->normal.cross(p->x_axis);
+    return n.dot(p->center - 0.5 * kPlanePatchThickness * p->normal) +
+           0.5 * (p->width * std::abs(n.dot(p->x_axis)) + p->height * std::abs(n.dot(y)) +
+                  kPlanePatchThickness * std::abs(n.dot(p->normal)));
+  }
+  return std::nullopt;
 }
 
-}  // namespace
+/// Points whose convex hulls, grown by their rounding, hold a shape (link frame).
+void add_support_points(const LinkShape& s, std::vector<ClosingChains::SupportPoint>& points) {
+  switch (s.type) {
+    case LinkShape::Type::Box:
+      for (int i = 0; i < 8; ++i)
+        points.push_back({s.origin * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * s.box_size.x(),
+                                                     (i & 2 ? 0.5 : -0.5) * s.box_size.y(),
+                                                     (i & 4 ? 0.5 : -0.5) * s.box_size.z()),
+                          0.0});
+      break;
+    case LinkShape::Type::Capsule:
+      points.push_back({s.origin * Eigen::Vector3d(0, 0, 0.5 * s.length), s.radius});
+      points.push_back({s.origin * Eigen::Vector3d(0, 0, -0.5 * s.length), s.radius});
+      break;
+    case LinkShape::Type::Sphere:
+      points.push_back({s.origin.translation(), s.radius});
+      break;
+    case LinkShape::Type::Cylinder:
+      for (int i = 0; i < 8; ++i) {
+        const double a = i * M_PI / 4.0, r = s.radius / std::cos(M_PI / 8.0);  // octagon
+        for (double z : {-0.5 * s.length, 0.5 * s.length})
+          points.push_back({s.origin * Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z), 0.0});
+      }
+      break;
+  }
+}
 
-void collect_contacts(const ContactWorld& world, const CloseRequest& request,
-                      std::vector<Contact>& contacts, std::vector<int>& contact_links) {
+/// What a closing knows of a link's object distance at its end, to spare collect_contacts
+/// the FCL queries it would repeat.
+struct KnownDistance {
+  bool valid = false;
+  double lower = 0.0;          ///< m, a lower bound of the distance
+  bool exact = false;          ///< `nearest` is the FCL answer at the final configuration
+  LinkObjectDistance nearest;  ///< when `exact`
+};
+
+/// collect_contacts, skipping links whose known lower bound is outside the band and reusing
+/// the exact answers: the same contacts as querying every link again.
+void collect_contacts_known(const ContactWorld& world, const CloseRequest& request,
+                            const std::vector<KnownDistance>* known, std::vector<Contact>& contacts,
+                            std::vector<int>& contact_links) {
   contacts.clear();
   contact_links.clear();
   const HandCollisionModel& hand = world.hand();
@@ -59,7 +110,10 @@ void collect_contacts(const ContactWorld& world, const CloseRequest& request,
   for (int l = 0; l < n; ++l) {
     if (!hand.has_geometry(l) || world.object_distance_lower_bound(l) >= request.contact_band)
       continue;
-    const LinkObjectDistance d = world.distance_to_object(l);
+    const KnownDistance* k = known ? &(*known)[static_cast<size_t>(l)] : nullptr;
+    if (k && k->valid && k->lower >= request.contact_band) continue;
+    const LinkObjectDistance d =
+        k && k->valid && k->exact ? k->nearest : world.distance_to_object(l);
     if (d.distance >= request.contact_band) continue;
     Contact c = world.contact(l, d, request.mu);
     bool merged = false;
@@ -74,122 +128,364 @@ void collect_contacts(const ContactWorld& world, const CloseRequest& request,
   }
 }
 
+}  // namespace
+
+ClosingChains::ClosingChains(const HandCollisionModel& collision) {
+  const HandModel& hand = collision.hand();
+  const std::vector<HandLink>& links = hand.links();
+  const std::vector<HandJoint>& joints = hand.joints();
+  per_dof_.resize(hand.dofs().size());
+  for (int dof = 0; dof < static_cast<int>(hand.dofs().size()); ++dof) {
+    // Config-independent bound: the distance of a link's point from an upstream joint axis is
+    // at most the sum of the joint-to-joint distances down the chain plus the link's own reach.
+    for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+      if (!collision.has_geometry(l)) continue;
+      MovedLink m;
+      m.link = l;
+      double below = collision.reach(l);  // lever from the current joint's origin to the link
+      for (int j = links[l].parent_joint; j >= 0; j = links[joints[j].parent_link].parent_joint) {
+        const HandJoint& joint = joints[j];
+        if (joint.dof == dof && joint.type != JointType::Fixed)
+          m.chain.push_back({j, joint.type == JointType::Prismatic ? 1.0 : below});
+        below += joint.origin.translation().norm();
+        if (joint.parent_link < 0) break;
+      }
+      if (m.chain.empty()) continue;
+      for (const LinkShape& shape : links[l].shapes) add_support_points(shape, m.support);
+      if (links[l].shapes.empty())
+        for (const Eigen::Vector3d& v : links[l].mesh.vertices) m.support.push_back({v, 0.0});
+      per_dof_[static_cast<size_t>(dof)].push_back(std::move(m));
+    }
+  }
+}
+
+void collect_contacts(const ContactWorld& world, const CloseRequest& request,
+                      std::vector<Contact>& contacts, std::vector<int>& contact_links) {
+  collect_contacts_known(world, request, nullptr, contacts, contact_links);
+}
+
 CloseResult close_fingers(ContactWorld& world, const HandState& start,
                           const CloseRequest& request) {
+  return close_fingers(world, start, request, ClosingChains(world.hand()));
+}
+
+CloseResult close_fingers(ContactWorld& world, const HandState& start, const CloseRequest& request,
+                          const ClosingChains& chains) {
   CloseResult result;
   result.state = start;
-  const HandCollisionModel& collision = world.hand();
-  const HandModel& hand = collision.hand();
+  const HandModel& hand = world.hand().hand();
   const std::vector<HandJoint>& joints = hand.joints();
   const std::vector<HandDof>& dofs = hand.dofs();
   const Eigen::Isometry3d T_object_palm = world.palm_pose();
   world.set_configuration(T_object_palm, result.state);
   const double band = request.contact_band;
   const double half_band = 0.5 * band;
+  const bool has_table = world.table().has_value();
+  // The directional bound needs the object convex: one exact convex primitive.
+  const Object& body = world.object().object();
+  const bool convex_object = world.object().exact_primitives() && body.primitives.size() == 1 &&
+                             !body.mesh &&
+                             object_support(body.primitives[0], Eigen::Vector3d::UnitZ());
+
+  // Scratch for every DOF, sized once: no allocation per step.
+  size_t most_links = 0;
+  for (size_t f = 0; f < dofs.size(); ++f)
+    most_links = std::max(most_links, chains.moved_links(static_cast<int>(f)).size());
+  std::vector<LinkTrack> track(most_links);
+  std::vector<double> joints_before(joints.size(), 0.0);
+  std::vector<char> joints_latched_before(joints.size(), 0);
+  std::vector<KnownDistance> known(hand.links().size());
 
   for (int f = 0; f < static_cast<int>(dofs.size()); ++f) {
     if (!dofs[f].closes) continue;
-    const std::vector<MovedLink> moved = moved_links(collision, f);
+    const std::vector<ClosingChains::MovedLink>& moved = chains.moved_links(f);
     const size_t n = moved.size();
     // Per moved link: the last exact object distance and how far the link may have moved
     // since (sum of the motion bounds of the steps taken): exact - moved is a lower bound that
     // saves FCL queries for links that do not limit the step.
-    std::vector<double> exact(n, kInf), moved_since(n, 0.0), obstacle(n, kInf), rate(n, 0.0);
-    std::vector<char> is_exact(n, 0), moving(n, 0), on_table(n, 0);
+    std::fill(track.begin(), track.begin() + static_cast<std::ptrdiff_t>(n), LinkTrack{});
     auto make_exact = [&](size_t i) {
-      exact[i] = world.distance_to_object(moved[i].link).distance;
-      moved_since[i] = 0.0;
-      is_exact[i] = 1;
-      const double t = world.distance_to_table(moved[i].link);
-      obstacle[i] = std::min(exact[i], t);
-      on_table[i] = t <= exact[i];
+      LinkTrack& t = track[i];
+      t.previous_exact = t.exact;
+      t.previous_exact_dof = t.exact_dof;
+      t.exact_dof = result.state.dofs()[f];
+      const LinkObjectDistance d = world.distance_to_object(moved[i].link);
+      t.nearest = d;
+      t.exact = d.distance;
+      t.has_normal = convex_object && d.distance > 0.0;
+      if (t.has_normal) t.normal = (d.p_link - d.p_object).normalized();
+      t.has_normal = t.has_normal && t.normal.allFinite() && t.normal.squaredNorm() > 0.5;
+      t.moved_since = 0.0;
+      t.is_exact = true;
+      t.object_lower = t.exact;
+      t.table = has_table ? world.distance_to_table(moved[i].link) : kInf;
+      t.obstacle = std::min(t.exact, t.table);
+      t.on_table = t.table <= t.exact;
+    };
+    // Directional bound of a step: the largest DOF step over which no point of link i crosses
+    // the plane n . x = h + half_band, for an obstacle held in n . x <= h (the object, convex,
+    // through its support function; the table). Each chain joint k turns its points by
+    // alpha_k <= |m_k| step; composed distal first, a point's motion along -n is at most
+    // alpha_k (its approach rate about axis k, + its rounding, + the shift of the distal
+    // joints) + alpha_k^2 lever_k / 2, so a point with gap g is safe while
+    // g - A step - B step^2 >= 0, for every step up to that one (the motion is monotone):
+    // tunnelling is impossible. Far tighter than the lever bound when the link sweeps past
+    // the obstacle or meets it at an angle.
+    // `floor`: the lever bound it would replace, returned when the directional one is no larger.
+    auto directional_step = [&](size_t i, const Eigen::Vector3d& n, double h, double floor) {
+      const ClosingChains::MovedLink& m = moved[i];
+      struct Axis {
+        Eigen::Vector3d origin, direction;  // object frame; direction signed by the closing
+        double multiplier;                  // |m_k|
+        bool prismatic;
+      };
+      constexpr size_t kMaxChain = 8;
+      if (m.chain.size() > kMaxChain) return floor;
+      Axis axes[kMaxChain];
+      size_t count = 0;
+      double B = 0.0, distal = 0.0, fastest = 0.0;
+      for (const ClosingChains::ChainJoint& c : m.chain) {  // distal first
+        if (result.state.latched(c.joint)) continue;
+        const HandJoint& J = joints[c.joint];
+        const double mk = std::abs(J.multiplier);
+        B += mk * (0.5 * mk * c.lever + distal);
+        distal += mk * c.lever;
+        fastest = std::max(fastest, mk);
+        const Eigen::Isometry3d& Tj = world.link_pose(J.child_link);
+        axes[count++] = {Tj.translation(), (J.multiplier < 0 ? -1.0 : 1.0) * (Tj.linear() * J.axis),
+                         mk, J.type == JointType::Prismatic};
+      }
+      if (fastest == 0.0) return kInf;
+      const Eigen::Isometry3d& T = world.link_pose(m.link);
+      double best = 1.0 / fastest;  // joints turn at most 1 rad (the sine bound holds)
+      for (const ClosingChains::SupportPoint& p : m.support) {
+        const Eigen::Vector3d x = T * p.point;
+        const double gap = n.dot(x) - p.round - h - half_band;
+        if (gap <= 0.0) return floor;
+        double A = 0.0;
+        for (size_t k = 0; k < count; ++k) {
+          const Axis& a = axes[k];
+          const double w =
+              a.prismatic ? n.dot(a.direction) : n.dot(a.direction.cross(x - a.origin)) - p.round;
+          A += a.multiplier * std::max(0.0, -w);
+        }
+        best = std::min(best, 2.0 * gap / (A + std::sqrt(A * A + 4.0 * B * gap)));
+        if (best <= floor) return floor;
+      }
+      return best;
+    };
+    // The step link i certifies: for each obstacle the better of the lever bound and the
+    // directional one, the smaller over the obstacles; `by_table`: the table limits it. The
+    // directional bounds are only worked out when the lever bound is below `cap` (a step
+    // already certified by another link).
+    auto certified_step = [&](size_t i, double cap, bool& by_table) {
+      const LinkTrack& t = track[i];
+      double object_step = (t.object_lower - half_band) / t.rate;
+      double table_step = has_table ? (t.table - half_band) / t.rate : kInf;
+      if (object_step < cap && t.is_exact && t.has_normal) {
+        const std::optional<double> h = object_support(body.primitives[0], t.normal);
+        if (h) object_step = directional_step(i, t.normal, *h, object_step);
+      }
+      if (table_step < cap)
+        table_step = directional_step(i, world.table()->normal, -world.table()->offset, table_step);
+      by_table = table_step < object_step;
+      return std::min(object_step, table_step);
     };
     for (int step = 0; step < request.max_steps_per_dof; ++step) {
       // Lower bounds of every moving link's obstacle distance.
       for (size_t i = 0; i < n; ++i) {
-        moving[i] = 0;
-        for (const ChainJoint& c : moved[i].chain) moving[i] |= !result.state.latched(c.joint);
-        if (!moving[i]) continue;
-        rate[i] = 0.0;  // m per unit DOF
-        for (const ChainJoint& c : moved[i].chain)
-          if (!result.state.latched(c.joint))
-            rate[i] += std::abs(joints[c.joint].multiplier) * c.lever;
-        if (moved_since[i] == 0.0 && exact[i] < kInf) continue;  // still exact
-        is_exact[i] = 0;
+        LinkTrack& t = track[i];
+        t.moving = false;
+        t.rate = 0.0;  // m per unit DOF
+        for (const ClosingChains::ChainJoint& c : moved[i].chain)
+          if (!result.state.latched(c.joint)) {
+            t.moving = true;
+            t.rate += std::abs(joints[c.joint].multiplier) * c.lever;
+          }
+        if (!t.moving) continue;
+        if (t.moved_since == 0.0 && t.exact < kInf) continue;  // still exact
+        t.is_exact = false;
         double lower = world.object_distance_lower_bound(moved[i].link);
-        if (exact[i] < kInf) lower = std::max(lower, exact[i] - moved_since[i]);
-        const double t = world.distance_to_table(moved[i].link);
-        obstacle[i] = std::min(lower, t);
-        on_table[i] = t <= lower;
+        if (t.exact < kInf) lower = std::max(lower, t.exact - t.moved_since);
+        t.object_lower = lower;
+        t.table = has_table ? world.distance_to_table(moved[i].link) : kInf;
+        t.obstacle = std::min(lower, t.table);
+        t.on_table = t.table <= lower;
       }
       // Exact distances where a link may be blocked or limits the step, until the limiting
       // link's value is exact.
       double max_step = kInf;
       for (;;) {
         for (size_t i = 0; i < n; ++i)
-          if (moving[i] && !is_exact[i] && obstacle[i] < band) make_exact(i);
+          if (track[i].moving && !track[i].is_exact && track[i].obstacle < band) make_exact(i);
         max_step = dofs[f].upper - result.state.dofs()[f];
         int limiting = -1;
+        bool limited_by_table = false;
         for (size_t i = 0; i < n; ++i) {
-          if (!moving[i] || rate[i] <= 0.0 || obstacle[i] < band) continue;
-          const double s = (obstacle[i] - half_band) / rate[i];
-          if (s < max_step) max_step = s, limiting = static_cast<int>(i);
+          const LinkTrack& t = track[i];
+          if (!t.moving || t.rate <= 0.0 || t.obstacle < band) continue;
+          bool by_table = false;
+          const double s = certified_step(i, max_step, by_table);
+          if (s < max_step)
+            max_step = s, limiting = static_cast<int>(i), limited_by_table = by_table;
         }
-        if (limiting < 0 || is_exact[limiting] || on_table[limiting]) break;
+        if (limiting < 0 || track[limiting].is_exact || limited_by_table) break;
         make_exact(static_cast<size_t>(limiting));
       }
       // Blocked links: breakaway joints latch (the link stays, the rest of the finger closes
       // on); any other joint moving the link stops the finger.
       bool stopped = false, latched_now = false;
       for (size_t i = 0; i < n && !stopped; ++i) {
-        if (!moving[i] || obstacle[i] >= band) continue;
-        result.touched_table |= on_table[i] != 0;
+        if (!track[i].moving || track[i].obstacle >= band) continue;
+        result.touched_table |= track[i].on_table;
         bool all_breakaway = true;
-        for (const ChainJoint& c : moved[i].chain)
+        for (const ClosingChains::ChainJoint& c : moved[i].chain)
           if (!result.state.latched(c.joint) && !joints[c.joint].breakaway) all_breakaway = false;
         if (!all_breakaway) {
           stopped = true;
           break;
         }
-        for (const ChainJoint& c : moved[i].chain)
+        for (const ClosingChains::ChainJoint& c : moved[i].chain)
           if (!result.state.latched(c.joint)) result.state.latch(hand, c.joint);
         latched_now = true;
       }
       if (stopped) break;
       if (latched_now) continue;  // the rates changed: size the step again (nothing moved)
       bool any_moving = false;
-      for (size_t i = 0; i < n; ++i) any_moving |= moving[i] && rate[i] > 0.0;
+      for (size_t i = 0; i < n; ++i) any_moving |= track[i].moving && track[i].rate > 0.0;
       if (!any_moving || max_step <= 0.0) break;
 
-      // Take the step; check the joints' actual motion against the bound (limits and latches
-      // only make it smaller, but the hand's own coupling has the last word).
-      const Eigen::VectorXd before = result.state.joints();
-      HandState next = result.state;
-      std::vector<double> motion(n, 0.0);
+      const double dof_before = result.state.dofs()[f];
+      for (int j : dofs[f].joints) {
+        joints_before[j] = result.state.joints()[j];
+        joints_latched_before[j] = result.state.latched(j);
+      }
+      auto motion_of = [&](size_t i) {
+        double motion = 0.0;
+        for (const ClosingChains::ChainJoint& c : moved[i].chain)
+          motion += std::abs(result.state.joints()[c.joint] - joints_before[c.joint]) * c.lever;
+        return motion;
+      };
+
+      // A leap: a step longer than every link's conservative one, accepted only when the
+      // distances at its far end certify the whole interval. A distance is Lipschitz in the
+      // DOF with the link's rate, so from each end it stays above half the band for
+      // (obstacle - half_band) / rate; when the two reaches together cover the step (in the
+      // actual motion of the joints), no point of the interval comes closer than half the
+      // band, exactly as for conservative steps: nothing thin can be tunnelled through. Tried
+      // where the last step showed a link's distance falling slower than its rate allows
+      // (fingers sweeping past the object); else, or when the far end does not certify it,
+      // the conservative step.
+      double leap = dofs[f].upper - dof_before;
+      for (size_t i = 0; i < n; ++i) {
+        const LinkTrack& t = track[i];
+        if (!t.moving || t.rate <= 0.0) continue;
+        double fall = t.rate;  // distance lost per unit DOF the leap assumes
+        if (t.is_exact && t.previous_exact < kInf && t.exact_dof > t.previous_exact_dof)
+          fall = std::min(
+              t.rate, kLeapFallMargin * std::max(0.0, (t.previous_exact - t.exact) /
+                                                          (t.exact_dof - t.previous_exact_dof)));
+        leap = std::min(leap, 2.0 * (t.obstacle - half_band) / (t.rate + fall));
+      }
+      bool leapt = false, leap_tried = false;
+      if (leap > kLeapGain * max_step) {
+        leap_tried = true;
+        result.state.set_dof(hand, f, dof_before + leap);
+        world.set_configuration(T_object_palm, result.state);
+        leapt = true;
+        for (size_t i = 0; i < n && leapt; ++i) {
+          LinkTrack& t = track[i];
+          t.leap_measured = false;
+          if (!t.moving) continue;
+          const double motion = motion_of(i);
+          t.leap_table = has_table ? world.distance_to_table(moved[i].link) : kInf;
+          double lower = world.object_distance_lower_bound(moved[i].link);
+          if (t.exact < kInf) lower = std::max(lower, t.exact - t.moved_since - motion);
+          t.leap_obstacle = std::min(lower, t.leap_table);
+          const double reach_before = t.obstacle - half_band;
+          if (reach_before + t.leap_obstacle - half_band >= motion) continue;
+          if (t.leap_table <= lower) {
+            leapt = false;  // the table limits: an exact object distance cannot help
+            break;
+          }
+          const LinkObjectDistance d = world.distance_to_object(moved[i].link);
+          t.leap_nearest = d;
+          t.leap_exact = d.distance;
+          t.leap_normal = d.distance > 0.0 ? Eigen::Vector3d((d.p_link - d.p_object).normalized())
+                                           : Eigen::Vector3d::Zero();
+          t.leap_measured = true;
+          t.leap_obstacle = std::min(t.leap_exact, t.leap_table);
+          leapt = reach_before + t.leap_obstacle - half_band >= motion;
+        }
+        if (!leapt) result.state.set_dof(hand, f, dof_before);  // the world is posed there
+      }
+      if (leapt) {
+        const double dof_after = result.state.dofs()[f];
+        for (size_t i = 0; i < n; ++i) {
+          LinkTrack& t = track[i];
+          if (t.moving && t.leap_measured) {
+            t.previous_exact = t.exact;
+            t.previous_exact_dof = t.exact_dof;
+            t.exact = t.leap_exact;
+            t.nearest = t.leap_nearest;
+            t.exact_dof = dof_after;
+            t.moved_since = 0.0;
+            t.is_exact = true;
+            t.obstacle = t.leap_obstacle;
+            t.object_lower = t.leap_exact;
+            t.table = t.leap_table;
+            t.on_table = t.leap_table <= t.leap_exact;
+            t.normal = t.leap_normal;
+            t.has_normal = convex_object && t.leap_exact > 0.0 && t.normal.allFinite() &&
+                           t.normal.squaredNorm() > 0.5;
+          } else {
+            t.moved_since += motion_of(i);
+          }
+        }
+        ++result.steps;
+        bool joints_moved = false;
+        for (int j : dofs[f].joints) joints_moved |= result.state.joints()[j] != joints_before[j];
+        if (!joints_moved) break;
+        continue;
+      }
+
+      // The certified step, in place. Both bounds assume every unlatched joint turns at most
+      // |multiplier| per unit DOF and latched ones not at all (limits only make it less); the
+      // hand's own coupling has the last word: on a violation go back to the DOF value before
+      // the step, which restores its joints, and halve.
       double delta = max_step;
       for (int tries = 0; tries < 30; ++tries) {
-        next = result.state;
-        next.set_dof(hand, f, result.state.dofs()[f] + delta);
+        result.state.set_dof(hand, f, dof_before + delta);
         bool ok = true;
-        for (size_t i = 0; i < n; ++i) {
-          motion[i] = 0.0;
-          for (const ChainJoint& c : moved[i].chain)
-            motion[i] += std::abs(next.joints()[c.joint] - before[c.joint]) * c.lever;
-          if (moving[i] && motion[i] > obstacle[i] - half_band + 1e-12) ok = false;
+        for (int j : dofs[f].joints) {
+          const double turned = std::abs(result.state.joints()[j] - joints_before[j]);
+          const double allowed =
+              joints_latched_before[j] ? 0.0 : std::abs(joints[j].multiplier) * delta;
+          ok = ok && turned <= allowed * (1 + 1e-9) + 1e-12;
         }
         if (ok) break;
+        result.state.set_dof(hand, f, dof_before);
         delta *= 0.5;
       }
-      const bool joints_moved = (next.joints() - before).cwiseAbs().maxCoeff() > 0.0;
-      result.state = next;
+      bool joints_moved = false;
+      for (int j : dofs[f].joints) joints_moved |= result.state.joints()[j] != joints_before[j];
       ++result.steps;
-      for (size_t i = 0; i < n; ++i) moved_since[i] += motion[i];
-      world.set_configuration(T_object_palm, result.state);
+      for (size_t i = 0; i < n; ++i) track[i].moved_since += motion_of(i);
+      if (joints_moved || leap_tried) world.set_configuration(T_object_palm, result.state);
       if (!joints_moved) break;  // every joint of the finger at a limit
     }
+    // What this DOF's closing knows of its links at its end (later DOFs do not move them,
+    // or overwrite this).
+    for (size_t i = 0; i < n; ++i) {
+      const LinkTrack& t = track[i];
+      KnownDistance& k = known[static_cast<size_t>(moved[i].link)];
+      k.valid = t.exact < kInf;
+      k.lower = t.exact - t.moved_since;
+      k.exact = k.valid && t.moved_since == 0.0;
+      if (k.exact) k.nearest = t.nearest;
+    }
   }
-  world.set_configuration(T_object_palm, result.state);
-  collect_contacts(world, request, result.contacts, result.contact_links);
+  collect_contacts_known(world, request, &known, result.contacts, result.contact_links);
   return result;
 }
 

@@ -23,7 +23,9 @@ namespace primgrasp {
 namespace {
 
 using testing::ball;
+using testing::ball_top_request;
 using testing::barrett;
+using testing::cylinder_side_request;
 using testing::deepest_penetration;
 using ::testing::HasSubstr;
 using testing::palm_pose;
@@ -32,23 +34,6 @@ using testing::upright_cylinder;
 // The band is 0.2 mm; links stop 0.1..0.2 mm off the mesh, which lies within the 0.1 mm
 // chord error inside a primitive: 0.2 mm allows for both.
 constexpr double kMaxPenetration = 2e-4;
-
-/// Side grasp of the upright cylinder: approach along +x at mid-height, 80 mm off the surface,
-/// palm x along the cylinder axis so the fingers wrap around it.
-GraspRequest cylinder_side_request() {
-  GraspRequest request;
-  request.pregrasp = Pregrasp::Cylindrical;
-  request.start_pose = palm_pose({-0.035 - 0.08, 0, 0.075}, {1, 0, 0}, {0, 0, 1});
-  return request;
-}
-
-/// Top grasp of the ball: approach along -z from 80 mm above its top.
-GraspRequest ball_top_request() {
-  GraspRequest request;
-  request.pregrasp = Pregrasp::Spherical;
-  request.start_pose = palm_pose({0, 0, 0.08 + 0.08}, {0, 0, -1}, {1, 0, 0});
-  return request;
-}
 
 /// The fingers (by the DOF moving a link) that have a contact.
 std::set<std::string> touching_fingers(const GraspOutcome& outcome, const HandModel& hand) {
@@ -128,6 +113,64 @@ TEST(ExecuteGrasp, NoLinkPenetratesOverManyRandomSideApproaches) {
               kMaxPenetration)
         << i;
     expect_contacts_on_surface(outcome, cylinder);
+  }
+}
+
+TEST(ExecuteGrasp, FingersClosingOnAThinPlateStopAtItAndStayOnTheirSide) {
+  // A plate 2 mm thick taken from above by its top edge, the fingers closing across its
+  // thickness: long certified steps (directional on a single box, leaps) must never carry a
+  // fingertip through it. Every fingertip ends on the side it started on, touching the plate.
+  const Object plate = testing::object_of(Box{{0, 0, 0.05}, {0.002, 0.2, 0.1}});
+  GraspRequest request;
+  request.pregrasp = Pregrasp::Cylindrical;
+  request.start_pose = palm_pose({0, 0, 0.1 + 0.08}, {0, 0, -1}, {0, 1, 0});
+  request.max_backoffs = 0;
+  const GraspOutcome outcome = execute_grasp(plate, barrett(), request);
+  ASSERT_TRUE(outcome.made_contact) << outcome.rejected;
+  EXPECT_EQ(touching_fingers(outcome, barrett()), (std::set<std::string>{"f1", "f2", "f3"}));
+  const HandModel& hand = barrett();
+  const std::vector<Eigen::Isometry3d> open =
+      hand.link_poses(hand.joint_values(hand.pregrasp(Pregrasp::Cylindrical).dofs));
+  const std::vector<Eigen::Isometry3d> closed = hand.link_poses(outcome.joints);
+  for (int tip = 0; tip < static_cast<int>(hand.fingertips().size()); ++tip) {
+    const double x_open = (outcome.palm_pose * hand.fingertip_position(open, tip)).x();
+    const double x_closed = (outcome.palm_pose * hand.fingertip_position(closed, tip)).x();
+    EXPECT_GT(std::abs(x_open), 0.001) << tip;
+    EXPECT_GT(x_open * x_closed, 0.0) << tip << ": " << x_open << " -> " << x_closed;
+  }
+  EXPECT_LE(deepest_penetration(plate, barrett(), outcome.palm_pose, outcome.joints),
+            kMaxPenetration);
+}
+
+TEST(ExecuteGrasp, NoLinkPenetratesTheBoxOverManyRandomApproaches) {
+  // The directional bound applies on a single box: seeded random faces, points and rolls.
+  const Object box = testing::standing_box();
+  const GraspObject model(box);
+  const HandCollisionModel hand(barrett());
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1, 1), roll(0, M_PI);
+  const Eigen::Vector3d centre(0, 0, 0.05), half(0.03, 0.04, 0.05);
+  for (int i = 0; i < 12; ++i) {
+    const int axis = i % 3;
+    const double side = (i / 3) % 2 ? 1.0 : -1.0;
+    Eigen::Vector3d inward = Eigen::Vector3d::Zero();
+    inward[axis] = -side;
+    Eigen::Vector3d point = centre;
+    for (int k = 0; k < 3; ++k) point[k] += k == axis ? side * half[k] : 0.5 * unit(rng) * half[k];
+    const Eigen::Vector3d a = inward.unitOrthogonal(), b = inward.cross(a);
+    const double r = roll(rng);
+    GraspRequest request;
+    request.pregrasp = i % 2 ? Pregrasp::Spherical : Pregrasp::Cylindrical;
+    request.start_pose =
+        palm_pose(point - 0.08 * inward, inward, std::cos(r) * a + std::sin(r) * b);
+    request.max_backoffs = 1;
+    const GraspOutcome outcome = execute_grasp(model, hand, request);
+    ASSERT_TRUE(outcome.rejected.empty()) << i << ": " << outcome.rejected;
+    EXPECT_TRUE(outcome.made_contact) << i;
+    EXPECT_LE(deepest_penetration(box, barrett(), outcome.palm_pose, outcome.joints),
+              kMaxPenetration)
+        << i;
+    expect_contacts_on_surface(outcome, box);
   }
 }
 
@@ -302,18 +345,9 @@ TEST(ExecuteGrasp, BadRequestThrowsNamingTheField) {
 
 TEST(ExecuteGrasp, GraspItMugFromTheSide) {
   PRIMGRASP_REQUIRE_DATA(data);
-  // The mug as its scene file describes it (mesh body, glass, centre of mass at the origin).
-  Object mug;
-  mug.name = "graspit_mug";
-  mug.mesh = MeshBody{"graspit_mug.ply", Eigen::Isometry3d::Identity(), 1.0,
-                      load_mesh(data / "graspit_mug" / "graspit_mug.ply")};
-  mug.material = Material::Glass;
-  mug.center_of_mass = Eigen::Vector3d::Zero();
+  const Object mug = testing::graspit_mug(data);
   const GraspObject model(mug);
-  // The mug's axis is y; approach its body along -x from the side opposite the handle.
-  GraspRequest request;
-  request.start_pose = palm_pose({0.003 + 0.05 + 0.08, -0.01, 0}, {-1, 0, 0}, {0, 1, 0});
-  const GraspOutcome outcome = execute_grasp(model, barrett(), request);
+  const GraspOutcome outcome = execute_grasp(model, barrett(), testing::mug_side_request());
   ASSERT_TRUE(outcome.made_contact) << outcome.rejected;
   EXPECT_FALSE(outcome.contacts.empty());
   for (const Contact& c : outcome.contacts) {

@@ -25,14 +25,62 @@ struct CloseResult {
   int steps = 0;                   ///< closing steps taken (all DOFs)
 };
 
+/// What closing needs of a hand that does not depend on its configuration: per DOF the links
+/// it moves, each with the DOF's joints between it and the root and their lever arms (m per
+/// rad, a bound over every configuration). Immutable; build once per hand collision model and
+/// pass it to every closing (execute_grasp builds one per call and reuses it over its
+/// back-offs).
+class ClosingChains {
+ public:
+  explicit ClosingChains(const HandCollisionModel& hand);
+
+  /// One joint of a DOF in the chain of a link it moves.
+  struct ChainJoint {
+    int joint = -1;      ///< index into HandModel::joints()
+    double lever = 0.0;  ///< m per rad (revolute) or 1 (prismatic): bound of its points' motion
+  };
+  /// A point of a link's geometry (link frame): the link lies in the convex hulls of its
+  /// shapes' points, grown by their rounding (m).
+  struct SupportPoint {
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    double round = 0.0;
+  };
+  /// A link a DOF moves.
+  struct MovedLink {
+    int link = -1;  ///< index into HandModel::links()
+    std::vector<ChainJoint>
+        chain;  ///< the DOF's joints between the root and the link, distal first
+    std::vector<SupportPoint> support;  ///< of its shapes (or its mesh's vertices)
+  };
+  /// The links DOF `dof` moves (links with collision geometry only).
+  const std::vector<MovedLink>& moved_links(int dof) const {
+    return per_dof_[static_cast<size_t>(dof)];
+  }
+
+ private:
+  std::vector<std::vector<MovedLink>> per_dof_;
+};
+
 /// Closes the fingers of the hand posed in `world` (its palm pose stays), starting from
-/// `start`. A link moves at most its distance to the obstacles per step: its points move no
-/// farther per unit of DOF than the lever arms from the joint axes bound. An inner link that
+/// `start`. Every step is certified free of contact over its whole length (no point of a link
+/// comes closer than half the band to the object or the table, so nothing thin is tunnelled
+/// through) by the best of three bounds: the lever bound (a link moves at most its distance
+/// per step, its points moving no farther per unit of DOF than the lever arms from the joint
+/// axes bound); on an object that is one convex primitive, and on the table, the directional
+/// bound (the link's support points against the obstacle's support plane, with a
+/// second-order bound of their motion); and a leap whose far end's distances, with the lever
+/// bound from both ends, cover it (tried where a distance fell slower than its bound allows).
+/// Steps therefore differ from GraspIt!'s fixed 0.01 rad ones, and a link stops anywhere in
+/// the band, not at a fixed sampling point. An inner link that
 /// blocks latches its breakaway joint and the outer keeps closing; a blocked non-breakaway
 /// link or the DOF's limit stops the finger. Spread (a DOF that does not close) is held.
 /// `world` is left posed at the result.
 CloseResult close_fingers(ContactWorld& world, const HandState& start,
                           const CloseRequest& request = {});
+/// The same with the hand's chains built beforehand (`chains` of world.hand()): no
+/// allocation per step, a few per call.
+CloseResult close_fingers(ContactWorld& world, const HandState& start, const CloseRequest& request,
+                          const ClosingChains& chains);
 
 /// The contacts of the hand as posed in `world`: every link within `contact_band` of the
 /// object, nearest points merged per link within `merge_radius`.
