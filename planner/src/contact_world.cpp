@@ -4,6 +4,7 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/detail/gjk_solver_indep.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
@@ -14,7 +15,6 @@
 #include "grasp_object_impl.hpp"
 
 namespace primgrasp {
-
 namespace {
 
 struct ShapeGeometry {
@@ -22,7 +22,156 @@ struct ShapeGeometry {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in link frame
   LinkShape shape;  ///< for the analytic table distance (Primitives only)
   bool mesh = false;
+  /// Half extents of the box around the shape, centred on its frame (Primitives only).
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
 };
+
+/// An oriented box in the object frame: the centre, the axes (columns) and half extents.
+struct OrientedBox {
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+};
+
+/// A lower bound of the distance between two oriented boxes (0 when they may overlap): the
+/// largest gap between their projections on the six face normals. Projecting on a unit axis
+/// shortens no distance, so every such gap is a lower bound.
+double box_box_gap(const Eigen::Matrix3d& a_axes, const Eigen::Vector3d& a_centre,
+                   const Eigen::Vector3d& a_half, const Eigen::Matrix3d& b_axes,
+                   const Eigen::Vector3d& b_centre, const Eigen::Vector3d& b_half) {
+  const Eigen::Vector3d t = b_centre - a_centre;
+  const Eigen::Matrix3d R = (a_axes.transpose() * b_axes).cwiseAbs();
+  const Eigen::Vector3d ta = (a_axes.transpose() * t).cwiseAbs();
+  const Eigen::Vector3d tb = (b_axes.transpose() * t).cwiseAbs();
+  const Eigen::Vector3d gap_a = ta - a_half - R * b_half;
+  const Eigen::Vector3d gap_b = tb - b_half - R.transpose() * a_half;
+  return std::max(0.0, std::max(gap_a.maxCoeff(), gap_b.maxCoeff()));
+}
+
+double box_box_gap(const OrientedBox& a, const fcl::OBBd& b) {
+  return box_box_gap(a.axes, a.centre, a.half, b.axis, b.To, b.extent);
+}
+
+/// The exact distance between one convex link shape and a triangle mesh in the object frame,
+/// by depth-first descent of the mesh's OBBRSS hierarchy: children nearest first, a node
+/// skipped when the gap of its OBB to the shape's box is no less than the best distance so
+/// far, and the leaves' triangles by FCL's GJK. The pruning bounds are lower bounds, so the
+/// answer is FCL's own distance to the nearest triangle; seeding `best` with any triangle's
+/// distance (the link's last nearest) only prunes more.
+template <typename Shape>
+class MeshDistance {
+ public:
+  MeshDistance(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Shape& shape,
+               const fcl::Transform3d& T_object_shape, const OrientedBox& box)
+      : bvh_(bvh), shape_(shape), T_(T_object_shape), box_(box) {}
+
+  /// Distance to triangle `t`; updates the best when nearer.
+  void triangle(int t) {
+    const fcl::Triangle& tri = bvh_.tri_indices[t];
+    if (triangle_gap(bvh_.vertices[tri[0]], bvh_.vertices[tri[1]], bvh_.vertices[tri[2]]) >=
+        best_.distance)
+      return;
+    double d = 0.0;
+    fcl::Vector3d p_shape, p_triangle;
+    if (!solver().shapeTriangleDistance(shape_, T_, bvh_.vertices[tri[0]], bvh_.vertices[tri[1]],
+                                        bvh_.vertices[tri[2]], &d, &p_shape, &p_triangle)) {
+      // Intersecting: distance 0, the triangle's centroid as the (surface) point.
+      d = 0.0;
+      p_triangle = (bvh_.vertices[tri[0]] + bvh_.vertices[tri[1]] + bvh_.vertices[tri[2]]) / 3.0;
+      p_shape = p_triangle;
+    } else {
+      // FCL 0.7 returns this overload's points in the shape's frame (its comment says world).
+      p_shape = T_ * p_shape;
+      p_triangle = T_ * p_triangle;
+    }
+    d = std::max(0.0, d);
+    if (d < best_.distance) {
+      best_.distance = d;
+      best_.p_object = p_triangle;
+      best_.p_link = p_shape;
+      best_.triangle = t;
+    }
+  }
+
+  void descend() {
+    if (node_gap(bvh_.getBV(0).bv.obb) < best_.distance) visit(0);
+  }
+
+  const LinkObjectDistance& best() const { return best_; }
+
+ private:
+  static const fcl::detail::GJKSolver_indep<double>& solver() {
+    static const fcl::detail::GJKSolver_indep<double> s;
+    return s;
+  }
+
+  /// A lower bound of the distance from the shape's box to a hierarchy node's OBB: the larger
+  /// of the sphere around the OBB against the box (strong for nodes off to the side) and the
+  /// projection gaps on the face normals (strong for nodes facing the box).
+  double node_gap(const fcl::OBBd& obb) const {
+    const Eigen::Vector3d q = box_.axes.transpose() * (obb.To - box_.centre);
+    const double sphere = (q.cwiseAbs() - box_.half).cwiseMax(0.0).norm() - obb.extent.norm();
+    if (sphere >= best_.distance) return sphere;
+    return std::max(sphere, box_box_gap(box_, obb));
+  }
+
+  /// A lower bound of the distance from the shape's box to a triangle: the projection gaps on
+  /// the box's axes and on the triangle's normal.
+  double triangle_gap(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                      const Eigen::Vector3d& c) const {
+    const Eigen::Matrix3d& R = box_.axes;
+    const Eigen::Vector3d va = R.transpose() * (a - box_.centre);
+    const Eigen::Vector3d vb = R.transpose() * (b - box_.centre);
+    const Eigen::Vector3d vc = R.transpose() * (c - box_.centre);
+    const Eigen::Vector3d lo = va.cwiseMin(vb).cwiseMin(vc), hi = va.cwiseMax(vb).cwiseMax(vc);
+    double gap = std::max((lo - box_.half).maxCoeff(), (-box_.half - hi).maxCoeff());
+    const Eigen::Vector3d n = (vb - va).cross(vc - va);
+    const double norm = n.norm();
+    if (norm > 0.0) gap = std::max(gap, (std::abs(n.dot(va)) - n.cwiseAbs().dot(box_.half)) / norm);
+    // The box's axes crossed with the triangle's edges: the separating directions of the
+    // edge-edge cases.
+    const Eigen::Vector3d edges[3] = {vb - va, vc - vb, va - vc};
+    for (const Eigen::Vector3d& f : edges)
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d axis = Eigen::Vector3d::Unit(k).cross(f);
+        const double length = axis.norm();
+        if (length <= 1e-12) continue;
+        const double pa = axis.dot(va), pb = axis.dot(vb), pc = axis.dot(vc);
+        const double t_lo = std::min({pa, pb, pc}), t_hi = std::max({pa, pb, pc});
+        const double r = axis.cwiseAbs().dot(box_.half);
+        gap = std::max(gap, std::max(t_lo - r, -r - t_hi) / length);
+      }
+    return gap;
+  }
+
+  void visit(int node) {
+    if (best_.distance <= 0.0) return;
+    const fcl::BVNode<fcl::OBBRSSd>& n = bvh_.getBV(node);
+    if (n.isLeaf()) return triangle(n.primitiveId());
+    int first = n.leftChild(), second = n.rightChild();
+    double d_first = node_gap(bvh_.getBV(first).bv.obb);
+    double d_second = node_gap(bvh_.getBV(second).bv.obb);
+    if (d_second < d_first) std::swap(first, second), std::swap(d_first, d_second);
+    if (d_first < best_.distance) visit(first);
+    if (d_second < best_.distance) visit(second);
+  }
+
+  const fcl::BVHModel<fcl::OBBRSSd>& bvh_;
+  const Shape& shape_;
+  const fcl::Transform3d& T_;
+  const OrientedBox& box_;
+  LinkObjectDistance best_;
+};
+
+template <typename Shape>
+LinkObjectDistance mesh_distance(const fcl::BVHModel<fcl::OBBRSSd>& bvh,
+                                 const fcl::CollisionGeometryd& shape, const fcl::Transform3d& T,
+                                 const OrientedBox& box, int seed_triangle) {
+  MeshDistance<Shape> query(bvh, static_cast<const Shape&>(shape), T, box);
+  if (seed_triangle >= 0 && seed_triangle < bvh.num_tris) query.triangle(seed_triangle);
+  query.descend();
+  return query.best();
+}
 
 struct LinkCollision {
   std::vector<ShapeGeometry> shapes;
@@ -92,13 +241,20 @@ double shape_plane_distance(const LinkShape& s, const Eigen::Isometry3d& T_objec
   return centre;
 }
 
-fcl::DistanceRequestd distance_request() {
-  fcl::DistanceRequestd request;
-  request.enable_nearest_points = true;
-  request.enable_signed_distance = false;
-  request.gjk_solver_type = fcl::GST_INDEP;
+const fcl::DistanceRequestd& distance_request() {
+  static const fcl::DistanceRequestd request = [] {
+    fcl::DistanceRequestd r;
+    r.enable_nearest_points = true;
+    r.enable_signed_distance = false;
+    r.gjk_solver_type = fcl::GST_INDEP;
+    return r;
+  }();
   return request;
 }
+
+/// How far a primitive piece's surface may lie outside the bounds of its tessellation (the
+/// tessellation's chord error is 0.1 mm by default; GraspObject pads the whole body by 1 mm).
+constexpr double kPieceBoundsPad = 1e-3;
 
 }  // namespace
 
@@ -163,15 +319,19 @@ HandCollisionModel::HandCollisionModel(const HandModel& hand, LinkGeometry geome
       switch (s.type) {
         case LinkShape::Type::Box:
           g.fcl = std::make_shared<fcl::Boxd>(s.box_size);
+          g.half_extents = 0.5 * s.box_size;
           break;
         case LinkShape::Type::Cylinder:
           g.fcl = std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+          g.half_extents = Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length);
           break;
         case LinkShape::Type::Capsule:
           g.fcl = std::make_shared<fcl::Capsuled>(s.radius, s.length);
+          g.half_extents = Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length + s.radius);
           break;
         case LinkShape::Type::Sphere:
           g.fcl = std::make_shared<fcl::Sphered>(s.radius);
+          g.half_extents = Eigen::Vector3d::Constant(s.radius);
           break;
       }
       g.fcl->computeLocalAABB();
@@ -198,6 +358,7 @@ ContactWorld::ContactWorld(const GraspObject& object, const HandCollisionModel& 
   const size_t n = hand.impl().links.size();
   T_palm_link_.assign(n, Eigen::Isometry3d::Identity());
   T_object_link_.assign(n, Eigen::Isometry3d::Identity());
+  last_triangle_.assign(n, -1);
 }
 
 void ContactWorld::set_configuration(const Eigen::Isometry3d& T_object_palm,
@@ -218,13 +379,83 @@ double ContactWorld::object_distance_lower_bound(int link) const {
   const Eigen::Vector3d c = T_object_link_[link] * lc.sphere_center;
   const Eigen::AlignedBox3d& box = object_->bounds();
   const double outside = (c - c.cwiseMax(box.min()).cwiseMin(box.max())).norm();
-  return std::max(0.0, outside - lc.sphere_radius);
+  const double sphere = std::max(0.0, outside - lc.sphere_radius);
+  // Each shape's box against the object's bounds and, for a mesh body, the root OBB of its
+  // hierarchy: the link is the union of its shapes, so the least of these bounds it.
+  const GraspObject::Impl& body = object_->impl();
+  double shapes = std::numeric_limits<double>::infinity();
+  for (const ShapeGeometry& g : lc.shapes) {
+    if (g.mesh) return sphere;
+    const Eigen::Isometry3d T = T_object_link_[link] * g.origin;
+    double gap = box_box_gap(T.linear(), T.translation(), g.half_extents,
+                             Eigen::Matrix3d::Identity(), box.center(), 0.5 * box.sizes());
+    if (body.pieces.empty()) {
+      const fcl::OBBd& root = body.bvh->getBV(0).bv.obb;
+      gap = std::max(gap, box_box_gap(T.linear(), T.translation(), g.half_extents, root.axis,
+                                      root.To, root.extent));
+    }
+    shapes = std::min(shapes, gap);
+  }
+  return std::max(sphere, shapes);
 }
 
 LinkObjectDistance ContactWorld::distance_to_object(int link) const {
   LinkObjectDistance best;
   const LinkCollision& lc = hand_->impl().links[link];
-  static const fcl::DistanceRequestd request = distance_request();
+  const GraspObject::Impl& body = object_->impl();
+  for (const ShapeGeometry& g : lc.shapes) {
+    const fcl::Transform3d T = T_object_link_[link] * g.origin;
+    if (g.mesh) return fcl_distance_to_object(link);  // link meshes: FCL's own traversal
+    const OrientedBox box{T.linear(), T.translation(), g.half_extents};
+    if (body.pieces.empty()) {
+      const fcl::BVHModel<fcl::OBBRSSd>& bvh = *body.bvh;
+      const int seed = last_triangle_[link];
+      LinkObjectDistance d;
+      switch (g.shape.type) {
+        case LinkShape::Type::Box:
+          d = mesh_distance<fcl::Boxd>(bvh, *g.fcl, T, box, seed);
+          break;
+        case LinkShape::Type::Cylinder:
+          d = mesh_distance<fcl::Cylinderd>(bvh, *g.fcl, T, box, seed);
+          break;
+        case LinkShape::Type::Capsule:
+          d = mesh_distance<fcl::Capsuled>(bvh, *g.fcl, T, box, seed);
+          break;
+        case LinkShape::Type::Sphere:
+          d = mesh_distance<fcl::Sphered>(bvh, *g.fcl, T, box, seed);
+          break;
+      }
+      if (d.distance < best.distance) best = d;
+      continue;
+    }
+    for (size_t k = 0; k < body.pieces.size(); ++k) {
+      const GraspObject::Impl::Piece& piece = body.pieces[k];
+      // A piece whose padded bounds are no nearer than the best so far cannot be nearer.
+      if (body.pieces.size() > 1 &&
+          box_box_gap(box.axes, box.centre, box.half, Eigen::Matrix3d::Identity(),
+                      piece.bounds.center(),
+                      0.5 * piece.bounds.sizes() + Eigen::Vector3d::Constant(kPieceBoundsPad)) >=
+              best.distance)
+        continue;
+      fcl::DistanceResultd result;
+      fcl::distance(piece.geometry.get(), piece.pose, g.fcl.get(), T, distance_request(), result);
+      const double d = std::max(0.0, result.min_distance);
+      if (d < best.distance) {
+        best.distance = d;
+        best.p_object = result.nearest_points[0];
+        best.p_link = result.nearest_points[1];
+        best.triangle = -1;
+        best.primitive = static_cast<int>(k);
+      }
+    }
+  }
+  if (best.triangle >= 0) last_triangle_[link] = best.triangle;
+  return best;
+}
+
+LinkObjectDistance ContactWorld::fcl_distance_to_object(int link) const {
+  LinkObjectDistance best;
+  const LinkCollision& lc = hand_->impl().links[link];
   const GraspObject::Impl& body = object_->impl();
   const fcl::Transform3d identity = fcl::Transform3d::Identity();
   for (const ShapeGeometry& g : lc.shapes) {
@@ -241,14 +472,14 @@ LinkObjectDistance ContactWorld::distance_to_object(int link) const {
     };
     if (body.pieces.empty()) {
       fcl::DistanceResultd result;
-      fcl::distance(body.bvh.get(), identity, g.fcl.get(), T, request, result);
+      fcl::distance(body.bvh.get(), identity, g.fcl.get(), T, distance_request(), result);
       consider(result, static_cast<int>(result.b1), -1);
       continue;
     }
     for (size_t k = 0; k < body.pieces.size(); ++k) {
       const GraspObject::Impl::Piece& piece = body.pieces[k];
       fcl::DistanceResultd result;
-      fcl::distance(piece.geometry.get(), piece.pose, g.fcl.get(), T, request, result);
+      fcl::distance(piece.geometry.get(), piece.pose, g.fcl.get(), T, distance_request(), result);
       consider(result, -1, static_cast<int>(k));
     }
   }
@@ -291,7 +522,8 @@ bool ContactWorld::collides_with_object(int link) const {
     // A shape wholly inside a mesh crosses no triangle: test its centre.
     const Eigen::Vector3d centre =
         g.mesh ? Eigen::Vector3d(T * lc.sphere_center) : Eigen::Vector3d(T.translation());
-    if (signed_distance(object_->object(), centre) < 0.0) return true;
+    if (object_->bounds().contains(centre) && signed_distance(object_->object(), centre) < 0.0)
+      return true;
   }
   return false;
 }

@@ -5,10 +5,12 @@
 
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/planner/approach_to_contact.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <random>
 
+#include "../support/test_data.hpp"
 #include "grasp_fixtures.hpp"
 
 namespace primgrasp {
@@ -188,6 +190,110 @@ TEST(ApproachToContact, StopsInTheContactBandOnAFace) {
     EXPECT_LT(r.distance, band);
     EXPECT_LT(r.steps, 20);  // a face head-on converges in a step or two
   }
+}
+
+/// A palm pose with its position uniform in `box` grown by `margin` and a uniform rotation.
+Eigen::Isometry3d pose_near(std::mt19937_64& rng, const Eigen::AlignedBox3d& box, double margin) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+  T.linear() = q.normalized().toRotationMatrix();
+  for (int k = 0; k < 3; ++k) {
+    std::uniform_real_distribution<double> u(box.min()[k] - margin, box.max()[k] + margin);
+    T.translation()[k] = u(rng);
+  }
+  return T;
+}
+
+/// distance_to_object against FCL's own traversal (fcl_distance_to_object) for every link of
+/// the hand at `T`: equal within GJK's tolerance, nearest points `distance` apart, the lower
+/// bound below it. Returns the number of links compared at a positive distance.
+int expect_matches_fcl(const ContactWorld& world, const std::string& where) {
+  int positive = 0;
+  for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
+    if (!world.hand().has_geometry(l)) continue;
+    const LinkObjectDistance fast = world.distance_to_object(l);
+    const LinkObjectDistance exact = world.fcl_distance_to_object(l);
+    // GJK stops within its tolerance of the true distance, from above: on boxes that is 1e-6
+    // m, on the palm's curved cylinder up to about 1e-3 of the distance, and the descent
+    // (with the triangle given in the shape's frame) never ends farther than FCL's traversal.
+    EXPECT_LE(fast.distance, exact.distance + 1e-6) << where << " link " << l;
+    EXPECT_GE(fast.distance, exact.distance - std::max(1e-6, 2e-3 * exact.distance))
+        << where << " link " << l;
+    EXPECT_LE(world.object_distance_lower_bound(l), exact.distance + 1e-12)
+        << where << " link " << l;
+    if (exact.distance <= 0.0) continue;
+    ++positive;
+    EXPECT_NEAR((fast.p_link - fast.p_object).norm(), fast.distance, 1e-6)
+        << where << " link " << l;
+    // The nearest points are unique but for ties (a face parallel to a face): within 1 mm.
+    if (exact.distance > 1e-3) {
+      EXPECT_LT((fast.p_object - exact.p_object).norm(), 1e-3) << where << " link " << l;
+    }
+  }
+  return positive;
+}
+
+TEST(ContactWorld, MeshDistanceMatchesFclNearTheMug) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  Object mug;
+  mug.name = "graspit_mug";
+  mug.mesh = MeshBody{"graspit_mug.ply", Eigen::Isometry3d::Identity(), 1.0,
+                      load_mesh(data / "graspit_mug" / "graspit_mug.ply")};
+  const GraspObject model(mug);
+  const HandCollisionModel hand(barrett());
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  std::mt19937_64 rng(11);
+  int positive = 0, near = 0;
+  // Independent poses (fresh worlds: no cached triangle) ...
+  for (int i = 0; i < 40; ++i) {
+    ContactWorld world(model, hand);
+    world.set_configuration(pose_near(rng, model.bounds(), 0.04), state);
+    positive += expect_matches_fcl(world, "pose " + std::to_string(i));
+  }
+  // ... and paths in 1 mm steps, so the cached nearest triangle of the last step starts each
+  // query, as in the approach and the closing.
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int i = 0; i < 12; ++i) {
+    ContactWorld world(model, hand);
+    Eigen::Isometry3d T = pose_near(rng, model.bounds(), 0.04);
+    const Eigen::Vector3d step = 1e-3 * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    for (int k = 0; k < 12; ++k, T.translation() += step) {
+      world.set_configuration(T, state);
+      positive += expect_matches_fcl(world, "path " + std::to_string(i) + "." + std::to_string(k));
+      for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l)
+        if (hand.has_geometry(l)) {
+          const double d = world.distance_to_object(l).distance;
+          near += d > 0.0 && d < 5e-3;
+          // The nearest point lies on the mesh: on its triangle's plane.
+          const LinkObjectDistance fast = world.distance_to_object(l);
+          if (fast.triangle < 0) continue;
+          const Eigen::Vector3i t = model.mesh().triangles[fast.triangle];
+          const Eigen::Vector3d n = face_normal(model.mesh(), fast.triangle);
+          EXPECT_LT(std::abs(n.dot(fast.p_object - model.mesh().vertices[t[0]])), 1e-9);
+        }
+    }
+  }
+  EXPECT_GT(positive, 500);
+  EXPECT_GT(near, 20);  // some within the closing's working range
+}
+
+TEST(ContactWorld, PieceDistanceMatchesFclOnMultiPrimitiveObjects) {
+  // Several pieces: the pieces skipped by their bounds never hold the nearest point.
+  Object object = testing::object_of(Cylinder{{0, 0, 0.05}, {0, 0, 1}, 0.04, 0.1});
+  object.primitives.push_back(Box{{0.06, 0, 0.05}, {0.03, 0.02, 0.05}});
+  object.primitives.push_back(Sphere{{0, 0, 0.12}, 0.03});
+  const GraspObject model(object);
+  const HandCollisionModel hand(barrett());
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Spherical).dofs);
+  std::mt19937_64 rng(12);
+  int positive = 0;
+  for (int i = 0; i < 150; ++i) {
+    ContactWorld world(model, hand);
+    world.set_configuration(pose_near(rng, model.bounds(), 0.05), state);
+    positive += expect_matches_fcl(world, "pose " + std::to_string(i));
+  }
+  EXPECT_GT(positive, 600);
 }
 
 TEST(GraspObject, ObjectWithoutBodyIsRefused) {

@@ -79,8 +79,16 @@ class ContactWorld {
   /// A cheap lower bound (m, >= 0) of distance_to_object(link): the link's bounding sphere
   /// against the object's bounding box. +inf for a link without geometry.
   double object_distance_lower_bound(int link) const;
-  /// Exact distance and nearest points (FCL). +inf for a link without geometry.
+  /// Exact distance and nearest points. +inf for a link without geometry. Against a mesh body
+  /// (primitive link shapes): a descent of the object's OBBRSS hierarchy pruned by box bounds
+  /// and started from the link's last nearest triangle, with FCL's GJK on the triangles left,
+  /// so the distance is FCL's (within GJK's tolerance) at a fraction of the cost. Exact
+  /// primitive pieces are FCL's shape distances, skipping pieces whose bounds are farther than
+  /// the best so far; link meshes go through FCL's own traversal.
   LinkObjectDistance distance_to_object(int link) const;
+  /// The same through FCL's own traversal (fcl::distance per body or piece), without pruning
+  /// or caching: the reference distance_to_object is tested against.
+  LinkObjectDistance fcl_distance_to_object(int link) const;
   /// Signed distance (m) of the link to the table plane: negative when it is below. +inf
   /// without a table or link geometry.
   double distance_to_table(int link) const;
@@ -99,6 +107,10 @@ class ContactWorld {
   Eigen::Isometry3d T_object_palm_ = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Isometry3d> T_palm_link_;
   std::vector<Eigen::Isometry3d> T_object_link_;
+  /// Per link, the mesh triangle nearest at its last distance query (-1: none): the next
+  /// query starts from it, which prunes most of the hierarchy at once. A cache only (results
+  /// do not depend on it), and the reason a ContactWorld is not shared between threads.
+  mutable std::vector<int> last_triangle_;
 };
 
 }  // namespace primgrasp
