@@ -387,14 +387,16 @@ double ContactWorld::object_distance_lower_bound(int link) const {
   for (const ShapeGeometry& g : lc.shapes) {
     if (g.mesh) return sphere;
     const Eigen::Isometry3d T = T_object_link_[link] * g.origin;
-    double gap = box_box_gap(T.linear(), T.translation(), g.half_extents,
-                             Eigen::Matrix3d::Identity(), box.center(), 0.5 * box.sizes());
+    // On the bounds' own axes only (cheap): the shape's box reaches |R| h along them.
+    const Eigen::Vector3d reach = T.linear().cwiseAbs() * g.half_extents;
+    double gap = ((T.translation() - box.center()).cwiseAbs() - 0.5 * box.sizes() - reach)
+                     .maxCoeff();
     if (body.pieces.empty()) {
       const fcl::OBBd& root = body.bvh->getBV(0).bv.obb;
       gap = std::max(gap, box_box_gap(T.linear(), T.translation(), g.half_extents, root.axis,
                                       root.To, root.extent));
     }
-    shapes = std::min(shapes, gap);
+    shapes = std::min(shapes, std::max(0.0, gap));
   }
   return std::max(sphere, shapes);
 }
