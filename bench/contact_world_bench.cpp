@@ -149,6 +149,48 @@ BENCHMARK(BM_DistanceToObject)
     ->ArgsProduct({{0, 1, 2, 3}, {100, 1000, 5000, 30000}})
     ->Unit(benchmark::kMicrosecond);
 
+/// Conservative advancement of one link from a 30 mm gap: the hand moves towards the centre
+/// of the object's bounds by the distance less 0.1 mm until the link is within 0.2 mm, one
+/// query per step on the same world (as the approach and the closing query). Time per
+/// iteration is one whole advance; the counter gives the time per query.
+void BM_DistanceAlongAdvance(benchmark::State& state) {
+  const int object = static_cast<int>(state.range(0));
+  if (grasp_object(object) == nullptr)
+    return state.SkipWithError("PRIMGRASP_DATA is not set: the mug is skipped");
+  const std::vector<Query>& q = cached_queries(object, 30000);
+  if (q.empty()) return state.SkipWithError("no pose found at this gap");
+  state.SetLabel(kObjects[object]);
+  std::vector<Eigen::Isometry3d> start(q.size());
+  std::vector<Eigen::Vector3d> direction(q.size());
+  for (size_t i = 0; i < q.size(); ++i) {
+    start[i] = q[i].world->palm_pose();
+    direction[i] =
+        (grasp_object(object)->bounds().center() - q[i].world->link_pose(q[i].link).translation())
+            .normalized();
+  }
+  size_t i = 0;
+  long queries = 0;
+  for (auto _ : state) {
+    const size_t k = i++ % q.size();
+    ContactWorld& world = *q[k].world;
+    Eigen::Isometry3d T = start[k];
+    world.set_palm_pose(T);
+    for (int step = 0; step < 100; ++step) {
+      const double d = world.distance_to_object(q[k].link).distance;
+      ++queries;
+      if (d < 2e-4) break;
+      T.translation() += (d - 1e-4) * direction[k];
+      world.set_palm_pose(T);
+    }
+    world.set_palm_pose(start[k]);  // as found: the other benchmarks share the worlds
+  }
+  state.counters["queries"] = static_cast<double>(queries) / state.iterations();
+  state.counters["us_per_query"] =
+      benchmark::Counter(static_cast<double>(queries) * 1e-6,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_DistanceAlongAdvance)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
 void BM_ObjectDistanceLowerBound(benchmark::State& state) {
   const int object = static_cast<int>(state.range(0));
   const int gap_um = static_cast<int>(state.range(1));
