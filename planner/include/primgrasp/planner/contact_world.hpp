@@ -76,8 +76,9 @@ class ContactWorld {
   /// Link frame in the object frame.
   const Eigen::Isometry3d& link_pose(int link) const { return T_object_link_[link]; }
 
-  /// A cheap lower bound (m, >= 0) of distance_to_object(link): the link's bounding sphere
-  /// against the object's bounding box. +inf for a link without geometry.
+  /// A cheap lower bound (m, >= 0) of distance_to_object(link): the larger of the link's
+  /// bounding sphere and its shapes' boxes against the object's bounding box (and a mesh
+  /// body's root OBB). +inf for a link without geometry.
   double object_distance_lower_bound(int link) const;
   /// Exact distance and nearest points. +inf for a link without geometry. Against a mesh body
   /// (primitive link shapes): a descent of the object's OBBRSS hierarchy pruned by box bounds
@@ -108,8 +109,9 @@ class ContactWorld {
   std::vector<Eigen::Isometry3d> T_palm_link_;
   std::vector<Eigen::Isometry3d> T_object_link_;
   /// Per link, the mesh triangle nearest at its last distance query (-1: none): the next
-  /// query starts from it, which prunes most of the hierarchy at once. A cache only (results
-  /// do not depend on it), and the reason a ContactWorld is not shared between threads.
+  /// query starts from it, which prunes most of the hierarchy at once. A cache only (the
+  /// distance does not depend on it beyond GJK's tolerance; among equally near triangles the
+  /// one reported may), and the reason a ContactWorld is not shared between threads.
   mutable std::vector<int> last_triangle_;
 };
 
