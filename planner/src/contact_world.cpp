@@ -389,8 +389,8 @@ double ContactWorld::object_distance_lower_bound(int link) const {
     const Eigen::Isometry3d T = T_object_link_[link] * g.origin;
     // On the bounds' own axes only (cheap): the shape's box reaches |R| h along them.
     const Eigen::Vector3d reach = T.linear().cwiseAbs() * g.half_extents;
-    double gap = ((T.translation() - box.center()).cwiseAbs() - 0.5 * box.sizes() - reach)
-                     .maxCoeff();
+    double gap =
+        ((T.translation() - box.center()).cwiseAbs() - 0.5 * box.sizes() - reach).maxCoeff();
     if (body.pieces.empty()) {
       const fcl::OBBd& root = body.bvh->getBV(0).bv.obb;
       gap = std::max(gap, box_box_gap(T.linear(), T.translation(), g.half_extents, root.axis,
