@@ -363,7 +363,7 @@ ContactWorld::ContactWorld(const GraspObject& object, const HandCollisionModel& 
 
 void ContactWorld::set_configuration(const Eigen::Isometry3d& T_object_palm,
                                      const HandState& state) {
-  T_palm_link_ = hand_->hand().link_poses(state.joints());
+  hand_->hand().link_poses(state.joints(), T_palm_link_);  // into the buffer: no allocation
   set_palm_pose(T_object_palm);
 }
 

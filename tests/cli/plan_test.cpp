@@ -114,7 +114,7 @@ TEST(CliPlan, OutputFileGetsTheJson) {
 TEST(CliPlan, OneAndTwoThreadsGiveTheSameJson) {
   // The bottle with every grasp; the cracker box (flipped box thumbs, many equal epsilons) and
   // the spectacle case (raised variants) with their top 10.
-  for (const std::string args :
+  for (const std::string& args :
        {"'" + kBottle + "' --all", "'" + kSource + "/examples/scenes/cracker_box.json'",
         "'" + kSource + "/examples/scenes/spectacle_case.json'"}) {
     const auto one = run_cli("plan " + args + " --json --method both --threads 1");
@@ -173,7 +173,9 @@ TEST(CliCompare, JsonPlannerBestAtLeastTheHeuristicOnEveryExample) {
       const double heuristic = object["heuristic"].is_object()
                                    ? object["heuristic"]["quality"]["epsilon"].get<double>()
                                    : 0.0;
-      EXPECT_GE(planner, heuristic) << scene << ": " << object["name"];
+      // Up to 1e-12 relative: the same pose reached by the planner and the heuristic differs
+      // in the last bits (see Plan.PlannerBestIsAtLeastTheHeuristic).
+      EXPECT_GE(planner, heuristic * (1.0 - 1e-12)) << scene << ": " << object["name"];
       EXPECT_LE(object["beat_heuristic"].get<int>(), object["planner_grasps"].get<int>());
     }
   }

@@ -169,8 +169,11 @@ TEST(Plan, PlannerBestIsAtLeastTheHeuristic) {
                 << ", heuristic " << heuristic
                 << (object.heuristic ? "" : " (" + object.heuristic_failure + ")") << "\n";
       // Issue 5's acceptance, on every object: the cracker box needs the box faces' thumb
-      // flips, the lying spectacle case the raised variants (plan_candidates()).
-      EXPECT_GE(best_planner, heuristic) << file << ": " << object.name;
+      // flips, the lying spectacle case the raised variants (plan_candidates()). Where the
+      // planner's best is the heuristic's own pose (cracker box), the two poses are built by
+      // different arithmetic and their epsilons differ in the last bits (5e-16): "at least"
+      // up to 1e-12 relative.
+      EXPECT_GE(best_planner, heuristic * (1.0 - 1e-12)) << file << ": " << object.name;
       if (!object.heuristic) {
         EXPECT_FALSE(object.heuristic_failure.empty());
       }
