@@ -100,7 +100,6 @@ GraspObject::GraspObject(const Object& object, const GraspObjectRequest& request
   impl->mass = primgrasp::mass_properties(object);
   impl->bounds = primgrasp::bounds(impl->mesh);
 
-  impl->bvh = make_bvh(impl->mesh);
   if (impl->from_primitives && request.exact_primitives) {
     impl->bounds.setEmpty();
     for (const Primitive& primitive : object.primitives) {
@@ -110,6 +109,10 @@ GraspObject::GraspObject(const Object& object, const GraspObjectRequest& request
     // The tessellation may lie a chord error inside the true surface: pad the bounds.
     impl->bounds.extend(impl->bounds.min() - Eigen::Vector3d::Constant(1e-3));
     impl->bounds.extend(impl->bounds.max() + Eigen::Vector3d::Constant(1e-3));
+  } else {
+    // Only a body without exact pieces collides as the mesh: fitting the hierarchy costs
+    // milliseconds on a tessellated object, a good part of a whole plan.
+    impl->bvh = make_bvh(impl->mesh);
   }
   impl_ = std::move(impl);
 }
