@@ -35,6 +35,7 @@ struct PlanOptions {
   std::string output;
   std::string units = "m";
   bool all = false;
+  bool no_volume = false;  ///< epsilon only: no qhull hull volume (milliseconds per grasp)
 };
 
 std::string number(double value) {
@@ -65,6 +66,7 @@ PlanRequest plan_request(const PlanOptions& options) {
   request.threads = options.threads;
   request.seed = options.seed;
   request.include_without_force_closure = options.all;
+  request.grasp.compute_volume = !options.no_volume;
   if (options.units != "m" && options.units != "mm")
     throw InputError("--units: must be m or mm, got '" + options.units + "'");
   return request;
@@ -201,6 +203,9 @@ void add_options(CLI::App* command, PlanOptions& options) {
   command->add_option("-o,--output", options.output, "also write the JSON to this file");
   command->add_option("--units", options.units, "lengths of the input: m (default) or mm");
   command->add_flag("--all", options.all, "keep grasps without force closure");
+  command->add_flag("--no-volume", options.no_volume,
+                    "rank by epsilon alone and skip the hull volume (reported as 0): the "
+                    "fast path for a robot loop");
 }
 
 }  // namespace

@@ -111,6 +111,25 @@ TEST(CliPlan, OutputFileGetsTheJson) {
   std::remove(file.c_str());
 }
 
+TEST(CliPlan, NoVolumeKeepsTheEpsilonsAndReportsNoVolume) {
+  const auto with = run_cli("plan '" + kBottle + "' --json");
+  const auto without = run_cli("plan '" + kBottle + "' --json --no-volume");
+  ASSERT_EQ(with.status, 0) << with.err;
+  ASSERT_EQ(without.status, 0) << without.err;
+  const auto a = nlohmann::json::parse(with.out)["objects"][0]["grasps"];
+  const auto b = nlohmann::json::parse(without.out)["objects"][0]["grasps"];
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_FALSE(a.empty());
+  // The same epsilons in the same order (volume only breaks ties); no hull volume. With the
+  // volume the epsilon is qhull's, without it the expanding polytope's: equal within 1e-9.
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double epsilon = a[i]["quality"]["epsilon"].get<double>();
+    EXPECT_NEAR(b[i]["quality"]["epsilon"].get<double>(), epsilon, 1e-9 * epsilon) << i;
+    EXPECT_GT(a[i]["quality"]["volume"].get<double>(), 0.0) << i;
+    EXPECT_EQ(b[i]["quality"]["volume"].get<double>(), 0.0) << i;
+  }
+}
+
 TEST(CliPlan, OneAndTwoThreadsGiveTheSameJson) {
   // The bottle with every grasp; the cracker box (flipped box thumbs, many equal epsilons) and
   // the spectacle case (raised variants) with their top 10.
