@@ -28,6 +28,16 @@ struct Facet {
   bool exact = true;  // plane from the QR of its edges, not from its neighbours' planes
 };
 
+/// Gives `facet` the vertices and the plane normal . x = offset, flipped if need be so that
+/// `interior` lies beneath it.
+void set_plane(Facet& facet, const std::array<int, 6>& vertices, const Point& normal,
+               double offset, const Point& interior) {
+  const bool flip = normal.dot(interior) > offset;
+  facet.vertices = vertices;
+  facet.normal = flip ? Point(-normal) : normal;
+  facet.offset = flip ? -offset : offset;
+}
+
 /// The hyperplane through `vertices`, oriented away from `interior`. False when the six
 /// points are (numerically) flat: the smallest diagonal of the QR of the edges below 1e-13 of
 /// the point scale.
@@ -60,14 +70,7 @@ bool facet_plane(const Points& points, const std::array<int, 6>& vertices, const
     const double dot = reflectors[k].tail(6 - k).dot(normal.tail(6 - k));
     normal.tail(6 - k) -= betas[k] * dot * reflectors[k].tail(6 - k);
   }
-  double offset = normal.dot(origin);
-  if (normal.dot(interior) > offset) {
-    normal = -normal;
-    offset = -offset;
-  }
-  facet.vertices = vertices;
-  facet.normal = normal;
-  facet.offset = offset;
+  set_plane(facet, vertices, normal, normal.dot(origin), interior);
   return true;
 }
 
@@ -94,14 +97,7 @@ bool pencil_plane(const Points& points, const Facet& seen, const Facet& hidden, 
     high = std::max(high, height);
   }
   if (high - low > 1e-13 * scale) return false;
-  double offset = 0.5 * (low + high);
-  if (normal.dot(interior) > offset) {
-    normal = -normal;
-    offset = -offset;
-  }
-  facet.vertices = vertices;
-  facet.normal = normal;
-  facet.offset = offset;
+  set_plane(facet, vertices, normal, 0.5 * (low + high), interior);
   facet.exact = false;
   return true;
 }
