@@ -283,6 +283,42 @@ std::vector<std::size_t> needing_volume(const std::vector<std::size_t>& keep,
   return out;
 }
 
+/// Grasps (indices into outcomes) whose wrench sets are congruent (see wrench_congruence_key())
+/// and that pass 2 scores alike (both or neither after a back-off); maps[m] takes the first
+/// member's wrenches to member m's.
+struct CongruenceClass {
+  std::vector<std::size_t> members;
+  std::vector<Eigen::Matrix<double, 6, 6>> maps;
+};
+
+/// The congruence classes of `indices`, each member in the first class whose first member it is
+/// congruent with, classes and members in the order of `indices`.
+std::vector<CongruenceClass> congruence_classes(const std::vector<std::size_t>& indices,
+                                                const std::vector<GraspOutcome>& outcomes,
+                                                const WrenchSpaceRequest& request) {
+  std::vector<CongruenceClass> classes;
+  std::vector<WrenchCongruenceKey> keys;  // of each class's first member
+  for (std::size_t i : indices) {
+    const GraspOutcome& outcome = outcomes[i];
+    WrenchCongruenceKey key = wrench_congruence_key(outcome.contacts, request);
+    bool placed = false;
+    for (std::size_t c = 0; c < classes.size() && !placed; ++c) {
+      const bool same_scoring =
+          (outcomes[classes[c].members.front()].backoffs > 0) == (outcome.backoffs > 0);
+      if (same_scoring && congruent(keys[c], key)) {
+        classes[c].members.push_back(i);
+        classes[c].maps.push_back(congruence_map(keys[c], key));
+        placed = true;
+      }
+    }
+    if (!placed) {
+      classes.push_back({{i}, {Eigen::Matrix<double, 6, 6>::Identity()}});
+      keys.push_back(std::move(key));
+    }
+  }
+  return classes;
+}
+
 ObjectPlan plan_object(const Object& input_object, const Scene& scene,
                        const HandCollisionModel& collision, const PlanRequest& request) {
   const Clock::time_point start = Clock::now();
@@ -353,13 +389,31 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       quality_request.center_of_mass = grasp_object.mass_properties().center_of_mass;
       quality_request.max_radius = grasp_object.mass_properties().max_radius;
       quality_request.compute_volume = true;
-      for_each_index(rescore.size(), request.threads, [&](std::size_t k) {
-        GraspOutcome& outcome = outcomes[rescore[k]];
+      // One hull per congruence class: grasps whose wrench sets are congruent under an
+      // orthogonal map of R^6 (wrench_congruence_key(): a rotation or reflection of the grasp
+      // about the centre of mass, e.g. the rings of a sphere) have the same force closure,
+      // epsilon and volume, so each member gets its class's first grasp's quality (its facet
+      // normal carried over by the map). Ties within a class are then exact and fall to the
+      // candidate index. Classes are formed in the order of `rescore`: the same at any
+      // thread count.
+      const std::vector<CongruenceClass> classes =
+          congruence_classes(rescore, outcomes, quality_request);
+      for_each_index(classes.size(), request.threads, [&](std::size_t c) {
+        GraspOutcome& outcome = outcomes[classes[c].members.front()];
         WrenchSpaceRequest r = quality_request;
         // As execute_grasp scores a back-off closing (only force closure can be reported).
         r.skip_hull_without_force_closure = outcome.backoffs > 0;
         outcome.quality = grasp_quality(outcome.contacts, r);
       });
+      for (const CongruenceClass& group : classes) {
+        const GraspQuality& shared = outcomes[group.members.front()].quality;
+        for (std::size_t m = 1; m < group.members.size(); ++m) {
+          GraspQuality quality = shared;
+          quality.nearest_facet_normal =
+              group.maps[m] * shared.nearest_facet_normal;  // zero stays zero
+          outcomes[group.members[m]].quality = quality;
+        }
+      }
     }
     for (std::size_t i : keep) {
       const GraspOutcome& outcome = outcomes[i];

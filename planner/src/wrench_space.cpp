@@ -10,6 +10,7 @@
 #include <primgrasp/planner/wrench_space.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "expanding_polytope.hpp"
@@ -305,6 +306,51 @@ GraspQuality grasp_quality(const std::vector<Contact>& contacts,
   if (!request.compute_volume) return epsilon_without_volume(wrenches, request);
   if (request.skip_hull_without_force_closure && outside(wrenches)) return {};
   return wrench_hull_quality(wrenches, request);
+}
+
+WrenchCongruenceKey wrench_congruence_key(const std::vector<Contact>& contacts,
+                                          const WrenchSpaceRequest& request) {
+  check_request(request);
+  for (std::size_t i = 0; i < contacts.size(); ++i) check_contact(contacts[i], i);
+  const Eigen::Index n = static_cast<Eigen::Index>(contacts.size());
+  Eigen::Matrix3Xd vectors(3, 3 * n);
+  WrenchCongruenceKey key;
+  key.mu.reserve(contacts.size());
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const Eigen::Vector3d normal = contacts[i].normal.normalized();
+    const Eigen::Index column = 3 * static_cast<Eigen::Index>(i);
+    vectors.col(column) = (contacts[i].position - request.center_of_mass) / request.max_radius;
+    vectors.col(column + 1) = normal;
+    vectors.col(column + 2) = first_tangent(contacts, i, normal, request);
+    key.mu.push_back(contacts[i].mu);
+  }
+  key.gram = vectors.transpose() * vectors;
+  key.vectors = std::move(vectors);
+  return key;
+}
+
+bool congruent(const WrenchCongruenceKey& a, const WrenchCongruenceKey& b, double tolerance) {
+  if (a.mu.size() != b.mu.size() || a.gram.rows() != b.gram.rows()) return false;
+  for (std::size_t i = 0; i < a.mu.size(); ++i)
+    if (std::abs(a.mu[i] - b.mu[i]) > 1e-12 * std::max(a.mu[i], b.mu[i])) return false;
+  return ((a.gram - b.gram).cwiseAbs().array() <= tolerance).all();
+}
+
+Eigen::Matrix<double, 6, 6> congruence_map(const WrenchCongruenceKey& from,
+                                           const WrenchCongruenceKey& to) {
+  if (from.vectors.cols() != to.vectors.cols()) {
+    throw InputError("congruence_map: the keys have " + std::to_string(from.vectors.cols() / 3) +
+                     " and " + std::to_string(to.vectors.cols() / 3) + " contacts: must be equal");
+  }
+  // Q = U V^T from the SVD of to.vectors from.vectors^T minimises |Q from - to| over the
+  // orthogonal maps; for congruent keys it takes the one set onto the other.
+  const Eigen::Matrix3d cross = to.vectors * from.vectors.transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cross, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix3d q = svd.matrixU() * svd.matrixV().transpose();
+  Eigen::Matrix<double, 6, 6> map = Eigen::Matrix<double, 6, 6>::Zero();
+  map.topLeftCorner<3, 3>() = q;
+  map.bottomRightCorner<3, 3>() = (q.determinant() < 0.0 ? -1.0 : 1.0) * q;
+  return map;
 }
 
 }  // namespace primgrasp

@@ -739,3 +739,109 @@ TEST(WrenchSpace, BadArgumentsThrowWithMessage) {
 
 }  // namespace
 }  // namespace primgrasp
+
+namespace primgrasp {
+namespace {
+
+/// A random orthogonal map of R^3: a rotation, composed with a reflection when `reflect`.
+Eigen::Matrix3d random_orthogonal(std::mt19937_64& rng, bool reflect) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::Matrix3d q = Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng))
+                          .normalized()
+                          .toRotationMatrix();
+  if (reflect) {  // a Householder reflection about a random plane
+    const Eigen::Vector3d u = random_unit(rng);
+    q = q * (Eigen::Matrix3d::Identity() - 2.0 * u * u.transpose());
+  }
+  return q;
+}
+
+TEST(WrenchSpace, CongruentGraspsShareTheHullAndAreGrouped) {
+  // A grasp mapped by a rotation or a reflection about its centre of mass (then moved
+  // anywhere): the same key, the same force closure, epsilon and qhull volume (1e-9
+  // relative), and congruence_map() takes its wrench set onto the copy's.
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> mu(0.2, 1.0);
+  int force_closures = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    RandomGrasp grasp = trial % 2 == 0 ? random_grasp(rng, 3 + trial % 4, mu(rng))
+                                       : centred_sphere_grasp(rng, 3 + trial % 4, mu(rng));
+    const Eigen::Matrix3d q = random_orthogonal(rng, trial % 3 != 0);
+    const Eigen::Vector3d shift = 0.1 * random_unit(rng);
+    const Eigen::Vector3d c = grasp.request.center_of_mass;
+    RandomGrasp copy = grasp;
+    copy.request.center_of_mass = c + shift;
+    for (Contact& contact : copy.contacts) {
+      contact.position = c + shift + q * (contact.position - c);
+      contact.normal = q * contact.normal;
+    }
+    const GraspQuality reference = grasp_quality(grasp.contacts, grasp.request);
+    const GraspQuality quality = grasp_quality(copy.contacts, copy.request);
+    force_closures += reference.force_closure;
+    ASSERT_EQ(quality.force_closure, reference.force_closure) << trial;
+    EXPECT_NEAR(quality.volume, reference.volume, 1e-9 * reference.volume) << trial;
+    EXPECT_NEAR(quality.epsilon, reference.epsilon, 1e-9 * reference.epsilon) << trial;
+    const WrenchCongruenceKey a = wrench_congruence_key(grasp.contacts, grasp.request);
+    const WrenchCongruenceKey b = wrench_congruence_key(copy.contacts, copy.request);
+    EXPECT_TRUE(congruent(a, b)) << trial;
+    // The map takes every wrench of the grasp onto one of the copy's.
+    const Wrenches mapped = congruence_map(a, b) * contact_wrenches(grasp.contacts, grasp.request);
+    const Wrenches target = contact_wrenches(copy.contacts, copy.request);
+    for (Eigen::Index i = 0; i < mapped.cols(); ++i) {
+      EXPECT_LT((target.colwise() - mapped.col(i)).colwise().norm().minCoeff(), 1e-12) << trial;
+    }
+    if (reference.force_closure) {  // and its nearest facet onto the copy's nearest facet
+      const Wrench normal = congruence_map(a, b) * reference.nearest_facet_normal;
+      EXPECT_NEAR(support(target, normal), quality.epsilon, 1e-9) << trial;
+    }
+  }
+  EXPECT_GT(force_closures, 15);
+}
+
+TEST(WrenchSpace, NonCongruentGraspsWithEqualEpsilonAreNotGrouped) {
+  std::mt19937_64 rng(5151);
+  std::uniform_real_distribution<double> mu(0.2, 1.0);
+  int extended = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const RandomGrasp grasp = random_grasp(rng, 5, mu(rng));
+    const GraspQuality reference = grasp_quality(grasp.contacts, grasp.request);
+    if (!reference.force_closure) continue;
+    const WrenchCongruenceKey key = wrench_congruence_key(grasp.contacts, grasp.request);
+    // The same contacts in another order (another link order): the same epsilon and volume,
+    // but not matched contact by contact, so not grouped (the grouping is conservative).
+    std::vector<Contact> swapped = grasp.contacts;
+    std::swap(swapped[0], swapped[1]);
+    EXPECT_NEAR(grasp_quality(swapped, grasp.request).epsilon, reference.epsilon,
+                1e-9 * reference.epsilon);
+    EXPECT_FALSE(congruent(key, wrench_congruence_key(swapped, grasp.request))) << trial;
+    // One contact replaced by another whose wrenches all lie strictly inside the nearest
+    // facet's half-space: the nearest facet stays, so epsilon is equal, the volume is not.
+    // The lever arm along the normal (p - c ∥ n: t1 from the other contacts) is avoided by
+    // random_grasp()'s off-centre centre of mass.
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      RandomGrasp other = grasp;
+      other.contacts[4].normal = random_unit(rng);
+      other.contacts[4].position = 0.05 * other.contacts[4].normal;
+      const Wrenches wrenches = contact_wrenches(other.contacts, other.request);
+      const Eigen::RowVectorXd heights =
+          reference.nearest_facet_normal.transpose() * wrenches.rightCols(8);
+      if (heights.maxCoeff() > reference.epsilon - 1e-3) continue;
+      // The old contact's wrenches below that facet too, the other four contacts' facet stays
+      // only if it did not use contact 4's wrenches: check the epsilon itself.
+      RandomGrasp epsilon_only = other;  // the expanding polytope first: microseconds
+      epsilon_only.request.compute_volume = false;
+      const double epsilon = grasp_quality(epsilon_only.contacts, epsilon_only.request).epsilon;
+      if (std::abs(epsilon - reference.epsilon) > 1e-8 * reference.epsilon) continue;
+      const GraspQuality quality = grasp_quality(other.contacts, other.request);
+      EXPECT_NEAR(quality.epsilon, reference.epsilon, 1e-9 * reference.epsilon) << trial;
+      if (std::abs(quality.volume - reference.volume) < 1e-6 * reference.volume) continue;
+      EXPECT_FALSE(congruent(key, wrench_congruence_key(other.contacts, other.request))) << trial;
+      ++extended;
+      break;
+    }
+  }
+  EXPECT_GT(extended, 3);
+}
+
+}  // namespace
+}  // namespace primgrasp

@@ -93,4 +93,38 @@ bool origin_outside_wrench_hull(const std::vector<Contact>& contacts,
 GraspQuality grasp_quality(const std::vector<Contact>& contacts,
                            const WrenchSpaceRequest& request = {});
 
+/// What fixes a grasp's wrench set up to an orthogonal map of R^6: per contact, in the given
+/// order, its friction mu and the three vectors contact_wrenches() builds its cone from (the
+/// lever arm (p - c) / rho, the unit normal n, the first edge direction t1), and the Gram
+/// matrix of those 3 n vectors.
+///
+/// Why it suffices: equal Gram matrices give an orthogonal 3 x 3 map Q (a rotation or a
+/// reflection about the centre of mass) taking each vector of one grasp to the matching one of
+/// the other. Then t2 = n x t1 goes to det(Q) Q t2, so edge k goes to edge -k (mod m) of the
+/// same cone, the set of forces to Q f and the torques l x f to det(Q) Q (l x f): the wrenches
+/// move by the orthogonal block map diag(Q, det(Q) Q) of R^6, which keeps force closure,
+/// epsilon and the hull volume exactly.
+struct WrenchCongruenceKey {
+  std::vector<double> mu;    ///< per contact, in order
+  Eigen::Matrix3Xd vectors;  ///< 3 x (3 n): contact i's l, n, t1 in columns 3i .. 3i + 2
+  Eigen::MatrixXd gram;      ///< vectors^T vectors
+};
+
+/// The key of `contacts` (checked as contact_wrenches() checks them; same t1).
+WrenchCongruenceKey wrench_congruence_key(const std::vector<Contact>& contacts,
+                                          const WrenchSpaceRequest& request = {});
+
+/// Whether two keys are equal: the same number of contacts, equal mu (1e-12 relative) and Gram
+/// entries within `tolerance` (the vectors are at most of unit length, so this is relative to
+/// them). Congruent grasps share force closure, epsilon and volume up to qhull's roundoff
+/// (about 1e-12 relative: the tests check 1e-9).
+bool congruent(const WrenchCongruenceKey& a, const WrenchCongruenceKey& b, double tolerance = 1e-9);
+
+/// The orthogonal 6 x 6 map diag(Q, det(Q) Q) taking the wrenches of the grasp of `from` to
+/// those of the grasp of `to` (as a set), Q the orthogonal 3 x 3 map closest to taking
+/// from.vectors to to.vectors (orthogonal Procrustes, reflections allowed). For congruent
+/// keys; e.g. to carry a nearest facet normal from one grasp to a congruent one.
+Eigen::Matrix<double, 6, 6> congruence_map(const WrenchCongruenceKey& from,
+                                           const WrenchCongruenceKey& to);
+
 }  // namespace primgrasp
