@@ -232,6 +232,37 @@ std::optional<GraspQuality> run_qhull(const Wrenches& wrenches, const char* opti
   return result;
 }
 
+double largest_norm(const Wrenches& wrenches) {
+  return std::sqrt(wrenches.colwise().squaredNorm().maxCoeff());
+}
+
+/// Wolfe's distance puts the origin outside (above 1e-9 of the largest wrench).
+bool far_from_hull(const Wrenches& wrenches) {
+  return detail::min_norm_distance(wrenches) > 1e-9 * largest_norm(wrenches);
+}
+
+/// The last resort when both qhull runs fail on a full-dimensional set (qhull's 6-D topology
+/// errors, e.g. QH6271 on some planar 6-contact grasps): force closure, epsilon and the
+/// nearest facet from the min-norm point and the expanding polytope, which do not need the
+/// whole hull; the volume from qhull's hull of the joggled input ('QJ': every coordinate moved
+/// at random by about 1e-11 of the largest, qhull's fixed default seed, so deterministic), the
+/// hull then simplicial and the volume exact up to that joggle (about 1e-11 relative). When
+/// the polytope breaks down too, the joggled hull's own epsilon (as approximate).
+GraspQuality joggled_quality(const Wrenches& wrenches, const WrenchSpaceRequest& request) {
+  const std::optional<GraspQuality> joggled = run_qhull(wrenches, "qhull FA QJ", true, request);
+  GraspQuality quality = joggled.value_or(GraspQuality{});
+  quality.volume_joggled = joggled.has_value();
+  if (far_from_hull(wrenches)) {  // certainly no force closure: the joggle cannot change that
+    quality.force_closure = false;
+    quality.epsilon = 0.0;
+  } else if (const auto facet = detail::nearest_hull_facet(wrenches)) {
+    quality.nearest_facet_normal = facet->normal;
+    quality.force_closure = facet->offset > request.force_closure_margin;
+    quality.epsilon = quality.force_closure ? facet->offset : 0.0;
+  }
+  return quality;
+}
+
 }  // namespace
 
 GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches,
@@ -245,7 +276,8 @@ GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>&
   if (request.fast_qhull) {
     if (const auto quality = run_qhull(wrenches, "qhull FA Qt Q0", true, request)) return *quality;
   }
-  return run_qhull(wrenches, "qhull FA", false, request).value_or(GraspQuality{});
+  if (const auto quality = run_qhull(wrenches, "qhull FA", false, request)) return *quality;
+  return joggled_quality(wrenches, request);
 }
 
 double wrench_hull_distance(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches) {
@@ -253,15 +285,6 @@ double wrench_hull_distance(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wren
 }
 
 namespace {
-
-double largest_norm(const Wrenches& wrenches) {
-  return std::sqrt(wrenches.colwise().squaredNorm().maxCoeff());
-}
-
-/// Wolfe's distance puts the origin outside (above 1e-9 of the largest wrench).
-bool far_from_hull(const Wrenches& wrenches) {
-  return detail::min_norm_distance(wrenches) > 1e-9 * largest_norm(wrenches);
-}
 
 bool outside(const Wrenches& wrenches) {
   if (wrenches.cols() < 7 || !wrenches.allFinite() || !spans_six_dimensions(wrenches)) {
@@ -290,6 +313,7 @@ GraspQuality epsilon_without_volume(const Wrenches& wrenches, const WrenchSpaceR
   if (!spans_six_dimensions(wrenches)) return {};
   GraspQuality quality = wrench_hull_quality(wrenches, request);
   quality.volume = 0.0;  // as documented for this mode, whichever method answered
+  quality.volume_joggled = false;
   return quality;
 }
 

@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/wrench_space.hpp>
 #include <random>
@@ -841,6 +843,58 @@ TEST(WrenchSpace, NonCongruentGraspsWithEqualEpsilonAreNotGrouped) {
     }
   }
   EXPECT_GT(extended, 3);
+}
+
+}  // namespace
+}  // namespace primgrasp
+
+namespace primgrasp {
+namespace {
+
+TEST(WrenchSpace, QhullFailureFallsBackToTheJoggledHull) {
+  // Planar 6-contact grasps (varied_grasp() kind 3) on which qhull fails with both of its
+  // option sets (a 6-D topology error such as QH6271): force closure and epsilon as without
+  // the volume, the volume from the joggled hull, deterministic, and equal within 1e-9
+  // relative to qhull's exact volume of the same set under an orthogonal map of R^6 (which
+  // keeps the volume) where qhull succeeds on that one.
+  // About 1 in 300 of them: this seed meets the first at trial 50 (then 163, 198).
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> mu(0.1, 1.0);
+  int joggled = 0;
+  int joggled_force_closure = 0;
+  int compared = 0;
+  for (int trial = 0; trial < 51; ++trial) {
+    RandomGrasp grasp = varied_grasp(rng, 3, 6, mu(rng));
+    const GraspQuality full = grasp_quality(grasp.contacts, grasp.request);
+    if (!full.volume_joggled) continue;
+    ++joggled;
+    WrenchSpaceRequest epsilon_only = grasp.request;
+    epsilon_only.compute_volume = false;
+    const GraspQuality fast = grasp_quality(grasp.contacts, epsilon_only);
+    ASSERT_EQ(full.force_closure, fast.force_closure) << trial;
+    EXPECT_EQ(full.epsilon, fast.epsilon) << trial;
+    EXPECT_FALSE(fast.volume_joggled);
+    joggled_force_closure += full.force_closure;
+    EXPECT_GT(full.volume, 0.0) << trial;
+    EXPECT_EQ(grasp_quality(grasp.contacts, grasp.request).volume, full.volume) << trial;
+    const Wrenches wrenches = contact_wrenches(grasp.contacts, grasp.request);
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      const Eigen::Matrix<double, 6, 6> map =
+          Eigen::HouseholderQR<Eigen::Matrix<double, 6, 6>>(Eigen::Matrix<double, 6, 6>::Random())
+              .householderQ();
+      const GraspQuality turned = wrench_hull_quality(map * wrenches, grasp.request);
+      if (turned.volume_joggled || turned.volume == 0.0) continue;
+      EXPECT_NEAR(full.volume, turned.volume, 1e-9 * turned.volume) << trial;
+      EXPECT_NEAR(full.epsilon, turned.epsilon, 1e-9 * turned.epsilon) << trial;
+      ++compared;
+      break;
+    }
+  }
+  EXPECT_GT(joggled, 0);  // the case was met
+  EXPECT_GT(joggled_force_closure, 0);
+  EXPECT_GT(compared, 0);
+  std::cout << joggled << " joggled, " << joggled_force_closure << " force closure, " << compared
+            << " compared\n";
 }
 
 }  // namespace

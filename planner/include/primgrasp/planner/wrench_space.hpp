@@ -40,6 +40,11 @@ struct GraspQuality {
   bool force_closure = false;  ///< origin strictly inside the hull
   double epsilon = 0.0;        ///< distance from the origin to the nearest facet; 0 without FC
   double volume = 0.0;         ///< hull volume; 0 when there is no full-dimensional hull
+  /// True when qhull failed on the exact wrenches with both option sets and the volume comes
+  /// from its hull of the joggled wrenches ('QJ', approximate to about 1e-11 relative); force
+  /// closure and epsilon then come from the min-norm point and the expanding polytope, as
+  /// without the volume. False (default): qhull's exact hull, or no hull.
+  bool volume_joggled = false;
   /// Unit outward normal of the facet whose hyperplane has the largest offset (the nearest
   /// facet when the origin is inside; the most separating one when it is outside), for
   /// checks; zero when there is no full-dimensional hull.
@@ -70,7 +75,9 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Cont
 /// Quality of the convex hull of given 6-D wrenches (columns): force closure, epsilon,
 /// volume, nearest facet. Fewer than 7 wrenches or a flat set (the centred wrenches span
 /// fewer than 6 dimensions, relative tolerance 1e-9) give the zero quality without calling
-/// qhull; qhull's own failures give it too. Nothing is printed. Thread-safe (one qhull
+/// qhull. When qhull fails with both option sets (its 6-D topology errors on some planar
+/// grasps), force closure and epsilon come from the expanding polytope and the volume from
+/// the joggled hull (GraspQuality::volume_joggled). Nothing is printed. Thread-safe (one qhull
 /// instance per call). Uses request.force_closure_margin only.
 GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches,
                                  const WrenchSpaceRequest& request = {});
