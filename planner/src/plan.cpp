@@ -289,6 +289,7 @@ std::vector<std::size_t> needing_volume(const std::vector<std::size_t>& keep,
 struct CongruenceClass {
   std::vector<std::size_t> members;
   std::vector<Eigen::Matrix<double, 6, 6>> maps;
+  WrenchCongruenceKey key;  ///< of the first member
 };
 
 /// The congruence classes of `indices`, each member in the first class whose first member it is
@@ -297,7 +298,6 @@ std::vector<CongruenceClass> congruence_classes(const std::vector<std::size_t>& 
                                                 const std::vector<GraspOutcome>& outcomes,
                                                 const WrenchSpaceRequest& request) {
   std::vector<CongruenceClass> classes;
-  std::vector<WrenchCongruenceKey> keys;  // of each class's first member
   for (std::size_t i : indices) {
     const GraspOutcome& outcome = outcomes[i];
     WrenchCongruenceKey key = wrench_congruence_key(outcome.contacts, request);
@@ -305,16 +305,14 @@ std::vector<CongruenceClass> congruence_classes(const std::vector<std::size_t>& 
     for (std::size_t c = 0; c < classes.size() && !placed; ++c) {
       const bool same_scoring =
           (outcomes[classes[c].members.front()].backoffs > 0) == (outcome.backoffs > 0);
-      if (same_scoring && congruent(keys[c], key)) {
+      if (same_scoring && congruent(classes[c].key, key)) {
         classes[c].members.push_back(i);
-        classes[c].maps.push_back(congruence_map(keys[c], key));
+        classes[c].maps.push_back(congruence_map(classes[c].key, key));
         placed = true;
       }
     }
-    if (!placed) {
-      classes.push_back({{i}, {Eigen::Matrix<double, 6, 6>::Identity()}});
-      keys.push_back(std::move(key));
-    }
+    if (!placed)
+      classes.push_back({{i}, {Eigen::Matrix<double, 6, 6>::Identity()}, std::move(key)});
   }
   return classes;
 }
@@ -396,18 +394,39 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       // normal carried over by the map). Ties within a class are then exact and fall to the
       // candidate index. Classes are formed in the order of `rescore`: the same at any
       // thread count.
-      const std::vector<CongruenceClass> classes =
-          congruence_classes(rescore, outcomes, quality_request);
+      // A class congruent with the heuristic grasp (same scoring: both or neither after a
+      // back-off) takes the heuristic's quality, scored by the same qhull call on the same
+      // kind of contacts: the two then tie exactly, and the heuristic ranks first among
+      // equals (ranks_before()) instead of by roundoff.
+      std::vector<CongruenceClass> classes = congruence_classes(rescore, outcomes, quality_request);
+      std::vector<bool> from_heuristic(classes.size(), false);
+      if (result.heuristic) {
+        const WrenchCongruenceKey heuristic_congruence =
+            wrench_congruence_key(result.heuristic->contacts, quality_request);
+        for (std::size_t c = 0; c < classes.size(); ++c) {
+          const bool same_scoring = (outcomes[classes[c].members.front()].backoffs > 0) ==
+                                    (result.heuristic->backoffs > 0);
+          if (!same_scoring || !congruent(heuristic_congruence, classes[c].key)) continue;
+          from_heuristic[c] = true;
+          const Eigen::Matrix<double, 6, 6> to_first =
+              congruence_map(heuristic_congruence, classes[c].key);
+          for (Eigen::Matrix<double, 6, 6>& map : classes[c].maps) map = map * to_first;
+        }
+      }
       for_each_index(classes.size(), request.threads, [&](std::size_t c) {
+        if (from_heuristic[c]) return;
         GraspOutcome& outcome = outcomes[classes[c].members.front()];
         WrenchSpaceRequest r = quality_request;
         // As execute_grasp scores a back-off closing (only force closure can be reported).
         r.skip_hull_without_force_closure = outcome.backoffs > 0;
         outcome.quality = grasp_quality(outcome.contacts, r);
       });
-      for (const CongruenceClass& group : classes) {
-        const GraspQuality& shared = outcomes[group.members.front()].quality;
-        for (std::size_t m = 1; m < group.members.size(); ++m) {
+      for (std::size_t c = 0; c < classes.size(); ++c) {
+        const CongruenceClass& group = classes[c];
+        // Copied: the first member's quality is overwritten in the loop.
+        const GraspQuality shared =
+            from_heuristic[c] ? result.heuristic->quality : outcomes[group.members.front()].quality;
+        for (std::size_t m = from_heuristic[c] ? 0 : 1; m < group.members.size(); ++m) {
           GraspQuality quality = shared;
           quality.nearest_facet_normal =
               group.maps[m] * shared.nearest_facet_normal;  // zero stays zero

@@ -225,17 +225,28 @@ void expect_same_as_executing_every_candidate_with_volume(
         const PlannedGrasp& got = *planned[r];
         const PlannedGrasp& want = *reference[r];
         SCOPED_TRACE("rank " + std::to_string(r + 1) + ": " + got.label);
-        EXPECT_EQ(got.candidate, want.candidate);
+        // Pass 2 scores one grasp per congruence class and gives its quality to the others,
+        // so congruent grasps tie exactly (then the candidate index decides) where the
+        // reference's separate hulls differ by roundoff: the same keys at every rank (1e-9
+        // relative), the same grasp up to such ties, and each grasp as executed.
         EXPECT_EQ(got.quality.force_closure, want.quality.force_closure);
-        EXPECT_EQ(got.quality.epsilon, want.quality.epsilon);  // bit for bit
-        EXPECT_EQ(got.quality.volume, want.quality.volume);
+        EXPECT_NEAR(got.quality.epsilon, want.quality.epsilon, 1e-9 * want.quality.epsilon);
+        EXPECT_NEAR(got.quality.volume, want.quality.volume, 1e-9 * want.quality.volume);
         if (want.quality.force_closure) {
           EXPECT_GT(got.quality.volume, 0.0);
         }
-        EXPECT_TRUE(got.pose.matrix() == want.pose.matrix());
-        ASSERT_EQ(got.contacts.size(), want.contacts.size());
+        const auto own = std::find_if(executed.begin(), executed.end(), [&](const PlannedGrasp& g) {
+          return g.candidate == got.candidate;
+        });
+        ASSERT_NE(own, executed.end());
+        EXPECT_NEAR(own->quality.epsilon, want.quality.epsilon, 1e-9 * want.quality.epsilon);
+        EXPECT_NEAR(own->quality.volume, want.quality.volume, 1e-9 * want.quality.volume);
+        EXPECT_NEAR(got.quality.epsilon, own->quality.epsilon, 1e-9 * own->quality.epsilon);
+        EXPECT_NEAR(got.quality.volume, own->quality.volume, 1e-9 * own->quality.volume);
+        EXPECT_TRUE(got.pose.matrix() == own->pose.matrix());
+        ASSERT_EQ(got.contacts.size(), own->contacts.size());
         for (std::size_t c = 0; c < got.contacts.size(); ++c)
-          EXPECT_TRUE(got.contacts[c].position == want.contacts[c].position);
+          EXPECT_TRUE(got.contacts[c].position == own->contacts[c].position);
       }
     }
   }
@@ -254,6 +265,9 @@ TEST(Plan, VolumeFromStoredContactsEqualsExecutingWithTheVolume) {
   expect_same_as_executing_every_candidate_with_volume("bottle.json", {request, all});
   expect_same_as_executing_every_candidate_with_volume("spectacle_case.json", {request});
   expect_same_as_executing_every_candidate_with_volume("cracker_box.json", {request, small_k});
+  // soccer_ball: 95 of 112 grasps tie in epsilon by the sphere's symmetry; pass 2 scores one
+  // per congruence class (and the heuristic's class from the heuristic's hull).
+  expect_same_as_executing_every_candidate_with_volume("soccer_ball.json", {request});
 }
 
 TEST(Plan, TopKChangesOnlyHowManyAreReturned) {
