@@ -120,10 +120,45 @@ GraspCandidate heuristic_grasp(const Object& object, const HeuristicRequest& req
           }
         } else if constexpr (std::is_same_v<Shape, Box>) {
           aim = shape.center;
-          label += " side";
+          // A box lies flat when its axis nearest to up is its shortest (a sponge, a book):
+          // like a lying cylinder it is taken from the top, since a side grasp through its
+          // middle would put the palm, wider than the box is high, into the table. The
+          // thumb goes across the longer horizontal axis (the fingers close over the
+          // shorter side), away from the camera.
+          const Eigen::Matrix3d axes = shape.orientation.normalized().toRotationMatrix();
+          Eigen::Index vertical = 0;
+          (axes.transpose() * up).cwiseAbs().maxCoeff(&vertical);
+          const Eigen::Index a = (vertical + 1) % 3;
+          const Eigen::Index b = (vertical + 2) % 3;
+          if (shape.size(vertical) < std::min(shape.size(a), shape.size(b))) {
+            rule = Rule::Top;
+            const Eigen::Index across_index = shape.size(a) <= shape.size(b) ? a : b;
+            Vector3d across = horizontal(axes.col(across_index), up);
+            if (across.isZero()) across = side;
+            // Away from the camera; a view along the long axis leaves the box axis's own sense
+            // (which moves with the box, unlike a fixed tie-break).
+            if (across.dot(side) < -1e-9) across = -across;
+            top_thumb = across;
+            label += " flat top";
+          } else {
+            label += " side";
+          }
         } else {
           aim = shape.center;
-          label += " side";
+          // A face turned up (normal within lying_angle of up) is the top of something flat
+          // on the table: from the top, thumb along the patch's shorter side.
+          if (shape.normal.normalized().dot(up) > std::cos(request.lying_angle)) {
+            rule = Rule::Top;
+            const Vector3d x = shape.x_axis.normalized();
+            const Vector3d y = shape.normal.normalized().cross(x);
+            Vector3d across = horizontal(shape.width <= shape.height ? x : y, up);
+            if (across.isZero()) across = side;
+            if (across.dot(side) < -1e-9) across = -across;  // as for the box
+            top_thumb = across;
+            label += " up top";
+          } else {
+            label += " side";
+          }
         }
       },
       primitive);

@@ -161,6 +161,48 @@ TEST(Heuristic, PlanePatchAndBoxFromTheViewingDirection) {
   EXPECT_NEAR(c.thumb_direction().z(), 0.0, 1e-12);
 }
 
+TEST(Heuristic, FlatBoxAndUpwardPatchFromTheTop) {
+  // The sponge (examples/scenes/sponge.json): 90 x 60 x 40 mm lying on the table. A side grasp
+  // through its middle (20 mm up) put the palm below the table; it lies flat (the vertical
+  // axis is the shortest), so from the top, closing across the 60 mm side, raised.
+  const Box sponge{Vector3d(0, 0, 0.02), Vector3d(0.09, 0.06, 0.04),
+                   Eigen::Quaterniond::Identity()};
+  GraspCandidate c = heuristic_grasp(object_of(sponge), on_table());
+  expect_proper(c);
+  EXPECT_EQ(c.pregrasp, Pregrasp::Cylindrical);
+  EXPECT_EQ(c.label, "heuristic box flat top raised");
+  EXPECT_LT((c.approach() - Vector3d(0, 0, -1)).norm(), 1e-12);
+  EXPECT_LT((c.surface_point - Vector3d(0, 0, 0.04)).norm(), 1e-9);
+  EXPECT_NEAR(std::abs(c.thumb_direction().dot(Vector3d::UnitY())), 1.0, 1e-12);
+  EXPECT_NEAR(c.start_pose.translation().z(), 0.115 + 0.08, 1e-9);
+  ASSERT_TRUE(c.max_approach.has_value());
+
+  // Turned 90 deg about up and standing on its 90 x 40 face (60 mm up): the shortest axis is
+  // now horizontal, so it stands: from the side. Turned about up only: still flat, the thumb
+  // turns with the short axis (now along x: toward the camera's side).
+  Box on_edge = sponge;
+  on_edge.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitX()));
+  on_edge.center.z() = 0.03;
+  EXPECT_EQ(heuristic_grasp(object_of(on_edge), on_table()).label, "heuristic box side");
+  Box turned = sponge;
+  turned.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitZ()));
+  c = heuristic_grasp(object_of(turned), on_table());
+  EXPECT_EQ(c.label, "heuristic box flat top raised");
+  EXPECT_GT(c.thumb_direction().dot(Vector3d(-1, 0, 0)), 0.999);  // away from the camera
+  // A cube does not lie flat (no strictly shortest axis): from the side as before.
+  const Box cube{Vector3d(0, 0, 0.05), Vector3d(0.1, 0.1, 0.1), Eigen::Quaterniond::Identity()};
+  EXPECT_EQ(heuristic_grasp(object_of(cube), on_table()).label, "heuristic box side");
+
+  // A patch facing up (the sponge's top face seen from above): from the top, the thumb along
+  // its shorter side.
+  const PlanePatch top{Vector3d(0, 0, 0.04), Vector3d::UnitZ(), Vector3d::UnitX(), 0.09, 0.06};
+  c = heuristic_grasp(object_of(top), on_table());
+  expect_proper(c);
+  EXPECT_EQ(c.label, "heuristic plane up top raised");
+  EXPECT_LT((c.approach() - Vector3d(0, 0, -1)).norm(), 1e-12);
+  EXPECT_NEAR(std::abs(c.thumb_direction().dot(Vector3d::UnitY())), 1.0, 1e-12);
+}
+
 TEST(Heuristic, UsesTheFirstPrimitiveUnlessTold) {
   // The cuddly toy (Table 5.2): sphere first, cone second -> spherical.
   Object toy;

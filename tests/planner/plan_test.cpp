@@ -375,6 +375,25 @@ TEST(Plan, TopKLimitsThePlannerGrasps) {
     EXPECT_EQ(g.method, GraspMethod::Heuristic);
 }
 
+TEST(Plan, HeuristicExecutesOnTheFlatSponge) {
+  // The sponge lies flat on the table: its heuristic grasp comes from the top, raised, and
+  // executes (the side grasp it had started with the palm below the table): contacts on the
+  // object, no table touch (plan() reports a failure for either), force closure.
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/sponge.json");
+  PlanRequest request;
+  request.method = PlanMethod::Heuristic;
+  const PlanResult result = plan(scene, barrett(), request);
+  ASSERT_EQ(result.objects.size(), 1u);
+  const ObjectPlan& sponge = result.objects[0];
+  EXPECT_EQ(sponge.heuristic_failure, "");
+  ASSERT_TRUE(sponge.heuristic.has_value());
+  EXPECT_EQ(sponge.heuristic->label, "heuristic box flat top raised");
+  EXPECT_GE(sponge.heuristic->contacts.size(), 3u);
+  EXPECT_TRUE(sponge.heuristic->quality.force_closure);
+  for (const Contact& contact : sponge.heuristic->contacts)
+    EXPECT_GT(contact.position.z(), 1e-3);  // on the sponge, not at the table
+}
+
 TEST(Plan, MeshOnlyObjectIsSampledFromItsPrincipalBox) {
   Object box_mesh;
   box_mesh.name = "carton";

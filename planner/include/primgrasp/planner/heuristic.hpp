@@ -41,24 +41,32 @@ struct HeuristicRequest {
 ///   sphere, radius >= small_sphere_radius: spherical pre-grasp from the top (approach
 ///     -up through the centre);
 ///   smaller sphere: cylindrical pre-grasp from the top;
-///   cylinder or cone standing (axis within lying_angle of up), plane patch, box: cylindrical
-///     pre-grasp approaching along the viewing direction projected on the table (if the
-///     camera looks straight down: the object frame's x projected), through the middle of the
-///     axis segment (the centre for patch and box), thumb horizontal (up x approach);
+///   cylinder or cone standing (axis within lying_angle of up), plane patch facing sideways,
+///     box standing: cylindrical pre-grasp approaching along the viewing direction projected
+///     on the table (if the camera looks straight down: the object frame's x projected),
+///     through the middle of the axis segment (the centre for patch and box), thumb
+///     horizontal (up x approach);
 ///   cylinder or cone lying: cylindrical pre-grasp from the top through the middle of the
-///     axis segment, thumb across the axis (horizontal, perpendicular to it).
+///     axis segment, thumb across the axis (horizontal, perpendicular to it);
+///   box lying flat (its axis nearest to up is strictly its shortest: a sponge, a book), and
+///     plane patch facing up (normal within lying_angle of up: the top of something flat):
+///     cylindrical pre-grasp from the top through the centre, thumb along the shorter
+///     horizontal side (box axis, patch side) so the hand closes across it, as across a
+///     lying cylinder. A side grasp through the middle of a flat box would put the palm,
+///     wider than the box is high, into the table.
 /// The thumb of top grasps points away from the camera (along the projected view), for a
-/// lying axis the perpendicular with that sense. The surface point is where the approach line
-/// through that aim point first meets the primitive; the start pose lies `standoff` before
-/// it. Raise rule (top grasps, with a table): the palm must close at least
-/// open_finger_reach above the table. When the surface point is lower, the grasp pose is
-/// lifted along up to that height, start = lifted pose - standoff * approach and
-/// max_approach = standoff: the hand closes at the lifted pose (or at an earlier contact).
-/// Otherwise max_approach is empty and the hand approaches to contact like a planner
-/// candidate. primitive_index is set;
-/// labels read "heuristic <primitive> <rule>", e.g. "heuristic cylinder lying top raised".
-/// Throws InputError for an object without primitives, an index out of range, a zero or
-/// non-finite viewing direction, a negative standoff, a table normal that is not unit.
+/// lying axis or a flat box the direction chosen above with that sense (a box's or patch's
+/// own axis sense when that direction is perpendicular to the view). The surface point is where the
+/// approach line through that aim point first meets the primitive; the start pose lies `standoff`
+/// before it. Raise rule (top grasps, with a table): the palm must close at least open_finger_reach
+/// above the table. When the surface point is lower, the grasp pose is lifted along up to that
+/// height, start = lifted pose - standoff * approach and max_approach = standoff: the hand closes
+/// at the lifted pose (or at an earlier contact). Otherwise max_approach is empty and the hand
+/// approaches to contact like a planner candidate. primitive_index is set; labels read "heuristic
+/// <primitive> <rule>", e.g. "heuristic cylinder lying top raised", "heuristic box flat top
+/// raised", "heuristic plane up top". Throws InputError for an object without primitives, an index
+/// out of range, a zero or non-finite viewing direction, a negative standoff, a table normal that
+/// is not unit.
 GraspCandidate heuristic_grasp(const Object& object, const HeuristicRequest& request = {});
 
 }  // namespace primgrasp
