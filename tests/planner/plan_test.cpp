@@ -474,3 +474,48 @@ TEST(Plan, GraspItMugWithGraspItMaterials) {
 
 }  // namespace
 }  // namespace primgrasp
+
+namespace primgrasp {
+namespace {
+
+TEST(Plan, SoccerBallEpsilonTiesFallIntoFewCongruenceClasses) {
+  // What makes pass 2 cheap on the soccer ball: the simulator's grasps that tie in epsilon
+  // (the sphere's rings of candidates) are congruent within the 1e-9 tolerance, so pass 2
+  // needs a handful of hulls instead of one per tie.
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/soccer_ball.json");
+  const HandModel& hand = barrett();
+  const HandCollisionModel collision(hand);
+  const GraspObject object(scene.objects[0]);
+  const std::vector<GraspCandidate> candidates = plan_candidates(scene.objects[0], scene, hand);
+  std::vector<GraspOutcome> kept;
+  for (const GraspCandidate& candidate : candidates) {
+    GraspRequest request = candidate_grasp_request(candidate, scene);
+    request.compute_volume = false;
+    GraspOutcome outcome = execute_candidate(object, collision, candidate, request);
+    if (outcome.rejected.empty() && outcome.made_contact && !outcome.touched_table &&
+        outcome.quality.force_closure)
+      kept.push_back(std::move(outcome));
+  }
+  double best = 0.0;
+  for (const GraspOutcome& g : kept) best = std::max(best, g.quality.epsilon);
+  WrenchSpaceRequest quality_request;
+  quality_request.center_of_mass = object.mass_properties().center_of_mass;
+  quality_request.max_radius = object.mass_properties().max_radius;
+  std::vector<WrenchCongruenceKey> classes;
+  std::size_t ties = 0;
+  for (const GraspOutcome& g : kept) {
+    if (best - g.quality.epsilon > 1e-6 * best) continue;
+    ++ties;
+    const WrenchCongruenceKey key = wrench_congruence_key(g.contacts, quality_request);
+    if (std::none_of(classes.begin(), classes.end(),
+                     [&](const WrenchCongruenceKey& c) { return congruent(c, key); }))
+      classes.push_back(key);
+  }
+  std::cout << "[ plan     ] soccer_ball: " << kept.size() << " force-closure grasps, " << ties
+            << " tie the best epsilon, in " << classes.size() << " congruence classes\n";
+  EXPECT_GT(ties, 50u);
+  EXPECT_LE(classes.size(), 8u);
+}
+
+}  // namespace
+}  // namespace primgrasp
