@@ -134,7 +134,12 @@ struct PlanResult {
 /// grasps whose open fingers would reach below the table (plan_candidates()). Pass 1 executes
 /// every candidate for epsilon alone; pass 2 computes the hull volume (the second ranking key)
 /// from the stored contacts of the grasps returned and of those whose epsilon may tie with
-/// the k-th's or the heuristic's, the result the same as executing all with the volume.
+/// the k-th's or the heuristic's, one qhull hull per congruence class of them
+/// (wrench_congruence_key(): grasps related by a rotation or reflection about the centre of
+/// mass, such as a sphere's rings, share force closure, epsilon and volume; a class
+/// congruent with the heuristic grasp takes the heuristic's quality). The result is the
+/// same as executing all with the volume, except that congruent grasps tie exactly (then
+/// the candidate index decides) where separate hulls would differ by roundoff.
 /// Deterministic: the same result at any thread count. Throws InputError for a bad request or an
 /// object without a body.
 ///
@@ -163,8 +168,9 @@ GraspRequest candidate_grasp_request(const GraspCandidate& candidate, const Scen
 /// max_approach (a raised top grasp) travels at most that far and, without a contact on the
 /// way, closes where its approach ends (the thesis's hand closes at the raised pose instead
 /// of descending to the table). Pass 1 of plan() runs it with compute_volume = false; the
-/// grasps it returns get their volume from grasp_quality() of the stored contacts, which
-/// equals this function's quality with compute_volume = true (the tests check it).
+/// grasps it returns get their volume from grasp_quality() of the stored contacts (of a
+/// congruent grasp's), which equals this function's quality with compute_volume = true
+/// within 1e-9 relative (the tests check it).
 GraspOutcome execute_candidate(const GraspObject& object, const HandCollisionModel& hand,
                                const GraspCandidate& candidate, const GraspRequest& request);
 
