@@ -631,7 +631,7 @@ TEST(WrenchSpace, EpsilonWithoutVolumeEqualsQhullsOnVariedGrasps) {
       EXPECT_NEAR(support(wrenches, fast.nearest_facet_normal), fast.epsilon, 1e-9) << trial;
     }
     if (full.nearest_facet_normal.isZero() && wrench_hull_distance(wrenches) == 0.0) {
-      ++qhull_failures;  // qhull's own topology error (planar grasps): nothing to compare
+      ++qhull_failures;  // no hull at all (since the joggled fallback: none expected)
       continue;
     }
     ASSERT_EQ(fast.force_closure, full.force_closure) << "trial " << trial;
