@@ -640,7 +640,7 @@ TEST(WrenchSpace, EpsilonWithoutVolumeEqualsQhullsOnVariedGrasps) {
     EXPECT_NEAR(fast.epsilon, full.epsilon, 1e-9 * full.epsilon) << trial;
   }
   EXPECT_GT(force_closures, 40);
-  EXPECT_LT(qhull_failures, 5);
+  EXPECT_EQ(qhull_failures, 0);
 }
 
 TEST(WrenchSpace, FastQhullOptionsGiveTheDefaultHull) {
