@@ -10,6 +10,7 @@
 #include <primgrasp/planner/wrench_space.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "expanding_polytope.hpp"
@@ -231,6 +232,37 @@ std::optional<GraspQuality> run_qhull(const Wrenches& wrenches, const char* opti
   return result;
 }
 
+double largest_norm(const Wrenches& wrenches) {
+  return std::sqrt(wrenches.colwise().squaredNorm().maxCoeff());
+}
+
+/// Wolfe's distance puts the origin outside (above 1e-9 of the largest wrench).
+bool far_from_hull(const Wrenches& wrenches) {
+  return detail::min_norm_distance(wrenches) > 1e-9 * largest_norm(wrenches);
+}
+
+/// The last resort when both qhull runs fail on a full-dimensional set (qhull's 6-D topology
+/// errors, e.g. QH6271 on some planar 6-contact grasps): force closure, epsilon and the
+/// nearest facet from the min-norm point and the expanding polytope, which do not need the
+/// whole hull; the volume from qhull's hull of the joggled input ('QJ': every coordinate moved
+/// at random by about 1e-11 of the largest, qhull's fixed default seed, so deterministic), the
+/// hull then simplicial and the volume exact up to that joggle (about 1e-11 relative). When
+/// the polytope breaks down too, the joggled hull's own epsilon (as approximate).
+GraspQuality joggled_quality(const Wrenches& wrenches, const WrenchSpaceRequest& request) {
+  const std::optional<GraspQuality> joggled = run_qhull(wrenches, "qhull FA QJ", true, request);
+  GraspQuality quality = joggled.value_or(GraspQuality{});
+  quality.volume_joggled = joggled.has_value();
+  if (far_from_hull(wrenches)) {  // certainly no force closure: the joggle cannot change that
+    quality.force_closure = false;
+    quality.epsilon = 0.0;
+  } else if (const auto facet = detail::nearest_hull_facet(wrenches)) {
+    quality.nearest_facet_normal = facet->normal;
+    quality.force_closure = facet->offset > request.force_closure_margin;
+    quality.epsilon = quality.force_closure ? facet->offset : 0.0;
+  }
+  return quality;
+}
+
 }  // namespace
 
 GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches,
@@ -240,11 +272,14 @@ GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>&
   // triangulated output ('Qt'): 2-4x faster, and when qhull finds no precision error its
   // hull is the same (volume and epsilon within 1e-9 relative, see the tests). On an error
   // (near-degenerate input: coplanar facets) the 6-D defaults, 'Qx' exact merges and 'C-0'
-  // roundoff merging, which keep the hull deterministic (no joggle).
+  // roundoff merging, exact up to the merges. When those fail too (a topology error such as
+  // QH6271 on some planar 6-contact grasps, about 1 in 300 of them): joggled_quality(), so a
+  // force-closure grasp keeps its force closure and epsilon.
   if (request.fast_qhull) {
     if (const auto quality = run_qhull(wrenches, "qhull FA Qt Q0", true, request)) return *quality;
   }
-  return run_qhull(wrenches, "qhull FA", false, request).value_or(GraspQuality{});
+  if (const auto quality = run_qhull(wrenches, "qhull FA", false, request)) return *quality;
+  return joggled_quality(wrenches, request);
 }
 
 double wrench_hull_distance(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches) {
@@ -252,15 +287,6 @@ double wrench_hull_distance(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wren
 }
 
 namespace {
-
-double largest_norm(const Wrenches& wrenches) {
-  return std::sqrt(wrenches.colwise().squaredNorm().maxCoeff());
-}
-
-/// Wolfe's distance puts the origin outside (above 1e-9 of the largest wrench).
-bool far_from_hull(const Wrenches& wrenches) {
-  return detail::min_norm_distance(wrenches) > 1e-9 * largest_norm(wrenches);
-}
 
 bool outside(const Wrenches& wrenches) {
   if (wrenches.cols() < 7 || !wrenches.allFinite() || !spans_six_dimensions(wrenches)) {
@@ -289,6 +315,7 @@ GraspQuality epsilon_without_volume(const Wrenches& wrenches, const WrenchSpaceR
   if (!spans_six_dimensions(wrenches)) return {};
   GraspQuality quality = wrench_hull_quality(wrenches, request);
   quality.volume = 0.0;  // as documented for this mode, whichever method answered
+  quality.volume_joggled = false;
   return quality;
 }
 
@@ -305,6 +332,51 @@ GraspQuality grasp_quality(const std::vector<Contact>& contacts,
   if (!request.compute_volume) return epsilon_without_volume(wrenches, request);
   if (request.skip_hull_without_force_closure && outside(wrenches)) return {};
   return wrench_hull_quality(wrenches, request);
+}
+
+WrenchCongruenceKey wrench_congruence_key(const std::vector<Contact>& contacts,
+                                          const WrenchSpaceRequest& request) {
+  check_request(request);
+  for (std::size_t i = 0; i < contacts.size(); ++i) check_contact(contacts[i], i);
+  const Eigen::Index n = static_cast<Eigen::Index>(contacts.size());
+  Eigen::Matrix3Xd vectors(3, 3 * n);
+  WrenchCongruenceKey key;
+  key.mu.reserve(contacts.size());
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const Eigen::Vector3d normal = contacts[i].normal.normalized();
+    const Eigen::Index column = 3 * static_cast<Eigen::Index>(i);
+    vectors.col(column) = (contacts[i].position - request.center_of_mass) / request.max_radius;
+    vectors.col(column + 1) = normal;
+    vectors.col(column + 2) = first_tangent(contacts, i, normal, request);
+    key.mu.push_back(contacts[i].mu);
+  }
+  key.gram = vectors.transpose() * vectors;
+  key.vectors = std::move(vectors);
+  return key;
+}
+
+bool congruent(const WrenchCongruenceKey& a, const WrenchCongruenceKey& b, double tolerance) {
+  if (a.mu.size() != b.mu.size() || a.gram.rows() != b.gram.rows()) return false;
+  for (std::size_t i = 0; i < a.mu.size(); ++i)
+    if (std::abs(a.mu[i] - b.mu[i]) > 1e-12 * std::max(a.mu[i], b.mu[i])) return false;
+  return ((a.gram - b.gram).cwiseAbs().array() <= tolerance).all();
+}
+
+Eigen::Matrix<double, 6, 6> congruence_map(const WrenchCongruenceKey& from,
+                                           const WrenchCongruenceKey& to) {
+  if (from.vectors.cols() != to.vectors.cols()) {
+    throw InputError("congruence_map: the keys have " + std::to_string(from.vectors.cols() / 3) +
+                     " and " + std::to_string(to.vectors.cols() / 3) + " contacts: must be equal");
+  }
+  // Q = U V^T from the SVD of to.vectors from.vectors^T minimises |Q from - to| over the
+  // orthogonal maps; for congruent keys it takes the one set onto the other.
+  const Eigen::Matrix3d cross = to.vectors * from.vectors.transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cross, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix3d q = svd.matrixU() * svd.matrixV().transpose();
+  Eigen::Matrix<double, 6, 6> map = Eigen::Matrix<double, 6, 6>::Zero();
+  map.topLeftCorner<3, 3>() = q;
+  map.bottomRightCorner<3, 3>() = (q.determinant() < 0.0 ? -1.0 : 1.0) * q;
+  return map;
 }
 
 }  // namespace primgrasp

@@ -228,17 +228,28 @@ void expect_same_as_executing_every_candidate_with_volume(
         const PlannedGrasp& got = *planned[r];
         const PlannedGrasp& want = *reference[r];
         SCOPED_TRACE("rank " + std::to_string(r + 1) + ": " + got.label);
-        EXPECT_EQ(got.candidate, want.candidate);
+        // Pass 2 scores one grasp per congruence class and gives its quality to the others,
+        // so congruent grasps tie exactly (then the candidate index decides) where the
+        // reference's separate hulls differ by roundoff: the same keys at every rank (1e-9
+        // relative), the same grasp up to such ties, and each grasp as executed.
         EXPECT_EQ(got.quality.force_closure, want.quality.force_closure);
-        EXPECT_EQ(got.quality.epsilon, want.quality.epsilon);  // bit for bit
-        EXPECT_EQ(got.quality.volume, want.quality.volume);
+        EXPECT_NEAR(got.quality.epsilon, want.quality.epsilon, 1e-9 * want.quality.epsilon);
+        EXPECT_NEAR(got.quality.volume, want.quality.volume, 1e-9 * want.quality.volume);
         if (want.quality.force_closure) {
           EXPECT_GT(got.quality.volume, 0.0);
         }
-        EXPECT_TRUE(got.pose.matrix() == want.pose.matrix());
-        ASSERT_EQ(got.contacts.size(), want.contacts.size());
+        const auto own = std::find_if(executed.begin(), executed.end(), [&](const PlannedGrasp& g) {
+          return g.candidate == got.candidate;
+        });
+        ASSERT_NE(own, executed.end());
+        EXPECT_NEAR(own->quality.epsilon, want.quality.epsilon, 1e-9 * want.quality.epsilon);
+        EXPECT_NEAR(own->quality.volume, want.quality.volume, 1e-9 * want.quality.volume);
+        EXPECT_NEAR(got.quality.epsilon, own->quality.epsilon, 1e-9 * own->quality.epsilon);
+        EXPECT_NEAR(got.quality.volume, own->quality.volume, 1e-9 * own->quality.volume);
+        EXPECT_TRUE(got.pose.matrix() == own->pose.matrix());
+        ASSERT_EQ(got.contacts.size(), own->contacts.size());
         for (std::size_t c = 0; c < got.contacts.size(); ++c)
-          EXPECT_TRUE(got.contacts[c].position == want.contacts[c].position);
+          EXPECT_TRUE(got.contacts[c].position == own->contacts[c].position);
       }
     }
   }
@@ -257,6 +268,9 @@ TEST(Plan, VolumeFromStoredContactsEqualsExecutingWithTheVolume) {
   expect_same_as_executing_every_candidate_with_volume("bottle.json", {request, all});
   expect_same_as_executing_every_candidate_with_volume("spectacle_case.json", {request});
   expect_same_as_executing_every_candidate_with_volume("cracker_box.json", {request, small_k});
+  // soccer_ball: 95 of 112 grasps tie in epsilon by the sphere's symmetry; pass 2 scores one
+  // per congruence class (and the heuristic's class from the heuristic's hull).
+  expect_same_as_executing_every_candidate_with_volume("soccer_ball.json", {request});
 }
 
 TEST(Plan, TopKChangesOnlyHowManyAreReturned) {
@@ -364,6 +378,25 @@ TEST(Plan, TopKLimitsThePlannerGrasps) {
     EXPECT_EQ(g.method, GraspMethod::Heuristic);
 }
 
+TEST(Plan, HeuristicExecutesOnTheFlatSponge) {
+  // The sponge lies flat on the table: its heuristic grasp comes from the top, raised, and
+  // executes (the side grasp it had started with the palm below the table): contacts on the
+  // object, no table touch (plan() reports a failure for either), force closure.
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/sponge.json");
+  PlanRequest request;
+  request.method = PlanMethod::Heuristic;
+  const PlanResult result = plan(scene, barrett(), request);
+  ASSERT_EQ(result.objects.size(), 1u);
+  const ObjectPlan& sponge = result.objects[0];
+  EXPECT_EQ(sponge.heuristic_failure, "");
+  ASSERT_TRUE(sponge.heuristic.has_value());
+  EXPECT_EQ(sponge.heuristic->label, "heuristic box flat top raised");
+  EXPECT_GE(sponge.heuristic->contacts.size(), 3u);
+  EXPECT_TRUE(sponge.heuristic->quality.force_closure);
+  for (const Contact& contact : sponge.heuristic->contacts)
+    EXPECT_GT(contact.position.z(), 1e-3);  // on the sponge, not at the table
+}
+
 TEST(Plan, MeshOnlyObjectIsSampledFromItsPrincipalBox) {
   Object box_mesh;
   box_mesh.name = "carton";
@@ -440,6 +473,51 @@ TEST(Plan, GraspItMugWithGraspItMaterials) {
             << ", best epsilon " << mug.grasps.front().quality.epsilon
             << " (GraspIt!: 72 candidates, 549 closings, 53 with quality > 0, best 0.128)\n";
   RecordProperty("mug_best_epsilon", std::to_string(mug.grasps.front().quality.epsilon));
+}
+
+}  // namespace
+}  // namespace primgrasp
+
+namespace primgrasp {
+namespace {
+
+TEST(Plan, SoccerBallEpsilonTiesFallIntoFewCongruenceClasses) {
+  // What makes pass 2 cheap on the soccer ball: the simulator's grasps that tie in epsilon
+  // (the sphere's rings of candidates) are congruent within the 1e-9 tolerance, so pass 2
+  // needs a handful of hulls instead of one per tie.
+  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/soccer_ball.json");
+  const HandModel& hand = barrett();
+  const HandCollisionModel collision(hand);
+  const GraspObject object(scene.objects[0]);
+  const std::vector<GraspCandidate> candidates = plan_candidates(scene.objects[0], scene, hand);
+  std::vector<GraspOutcome> kept;
+  for (const GraspCandidate& candidate : candidates) {
+    GraspRequest request = candidate_grasp_request(candidate, scene);
+    request.compute_volume = false;
+    GraspOutcome outcome = execute_candidate(object, collision, candidate, request);
+    if (outcome.rejected.empty() && outcome.made_contact && !outcome.touched_table &&
+        outcome.quality.force_closure)
+      kept.push_back(std::move(outcome));
+  }
+  double best = 0.0;
+  for (const GraspOutcome& g : kept) best = std::max(best, g.quality.epsilon);
+  WrenchSpaceRequest quality_request;
+  quality_request.center_of_mass = object.mass_properties().center_of_mass;
+  quality_request.max_radius = object.mass_properties().max_radius;
+  std::vector<WrenchCongruenceKey> classes;
+  std::size_t ties = 0;
+  for (const GraspOutcome& g : kept) {
+    if (best - g.quality.epsilon > 1e-6 * best) continue;
+    ++ties;
+    const WrenchCongruenceKey key = wrench_congruence_key(g.contacts, quality_request);
+    if (std::none_of(classes.begin(), classes.end(),
+                     [&](const WrenchCongruenceKey& c) { return congruent(c, key); }))
+      classes.push_back(key);
+  }
+  std::cout << "[ plan     ] soccer_ball: " << kept.size() << " force-closure grasps, " << ties
+            << " tie the best epsilon, in " << classes.size() << " congruence classes\n";
+  EXPECT_GT(ties, 50u);
+  EXPECT_LE(classes.size(), 8u);
 }
 
 }  // namespace

@@ -40,6 +40,11 @@ struct GraspQuality {
   bool force_closure = false;  ///< origin strictly inside the hull
   double epsilon = 0.0;        ///< distance from the origin to the nearest facet; 0 without FC
   double volume = 0.0;         ///< hull volume; 0 when there is no full-dimensional hull
+  /// True when qhull failed on the exact wrenches with both option sets and the volume comes
+  /// from its hull of the joggled wrenches ('QJ', approximate to about 1e-11 relative); force
+  /// closure and epsilon then come from the min-norm point and the expanding polytope, as
+  /// without the volume. False (default): qhull's exact hull, or no hull.
+  bool volume_joggled = false;
   /// Unit outward normal of the facet whose hyperplane has the largest offset (the nearest
   /// facet when the origin is inside; the most separating one when it is outside), for
   /// checks; zero when there is no full-dimensional hull.
@@ -70,7 +75,9 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Cont
 /// Quality of the convex hull of given 6-D wrenches (columns): force closure, epsilon,
 /// volume, nearest facet. Fewer than 7 wrenches or a flat set (the centred wrenches span
 /// fewer than 6 dimensions, relative tolerance 1e-9) give the zero quality without calling
-/// qhull; qhull's own failures give it too. Nothing is printed. Thread-safe (one qhull
+/// qhull. When qhull fails with both option sets (its 6-D topology errors on some planar
+/// grasps), force closure and epsilon come from the expanding polytope and the volume from
+/// the joggled hull (GraspQuality::volume_joggled). Nothing is printed. Thread-safe (one qhull
 /// instance per call). Uses request.force_closure_margin only.
 GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches,
                                  const WrenchSpaceRequest& request = {});
@@ -92,5 +99,39 @@ bool origin_outside_wrench_hull(const std::vector<Contact>& contacts,
 /// gives force_closure = false, epsilon = 0 and no output from qhull. Thread-safe.
 GraspQuality grasp_quality(const std::vector<Contact>& contacts,
                            const WrenchSpaceRequest& request = {});
+
+/// What fixes a grasp's wrench set up to an orthogonal map of R^6: per contact, in the given
+/// order, its friction mu and the three vectors contact_wrenches() builds its cone from (the
+/// lever arm (p - c) / rho, the unit normal n, the first edge direction t1), and the Gram
+/// matrix of those 3 n vectors.
+///
+/// Why it suffices: equal Gram matrices give an orthogonal 3 x 3 map Q (a rotation or a
+/// reflection about the centre of mass) taking each vector of one grasp to the matching one of
+/// the other. Then t2 = n x t1 goes to det(Q) Q t2, so edge k goes to edge -k (mod m) of the
+/// same cone, the set of forces to Q f and the torques l x f to det(Q) Q (l x f): the wrenches
+/// move by the orthogonal block map diag(Q, det(Q) Q) of R^6, which keeps force closure,
+/// epsilon and the hull volume exactly.
+struct WrenchCongruenceKey {
+  std::vector<double> mu;    ///< per contact, in order
+  Eigen::Matrix3Xd vectors;  ///< 3 x (3 n): contact i's l, n, t1 in columns 3i .. 3i + 2
+  Eigen::MatrixXd gram;      ///< vectors^T vectors
+};
+
+/// The key of `contacts` (checked as contact_wrenches() checks them; same t1).
+WrenchCongruenceKey wrench_congruence_key(const std::vector<Contact>& contacts,
+                                          const WrenchSpaceRequest& request = {});
+
+/// Whether two keys are equal: the same number of contacts, equal mu (1e-12 relative) and Gram
+/// entries within `tolerance` (the vectors are at most of unit length, so this is relative to
+/// them). Congruent grasps share force closure, epsilon and volume up to qhull's roundoff
+/// (about 1e-12 relative: the tests check 1e-9).
+bool congruent(const WrenchCongruenceKey& a, const WrenchCongruenceKey& b, double tolerance = 1e-9);
+
+/// The orthogonal 6 x 6 map diag(Q, det(Q) Q) taking the wrenches of the grasp of `from` to
+/// those of the grasp of `to` (as a set), Q the orthogonal 3 x 3 map closest to taking
+/// from.vectors to to.vectors (orthogonal Procrustes, reflections allowed). For congruent
+/// keys; e.g. to carry a nearest facet normal from one grasp to a congruent one.
+Eigen::Matrix<double, 6, 6> congruence_map(const WrenchCongruenceKey& from,
+                                           const WrenchCongruenceKey& to);
 
 }  // namespace primgrasp
