@@ -11,6 +11,7 @@
 #include <random>
 
 #include "run_cli.hpp"
+#include "test_data.hpp"
 
 namespace {
 
@@ -20,7 +21,8 @@ using ::testing::HasSubstr;
 // A table z = 0 with a can (radius 40 mm, height 120 mm) on it, sampled where a camera 0.7 m
 // away looking down at 35 degrees sees it, with 1 mm noise, in that camera's frame.
 std::string can_on_table_pcd() {
-  static const std::string file = ::testing::TempDir() + "primgrasp_extract_can.pcd";
+  static const std::string file =
+      (primgrasp::testing::scratch_dir("cli") / "extract_can.pcd").string();
   static bool written = false;
   if (written) return file;
   const double elevation = 35.0 * M_PI / 180.0;
@@ -107,7 +109,7 @@ TEST(CliExtract, SameSeedSameJsonAtAnyThreadCount) {
 }
 
 TEST(CliExtract, WritesJsonToAFile) {
-  const std::string out = ::testing::TempDir() + "primgrasp_extract_out.json";
+  const std::string out = (primgrasp::testing::scratch_dir("cli") / "extract_out.json").string();
   std::remove(out.c_str());
   const auto run = run_cli("extract '" + can_on_table_pcd() + "' -o '" + out + "'");
   ASSERT_EQ(run.status, 0) << run.err;
@@ -142,7 +144,7 @@ TEST(CliExtract, MissingOrBadCloudIsOneLineNamingTheFileAndStatus2) {
   const auto missing = run_cli("extract /nonexistent/scene.pcd");
   EXPECT_EQ(missing.status, 2);
   EXPECT_THAT(missing.err, HasSubstr("/nonexistent/scene.pcd: cannot read"));
-  const std::string no_xyz = ::testing::TempDir() + "primgrasp_no_xyz.pcd";
+  const std::string no_xyz = (primgrasp::testing::scratch_dir("cli") / "no_xyz.pcd").string();
   std::ofstream(no_xyz) << "# .PCD v0.7\nVERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\n"
                            "COUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\n"
                            "DATA ascii\n1 2 3\n";
@@ -152,7 +154,7 @@ TEST(CliExtract, MissingOrBadCloudIsOneLineNamingTheFileAndStatus2) {
 }
 
 TEST(CliExtract, EmptyResultPrintsItsReason) {
-  const std::string file = ::testing::TempDir() + "primgrasp_one_point.pcd";
+  const std::string file = (primgrasp::testing::scratch_dir("cli") / "one_point.pcd").string();
   pcl::PointCloud<pcl::PointXYZ> cloud;
   cloud.push_back(pcl::PointXYZ(0, 0, 1));
   pcl::io::savePCDFileASCII(file, cloud);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "run_cli.hpp"
+#include "test_data.hpp"
 
 namespace {
 
@@ -62,7 +63,7 @@ TEST(CliHand, AcceptsAUrdfWithItsDescriptionBeside) {
 }
 
 TEST(CliHand, OutputFileGetsTheJson) {
-  const std::string file = ::testing::TempDir() + "primgrasp_cli_hand.json";
+  const std::string file = (primgrasp::testing::scratch_dir("cli") / "cli_hand.json").string();
   std::remove(file.c_str());
   const auto run = run_cli("hand --json -o '" + file + "'");
   ASSERT_EQ(run.status, 0) << run.err;
@@ -82,12 +83,12 @@ TEST(CliHand, MissingFileIsOneLineAndStatus2) {
 }
 
 TEST(CliHand, UrdfWithoutDescriptionIsOneLineAndStatus2) {
-  const std::string urdf = ::testing::TempDir() + "primgrasp_cli_lonely.urdf";
+  const std::string urdf = (primgrasp::testing::scratch_dir("cli") / "cli_lonely.urdf").string();
   std::ofstream(urdf) << "<robot name=\"lonely\"><link name=\"a\"/></robot>\n";
   const auto run = run_cli("hand '" + urdf + "'");
   EXPECT_EQ(run.status, 2);
   EXPECT_EQ(lines(run.err), 1) << run.err;
-  EXPECT_THAT(run.err, HasSubstr("primgrasp_cli_lonely.hand.json"));
+  EXPECT_THAT(run.err, HasSubstr("cli_lonely.hand.json beside it"));
 }
 
 TEST(CliHand, InvalidUrdfIsOneLineAndStatus2) {

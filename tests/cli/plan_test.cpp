@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "run_cli.hpp"
+#include "test_data.hpp"
 
 namespace {
 
@@ -100,7 +101,7 @@ TEST(CliPlan, TableForPeople) {
 }
 
 TEST(CliPlan, OutputFileGetsTheJson) {
-  const std::string file = ::testing::TempDir() + "primgrasp_plan_output.json";
+  const std::string file = (primgrasp::testing::scratch_dir("cli") / "plan_output.json").string();
   std::remove(file.c_str());
   const auto run = run_cli("plan '" + kBottle + "' --top-k 2 -o '" + file + "'");
   ASSERT_EQ(run.status, 0) << run.err;
@@ -150,7 +151,7 @@ TEST(CliPlan, OneAndTwoThreadsGiveTheSameJson) {
 
 TEST(CliPlan, MillimetreInputGivesTheSameGraspsInMetres) {
   // The bottle written in millimetres.
-  const std::string file = ::testing::TempDir() + "primgrasp_bottle_mm.json";
+  const std::string file = (primgrasp::testing::scratch_dir("cli") / "bottle_mm.json").string();
   {
     std::ofstream out(file);
     out << R"({"frame": "table", "table": {"normal": [0, 0, 1], "offset": 0.0},
@@ -240,7 +241,7 @@ TEST(CliPlanErrors, CompareChecksItsFlagsToo) {
 }
 
 TEST(CliPlanErrors, UnknownInputType) {
-  const std::string file = ::testing::TempDir() + "primgrasp_plan_input.txt";
+  const std::string file = (primgrasp::testing::scratch_dir("cli") / "plan_input.txt").string();
   { std::ofstream(file) << "hello\n"; }
   expect_one_line_error("plan '" + file + "'", "unknown input type");
   std::remove(file.c_str());
