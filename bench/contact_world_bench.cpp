@@ -130,13 +130,27 @@ const std::vector<Query>& cached_queries(int object, int gap_um) {
   return cache[{object, gap_um}] = queries(*grasp_object(object), gap_um * 1e-6, 64);
 }
 
+/// The cached poses of `object` at `gap_um`, or null after marking the benchmark skipped
+/// (the mug without PRIMGRASP_DATA, or no pose found).
+const std::vector<Query>* queries_or_skip(benchmark::State& state, int object, int gap_um) {
+  if (grasp_object(object) == nullptr) {
+    state.SkipWithError("PRIMGRASP_DATA is not set: the mug is skipped");
+    return nullptr;
+  }
+  const std::vector<Query>& q = cached_queries(object, gap_um);
+  if (q.empty()) {
+    state.SkipWithError("no pose found at this gap");
+    return nullptr;
+  }
+  return &q;
+}
+
 void BM_DistanceToObject(benchmark::State& state) {
   const int object = static_cast<int>(state.range(0));
   const int gap_um = static_cast<int>(state.range(1));
-  if (grasp_object(object) == nullptr)
-    return state.SkipWithError("PRIMGRASP_DATA is not set: the mug is skipped");
-  const std::vector<Query>& q = cached_queries(object, gap_um);
-  if (q.empty()) return state.SkipWithError("no pose found at this gap");
+  const std::vector<Query>* found = queries_or_skip(state, object, gap_um);
+  if (found == nullptr) return;
+  const std::vector<Query>& q = *found;
   state.SetLabel(std::string(kObjects[object]) + " gap " + std::to_string(gap_um) + " um");
   size_t i = 0;
   for (auto _ : state) {
@@ -155,10 +169,9 @@ BENCHMARK(BM_DistanceToObject)
 /// iteration is one whole advance; the counter gives the time per query.
 void BM_DistanceAlongAdvance(benchmark::State& state) {
   const int object = static_cast<int>(state.range(0));
-  if (grasp_object(object) == nullptr)
-    return state.SkipWithError("PRIMGRASP_DATA is not set: the mug is skipped");
-  const std::vector<Query>& q = cached_queries(object, 30000);
-  if (q.empty()) return state.SkipWithError("no pose found at this gap");
+  const std::vector<Query>* found = queries_or_skip(state, object, 30000);
+  if (found == nullptr) return;
+  const std::vector<Query>& q = *found;
   state.SetLabel(kObjects[object]);
   std::vector<Eigen::Isometry3d> start(q.size());
   std::vector<Eigen::Vector3d> direction(q.size());
@@ -194,10 +207,9 @@ BENCHMARK(BM_DistanceAlongAdvance)->DenseRange(0, 3)->Unit(benchmark::kMicroseco
 void BM_ObjectDistanceLowerBound(benchmark::State& state) {
   const int object = static_cast<int>(state.range(0));
   const int gap_um = static_cast<int>(state.range(1));
-  if (grasp_object(object) == nullptr)
-    return state.SkipWithError("PRIMGRASP_DATA is not set: the mug is skipped");
-  const std::vector<Query>& q = cached_queries(object, gap_um);
-  if (q.empty()) return state.SkipWithError("no pose found at this gap");
+  const std::vector<Query>* found = queries_or_skip(state, object, gap_um);
+  if (found == nullptr) return;
+  const std::vector<Query>& q = *found;
   state.SetLabel(std::string(kObjects[object]) + " gap " + std::to_string(gap_um) + " um");
   size_t i = 0;
   double sum = 0.0;
@@ -216,10 +228,9 @@ BENCHMARK(BM_ObjectDistanceLowerBound)
 
 void BM_CollidesWithObject(benchmark::State& state) {
   const int object = static_cast<int>(state.range(0));
-  if (grasp_object(object) == nullptr)
-    return state.SkipWithError("PRIMGRASP_DATA is not set: the mug is skipped");
-  const std::vector<Query>& q = cached_queries(object, 1000);
-  if (q.empty()) return state.SkipWithError("no pose found at this gap");
+  const std::vector<Query>* found = queries_or_skip(state, object, 1000);
+  if (found == nullptr) return;
+  const std::vector<Query>& q = *found;
   state.SetLabel(kObjects[object]);
   size_t i = 0;
   for (auto _ : state) {
