@@ -56,6 +56,23 @@ void validate(const GraspRequest& request, const HandModel& hand) {
 
 }  // namespace
 
+CloseRequest close_request_for(const GraspRequest& request) {
+  CloseRequest close;
+  close.contact_band = request.contact_band;
+  close.merge_radius = request.merge_radius;
+  close.mu = request.mu;
+  return close;
+}
+
+WrenchSpaceRequest quality_request_for(const GraspObject& object, const GraspRequest& request) {
+  WrenchSpaceRequest quality;
+  quality.cone_edges = request.cone_edges;
+  quality.compute_volume = request.compute_volume;
+  quality.center_of_mass = object.mass_properties().center_of_mass;
+  quality.max_radius = object.mass_properties().max_radius;
+  return quality;
+}
+
 GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& collision,
                            const GraspRequest& request) {
   const HandModel& hand = collision.hand();
@@ -79,15 +96,8 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
     outcome.rejected = approach.rejected;
   } else if (approach.made_contact) {
     outcome.made_contact = true;
-    CloseRequest close_request;
-    close_request.contact_band = request.contact_band;
-    close_request.merge_radius = request.merge_radius;
-    close_request.mu = request.mu;
-    WrenchSpaceRequest quality_request;
-    quality_request.cone_edges = request.cone_edges;
-    quality_request.compute_volume = request.compute_volume;
-    quality_request.center_of_mass = object.mass_properties().center_of_mass;
-    quality_request.max_radius = object.mass_properties().max_radius;
+    const CloseRequest close_request = close_request_for(request);
+    WrenchSpaceRequest quality_request = quality_request_for(object, request);
     const Eigen::Vector3d z = approach.palm_pose.linear().col(2);
     const ClosingChains chains(collision);  // config-independent: once for every closing
 

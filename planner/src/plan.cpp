@@ -160,16 +160,7 @@ GraspOutcome execute_raised(const GraspObject& object, const HandCollisionModel&
   Eigen::Isometry3d pose = request.start_pose;
   pose.translation() += *candidate.max_approach * pose.linear().col(2);
   world.set_configuration(pose, open);
-  CloseRequest close_request;
-  close_request.contact_band = request.contact_band;
-  close_request.merge_radius = request.merge_radius;
-  close_request.mu = request.mu;
-  const CloseResult closed = close_fingers(world, open, close_request);
-  WrenchSpaceRequest quality_request;
-  quality_request.cone_edges = request.cone_edges;
-  quality_request.compute_volume = request.compute_volume;
-  quality_request.center_of_mass = object.mass_properties().center_of_mass;
-  quality_request.max_radius = object.mass_properties().max_radius;
+  const CloseResult closed = close_fingers(world, open, close_request_for(request));
   outcome.made_contact = !closed.contacts.empty();
   outcome.final_state = closed.state;
   outcome.dofs = closed.state.dofs();
@@ -177,7 +168,7 @@ GraspOutcome execute_raised(const GraspObject& object, const HandCollisionModel&
   outcome.palm_pose = pose;
   outcome.contacts = closed.contacts;
   outcome.contact_links = closed.contact_links;
-  outcome.quality = grasp_quality(closed.contacts, quality_request);
+  outcome.quality = grasp_quality(closed.contacts, quality_request_for(object, request));
   outcome.closings = 1;
   outcome.backoffs = 0;
   outcome.travel = *candidate.max_approach;
@@ -292,6 +283,10 @@ struct CongruenceClass {
   WrenchCongruenceKey key;  ///< of the first member
 };
 
+/// Whether two grasps, by their back-off counts, were scored the same way: a back-off closing
+/// skips the hull without force closure (execute_grasp), the first closing does not.
+bool scored_alike(int backoffs_a, int backoffs_b) { return (backoffs_a > 0) == (backoffs_b > 0); }
+
 /// The congruence classes of `indices`, each member in the first class whose first member it is
 /// congruent with, classes and members in the order of `indices`.
 std::vector<CongruenceClass> congruence_classes(const std::vector<std::size_t>& indices,
@@ -303,9 +298,8 @@ std::vector<CongruenceClass> congruence_classes(const std::vector<std::size_t>& 
     WrenchCongruenceKey key = wrench_congruence_key(outcome.contacts, request);
     bool placed = false;
     for (std::size_t c = 0; c < classes.size() && !placed; ++c) {
-      const bool same_scoring =
-          (outcomes[classes[c].members.front()].backoffs > 0) == (outcome.backoffs > 0);
-      if (same_scoring && congruent(classes[c].key, key)) {
+      if (scored_alike(outcomes[classes[c].members.front()].backoffs, outcome.backoffs) &&
+          congruent(classes[c].key, key)) {
         classes[c].members.push_back(i);
         classes[c].maps.push_back(congruence_map(classes[c].key, key));
         placed = true;
@@ -382,11 +376,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
             RankKey{result.heuristic->quality.force_closure, result.heuristic->quality.epsilon};
       const std::vector<std::size_t> rescore =
           needing_volume(keep, outcomes, static_cast<std::size_t>(request.top_k), heuristic_key);
-      WrenchSpaceRequest quality_request;
-      quality_request.cone_edges = request.grasp.cone_edges;
-      quality_request.center_of_mass = grasp_object.mass_properties().center_of_mass;
-      quality_request.max_radius = grasp_object.mass_properties().max_radius;
-      quality_request.compute_volume = true;
+      const WrenchSpaceRequest quality_request = quality_request_for(grasp_object, request.grasp);
       // One hull per congruence class: grasps whose wrench sets are congruent under an
       // orthogonal map of R^6 (wrench_congruence_key(): a rotation or reflection of the grasp
       // about the centre of mass, e.g. the rings of a sphere) have the same force closure,
@@ -404,9 +394,10 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
         const WrenchCongruenceKey heuristic_congruence =
             wrench_congruence_key(result.heuristic->contacts, quality_request);
         for (std::size_t c = 0; c < classes.size(); ++c) {
-          const bool same_scoring = (outcomes[classes[c].members.front()].backoffs > 0) ==
-                                    (result.heuristic->backoffs > 0);
-          if (!same_scoring || !congruent(heuristic_congruence, classes[c].key)) continue;
+          if (!scored_alike(outcomes[classes[c].members.front()].backoffs,
+                            result.heuristic->backoffs) ||
+              !congruent(heuristic_congruence, classes[c].key))
+            continue;
           from_heuristic[c] = true;
           const Eigen::Matrix<double, 6, 6> to_first =
               congruence_map(heuristic_congruence, classes[c].key);

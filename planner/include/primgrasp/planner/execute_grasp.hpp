@@ -13,6 +13,7 @@
 #include <primgrasp/hands/pregrasp.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <primgrasp/objects/scene.hpp>
+#include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/contact.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <primgrasp/planner/grasp_object.hpp>
@@ -59,6 +60,13 @@ struct GraspOutcome {
   double travel = 0.0;         ///< approach distance (m) from start_pose to contact
   bool touched_table = false;  ///< a link was stopped by the table while closing
 };
+
+/// The closing's options of a grasp request: its contact band, merge radius and mu.
+CloseRequest close_request_for(const GraspRequest& request);
+
+/// The quality options of a grasp request on `object`: its cone edges and compute_volume,
+/// torques about the object's centre of mass scaled by its max radius (design.md section 5).
+WrenchSpaceRequest quality_request_for(const GraspObject& object, const GraspRequest& request);
 
 /// Back-offs are GraspIt!'s: every one re-opens the hand and closes it again from the open
 /// posture, and is counted in `closings`; no closing is skipped or copied from an earlier one
