@@ -39,9 +39,11 @@ primgrasp::WrenchSpaceRequest cylinder_request() {
   return request;
 }
 
-void BM_GraspQuality(benchmark::State& state) {
+/// grasp_quality() on range(0) cylinder contacts, with or without the hull volume.
+void run_grasp_quality(benchmark::State& state, bool compute_volume) {
   const std::vector<Contact> contacts = cylinder_contacts(static_cast<int>(state.range(0)));
-  const primgrasp::WrenchSpaceRequest request = cylinder_request();
+  primgrasp::WrenchSpaceRequest request = cylinder_request();
+  request.compute_volume = compute_volume;
   primgrasp::GraspQuality quality;
   for (auto _ : state) {
     quality = primgrasp::grasp_quality(contacts, request);
@@ -50,6 +52,8 @@ void BM_GraspQuality(benchmark::State& state) {
   state.counters["epsilon"] = quality.epsilon;
   state.counters["force_closure"] = quality.force_closure;
 }
+
+void BM_GraspQuality(benchmark::State& state) { run_grasp_quality(state, true); }
 BENCHMARK(BM_GraspQuality)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMillisecond);
 
 void BM_HullOnly(benchmark::State& state) {
@@ -93,18 +97,7 @@ void BM_OriginOutsideCheck(benchmark::State& state) {
 }
 BENCHMARK(BM_OriginOutsideCheck)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMicrosecond);
 
-void BM_EpsilonWithoutVolume(benchmark::State& state) {
-  const std::vector<Contact> contacts = cylinder_contacts(static_cast<int>(state.range(0)));
-  primgrasp::WrenchSpaceRequest request = cylinder_request();
-  request.compute_volume = false;
-  primgrasp::GraspQuality quality;
-  for (auto _ : state) {
-    quality = primgrasp::grasp_quality(contacts, request);
-    benchmark::DoNotOptimize(quality);
-  }
-  state.counters["epsilon"] = quality.epsilon;
-  state.counters["force_closure"] = quality.force_closure;
-}
+void BM_EpsilonWithoutVolume(benchmark::State& state) { run_grasp_quality(state, false); }
 BENCHMARK(BM_EpsilonWithoutVolume)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
