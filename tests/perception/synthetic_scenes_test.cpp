@@ -32,6 +32,23 @@ const Primitive& single_best(const PerceptionResult& result) {
   return result.objects[0].primitives[0].primitive;
 }
 
+// The single object's best primitive as a cylinder, checked against the view's true one
+// (radius, axis, centre); null, with a failure, when it is not a cylinder.
+const Cylinder* expect_true_cylinder(const PerceptionResult& result,
+                                     const testing::SyntheticView& view) {
+  const auto& best = single_best(result);
+  const auto* cylinder = std::get_if<Cylinder>(&best);
+  if (cylinder == nullptr) {
+    ADD_FAILURE() << "the best primitive is a " << type_of(best) << ", not a cylinder";
+    return nullptr;
+  }
+  const auto& expected = std::get<Cylinder>(view.truth[0][0]);
+  EXPECT_NEAR(cylinder->radius, expected.radius, kRadius);
+  EXPECT_LT(angle_between_axes_deg(cylinder->axis, expected.axis), kAxisDeg);
+  EXPECT_LT((cylinder->center - expected.center).norm(), kCenter);
+  return cylinder;
+}
+
 TEST(SyntheticScenes, SphereIsASphere) {
   const Sphere truth{Eigen::Vector3d(0, 0, 0.05), 0.05};
   const auto view = render_view({object_with("ball", {truth})});
@@ -48,13 +65,8 @@ TEST(SyntheticScenes, UprightCylinderIsACylinder) {
   const Cylinder truth{Eigen::Vector3d(0, 0, 0.06), Eigen::Vector3d::UnitZ(), 0.035, 0.12};
   const auto view = render_view({object_with("can", {truth})});
   const auto result = extract(view.cloud);
-  const auto& best = single_best(result);
-  const auto* cylinder = std::get_if<Cylinder>(&best);
-  ASSERT_NE(cylinder, nullptr) << type_of(best);
-  const auto& expected = std::get<Cylinder>(view.truth[0][0]);
-  EXPECT_NEAR(cylinder->radius, expected.radius, kRadius);
-  EXPECT_LT(angle_between_axes_deg(cylinder->axis, expected.axis), kAxisDeg);
-  EXPECT_LT((cylinder->center - expected.center).norm(), kCenter);
+  const Cylinder* cylinder = expect_true_cylinder(result, view);
+  ASSERT_NE(cylinder, nullptr);
   // Standing on the table: the axis points up, away from it.
   ASSERT_TRUE(result.table);
   EXPECT_GT(cylinder->axis.dot(result.table->normal), 0.99);
@@ -65,13 +77,7 @@ TEST(SyntheticScenes, LyingCylinderIsACylinder) {
   const Cylinder truth{Eigen::Vector3d(0, 0, 0.03), axis, 0.03, 0.16};
   const auto view = render_view({object_with("tube", {truth})}, Eigen::Vector3d(0, 0, 0.03));
   const auto result = extract(view.cloud);
-  const auto& best = single_best(result);
-  const auto* cylinder = std::get_if<Cylinder>(&best);
-  ASSERT_NE(cylinder, nullptr) << type_of(best);
-  const auto& expected = std::get<Cylinder>(view.truth[0][0]);
-  EXPECT_NEAR(cylinder->radius, expected.radius, kRadius);
-  EXPECT_LT(angle_between_axes_deg(cylinder->axis, expected.axis), kAxisDeg);
-  EXPECT_LT((cylinder->center - expected.center).norm(), kCenter);
+  EXPECT_NE(expect_true_cylinder(result, view), nullptr);
 }
 
 TEST(SyntheticScenes, ConeIsACone) {
