@@ -1,6 +1,8 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <primgrasp/objects/coaxial_union.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <primgrasp/objects/tessellate.hpp>
@@ -140,7 +142,79 @@ TriangleMesh collision_mesh(const Object& object, const TessellationRequest& req
   return mesh;
 }
 
-MassProperties mass_properties(const Object& object) {
+namespace {
+
+std::array<Eigen::Vector3d, 8> corners_of(const Box& b) {
+  const Eigen::Matrix3d R = b.orientation.normalized().toRotationMatrix();
+  std::array<Eigen::Vector3d, 8> corners;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d s((i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5);
+    corners[i] = b.center + R * s.cwiseProduct(b.size);
+  }
+  return corners;
+}
+
+// True when the body `inner` lies wholly inside the body `outer` (both convex; plane patches
+// already as their slabs), decided exactly where that is cheap and false where it is not
+// (a cylinder or cone inside a cylinder or cone: the coaxial path covers the common case).
+// `slack` (m) absorbs rounding, e.g. two identical bodies.
+bool contains(const Primitive& outer, const Primitive& inner, double slack) {
+  // A ball is inside a convex body when its centre is at least its radius deep.
+  if (const auto* s = std::get_if<Sphere>(&inner))
+    return signed_distance(outer, s->center) <= slack - s->radius;
+  // A convex body is inside a convex body when its extreme points are: a box's corners.
+  if (const auto* b = std::get_if<Box>(&inner)) {
+    for (const Eigen::Vector3d& c : corners_of(*b))
+      if (signed_distance(outer, c) > slack) return false;
+    return true;
+  }
+  // Inside a ball: the farthest point from its centre is no farther than its radius.
+  if (const auto* s = std::get_if<Sphere>(&outer))
+    return max_distance_to_surface(inner, s->center) <= s->radius + slack;
+  // Inside a box: the inner body's tight bounds in the box frame lie within the box.
+  if (const auto* b = std::get_if<Box>(&outer)) {
+    Eigen::Isometry3d T_box_object = Eigen::Isometry3d::Identity();
+    T_box_object.linear() = b->orientation.normalized().toRotationMatrix().transpose();
+    T_box_object.translation() = -(T_box_object.linear() * b->center);
+    const Eigen::AlignedBox3d in_box = bounding_box(transformed(inner, T_box_object));
+    const Eigen::Vector3d h = 0.5 * b->size + Eigen::Vector3d::Constant(slack);
+    return (in_box.min().array() >= -h.array()).all() && (in_box.max().array() <= h.array()).all();
+  }
+  return false;
+}
+
+// The bodies less those inside another one (of two identical bodies, one is kept).
+std::vector<Primitive> without_contained(const std::vector<Primitive>& bodies) {
+  Eigen::AlignedBox3d extent;
+  for (const Primitive& b : bodies) extent.extend(bounding_box(b));
+  const double slack = 1e-12 * extent.diagonal().norm();
+  std::vector<bool> dropped(bodies.size(), false);
+  for (size_t i = 0; i < bodies.size(); ++i)
+    for (size_t j = 0; j < bodies.size() && !dropped[i]; ++j)
+      if (j != i && !dropped[j] && contains(bodies[j], bodies[i], slack)) dropped[i] = true;
+  std::vector<Primitive> kept;
+  for (size_t i = 0; i < bodies.size(); ++i)
+    if (!dropped[i]) kept.push_back(bodies[i]);
+  return kept;
+}
+
+// Volume and first moment of the union of bodies: the analytic sums less the overlap excess.
+Moments integrated_union(const std::vector<Primitive>& bodies) {
+  Moments total;
+  for (const Primitive& b : bodies) {
+    const double v = volume(b);
+    total.volume += v;
+    total.first += v * centroid(b);
+  }
+  const Moments excess = overlap_excess(bodies);
+  total.volume -= excess.volume;
+  total.first -= excess.first;
+  return total;
+}
+
+enum class UnionMethod { Fastest, OverlapIntegration };
+
+MassProperties mass_properties_of(const Object& object, UnionMethod method) {
   MassProperties mp;
   if (object.mesh) {
     const TriangleMesh& mesh = object.mesh->mesh;
@@ -160,21 +234,42 @@ MassProperties mass_properties(const Object& object) {
   if (object.primitives.empty())
     throw InputError("object \"" + object.name + "\": has neither primitives nor a mesh");
   std::vector<Primitive> bodies;
+  for (const Primitive& p : object.primitives) bodies.push_back(body_of(p));
   Moments total;
-  for (const Primitive& p : object.primitives) {
-    bodies.push_back(body_of(p));
-    const double v = volume(bodies.back());
-    total.volume += v;
-    total.first += v * centroid(bodies.back());
+  if (method == UnionMethod::OverlapIntegration) {
+    total = integrated_union(bodies);
+  } else {
+    // Exact where possible: drop what lies inside another body, then one body is its own
+    // analytic self and a coaxial union of solids of revolution a 1-D integral; only the rest
+    // (boxes, tilted axes) goes to the overlap integrator.
+    const std::vector<Primitive> kept = without_contained(bodies);
+    if (kept.size() == 1) {
+      total.volume = volume(kept.front());
+      total.first = total.volume * centroid(kept.front());
+    } else if (const std::optional<SolidMoments> coaxial = coaxial_union_moments(kept)) {
+      total.volume = coaxial->volume;
+      total.first = coaxial->volume * coaxial->centroid;
+    } else {
+      total = integrated_union(kept);
+    }
   }
-  const Moments excess = overlap_excess(bodies);
-  mp.volume = total.volume - excess.volume;
-  mp.center_of_mass = (total.first - excess.first) / mp.volume;
+  mp.volume = total.volume;
+  mp.center_of_mass = total.first / mp.volume;
   if (object.center_of_mass) mp.center_of_mass = *object.center_of_mass;
   // The farthest point of a union is the farthest point of one of its members.
   for (const Primitive& b : bodies)
     mp.max_radius = std::max(mp.max_radius, max_distance_to_surface(b, mp.center_of_mass));
   return mp;
+}
+
+}  // namespace
+
+MassProperties mass_properties(const Object& object) {
+  return mass_properties_of(object, UnionMethod::Fastest);
+}
+
+MassProperties mass_properties_by_overlap_integration(const Object& object) {
+  return mass_properties_of(object, UnionMethod::OverlapIntegration);
 }
 
 double signed_distance(const Object& object, const Eigen::Vector3d& p) {

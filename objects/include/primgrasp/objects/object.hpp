@@ -37,13 +37,22 @@ TriangleMesh collision_mesh(const Object& object, const TessellationRequest& req
 
 /// Volume and uniform-density centre of mass of the body (the union of primitives counts
 /// overlaps once), the centre_of_mass override when given, and the max radius about it.
-/// Primitives: the analytic sums, less the doubly counted overlap, which is integrated on a fine
-/// deterministic grid over the overlap region only (exact when no two primitives' bounds meet);
-/// a plane patch counts as its slab. A closed mesh: the divergence theorem. An open mesh (a
-/// scan): the best estimate there is, the solid swept from its area centroid to its surface
-/// (the holes closed by cones to that point), see mass_properties_of_open_mesh.
-/// Throws InputError when the object has neither primitives nor a mesh.
+/// Primitives (a plane patch counts as its slab): exact when, after dropping every primitive
+/// that lies inside another (decided exactly for a sphere or box inside anything and anything
+/// inside a sphere or box), one is left, or all are coaxial solids of revolution (see
+/// coaxial_union_moments(), the bottle, the cuddly toy), or no two primitives' bounds meet;
+/// otherwise the analytic sums, less the doubly counted overlap, which is integrated on a fine
+/// deterministic grid over the overlap region only (see mass_properties_by_overlap_integration). A
+/// closed mesh: the divergence theorem. An open mesh (a scan): the best estimate there is, the
+/// solid swept from its area centroid to its surface (the holes closed by cones to that point), see
+/// mass_properties_of_open_mesh. Throws InputError when the object has neither primitives nor a
+/// mesh.
 MassProperties mass_properties(const Object& object);
+
+/// mass_properties(object) with the union of primitives always by the overlap integrator (no
+/// exact shortcut): the reference the exact paths are tested against. Accurate to about 2e-5 of
+/// the volume where an overlap is integrated (its finest cubes are 1/128 of the overlap region).
+MassProperties mass_properties_by_overlap_integration(const Object& object);
 
 /// Mass properties of a mesh that need not be closed: tetrahedra from the area-weighted
 /// centroid of the surface to every triangle, their signed sum taken by absolute value; the
