@@ -34,11 +34,12 @@ std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> make_bvh(const TriangleMesh& mesh) 
 /// its vertices instead of a descent through a triangle hierarchy with a GJK per triangle
 /// (the same surface, 5-10x cheaper per distance query).
 std::shared_ptr<fcl::Convexd> make_convex(const TriangleMesh& mesh) {
-  auto vertices = std::make_shared<std::vector<fcl::Vector3d>>(mesh.vertices.begin(),
-                                                               mesh.vertices.end());
+  auto vertices =
+      std::make_shared<std::vector<fcl::Vector3d>>(mesh.vertices.begin(), mesh.vertices.end());
   auto faces = std::make_shared<std::vector<int>>();
   faces->reserve(4 * mesh.triangles.size());
-  for (const Eigen::Vector3i& t : mesh.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    faces->insert(faces->end(), {3, t[0], t[1], t[2]});
   return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(mesh.triangles.size()), faces);
 }
 
@@ -52,7 +53,11 @@ Eigen::Isometry3d frame_along(const Eigen::Vector3d& axis, const Eigen::Vector3d
 }
 
 /// The FCL shape of a primitive (geometry frame in the object frame); a frustum, which FCL has
-/// no shape for, as the convex polytope of its tessellation.
+/// no shape for, as the convex polytope of its tessellation. The bounds: a ball's and a box's
+/// (a slab's) analytic ones, which tessellating a ball would cost more than a tenth of a plan
+/// to match; a cylinder's and a cone's those of its tessellation (a few dozen vertices, cheap),
+/// as before: they feed the distance lower bounds, and with them the closing steps, so other
+/// bounds would move the ranked grasps (by 1e-3 in epsilon on the can), not make them better.
 GraspObject::Impl::Piece piece_of(const Primitive& primitive, const TessellationRequest& tess) {
   GraspObject::Impl::Piece piece;
   if (const auto* s = std::get_if<Sphere>(&primitive)) {
@@ -77,15 +82,25 @@ GraspObject::Impl::Piece piece_of(const Primitive& primitive, const Tessellation
     piece.geometry = std::make_shared<fcl::Coned>(std::tan(k->half_angle) * k->height, k->height);
     piece.pose = frame_along(-k->axis, k->apex + 0.5 * k->height * k->axis);
   } else if (std::holds_alternative<Cone>(primitive)) {
-    piece.geometry = make_convex(tessellate(primitive, tess));  // a frustum is convex
-  } else {
-    piece.geometry = make_bvh(tessellate(primitive, tess));
+    const TriangleMesh mesh = tessellate(primitive, tess);
+    piece.geometry = make_convex(mesh);  // a frustum is convex
+    piece.bounds = primgrasp::bounds(mesh);
+    return piece;
   }
-  piece.bounds = primgrasp::bounds(tessellate(primitive, tess));
+  const bool round =
+      std::holds_alternative<Cylinder>(primitive) || std::holds_alternative<Cone>(primitive);
+  piece.bounds = round ? primgrasp::bounds(tessellate(primitive, tess)) : bounding_box(primitive);
   return piece;
 }
 
 }  // namespace
+
+const TriangleMesh& GraspObject::Impl::mesh() const {
+  if (object.mesh) return object.mesh->mesh;
+  std::call_once(tessellated_,
+                 [this] { tessellated_mesh_ = collision_mesh(object, tessellation); });
+  return tessellated_mesh_;
+}
 
 GraspObject::GraspObject(const Object& object, const GraspObjectRequest& request) {
   if (object.primitives.empty() && !object.mesh)
@@ -93,32 +108,38 @@ GraspObject::GraspObject(const Object& object, const GraspObjectRequest& request
                      "': has neither primitives nor a mesh, nothing to collide with");
   auto impl = std::make_shared<Impl>();
   impl->object = object;
+  impl->tessellation = request.tessellation;
   impl->from_primitives = !object.mesh.has_value();
-  impl->mesh = collision_mesh(object, request.tessellation);
-  if (impl->mesh.empty())
+  if (object.mesh && object.mesh->mesh.empty())
     throw InputError("GraspObject: object '" + object.name + "': collision mesh has no triangles");
   impl->mass = primgrasp::mass_properties(object);
-  impl->bounds = primgrasp::bounds(impl->mesh);
 
   if (impl->from_primitives && request.exact_primitives) {
-    impl->bounds.setEmpty();
+    // Exact pieces: no collision mesh (tessellating every primitive cost more than a tenth of
+    // a plan on a sphere); the bounds are the primitives' analytic ones.
     for (const Primitive& primitive : object.primitives) {
       impl->pieces.push_back(piece_of(primitive, request.tessellation));
       impl->bounds.extend(impl->pieces.back().bounds);
     }
-    // The tessellation may lie a chord error inside the true surface: pad the bounds.
+    // The pad the bounds had when they were the tessellation's (which lies up to a chord error
+    // inside the surface): kept, so the distance lower bounds, and with them the closing
+    // steps, stay as they were.
     impl->bounds.extend(impl->bounds.min() - Eigen::Vector3d::Constant(1e-3));
     impl->bounds.extend(impl->bounds.max() + Eigen::Vector3d::Constant(1e-3));
   } else {
+    if (impl->mesh().empty())
+      throw InputError("GraspObject: object '" + object.name +
+                       "': collision mesh has no triangles");
+    impl->bounds = primgrasp::bounds(impl->mesh());
     // Only a body without exact pieces collides as the mesh: fitting the hierarchy costs
     // milliseconds on a tessellated object, a good part of a whole plan.
-    impl->bvh = make_bvh(impl->mesh);
+    impl->bvh = make_bvh(impl->mesh());
   }
   impl_ = std::move(impl);
 }
 
 const Object& GraspObject::object() const { return impl_->object; }
-const TriangleMesh& GraspObject::mesh() const { return impl_->mesh; }
+const TriangleMesh& GraspObject::mesh() const { return impl_->mesh(); }
 const MassProperties& GraspObject::mass_properties() const { return impl_->mass; }
 const Eigen::AlignedBox3d& GraspObject::bounds() const { return impl_->bounds; }
 bool GraspObject::from_primitives() const { return impl_->from_primitives; }
@@ -151,8 +172,9 @@ void GraspObject::surface_point_and_normal(const Eigen::Vector3d& p_mesh, int tr
     return;
   }
   p_surface = p_mesh;
-  if (triangle >= 0 && triangle < static_cast<int>(m.mesh.triangles.size()))
-    n_surface = face_normal(m.mesh, triangle);
+  const TriangleMesh& mesh = m.mesh();
+  if (triangle >= 0 && triangle < static_cast<int>(mesh.triangles.size()))
+    n_surface = face_normal(mesh, triangle);
   else
     n_surface = Eigen::Vector3d::UnitZ();
 }

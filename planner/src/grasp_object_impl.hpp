@@ -3,6 +3,7 @@
 #include <fcl/geometry/bvh/BVH_model.h>
 
 #include <memory>
+#include <mutex>
 #include <primgrasp/planner/grasp_object.hpp>
 #include <vector>
 
@@ -10,7 +11,11 @@ namespace primgrasp {
 
 struct GraspObject::Impl {
   Object object;
-  TriangleMesh mesh;  ///< object frame
+  /// The collision mesh (object frame): the object's mesh, else the tessellated primitives,
+  /// built on first use only when the body collides as exact pieces (nothing in a plan needs
+  /// it then: bounds and the max radius are analytic).
+  const TriangleMesh& mesh() const;
+  TessellationRequest tessellation;  ///< of the primitives' collision mesh
   MassProperties mass;
   Eigen::AlignedBox3d bounds;
   bool from_primitives = false;
@@ -22,6 +27,10 @@ struct GraspObject::Impl {
     Eigen::AlignedBox3d bounds;                              ///< object frame
   };
   std::vector<Piece> pieces;
+
+ private:
+  mutable std::once_flag tessellated_;
+  mutable TriangleMesh tessellated_mesh_;  ///< of primitive bodies, under tessellated_
 };
 
 }  // namespace primgrasp

@@ -29,16 +29,20 @@ struct GraspObjectRequest {
 /// An object prepared for grasp simulation, in the object frame.
 class GraspObject {
  public:
-  /// Builds the collision mesh (the object's mesh, else its tessellated primitives), its FCL
-  /// hierarchy and the mass properties. Throws InputError when the object has no body.
+  /// Builds the FCL body (exact primitive pieces, else the hierarchy of the collision mesh:
+  /// the object's mesh or its tessellated primitives) and the mass properties. Throws
+  /// InputError when the object has no body.
   explicit GraspObject(const Object& object, const GraspObjectRequest& request = {});
 
   const Object& object() const;
-  /// The body that collides (object frame), outward oriented.
+  /// The body as a mesh (object frame), outward oriented: the object's mesh, else its
+  /// primitives tessellated with the request's tessellation. With exact primitive pieces it is
+  /// not what collides and is built on the first call only (thread-safe).
   const TriangleMesh& mesh() const;
   /// Volume, centre of mass (the object's override when given) and max radius (torque scale).
   const MassProperties& mass_properties() const;
-  /// Axis-aligned bounds of the collision mesh (object frame).
+  /// Axis-aligned bounds of the body (object frame): of the collision mesh, or with exact
+  /// primitive pieces the primitives' analytic bounds padded by 1 mm.
   const Eigen::AlignedBox3d& bounds() const;
   /// True when the object has no mesh: normals and surface points then come from the
   /// primitives themselves (exact), not from the tessellation.
