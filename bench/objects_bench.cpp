@@ -1,8 +1,10 @@
-// Speed of the objects module: tessellation, mass properties, mesh loading.
+// Speed of the objects module: tessellation, mass properties (exact and integrated), mesh
+// loading.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <primgrasp/objects/coaxial_union.hpp>
 #include <primgrasp/objects/mass_properties.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/object.hpp>
@@ -39,20 +41,47 @@ void BM_MeshMassPropertiesCylinder(benchmark::State& state) {
 }
 BENCHMARK(BM_MeshMassPropertiesCylinder)->Unit(benchmark::kMicrosecond);
 
-// Overlapping primitives: the overlap is integrated on a grid.
-void BM_ObjectMassPropertiesBottle(benchmark::State& state) {
-  Object bottle;
-  bottle.primitives = {kCylinder, Sphere{{0, 0, 0.17}, 0.03}};
-  for (auto _ : state) benchmark::DoNotOptimize(mass_properties(bottle));
+// Overlapping primitives: mass_properties(object) takes the exact coaxial path for these; the
+// overlap integrator (the general path, and the one before) for comparison.
+Object object_of(std::vector<Primitive> primitives) {
+  Object o;
+  o.primitives = std::move(primitives);
+  return o;
 }
-BENCHMARK(BM_ObjectMassPropertiesBottle)->Unit(benchmark::kMillisecond);
 
-void BM_ObjectMassPropertiesCuddlyToy(benchmark::State& state) {
-  Object toy;
-  toy.primitives = {Cone{{0, 0, 0.14}, {0, 0, -1}, 0.4, 0.03, 0.11}, Sphere{{0, 0, 0.15}, 0.045}};
-  for (auto _ : state) benchmark::DoNotOptimize(mass_properties(toy));
+const Object kBottle = object_of({kCylinder, Sphere{{0, 0, 0.17}, 0.03}});
+const Object kCuddlyToy =
+    object_of({Cone{{0, 0, 0.14}, {0, 0, -1}, 0.4, 0.03, 0.11}, Sphere{{0, 0, 0.15}, 0.045}});
+const Object kCremeTube = object_of({Cylinder{{0, 0, 0.02}, {1, 0, 0}, 0.02, 0.12},
+                                     Cone{{0.1, 0, 0.02}, {-1, 0, 0}, 0.4636, 0.02, 0.02}});
+// Not coaxial: a box through a ball, integrated either way.
+const Object kBoxThroughBall =
+    object_of({Sphere{{0, 0, 0}, 0.05}, Box{{0.05, 0, 0}, {0.06, 0.02, 0.02}, {1, 0, 0, 0}}});
+
+void BM_ObjectMassProperties(benchmark::State& state, const Object* object) {
+  for (auto _ : state) benchmark::DoNotOptimize(mass_properties(*object));
 }
-BENCHMARK(BM_ObjectMassPropertiesCuddlyToy)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ObjectMassProperties, bottle, &kBottle)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ObjectMassProperties, cuddly_toy, &kCuddlyToy)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ObjectMassProperties, creme_tube, &kCremeTube)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ObjectMassProperties, box_through_ball, &kBoxThroughBall)
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_ObjectMassPropertiesIntegrated(benchmark::State& state, const Object* object) {
+  for (auto _ : state) benchmark::DoNotOptimize(mass_properties_by_overlap_integration(*object));
+}
+BENCHMARK_CAPTURE(BM_ObjectMassPropertiesIntegrated, bottle, &kBottle)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ObjectMassPropertiesIntegrated, cuddly_toy, &kCuddlyToy)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ObjectMassPropertiesIntegrated, creme_tube, &kCremeTube)
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_CoaxialUnionMoments(benchmark::State& state, const Object* object) {
+  for (auto _ : state) benchmark::DoNotOptimize(coaxial_union_moments(object->primitives));
+}
+BENCHMARK_CAPTURE(BM_CoaxialUnionMoments, bottle, &kBottle)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_CoaxialUnionMoments, cuddly_toy, &kCuddlyToy)->Unit(benchmark::kMicrosecond);
 
 void BM_LoadMesh(benchmark::State& state, const char* format, const char* extension) {
   const std::filesystem::path file = std::filesystem::temp_directory_path() /
