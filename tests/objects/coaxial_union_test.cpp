@@ -139,6 +139,9 @@ TEST(CoaxialUnion, OnlyCoaxialSolidsOfRevolutionHaveACommonAxis) {
       common_axis({Sphere{{0, 0, 0}, 0.1}, Sphere{{0.1, 0, 0}, 0.05}, Sphere{{0.1, 0.1, 0}, 0.05}})
           .has_value());
   EXPECT_FALSE(coaxial_union_moments({body, tilted}).has_value());
+  // Within kCoaxialTolerance of the union's size (a 0.16 m diagonal: 1.6e-10 m): rounding.
+  EXPECT_TRUE(common_axis({body, Sphere{{1e-12, 0, 0.1}, 0.03}}).has_value());
+  EXPECT_FALSE(common_axis({body, Sphere{{1e-9, 0, 0.1}, 0.03}}).has_value());
 }
 
 // A union of 2..4 random spheres, cylinders, cones and frusta on a random line, overlapping
