@@ -84,6 +84,22 @@ TEST(CoaxialUnion, SphereInsideABiggerCylinderIsTheCylinder) {
             1e-13);
 }
 
+TEST(CoaxialUnion, TouchingAndRepeatedMembersCountOnce) {
+  // A ball as wide as the cylinder touches its side along the equator only (the profiles meet
+  // at a double root): the union is the cylinder. So is the cylinder taken twice.
+  const double r = 0.03, h = 0.1;
+  const Cylinder cylinder{{0, 0, 0}, {0, 1, 0}, r, h};
+  const double v = cylinder_volume(r, h);
+  for (const std::vector<Primitive>& members :
+       {std::vector<Primitive>{cylinder, Sphere{{0, 0.01, 0}, r}},
+        std::vector<Primitive>{cylinder, cylinder}}) {
+    const auto m = coaxial_union_moments(members);
+    ASSERT_TRUE(m.has_value());
+    EXPECT_NEAR(m->volume / v, 1.0, 1e-14);
+    EXPECT_LT(m->centroid.norm(), 1e-15);
+  }
+}
+
 TEST(CoaxialUnion, SphereCappingACylinderOfTheSameRadiusAddsAHalfBall) {
   // Cylinder z in [0, h], ball of the same radius centred on its top: cylinder + hemisphere.
   const double r = 0.03, h = 0.12;
