@@ -3,7 +3,8 @@
 // this kind of machine. BM_HullOnly: qhull with volume (fast options, default fallback);
 // BM_HullDefaultOptions: qhull's merged 6-D defaults only; BM_EpsilonWithoutVolume: the same
 // epsilon from the expanding polytope; BM_OriginOutsideCheck: the certain no-force-closure
-// test alone; BM_ContactWrenches: building the wrenches alone.
+// test alone; BM_ForceClosureOnly: the force-closure decision alone (compute_epsilon = false);
+// BM_ContactWrenches: building the wrenches alone.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -40,10 +41,11 @@ primgrasp::WrenchSpaceRequest cylinder_request() {
 }
 
 /// grasp_quality() on range(0) cylinder contacts, with or without the hull volume.
-void run_grasp_quality(benchmark::State& state, bool compute_volume) {
+void run_grasp_quality(benchmark::State& state, bool compute_volume, bool compute_epsilon = true) {
   const std::vector<Contact> contacts = cylinder_contacts(static_cast<int>(state.range(0)));
   primgrasp::WrenchSpaceRequest request = cylinder_request();
   request.compute_volume = compute_volume;
+  request.compute_epsilon = compute_epsilon;
   primgrasp::GraspQuality quality;
   for (auto _ : state) {
     quality = primgrasp::grasp_quality(contacts, request);
@@ -99,6 +101,9 @@ BENCHMARK(BM_OriginOutsideCheck)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark
 
 void BM_EpsilonWithoutVolume(benchmark::State& state) { run_grasp_quality(state, false); }
 BENCHMARK(BM_EpsilonWithoutVolume)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMicrosecond);
+
+void BM_ForceClosureOnly(benchmark::State& state) { run_grasp_quality(state, false, false); }
+BENCHMARK(BM_ForceClosureOnly)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

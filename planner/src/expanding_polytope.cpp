@@ -30,8 +30,8 @@ struct Facet {
 
 /// Gives `facet` the vertices and the plane normal . x = offset, flipped if need be so that
 /// `interior` lies beneath it.
-void set_plane(Facet& facet, const std::array<int, 6>& vertices, const Point& normal,
-               double offset, const Point& interior) {
+void set_plane(Facet& facet, const std::array<int, 6>& vertices, const Point& normal, double offset,
+               const Point& interior) {
   const bool flip = normal.dot(interior) > offset;
   facet.vertices = vertices;
   facet.normal = flip ? Point(-normal) : normal;
@@ -189,7 +189,7 @@ std::uint64_t ridge_key(std::array<int, 4> v) {
 
 }  // namespace
 
-std::optional<NearestFacet> nearest_hull_facet(const Points& points) {
+std::optional<NearestFacet> nearest_hull_facet(const Points& points, double stop_above) {
   // Ridge names pack vertex indices in 16 bits; larger sets go to qhull.
   if (points.cols() < 7 || points.cols() > 65535) return std::nullopt;
   const double scale = std::sqrt(points.colwise().squaredNorm().maxCoeff());
@@ -234,6 +234,10 @@ std::optional<NearestFacet> nearest_hull_facet(const Points& points) {
     if (!facets[nearest].alive) {
       nearest_first.pop();
       continue;
+    }
+    if (facets[nearest].offset > stop_above) {
+      // Every facet of the polytope is at least this far: so is the hull's boundary.
+      return NearestFacet{facets[nearest].offset, facets[nearest].normal, true};
     }
     Eigen::Index apex = 0;
     heights.noalias() = facets[nearest].normal.transpose() * points;

@@ -1,6 +1,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -299,13 +300,19 @@ bool outside(const Wrenches& wrenches) {
 /// polytope; qhull only when the expansion breaks down. The flatness test of outside() runs
 /// only when epsilon is small enough for a flat set (flat_epsilon_bound()): the answer is
 /// the same, the decomposition is skipped for every clear force closure.
-GraspQuality epsilon_without_volume(const Wrenches& wrenches, const WrenchSpaceRequest& request) {
+///
+/// With `force_closure_only` the polytope stops once its nearest facet is farther than both
+/// the margin and the flatness bound: beyond the bound the flatness test would pass and
+/// beyond the margin force closure holds, so the decision is the one the full search makes
+/// (the polytope only grows, its nearest facet only recedes); the caller discards epsilon.
+GraspQuality epsilon_without_volume(const Wrenches& wrenches, const WrenchSpaceRequest& request,
+                                    bool force_closure_only = false) {
   if (wrenches.cols() < 7 || !wrenches.allFinite() || far_from_hull(wrenches)) return {};
-  if (const auto facet = detail::nearest_hull_facet(wrenches)) {
-    if (facet->offset <= flat_epsilon_bound(wrenches, largest_norm(wrenches)) &&
-        !spans_six_dimensions(wrenches)) {
-      return {};
-    }
+  const double flat_bound = flat_epsilon_bound(wrenches, largest_norm(wrenches));
+  const double stop_above = force_closure_only ? std::max(request.force_closure_margin, flat_bound)
+                                               : std::numeric_limits<double>::infinity();
+  if (const auto facet = detail::nearest_hull_facet(wrenches, stop_above)) {
+    if (facet->offset <= flat_bound && !spans_six_dimensions(wrenches)) return {};
     GraspQuality quality;
     quality.nearest_facet_normal = facet->normal;
     quality.force_closure = facet->offset > request.force_closure_margin;
@@ -329,6 +336,11 @@ bool origin_outside_wrench_hull(const std::vector<Contact>& contacts,
 GraspQuality grasp_quality(const std::vector<Contact>& contacts,
                            const WrenchSpaceRequest& request) {
   const Wrenches wrenches = contact_wrenches(contacts, request);
+  if (!request.compute_epsilon) {
+    GraspQuality quality;  // epsilon, volume and the facet zero, as documented
+    quality.force_closure = epsilon_without_volume(wrenches, request, true).force_closure;
+    return quality;
+  }
   if (!request.compute_volume) return epsilon_without_volume(wrenches, request);
   if (request.skip_hull_without_force_closure && outside(wrenches)) return {};
   return wrench_hull_quality(wrenches, request);

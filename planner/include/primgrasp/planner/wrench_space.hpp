@@ -34,12 +34,21 @@ struct WrenchSpaceRequest {
   /// third). False: the defaults only (the reference the tests compare with). Same volume
   /// and epsilon within 1e-9 relative either way.
   bool fast_qhull = true;
+  /// False: grasp_quality() decides force_closure alone, as it would with epsilon (the same
+  /// min-norm test, margin and flatness test), but stops the expanding polytope as soon as its
+  /// nearest facet is farther from the origin than max(force_closure_margin, the flatness
+  /// bound): the polytope lies inside the hull, so that proves force closure before epsilon is
+  /// known. It then reports epsilon = 0, volume = 0 and a zero nearest_facet_normal whatever
+  /// the answer; compute_volume is ignored. For callers that only filter by force closure.
+  bool compute_epsilon = true;
 };
 
 struct GraspQuality {
   bool force_closure = false;  ///< origin strictly inside the hull
-  double epsilon = 0.0;        ///< distance from the origin to the nearest facet; 0 without FC
-  double volume = 0.0;         ///< hull volume; 0 when there is no full-dimensional hull
+  /// Distance from the origin to the nearest facet; 0 without force closure, and 0 always
+  /// with WrenchSpaceRequest::compute_epsilon = false.
+  double epsilon = 0.0;
+  double volume = 0.0;  ///< hull volume; 0 when there is no full-dimensional hull
   /// True when qhull failed on the exact wrenches with both option sets and the volume comes
   /// from its hull of the joggled wrenches ('QJ', approximate to about 1e-11 relative); force
   /// closure and epsilon then come from the min-norm point and the expanding polytope, as
