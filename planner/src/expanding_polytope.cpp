@@ -28,6 +28,31 @@ struct Facet {
   bool exact = true;  // plane from the QR of its edges, not from its neighbours' planes
 };
 
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+/// Determinant by Gaussian elimination with partial pivoting, fixed size (Eigen's LU of a
+/// 6 x 6 costs several times more through its general blocked code).
+double determinant(Matrix6 a) {
+  double product = 1.0;
+  for (int k = 0; k < 6; ++k) {
+    int pivot = k;
+    for (int i = k + 1; i < 6; ++i) {
+      if (std::abs(a(i, k)) > std::abs(a(pivot, k))) pivot = i;
+    }
+    if (a(pivot, k) == 0.0) return 0.0;
+    if (pivot != k) {
+      a.row(k).swap(a.row(pivot));
+      product = -product;
+    }
+    product *= a(k, k);
+    for (int i = k + 1; i < 6; ++i) {
+      const double factor = a(i, k) / a(k, k);
+      for (int j = k + 1; j < 6; ++j) a(i, j) -= factor * a(k, j);
+    }
+  }
+  return product;
+}
+
 /// Gives `facet` the vertices and the plane normal . x = offset, flipped if need be so that
 /// `interior` lies beneath it.
 void set_plane(Facet& facet, const std::array<int, 6>& vertices, const Point& normal, double offset,
@@ -175,8 +200,10 @@ class ApexRidgeTable {
 
 /// The name of a ridge by four vertex indices (< 2^16), independent of their order.
 std::uint64_t ridge_key(std::array<int, 4> v) {
-  const auto order = [&v](int a, int b) {
-    if (v[a] > v[b]) std::swap(v[a], v[b]);
+  const auto order = [&v](int a, int b) {  // min/max: no branch to mispredict
+    const int low = std::min(v[a], v[b]);
+    v[b] = std::max(v[a], v[b]);
+    v[a] = low;
   };
   order(0, 1);
   order(2, 3);
@@ -187,47 +214,169 @@ std::uint64_t ridge_key(std::array<int, 4> v) {
          static_cast<std::uint64_t>(v[2]) << 16 | static_cast<std::uint64_t>(v[3]);
 }
 
+/// The growing polytope: a closed simplicial surface around an interior point, grown by
+/// beneath-beyond steps. nearest_hull_facet() grows it towards the origin's nearest boundary
+/// only; whole_hull() until no point lies beyond any facet.
+class Polytope {
+ public:
+  /// The initial simplex of `points` (kept by reference until the next start()); false when
+  /// they are flat, fewer than 7 or more than 65535 (ridge names pack vertex indices in 16
+  /// bits). Forgets the previous polytope but keeps its memory.
+  bool start(const Points& points) {
+    points_ = &points;
+    if (points.cols() < 7 || points.cols() > 65535) return false;
+    scale_ = std::sqrt(points.colwise().squaredNorm().maxCoeff());
+    round_ = -1;
+    stamp_.clear();
+    seen_beyond_.clear();
+    const auto simplex = initial_simplex(*points_, scale_);
+    if (!simplex) return false;
+    interior_ = Point::Zero();
+    for (int v : *simplex) interior_ += points_->col(v) / 7.0;
+    facets_.clear();
+    facets_.reserve(512);
+    // Facet k omits simplex vertex k; its neighbour across vertex j (j != k) omits j too.
+    for (int skip = 0; skip < 7; ++skip) {
+      std::array<int, 6> vertices{};
+      std::array<int, 6> neighbours{};
+      for (int k = 0, m = 0; k < 7; ++k) {
+        if (k == skip) continue;
+        vertices[m] = (*simplex)[k];
+        neighbours[m] = k;
+        ++m;
+      }
+      Facet facet;
+      if (!facet_plane(*points_, vertices, interior_, scale_, facet)) return false;
+      facet.neighbours = neighbours;
+      facets_.push_back(facet);
+    }
+    return true;
+  }
+
+  /// The beneath-beyond step for the point `apex`, beyond the live facet `seen`: removes the
+  /// facets it sees (a connected set containing `seen`), cones it to their horizon; the new
+  /// facets are created(). False when roundoff broke the surface (the caller gives up).
+  bool add(int apex, int seen) {
+    const Point p = points_->col(apex);
+    ++round_;
+    stamp_.resize(facets_.size(), -1);
+    seen_beyond_.resize(facets_.size(), 0);
+    visible_.clear();
+    created_.clear();
+    stack_.assign(1, seen);
+    stamp_[seen] = round_;
+    seen_beyond_[seen] = 1;
+    while (!stack_.empty()) {
+      const int f = stack_.back();
+      stack_.pop_back();
+      visible_.push_back(f);
+      for (int g : facets_[f].neighbours) {
+        if (stamp_[g] == round_) continue;
+        stamp_[g] = round_;
+        const bool beyond = height(g, p) > tolerance();
+        seen_beyond_[g] = beyond;
+        if (beyond) stack_.push_back(g);
+      }
+    }
+    std::size_t horizon = 0;
+    for (int f : visible_) {
+      for (int g : facets_[f].neighbours) horizon += !seen_beyond_[g];
+    }
+    apex_ridges_.clear(5 * horizon);
+    for (int f : visible_) {
+      for (int k = 0; k < 6; ++k) {
+        const int g = facets_[f].neighbours[k];
+        if (seen_beyond_[g]) continue;
+        // Horizon ridge: f's vertices without vertices[k]; the new facet puts the apex there.
+        std::array<int, 6> vertices = facets_[f].vertices;
+        vertices[k] = apex;
+        Facet facet;
+        if (!pencil_plane(*points_, facets_[f], facets_[g], p, vertices, interior_, scale_,
+                          facet) &&
+            !facet_plane(*points_, vertices, interior_, scale_, facet)) {
+          return false;
+        }
+        const int created = static_cast<int>(facets_.size());
+        facet.neighbours.fill(-1);
+        facet.neighbours[k] = g;
+        auto& back = facets_[g].neighbours;
+        const auto link = std::find(back.begin(), back.end(), f);
+        if (link == back.end()) return false;  // broken adjacency
+        *link = created;
+        for (int m = 0; m < 6; ++m) {
+          if (m == k) continue;
+          std::array<int, 4> others{};
+          for (int j = 0, n = 0; j < 6; ++j) {
+            if (j != k && j != m) others[n++] = vertices[j];
+          }
+          const auto [twin, twin_slot] = apex_ridges_.pair(ridge_key(others), created, m);
+          if (twin == -2) return false;  // not a closed simplicial surface
+          if (twin >= 0) {
+            facet.neighbours[m] = twin;
+            facets_[twin].neighbours[twin_slot] = created;
+          }
+        }
+        facets_.push_back(facet);
+        created_.push_back(created);
+      }
+    }
+    for (int f : visible_) facets_[f].alive = false;
+    return apex_ridges_.all_paired();  // else roundoff broke the surface
+  }
+
+  /// Replaces facet f's plane by the one from its own vertices (as qhull computes it), keeping
+  /// its neighbours; false when they are flat.
+  bool make_exact(int f) {
+    Facet& facet = facets_[f];
+    if (facet.exact) return true;
+    const auto neighbours = facet.neighbours;
+    if (!facet_plane(*points_, facet.vertices, interior_, scale_, facet)) return false;
+    facet.neighbours = neighbours;
+    facet.exact = true;
+    return true;
+  }
+
+  /// Signed height of p above facet f's plane.
+  double height(int f, const Point& p) const {
+    return facets_[f].normal.dot(p) - facets_[f].offset;
+  }
+  /// A point counts as beyond a facet when farther than this: roundoff of the plane offsets.
+  double tolerance() const { return 1e-12 * scale_; }
+  const Points& points() const { return *points_; }
+  const Point& interior() const { return interior_; }
+  std::vector<Facet>& facets() { return facets_; }
+  const std::vector<int>& visible() const { return visible_; }
+  const std::vector<int>& created() const { return created_; }
+
+ private:
+  const Points* points_ = nullptr;
+  double scale_ = 0.0;
+  Point interior_ = Point::Zero();
+  std::vector<Facet> facets_;
+  // Per-step state, reused: the visible facets, the new ones, and the facets classified in
+  // this step.
+  int round_ = -1;
+  std::vector<int> visible_;
+  std::vector<int> created_;
+  std::vector<int> stack_;
+  std::vector<int> stamp_;  // step in which a facet was classified, per facet
+  std::vector<char> seen_beyond_;
+  ApexRidgeTable apex_ridges_;
+};
+
 }  // namespace
 
 std::optional<NearestFacet> nearest_hull_facet(const Points& points, double stop_above) {
-  // Ridge names pack vertex indices in 16 bits; larger sets go to qhull.
-  if (points.cols() < 7 || points.cols() > 65535) return std::nullopt;
-  const double scale = std::sqrt(points.colwise().squaredNorm().maxCoeff());
-  const auto simplex = initial_simplex(points, scale);
-  if (!simplex) return std::nullopt;
-  Point interior = Point::Zero();
-  for (int v : *simplex) interior += points.col(v) / 7.0;
-
-  std::vector<Facet> facets;
-  facets.reserve(512);
-  // Facet k omits simplex vertex k; its neighbour across vertex j (j != k) omits j too.
-  for (int skip = 0; skip < 7; ++skip) {
-    std::array<int, 6> vertices{};
-    std::array<int, 6> neighbours{};
-    for (int k = 0, m = 0; k < 7; ++k) {
-      if (k == skip) continue;
-      vertices[m] = (*simplex)[k];
-      neighbours[m] = k;
-      ++m;
-    }
-    Facet facet;
-    if (!facet_plane(points, vertices, interior, scale, facet)) return std::nullopt;
-    facet.neighbours = neighbours;
-    facets.push_back(facet);
-  }
+  // One polytope per thread, reused: its facets and tables keep their memory between calls
+  // (fresh megabytes per hull cost more in page faults than the hull itself).
+  thread_local Polytope polytope;
+  if (!polytope.start(points)) return std::nullopt;
+  std::vector<Facet>& facets = polytope.facets();
 
   using Entry = std::pair<double, int>;  // offset, facet index; dead facets are skipped
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> nearest_first;
   for (int f = 0; f < 7; ++f) nearest_first.emplace(facets[f].offset, f);
 
-  // A point counts as beyond a facet when farther than this: roundoff of the plane offsets.
-  const double tolerance = 1e-12 * scale;
-  // Per-iteration state, reused: the visible facets and the facets classified this round.
-  std::vector<int> visible;
-  std::vector<int> stack;
-  std::vector<int> stamp;  // iteration in which a facet was classified, per facet
-  std::vector<char> seen_beyond;
-  ApexRidgeTable apex_ridges;
   Eigen::Matrix<double, 1, Eigen::Dynamic> heights(1, points.cols());
   for (int iteration = 0; iteration < 10000 && !nearest_first.empty(); ++iteration) {
     const int nearest = nearest_first.top().second;
@@ -242,87 +391,109 @@ std::optional<NearestFacet> nearest_hull_facet(const Points& points, double stop
     Eigen::Index apex = 0;
     heights.noalias() = facets[nearest].normal.transpose() * points;
     const double support = heights.maxCoeff(&apex);
-    if (support - facets[nearest].offset <= tolerance) {
+    if (support - facets[nearest].offset <= polytope.tolerance()) {
       if (!facets[nearest].exact) {
         // The answer's plane from its own vertices, as qhull computes it; the search goes
         // on should that plane differ (it moves by roundoff only).
-        Facet& facet = facets[nearest];
-        const auto neighbours = facet.neighbours;
-        if (!facet_plane(points, facet.vertices, interior, scale, facet)) return std::nullopt;
-        facet.neighbours = neighbours;
-        facet.exact = true;
+        if (!polytope.make_exact(nearest)) return std::nullopt;
         nearest_first.pop();
-        nearest_first.emplace(facet.offset, nearest);
+        nearest_first.emplace(facets[nearest].offset, nearest);
         continue;
       }
       return NearestFacet{facets[nearest].offset, facets[nearest].normal};
     }
-    // Beneath-beyond: remove the facets the new point sees (a connected set containing the
-    // nearest facet), cone the new point to their horizon.
-    const Point p = points.col(apex);
-    stamp.resize(facets.size(), -1);
-    seen_beyond.resize(facets.size(), 0);
-    visible.clear();
-    stack.assign(1, nearest);
-    stamp[nearest] = iteration;
-    seen_beyond[nearest] = 1;
-    while (!stack.empty()) {
-      const int f = stack.back();
-      stack.pop_back();
-      visible.push_back(f);
-      for (int g : facets[f].neighbours) {
-        if (stamp[g] == iteration) continue;
-        stamp[g] = iteration;
-        const bool beyond = facets[g].normal.dot(p) - facets[g].offset > tolerance;
-        seen_beyond[g] = beyond;
-        if (beyond) stack.push_back(g);
-      }
-    }
-    std::size_t horizon = 0;
-    for (int f : visible) {
-      for (int g : facets[f].neighbours) horizon += !seen_beyond[g];
-    }
-    apex_ridges.clear(5 * horizon);
-    for (int f : visible) {
-      for (int k = 0; k < 6; ++k) {
-        const int g = facets[f].neighbours[k];
-        if (seen_beyond[g]) continue;
-        // Horizon ridge: f's vertices without vertices[k]; the new facet puts the apex there.
-        std::array<int, 6> vertices = facets[f].vertices;
-        vertices[k] = static_cast<int>(apex);
-        Facet facet;
-        if (!pencil_plane(points, facets[f], facets[g], p, vertices, interior, scale, facet) &&
-            !facet_plane(points, vertices, interior, scale, facet)) {
-          return std::nullopt;
-        }
-        const int created = static_cast<int>(facets.size());
-        facet.neighbours.fill(-1);
-        facet.neighbours[k] = g;
-        auto& back = facets[g].neighbours;
-        const auto link = std::find(back.begin(), back.end(), f);
-        if (link == back.end()) return std::nullopt;  // broken adjacency: give up
-        *link = created;
-        for (int m = 0; m < 6; ++m) {
-          if (m == k) continue;
-          std::array<int, 4> others{};
-          for (int j = 0, n = 0; j < 6; ++j) {
-            if (j != k && j != m) others[n++] = vertices[j];
-          }
-          const auto [twin, twin_slot] = apex_ridges.pair(ridge_key(others), created, m);
-          if (twin == -2) return std::nullopt;  // not a closed simplicial surface
-          if (twin >= 0) {
-            facet.neighbours[m] = twin;
-            facets[twin].neighbours[twin_slot] = created;
-          }
-        }
-        facets.push_back(facet);
-        nearest_first.emplace(facet.offset, created);
-      }
-    }
-    for (int f : visible) facets[f].alive = false;
-    if (!apex_ridges.all_paired()) return std::nullopt;  // roundoff broke the surface
+    if (!polytope.add(static_cast<int>(apex), nearest)) return std::nullopt;
+    for (int f : polytope.created()) nearest_first.emplace(facets[f].offset, f);
   }
   return std::nullopt;
+}
+
+std::optional<WholeHull> whole_hull(const Points& points) {
+  // One polytope per thread, reused: its facets and tables keep their memory between calls
+  // (fresh megabytes per hull cost more in page faults than the hull itself).
+  thread_local Polytope polytope;
+  if (!polytope.start(points)) return std::nullopt;
+  std::vector<Facet>& facets = polytope.facets();
+  const double tolerance = polytope.tolerance();
+  const int count = static_cast<int>(points.cols());
+
+  // Quickhull's outside sets, as one owner per point: a point beyond some live facet belongs
+  // to one such facet (the first found); the others are inside the polytope (vertices too)
+  // and never looked at again. Each facet keeps its farthest point, which it adds next.
+  std::vector<int> owner(count, -1);
+  std::vector<int> farthest(facets.size(), -1);
+  std::vector<double> farthest_height(facets.size(), 0.0);
+  std::vector<int> pending;  // facets that got points; may have died since
+  const auto assign = [&](int point, const std::vector<int>& candidates) {
+    const Point p = points.col(point);
+    owner[point] = -1;
+    for (int f : candidates) {
+      const double h = polytope.height(f, p);
+      if (h <= tolerance) continue;
+      owner[point] = f;
+      if (farthest[f] < 0) pending.push_back(f);
+      if (farthest[f] < 0 || h > farthest_height[f]) {
+        farthest[f] = point;
+        farthest_height[f] = h;
+      }
+      return;
+    }
+  };
+  std::vector<int> first(7);
+  for (int f = 0; f < 7; ++f) first[f] = f;
+  for (int i = 0; i < count; ++i) assign(i, first);
+
+  std::vector<int> orphans;
+  // Each step buries at least one facet for good; the bound is far above any real hull.
+  for (int step = 0; !pending.empty(); ++step) {
+    if (step > 100 * count + 1000) return std::nullopt;
+    const int f = pending.back();
+    pending.pop_back();
+    if (!facets[f].alive) continue;
+    const int apex = farthest[f];
+    if (!polytope.add(apex, f)) return std::nullopt;
+    owner[apex] = -1;
+    farthest.resize(facets.size(), -1);
+    farthest_height.resize(facets.size(), 0.0);
+    // The points of the facets that died go to the new facets they are beyond, or inside.
+    orphans.clear();
+    for (int i = 0; i < count; ++i) {
+      if (owner[i] >= 0 && !facets[owner[i]].alive) orphans.push_back(i);
+    }
+    for (int i : orphans) assign(i, polytope.created());
+  }
+
+  // Local convexity at every ridge (the vertex of each neighbour not on the ridge beneath the
+  // facet) with the closed surface makes it the boundary of a convex polytope; roundoff can
+  // break it only by the tolerance.
+  WholeHull hull;
+  hull.volume = 0.0;
+  int nearest = -1;
+  const Point& interior = polytope.interior();
+  for (int f = 0; f < static_cast<int>(facets.size()); ++f) {
+    const Facet& facet = facets[f];
+    if (!facet.alive) continue;
+    for (int k = 0; k < 6; ++k) {
+      // The neighbour's vertex off the shared ridge sits in the slot that names f.
+      const Facet& neighbour = facets[facet.neighbours[k]];
+      for (int j = 0; j < 6; ++j) {
+        if (neighbour.neighbours[j] == f &&
+            polytope.height(f, points.col(neighbour.vertices[j])) > 1e3 * tolerance) {
+          return std::nullopt;
+        }
+      }
+    }
+    // The cone from the interior point: |det| / 6! is its volume.
+    Matrix6 edges;
+    for (int k = 0; k < 6; ++k) edges.col(k) = points.col(facet.vertices[k]) - interior;
+    hull.volume += std::abs(determinant(edges)) / 720.0;
+    ++hull.facets;
+    if (nearest < 0 || facet.offset < facets[nearest].offset) nearest = f;
+  }
+  if (nearest < 0 || !std::isfinite(hull.volume) || !(hull.volume > 0.0)) return std::nullopt;
+  if (!polytope.make_exact(nearest)) return std::nullopt;
+  hull.nearest = NearestFacet{facets[nearest].offset, facets[nearest].normal};
+  return hull;
 }
 
 }  // namespace primgrasp::detail

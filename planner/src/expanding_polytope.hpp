@@ -26,4 +26,21 @@ std::optional<NearestFacet> nearest_hull_facet(
     const Eigen::Matrix<double, 6, Eigen::Dynamic>& points,
     double stop_above = std::numeric_limits<double>::infinity());
 
+/// The whole hull of the points from the same polytope, grown until no point lies beyond any
+/// facet by more than 1e-12 of the largest point (quickhull's outside sets; points within
+/// that of a facet plane count as on it, so coplanar points, as on the cone edges of one
+/// contact, never split a facet).
+struct WholeHull {
+  /// The facet with the smallest offset (plane from its own vertices): for an origin inside,
+  /// epsilon and its facet; outside, the facet separating it most (negative offset).
+  NearestFacet nearest;
+  double volume = 0.0;  ///< sum of the cones from an interior point over the facets
+  int facets = 0;       ///< simplicial facets
+};
+
+/// The whole hull of conv(points); empty as nearest_hull_facet() (flat, too many points,
+/// numerical breakdown: the caller then asks qhull), and also when a ridge of the result is
+/// not convex beyond 1e3 times that tolerance.
+std::optional<WholeHull> whole_hull(const Eigen::Matrix<double, 6, Eigen::Dynamic>& points);
+
 }  // namespace primgrasp::detail

@@ -276,6 +276,16 @@ GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>&
   // roundoff merging, exact up to the merges. When those fail too (a topology error such as
   // QH6271 on some planar 6-contact grasps, about 1 in 300 of them): joggled_quality(), so a
   // force-closure grasp keeps its force closure and epsilon.
+  if (request.volume_method == HullVolumeMethod::polytope) {
+    if (const auto hull = detail::whole_hull(wrenches)) {
+      GraspQuality quality;
+      quality.nearest_facet_normal = hull->nearest.normal;
+      quality.volume = hull->volume;
+      quality.force_closure = hull->nearest.offset > request.force_closure_margin;
+      quality.epsilon = quality.force_closure ? hull->nearest.offset : 0.0;
+      return quality;
+    }
+  }
   if (request.fast_qhull) {
     if (const auto quality = run_qhull(wrenches, "qhull FA Qt Q0", true, request)) return *quality;
   }

@@ -9,6 +9,8 @@
 #include <random>
 #include <vector>
 
+#include "../../planner/src/expanding_polytope.hpp"  // white box: which method answered
+
 namespace primgrasp {
 namespace {
 
@@ -102,6 +104,126 @@ TEST(ForceClosureOnly, MarginDecidesNearTheBoundary) {
     grasp.request.force_closure_margin = 1.01 * epsilon;
     EXPECT_FALSE(grasp_quality(grasp.contacts, grasp.request).force_closure) << trial;
   }
+}
+
+WrenchSpaceRequest qhull_request(WrenchSpaceRequest request) {
+  request.volume_method = HullVolumeMethod::qhull;
+  return request;
+}
+
+TEST(PolytopeVolume, EqualsQhullsOnRandomGrasps) {
+  // 3-7 contacts, mu 0.2-0.8, on spheres, cylinders, boxes and in one plane of a box (coplanar
+  // normals: qhull's facets there hold many coplanar cone edges): the polytope's whole hull
+  // (no fallback to qhull) against qhull's, in volume, epsilon and force closure.
+  std::mt19937_64 rng(1618);
+  std::uniform_real_distribution<double> mu(0.2, 0.8);
+  int compared = 0;
+  int force_closures = 0;
+  int breakdowns = 0;
+  for (int trial = 0; trial < 240; ++trial) {
+    const int count = trial % 12 == 11 ? 7 : 3 + trial % 4;  // few 7s: qhull takes 20 ms
+    Grasp grasp = shape_grasp(rng, trial % 4, count, mu(rng));
+    const Wrenches wrenches = contact_wrenches(grasp.contacts, grasp.request);
+    const GraspQuality reference = wrench_hull_quality(wrenches, qhull_request(grasp.request));
+    if (reference.volume == 0.0) continue;  // flat
+    const auto hull = detail::whole_hull(wrenches);
+    if (!hull) {
+      ++breakdowns;
+      continue;
+    }
+    ++compared;
+    ASSERT_NEAR(hull->volume, reference.volume, 1e-9 * reference.volume)
+        << "trial " << trial << " kind " << trial % 4 << " contacts " << count;
+    const GraspQuality quality = wrench_hull_quality(wrenches, grasp.request);
+    EXPECT_EQ(quality.volume, hull->volume);
+    ASSERT_EQ(quality.force_closure, reference.force_closure) << "trial " << trial;
+    if (reference.force_closure) {
+      ++force_closures;
+      EXPECT_NEAR(quality.epsilon, reference.epsilon, 1e-9 * reference.epsilon) << trial;
+      EXPECT_NEAR((quality.nearest_facet_normal.transpose() * wrenches).maxCoeff(), quality.epsilon,
+                  1e-9)
+          << trial;
+    }
+  }
+  EXPECT_GT(compared, 180);
+  EXPECT_GT(force_closures, 60);
+  EXPECT_LE(breakdowns, 4);  // qhull answers for those
+}
+
+TEST(PolytopeVolume, AnalyticHulls) {
+  // Without the qhull fallback (detail::whole_hull): the cross-polytope (+-e_i: 64 simplicial
+  // facets at 1/sqrt(6), volume 2^6 / 6!), shifted so that the origin lies near a facet and
+  // outside; the hypercube [-1, 1]^6 (32 coplanar vertices on each facet: every facet is a
+  // tie, volume 2^6, epsilon 1); a simplex with the origin outside (volume |det| / 6!).
+  Wrenches cross(6, 12);
+  cross << Eigen::Matrix<double, 6, 6>::Identity(), -Eigen::Matrix<double, 6, 6>::Identity();
+  auto hull = detail::whole_hull(cross);
+  ASSERT_TRUE(hull);
+  EXPECT_NEAR(hull->volume, 64.0 / 720.0, 1e-14);
+  EXPECT_NEAR(hull->nearest.offset, 1.0 / std::sqrt(6.0), 1e-14);
+  EXPECT_EQ(hull->facets, 64);
+  Eigen::Matrix<double, 6, 1> t;
+  t << 0.1, -0.05, 0.2, 0.0, -0.15, 0.1;  // |t|_1 = 0.6
+  for (double scale : {1.0, 1.6, 3.0}) {  // |t|_1 0.6, 0.96, 1.8 (outside)
+    hull = detail::whole_hull(cross.colwise() + scale * t);
+    ASSERT_TRUE(hull);
+    EXPECT_NEAR(hull->volume, 64.0 / 720.0, 1e-14) << scale;
+    EXPECT_NEAR(hull->nearest.offset, (1.0 - 0.6 * scale) / std::sqrt(6.0), 1e-14) << scale;
+  }
+
+  Wrenches cube(6, 64);
+  for (int v = 0; v < 64; ++v) {
+    for (int d = 0; d < 6; ++d) cube(d, v) = (v >> d) & 1 ? 1.0 : -1.0;
+  }
+  hull = detail::whole_hull(cube);
+  ASSERT_TRUE(hull);
+  EXPECT_NEAR(hull->volume, 64.0, 1e-12);
+  EXPECT_NEAR(hull->nearest.offset, 1.0, 1e-14);
+  // Each of the 12 facets (5-cubes) splits into at least 67 simplices (the fewest possible).
+  EXPECT_GE(hull->facets, 12 * 67);
+
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Matrix<double, 6, 6> edges = Eigen::Matrix<double, 6, 6>::Random();
+    Wrenches simplex(6, 7);
+    simplex.col(0) = Eigen::Matrix<double, 6, 1>::Constant(2.0 + trial);  // origin outside
+    simplex.rightCols<6>() = edges.colwise() + simplex.col(0);
+    hull = detail::whole_hull(simplex);
+    ASSERT_TRUE(hull);
+    EXPECT_NEAR(hull->volume, std::abs(edges.determinant()) / 720.0, 1e-12) << trial;
+    EXPECT_LT(hull->nearest.offset, 0.0);
+  }
+}
+
+TEST(PolytopeVolume, InvariantUnderRigidMotion) {
+  // Moving contacts and centre of mass together keeps the wrench set up to an orthogonal
+  // map: the same volume and epsilon within 1e-9 relative.
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> mu(0.2, 0.8);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Grasp grasp = shape_grasp(rng, trial % 4, 3 + trial % 4, mu(rng));
+    const GraspQuality before = grasp_quality(grasp.contacts, grasp.request);
+    if (before.volume == 0.0) continue;
+    Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+    motion.linear() = Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng))
+                          .normalized()
+                          .toRotationMatrix();
+    motion.translation() = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    Grasp moved = grasp;
+    for (Contact& contact : moved.contacts) {
+      contact.position = motion * contact.position;
+      contact.normal = motion.linear() * contact.normal;
+    }
+    moved.request.center_of_mass = motion * grasp.request.center_of_mass;
+    const GraspQuality after = grasp_quality(moved.contacts, moved.request);
+    EXPECT_NEAR(after.volume, before.volume, 1e-9 * before.volume) << trial;
+    EXPECT_NEAR(after.epsilon, before.epsilon, 1e-9 * before.epsilon) << trial;
+    EXPECT_EQ(after.force_closure, before.force_closure) << trial;
+    ++compared;
+  }
+  EXPECT_GT(compared, 50);
 }
 
 }  // namespace

@@ -653,6 +653,7 @@ TEST(WrenchSpace, FastQhullOptionsGiveTheDefaultHull) {
   for (int trial = 0; trial < 64; ++trial) {
     const int count = trial < 56 ? 3 + trial % 4 : 7 + trial % 2;  // few large: slow
     RandomGrasp grasp = varied_grasp(rng, trial % 4, count, mu(rng));
+    grasp.request.volume_method = HullVolumeMethod::qhull;
     const GraspQuality fast = grasp_quality(grasp.contacts, grasp.request);
     grasp.request.fast_qhull = false;
     const GraspQuality reference = grasp_quality(grasp.contacts, grasp.request);
@@ -666,16 +667,19 @@ TEST(WrenchSpace, FastQhullOptionsGiveTheDefaultHull) {
   // has 32 coplanar vertices): qhull without merging fails there, the fallback answers.
   Wrenches flat = Wrenches::Random(6, 30);
   flat.row(3) = 1e-8 * Eigen::RowVectorXd::Random(30);
-  WrenchSpaceRequest reference_request;
+  WrenchSpaceRequest fast_request;
+  fast_request.volume_method = HullVolumeMethod::qhull;
+  WrenchSpaceRequest reference_request = fast_request;
   reference_request.fast_qhull = false;
-  EXPECT_NEAR(wrench_hull_quality(flat).volume, wrench_hull_quality(flat, reference_request).volume,
+  EXPECT_NEAR(wrench_hull_quality(flat, fast_request).volume,
+              wrench_hull_quality(flat, reference_request).volume,
               1e-9 * wrench_hull_quality(flat, reference_request).volume);
   Wrenches cube(6, 64);
   for (int v = 0; v < 64; ++v) {
     for (int d = 0; d < 6; ++d) cube(d, v) = (v >> d) & 1 ? 1.0 : -1.0;
   }
-  EXPECT_NEAR(wrench_hull_quality(cube).volume, 64.0, 1e-9);
-  EXPECT_NEAR(wrench_hull_quality(cube).epsilon, 1.0, 1e-12);
+  EXPECT_NEAR(wrench_hull_quality(cube, fast_request).volume, 64.0, 1e-9);
+  EXPECT_NEAR(wrench_hull_quality(cube, fast_request).epsilon, 1.0, 1e-12);
 }
 
 TEST(WrenchSpace, ConcurrentCallsMatchSerialCalls) {
@@ -865,6 +869,7 @@ TEST(WrenchSpace, QhullFailureFallsBackToTheJoggledHull) {
   int compared = 0;
   for (int trial = 0; trial < 51; ++trial) {
     RandomGrasp grasp = varied_grasp(rng, 3, 6, mu(rng));
+    grasp.request.volume_method = HullVolumeMethod::qhull;  // the polytope does not fail here
     const GraspQuality full = grasp_quality(grasp.contacts, grasp.request);
     if (!full.volume_joggled) continue;
     ++joggled;
@@ -886,6 +891,13 @@ TEST(WrenchSpace, QhullFailureFallsBackToTheJoggledHull) {
       if (turned.volume_joggled || turned.volume == 0.0) continue;
       EXPECT_NEAR(full.volume, turned.volume, 1e-9 * turned.volume) << trial;
       EXPECT_NEAR(full.epsilon, turned.epsilon, 1e-9 * turned.epsilon) << trial;
+      // The polytope's exact hull of the unturned set, where qhull failed.
+      WrenchSpaceRequest polytope = grasp.request;
+      polytope.volume_method = HullVolumeMethod::polytope;
+      const GraspQuality exact = wrench_hull_quality(wrenches, polytope);
+      EXPECT_FALSE(exact.volume_joggled);
+      EXPECT_NEAR(exact.volume, turned.volume, 1e-9 * turned.volume) << trial;
+      EXPECT_NEAR(exact.epsilon, turned.epsilon, 1e-9 * turned.epsilon) << trial;
       ++compared;
       break;
     }

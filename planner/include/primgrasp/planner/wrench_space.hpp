@@ -9,6 +9,17 @@
 
 namespace primgrasp {
 
+/// How wrench_hull_quality() builds the whole hull (for the volume).
+enum class HullVolumeMethod {
+  /// The expanding polytope grown to the whole hull (quickhull with simplicial facets, the
+  /// volume summed over cones from an interior point): about 0.1 ms for 6 contacts, equal to
+  /// qhull's volume and epsilon within 1e-9 relative (see the tests). qhull answers when the
+  /// polytope breaks down numerically (a ridge not convex, a surface that does not close).
+  polytope,
+  /// qhull (libqhull_r) alone, as configured by fast_qhull: milliseconds, the reference.
+  qhull,
+};
+
 /// Options of the quality computation.
 struct WrenchSpaceRequest {
   int cone_edges = 8;  ///< edges of each linearised friction cone (>= 3)
@@ -34,6 +45,9 @@ struct WrenchSpaceRequest {
   /// third). False: the defaults only (the reference the tests compare with). Same volume
   /// and epsilon within 1e-9 relative either way.
   bool fast_qhull = true;
+  /// Which hull gives the volume (and then epsilon and the nearest facet); see
+  /// HullVolumeMethod. Default: the expanding polytope, qhull as its fallback.
+  HullVolumeMethod volume_method = HullVolumeMethod::polytope;
   /// False: grasp_quality() decides force_closure alone, as it would with epsilon (the same
   /// min-norm test, margin and flatness test), but stops the expanding polytope as soon as its
   /// nearest facet is farther from the origin than max(force_closure_margin, the flatness
