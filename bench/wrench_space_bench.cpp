@@ -1,7 +1,9 @@
 // Grasp wrench space: the 6-D hull of 3-6 contacts with 8-edge cones, as a Barrett grasp on
 // an upright cylinder (r 35 mm, h 150 mm) makes them. GraspIt! spends 11.9 ms per hull on
-// this kind of machine. BM_HullOnly: qhull with volume (fast options, default fallback);
-// BM_HullDefaultOptions: qhull's merged 6-D defaults only; BM_EpsilonWithoutVolume: the same
+// this kind of machine. BM_HullOnly: the hull with volume as by default (the expanding
+// polytope grown to the whole hull); BM_HullVolumePolytope / BM_HullVolumeQhull: the same
+// by each method (qhull: fast options, default fallback); BM_HullDefaultOptions: qhull's
+// merged 6-D defaults only; BM_EpsilonWithoutVolume: the same
 // epsilon from the expanding polytope; BM_OriginOutsideCheck: the certain no-force-closure
 // test alone; BM_ForceClosureOnly: the force-closure decision alone (compute_epsilon = false);
 // BM_ContactWrenches: building the wrenches alone.
@@ -67,10 +69,36 @@ void BM_HullOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_HullOnly)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMillisecond);
 
+/// wrench_hull_quality() with the volume by `method` (qhull: fast options, fallback).
+void run_hull_volume(benchmark::State& state, primgrasp::HullVolumeMethod method) {
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> wrenches = primgrasp::contact_wrenches(
+      cylinder_contacts(static_cast<int>(state.range(0))), cylinder_request());
+  primgrasp::WrenchSpaceRequest request;
+  request.volume_method = method;
+  primgrasp::GraspQuality quality;
+  for (auto _ : state) {
+    quality = primgrasp::wrench_hull_quality(wrenches, request);
+    benchmark::DoNotOptimize(quality);
+  }
+  state.counters["volume"] = quality.volume;
+  state.counters["epsilon"] = quality.epsilon;
+}
+
+void BM_HullVolumePolytope(benchmark::State& state) {
+  run_hull_volume(state, primgrasp::HullVolumeMethod::polytope);
+}
+BENCHMARK(BM_HullVolumePolytope)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMicrosecond);
+
+void BM_HullVolumeQhull(benchmark::State& state) {
+  run_hull_volume(state, primgrasp::HullVolumeMethod::qhull);
+}
+BENCHMARK(BM_HullVolumeQhull)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMicrosecond);
+
 void BM_HullDefaultOptions(benchmark::State& state) {
   const Eigen::Matrix<double, 6, Eigen::Dynamic> wrenches = primgrasp::contact_wrenches(
       cylinder_contacts(static_cast<int>(state.range(0))), cylinder_request());
   primgrasp::WrenchSpaceRequest request;
+  request.volume_method = primgrasp::HullVolumeMethod::qhull;
   request.fast_qhull = false;
   for (auto _ : state) {
     benchmark::DoNotOptimize(primgrasp::wrench_hull_quality(wrenches, request));

@@ -445,10 +445,10 @@ std::optional<WholeHull> whole_hull(const Points& points) {
 
   std::vector<int> orphans;
   // Each step buries at least one facet for good; the bound is far above any real hull.
-  for (int step = 0; !pending.empty(); ++step) {
+  std::size_t next_pending = 0;
+  for (int step = 0; next_pending < pending.size(); ++step) {
     if (step > 100 * count + 1000) return std::nullopt;
-    const int f = pending.back();
-    pending.pop_back();
+    const int f = pending[next_pending++];
     if (!facets[f].alive) continue;
     const int apex = farthest[f];
     if (!polytope.add(apex, f)) return std::nullopt;
@@ -475,6 +475,7 @@ std::optional<WholeHull> whole_hull(const Points& points) {
     if (!facet.alive) continue;
     for (int k = 0; k < 6; ++k) {
       // The neighbour's vertex off the shared ridge sits in the slot that names f.
+      if (facet.neighbours[k] < f) continue;  // each ridge once: either side tells
       const Facet& neighbour = facets[facet.neighbours[k]];
       for (int j = 0; j < 6; ++j) {
         if (neighbour.neighbours[j] == f &&
@@ -493,6 +494,7 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   if (nearest < 0 || !std::isfinite(hull.volume) || !(hull.volume > 0.0)) return std::nullopt;
   if (!polytope.make_exact(nearest)) return std::nullopt;
   hull.nearest = NearestFacet{facets[nearest].offset, facets[nearest].normal};
+  hull.created = static_cast<int>(facets.size());
   return hull;
 }
 

@@ -36,6 +36,7 @@ struct WholeHull {
   NearestFacet nearest;
   double volume = 0.0;  ///< sum of the cones from an interior point over the facets
   int facets = 0;       ///< simplicial facets
+  int created = 0;      ///< facets made on the way, the final ones included (cost)
 };
 
 /// The whole hull of conv(points); empty as nearest_hull_facet() (flat, too many points,
