@@ -418,12 +418,11 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   const int count = static_cast<int>(points.cols());
 
   // Quickhull's outside sets, as one owner per point: a point beyond some live facet belongs
-  // to one such facet (the first found); the others are inside the polytope (vertices too)
-  // and never looked at again. Each facet keeps its farthest point, which it adds next.
+  // to one such facet (the first found) with its height above it; the others are inside the
+  // polytope (vertices too) and never looked at again. The point highest above its facet
+  // goes next (fewer facets made on the way than in quickhull's facet order).
   std::vector<int> owner(count, -1);
-  std::vector<int> farthest(facets.size(), -1);
-  std::vector<double> farthest_height(facets.size(), 0.0);
-  std::vector<int> pending;  // facets that got points; may have died since
+  std::vector<double> height(count, 0.0);
   const auto assign = [&](int point, const std::vector<int>& candidates) {
     const Point p = points.col(point);
     owner[point] = -1;
@@ -431,30 +430,22 @@ std::optional<WholeHull> whole_hull(const Points& points) {
       const double h = polytope.height(f, p);
       if (h <= tolerance) continue;
       owner[point] = f;
-      if (farthest[f] < 0) pending.push_back(f);
-      if (farthest[f] < 0 || h > farthest_height[f]) {
-        farthest[f] = point;
-        farthest_height[f] = h;
-      }
+      height[point] = h;
       return;
     }
   };
-  std::vector<int> first(7);
-  for (int f = 0; f < 7; ++f) first[f] = f;
+  const std::vector<int> first = {0, 1, 2, 3, 4, 5, 6};
   for (int i = 0; i < count; ++i) assign(i, first);
-
   std::vector<int> orphans;
-  // Each step buries at least one facet for good; the bound is far above any real hull.
-  std::size_t next_pending = 0;
-  for (int step = 0; next_pending < pending.size(); ++step) {
-    if (step > 100 * count + 1000) return std::nullopt;
-    const int f = pending[next_pending++];
-    if (!facets[f].alive) continue;
-    const int apex = farthest[f];
-    if (!polytope.add(apex, f)) return std::nullopt;
+  for (int step = 0;; ++step) {
+    if (step > count) return std::nullopt;  // each point is added once at most
+    int apex = -1;
+    for (int i = 0; i < count; ++i) {
+      if (owner[i] >= 0 && (apex < 0 || height[i] > height[apex])) apex = i;
+    }
+    if (apex < 0) break;
+    if (!polytope.add(apex, owner[apex])) return std::nullopt;
     owner[apex] = -1;
-    farthest.resize(facets.size(), -1);
-    farthest_height.resize(facets.size(), 0.0);
     // The points of the facets that died go to the new facets they are beyond, or inside.
     orphans.clear();
     for (int i = 0; i < count; ++i) {
