@@ -28,29 +28,29 @@ struct Facet {
   bool exact = true;  // plane from the QR of its edges, not from its neighbours' planes
 };
 
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
-
-/// Determinant by Gaussian elimination with partial pivoting, fixed size (Eigen's LU of a
-/// 6 x 6 costs several times more through its general blocked code).
-double determinant(Matrix6 a) {
+/// |det| of the six rows by Gaussian elimination with partial pivoting on a plain array,
+/// rows swapped by pointer (Eigen's LU of a 6 x 6 costs several times more through its
+/// general blocked code).
+double absolute_determinant(std::array<std::array<double, 6>, 6>& rows) {
+  std::array<double*, 6> row{};
+  for (int i = 0; i < 6; ++i) row[i] = rows[i].data();
   double product = 1.0;
   for (int k = 0; k < 6; ++k) {
     int pivot = k;
     for (int i = k + 1; i < 6; ++i) {
-      if (std::abs(a(i, k)) > std::abs(a(pivot, k))) pivot = i;
+      if (std::abs(row[i][k]) > std::abs(row[pivot][k])) pivot = i;
     }
-    if (a(pivot, k) == 0.0) return 0.0;
-    if (pivot != k) {
-      a.row(k).swap(a.row(pivot));
-      product = -product;
-    }
-    product *= a(k, k);
+    std::swap(row[k], row[pivot]);
+    const double diagonal = row[k][k];
+    if (diagonal == 0.0) return 0.0;
+    product *= diagonal;
+    const double inverse = 1.0 / diagonal;
     for (int i = k + 1; i < 6; ++i) {
-      const double factor = a(i, k) / a(k, k);
-      for (int j = k + 1; j < 6; ++j) a(i, j) -= factor * a(k, j);
+      const double factor = row[i][k] * inverse;
+      for (int j = k + 1; j < 6; ++j) row[i][j] -= factor * row[k][j];
     }
   }
-  return product;
+  return std::abs(product);
 }
 
 /// Gives `facet` the vertices and the plane normal . x = offset, flipped if need be so that
@@ -162,13 +162,13 @@ class ApexRidgeTable {
       keys_.assign(size, kEmpty);
       owners_.resize(size);
     }
+    mask_ = size - 1;  // this round's part of the table only: fewer cache lines
   }
   /// Records that `slot` of facet `facet` is the ridge named by `key`; returns the facet
   /// and slot recorded earlier under the same key, or {-1, -1} for the first. A third
   /// facet on one ridge (roundoff broke the surface) gives {-2, -2}.
   std::pair<int, int> pair(std::uint64_t key, int facet, int slot) {
-    const std::size_t mask = keys_.size() - 1;
-    for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> 40 & mask;; i = (i + 1) & mask) {
+    for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> 40 & mask_;; i = (i + 1) & mask_) {
       if (keys_[i] == kEmpty) {
         keys_[i] = key;
         owners_[i] = {facet, slot};
@@ -196,22 +196,28 @@ class ApexRidgeTable {
   std::vector<std::uint64_t> keys_;
   std::vector<std::pair<int, int>> owners_;
   std::vector<std::size_t> used_;
+  std::size_t mask_ = 0;
 };
 
-/// The name of a ridge by four vertex indices (< 2^16), independent of their order.
-std::uint64_t ridge_key(std::array<int, 4> v) {
-  const auto order = [&v](int a, int b) {  // min/max: no branch to mispredict
-    const int low = std::min(v[a], v[b]);
-    v[b] = std::max(v[a], v[b]);
-    v[a] = low;
-  };
-  order(0, 1);
-  order(2, 3);
-  order(0, 2);
-  order(1, 3);
-  order(1, 2);
-  return static_cast<std::uint64_t>(v[0]) << 48 | static_cast<std::uint64_t>(v[1]) << 32 |
-         static_cast<std::uint64_t>(v[2]) << 16 | static_cast<std::uint64_t>(v[3]);
+/// The names of the five apex ridges of a new facet (its vertices but the apex at slot
+/// `apex_slot`, and one more): names[m] for the ridge without vertices[m] (names[apex_slot]
+/// unused), each the four vertex indices (< 2^16) in increasing order, so independent of the
+/// facet they are seen from. One sort of the five for all five names.
+std::array<std::uint64_t, 6> apex_ridge_names(const std::array<int, 6>& vertices, int apex_slot) {
+  std::array<std::pair<int, int>, 5> sorted{};  // vertex, slot
+  for (int j = 0, n = 0; j < 6; ++j) {
+    if (j != apex_slot) sorted[n++] = {vertices[j], j};
+  }
+  std::sort(sorted.begin(), sorted.end());
+  std::array<std::uint64_t, 6> names{};
+  for (int omit = 0; omit < 5; ++omit) {
+    std::uint64_t name = 0;
+    for (int j = 0; j < 5; ++j) {
+      if (j != omit) name = name << 16 | static_cast<std::uint64_t>(sorted[j].first);
+    }
+    names[sorted[omit].second] = name;
+  }
+  return names;
 }
 
 /// The growing polytope: a closed simplicial surface around an interior point, grown by
@@ -303,13 +309,10 @@ class Polytope {
         const auto link = std::find(back.begin(), back.end(), f);
         if (link == back.end()) return false;  // broken adjacency
         *link = created;
+        const std::array<std::uint64_t, 6> names = apex_ridge_names(vertices, k);
         for (int m = 0; m < 6; ++m) {
           if (m == k) continue;
-          std::array<int, 4> others{};
-          for (int j = 0, n = 0; j < 6; ++j) {
-            if (j != k && j != m) others[n++] = vertices[j];
-          }
-          const auto [twin, twin_slot] = apex_ridges_.pair(ridge_key(others), created, m);
+          const auto [twin, twin_slot] = apex_ridges_.pair(names[m], created, m);
           if (twin == -2) return false;  // not a closed simplicial surface
           if (twin >= 0) {
             facet.neighbours[m] = twin;
@@ -476,9 +479,11 @@ std::optional<WholeHull> whole_hull(const Points& points) {
       }
     }
     // The cone from the interior point: |det| / 6! is its volume.
-    Matrix6 edges;
-    for (int k = 0; k < 6; ++k) edges.col(k) = points.col(facet.vertices[k]) - interior;
-    hull.volume += std::abs(determinant(edges)) / 720.0;
+    std::array<std::array<double, 6>, 6> edges{};
+    for (int k = 0; k < 6; ++k) {
+      for (int d = 0; d < 6; ++d) edges[k][d] = points(d, facet.vertices[k]) - interior(d);
+    }
+    hull.volume += absolute_determinant(edges) / 720.0;
     ++hull.facets;
     if (nearest < 0 || facet.offset < facets[nearest].offset) nearest = f;
   }
