@@ -2,7 +2,8 @@
 /// Distance from the origin to the boundary of a 6-D convex hull without building the whole
 /// hull: the expanding polytope method (EPA, as in collision detection). A polytope inside
 /// the hull grows towards the origin's nearest boundary until its nearest facet supports the
-/// hull.
+/// hull. The same polytope grown until no point lies beyond it is the whole hull (for the
+/// volume).
 #include <Eigen/Core>
 #include <limits>
 #include <optional>

@@ -269,13 +269,7 @@ GraspQuality joggled_quality(const Wrenches& wrenches, const WrenchSpaceRequest&
 GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches,
                                  const WrenchSpaceRequest& request) {
   if (wrenches.cols() < 7 || !wrenches.allFinite() || !spans_six_dimensions(wrenches)) return {};
-  // "FA": compute area and volume (qh->totvol). First without merging ('Q0') and with
-  // triangulated output ('Qt'): 2-4x faster, and when qhull finds no precision error its
-  // hull is the same (volume and epsilon within 1e-9 relative, see the tests). On an error
-  // (near-degenerate input: coplanar facets) the 6-D defaults, 'Qx' exact merges and 'C-0'
-  // roundoff merging, exact up to the merges. When those fail too (a topology error such as
-  // QH6271 on some planar 6-contact grasps, about 1 in 300 of them): joggled_quality(), so a
-  // force-closure grasp keeps its force closure and epsilon.
+  // The polytope's whole hull; qhull only when it breaks down (or on request).
   if (request.volume_method == HullVolumeMethod::polytope) {
     if (const auto hull = detail::whole_hull(wrenches)) {
       GraspQuality quality;
@@ -286,6 +280,13 @@ GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>&
       return quality;
     }
   }
+  // "FA": compute area and volume (qh->totvol). First without merging ('Q0') and with
+  // triangulated output ('Qt'): 2-4x faster, and when qhull finds no precision error its
+  // hull is the same (volume and epsilon within 1e-9 relative, see the tests). On an error
+  // (near-degenerate input: coplanar facets) the 6-D defaults, 'Qx' exact merges and 'C-0'
+  // roundoff merging, exact up to the merges. When those fail too (a topology error such as
+  // QH6271 on some planar 6-contact grasps, about 1 in 300 of them): joggled_quality(), so a
+  // force-closure grasp keeps its force closure and epsilon.
   if (request.fast_qhull) {
     if (const auto quality = run_qhull(wrenches, "qhull FA Qt Q0", true, request)) return *quality;
   }

@@ -1,8 +1,9 @@
 #pragma once
 /// Grasp wrench space (L1, design.md section 5): friction cones as edges, wrenches about the
-/// centre of mass scaled by 1/max radius, the 6-D convex hull through re-entrant qhull (for
-/// epsilon alone, optionally an expanding polytope; for a certain "no force closure", the
-/// minimum-norm point).
+/// centre of mass scaled by 1/max radius, the 6-D convex hull from an expanding polytope
+/// (grown near the origin for epsilon alone, to the whole hull for the volume), with
+/// re-entrant qhull as its fallback and reference; for a certain "no force closure", the
+/// minimum-norm point.
 #include <Eigen/Core>
 #include <primgrasp/planner/contact.hpp>
 #include <vector>
@@ -11,10 +12,13 @@ namespace primgrasp {
 
 /// How wrench_hull_quality() builds the whole hull (for the volume).
 enum class HullVolumeMethod {
-  /// The expanding polytope grown to the whole hull (quickhull with simplicial facets, the
-  /// volume summed over cones from an interior point): about 0.1 ms for 6 contacts, equal to
-  /// qhull's volume and epsilon within 1e-9 relative (see the tests). qhull answers when the
-  /// polytope breaks down numerically (a ridge not convex, a surface that does not close).
+  /// The expanding polytope grown to the whole hull (beneath-beyond with quickhull's outside
+  /// sets, simplicial facets; a point within 1e-12 of the largest wrench of a facet's plane
+  /// is on it, not beyond; the volume summed over the cones from an interior point, so the
+  /// origin may lie outside): 0.2-2 ms for 3-6 contacts where qhull takes 1-11 ms, equal
+  /// to qhull's volume and epsilon within 1e-9 relative, also on planar grasps where qhull
+  /// needs its joggle (see the tests). qhull answers when the polytope breaks down
+  /// numerically (a ridge not convex, a surface that does not close).
   polytope,
   /// qhull (libqhull_r) alone, as configured by fast_qhull: milliseconds, the reference.
   qhull,
@@ -33,11 +37,11 @@ struct WrenchSpaceRequest {
   /// origin_outside_wrench_hull()): such grasps then get the zero quality, volume 0
   /// included. For callers that keep only force-closure grasps (the planner's ranking).
   bool skip_hull_without_force_closure = false;
-  /// The volume needs the whole hull (qhull, milliseconds). Without it (false), epsilon and
-  /// the nearest facet come from an expanding polytope that builds only the part of the hull
-  /// near the origin (tens of microseconds; equal to qhull's epsilon within 1e-9 relative,
-  /// see the tests); volume is then 0, and the origin-outside test runs first. qhull is the
-  /// fallback when the expansion breaks down numerically.
+  /// The volume needs the whole hull (volume_method; about 1 ms for 5-6 contacts). Without
+  /// it (false), epsilon and the nearest facet come from an expanding polytope that builds
+  /// only the part of the hull near the origin (tens of microseconds; equal to qhull's
+  /// epsilon within 1e-9 relative, see the tests); volume is then 0, and the origin-outside
+  /// test runs first. qhull is the fallback when the expansion breaks down numerically.
   bool compute_volume = true;
   /// Let qhull try without facet merging first ("Qt Q0", 3x faster when it succeeds),
   /// falling back to its merged 6-D defaults when it reports a precision error or an empty
@@ -63,10 +67,11 @@ struct GraspQuality {
   /// with WrenchSpaceRequest::compute_epsilon = false.
   double epsilon = 0.0;
   double volume = 0.0;  ///< hull volume; 0 when there is no full-dimensional hull
-  /// True when qhull failed on the exact wrenches with both option sets and the volume comes
-  /// from its hull of the joggled wrenches ('QJ', approximate to about 1e-11 relative); force
-  /// closure and epsilon then come from the min-norm point and the expanding polytope, as
-  /// without the volume. False (default): qhull's exact hull, or no hull.
+  /// True when the volume comes from qhull's hull of the joggled wrenches ('QJ', approximate
+  /// to about 1e-11 relative): qhull answered (volume_method qhull, or the polytope broke
+  /// down) and failed on the exact wrenches with both option sets; force closure and epsilon
+  /// then come from the min-norm point and the expanding polytope, as without the volume.
+  /// False (default): an exact hull (the polytope's or qhull's), or no hull.
   bool volume_joggled = false;
   /// Unit outward normal of the facet whose hyperplane has the largest offset (the nearest
   /// facet when the origin is inside; the most separating one when it is outside), for
@@ -96,12 +101,14 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Cont
                                                           const WrenchSpaceRequest& request);
 
 /// Quality of the convex hull of given 6-D wrenches (columns): force closure, epsilon,
-/// volume, nearest facet. Fewer than 7 wrenches or a flat set (the centred wrenches span
-/// fewer than 6 dimensions, relative tolerance 1e-9) give the zero quality without calling
-/// qhull. When qhull fails with both option sets (its 6-D topology errors on some planar
+/// volume, nearest facet, from the hull request.volume_method names (the origin inside the
+/// hull or not). Fewer than 7 wrenches or a flat set (the centred wrenches span fewer than 6
+/// dimensions, relative tolerance 1e-9) give the zero quality without building a hull. When
+/// qhull answers and fails with both option sets (its 6-D topology errors on some planar
 /// grasps), force closure and epsilon come from the expanding polytope and the volume from
-/// the joggled hull (GraspQuality::volume_joggled). Nothing is printed. Thread-safe (one qhull
-/// instance per call). Uses request.force_closure_margin only.
+/// the joggled hull (GraspQuality::volume_joggled). Nothing is printed. Thread-safe (one
+/// polytope per thread, one qhull instance per call). Uses request.force_closure_margin,
+/// volume_method and fast_qhull only.
 GraspQuality wrench_hull_quality(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches,
                                  const WrenchSpaceRequest& request = {});
 
