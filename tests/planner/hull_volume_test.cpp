@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <cmath>
 #include <primgrasp/planner/wrench_space.hpp>
 #include <random>
@@ -148,6 +149,33 @@ TEST(PolytopeVolume, EqualsQhullsOnRandomGrasps) {
   EXPECT_GT(compared, 180);
   EXPECT_GT(force_closures, 60);
   EXPECT_LE(breakdowns, 4);  // qhull answers for those
+}
+
+TEST(PolytopeVolume, RightWhereQhullsFastOptionsAreNot) {
+  // A 5-contact box grasp on which qhull's unmerged 'Qt Q0' reports no error but a volume
+  // 5e-4 too small: the polytope gives the volume of qhull's merged defaults, as qhull's
+  // fast options do on the set under an orthogonal map of R^6 (found by a stress run).
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> mu(0.1, 1.0);
+  Grasp grasp;
+  for (int trial = 0; trial <= 612; ++trial) {
+    grasp = shape_grasp(rng, (trial / 5) % 4, 3 + trial % 5, mu(rng));
+  }
+  const Wrenches wrenches = contact_wrenches(grasp.contacts, grasp.request);
+  WrenchSpaceRequest reference = qhull_request(grasp.request);
+  reference.fast_qhull = false;
+  const double volume = wrench_hull_quality(wrenches, reference).volume;
+  ASSERT_GT(volume, 0.0);
+  EXPECT_NEAR(wrench_hull_quality(wrenches, grasp.request).volume, volume, 1e-9 * volume);
+  const double fast = wrench_hull_quality(wrenches, qhull_request(grasp.request)).volume;
+  EXPECT_GT(std::abs(fast - volume), 1e-6 * volume);  // the case is still met
+  const Eigen::Matrix<double, 6, 6> map =
+      Eigen::HouseholderQR<Eigen::Matrix<double, 6, 6>>(Eigen::Matrix<double, 6, 6>::Random())
+          .householderQ();
+  const Wrenches turned = map * wrenches;
+  EXPECT_NEAR(wrench_hull_quality(turned, qhull_request(grasp.request)).volume, volume,
+              1e-9 * volume);
+  EXPECT_NEAR(wrench_hull_quality(turned, grasp.request).volume, volume, 1e-9 * volume);
 }
 
 TEST(PolytopeVolume, AnalyticHulls) {
