@@ -22,7 +22,8 @@ struct NearestFacet {
 /// its facet); empty when the points are flat, more than 65535, or the expansion breaks down
 /// numerically (the caller then asks qhull). With a finite `stop_above`, the search stops as
 /// soon as the polytope's nearest facet is farther than that from the origin (NearestFacet::
-/// lower_bound): the origin is then inside the hull by more than stop_above.
+/// lower_bound): the origin is then inside the hull by more than stop_above. Thread-safe:
+/// each thread grows its own polytope (kept between calls for its memory).
 std::optional<NearestFacet> nearest_hull_facet(
     const Eigen::Matrix<double, 6, Eigen::Dynamic>& points,
     double stop_above = std::numeric_limits<double>::infinity());
@@ -42,7 +43,7 @@ struct WholeHull {
 
 /// The whole hull of conv(points); empty as nearest_hull_facet() (flat, too many points,
 /// numerical breakdown: the caller then asks qhull), and also when a ridge of the result is
-/// not convex beyond 1e3 times that tolerance.
+/// not convex beyond 1e3 times that tolerance. Thread-safe as nearest_hull_facet().
 std::optional<WholeHull> whole_hull(const Eigen::Matrix<double, 6, Eigen::Dynamic>& points);
 
 }  // namespace primgrasp::detail
