@@ -275,8 +275,8 @@ std::vector<std::size_t> needing_volume(const std::vector<std::size_t>& keep,
 }
 
 /// Grasps (indices into outcomes) whose wrench sets are congruent (see wrench_congruence_key())
-/// and that pass 2 scores alike (both or neither after a back-off); maps[m] takes the first
-/// member's wrenches to member m's.
+/// and that are scored alike (see congruence_classes()); maps[m] takes the first member's
+/// wrenches to member m's.
 struct CongruenceClass {
   std::vector<std::size_t> members;
   std::vector<Eigen::Matrix<double, 6, 6>> maps;
@@ -288,18 +288,19 @@ struct CongruenceClass {
 bool scored_alike(int backoffs_a, int backoffs_b) { return (backoffs_a > 0) == (backoffs_b > 0); }
 
 /// The congruence classes of `indices`, each member in the first class whose first member it is
-/// congruent with, classes and members in the order of `indices`.
+/// congruent with and `alike(first member, member)` holds for (outcome indices: whether the
+/// two get the same kind of score), classes and members in the order of `indices`.
+template <typename Alike>
 std::vector<CongruenceClass> congruence_classes(const std::vector<std::size_t>& indices,
                                                 const std::vector<GraspOutcome>& outcomes,
-                                                const WrenchSpaceRequest& request) {
+                                                const WrenchSpaceRequest& request,
+                                                const Alike& alike) {
   std::vector<CongruenceClass> classes;
   for (std::size_t i : indices) {
-    const GraspOutcome& outcome = outcomes[i];
-    WrenchCongruenceKey key = wrench_congruence_key(outcome.contacts, request);
+    WrenchCongruenceKey key = wrench_congruence_key(outcomes[i].contacts, request);
     bool placed = false;
     for (std::size_t c = 0; c < classes.size() && !placed; ++c) {
-      if (scored_alike(outcomes[classes[c].members.front()].backoffs, outcome.backoffs) &&
-          congruent(classes[c].key, key)) {
+      if (alike(classes[c].members.front(), i) && congruent(classes[c].key, key)) {
         classes[c].members.push_back(i);
         classes[c].maps.push_back(congruence_map(classes[c].key, key));
         placed = true;
@@ -309,6 +310,44 @@ std::vector<CongruenceClass> congruence_classes(const std::vector<std::size_t>& 
       classes.push_back({{i}, {Eigen::Matrix<double, 6, 6>::Identity()}, std::move(key)});
   }
   return classes;
+}
+
+/// Gives every member of `group` the quality `shared` of its first member's wrench set (or of
+/// a set congruent with it, when group.maps include the map from that set), the nearest facet
+/// normal carried over by each member's map. From member `from` on.
+void share_quality(const CongruenceClass& group, const GraspQuality& shared, std::size_t from,
+                   std::vector<GraspOutcome>& outcomes) {
+  for (std::size_t m = from; m < group.members.size(); ++m) {
+    GraspQuality quality = shared;
+    quality.nearest_facet_normal = group.maps[m] * shared.nearest_facet_normal;  // zero stays 0
+    outcomes[group.members[m]].quality = quality;
+  }
+}
+
+/// Pass 1's epsilon, after every candidate ran with the force-closure decision alone
+/// (GraspRequest::compute_epsilon = false): the epsilon and nearest facet of the grasps in
+/// `keep` (ascending candidate index), by the expanding polytope (compute_volume = false, as
+/// execute_grasp() scores with it), computed once per congruence class of equal force-closure
+/// decisions from its first member, the lowest index. Congruent wrench sets have equal epsilon
+/// up to roundoff; every member gets the first member's bits, so the result is the same at
+/// any thread count and ties within a class are exact.
+void score_epsilon_per_class(const std::vector<std::size_t>& keep,
+                             std::vector<GraspOutcome>& outcomes, const GraspObject& object,
+                             const PlanRequest& request) {
+  GraspRequest grasp = request.grasp;
+  grasp.compute_volume = false;
+  grasp.compute_epsilon = true;
+  const WrenchSpaceRequest quality_request = quality_request_for(object, grasp);
+  const std::vector<CongruenceClass> classes =
+      congruence_classes(keep, outcomes, quality_request, [&](std::size_t a, std::size_t b) {
+        return outcomes[a].quality.force_closure == outcomes[b].quality.force_closure;
+      });
+  std::vector<GraspQuality> shared(classes.size());
+  for_each_index(classes.size(), request.threads, [&](std::size_t c) {
+    shared[c] = grasp_quality(outcomes[classes[c].members.front()].contacts, quality_request);
+  });
+  for (std::size_t c = 0; c < classes.size(); ++c)
+    share_quality(classes[c], shared[c], 0, outcomes);
 }
 
 ObjectPlan plan_object(const Object& input_object, const Scene& scene,
@@ -349,11 +388,15 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
   if (request.method != PlanMethod::Heuristic) {
     const std::vector<GraspCandidate> candidates = object_candidates(object, scene, hand, request);
     result.candidates = candidates.size();
-    // Pass 1: every candidate, epsilon alone (the hull volume costs most of a closing's time).
+    // Pass 1: every candidate, with the force-closure decision alone at every closing (the hull
+    // volume costs most of a closing's time, epsilon most of the rest); then epsilon once per
+    // congruence class of the kept grasps (the soccer ball's 112 force-closure grasps fall in a
+    // few classes).
     std::vector<GraspOutcome> outcomes(candidates.size());
     for_each_index(candidates.size(), request.threads, [&](std::size_t i) {
       GraspRequest r = execution_request(request, candidates[i], scene.table);
       r.compute_volume = false;
+      r.compute_epsilon = false;  // the decision alone; epsilon per class below
       outcomes[i] = execute_raised(grasp_object, collision, candidates[i], r);
     });
     std::vector<std::size_t> keep;
@@ -366,6 +409,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       if (outcome.quality.force_closure) ++result.force_closure;
       if (outcome.quality.force_closure || request.include_without_force_closure) keep.push_back(i);
     }
+    score_epsilon_per_class(keep, outcomes, grasp_object, request);
     // Pass 2: the volume (the second ranking key, and reported) of the grasps that are
     // returned or may tie with them, from the contacts pass 1 stored: the same contacts a
     // re-execution with the volume would find, so the same quality, for one hull each.
@@ -388,7 +432,10 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       // back-off) takes the heuristic's quality, scored by the same qhull call on the same
       // kind of contacts: the two then tie exactly, and the heuristic ranks first among
       // equals (ranks_before()) instead of by roundoff.
-      std::vector<CongruenceClass> classes = congruence_classes(rescore, outcomes, quality_request);
+      std::vector<CongruenceClass> classes = congruence_classes(
+          rescore, outcomes, quality_request, [&](std::size_t a, std::size_t b) {
+            return scored_alike(outcomes[a].backoffs, outcomes[b].backoffs);
+          });
       std::vector<bool> from_heuristic(classes.size(), false);
       if (result.heuristic) {
         const WrenchCongruenceKey heuristic_congruence =
@@ -417,12 +464,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
         // Copied: the first member's quality is overwritten in the loop.
         const GraspQuality shared =
             from_heuristic[c] ? result.heuristic->quality : outcomes[group.members.front()].quality;
-        for (std::size_t m = from_heuristic[c] ? 0 : 1; m < group.members.size(); ++m) {
-          GraspQuality quality = shared;
-          quality.nearest_facet_normal =
-              group.maps[m] * shared.nearest_facet_normal;  // zero stays zero
-          outcomes[group.members[m]].quality = quality;
-        }
+        share_quality(group, shared, from_heuristic[c] ? 0 : 1, outcomes);
       }
     }
     for (std::size_t i : keep) {

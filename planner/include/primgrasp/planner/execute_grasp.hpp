@@ -41,6 +41,12 @@ struct GraspRequest {
   /// Also the hull volume (qhull); false: epsilon alone by the faster expanding polytope,
   /// volume 0 (WrenchSpaceRequest::compute_volume).
   bool compute_volume = true;
+  /// Also epsilon and the nearest facet; false: the force-closure decision alone
+  /// (WrenchSpaceRequest::compute_epsilon: the same decision, hence the same back-offs and the
+  /// same reported closing, found sooner), reported with epsilon, volume and nearest facet 0
+  /// (compute_volume is then ignored). For callers that score the reported contacts later,
+  /// such as plan()'s pass 1, which computes epsilon once per congruence class.
+  bool compute_epsilon = true;
 };
 
 struct GraspOutcome {
@@ -64,8 +70,9 @@ struct GraspOutcome {
 /// The closing's options of a grasp request: its contact band, merge radius and mu.
 CloseRequest close_request_for(const GraspRequest& request);
 
-/// The quality options of a grasp request on `object`: its cone edges and compute_volume,
-/// torques about the object's centre of mass scaled by its max radius (design.md section 5).
+/// The quality options of a grasp request on `object`: its cone edges, compute_volume and
+/// compute_epsilon, torques about the object's centre of mass scaled by its max radius
+/// (design.md section 5).
 WrenchSpaceRequest quality_request_for(const GraspObject& object, const GraspRequest& request);
 
 /// Back-offs are GraspIt!'s: every one re-opens the hand and closes it again from the open
