@@ -68,6 +68,7 @@ WrenchSpaceRequest quality_request_for(const GraspObject& object, const GraspReq
   WrenchSpaceRequest quality;
   quality.cone_edges = request.cone_edges;
   quality.compute_volume = request.compute_volume;
+  quality.compute_epsilon = request.compute_epsilon;
   quality.center_of_mass = object.mass_properties().center_of_mass;
   quality.max_radius = object.mass_properties().max_radius;
   return quality;

@@ -432,8 +432,8 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       // back-off) takes the heuristic's quality, scored by the same qhull call on the same
       // kind of contacts: the two then tie exactly, and the heuristic ranks first among
       // equals (ranks_before()) instead of by roundoff.
-      std::vector<CongruenceClass> classes = congruence_classes(
-          rescore, outcomes, quality_request, [&](std::size_t a, std::size_t b) {
+      std::vector<CongruenceClass> classes =
+          congruence_classes(rescore, outcomes, quality_request, [&](std::size_t a, std::size_t b) {
             return scored_alike(outcomes[a].backoffs, outcomes[b].backoffs);
           });
       std::vector<bool> from_heuristic(classes.size(), false);
