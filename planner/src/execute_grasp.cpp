@@ -76,6 +76,11 @@ WrenchSpaceRequest quality_request_for(const GraspObject& object, const GraspReq
 
 GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& collision,
                            const GraspRequest& request) {
+  return execute_grasp(object, collision, ClosingChains(collision), request);
+}
+
+GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& collision,
+                           const ClosingChains& chains, const GraspRequest& request) {
   const HandModel& hand = collision.hand();
   validate(request, hand);
   GraspOutcome outcome;
@@ -100,7 +105,6 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
     const CloseRequest close_request = close_request_for(request);
     WrenchSpaceRequest quality_request = quality_request_for(object, request);
     const Eigen::Vector3d z = approach.palm_pose.linear().col(2);
-    const ClosingChains chains(collision);  // config-independent: once for every closing
 
     for (int backoff = 0; backoff <= request.max_backoffs; ++backoff) {
       // Backing off stays on the approach path, which conservative advancement proved free.

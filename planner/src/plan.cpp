@@ -147,11 +147,13 @@ GraspRequest execution_request(const PlanRequest& request, const GraspCandidate&
 /// (max_approach set: the heuristic's, and the planner's raised variants) closes where its
 /// approach ends even without touching the object first: the thesis's hand closes at the
 /// raised pose, it does not descend to the table.
+/// `chains`: the closing chains of `collision`, built once for every candidate.
 GraspOutcome execute_raised(const GraspObject& object, const HandCollisionModel& collision,
-                            const GraspCandidate& candidate, const GraspRequest& base) {
+                            const ClosingChains& chains, const GraspCandidate& candidate,
+                            const GraspRequest& base) {
   GraspRequest request = base;
   if (candidate.max_approach) request.max_travel = std::max(*candidate.max_approach, 1e-6);
-  GraspOutcome outcome = execute_grasp(object, collision, request);
+  GraspOutcome outcome = execute_grasp(object, collision, chains, request);
   if (!candidate.max_approach || !outcome.rejected.empty() || outcome.made_contact) return outcome;
   // No contact within max_approach: close at the end of the approach.
   const HandModel& hand = collision.hand();
@@ -160,7 +162,7 @@ GraspOutcome execute_raised(const GraspObject& object, const HandCollisionModel&
   Eigen::Isometry3d pose = request.start_pose;
   pose.translation() += *candidate.max_approach * pose.linear().col(2);
   world.set_configuration(pose, open);
-  const CloseResult closed = close_fingers(world, open, close_request_for(request));
+  const CloseResult closed = close_fingers(world, open, close_request_for(request), chains);
   outcome.made_contact = !closed.contacts.empty();
   outcome.final_state = closed.state;
   outcome.dofs = closed.state.dofs();
@@ -351,7 +353,8 @@ void score_epsilon_per_class(const std::vector<std::size_t>& keep,
 }
 
 ObjectPlan plan_object(const Object& input_object, const Scene& scene,
-                       const HandCollisionModel& collision, const PlanRequest& request) {
+                       const HandCollisionModel& collision, const ClosingChains& chains,
+                       const PlanRequest& request) {
   const Clock::time_point start = Clock::now();
   const HandModel& hand = collision.hand();
   ObjectPlan result;
@@ -371,7 +374,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       if (to_object.norm() > 1e-9) heuristic_request.viewing_direction = to_object;
     }
     const GraspCandidate candidate = heuristic_grasp(object, heuristic_request);
-    const GraspOutcome outcome = execute_raised(grasp_object, collision, candidate,
+    const GraspOutcome outcome = execute_raised(grasp_object, collision, chains, candidate,
                                                 execution_request(request, candidate, scene.table));
     if (!outcome.rejected.empty()) {
       result.heuristic_failure = outcome.rejected;
@@ -397,7 +400,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       GraspRequest r = execution_request(request, candidates[i], scene.table);
       r.compute_volume = false;
       r.compute_epsilon = false;  // the decision alone; epsilon per class below
-      outcomes[i] = execute_raised(grasp_object, collision, candidates[i], r);
+      outcomes[i] = execute_raised(grasp_object, collision, chains, candidates[i], r);
     });
     std::vector<std::size_t> keep;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
@@ -527,7 +530,7 @@ GraspRequest candidate_grasp_request(const GraspCandidate& candidate, const Scen
 
 GraspOutcome execute_candidate(const GraspObject& object, const HandCollisionModel& hand,
                                const GraspCandidate& candidate, const GraspRequest& request) {
-  return execute_raised(object, hand, candidate, request);
+  return execute_raised(object, hand, ClosingChains(hand), candidate, request);
 }
 
 bool ranks_before(const PlannedGrasp& a, const PlannedGrasp& b) {
@@ -542,10 +545,11 @@ PlanResult plan(const Scene& scene, const HandModel& hand, const PlanRequest& re
   validate(request);
   const Clock::time_point start = Clock::now();
   const HandCollisionModel collision(hand);
+  const ClosingChains chains(collision);  // configuration-free: once for every closing
   PlanResult result;
   result.objects.reserve(scene.objects.size());
   for (const Object& object : scene.objects)
-    result.objects.push_back(plan_object(object, scene, collision, request));
+    result.objects.push_back(plan_object(object, scene, collision, chains, request));
   result.planning_ms = ms_since(start);
   return result;
 }

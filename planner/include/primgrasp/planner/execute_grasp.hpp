@@ -89,6 +89,11 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandModel& hand,
 /// The same with a prebuilt hand collision model (saves building the link geometry).
 GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& hand,
                            const GraspRequest& request);
+/// The same with the hand's closing chains built beforehand (`chains` of `hand`, immutable):
+/// for callers that execute many grasps with one hand, such as plan(), which builds them once
+/// per plan instead of once per grasp.
+GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& hand,
+                           const ClosingChains& chains, const GraspRequest& request);
 /// Convenience: builds the object model on every call.
 GraspOutcome execute_grasp(const Object& object, const HandModel& hand,
                            const GraspRequest& request);
