@@ -132,9 +132,17 @@ bool executed(const GraspOutcome& outcome) {
   return outcome.rejected.empty() && outcome.made_contact;
 }
 
+/// The request's execution knobs as plan() scores with them: always with epsilon (plan()
+/// ignores request.grasp.compute_epsilon; pass 1 turns it off itself).
+GraspRequest scoring_request(const PlanRequest& request) {
+  GraspRequest grasp = request.grasp;
+  grasp.compute_epsilon = true;
+  return grasp;
+}
+
 GraspRequest execution_request(const PlanRequest& request, const GraspCandidate& candidate,
                                const std::optional<Table>& table) {
-  GraspRequest grasp = request.grasp;
+  GraspRequest grasp = scoring_request(request);
   grasp.pregrasp = candidate.pregrasp;
   grasp.pregrasp_dofs.reset();
   grasp.start_pose = candidate.start_pose;
@@ -336,9 +344,8 @@ void share_quality(const CongruenceClass& group, const GraspQuality& shared, std
 void score_epsilon_per_class(const std::vector<std::size_t>& keep,
                              std::vector<GraspOutcome>& outcomes, const GraspObject& object,
                              const PlanRequest& request) {
-  GraspRequest grasp = request.grasp;
+  GraspRequest grasp = scoring_request(request);
   grasp.compute_volume = false;
-  grasp.compute_epsilon = true;
   const WrenchSpaceRequest quality_request = quality_request_for(object, grasp);
   const std::vector<CongruenceClass> classes =
       congruence_classes(keep, outcomes, quality_request, [&](std::size_t a, std::size_t b) {
@@ -423,7 +430,8 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
             RankKey{result.heuristic->quality.force_closure, result.heuristic->quality.epsilon};
       const std::vector<std::size_t> rescore =
           needing_volume(keep, outcomes, static_cast<std::size_t>(request.top_k), heuristic_key);
-      const WrenchSpaceRequest quality_request = quality_request_for(grasp_object, request.grasp);
+      const WrenchSpaceRequest quality_request =
+          quality_request_for(grasp_object, scoring_request(request));
       // One hull per congruence class: grasps whose wrench sets are congruent under an
       // orthogonal map of R^6 (wrench_congruence_key(): a rotation or reflection of the grasp
       // about the centre of mass, e.g. the rings of a sphere) have the same force closure,

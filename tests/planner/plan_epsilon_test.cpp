@@ -172,6 +172,29 @@ TEST(PlanEpsilon, SoccerBallSameBitsAtOneAndTwoThreads) {
   }
 }
 
+TEST(PlanEpsilon, PlanIgnoresTheRequestsComputeEpsilon) {
+  // PlanRequest::grasp.compute_epsilon = false must not leave the heuristic grasp (executed
+  // with the request's knobs) or any planner grasp without its epsilon.
+  const Scene scene = example("box.json");
+  PlanRequest request;
+  request.method = PlanMethod::Both;
+  PlanRequest decision_only = request;
+  decision_only.grasp.compute_epsilon = false;
+  const ObjectPlan a = plan(scene, barrett(), request).objects[0];
+  const ObjectPlan b = plan(scene, barrett(), decision_only).objects[0];
+  ASSERT_TRUE(a.heuristic.has_value());
+  ASSERT_TRUE(b.heuristic.has_value());
+  EXPECT_EQ(a.heuristic->quality.epsilon, b.heuristic->quality.epsilon);
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  ASSERT_FALSE(a.grasps.empty());
+  EXPECT_GT(b.grasps.front().quality.epsilon, 0.0);
+  for (std::size_t i = 0; i < a.grasps.size(); ++i) {
+    EXPECT_EQ(a.grasps[i].candidate, b.grasps[i].candidate) << i;
+    EXPECT_EQ(a.grasps[i].quality.epsilon, b.grasps[i].quality.epsilon) << i;
+    EXPECT_EQ(a.grasps[i].quality.volume, b.grasps[i].quality.volume) << i;
+  }
+}
+
 TEST(PlanEpsilon, ForceClosureOnlyExecutionKeepsTheDecisionAndTheClosing) {
   // GraspRequest::compute_epsilon = false: the same back-offs and contacts as the full
   // quality, reported with epsilon 0 (what pass 1 runs).

@@ -67,7 +67,8 @@ struct PlanRequest {
   /// (r 0.11 m) without a candidate although the Barrett hand closes around it.
   std::optional<double> max_span;
   /// Knobs of every execution (contact band, travel, back-offs, merge radius, cone edges).
-  /// Its pregrasp, pregrasp_dofs, start_pose, mu and table are set by plan() per candidate.
+  /// Its pregrasp, pregrasp_dofs, start_pose, mu and table are set by plan() per candidate;
+  /// its compute_epsilon is ignored (plan() always reports epsilon, see plan()).
   GraspRequest grasp;
 };
 
@@ -132,7 +133,14 @@ struct PlanResult {
 /// are dropped. Candidates come from all the object's primitives (an object with a mesh alone:
 /// from the box of its mesh's principal axes, see below), with raised variants of the top
 /// grasps whose open fingers would reach below the table (plan_candidates()). Pass 1 executes
-/// every candidate for epsilon alone; pass 2 computes the hull volume (the second ranking key)
+/// every candidate with the force-closure decision alone (GraspRequest::compute_epsilon =
+/// false: the same back-offs and reported closing), then computes epsilon and the nearest
+/// facet (expanding polytope, as with compute_volume = false) of the kept grasps once per
+/// congruence class of equal decisions, formed in candidate index order and scored from its
+/// lowest-index member: congruent sets have equal epsilon up to roundoff, and every member
+/// gets that member's bits (its facet normal carried over by congruence_map()), so the
+/// epsilons are grasp_quality()'s of each grasp's contacts within roundoff and the same at any
+/// thread count. Pass 2 computes the hull volume (the second ranking key)
 /// from the stored contacts of the grasps returned and of those whose epsilon may tie with
 /// the k-th's or the heuristic's, one qhull hull per congruence class of them
 /// (wrench_congruence_key(): grasps related by a rotation or reflection about the centre of
@@ -160,17 +168,18 @@ std::vector<GraspCandidate> plan_candidates(const Object& object, const Scene& s
                                             const HandModel& hand, const PlanRequest& request = {});
 
 /// The execution request plan() gives a candidate: request.grasp with the candidate's
-/// pre-grasp and start pose, request.mu, the scene's table.
+/// pre-grasp and start pose, request.mu, the scene's table, and compute_epsilon = true (the
+/// full quality, as plan() reports it).
 GraspRequest candidate_grasp_request(const GraspCandidate& candidate, const Scene& scene,
                                      const PlanRequest& request = {});
 
 /// A candidate executed as plan() executes it: execute_grasp(), except that a candidate with
 /// max_approach (a raised top grasp) travels at most that far and, without a contact on the
 /// way, closes where its approach ends (the thesis's hand closes at the raised pose instead
-/// of descending to the table). Pass 1 of plan() runs it with compute_volume = false; the
-/// grasps it returns get their volume from grasp_quality() of the stored contacts (of a
-/// congruent grasp's), which equals this function's quality with compute_volume = true
-/// within 1e-9 relative (the tests check it).
+/// of descending to the table). Pass 1 of plan() runs it with compute_volume = false and
+/// compute_epsilon = false; the grasps it returns get their epsilon and volume from
+/// grasp_quality() of the stored contacts (of a congruent grasp's), which equals this
+/// function's quality with compute_volume = true within 1e-9 relative (the tests check it).
 GraspOutcome execute_candidate(const GraspObject& object, const HandCollisionModel& hand,
                                const GraspCandidate& candidate, const GraspRequest& request);
 
