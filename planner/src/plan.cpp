@@ -299,15 +299,15 @@ bool scored_alike(int backoffs_a, int backoffs_b) { return (backoffs_a > 0) == (
 
 /// The congruence classes of `indices`, each member in the first class whose first member it is
 /// congruent with and `alike(first member, member)` holds for (outcome indices: whether the
-/// two get the same kind of score), classes and members in the order of `indices`.
+/// two get the same kind of score), classes and members in the order of `indices`. keys[i]:
+/// wrench_congruence_key() of outcome i's contacts (computed once, in pass 1).
 template <typename Alike>
 std::vector<CongruenceClass> congruence_classes(const std::vector<std::size_t>& indices,
-                                                const std::vector<GraspOutcome>& outcomes,
-                                                const WrenchSpaceRequest& request,
+                                                const std::vector<WrenchCongruenceKey>& keys,
                                                 const Alike& alike) {
   std::vector<CongruenceClass> classes;
   for (std::size_t i : indices) {
-    WrenchCongruenceKey key = wrench_congruence_key(outcomes[i].contacts, request);
+    const WrenchCongruenceKey& key = keys[i];
     bool placed = false;
     for (std::size_t c = 0; c < classes.size() && !placed; ++c) {
       if (alike(classes[c].members.front(), i) && congruent(classes[c].key, key)) {
@@ -316,8 +316,7 @@ std::vector<CongruenceClass> congruence_classes(const std::vector<std::size_t>& 
         placed = true;
       }
     }
-    if (!placed)
-      classes.push_back({{i}, {Eigen::Matrix<double, 6, 6>::Identity()}, std::move(key)});
+    if (!placed) classes.push_back({{i}, {Eigen::Matrix<double, 6, 6>::Identity()}, key});
   }
   return classes;
 }
@@ -342,13 +341,14 @@ void share_quality(const CongruenceClass& group, const GraspQuality& shared, std
 /// up to roundoff; every member gets the first member's bits, so the result is the same at
 /// any thread count and ties within a class are exact.
 void score_epsilon_per_class(const std::vector<std::size_t>& keep,
+                             const std::vector<WrenchCongruenceKey>& keys,
                              std::vector<GraspOutcome>& outcomes, const GraspObject& object,
                              const PlanRequest& request) {
   GraspRequest grasp = scoring_request(request);
   grasp.compute_volume = false;
   const WrenchSpaceRequest quality_request = quality_request_for(object, grasp);
   const std::vector<CongruenceClass> classes =
-      congruence_classes(keep, outcomes, quality_request, [&](std::size_t a, std::size_t b) {
+      congruence_classes(keep, keys, [&](std::size_t a, std::size_t b) {
         return outcomes[a].quality.force_closure == outcomes[b].quality.force_closure;
       });
   std::vector<GraspQuality> shared(classes.size());
@@ -402,12 +402,21 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
     // volume costs most of a closing's time, epsilon most of the rest); then epsilon once per
     // congruence class of the kept grasps (the soccer ball's 112 force-closure grasps fall in a
     // few classes).
+    // The congruence keys of the grasps that may be kept, for both passes' classes (the key
+    // depends on the cone edges, centre of mass and max radius only, the same in both).
+    const WrenchSpaceRequest key_request =
+        quality_request_for(grasp_object, scoring_request(request));
     std::vector<GraspOutcome> outcomes(candidates.size());
+    std::vector<WrenchCongruenceKey> keys(candidates.size());
     for_each_index(candidates.size(), request.threads, [&](std::size_t i) {
       GraspRequest r = execution_request(request, candidates[i], scene.table);
       r.compute_volume = false;
       r.compute_epsilon = false;  // the decision alone; epsilon per class below
       outcomes[i] = execute_raised(grasp_object, collision, chains, candidates[i], r);
+      const GraspOutcome& outcome = outcomes[i];
+      if (executed(outcome) && !outcome.touched_table &&
+          (outcome.quality.force_closure || request.include_without_force_closure))
+        keys[i] = wrench_congruence_key(outcome.contacts, key_request);
     });
     std::vector<std::size_t> keep;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
@@ -419,7 +428,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       if (outcome.quality.force_closure) ++result.force_closure;
       if (outcome.quality.force_closure || request.include_without_force_closure) keep.push_back(i);
     }
-    score_epsilon_per_class(keep, outcomes, grasp_object, request);
+    score_epsilon_per_class(keep, keys, outcomes, grasp_object, request);
     // Pass 2: the volume (the second ranking key, and reported) of the grasps that are
     // returned or may tie with them, from the contacts pass 1 stored: the same contacts a
     // re-execution with the volume would find, so the same quality, for one hull each.
@@ -430,8 +439,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
             RankKey{result.heuristic->quality.force_closure, result.heuristic->quality.epsilon};
       const std::vector<std::size_t> rescore =
           needing_volume(keep, outcomes, static_cast<std::size_t>(request.top_k), heuristic_key);
-      const WrenchSpaceRequest quality_request =
-          quality_request_for(grasp_object, scoring_request(request));
+      const WrenchSpaceRequest& quality_request = key_request;
       // One hull per congruence class: grasps whose wrench sets are congruent under an
       // orthogonal map of R^6 (wrench_congruence_key(): a rotation or reflection of the grasp
       // about the centre of mass, e.g. the rings of a sphere) have the same force closure,
@@ -444,7 +452,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       // kind of contacts: the two then tie exactly, and the heuristic ranks first among
       // equals (ranks_before()) instead of by roundoff.
       std::vector<CongruenceClass> classes =
-          congruence_classes(rescore, outcomes, quality_request, [&](std::size_t a, std::size_t b) {
+          congruence_classes(rescore, keys, [&](std::size_t a, std::size_t b) {
             return scored_alike(outcomes[a].backoffs, outcomes[b].backoffs);
           });
       std::vector<bool> from_heuristic(classes.size(), false);
