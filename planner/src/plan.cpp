@@ -132,9 +132,17 @@ bool executed(const GraspOutcome& outcome) {
   return outcome.rejected.empty() && outcome.made_contact;
 }
 
+/// The request's execution knobs as plan() scores with them: always with epsilon (plan()
+/// ignores request.grasp.compute_epsilon; pass 1 turns it off itself).
+GraspRequest scoring_request(const PlanRequest& request) {
+  GraspRequest grasp = request.grasp;
+  grasp.compute_epsilon = true;
+  return grasp;
+}
+
 GraspRequest execution_request(const PlanRequest& request, const GraspCandidate& candidate,
                                const std::optional<Table>& table) {
-  GraspRequest grasp = request.grasp;
+  GraspRequest grasp = scoring_request(request);
   grasp.pregrasp = candidate.pregrasp;
   grasp.pregrasp_dofs.reset();
   grasp.start_pose = candidate.start_pose;
@@ -147,11 +155,13 @@ GraspRequest execution_request(const PlanRequest& request, const GraspCandidate&
 /// (max_approach set: the heuristic's, and the planner's raised variants) closes where its
 /// approach ends even without touching the object first: the thesis's hand closes at the
 /// raised pose, it does not descend to the table.
+/// `chains`: the closing chains of `collision`, built once for every candidate.
 GraspOutcome execute_raised(const GraspObject& object, const HandCollisionModel& collision,
-                            const GraspCandidate& candidate, const GraspRequest& base) {
+                            const ClosingChains& chains, const GraspCandidate& candidate,
+                            const GraspRequest& base) {
   GraspRequest request = base;
   if (candidate.max_approach) request.max_travel = std::max(*candidate.max_approach, 1e-6);
-  GraspOutcome outcome = execute_grasp(object, collision, request);
+  GraspOutcome outcome = execute_grasp(object, collision, chains, request);
   if (!candidate.max_approach || !outcome.rejected.empty() || outcome.made_contact) return outcome;
   // No contact within max_approach: close at the end of the approach.
   const HandModel& hand = collision.hand();
@@ -160,7 +170,7 @@ GraspOutcome execute_raised(const GraspObject& object, const HandCollisionModel&
   Eigen::Isometry3d pose = request.start_pose;
   pose.translation() += *candidate.max_approach * pose.linear().col(2);
   world.set_configuration(pose, open);
-  const CloseResult closed = close_fingers(world, open, close_request_for(request));
+  const CloseResult closed = close_fingers(world, open, close_request_for(request), chains);
   outcome.made_contact = !closed.contacts.empty();
   outcome.final_state = closed.state;
   outcome.dofs = closed.state.dofs();
@@ -275,8 +285,8 @@ std::vector<std::size_t> needing_volume(const std::vector<std::size_t>& keep,
 }
 
 /// Grasps (indices into outcomes) whose wrench sets are congruent (see wrench_congruence_key())
-/// and that pass 2 scores alike (both or neither after a back-off); maps[m] takes the first
-/// member's wrenches to member m's.
+/// and that are scored alike (see congruence_classes()); maps[m] takes the first member's
+/// wrenches to member m's.
 struct CongruenceClass {
   std::vector<std::size_t> members;
   std::vector<Eigen::Matrix<double, 6, 6>> maps;
@@ -288,31 +298,70 @@ struct CongruenceClass {
 bool scored_alike(int backoffs_a, int backoffs_b) { return (backoffs_a > 0) == (backoffs_b > 0); }
 
 /// The congruence classes of `indices`, each member in the first class whose first member it is
-/// congruent with, classes and members in the order of `indices`.
+/// congruent with and `alike(first member, member)` holds for (outcome indices: whether the
+/// two get the same kind of score), classes and members in the order of `indices`. keys[i]:
+/// wrench_congruence_key() of outcome i's contacts (computed once, in pass 1).
+template <typename Alike>
 std::vector<CongruenceClass> congruence_classes(const std::vector<std::size_t>& indices,
-                                                const std::vector<GraspOutcome>& outcomes,
-                                                const WrenchSpaceRequest& request) {
+                                                const std::vector<WrenchCongruenceKey>& keys,
+                                                const Alike& alike) {
   std::vector<CongruenceClass> classes;
   for (std::size_t i : indices) {
-    const GraspOutcome& outcome = outcomes[i];
-    WrenchCongruenceKey key = wrench_congruence_key(outcome.contacts, request);
+    const WrenchCongruenceKey& key = keys[i];
     bool placed = false;
     for (std::size_t c = 0; c < classes.size() && !placed; ++c) {
-      if (scored_alike(outcomes[classes[c].members.front()].backoffs, outcome.backoffs) &&
-          congruent(classes[c].key, key)) {
+      if (alike(classes[c].members.front(), i) && congruent(classes[c].key, key)) {
         classes[c].members.push_back(i);
         classes[c].maps.push_back(congruence_map(classes[c].key, key));
         placed = true;
       }
     }
-    if (!placed)
-      classes.push_back({{i}, {Eigen::Matrix<double, 6, 6>::Identity()}, std::move(key)});
+    if (!placed) classes.push_back({{i}, {Eigen::Matrix<double, 6, 6>::Identity()}, key});
   }
   return classes;
 }
 
+/// Gives every member of `group` the quality `shared` of its first member's wrench set (or of
+/// a set congruent with it, when group.maps include the map from that set), the nearest facet
+/// normal carried over by each member's map. From member `from` on.
+void share_quality(const CongruenceClass& group, const GraspQuality& shared, std::size_t from,
+                   std::vector<GraspOutcome>& outcomes) {
+  for (std::size_t m = from; m < group.members.size(); ++m) {
+    GraspQuality quality = shared;
+    quality.nearest_facet_normal = group.maps[m] * shared.nearest_facet_normal;  // zero stays 0
+    outcomes[group.members[m]].quality = quality;
+  }
+}
+
+/// Pass 1's epsilon, after every candidate ran with the force-closure decision alone
+/// (GraspRequest::compute_epsilon = false): the epsilon and nearest facet of the grasps in
+/// `keep` (ascending candidate index), by the expanding polytope (compute_volume = false, as
+/// execute_grasp() scores with it), computed once per congruence class of equal force-closure
+/// decisions from its first member, the lowest index. Congruent wrench sets have equal epsilon
+/// up to roundoff; every member gets the first member's bits, so the result is the same at
+/// any thread count and ties within a class are exact.
+void score_epsilon_per_class(const std::vector<std::size_t>& keep,
+                             const std::vector<WrenchCongruenceKey>& keys,
+                             std::vector<GraspOutcome>& outcomes, const GraspObject& object,
+                             const PlanRequest& request) {
+  GraspRequest grasp = scoring_request(request);
+  grasp.compute_volume = false;
+  const WrenchSpaceRequest quality_request = quality_request_for(object, grasp);
+  const std::vector<CongruenceClass> classes =
+      congruence_classes(keep, keys, [&](std::size_t a, std::size_t b) {
+        return outcomes[a].quality.force_closure == outcomes[b].quality.force_closure;
+      });
+  std::vector<GraspQuality> shared(classes.size());
+  for_each_index(classes.size(), request.threads, [&](std::size_t c) {
+    shared[c] = grasp_quality(outcomes[classes[c].members.front()].contacts, quality_request);
+  });
+  for (std::size_t c = 0; c < classes.size(); ++c)
+    share_quality(classes[c], shared[c], 0, outcomes);
+}
+
 ObjectPlan plan_object(const Object& input_object, const Scene& scene,
-                       const HandCollisionModel& collision, const PlanRequest& request) {
+                       const HandCollisionModel& collision, const ClosingChains& chains,
+                       const PlanRequest& request) {
   const Clock::time_point start = Clock::now();
   const HandModel& hand = collision.hand();
   ObjectPlan result;
@@ -332,7 +381,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       if (to_object.norm() > 1e-9) heuristic_request.viewing_direction = to_object;
     }
     const GraspCandidate candidate = heuristic_grasp(object, heuristic_request);
-    const GraspOutcome outcome = execute_raised(grasp_object, collision, candidate,
+    const GraspOutcome outcome = execute_raised(grasp_object, collision, chains, candidate,
                                                 execution_request(request, candidate, scene.table));
     if (!outcome.rejected.empty()) {
       result.heuristic_failure = outcome.rejected;
@@ -349,12 +398,25 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
   if (request.method != PlanMethod::Heuristic) {
     const std::vector<GraspCandidate> candidates = object_candidates(object, scene, hand, request);
     result.candidates = candidates.size();
-    // Pass 1: every candidate, epsilon alone (the hull volume costs most of a closing's time).
+    // Pass 1: every candidate, with the force-closure decision alone at every closing (the hull
+    // volume costs most of a closing's time, epsilon most of the rest); then epsilon once per
+    // congruence class of the kept grasps (the soccer ball's 112 force-closure grasps fall in a
+    // few classes).
+    // The congruence keys of the grasps that may be kept, for both passes' classes (the key
+    // depends on the cone edges, centre of mass and max radius only, the same in both).
+    const WrenchSpaceRequest key_request =
+        quality_request_for(grasp_object, scoring_request(request));
     std::vector<GraspOutcome> outcomes(candidates.size());
+    std::vector<WrenchCongruenceKey> keys(candidates.size());
     for_each_index(candidates.size(), request.threads, [&](std::size_t i) {
       GraspRequest r = execution_request(request, candidates[i], scene.table);
       r.compute_volume = false;
-      outcomes[i] = execute_raised(grasp_object, collision, candidates[i], r);
+      r.compute_epsilon = false;  // the decision alone; epsilon per class below
+      outcomes[i] = execute_raised(grasp_object, collision, chains, candidates[i], r);
+      const GraspOutcome& outcome = outcomes[i];
+      if (executed(outcome) && !outcome.touched_table &&
+          (outcome.quality.force_closure || request.include_without_force_closure))
+        keys[i] = wrench_congruence_key(outcome.contacts, key_request);
     });
     std::vector<std::size_t> keep;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
@@ -366,6 +428,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       if (outcome.quality.force_closure) ++result.force_closure;
       if (outcome.quality.force_closure || request.include_without_force_closure) keep.push_back(i);
     }
+    score_epsilon_per_class(keep, keys, outcomes, grasp_object, request);
     // Pass 2: the volume (the second ranking key, and reported) of the grasps that are
     // returned or may tie with them, from the contacts pass 1 stored: the same contacts a
     // re-execution with the volume would find, so the same quality, for one hull each.
@@ -376,7 +439,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
             RankKey{result.heuristic->quality.force_closure, result.heuristic->quality.epsilon};
       const std::vector<std::size_t> rescore =
           needing_volume(keep, outcomes, static_cast<std::size_t>(request.top_k), heuristic_key);
-      const WrenchSpaceRequest quality_request = quality_request_for(grasp_object, request.grasp);
+      const WrenchSpaceRequest& quality_request = key_request;
       // One hull per congruence class: grasps whose wrench sets are congruent under an
       // orthogonal map of R^6 (wrench_congruence_key(): a rotation or reflection of the grasp
       // about the centre of mass, e.g. the rings of a sphere) have the same force closure,
@@ -388,7 +451,10 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       // back-off) takes the heuristic's quality, scored by the same qhull call on the same
       // kind of contacts: the two then tie exactly, and the heuristic ranks first among
       // equals (ranks_before()) instead of by roundoff.
-      std::vector<CongruenceClass> classes = congruence_classes(rescore, outcomes, quality_request);
+      std::vector<CongruenceClass> classes =
+          congruence_classes(rescore, keys, [&](std::size_t a, std::size_t b) {
+            return scored_alike(outcomes[a].backoffs, outcomes[b].backoffs);
+          });
       std::vector<bool> from_heuristic(classes.size(), false);
       if (result.heuristic) {
         const WrenchCongruenceKey heuristic_congruence =
@@ -417,12 +483,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
         // Copied: the first member's quality is overwritten in the loop.
         const GraspQuality shared =
             from_heuristic[c] ? result.heuristic->quality : outcomes[group.members.front()].quality;
-        for (std::size_t m = from_heuristic[c] ? 0 : 1; m < group.members.size(); ++m) {
-          GraspQuality quality = shared;
-          quality.nearest_facet_normal =
-              group.maps[m] * shared.nearest_facet_normal;  // zero stays zero
-          outcomes[group.members[m]].quality = quality;
-        }
+        share_quality(group, shared, from_heuristic[c] ? 0 : 1, outcomes);
       }
     }
     for (std::size_t i : keep) {
@@ -485,7 +546,7 @@ GraspRequest candidate_grasp_request(const GraspCandidate& candidate, const Scen
 
 GraspOutcome execute_candidate(const GraspObject& object, const HandCollisionModel& hand,
                                const GraspCandidate& candidate, const GraspRequest& request) {
-  return execute_raised(object, hand, candidate, request);
+  return execute_raised(object, hand, ClosingChains(hand), candidate, request);
 }
 
 bool ranks_before(const PlannedGrasp& a, const PlannedGrasp& b) {
@@ -500,10 +561,11 @@ PlanResult plan(const Scene& scene, const HandModel& hand, const PlanRequest& re
   validate(request);
   const Clock::time_point start = Clock::now();
   const HandCollisionModel collision(hand);
+  const ClosingChains chains(collision);  // configuration-free: once for every closing
   PlanResult result;
   result.objects.reserve(scene.objects.size());
   for (const Object& object : scene.objects)
-    result.objects.push_back(plan_object(object, scene, collision, request));
+    result.objects.push_back(plan_object(object, scene, collision, chains, request));
   result.planning_ms = ms_since(start);
   return result;
 }
