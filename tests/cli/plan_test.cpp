@@ -122,7 +122,8 @@ TEST(CliPlan, NoVolumeKeepsTheEpsilonsAndReportsNoVolume) {
   ASSERT_EQ(a.size(), b.size());
   ASSERT_FALSE(a.empty());
   // The same epsilons in the same order (volume only breaks ties); no hull volume. With the
-  // volume the epsilon is qhull's, without it the expanding polytope's: equal within 1e-9.
+  // volume the epsilon comes from the whole hull, without it from the expanding polytope's
+  // search for the nearest facet (or qhull, where either falls back): equal within 1e-9.
   for (std::size_t i = 0; i < a.size(); ++i) {
     const double epsilon = a[i]["quality"]["epsilon"].get<double>();
     EXPECT_NEAR(b[i]["quality"]["epsilon"].get<double>(), epsilon, 1e-9 * epsilon) << i;
