@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <primgrasp/objects/material.hpp>
+#include <primgrasp/planner/box_triangle_distance.hpp>
 #include <primgrasp/planner/contact_world.hpp>
+#include <type_traits>
 
 #include "grasp_object_impl.hpp"
 
@@ -68,16 +70,33 @@ class MeshDistance {
   /// Distance to triangle `t`; updates the best when nearer.
   void triangle(int t) {
     const fcl::Triangle& tri = bvh_.tri_indices[t];
-    if (triangle_gap(bvh_.vertices[tri[0]], bvh_.vertices[tri[1]], bvh_.vertices[tri[2]]) >=
-        best_.distance)
-      return;
+    const Eigen::Vector3d& a = bvh_.vertices[tri[0]];
+    const Eigen::Vector3d& b = bvh_.vertices[tri[1]];
+    const Eigen::Vector3d& c = bvh_.vertices[tri[2]];
+    // In the shape's box frame: the separating-axis gap is a lower bound, <= 0 exactly when
+    // the triangle meets the box.
+    const Eigen::Matrix3d Rt = box_.axes.transpose();
+    const Eigen::Vector3d va = Rt * (a - box_.centre), vb = Rt * (b - box_.centre),
+                          vc = Rt * (c - box_.centre);
+    const double gap = box_triangle_gap(box_.half, va, vb, vc);
+    if (gap >= best_.distance) return;
     double d = 0.0;
-    fcl::Vector3d p_shape, p_triangle;
-    if (!solver().shapeTriangleDistance(shape_, T_, bvh_.vertices[tri[0]], bvh_.vertices[tri[1]],
-                                        bvh_.vertices[tri[2]], &d, &p_shape, &p_triangle)) {
+    Eigen::Vector3d p_shape, p_triangle;
+    if constexpr (std::is_same_v<Shape, fcl::Boxd>) {
+      // The box is the shape itself: the exact distance by closest features.
+      if (gap <= 0.0) {
+        p_triangle = p_shape = (a + b + c) / 3.0;
+      } else {
+        const BoxTriangleNearest nearest = disjoint_box_triangle_distance(box_.half, va, vb, vc);
+        d = nearest.distance;
+        if (d >= best_.distance) return;
+        p_shape = box_.axes * nearest.on_box + box_.centre;
+        p_triangle = box_.axes * nearest.on_triangle + box_.centre;
+      }
+    } else if (!solver().shapeTriangleDistance(shape_, T_, a, b, c, &d, &p_shape, &p_triangle)) {
       // Intersecting: distance 0, the triangle's centroid as the (surface) point.
       d = 0.0;
-      p_triangle = (bvh_.vertices[tri[0]] + bvh_.vertices[tri[1]] + bvh_.vertices[tri[2]]) / 3.0;
+      p_triangle = (a + b + c) / 3.0;
       p_shape = p_triangle;
     } else {
       // FCL 0.7 returns this overload's points in the shape's frame (its comment says world).
@@ -113,35 +132,6 @@ class MeshDistance {
     const double sphere = (q.cwiseAbs() - box_.half).cwiseMax(0.0).norm() - obb.extent.norm();
     if (sphere >= best_.distance) return sphere;
     return std::max(sphere, box_box_gap(box_, obb));
-  }
-
-  /// A lower bound of the distance from the shape's box to a triangle: the projection gaps on
-  /// the box's axes and on the triangle's normal.
-  double triangle_gap(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                      const Eigen::Vector3d& c) const {
-    const Eigen::Matrix3d& R = box_.axes;
-    const Eigen::Vector3d va = R.transpose() * (a - box_.centre);
-    const Eigen::Vector3d vb = R.transpose() * (b - box_.centre);
-    const Eigen::Vector3d vc = R.transpose() * (c - box_.centre);
-    const Eigen::Vector3d lo = va.cwiseMin(vb).cwiseMin(vc), hi = va.cwiseMax(vb).cwiseMax(vc);
-    double gap = std::max((lo - box_.half).maxCoeff(), (-box_.half - hi).maxCoeff());
-    const Eigen::Vector3d n = (vb - va).cross(vc - va);
-    const double norm = n.norm();
-    if (norm > 0.0) gap = std::max(gap, (std::abs(n.dot(va)) - n.cwiseAbs().dot(box_.half)) / norm);
-    // The box's axes crossed with the triangle's edges: the separating directions of the
-    // edge-edge cases.
-    const Eigen::Vector3d edges[3] = {vb - va, vc - vb, va - vc};
-    for (const Eigen::Vector3d& f : edges)
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector3d axis = Eigen::Vector3d::Unit(k).cross(f);
-        const double length = axis.norm();
-        if (length <= 1e-12) continue;
-        const double pa = axis.dot(va), pb = axis.dot(vb), pc = axis.dot(vc);
-        const double t_lo = std::min({pa, pb, pc}), t_hi = std::max({pa, pb, pc});
-        const double r = axis.cwiseAbs().dot(box_.half);
-        gap = std::max(gap, std::max(t_lo - r, -r - t_hi) / length);
-      }
-    return gap;
   }
 
   void visit(int node) {

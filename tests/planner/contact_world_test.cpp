@@ -7,6 +7,7 @@
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/planner/approach_to_contact.hpp>
+#include <primgrasp/planner/box_triangle_distance.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <random>
 
@@ -205,33 +206,67 @@ Eigen::Isometry3d pose_near(std::mt19937_64& rng, const Eigen::AlignedBox3d& box
   return T;
 }
 
+/// The exact distance of a box link to the mesh: every triangle by the analytic box-triangle
+/// distance (tested against a brute force over feature pairs in box_triangle_distance_test).
+double exhaustive_box_mesh_distance(const ContactWorld& world, int link) {
+  const LinkShape& shape = barrett().links()[link].shapes[0];
+  const Eigen::Isometry3d T_shape_object = (world.link_pose(link) * shape.origin).inverse();
+  const TriangleMesh& mesh = world.object().mesh();
+  double best = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d half = 0.5 * shape.box_size;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3d a = T_shape_object * mesh.vertices[t[0]],
+                          b = T_shape_object * mesh.vertices[t[1]],
+                          c = T_shape_object * mesh.vertices[t[2]];
+    if (box_triangle_gap(half, a, b, c) >= best) continue;  // a lower bound (tested)
+    best = std::min(best, box_triangle_distance(half, a, b, c).distance);
+  }
+  return best;
+}
+
+/// What expect_matches_fcl counted.
+struct FclComparison {
+  int positive = 0;   ///< links compared at a positive distance
+  int box_links = 0;  ///< box links compared
+  int gjk_off = 0;    ///< box links where FCL's GJK is more than 1 um above the exact distance
+};
+
 /// distance_to_object against FCL's own traversal (fcl_distance_to_object) for every link of
-/// the hand at `T`: equal within GJK's tolerance, nearest points `distance` apart, the lower
-/// bound below it. Returns the number of links compared at a positive distance.
-int expect_matches_fcl(const ContactWorld& world, const std::string& where) {
-  int positive = 0;
+/// the hand at `T`: never above it (GJK's answer is the distance of two points of the
+/// bodies), equal within GJK's tolerance on the palm's cylinder, the exact distance on box
+/// links; nearest points `distance` apart, the lower bound below it.
+void expect_matches_fcl(const ContactWorld& world, const std::string& where,
+                        FclComparison& counts) {
   for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
     if (!world.hand().has_geometry(l)) continue;
     const LinkObjectDistance fast = world.distance_to_object(l);
     const LinkObjectDistance exact = world.fcl_distance_to_object(l);
-    // GJK stops within its tolerance of the true distance, from above: on boxes that is 1e-6
-    // m, on the palm's curved cylinder up to about 1e-3 of the distance, and the descent
-    // (with the triangle given in the shape's frame) never ends farther than FCL's traversal.
     EXPECT_LE(fast.distance, exact.distance + 1e-6) << where << " link " << l;
-    EXPECT_GE(fast.distance, exact.distance - std::max(1e-6, 2e-3 * exact.distance))
-        << where << " link " << l;
-    EXPECT_LE(world.object_distance_lower_bound(l), exact.distance + 1e-12)
+    const HandLink& link = barrett().links()[l];
+    if (!world.object().exact_primitives() && link.shapes.size() == 1 &&
+        link.shapes[0].type == LinkShape::Type::Box) {
+      // The box links' leaves are exact: the descent prunes nothing it should not.
+      EXPECT_NEAR(fast.distance, exhaustive_box_mesh_distance(world, l), 1e-12)
+          << where << " link " << l;
+      ++counts.box_links;
+      counts.gjk_off += fast.distance < exact.distance - 1e-6;
+    } else {
+      // GJK stops within its tolerance of the true distance, from above: on the palm's curved
+      // cylinder up to about 1e-3 of the distance.
+      EXPECT_GE(fast.distance, exact.distance - std::max(1e-6, 2e-3 * exact.distance))
+          << where << " link " << l;
+    }
+    EXPECT_LE(world.object_distance_lower_bound(l), fast.distance + 1e-12)
         << where << " link " << l;
     if (exact.distance <= 0.0) continue;
-    ++positive;
+    ++counts.positive;
     EXPECT_NEAR((fast.p_link - fast.p_object).norm(), fast.distance, 1e-6)
         << where << " link " << l;
     // The nearest points are unique but for ties (a face parallel to a face): within 1 mm.
-    if (exact.distance > 1e-3) {
+    if (exact.distance > 1e-3 && std::abs(fast.distance - exact.distance) < 1e-6) {
       EXPECT_LT((fast.p_object - exact.p_object).norm(), 1e-3) << where << " link " << l;
     }
   }
-  return positive;
 }
 
 TEST(ContactWorld, MeshDistanceMatchesFclNearTheMug) {
@@ -244,12 +279,13 @@ TEST(ContactWorld, MeshDistanceMatchesFclNearTheMug) {
   const HandCollisionModel hand(barrett());
   const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
   std::mt19937_64 rng(11);
-  int positive = 0, near = 0;
+  FclComparison counts;
+  int near = 0;
   // Independent poses (fresh worlds: no cached triangle) ...
   for (int i = 0; i < 40; ++i) {
     ContactWorld world(model, hand);
     world.set_configuration(pose_near(rng, model.bounds(), 0.04), state);
-    positive += expect_matches_fcl(world, "pose " + std::to_string(i));
+    expect_matches_fcl(world, "pose " + std::to_string(i), counts);
   }
   // ... and paths in 1 mm steps, so the cached nearest triangle of the last step starts each
   // query, as in the approach and the closing.
@@ -260,7 +296,7 @@ TEST(ContactWorld, MeshDistanceMatchesFclNearTheMug) {
     const Eigen::Vector3d step = 1e-3 * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
     for (int k = 0; k < 12; ++k, T.translation() += step) {
       world.set_configuration(T, state);
-      positive += expect_matches_fcl(world, "path " + std::to_string(i) + "." + std::to_string(k));
+      expect_matches_fcl(world, "path " + std::to_string(i) + "." + std::to_string(k), counts);
       for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l)
         if (hand.has_geometry(l)) {
           const double d = world.distance_to_object(l).distance;
@@ -274,8 +310,10 @@ TEST(ContactWorld, MeshDistanceMatchesFclNearTheMug) {
         }
     }
   }
-  EXPECT_GT(positive, 500);
+  EXPECT_GT(counts.positive, 500);
   EXPECT_GT(near, 20);  // some within the closing's working range
+  // FCL's GJK agrees within 1 um but for a few slivers, where it stops early.
+  EXPECT_LT(counts.gjk_off, counts.box_links / 100);
 }
 
 TEST(ContactWorld, PieceDistanceMatchesFclOnMultiPrimitiveObjects) {
@@ -287,13 +325,13 @@ TEST(ContactWorld, PieceDistanceMatchesFclOnMultiPrimitiveObjects) {
   const HandCollisionModel hand(barrett());
   const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Spherical).dofs);
   std::mt19937_64 rng(12);
-  int positive = 0;
+  FclComparison counts;
   for (int i = 0; i < 150; ++i) {
     ContactWorld world(model, hand);
     world.set_configuration(pose_near(rng, model.bounds(), 0.05), state);
-    positive += expect_matches_fcl(world, "pose " + std::to_string(i));
+    expect_matches_fcl(world, "pose " + std::to_string(i), counts);
   }
-  EXPECT_GT(positive, 600);
+  EXPECT_GT(counts.positive, 600);
 }
 
 TEST(GraspObject, ObjectWithoutBodyIsRefused) {

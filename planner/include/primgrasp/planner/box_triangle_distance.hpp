@@ -1,0 +1,36 @@
+#pragma once
+/// The exact distance between a box and a triangle, by closest features: the cheap leaf test
+/// of ContactWorld's mesh descent (several times faster than FCL's GJK, and exact rather than
+/// within GJK's tolerance).
+#include <Eigen/Core>
+
+namespace primgrasp {
+
+/// The nearest points of a box and a triangle, in the box's frame.
+struct BoxTriangleNearest {
+  double distance = 0.0;                                  ///< m, >= 0; 0 when they intersect
+  Eigen::Vector3d on_box = Eigen::Vector3d::Zero();       ///< box frame
+  Eigen::Vector3d on_triangle = Eigen::Vector3d::Zero();  ///< box frame
+};
+
+/// A lower bound (m) of the distance between the box [-half, half] (its own frame) and the
+/// triangle a b c (the box's frame): the largest gap between their projections on the 13
+/// separating axes of the pair (the box's 3 axes, the triangle's normal, the 9 cross products
+/// of box axes and triangle edges). <= 0 exactly when they intersect (the separating axis
+/// theorem); equal to the distance when the nearest features are face-face or edge-edge.
+double box_triangle_gap(const Eigen::Vector3d& half, const Eigen::Vector3d& a,
+                        const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+/// The exact distance and nearest points of the box [-half, half] and the triangle a b c (box
+/// frame). When they intersect: distance 0 and both points the triangle's centroid.
+BoxTriangleNearest box_triangle_distance(const Eigen::Vector3d& half, const Eigen::Vector3d& a,
+                                         const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+/// The same for a pair already known to be disjoint (box_triangle_gap(...) > 0), skipping the
+/// intersection test. A pair that intersects gets a wrong, positive answer.
+BoxTriangleNearest disjoint_box_triangle_distance(const Eigen::Vector3d& half,
+                                                  const Eigen::Vector3d& a,
+                                                  const Eigen::Vector3d& b,
+                                                  const Eigen::Vector3d& c);
+
+}  // namespace primgrasp
