@@ -76,24 +76,31 @@ void consider(const Eigen::Vector3d& on_box, const Eigen::Vector3d& on_triangle,
 }  // namespace
 
 double box_triangle_gap(const Eigen::Vector3d& half, const Eigen::Vector3d& a,
-                        const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+                        const Eigen::Vector3d& b, const Eigen::Vector3d& c, double enough) {
   const Eigen::Vector3d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
   double gap = std::max((lo - half).maxCoeff(), (-half - hi).maxCoeff());
+  if (gap >= enough) return gap;
   const Eigen::Vector3d n = (b - a).cross(c - a);
   const double norm = n.norm();
   if (norm > 0.0) gap = std::max(gap, (std::abs(n.dot(a)) - n.cwiseAbs().dot(half)) / norm);
+  if (gap >= enough) return gap;
   const Eigen::Vector3d edges[3] = {b - a, c - b, a - c};
   for (const Eigen::Vector3d& f : edges) {
     // e_k x f for the box's axes e_k, without the multiplications by zero.
     const Eigen::Vector3d axes[3] = {
         {0.0, -f.z(), f.y()}, {f.z(), 0.0, -f.x()}, {-f.y(), f.x(), 0.0}};
     for (const Eigen::Vector3d& axis : axes) {
-      const double length = axis.norm();
-      if (length <= 1e-12) continue;  // f along e_k: the other axes decide
+      const double length_squared = axis.squaredNorm();
+      if (length_squared <= 1e-24) continue;  // f along e_k: the other axes decide
       const double pa = axis.dot(a), pb = axis.dot(b), pc = axis.dot(c);
       const double t_lo = std::min({pa, pb, pc}), t_hi = std::max({pa, pb, pc});
       const double r = axis.cwiseAbs().dot(half);
-      gap = std::max(gap, std::max(t_lo - r, -r - t_hi) / length);
+      // The gap on this axis is separation / |axis|: the square root only when it may win.
+      const double separation = std::max(t_lo - r, -r - t_hi);
+      if (separation <= 0.0 || (gap > 0.0 && separation * separation <= gap * gap * length_squared))
+        continue;
+      gap = separation / std::sqrt(length_squared);
+      if (gap >= enough) return gap;
     }
   }
   return gap;

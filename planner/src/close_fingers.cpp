@@ -180,6 +180,9 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
   world.set_configuration(T_object_palm, result.state);
   const double band = request.contact_band;
   const double half_band = 0.5 * band;
+  // The queries sizing steps: lower bounds, exact below the band (so blocking is decided
+  // exactly, and an answer within the band is the exact distance and nearest points).
+  const DistanceTolerance tolerance{request.distance_tolerance, band};
   const bool has_table = world.table().has_value();
   // The directional bound needs the object convex: one exact convex primitive.
   const Object& body = world.object().object();
@@ -209,9 +212,9 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       t.previous_exact = t.exact;
       t.previous_exact_dof = t.exact_dof;
       t.exact_dof = result.state.dofs()[f];
-      const LinkObjectDistance d = world.distance_to_object(moved[i].link);
+      const LinkObjectDistance d = world.distance_to_object(moved[i].link, tolerance);
       t.nearest = d;
-      t.exact = d.distance;
+      t.exact = d.lower;
       t.has_normal = convex_object && d.distance > 0.0;
       if (t.has_normal) t.normal = (d.p_link - d.p_object).normalized();
       t.has_normal = t.has_normal && t.normal.allFinite() && t.normal.squaredNorm() > 0.5;
@@ -408,9 +411,9 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
             leapt = false;  // the table limits: an exact object distance cannot help
             break;
           }
-          const LinkObjectDistance d = world.distance_to_object(moved[i].link);
+          const LinkObjectDistance d = world.distance_to_object(moved[i].link, tolerance);
           t.leap_nearest = d;
-          t.leap_exact = d.distance;
+          t.leap_exact = d.lower;
           t.leap_normal = d.distance > 0.0 ? Eigen::Vector3d((d.p_link - d.p_object).normalized())
                                            : Eigen::Vector3d::Zero();
           t.leap_measured = true;

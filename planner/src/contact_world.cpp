@@ -50,9 +50,6 @@ double box_box_gap(const Eigen::Matrix3d& a_axes, const Eigen::Vector3d& a_centr
   return std::max(0.0, std::max(gap_a.maxCoeff(), gap_b.maxCoeff()));
 }
 
-double box_box_gap(const OrientedBox& a, const fcl::OBBd& b) {
-  return box_box_gap(a.axes, a.centre, a.half, b.axis, b.To, b.extent);
-}
 
 /// The exact distance between one convex link shape and a triangle mesh in the object frame,
 /// by depth-first descent of the mesh's OBBRSS hierarchy: children nearest first, a node
@@ -64,8 +61,14 @@ template <typename Shape>
 class MeshDistance {
  public:
   MeshDistance(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Shape& shape,
-               const fcl::Transform3d& T_object_shape, const OrientedBox& box)
-      : bvh_(bvh), shape_(shape), T_(T_object_shape), box_(box) {}
+               const fcl::Transform3d& T_object_shape, const OrientedBox& box,
+               const DistanceTolerance& tolerance)
+      : bvh_(bvh),
+        shape_(shape),
+        T_(T_object_shape),
+        box_(box),
+        box_rotation_t_(box.axes.transpose()),
+        tolerance_(tolerance) {}
 
   /// Distance to triangle `t`; updates the best when nearer.
   void triangle(int t) {
@@ -75,11 +78,11 @@ class MeshDistance {
     const Eigen::Vector3d& c = bvh_.vertices[tri[2]];
     // In the shape's box frame: the separating-axis gap is a lower bound, <= 0 exactly when
     // the triangle meets the box.
-    const Eigen::Matrix3d Rt = box_.axes.transpose();
+    const Eigen::Matrix3d& Rt = box_rotation_t_;
     const Eigen::Vector3d va = Rt * (a - box_.centre), vb = Rt * (b - box_.centre),
                           vc = Rt * (c - box_.centre);
-    const double gap = box_triangle_gap(box_.half, va, vb, vc);
-    if (gap >= best_.distance) return;
+    const double gap = box_triangle_gap(box_.half, va, vb, vc, prune_);
+    if (gap >= prune_) return;
     double d = 0.0;
     Eigen::Vector3d p_shape, p_triangle;
     if constexpr (std::is_same_v<Shape, fcl::Boxd>) {
@@ -109,14 +112,21 @@ class MeshDistance {
       best_.p_object = p_triangle;
       best_.p_link = p_shape;
       best_.triangle = t;
+      prune_ = d - tolerance_.relative * std::max(0.0, d - tolerance_.exact_below);
     }
   }
 
   void descend() {
-    if (node_gap(bvh_.getBV(0).bv.obb) < best_.distance) visit(0);
+    if (node_gap(bvh_.getBV(0).bv.obb) < prune_) visit(0);
   }
 
-  const LinkObjectDistance& best() const { return best_; }
+  /// The answer: every node or triangle skipped had a lower bound no less than the prune
+  /// threshold of its time, which only falls, so the last one bounds the true distance.
+  LinkObjectDistance best() const {
+    LinkObjectDistance b = best_;
+    b.lower = std::min(b.distance, prune_);
+    return b;
+  }
 
  private:
   static const fcl::detail::GJKSolver_indep<double>& solver() {
@@ -126,12 +136,22 @@ class MeshDistance {
 
   /// A lower bound of the distance from the shape's box to a hierarchy node's OBB: the larger
   /// of the sphere around the OBB against the box (strong for nodes off to the side) and the
-  /// projection gaps on the face normals (strong for nodes facing the box).
+  /// projection gaps on the face normals (strong for nodes facing the box), each group tried
+  /// only while the bound is below the prune threshold. In the box's frame, where the offset
+  /// is worked out once.
   double node_gap(const fcl::OBBd& obb) const {
-    const Eigen::Vector3d q = box_.axes.transpose() * (obb.To - box_.centre);
-    const double sphere = (q.cwiseAbs() - box_.half).cwiseMax(0.0).norm() - obb.extent.norm();
-    if (sphere >= best_.distance) return sphere;
-    return std::max(sphere, box_box_gap(box_, obb));
+    const Eigen::Vector3d q = box_rotation_t_ * (obb.To - box_.centre);
+    const Eigen::Vector3d q_abs = q.cwiseAbs();
+    const double sphere = (q_abs - box_.half).cwiseMax(0.0).norm() - obb.extent.norm();
+    if (sphere >= prune_) return sphere;
+    const Eigen::Matrix3d R = box_rotation_t_ * obb.axis;  // the node's axes, box frame
+    const Eigen::Matrix3d R_abs = R.cwiseAbs();
+    const double gap = std::max(sphere, (q_abs - box_.half - R_abs * obb.extent).maxCoeff());
+    if (gap >= prune_) return gap;
+    // On the node's axes: the offset there is R^T q.
+    const Eigen::Vector3d t_node = R.transpose() * q;
+    return std::max(gap,
+                    (t_node.cwiseAbs() - obb.extent - R_abs.transpose() * box_.half).maxCoeff());
   }
 
   void visit(int node) {
@@ -142,22 +162,28 @@ class MeshDistance {
     double d_first = node_gap(bvh_.getBV(first).bv.obb);
     double d_second = node_gap(bvh_.getBV(second).bv.obb);
     if (d_second < d_first) std::swap(first, second), std::swap(d_first, d_second);
-    if (d_first < best_.distance) visit(first);
-    if (d_second < best_.distance) visit(second);
+    if (d_first < prune_) visit(first);
+    if (d_second < prune_) visit(second);
   }
 
   const fcl::BVHModel<fcl::OBBRSSd>& bvh_;
   const Shape& shape_;
   const fcl::Transform3d& T_;
   const OrientedBox& box_;
+  const Eigen::Matrix3d box_rotation_t_;  ///< object frame to the box's
+  const DistanceTolerance tolerance_;
   LinkObjectDistance best_;
+  /// Nodes and triangles whose lower bound is no less than this are skipped: the best
+  /// distance less the tolerance.
+  double prune_ = std::numeric_limits<double>::infinity();
 };
 
 template <typename Shape>
 LinkObjectDistance mesh_distance(const fcl::BVHModel<fcl::OBBRSSd>& bvh,
                                  const fcl::CollisionGeometryd& shape, const fcl::Transform3d& T,
-                                 const OrientedBox& box, int seed_triangle) {
-  MeshDistance<Shape> query(bvh, static_cast<const Shape&>(shape), T, box);
+                                 const OrientedBox& box, int seed_triangle,
+                                 const DistanceTolerance& tolerance) {
+  MeshDistance<Shape> query(bvh, static_cast<const Shape&>(shape), T, box, tolerance);
   if (seed_triangle >= 0 && seed_triangle < bvh.num_tris) query.triangle(seed_triangle);
   query.descend();
   return query.best();
@@ -392,6 +418,11 @@ double ContactWorld::object_distance_lower_bound(int link) const {
 }
 
 LinkObjectDistance ContactWorld::distance_to_object(int link) const {
+  return distance_to_object(link, DistanceTolerance{});
+}
+
+LinkObjectDistance ContactWorld::distance_to_object(int link,
+                                                    const DistanceTolerance& tolerance) const {
   LinkObjectDistance best;
   const LinkCollision& lc = hand_->impl().links[link];
   const GraspObject::Impl& body = object_->impl();
@@ -405,19 +436,25 @@ LinkObjectDistance ContactWorld::distance_to_object(int link) const {
       LinkObjectDistance d;
       switch (g.shape.type) {
         case LinkShape::Type::Box:
-          d = mesh_distance<fcl::Boxd>(bvh, *g.fcl, T, box, seed);
+          d = mesh_distance<fcl::Boxd>(bvh, *g.fcl, T, box, seed, tolerance);
           break;
         case LinkShape::Type::Cylinder:
-          d = mesh_distance<fcl::Cylinderd>(bvh, *g.fcl, T, box, seed);
+          d = mesh_distance<fcl::Cylinderd>(bvh, *g.fcl, T, box, seed, tolerance);
           break;
         case LinkShape::Type::Capsule:
-          d = mesh_distance<fcl::Capsuled>(bvh, *g.fcl, T, box, seed);
+          d = mesh_distance<fcl::Capsuled>(bvh, *g.fcl, T, box, seed, tolerance);
           break;
         case LinkShape::Type::Sphere:
-          d = mesh_distance<fcl::Sphered>(bvh, *g.fcl, T, box, seed);
+          d = mesh_distance<fcl::Sphered>(bvh, *g.fcl, T, box, seed, tolerance);
           break;
       }
-      if (d.distance < best.distance) best = d;
+      if (d.distance < best.distance) {
+        const double lower = std::min(best.lower, d.lower);
+        best = d;
+        best.lower = lower;
+      } else {
+        best.lower = std::min(best.lower, d.lower);
+      }
       continue;
     }
     for (size_t k = 0; k < body.pieces.size(); ++k) {
@@ -439,6 +476,7 @@ LinkObjectDistance ContactWorld::distance_to_object(int link) const {
         best.triangle = -1;
         best.primitive = static_cast<int>(k);
       }
+      best.lower = std::min(best.lower, d);
     }
   }
   if (best.triangle >= 0) last_triangle_[link] = best.triangle;
@@ -455,7 +493,7 @@ LinkObjectDistance ContactWorld::fcl_distance_to_object(int link) const {
     auto consider = [&](const fcl::DistanceResultd& result, int triangle, int primitive) {
       const double d = std::max(0.0, result.min_distance);
       if (d < best.distance) {
-        best.distance = d;
+        best.distance = best.lower = d;
         best.p_object = result.nearest_points[0];
         best.p_link = result.nearest_points[1];
         best.triangle = triangle;

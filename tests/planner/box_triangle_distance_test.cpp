@@ -189,6 +189,23 @@ TEST(BoxTriangleDistance, MatchesFclGjkOnRandomPairs) {
   EXPECT_GT(intersecting, 50);
 }
 
+TEST(BoxTriangleDistance, GapStopsEarlyOnlyAboveEnough) {
+  // With `enough`, the gap is the full one below it, and some value no less than it above.
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> u(-0.01, 0.05);
+  for (int i = 0; i < 5000; ++i) {
+    Vector3d h, a, b, c;
+    random_pair(rng, h, a, b, c);
+    const double full = box_triangle_gap(h, a, b, c), enough = u(rng);
+    const double early = box_triangle_gap(h, a, b, c, enough);
+    EXPECT_LE(early, full) << i;
+    if (full < enough)
+      EXPECT_EQ(early, full) << i;
+    else
+      EXPECT_GE(early, enough) << i;
+  }
+}
+
 TEST(BoxTriangleDistance, AnalyticCases) {
   const Vector3d h(0.01, 0.02, 0.03);
   // A triangle parallel to the top face, over it: the height above the face.

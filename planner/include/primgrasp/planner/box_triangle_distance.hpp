@@ -3,6 +3,7 @@
 /// of ContactWorld's mesh descent (several times faster than FCL's GJK, and exact rather than
 /// within GJK's tolerance).
 #include <Eigen/Core>
+#include <limits>
 
 namespace primgrasp {
 
@@ -18,8 +19,11 @@ struct BoxTriangleNearest {
 /// separating axes of the pair (the box's 3 axes, the triangle's normal, the 9 cross products
 /// of box axes and triangle edges). <= 0 exactly when they intersect (the separating axis
 /// theorem); equal to the distance when the nearest features are face-face or edge-edge.
+/// `enough`: it returns as soon as some axis shows a gap >= enough (that gap: a lower bound,
+/// not necessarily the largest); +inf: always the largest.
 double box_triangle_gap(const Eigen::Vector3d& half, const Eigen::Vector3d& a,
-                        const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+                        const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                        double enough = std::numeric_limits<double>::infinity());
 
 /// The exact distance and nearest points of the box [-half, half] and the triangle a b c (box
 /// frame). When they intersect: distance 0 and both points the triangle's centroid.

@@ -15,6 +15,12 @@ struct CloseRequest {
   double merge_radius = 3e-3;    ///< contacts of one link closer than this are one contact
   std::optional<double> mu;      ///< friction of every contact; nullopt: the material table
   int max_steps_per_dof = 2000;  ///< safety cap on the steps of one DOF
+  /// In [0, 1): the share of a link's distance beyond the band that the distance queries sizing
+  /// the steps may leave unresolved (DistanceTolerance::relative, exact below the band): a
+  /// step then uses a lower bound of the distance, a little shorter, from a query that prunes
+  /// far more of the object's hierarchy. Blocking and contacts are decided on exact distances
+  /// whatever its value; 0: every query exact.
+  double distance_tolerance = 0.2;
 };
 
 struct CloseResult {

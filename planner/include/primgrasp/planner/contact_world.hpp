@@ -56,6 +56,19 @@ struct LinkObjectDistance {
   Eigen::Vector3d p_link = Eigen::Vector3d::Zero();    ///< on the link, object frame
   int triangle = -1;   ///< object mesh triangle of p_object (mesh bodies)
   int primitive = -1;  ///< object primitive of p_object (exact primitive bodies)
+  /// m, a lower bound of the true distance: `distance` itself for an exact query; for one
+  /// with a DistanceTolerance, `distance` is the distance of the nearest points found (an
+  /// upper bound) and the true distance is no less than this.
+  double lower = std::numeric_limits<double>::infinity();
+};
+
+/// How far a distance query may stop short of the exact distance: the answer d (the distance
+/// of nearest points found) may exceed the true one by relative * (d - exact_below), so the
+/// query returns the lower bound d - relative * max(0, d - exact_below) too. Distances below
+/// `exact_below` (and any answer below it) are exact. The default is exact.
+struct DistanceTolerance {
+  double relative = 0.0;     ///< in [0, 1): share of the distance beyond exact_below
+  double exact_below = 0.0;  ///< m: the query is exact when the distance is below this
 };
 
 class ContactWorld {
@@ -87,6 +100,11 @@ class ContactWorld {
   /// primitive pieces are FCL's shape distances, skipping pieces whose bounds are farther than
   /// the best so far; link meshes go through FCL's own traversal.
   LinkObjectDistance distance_to_object(int link) const;
+  /// The same within `tolerance` on mesh bodies (exact primitive pieces and link meshes are
+  /// always exact): the descent also prunes the nodes that could be nearer only by less than
+  /// the tolerance, which spares most of its work when a link is not close. The answer's
+  /// `lower` bounds the true distance from below; the nearest points are those of `distance`.
+  LinkObjectDistance distance_to_object(int link, const DistanceTolerance& tolerance) const;
   /// The same through FCL's own traversal (fcl::distance per body or piece), without pruning
   /// or caching: the reference distance_to_object is tested against.
   LinkObjectDistance fcl_distance_to_object(int link) const;
