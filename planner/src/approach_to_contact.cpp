@@ -37,6 +37,8 @@ ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
   // How fast the table distance shrinks per metre of travel (0 when moving away or no table).
   const double table_rate = world.table() ? std::max(0.0, -world.table()->normal.dot(z)) : 0.0;
   const double half_band = 0.5 * request.contact_band;
+  // Lower bounds size the steps; below the band they are exact, and so is the contact.
+  const DistanceTolerance tolerance{request.distance_tolerance, request.contact_band};
 
   // Lower bounds on each link's object distance: the last exact value minus the travel since
   // (a translation by s moves every point by s), refreshed with the bounding-sphere bound.
@@ -66,7 +68,7 @@ ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
               [&](int a, int b) { return bound[a] < bound[b] || (bound[a] == bound[b] && a < b); });
     for (int l : order) {
       if (bound[l] >= d_object || bound[l] == kInf) break;
-      const double d = world.distance_to_object(l).distance;
+      const double d = world.distance_to_object(l, tolerance).lower;
       exact[l] = d;
       exact_at[l] = result.travel;
       if (d < d_object) d_object = d, nearest = l;

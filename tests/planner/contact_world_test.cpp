@@ -316,6 +316,52 @@ TEST(ContactWorld, MeshDistanceMatchesFclNearTheMug) {
   EXPECT_LT(counts.gjk_off, counts.box_links / 100);
 }
 
+TEST(ContactWorld, ToleratedDistanceBracketsTheExactOneAndIsExactBelowItsThreshold) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  Object mug;
+  mug.name = "graspit_mug";
+  mug.mesh = MeshBody{"graspit_mug.ply", Eigen::Isometry3d::Identity(), 1.0,
+                      load_mesh(data / "graspit_mug" / "graspit_mug.ply")};
+  const GraspObject model(mug);
+  const HandCollisionModel hand(barrett());
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  std::mt19937_64 rng(21);
+  int loose = 0, exact_below = 0;
+  for (int i = 0; i < 60; ++i) {
+    ContactWorld world(model, hand), reference(model, hand);
+    const Eigen::Isometry3d T = pose_near(rng, model.bounds(), 0.03);
+    world.set_configuration(T, state);
+    reference.set_configuration(T, state);
+    for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
+      if (!hand.has_geometry(l)) continue;
+      const double exact = reference.distance_to_object(l).distance;
+      for (const DistanceTolerance tolerance :
+           {DistanceTolerance{0.3, 2e-4}, DistanceTolerance{0.5, 5e-3}}) {
+        const LinkObjectDistance d = world.distance_to_object(l, tolerance);
+        const std::string where = "pose " + std::to_string(i) + " link " + std::to_string(l);
+        EXPECT_LE(d.lower, exact + 1e-12) << where;
+        EXPECT_GE(d.distance, exact - 1e-12) << where;
+        EXPECT_GE(d.lower,
+                  d.distance -
+                      tolerance.relative * std::max(0.0, d.distance - tolerance.exact_below) -
+                      1e-12)
+            << where;
+        loose += d.distance > exact + 1e-9;
+        if (d.distance < tolerance.exact_below) {
+          ++exact_below;
+          EXPECT_NEAR(d.distance, exact, 1e-12) << where;
+          EXPECT_EQ(d.lower, d.distance) << where;
+        }
+        if (exact > 0.0) {
+          EXPECT_NEAR((d.p_link - d.p_object).norm(), d.distance, 1e-9) << where;
+        }
+      }
+    }
+  }
+  EXPECT_GT(loose, 0);  // the tolerance prunes something
+  EXPECT_GT(exact_below, 20);
+}
+
 TEST(ContactWorld, PieceDistanceMatchesFclOnMultiPrimitiveObjects) {
   // Several pieces: the pieces skipped by their bounds never hold the nearest point.
   Object object = testing::object_of(Cylinder{{0, 0, 0.05}, {0, 0, 1}, 0.04, 0.1});

@@ -13,6 +13,11 @@ struct ApproachRequest {
   double contact_band = 2e-4;  ///< contact when the hand is closer to the object than this, > 0
   double max_travel = 0.2;     ///< give up after moving this far along +z, > 0
   int max_steps = 1000;        ///< safety cap on advancement steps (never reached in practice)
+  /// In [0, 1): the share of a link's distance beyond the band its queries may leave
+  /// unresolved (DistanceTolerance::relative, exact below the band): steps use the lower
+  /// bound. Contact is decided on exact distances whatever its value; 0: every query exact,
+  /// the default: a face met head-on is then reached in one step (lower bounds take several).
+  double distance_tolerance = 0.0;
 };
 
 struct ApproachResult {
@@ -22,7 +27,9 @@ struct ApproachResult {
   std::string rejected;
   Eigen::Isometry3d palm_pose = Eigen::Isometry3d::Identity();  ///< final, object frame
   double travel = 0.0;                                          ///< m moved along +z
-  double distance = 0.0;   ///< m, final distance of the hand to the object
+  /// m, final distance of the hand to the object: exact in contact, else a lower bound
+  /// (within ApproachRequest::distance_tolerance)
+  double distance = 0.0;
   int touching_link = -1;  ///< the link nearest to the object at the end
   int steps = 0;           ///< advancement steps taken
 };
