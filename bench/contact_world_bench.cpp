@@ -163,6 +163,27 @@ BENCHMARK(BM_DistanceToObject)
     ->ArgsProduct({{0, 1, 2, 3}, {100, 1000, 5000, 30000}})
     ->Unit(benchmark::kMicrosecond);
 
+/// The same queries with the closing's tolerance (CloseRequest::distance_tolerance 0.2, exact
+/// below the 0.2 mm band): the lower bound sizing a closing step.
+void BM_DistanceToObjectTolerated(benchmark::State& state) {
+  const int object = static_cast<int>(state.range(0));
+  const int gap_um = static_cast<int>(state.range(1));
+  const std::vector<Query>* found = queries_or_skip(state, object, gap_um);
+  if (found == nullptr) return;
+  const std::vector<Query>& q = *found;
+  state.SetLabel(std::string(kObjects[object]) + " gap " + std::to_string(gap_um) + " um");
+  const DistanceTolerance tolerance{0.2, 2e-4};
+  size_t i = 0;
+  for (auto _ : state) {
+    const Query& query = q[i++ % q.size()];
+    benchmark::DoNotOptimize(query.world->distance_to_object(query.link, tolerance).lower);
+  }
+  state.counters["poses"] = static_cast<double>(q.size());
+}
+BENCHMARK(BM_DistanceToObjectTolerated)
+    ->ArgsProduct({{0}, {100, 1000, 5000, 30000}})
+    ->Unit(benchmark::kMicrosecond);
+
 /// Conservative advancement of one link from a 30 mm gap: the hand moves towards the centre
 /// of the object's bounds by the distance less 0.1 mm until the link is within 0.2 mm, one
 /// query per step on the same world (as the approach and the closing query). Time per
