@@ -83,6 +83,12 @@ class MeshDistance {
                           vc = Rt * (c - box_.centre);
     const double gap = box_triangle_gap(box_.half, va, vb, vc, prune_);
     if (gap >= prune_) return;
+    if constexpr (!std::is_same_v<Shape, fcl::Boxd>) {
+      // The shape lies in the box: the box's exact distance is a lower bound, tighter than
+      // the gap and far cheaper than GJK.
+      if (gap > 0.0 && disjoint_box_triangle_distance(box_.half, va, vb, vc).distance >= prune_)
+        return;
+    }
     double d = 0.0;
     Eigen::Vector3d p_shape, p_triangle;
     if constexpr (std::is_same_v<Shape, fcl::Boxd>) {
