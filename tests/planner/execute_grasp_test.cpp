@@ -11,7 +11,10 @@
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/scene.hpp>
+#include <primgrasp/planner/approach_to_contact.hpp>
+#include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
+#include <random>
 #include <set>
 #include <string>
 #include <thread>
@@ -355,6 +358,55 @@ TEST(ExecuteGrasp, GraspItMugFromTheSide) {
     EXPECT_NEAR(c.mu, 0.3,
                 1e-12 + (c.link == "bh_palm_link" ? 0.1 : 0.0));  // wood / plastic on glass
   }
+}
+
+TEST(ExecuteGrasp, MugClosingsWithLowerBoundStepsStopInTheBandAsExactOnesDo) {
+  // Closing with the tolerated queries (the default) and with exact ones, from seeded random
+  // side approaches to the mug: both end with every contact link in the band and no link in
+  // the mug, touching with the same links but for a rare marginal link.
+  PRIMGRASP_REQUIRE_DATA(data);
+  const Object mug = testing::graspit_mug(data);
+  const GraspObject model(mug);
+  const HandCollisionModel hand(barrett());
+  const ClosingChains chains(hand);
+  const HandState open = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> azimuth(0, 2 * M_PI), height(-0.03, 0.03), roll(0, M_PI);
+  int closings = 0, same_links = 0;
+  for (int i = 0; i < 12; ++i) {
+    const double a = azimuth(rng), r = roll(rng);
+    // The mug's axis is y: approach in the x-z plane.
+    const Eigen::Vector3d inward(-std::cos(a), 0, -std::sin(a)), axis(0, 1, 0);
+    const Eigen::Vector3d x = std::cos(r) * axis + std::sin(r) * inward.cross(axis);
+    const Eigen::Isometry3d start =
+        palm_pose(Eigen::Vector3d(0, height(rng), 0) - 0.15 * inward, inward, x);
+    std::set<int> links[2];
+    for (int exact = 0; exact < 2; ++exact) {
+      ContactWorld world(model, hand);
+      const ApproachResult approach = approach_to_contact(world, open, start);
+      if (!approach.made_contact) break;
+      CloseRequest request;
+      request.distance_tolerance = exact ? 0.0 : 0.2;
+      const CloseResult closed = close_fingers(world, open, request, chains);
+      ++closings;
+      const std::string where = std::to_string(i) + (exact ? " exact" : " tolerated");
+      for (int l : closed.contact_links) {
+        const double d = world.distance_to_object(l).distance;
+        EXPECT_GT(d, 0.0) << where;
+        EXPECT_LT(d, request.contact_band) << where;
+        links[exact].insert(l);
+      }
+      // No link meets the mesh or lies inside the mug.
+      for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
+        if (hand.has_geometry(l)) {
+          EXPECT_FALSE(world.collides_with_object(l)) << where << " link " << l;
+        }
+      }
+    }
+    same_links += links[0] == links[1];
+  }
+  EXPECT_GT(closings, 12);
+  EXPECT_GE(same_links, 9);
 }
 
 }  // namespace
