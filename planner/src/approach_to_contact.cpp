@@ -1,7 +1,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/approach_to_contact.hpp>
+#include <string>
 #include <vector>
 
 namespace primgrasp {
@@ -13,6 +15,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
                                    const Eigen::Isometry3d& T_object_palm_start,
                                    const ApproachRequest& request) {
+  if (!(request.distance_tolerance >= 0.0 && request.distance_tolerance < 1.0))
+    throw InputError("ApproachRequest.distance_tolerance: must be in [0, 1), got " +
+                     std::to_string(request.distance_tolerance));
   ApproachResult result;
   result.palm_pose = T_object_palm_start;
   world.set_configuration(T_object_palm_start, state);

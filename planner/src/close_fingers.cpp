@@ -2,7 +2,9 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
+#include <string>
 #include <vector>
 
 namespace primgrasp {
@@ -171,6 +173,9 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start,
 
 CloseResult close_fingers(ContactWorld& world, const HandState& start, const CloseRequest& request,
                           const ClosingChains& chains) {
+  if (!(request.distance_tolerance >= 0.0 && request.distance_tolerance < 1.0))
+    throw InputError("CloseRequest.distance_tolerance: must be in [0, 1), got " +
+                     std::to_string(request.distance_tolerance));
   CloseResult result;
   result.state = start;
   const HandModel& hand = world.hand().hand();

@@ -360,6 +360,41 @@ TEST(ExecuteGrasp, GraspItMugFromTheSide) {
   }
 }
 
+TEST(ExecuteGrasp, DistanceToleranceOutsideZeroToOneIsRefusedNamingTheField) {
+  const GraspObject model(upright_cylinder());
+  const HandCollisionModel hand(barrett());
+  ContactWorld world(model, hand);
+  const HandState open = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  const Eigen::Isometry3d start = palm_pose({0.2, 0, 0.075}, {-1, 0, 0}, {0, 0, 1});
+  for (double bad : {-0.1, 1.0, std::nan("")}) {
+    CloseRequest close;
+    close.distance_tolerance = bad;
+    EXPECT_THROW(
+        {
+          try {
+            close_fingers(world, open, close);
+          } catch (const InputError& e) {
+            EXPECT_THAT(e.what(), HasSubstr("CloseRequest.distance_tolerance: must be in [0, 1)"));
+            throw;
+          }
+        },
+        InputError);
+    ApproachRequest approach;
+    approach.distance_tolerance = bad;
+    EXPECT_THROW(
+        {
+          try {
+            approach_to_contact(world, open, start, approach);
+          } catch (const InputError& e) {
+            EXPECT_THAT(e.what(),
+                        HasSubstr("ApproachRequest.distance_tolerance: must be in [0, 1)"));
+            throw;
+          }
+        },
+        InputError);
+  }
+}
+
 TEST(ExecuteGrasp, MugClosingsWithLowerBoundStepsStopInTheBandAsExactOnesDo) {
   // Closing with the tolerated queries (the default) and with exact ones, from seeded random
   // side approaches to the mug: both end with every contact link in the band and no link in

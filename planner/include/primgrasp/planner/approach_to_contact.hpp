@@ -37,7 +37,7 @@ struct ApproachResult {
 /// Moves the hand from `T_object_palm_start` along its +z. Every step is the hand's current
 /// distance to the nearest obstacle (object or table) minus half the band, so the hand can
 /// never pass through anything and ends with 0 < d < contact_band. `world` is left posed at
-/// the result.
+/// the result. Throws InputError when request.distance_tolerance is outside [0, 1).
 ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
                                    const Eigen::Isometry3d& T_object_palm_start,
                                    const ApproachRequest& request = {});

@@ -80,7 +80,8 @@ class ClosingChains {
 /// the band, not at a fixed sampling point. An inner link that
 /// blocks latches its breakaway joint and the outer keeps closing; a blocked non-breakaway
 /// link or the DOF's limit stops the finger. Spread (a DOF that does not close) is held.
-/// `world` is left posed at the result.
+/// `world` is left posed at the result. Throws InputError when request.distance_tolerance is
+/// outside [0, 1).
 CloseResult close_fingers(ContactWorld& world, const HandState& start,
                           const CloseRequest& request = {});
 /// The same with the hand's chains built beforehand (`chains` of world.hand()): no
