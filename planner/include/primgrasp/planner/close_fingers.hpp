@@ -15,6 +15,12 @@ struct CloseRequest {
   double merge_radius = 3e-3;    ///< contacts of one link closer than this are one contact
   std::optional<double> mu;      ///< friction of every contact; nullopt: the material table
   int max_steps_per_dof = 2000;  ///< safety cap on the steps of one DOF
+  /// In [0, 1): the share of a link's distance beyond the band that the distance queries sizing
+  /// the steps may leave unresolved (DistanceTolerance::relative, exact below the band): a
+  /// step then uses a lower bound of the distance, a little shorter, from a query that prunes
+  /// far more of the object's hierarchy. Blocking and contacts are decided on exact distances
+  /// whatever its value; 0: every query exact.
+  double distance_tolerance = 0.2;
 };
 
 struct CloseResult {
@@ -74,7 +80,8 @@ class ClosingChains {
 /// the band, not at a fixed sampling point. An inner link that
 /// blocks latches its breakaway joint and the outer keeps closing; a blocked non-breakaway
 /// link or the DOF's limit stops the finger. Spread (a DOF that does not close) is held.
-/// `world` is left posed at the result.
+/// `world` is left posed at the result. Throws InputError when request.distance_tolerance is
+/// outside [0, 1).
 CloseResult close_fingers(ContactWorld& world, const HandState& start,
                           const CloseRequest& request = {});
 /// The same with the hand's chains built beforehand (`chains` of world.hand()): no
