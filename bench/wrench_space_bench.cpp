@@ -7,11 +7,26 @@
 // epsilon from the expanding polytope; BM_OriginOutsideCheck: the certain no-force-closure
 // test alone; BM_ForceClosureOnly: the force-closure decision alone (compute_epsilon = false);
 // BM_ContactWrenches: building the wrenches alone.
+//
+// BM_Real*/<object>: the same on real contact sets, every grasp plan() keeps for an example
+// object (examples/scenes/*.json, each object alone; GraspIt!'s mug from $PRIMGRASP_DATA
+// when set), force closure or not: time per grasp (the whole set per iteration / its size).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/objects/scene.hpp>
+#include <primgrasp/planner/execute_grasp.hpp>
+#include <primgrasp/planner/grasp_object.hpp>
+#include <primgrasp/planner/plan.hpp>
 #include <primgrasp/planner/wrench_space.hpp>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -133,6 +148,114 @@ BENCHMARK(BM_EpsilonWithoutVolume)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchma
 void BM_ForceClosureOnly(benchmark::State& state) { run_grasp_quality(state, false, false); }
 BENCHMARK(BM_ForceClosureOnly)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMicrosecond);
 
+/// One real grasp: its contacts and the quality request plan() scores them with.
+struct RealGrasp {
+  std::vector<Contact> contacts;
+  primgrasp::WrenchSpaceRequest request;
+};
+
+/// Every grasp plan() keeps (all of them, with or without force closure) of the first object
+/// of `scene`, planned alone at density 2.
+std::vector<RealGrasp> real_grasps(const primgrasp::Scene& scene) {
+  primgrasp::PlanRequest request;
+  request.top_k = 100000;
+  request.include_without_force_closure = true;
+  request.grasp.compute_volume = false;
+  static const primgrasp::HandModel hand = primgrasp::HandModel::barrett();
+  const primgrasp::PlanResult result = primgrasp::plan(scene, hand, request);
+  primgrasp::Object object = scene.objects.front();
+  const primgrasp::GraspObject grasp_object(object);
+  std::vector<RealGrasp> out;
+  for (const primgrasp::PlannedGrasp& grasp : result.objects.front().grasps) {
+    RealGrasp real;
+    real.contacts = grasp.contacts;
+    real.request.cone_edges = request.grasp.cone_edges;
+    real.request.center_of_mass = grasp_object.mass_properties().center_of_mass;
+    real.request.max_radius = grasp_object.mass_properties().max_radius;
+    out.push_back(std::move(real));
+  }
+  return out;
+}
+
+/// `quality` on every grasp of the set, per grasp.
+template <typename Quality>
+void run_real(benchmark::State& state, const std::vector<RealGrasp>& grasps, Quality quality) {
+  double epsilon = 0.0;
+  double volume = 0.0;
+  for (auto _ : state) {
+    epsilon = volume = 0.0;
+    for (const RealGrasp& grasp : grasps) {
+      const primgrasp::GraspQuality q = quality(grasp);
+      epsilon += q.epsilon;
+      volume += q.volume;
+    }
+    benchmark::DoNotOptimize(epsilon);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * grasps.size()));
+  state.counters["per_grasp_us"] = benchmark::Counter(
+      static_cast<double>(grasps.size()) * 1e-6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["grasps"] = static_cast<double>(grasps.size());
+  state.counters["sum_epsilon"] = epsilon;
+  state.counters["sum_volume"] = volume;
+}
+
+void register_real(const std::string& name, const primgrasp::Scene& scene) {
+  static std::map<std::string, std::vector<RealGrasp>> sets;
+  std::vector<RealGrasp>& grasps = sets[name] = real_grasps(scene);
+  std::map<std::size_t, int> histogram;
+  for (const RealGrasp& grasp : grasps) ++histogram[grasp.contacts.size()];
+  std::cerr << name << ": " << grasps.size() << " grasps; contacts:";
+  for (const auto& [contacts, count] : histogram) std::cerr << " " << contacts << "x" << count;
+  std::cerr << "\n";
+  benchmark::RegisterBenchmark(("BM_RealEpsilon/" + name).c_str(),
+                               [&grasps](benchmark::State& state) {
+                                 run_real(state, grasps, [](const RealGrasp& g) {
+                                   primgrasp::WrenchSpaceRequest r = g.request;
+                                   r.compute_volume = false;
+                                   return primgrasp::grasp_quality(g.contacts, r);
+                                 });
+                               })
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark(("BM_RealVolume/" + name).c_str(),
+                               [&grasps](benchmark::State& state) {
+                                 run_real(state, grasps, [](const RealGrasp& g) {
+                                   return primgrasp::grasp_quality(g.contacts, g.request);
+                                 });
+                               })
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark(("BM_RealVolumeQhull/" + name).c_str(),
+                               [&grasps](benchmark::State& state) {
+                                 run_real(state, grasps, [](const RealGrasp& g) {
+                                   primgrasp::WrenchSpaceRequest r = g.request;
+                                   r.volume_method = primgrasp::HullVolumeMethod::qhull;
+                                   return primgrasp::grasp_quality(g.contacts, r);
+                                 });
+                               })
+      ->Unit(benchmark::kMicrosecond);
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  const std::filesystem::path scenes =
+      std::filesystem::path(PRIMGRASP_BENCH_SOURCE_DIR) / "examples" / "scenes";
+  for (const char* name : {"box", "bottle", "cracker_box", "cuddly_toy"}) {
+    const primgrasp::Scene scene = primgrasp::load_scene(scenes / (std::string(name) + ".json"));
+    for (const primgrasp::Object& object : scene.objects) {
+      primgrasp::Scene single = scene;
+      single.objects = {object};
+      register_real(std::string(name) + "/" + object.name, single);
+    }
+  }
+  if (const char* data = std::getenv("PRIMGRASP_DATA")) {
+    const std::filesystem::path mug =
+        std::filesystem::path(data) / "graspit_mug" / "mug_scene.json";
+    if (std::filesystem::exists(mug)) register_real("graspit_mug", primgrasp::load_scene(mug));
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
