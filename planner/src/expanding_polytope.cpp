@@ -100,16 +100,14 @@ bool facet_plane(const Points& points, const std::array<int, 6>& vertices, const
 }
 
 /// The plane through the horizon ridge between the visible facet `seen` and the hidden
-/// facet `hidden`, and the point p: every hyperplane through that ridge has its normal in
+/// facet `hidden`, and the point p (h_seen, h_hidden its heights above them): every hyperplane through that ridge has its normal in
 /// the span of the two facets' normals, and a h_seen + b h_hidden = 0 (h the heights of p
 /// above the two planes) puts p on it. Twenty flops instead of a QR; false when roundoff
 /// leaves one of the six vertices farther than 1e-13 of the scale from the plane (nearly
 /// coplanar neighbours), and the caller falls back to facet_plane().
-bool pencil_plane(const Points& points, const Facet& seen, const Facet& hidden, const Point& p,
-                  const std::array<int, 6>& vertices, const Point& interior, double scale,
-                  Facet& facet) {
-  const double h_seen = seen.normal.dot(p) - seen.offset;
-  const double h_hidden = hidden.normal.dot(p) - hidden.offset;
+bool pencil_plane(const Points& points, const Facet& seen, double h_seen, const Facet& hidden,
+                  double h_hidden, const std::array<int, 6>& vertices, const Point& interior,
+                  double scale, Facet& facet) {
   Point normal = h_seen * hidden.normal - h_hidden * seen.normal;
   const double length = normal.norm();
   if (!(length > 0.0)) return false;
@@ -154,14 +152,11 @@ class ApexRidgeTable {
  public:
   /// Starts a round; `entries` bounds the insertions of the round.
   void clear(std::size_t entries) {
-    for (std::size_t slot : used_) keys_[slot] = kEmpty;
+    for (std::size_t slot : used_) entries_[slot].key = kEmpty;
     used_.clear();
     std::size_t size = 64;
     while (size < 2 * entries) size *= 2;
-    if (size > keys_.size()) {
-      keys_.assign(size, kEmpty);
-      owners_.resize(size);
-    }
+    if (size > entries_.size()) entries_.assign(size, Entry{});
     mask_ = size - 1;  // this round's part of the table only: fewer cache lines
   }
   /// Records that `slot` of facet `facet` is the ridge named by `key`; returns the facet
@@ -169,16 +164,16 @@ class ApexRidgeTable {
   /// facet on one ridge (roundoff broke the surface) gives {-2, -2}.
   std::pair<int, int> pair(std::uint64_t key, int facet, int slot) {
     for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> 40 & mask_;; i = (i + 1) & mask_) {
-      if (keys_[i] == kEmpty) {
-        keys_[i] = key;
-        owners_[i] = {facet, slot};
+      Entry& entry = entries_[i];
+      if (entry.key == kEmpty) {
+        entry = Entry{key, facet, slot};
         used_.push_back(i);
         return {-1, -1};
       }
-      if (keys_[i] == key) {
-        const std::pair<int, int> first = owners_[i];
+      if (entry.key == key) {
+        const std::pair<int, int> first = {entry.facet, entry.slot};
         if (first.first < 0) return {-2, -2};
-        owners_[i] = {-2, -2};  // paired: a third claim is an error
+        entry.facet = entry.slot = -2;  // paired: a third claim is an error
         return first;
       }
     }
@@ -186,15 +181,21 @@ class ApexRidgeTable {
   /// Whether every ridge recorded this round was paired.
   bool all_paired() const {
     for (std::size_t slot : used_) {
-      if (owners_[slot].first >= 0) return false;
+      if (entries_[slot].facet >= 0) return false;
     }
     return true;
   }
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::pair<int, int>> owners_;
+  /// A ridge's name and the first facet (and its slot) that named it: one cache line holds
+  /// four, key and owner together.
+  struct Entry {
+    std::uint64_t key = kEmpty;
+    int facet = -1;
+    int slot = -1;
+  };
+  std::vector<Entry> entries_;
   std::vector<std::size_t> used_;
   std::size_t mask_ = 0;
 };
@@ -204,18 +205,24 @@ class ApexRidgeTable {
 /// unused), each the four vertex indices (< 2^16) in increasing order, so independent of the
 /// facet they are seen from. One sort of the five for all five names.
 std::array<std::uint64_t, 6> apex_ridge_names(const std::array<int, 6>& vertices, int apex_slot) {
-  std::array<std::pair<int, int>, 5> sorted{};  // vertex, slot
-  for (int j = 0, n = 0; j < 6; ++j) {
-    if (j != apex_slot) sorted[n++] = {vertices[j], j};
+  // Vertex and slot packed in one integer (vertex << 3 | slot), sorted by insertion: the five
+  // are in increasing order of vertex.
+  std::array<std::uint32_t, 5> sorted{};
+  int n = 0;
+  for (int j = 0; j < 6; ++j) {
+    if (j == apex_slot) continue;
+    const std::uint32_t packed = static_cast<std::uint32_t>(vertices[j]) << 3 | j;
+    int i = n++;
+    for (; i > 0 && sorted[i - 1] > packed; --i) sorted[i] = sorted[i - 1];
+    sorted[i] = packed;
   }
-  std::sort(sorted.begin(), sorted.end());
   std::array<std::uint64_t, 6> names{};
   for (int omit = 0; omit < 5; ++omit) {
     std::uint64_t name = 0;
     for (int j = 0; j < 5; ++j) {
-      if (j != omit) name = name << 16 | static_cast<std::uint64_t>(sorted[j].first);
+      if (j != omit) name = name << 16 | static_cast<std::uint64_t>(sorted[j] >> 3);
     }
-    names[sorted[omit].second] = name;
+    names[sorted[omit] & 7] = name;
   }
   return names;
 }
@@ -267,11 +274,13 @@ class Polytope {
     ++round_;
     stamp_.resize(facets_.size(), -1);
     seen_beyond_.resize(facets_.size(), 0);
+    heights_.resize(facets_.size());
     visible_.clear();
     created_.clear();
     stack_.assign(1, seen);
     stamp_[seen] = round_;
     seen_beyond_[seen] = 1;
+    heights_[seen] = height(seen, p);
     while (!stack_.empty()) {
       const int f = stack_.back();
       stack_.pop_back();
@@ -279,7 +288,8 @@ class Polytope {
       for (int g : facets_[f].neighbours) {
         if (stamp_[g] == round_) continue;
         stamp_[g] = round_;
-        const bool beyond = height(g, p) > tolerance();
+        heights_[g] = height(g, p);
+        const bool beyond = heights_[g] > tolerance();
         seen_beyond_[g] = beyond;
         if (beyond) stack_.push_back(g);
       }
@@ -297,8 +307,8 @@ class Polytope {
         std::array<int, 6> vertices = facets_[f].vertices;
         vertices[k] = apex;
         Facet facet;
-        if (!pencil_plane(*points_, facets_[f], facets_[g], p, vertices, interior_, scale_,
-                          facet) &&
+        if (!pencil_plane(*points_, facets_[f], heights_[f], facets_[g], heights_[g], vertices,
+                          interior_, scale_, facet) &&
             !facet_plane(*points_, vertices, interior_, scale_, facet)) {
           return false;
         }
@@ -364,6 +374,7 @@ class Polytope {
   std::vector<int> stack_;
   std::vector<int> stamp_;  // step in which a facet was classified, per facet
   std::vector<char> seen_beyond_;
+  std::vector<double> heights_;  // of this step's point above each facet classified
   ApexRidgeTable apex_ridges_;
 };
 
