@@ -208,22 +208,19 @@ void register_real(const std::string& name, const primgrasp::Scene& scene) {
   std::cerr << name << ": " << grasps.size() << " grasps; contacts:";
   for (const auto& [contacts, count] : histogram) std::cerr << " " << contacts << "x" << count;
   std::cerr << "\n";
-  benchmark::RegisterBenchmark(("BM_RealEpsilon/" + name).c_str(),
-                               [&grasps](benchmark::State& state) {
-                                 run_real(state, grasps, [](const RealGrasp& g) {
-                                   primgrasp::WrenchSpaceRequest r = g.request;
-                                   r.compute_volume = false;
-                                   return primgrasp::grasp_quality(g.contacts, r);
-                                 });
-                               })
-      ->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark(("BM_RealVolume/" + name).c_str(),
-                               [&grasps](benchmark::State& state) {
-                                 run_real(state, grasps, [](const RealGrasp& g) {
-                                   return primgrasp::grasp_quality(g.contacts, g.request);
-                                 });
-                               })
-      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark(("BM_RealEpsilon/" + name).c_str(), [&grasps](
+                                                                       benchmark::State& state) {
+    run_real(state, grasps, [](const RealGrasp& g) {
+      primgrasp::WrenchSpaceRequest r = g.request;
+      r.compute_volume = false;
+      return primgrasp::grasp_quality(g.contacts, r);
+    });
+  })->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark(("BM_RealVolume/" + name).c_str(), [&grasps](
+                                                                      benchmark::State& state) {
+    run_real(state, grasps,
+             [](const RealGrasp& g) { return primgrasp::grasp_quality(g.contacts, g.request); });
+  })->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark(("BM_RealVolumeQhull/" + name).c_str(),
                                [&grasps](benchmark::State& state) {
                                  run_real(state, grasps, [](const RealGrasp& g) {

@@ -155,7 +155,11 @@ class ApexRidgeTable {
     for (std::size_t slot : used_) entries_[slot].key = kEmpty;
     used_.clear();
     std::size_t size = 64;
-    while (size < 2 * entries) size *= 2;
+    shift_ = 58;
+    while (size < 2 * entries) {
+      size *= 2;
+      --shift_;
+    }
     if (size > entries_.size()) entries_.assign(size, Entry{});
     mask_ = size - 1;  // this round's part of the table only: fewer cache lines
   }
@@ -163,7 +167,9 @@ class ApexRidgeTable {
   /// and slot recorded earlier under the same key, or {-1, -1} for the first. A third
   /// facet on one ridge (roundoff broke the surface) gives {-2, -2}.
   std::pair<int, int> pair(std::uint64_t key, int facet, int slot) {
-    for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> 40 & mask_;; i = (i + 1) & mask_) {
+    // Fibonacci hashing: the top bits of the product depend on all four vertices (lower
+    // bits ignore the first one, which the ridges around one apex often alone differ in).
+    for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> shift_;; i = (i + 1) & mask_) {
       Entry& entry = entries_[i];
       if (entry.key == kEmpty) {
         entry = Entry{key, facet, slot};
@@ -198,6 +204,7 @@ class ApexRidgeTable {
   std::vector<Entry> entries_;
   std::vector<std::size_t> used_;
   std::size_t mask_ = 0;
+  int shift_ = 58;  // 64 - log2 of this round's size
 };
 
 /// The names of the five apex ridges of a new facet (its vertices but the apex at slot
@@ -269,31 +276,23 @@ class Polytope {
   /// The beneath-beyond step for the point `apex`, beyond the live facet `seen`: removes the
   /// facets it sees (a connected set containing `seen`), cones it to their horizon; the new
   /// facets are created(). False when roundoff broke the surface (the caller gives up).
+  ///
+  /// Facets the point lies on (within tolerance(): coplanar, as where it shares the 2-flat of
+  /// a contact's cone edges) stay, and the new facets on their ridges lie in their planes.
+  /// But the facets beyond by more than the tolerance may touch only through coplanar ones:
+  /// left alone, the walk would miss the rest of them and the surface fold (volume 0.3% off
+  /// on a real grasp). So when the walk met a coplanar facet and more facets beyond lie
+  /// behind coplanar ones, the step walks again taking the coplanar facets it reaches as
+  /// visible too: the cone from a point on a facet's plane over that facet's outer ridges
+  /// covers it, so the surface stays convex.
   bool add(int apex, int seen) {
     const Point p = points_->col(apex);
-    ++round_;
     stamp_.resize(facets_.size(), -1);
     seen_beyond_.resize(facets_.size(), 0);
     heights_.resize(facets_.size());
-    visible_.clear();
     created_.clear();
-    stack_.assign(1, seen);
-    stamp_[seen] = round_;
-    seen_beyond_[seen] = 1;
-    heights_[seen] = height(seen, p);
-    while (!stack_.empty()) {
-      const int f = stack_.back();
-      stack_.pop_back();
-      visible_.push_back(f);
-      for (int g : facets_[f].neighbours) {
-        if (stamp_[g] == round_) continue;
-        stamp_[g] = round_;
-        heights_[g] = height(g, p);
-        const bool beyond = heights_[g] > tolerance();
-        seen_beyond_[g] = beyond;
-        if (beyond) stack_.push_back(g);
-      }
-    }
+    walk(p, seen, false);
+    if (!coplanar_.empty() && beyond_coplanar(p)) walk(p, seen, true);
     std::size_t horizon = 0;
     for (int f : visible_) {
       for (int g : facets_[f].neighbours) horizon += !seen_beyond_[g];
@@ -337,6 +336,58 @@ class Polytope {
     return apex_ridges_.all_paired();  // else roundoff broke the surface
   }
 
+  /// The facets `p` sees, from `seen` on through their neighbours, into visible_ (and
+  /// seen_beyond_ for this round; heights_ of all classified); coplanar ones count as seen
+  /// with `take_coplanar`, else go to coplanar_.
+  void walk(const Point& p, int seen, bool take_coplanar) {
+    ++round_;
+    visible_.clear();
+    coplanar_.clear();
+    stack_.assign(1, seen);
+    stamp_[seen] = round_;
+    seen_beyond_[seen] = 1;
+    heights_[seen] = height(seen, p);
+    const double threshold = take_coplanar ? -tolerance() : tolerance();
+    while (!stack_.empty()) {
+      const int f = stack_.back();
+      stack_.pop_back();
+      visible_.push_back(f);
+      for (int g : facets_[f].neighbours) {
+        if (stamp_[g] == round_) continue;
+        stamp_[g] = round_;
+        heights_[g] = height(g, p);
+        const bool beyond = heights_[g] > threshold;
+        seen_beyond_[g] = beyond;
+        if (beyond) {
+          stack_.push_back(g);
+        } else if (heights_[g] >= -tolerance()) {
+          coplanar_.push_back(g);
+        }
+      }
+    }
+  }
+
+  /// Whether a facet beyond `p` by more than the tolerance, not yet visible, lies behind the
+  /// coplanar facets the last walk met (through coplanar facets only).
+  bool beyond_coplanar(const Point& p) {
+    stamp2_.resize(facets_.size(), -1);
+    stack_ = coplanar_;
+    for (int f : coplanar_) stamp2_[f] = round_;
+    while (!stack_.empty()) {
+      const int f = stack_.back();
+      stack_.pop_back();
+      for (int g : facets_[f].neighbours) {
+        if (stamp2_[g] == round_) continue;
+        stamp2_[g] = round_;
+        if (stamp_[g] == round_) continue;  // classified by the walk: visible or beneath
+        const double h = height(g, p);
+        if (h > tolerance()) return true;
+        if (h >= -tolerance()) stack_.push_back(g);
+      }
+    }
+    return false;
+  }
+
   /// Replaces facet f's plane by the one from its own vertices (as qhull computes it), keeping
   /// its neighbours; false when they are flat.
   bool make_exact(int f) {
@@ -375,6 +426,8 @@ class Polytope {
   std::vector<int> stamp_;  // step in which a facet was classified, per facet
   std::vector<char> seen_beyond_;
   std::vector<double> heights_;  // of this step's point above each facet classified
+  std::vector<int> coplanar_;    // facets the walk found the point on (not taken)
+  std::vector<int> stamp2_;      // round in which beyond_coplanar() looked at a facet
   ApexRidgeTable apex_ridges_;
 };
 

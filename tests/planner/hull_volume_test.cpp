@@ -178,6 +178,45 @@ TEST(PolytopeVolume, RightWhereQhullsFastOptionsAreNot) {
   EXPECT_NEAR(wrench_hull_quality(turned, grasp.request).volume, volume, 1e-9 * volume);
 }
 
+TEST(PolytopeVolume, RightWhereFacetsBeyondTouchOnlyThroughCoplanarOnes) {
+  // A Barrett grasp plan() keeps on the cracker box (examples/scenes/cracker_box.json): four
+  // contacts on the +x face, two on -x, one of them on an edge. Adding one cone edge, the
+  // facets it lies beyond touched only through facets it lies on (within the tolerance):
+  // walking the beyond ones alone, the polytope missed most of them, folded, and lost a point
+  // (volume 0.3% small, without a breakdown). The polytope's own hull must equal qhull's.
+  const double mu = 0.4;
+  Grasp grasp;
+  const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> contacts = {
+      {{0.08, -0.03, 0.15805263157894739}, {1, 0, 0}},
+      {{0.08, 0.016563278112523967, 0.15966377440347074}, {1, 0, 0}},
+      {{0.08, -0.03, 0.11384210526315791}, {1, 0, 0}},
+      {{0.08, 0.016563278112523998, 0.11411062906724516}, {1, 0, 0}},
+      {{-0.08, -0.03, 0.13594736842105259}, {0, -1, 0}},
+      {{-0.08, 0.016563278112525105, 0.1368872017353579}, {-1, 0, 0}}};
+  for (const auto& [position, normal] : contacts) {
+    Contact contact;
+    contact.position = position;
+    contact.normal = normal;
+    contact.mu = mu;
+    grasp.contacts.push_back(contact);
+  }
+  grasp.request.center_of_mass = Eigen::Vector3d(0.0, 0.0, 0.105);
+  grasp.request.max_radius = 0.13536986370680881;
+  const Wrenches wrenches = contact_wrenches(grasp.contacts, grasp.request);
+  WrenchSpaceRequest reference_request = qhull_request(grasp.request);
+  reference_request.fast_qhull = false;
+  const GraspQuality reference = wrench_hull_quality(wrenches, reference_request);
+  ASSERT_GT(reference.volume, 0.0);
+  ASSERT_TRUE(reference.force_closure);
+  const auto hull = detail::whole_hull(wrenches);
+  ASSERT_TRUE(hull.has_value());  // the polytope answers, not qhull
+  EXPECT_NEAR(hull->volume, reference.volume, 1e-9 * reference.volume);
+  EXPECT_NEAR(hull->nearest.offset, reference.epsilon, 1e-9 * reference.epsilon);
+  const auto facet = detail::nearest_hull_facet(wrenches);
+  ASSERT_TRUE(facet.has_value());
+  EXPECT_NEAR(facet->offset, reference.epsilon, 1e-9 * reference.epsilon);
+}
+
 TEST(PolytopeVolume, AnalyticHulls) {
   // Without the qhull fallback (detail::whole_hull): the cross-polytope (+-e_i: 64 simplicial
   // facets at 1/sqrt(6), volume 2^6 / 6!), shifted so that the origin lies near a facet and
