@@ -102,8 +102,8 @@ bool facet_plane(const Points& points, const std::array<int, 6>& vertices, const
 /// The plane through the horizon ridge between the visible facet `seen` and the hidden
 /// facet `hidden`, and the point p (h_seen, h_hidden: its heights above the two planes):
 /// every hyperplane through that ridge has its normal in the span of the two facets'
-/// normals, and a h_seen + b h_hidden = 0 puts p on it. Twenty flops instead of a QR; false when roundoff
-/// leaves one of the six vertices farther than 1e-13 of the scale from the plane (nearly
+/// normals, and a h_seen + b h_hidden = 0 puts p on it. Twenty flops instead of a QR; false when
+/// roundoff leaves one of the six vertices farther than 1e-13 of the scale from the plane (nearly
 /// coplanar neighbours), and the caller falls back to facet_plane().
 bool pencil_plane(const Points& points, const Facet& seen, double h_seen, const Facet& hidden,
                   double h_hidden, const std::array<int, 6>& vertices, const Point& interior,
