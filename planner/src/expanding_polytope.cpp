@@ -26,12 +26,16 @@ struct Facet {
   double offset = 0.0;  // normal . x = offset on the facet
   bool alive = true;
   bool exact = true;  // plane from the QR of its edges, not from its neighbours' planes
+  /// +1 or -1: the orientation of the vertex order in the surface's coherent orientation
+  /// (a new facet inherits the one of the facet it replaces on the horizon ridge, in whose
+  /// slots it puts the apex).
+  int orientation = 1;
 };
 
-/// |det| of the six rows by Gaussian elimination with partial pivoting on a plain array,
-/// rows swapped by pointer (Eigen's LU of a 6 x 6 costs several times more through its
-/// general blocked code).
-double absolute_determinant(std::array<std::array<double, 6>, 6>& rows) {
+/// det of the six rows by Gaussian elimination with partial pivoting on a plain array, rows
+/// swapped by pointer (Eigen's LU of a 6 x 6 costs several times more through its general
+/// blocked code).
+double determinant(std::array<std::array<double, 6>, 6>& rows) {
   std::array<double*, 6> row{};
   for (int i = 0; i < 6; ++i) row[i] = rows[i].data();
   double product = 1.0;
@@ -40,7 +44,10 @@ double absolute_determinant(std::array<std::array<double, 6>, 6>& rows) {
     for (int i = k + 1; i < 6; ++i) {
       if (std::abs(row[i][k]) > std::abs(row[pivot][k])) pivot = i;
     }
-    std::swap(row[k], row[pivot]);
+    if (pivot != k) {
+      std::swap(row[k], row[pivot]);
+      product = -product;
+    }
     const double diagonal = row[k][k];
     if (diagonal == 0.0) return 0.0;
     product *= diagonal;
@@ -50,7 +57,7 @@ double absolute_determinant(std::array<std::array<double, 6>, 6>& rows) {
       for (int j = k + 1; j < 6; ++j) row[i][j] -= factor * row[k][j];
     }
   }
-  return std::abs(product);
+  return product;
 }
 
 /// Gives `facet` the vertices and the plane normal . x = offset, flipped if need be so that
@@ -268,6 +275,7 @@ class Polytope {
       Facet facet;
       if (!facet_plane(*points_, vertices, interior_, scale_, facet)) return false;
       facet.neighbours = neighbours;
+      facet.orientation = skip % 2 == 0 ? 1 : -1;  // the boundary of the simplex
       facets_.push_back(facet);
     }
     return true;
@@ -312,6 +320,7 @@ class Polytope {
           return false;
         }
         const int created = static_cast<int>(facets_.size());
+        facet.orientation = facets_[f].orientation;
         facet.neighbours.fill(-1);
         facet.neighbours[k] = g;
         auto& back = facets_[g].neighbours;
@@ -522,10 +531,15 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   }
 
   // Local convexity at every ridge (the vertex of each neighbour not on the ridge beneath the
-  // facet) with the closed surface makes it the boundary of a convex polytope; roundoff can
-  // break it only by the tolerance.
+  // facet) with the closed surface makes it the boundary of a convex polytope, if it does not
+  // fold back on itself (a surface that wraps around an interior dent is locally convex too):
+  // then every cone from the interior point is positive in the coherent orientation, and the
+  // oriented sum of the cones equals the sum of their sizes. Roundoff can break the first by
+  // the tolerance, the second by about 1e-15 relative; more means a broken surface (a fold
+  // once came from a degenerate real grasp), and qhull answers.
   WholeHull hull;
   hull.volume = 0.0;
+  double oriented_volume = 0.0;
   int nearest = -1;
   const Point& interior = polytope.interior();
   for (int f = 0; f < static_cast<int>(facets.size()); ++f) {
@@ -547,11 +561,14 @@ std::optional<WholeHull> whole_hull(const Points& points) {
     for (int k = 0; k < 6; ++k) {
       for (int d = 0; d < 6; ++d) edges[k][d] = points(d, facet.vertices[k]) - interior(d);
     }
-    hull.volume += absolute_determinant(edges) / 720.0;
+    const double cone = determinant(edges) / 720.0;
+    hull.volume += std::abs(cone);
+    oriented_volume += facet.orientation * cone;
     ++hull.facets;
     if (nearest < 0 || facet.offset < facets[nearest].offset) nearest = f;
   }
   if (nearest < 0 || !std::isfinite(hull.volume) || !(hull.volume > 0.0)) return std::nullopt;
+  if (!(std::abs(oriented_volume) >= (1.0 - 1e-12) * hull.volume)) return std::nullopt;  // folded
   if (!polytope.make_exact(nearest)) return std::nullopt;
   hull.nearest = NearestFacet{facets[nearest].offset, facets[nearest].normal};
   hull.created = static_cast<int>(facets.size());
