@@ -30,6 +30,8 @@ struct Facet {
   /// (a new facet inherits the one of the facet it replaces on the horizon ridge, in whose
   /// slots it puts the apex).
   int orientation = 1;
+  /// The vertices in increasing order, each packed with its slot (vertex << 3 | slot).
+  std::array<std::uint32_t, 6> sorted{};
 };
 
 /// det of the six rows by Gaussian elimination with partial pivoting on a plain array, rows
@@ -214,30 +216,49 @@ class ApexRidgeTable {
   int shift_ = 58;  // 64 - log2 of this round's size
 };
 
-/// The names of the five apex ridges of a new facet (its vertices but the apex at slot
-/// `apex_slot`, and one more): names[m] for the ridge without vertices[m] (names[apex_slot]
-/// unused), each the four vertex indices (< 2^16) in increasing order, so independent of the
-/// facet they are seen from. One sort of the five for all five names.
-std::array<std::uint64_t, 6> apex_ridge_names(const std::array<int, 6>& vertices, int apex_slot) {
-  // Vertex and slot packed in one integer (vertex << 3 | slot), sorted by insertion: the five
-  // are in increasing order of vertex.
-  std::array<std::uint32_t, 5> sorted{};
-  int n = 0;
+/// A facet's vertices in increasing order, each packed with its slot (vertex << 3 | slot).
+using SortedVertices = std::array<std::uint32_t, 6>;
+
+/// The sorted vertices of `vertices`, by insertion (for the simplex's facets only: a new
+/// facet's come from its parent's, apex_ridge_names()).
+SortedVertices sorted_vertices(const std::array<int, 6>& vertices) {
+  SortedVertices sorted{};
   for (int j = 0; j < 6; ++j) {
-    if (j == apex_slot) continue;
     const std::uint32_t packed = static_cast<std::uint32_t>(vertices[j]) << 3 | j;
-    int i = n++;
+    int i = j;
     for (; i > 0 && sorted[i - 1] > packed; --i) sorted[i] = sorted[i - 1];
     sorted[i] = packed;
+  }
+  return sorted;
+}
+
+/// The names of the five apex ridges of the new facet that takes the vertices of the facet
+/// with sorted vertices `parent` but puts `apex` at slot `apex_slot` (into `sorted`, its own
+/// sorted vertices): names[m] for the ridge without vertices[m] (names[apex_slot] unused),
+/// each the four vertex indices (< 2^16) in increasing order, so independent of the facet
+/// they are seen from. No sort: the parent's order without the replaced vertex, the apex
+/// inserted after those below it.
+std::array<std::uint64_t, 6> apex_ridge_names(const SortedVertices& parent, int apex, int apex_slot,
+                                              SortedVertices& sorted) {
+  std::array<std::uint32_t, 6> five{};
+  int n = 0;
+  for (int j = 0; j < 6; ++j) {
+    five[n] = parent[j];
+    n += static_cast<int>(parent[j] & 7) != apex_slot;
   }
   std::array<std::uint64_t, 6> names{};
   for (int omit = 0; omit < 5; ++omit) {
     std::uint64_t name = 0;
     for (int j = 0; j < 5; ++j) {
-      if (j != omit) name = name << 16 | static_cast<std::uint64_t>(sorted[j] >> 3);
+      if (j != omit) name = name << 16 | static_cast<std::uint64_t>(five[j] >> 3);
     }
-    names[sorted[omit] & 7] = name;
+    names[five[omit] & 7] = name;
   }
+  const std::uint32_t packed = static_cast<std::uint32_t>(apex) << 3 | apex_slot;
+  int below = 0;
+  for (int j = 0; j < 5; ++j) below += five[j] < packed;
+  for (int j = 0; j < 5; ++j) sorted[j + (j >= below)] = five[j];
+  sorted[below] = packed;
   return names;
 }
 
@@ -276,6 +297,7 @@ class Polytope {
       if (!facet_plane(*points_, vertices, interior_, scale_, facet)) return false;
       facet.neighbours = neighbours;
       facet.orientation = skip % 2 == 0 ? 1 : -1;  // the boundary of the simplex
+      facet.sorted = sorted_vertices(vertices);
       facets_.push_back(facet);
     }
     return true;
@@ -327,7 +349,8 @@ class Polytope {
         const auto link = std::find(back.begin(), back.end(), f);
         if (link == back.end()) return false;  // broken adjacency
         *link = created;
-        const std::array<std::uint64_t, 6> names = apex_ridge_names(vertices, k);
+        const std::array<std::uint64_t, 6> names =
+            apex_ridge_names(facets_[f].sorted, apex, k, facet.sorted);
         for (int m = 0; m < 6; ++m) {
           if (m == k) continue;
           const auto [twin, twin_slot] = apex_ridges_.pair(names[m], created, m);
