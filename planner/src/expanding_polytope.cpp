@@ -275,7 +275,8 @@ class Polytope {
     if (points.cols() < 7 || points.cols() > 65535) return false;
     scale_ = std::sqrt(points.colwise().squaredNorm().maxCoeff());
     round_ = -1;
-    stamp_.clear();
+    stamp_.clear();  // the rounds start again: forget the old stamps
+    stamp2_.clear();
     seen_beyond_.clear();
     const auto simplex = initial_simplex(*points_, scale_);
     if (!simplex) return false;

@@ -215,6 +215,25 @@ TEST(PolytopeVolume, RightWhereFacetsBeyondTouchOnlyThroughCoplanarOnes) {
   const auto facet = detail::nearest_hull_facet(wrenches);
   ASSERT_TRUE(facet.has_value());
   EXPECT_NEAR(facet->offset, reference.epsilon, 1e-9 * reference.epsilon);
+
+  // The same bits after other hulls have grown this thread's polytope (its per-facet
+  // stamps must not leak from one call into the next).
+  std::mt19937_64 rng(99);
+  for (int trial = 0; trial < 8; ++trial) {
+    const Grasp other = shape_grasp(rng, trial % 4, 3 + trial % 4, 0.5);
+    const Wrenches other_wrenches = contact_wrenches(other.contacts, other.request);
+    detail::whole_hull(other_wrenches);
+    detail::nearest_hull_facet(other_wrenches);
+  }
+  const auto again = detail::whole_hull(wrenches);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->volume, hull->volume);
+  EXPECT_EQ(again->nearest.offset, hull->nearest.offset);
+  EXPECT_EQ(again->created, hull->created);
+  const auto facet_again = detail::nearest_hull_facet(wrenches);
+  ASSERT_TRUE(facet_again.has_value());
+  EXPECT_EQ(facet_again->offset, facet->offset);
+  EXPECT_EQ(facet_again->normal, facet->normal);
 }
 
 TEST(PolytopeVolume, AnalyticHulls) {
