@@ -26,12 +26,18 @@ struct Facet {
   double offset = 0.0;  // normal . x = offset on the facet
   bool alive = true;
   bool exact = true;  // plane from the QR of its edges, not from its neighbours' planes
+  /// +1 or -1: the orientation of the vertex order in the surface's coherent orientation
+  /// (a new facet inherits the one of the facet it replaces on the horizon ridge, in whose
+  /// slots it puts the apex).
+  int orientation = 1;
+  /// The vertices in increasing order, each packed with its slot (vertex << 3 | slot).
+  std::array<std::uint32_t, 6> sorted{};
 };
 
-/// |det| of the six rows by Gaussian elimination with partial pivoting on a plain array,
-/// rows swapped by pointer (Eigen's LU of a 6 x 6 costs several times more through its
-/// general blocked code).
-double absolute_determinant(std::array<std::array<double, 6>, 6>& rows) {
+/// det of the six rows by Gaussian elimination with partial pivoting on a plain array, rows
+/// swapped by pointer (Eigen's LU of a 6 x 6 costs several times more through its general
+/// blocked code).
+double determinant(std::array<std::array<double, 6>, 6>& rows) {
   std::array<double*, 6> row{};
   for (int i = 0; i < 6; ++i) row[i] = rows[i].data();
   double product = 1.0;
@@ -40,7 +46,10 @@ double absolute_determinant(std::array<std::array<double, 6>, 6>& rows) {
     for (int i = k + 1; i < 6; ++i) {
       if (std::abs(row[i][k]) > std::abs(row[pivot][k])) pivot = i;
     }
-    std::swap(row[k], row[pivot]);
+    if (pivot != k) {
+      std::swap(row[k], row[pivot]);
+      product = -product;
+    }
     const double diagonal = row[k][k];
     if (diagonal == 0.0) return 0.0;
     product *= diagonal;
@@ -50,7 +59,7 @@ double absolute_determinant(std::array<std::array<double, 6>, 6>& rows) {
       for (int j = k + 1; j < 6; ++j) row[i][j] -= factor * row[k][j];
     }
   }
-  return std::abs(product);
+  return product;
 }
 
 /// Gives `facet` the vertices and the plane normal . x = offset, flipped if need be so that
@@ -100,16 +109,14 @@ bool facet_plane(const Points& points, const std::array<int, 6>& vertices, const
 }
 
 /// The plane through the horizon ridge between the visible facet `seen` and the hidden
-/// facet `hidden`, and the point p: every hyperplane through that ridge has its normal in
-/// the span of the two facets' normals, and a h_seen + b h_hidden = 0 (h the heights of p
-/// above the two planes) puts p on it. Twenty flops instead of a QR; false when roundoff
-/// leaves one of the six vertices farther than 1e-13 of the scale from the plane (nearly
+/// facet `hidden`, and the point p (h_seen, h_hidden: its heights above the two planes):
+/// every hyperplane through that ridge has its normal in the span of the two facets'
+/// normals, and a h_seen + b h_hidden = 0 puts p on it. Twenty flops instead of a QR; false when
+/// roundoff leaves one of the six vertices farther than 1e-13 of the scale from the plane (nearly
 /// coplanar neighbours), and the caller falls back to facet_plane().
-bool pencil_plane(const Points& points, const Facet& seen, const Facet& hidden, const Point& p,
-                  const std::array<int, 6>& vertices, const Point& interior, double scale,
-                  Facet& facet) {
-  const double h_seen = seen.normal.dot(p) - seen.offset;
-  const double h_hidden = hidden.normal.dot(p) - hidden.offset;
+bool pencil_plane(const Points& points, const Facet& seen, double h_seen, const Facet& hidden,
+                  double h_hidden, const std::array<int, 6>& vertices, const Point& interior,
+                  double scale, Facet& facet) {
   Point normal = h_seen * hidden.normal - h_hidden * seen.normal;
   const double length = normal.norm();
   if (!(length > 0.0)) return false;
@@ -154,31 +161,34 @@ class ApexRidgeTable {
  public:
   /// Starts a round; `entries` bounds the insertions of the round.
   void clear(std::size_t entries) {
-    for (std::size_t slot : used_) keys_[slot] = kEmpty;
+    for (std::size_t slot : used_) entries_[slot].key = kEmpty;
     used_.clear();
     std::size_t size = 64;
-    while (size < 2 * entries) size *= 2;
-    if (size > keys_.size()) {
-      keys_.assign(size, kEmpty);
-      owners_.resize(size);
+    shift_ = 58;
+    while (size < 2 * entries) {
+      size *= 2;
+      --shift_;
     }
+    if (size > entries_.size()) entries_.assign(size, Entry{});
     mask_ = size - 1;  // this round's part of the table only: fewer cache lines
   }
   /// Records that `slot` of facet `facet` is the ridge named by `key`; returns the facet
   /// and slot recorded earlier under the same key, or {-1, -1} for the first. A third
   /// facet on one ridge (roundoff broke the surface) gives {-2, -2}.
   std::pair<int, int> pair(std::uint64_t key, int facet, int slot) {
-    for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> 40 & mask_;; i = (i + 1) & mask_) {
-      if (keys_[i] == kEmpty) {
-        keys_[i] = key;
-        owners_[i] = {facet, slot};
+    // Fibonacci hashing: the top bits of the product depend on all four vertices (lower
+    // bits ignore the first one, which the ridges around one apex often alone differ in).
+    for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> shift_;; i = (i + 1) & mask_) {
+      Entry& entry = entries_[i];
+      if (entry.key == kEmpty) {
+        entry = Entry{key, facet, slot};
         used_.push_back(i);
         return {-1, -1};
       }
-      if (keys_[i] == key) {
-        const std::pair<int, int> first = owners_[i];
+      if (entry.key == key) {
+        const std::pair<int, int> first = {entry.facet, entry.slot};
         if (first.first < 0) return {-2, -2};
-        owners_[i] = {-2, -2};  // paired: a third claim is an error
+        entry.facet = entry.slot = -2;  // paired: a third claim is an error
         return first;
       }
     }
@@ -186,37 +196,69 @@ class ApexRidgeTable {
   /// Whether every ridge recorded this round was paired.
   bool all_paired() const {
     for (std::size_t slot : used_) {
-      if (owners_[slot].first >= 0) return false;
+      if (entries_[slot].facet >= 0) return false;
     }
     return true;
   }
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::pair<int, int>> owners_;
+  /// A ridge's name and the first facet (and its slot) that named it: one cache line holds
+  /// four, key and owner together.
+  struct Entry {
+    std::uint64_t key = kEmpty;
+    int facet = -1;
+    int slot = -1;
+  };
+  std::vector<Entry> entries_;
   std::vector<std::size_t> used_;
   std::size_t mask_ = 0;
+  int shift_ = 58;  // 64 - log2 of this round's size
 };
 
-/// The names of the five apex ridges of a new facet (its vertices but the apex at slot
-/// `apex_slot`, and one more): names[m] for the ridge without vertices[m] (names[apex_slot]
-/// unused), each the four vertex indices (< 2^16) in increasing order, so independent of the
-/// facet they are seen from. One sort of the five for all five names.
-std::array<std::uint64_t, 6> apex_ridge_names(const std::array<int, 6>& vertices, int apex_slot) {
-  std::array<std::pair<int, int>, 5> sorted{};  // vertex, slot
-  for (int j = 0, n = 0; j < 6; ++j) {
-    if (j != apex_slot) sorted[n++] = {vertices[j], j};
+/// A facet's vertices in increasing order, each packed with its slot (vertex << 3 | slot).
+using SortedVertices = std::array<std::uint32_t, 6>;
+
+/// The sorted vertices of `vertices`, by insertion (for the simplex's facets only: a new
+/// facet's come from its parent's, apex_ridge_names()).
+SortedVertices sorted_vertices(const std::array<int, 6>& vertices) {
+  SortedVertices sorted{};
+  for (int j = 0; j < 6; ++j) {
+    const std::uint32_t packed = static_cast<std::uint32_t>(vertices[j]) << 3 | j;
+    int i = j;
+    for (; i > 0 && sorted[i - 1] > packed; --i) sorted[i] = sorted[i - 1];
+    sorted[i] = packed;
   }
-  std::sort(sorted.begin(), sorted.end());
+  return sorted;
+}
+
+/// The names of the five apex ridges of the new facet that takes the vertices of the facet
+/// with sorted vertices `parent` but puts `apex` at slot `apex_slot` (into `sorted`, its own
+/// sorted vertices): names[m] for the ridge without vertices[m] (names[apex_slot] unused),
+/// each the four vertex indices (< 2^16) in increasing order, so independent of the facet
+/// they are seen from. No sort: the parent's order without the replaced vertex, the apex
+/// inserted after those below it.
+std::array<std::uint64_t, 6> apex_ridge_names(const SortedVertices& parent, int apex, int apex_slot,
+                                              SortedVertices& sorted) {
+  std::array<std::uint32_t, 6> five{};
+  int n = 0;
+  for (int j = 0; j < 6; ++j) {
+    five[n] = parent[j];
+    n += static_cast<int>(parent[j] & 7) != apex_slot;
+  }
   std::array<std::uint64_t, 6> names{};
   for (int omit = 0; omit < 5; ++omit) {
     std::uint64_t name = 0;
     for (int j = 0; j < 5; ++j) {
-      if (j != omit) name = name << 16 | static_cast<std::uint64_t>(sorted[j].first);
+      if (j != omit) name = name << 16 | static_cast<std::uint64_t>(five[j] >> 3);
     }
-    names[sorted[omit].second] = name;
+    names[five[omit] & 7] = name;
   }
+  const std::uint32_t packed = static_cast<std::uint32_t>(apex) << 3 | apex_slot;
+  int below = 0;
+  for (int j = 0; j < 5; ++j) below += five[j] < packed;
+  for (int j = 0; j < 5; ++j) sorted[j + (j >= below)] = five[j];
+  sorted[below] = packed;
   return names;
 }
 
@@ -233,7 +275,8 @@ class Polytope {
     if (points.cols() < 7 || points.cols() > 65535) return false;
     scale_ = std::sqrt(points.colwise().squaredNorm().maxCoeff());
     round_ = -1;
-    stamp_.clear();
+    stamp_.clear();  // the rounds start again: forget the old stamps
+    stamp2_.clear();
     seen_beyond_.clear();
     const auto simplex = initial_simplex(*points_, scale_);
     if (!simplex) return false;
@@ -254,6 +297,8 @@ class Polytope {
       Facet facet;
       if (!facet_plane(*points_, vertices, interior_, scale_, facet)) return false;
       facet.neighbours = neighbours;
+      facet.orientation = skip % 2 == 0 ? 1 : -1;  // the boundary of the simplex
+      facet.sorted = sorted_vertices(vertices);
       facets_.push_back(facet);
     }
     return true;
@@ -262,28 +307,23 @@ class Polytope {
   /// The beneath-beyond step for the point `apex`, beyond the live facet `seen`: removes the
   /// facets it sees (a connected set containing `seen`), cones it to their horizon; the new
   /// facets are created(). False when roundoff broke the surface (the caller gives up).
+  ///
+  /// Facets the point lies on (within tolerance(): coplanar, as where it shares the 2-flat of
+  /// a contact's cone edges) stay, and the new facets on their ridges lie in their planes.
+  /// But the facets beyond by more than the tolerance may touch only through coplanar ones:
+  /// left alone, the walk would miss the rest of them and the surface fold (volume 0.3% off
+  /// on a real grasp). So when the walk met a coplanar facet and more facets beyond lie
+  /// behind coplanar ones, the step walks again taking the coplanar facets it reaches as
+  /// visible too: the cone from a point on a facet's plane over that facet's outer ridges
+  /// covers it, so the surface stays convex.
   bool add(int apex, int seen) {
     const Point p = points_->col(apex);
-    ++round_;
     stamp_.resize(facets_.size(), -1);
     seen_beyond_.resize(facets_.size(), 0);
-    visible_.clear();
+    heights_.resize(facets_.size());
     created_.clear();
-    stack_.assign(1, seen);
-    stamp_[seen] = round_;
-    seen_beyond_[seen] = 1;
-    while (!stack_.empty()) {
-      const int f = stack_.back();
-      stack_.pop_back();
-      visible_.push_back(f);
-      for (int g : facets_[f].neighbours) {
-        if (stamp_[g] == round_) continue;
-        stamp_[g] = round_;
-        const bool beyond = height(g, p) > tolerance();
-        seen_beyond_[g] = beyond;
-        if (beyond) stack_.push_back(g);
-      }
-    }
+    walk(p, seen, false);
+    if (!coplanar_.empty() && beyond_coplanar(p)) walk(p, seen, true);
     std::size_t horizon = 0;
     for (int f : visible_) {
       for (int g : facets_[f].neighbours) horizon += !seen_beyond_[g];
@@ -297,19 +337,21 @@ class Polytope {
         std::array<int, 6> vertices = facets_[f].vertices;
         vertices[k] = apex;
         Facet facet;
-        if (!pencil_plane(*points_, facets_[f], facets_[g], p, vertices, interior_, scale_,
-                          facet) &&
+        if (!pencil_plane(*points_, facets_[f], heights_[f], facets_[g], heights_[g], vertices,
+                          interior_, scale_, facet) &&
             !facet_plane(*points_, vertices, interior_, scale_, facet)) {
           return false;
         }
         const int created = static_cast<int>(facets_.size());
+        facet.orientation = facets_[f].orientation;
         facet.neighbours.fill(-1);
         facet.neighbours[k] = g;
         auto& back = facets_[g].neighbours;
         const auto link = std::find(back.begin(), back.end(), f);
         if (link == back.end()) return false;  // broken adjacency
         *link = created;
-        const std::array<std::uint64_t, 6> names = apex_ridge_names(vertices, k);
+        const std::array<std::uint64_t, 6> names =
+            apex_ridge_names(facets_[f].sorted, apex, k, facet.sorted);
         for (int m = 0; m < 6; ++m) {
           if (m == k) continue;
           const auto [twin, twin_slot] = apex_ridges_.pair(names[m], created, m);
@@ -325,6 +367,58 @@ class Polytope {
     }
     for (int f : visible_) facets_[f].alive = false;
     return apex_ridges_.all_paired();  // else roundoff broke the surface
+  }
+
+  /// The facets `p` sees, from `seen` on through their neighbours, into visible_ (and
+  /// seen_beyond_ for this round; heights_ of all classified); coplanar ones count as seen
+  /// with `take_coplanar`, else go to coplanar_.
+  void walk(const Point& p, int seen, bool take_coplanar) {
+    ++round_;
+    visible_.clear();
+    coplanar_.clear();
+    stack_.assign(1, seen);
+    stamp_[seen] = round_;
+    seen_beyond_[seen] = 1;
+    heights_[seen] = height(seen, p);
+    const double threshold = take_coplanar ? -tolerance() : tolerance();
+    while (!stack_.empty()) {
+      const int f = stack_.back();
+      stack_.pop_back();
+      visible_.push_back(f);
+      for (int g : facets_[f].neighbours) {
+        if (stamp_[g] == round_) continue;
+        stamp_[g] = round_;
+        heights_[g] = height(g, p);
+        const bool beyond = heights_[g] > threshold;
+        seen_beyond_[g] = beyond;
+        if (beyond) {
+          stack_.push_back(g);
+        } else if (heights_[g] >= -tolerance()) {
+          coplanar_.push_back(g);
+        }
+      }
+    }
+  }
+
+  /// Whether a facet beyond `p` by more than the tolerance, not yet visible, lies behind the
+  /// coplanar facets the last walk met (through coplanar facets only).
+  bool beyond_coplanar(const Point& p) {
+    stamp2_.resize(facets_.size(), -1);
+    stack_ = coplanar_;
+    for (int f : coplanar_) stamp2_[f] = round_;
+    while (!stack_.empty()) {
+      const int f = stack_.back();
+      stack_.pop_back();
+      for (int g : facets_[f].neighbours) {
+        if (stamp2_[g] == round_) continue;
+        stamp2_[g] = round_;
+        if (stamp_[g] == round_) continue;  // classified by the walk: visible or beneath
+        const double h = height(g, p);
+        if (h > tolerance()) return true;
+        if (h >= -tolerance()) stack_.push_back(g);
+      }
+    }
+    return false;
   }
 
   /// Replaces facet f's plane by the one from its own vertices (as qhull computes it), keeping
@@ -364,6 +458,9 @@ class Polytope {
   std::vector<int> stack_;
   std::vector<int> stamp_;  // step in which a facet was classified, per facet
   std::vector<char> seen_beyond_;
+  std::vector<double> heights_;  // of this step's point above each facet classified
+  std::vector<int> coplanar_;    // facets the walk found the point on (not taken)
+  std::vector<int> stamp2_;      // round in which beyond_coplanar() looked at a facet
   ApexRidgeTable apex_ridges_;
 };
 
@@ -458,10 +555,15 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   }
 
   // Local convexity at every ridge (the vertex of each neighbour not on the ridge beneath the
-  // facet) with the closed surface makes it the boundary of a convex polytope; roundoff can
-  // break it only by the tolerance.
+  // facet) with the closed surface makes it the boundary of a convex polytope, if it does not
+  // fold back on itself (a surface that wraps around an interior dent is locally convex too):
+  // then every cone from the interior point is positive in the coherent orientation, and the
+  // oriented sum of the cones equals the sum of their sizes. Roundoff can break the first by
+  // the tolerance, the second by about 1e-15 relative; more means a broken surface (a fold
+  // once came from a degenerate real grasp), and qhull answers.
   WholeHull hull;
   hull.volume = 0.0;
+  double oriented_volume = 0.0;
   int nearest = -1;
   const Point& interior = polytope.interior();
   for (int f = 0; f < static_cast<int>(facets.size()); ++f) {
@@ -483,11 +585,14 @@ std::optional<WholeHull> whole_hull(const Points& points) {
     for (int k = 0; k < 6; ++k) {
       for (int d = 0; d < 6; ++d) edges[k][d] = points(d, facet.vertices[k]) - interior(d);
     }
-    hull.volume += absolute_determinant(edges) / 720.0;
+    const double cone = determinant(edges) / 720.0;
+    hull.volume += std::abs(cone);
+    oriented_volume += facet.orientation * cone;
     ++hull.facets;
     if (nearest < 0 || facet.offset < facets[nearest].offset) nearest = f;
   }
   if (nearest < 0 || !std::isfinite(hull.volume) || !(hull.volume > 0.0)) return std::nullopt;
+  if (!(std::abs(oriented_volume) >= (1.0 - 1e-12) * hull.volume)) return std::nullopt;  // folded
   if (!polytope.make_exact(nearest)) return std::nullopt;
   hull.nearest = NearestFacet{facets[nearest].offset, facets[nearest].normal};
   hull.created = static_cast<int>(facets.size());
