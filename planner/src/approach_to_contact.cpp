@@ -74,6 +74,7 @@ ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
     for (int l : order) {
       if (bound[l] >= d_object || bound[l] == kInf) break;
       const double d = world.distance_to_object(l, tolerance).lower;
+      ++result.distance_queries;
       exact[l] = d;
       exact_at[l] = result.travel;
       if (d < d_object) d_object = d, nearest = l;

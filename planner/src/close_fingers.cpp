@@ -64,6 +64,41 @@ std::optional<double> object_support(const Primitive& primitive, const Eigen::Ve
   return std::nullopt;
 }
 
+/// Points whose convex hull, grown by their rounding, holds a convex primitive (object frame):
+/// a box's or a plane patch's slab corners, a sphere's centre, a cylinder's circumscribed
+/// 16-gon prism (at most 2% of its radius outside it). Empty for any other primitive.
+void add_object_support_points(const Primitive& primitive,
+                               std::vector<ClosingChains::SupportPoint>& points) {
+  if (const auto* s = std::get_if<Sphere>(&primitive)) {
+    points.push_back({s->center, s->radius});
+  } else if (const auto* c = std::get_if<Cylinder>(&primitive)) {
+    const Eigen::Vector3d axis = c->axis.normalized();
+    const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
+    constexpr int kSides = 16;
+    const double r = c->radius / std::cos(M_PI / kSides);
+    for (int i = 0; i < kSides; ++i) {
+      const double a = 2.0 * M_PI * i / kSides;
+      const Eigen::Vector3d radial = r * (std::cos(a) * u + std::sin(a) * v);
+      for (double z : {-0.5 * c->height, 0.5 * c->height})
+        points.push_back({c->center + z * axis + radial, 0.0});
+    }
+  } else if (const auto* b = std::get_if<Box>(&primitive)) {
+    const Eigen::Matrix3d R = b->orientation.normalized().toRotationMatrix();
+    for (int i = 0; i < 8; ++i)
+      points.push_back({b->center + R * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * b->size.x(),
+                                                        (i & 2 ? 0.5 : -0.5) * b->size.y(),
+                                                        (i & 4 ? 0.5 : -0.5) * b->size.z()),
+                        0.0});
+  } else if (const auto* p = std::get_if<PlanePatch>(&primitive)) {
+    const Eigen::Vector3d y = p->normal.cross(p->x_axis);
+    for (int i = 0; i < 8; ++i)
+      points.push_back({p->center + (i & 1 ? 0.5 : -0.5) * p->width * p->x_axis +
+                            (i & 2 ? 0.5 : -0.5) * p->height * y -
+                            (i & 4 ? 1.0 : 0.0) * kPlanePatchThickness * p->normal,
+                        0.0});
+  }
+}
+
 /// Points whose convex hulls, grown by their rounding, hold a shape (link frame).
 void add_support_points(const LinkShape& s, std::vector<ClosingChains::SupportPoint>& points) {
   switch (s.type) {
@@ -104,7 +139,7 @@ struct KnownDistance {
 /// the exact answers: the same contacts as querying every link again.
 void collect_contacts_known(const ContactWorld& world, const CloseRequest& request,
                             const std::vector<KnownDistance>* known, std::vector<Contact>& contacts,
-                            std::vector<int>& contact_links) {
+                            std::vector<int>& contact_links, int& queries) {
   contacts.clear();
   contact_links.clear();
   const HandCollisionModel& hand = world.hand();
@@ -114,8 +149,9 @@ void collect_contacts_known(const ContactWorld& world, const CloseRequest& reque
       continue;
     const KnownDistance* k = known ? &(*known)[static_cast<size_t>(l)] : nullptr;
     if (k && k->valid && k->lower >= request.contact_band) continue;
-    const LinkObjectDistance d =
-        k && k->valid && k->exact ? k->nearest : world.distance_to_object(l);
+    const bool reuse = k && k->valid && k->exact;
+    queries += reuse ? 0 : 1;
+    const LinkObjectDistance d = reuse ? k->nearest : world.distance_to_object(l);
     if (d.distance >= request.contact_band) continue;
     Contact c = world.contact(l, d, request.mu);
     bool merged = false;
@@ -163,7 +199,8 @@ ClosingChains::ClosingChains(const HandCollisionModel& collision) {
 
 void collect_contacts(const ContactWorld& world, const CloseRequest& request,
                       std::vector<Contact>& contacts, std::vector<int>& contact_links) {
-  collect_contacts_known(world, request, nullptr, contacts, contact_links);
+  int queries = 0;
+  collect_contacts_known(world, request, nullptr, contacts, contact_links, queries);
 }
 
 CloseResult close_fingers(ContactWorld& world, const HandState& start,
@@ -204,6 +241,10 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
   std::vector<char> joints_latched_before(joints.size(), 0);
   std::vector<KnownDistance> known(hand.links().size());
 
+  // The object's support points, for the bound of a plane carried by the link.
+  std::vector<ClosingChains::SupportPoint> object_points;
+  if (convex_object) add_object_support_points(body.primitives[0], object_points);
+
   for (int f = 0; f < static_cast<int>(dofs.size()); ++f) {
     if (!dofs[f].closes) continue;
     const std::vector<ClosingChains::MovedLink>& moved = chains.moved_links(f);
@@ -218,6 +259,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       t.previous_exact_dof = t.exact_dof;
       t.exact_dof = result.state.dofs()[f];
       const LinkObjectDistance d = world.distance_to_object(moved[i].link, tolerance);
+      ++result.distance_queries;
       t.nearest = d;
       t.exact = d.lower;
       t.has_normal = convex_object && d.distance > 0.0;
@@ -282,6 +324,50 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       }
       return best;
     };
+    // Directional bound of a plane carried by the link: for a link turned by one revolute
+    // joint alone, the plane through its support point facing the object, normal -n (n from
+    // the object's nearest point to the link's), turns with it; in the link's frame the
+    // object's support points turn about the joint axis the other way. A point at r from the
+    // axis turned by alpha moves by (a x r) sin(alpha) - (1 - cos(alpha)) r_perp, so towards
+    // the plane by at most alpha max(0, -w) + alpha^2 / 2 max(0, u) (w, u the components
+    // along the plane's normal of a x r and r_perp): the point with gap g is safe while
+    // g - A step - B step^2 >= 0, as in directional_step. Far tighter than the bound of a
+    // plane fixed on the object when the link turns about an axis near the object (an inner
+    // link rolling round a box's edge next to its joint). `floor` as in directional_step.
+    auto link_plane_step = [&](size_t i, const Eigen::Vector3d& n, double floor) {
+      const ClosingChains::MovedLink& m = moved[i];
+      const ClosingChains::ChainJoint* turning = nullptr;
+      for (const ClosingChains::ChainJoint& c : m.chain) {
+        if (result.state.latched(c.joint) || joints[c.joint].multiplier == 0.0) continue;
+        if (turning != nullptr || joints[c.joint].type == JointType::Prismatic) return floor;
+        turning = &c;
+      }
+      if (turning == nullptr || object_points.empty()) return floor;
+      const HandJoint& J = joints[turning->joint];
+      const double mk = std::abs(J.multiplier);
+      const Eigen::Isometry3d& Tj = world.link_pose(J.child_link);
+      const Eigen::Vector3d origin = Tj.translation();
+      // The object turns about -a relative to the link, a signed by the closing.
+      const Eigen::Vector3d a =
+          (J.multiplier < 0 ? 1.0 : -1.0) * (Tj.linear() * J.axis).normalized();
+      const Eigen::Vector3d toward = -n;  // from the link to the object
+      const Eigen::Isometry3d& T = world.link_pose(m.link);
+      double h = -kInf;  // the link's support along `toward`
+      for (const ClosingChains::SupportPoint& p : m.support)
+        h = std::max(h, toward.dot(T * p.point) + p.round);
+      double best = 1.0 / mk;  // the joint turns at most 1 rad
+      for (const ClosingChains::SupportPoint& p : object_points) {
+        const double gap = toward.dot(p.point) - p.round - h - half_band;
+        if (gap <= 0.0) return floor;
+        const Eigen::Vector3d r = p.point - origin;
+        const Eigen::Vector3d r_perp = r - r.dot(a) * a;
+        const double A = mk * std::max(0.0, -toward.dot(a.cross(r)));
+        const double B = 0.5 * mk * mk * std::max(0.0, toward.dot(r_perp));
+        best = std::min(best, 2.0 * gap / (A + std::sqrt(A * A + 4.0 * B * gap)));
+        if (best <= floor) return floor;
+      }
+      return best;
+    };
     // The step link i certifies: for each obstacle the better of the lever bound and the
     // directional one, the smaller over the obstacles; `by_table`: the table limits it. The
     // directional bounds are only worked out when the lever bound is below `cap` (a step
@@ -293,6 +379,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       if (object_step < cap && t.is_exact && t.has_normal) {
         const std::optional<double> h = object_support(body.primitives[0], t.normal);
         if (h) object_step = directional_step(i, t.normal, *h, object_step);
+        if (object_step < cap) object_step = link_plane_step(i, t.normal, object_step);
       }
       if (table_step < cap)
         table_step = directional_step(i, world.table()->normal, -world.table()->offset, table_step);
@@ -417,6 +504,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
             break;
           }
           const LinkObjectDistance d = world.distance_to_object(moved[i].link, tolerance);
+          ++result.distance_queries;
           t.leap_nearest = d;
           t.leap_exact = d.lower;
           t.leap_normal = d.distance > 0.0 ? Eigen::Vector3d((d.p_link - d.p_object).normalized())
@@ -493,7 +581,8 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       if (k.exact) k.nearest = t.nearest;
     }
   }
-  collect_contacts_known(world, request, &known, result.contacts, result.contact_links);
+  collect_contacts_known(world, request, &known, result.contacts, result.contact_links,
+                         result.distance_queries);
   return result;
 }
 

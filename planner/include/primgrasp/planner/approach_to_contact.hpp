@@ -30,8 +30,9 @@ struct ApproachResult {
   /// m, final distance of the hand to the object: exact in contact, else a lower bound
   /// (within ApproachRequest::distance_tolerance)
   double distance = 0.0;
-  int touching_link = -1;  ///< the link nearest to the object at the end
-  int steps = 0;           ///< advancement steps taken
+  int touching_link = -1;    ///< the link nearest to the object at the end
+  int steps = 0;             ///< advancement steps taken
+  int distance_queries = 0;  ///< link-object distance queries made (distance_to_object)
 };
 
 /// Moves the hand from `T_object_palm_start` along its +z. Every step is the hand's current

@@ -29,6 +29,9 @@ struct CloseResult {
   std::vector<int> contact_links;  ///< link index of each contact
   bool touched_table = false;      ///< some link was stopped by the table
   int steps = 0;                   ///< closing steps taken (all DOFs)
+  /// Link-object distance queries made (ContactWorld::distance_to_object, steps and contacts):
+  /// what the closing costs, for benchmarks and tests of the step sizing.
+  int distance_queries = 0;
 };
 
 /// What closing needs of a hand that does not depend on its configuration: per DOF the links
