@@ -145,6 +145,35 @@ TEST(ExecuteGrasp, FingersClosingOnAThinPlateStopAtItAndStayOnTheirSide) {
             kMaxPenetration);
 }
 
+TEST(ExecuteGrasp, InnerLinksRollingRoundAThinPlateEdgeNextToTheirJointStayOnTheirSide) {
+  // A plate 2 mm thick standing across the palm's edge, its edge a few mm from the inner
+  // joints of f1 and f2 and too deep to be wrapped round: their inner links roll round the
+  // edge, where the steps come from the plane carried by the link (the plate's corners turning
+  // about the inner joint), long ones. They must stop at its face, every fingertip on the side
+  // of the plate it started on.
+  const double y_plate = -0.04;
+  const Object plate = testing::object_of(Box{{0.07, y_plate, 0.05}, {0.2, 0.002, 0.1}});
+  GraspRequest request = testing::box_side_request();
+  request.max_backoffs = 0;
+  const GraspOutcome outcome = execute_grasp(plate, barrett(), request);
+  ASSERT_TRUE(outcome.made_contact) << outcome.rejected;
+  const std::set<std::string> touching = touching_fingers(outcome, barrett());
+  EXPECT_TRUE(touching.count("f1") && touching.count("f2"));
+  const HandModel& hand = barrett();
+  const std::vector<Eigen::Isometry3d> open =
+      hand.link_poses(hand.joint_values(hand.pregrasp(Pregrasp::Cylindrical).dofs));
+  const std::vector<Eigen::Isometry3d> closed = hand.link_poses(outcome.joints);
+  for (int tip = 0; tip < static_cast<int>(hand.fingertips().size()); ++tip) {
+    const double y_open = (outcome.palm_pose * hand.fingertip_position(open, tip)).y() - y_plate;
+    const double y_closed =
+        (outcome.palm_pose * hand.fingertip_position(closed, tip)).y() - y_plate;
+    EXPECT_GT(std::abs(y_open), 0.001) << tip;
+    EXPECT_GT(y_open * y_closed, 0.0) << tip << ": " << y_open << " -> " << y_closed;
+  }
+  EXPECT_LE(deepest_penetration(plate, barrett(), outcome.palm_pose, outcome.joints),
+            kMaxPenetration);
+}
+
 TEST(ExecuteGrasp, NoLinkPenetratesTheBoxOverManyRandomApproaches) {
   // The directional bound applies on a single box: seeded random faces, points and rolls.
   const Object box = testing::standing_box();
