@@ -110,13 +110,15 @@ void BM_Approach(benchmark::State& state) {
   state.SetLabel(kNames[state.range(0)]);
   const HandState open = hand().state_at(hand().pregrasp(c->request.pregrasp).dofs);
   ContactWorld world(*c->object, hand_collision(), c->request.table);
-  int steps = 0;
+  int steps = 0, queries = 0;
   for (auto _ : state) {
     const ApproachResult r = approach_to_contact(world, open, c->request.start_pose);
     steps = r.steps;
+    queries = r.distance_queries;
     benchmark::DoNotOptimize(r.travel);
   }
   state.counters["steps"] = steps;
+  state.counters["queries"] = queries;
 }
 BENCHMARK(BM_Approach)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 
@@ -127,14 +129,16 @@ void BM_CloseFingers(benchmark::State& state) {
   const HandState open = hand().state_at(hand().pregrasp(c->request.pregrasp).dofs);
   ContactWorld world(*c->object, hand_collision(), c->request.table);
   const ApproachResult r = approach_to_contact(world, open, c->request.start_pose);
-  int steps = 0;
+  int steps = 0, queries = 0;
   for (auto _ : state) {
     world.set_configuration(r.palm_pose, open);
     const CloseResult closed = close_fingers(world, open);
     steps = closed.steps;
+    queries = closed.distance_queries;
     benchmark::DoNotOptimize(closed.contacts.data());
   }
   state.counters["steps"] = steps;
+  state.counters["queries"] = queries;  // link-object distance queries per closing
 }
 BENCHMARK(BM_CloseFingers)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 
