@@ -39,7 +39,7 @@ struct LinkTrack {
 };
 
 /// A leap is tried only when it is at least this much longer than the conservative step.
-constexpr double kLeapGain = 1.25;
+constexpr double kLeapGain = 1.5;
 /// The rate at which a distance fell over the last step, times this, is what a leap assumes.
 constexpr double kLeapFallMargin = 1.5;
 
