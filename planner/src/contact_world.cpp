@@ -50,32 +50,33 @@ double box_box_gap(const Eigen::Matrix3d& a_axes, const Eigen::Vector3d& a_centr
   return std::max(0.0, std::max(gap_a.maxCoeff(), gap_b.maxCoeff()));
 }
 
-
 /// The exact distance between one convex link shape and a triangle mesh in the object frame,
-/// by depth-first descent of the mesh's OBBRSS hierarchy: children nearest first, a node
-/// skipped when the gap of its OBB to the shape's box is no less than the best distance so
-/// far, and the leaves' triangles by FCL's GJK. The pruning bounds are lower bounds, so the
-/// answer is FCL's own distance to the nearest triangle; seeding `best` with any triangle's
-/// distance (the link's last nearest) only prunes more.
+/// by depth-first descent of the mesh's hierarchy (MeshHierarchy: FCL's OBBRSS tree): children
+/// nearest first, a node skipped when the gap of its OBB to the shape's box is no less than
+/// the best distance so far, and the leaves' triangles by the exact box-triangle distance (box
+/// links) or FCL's GJK (round links). The pruning bounds are lower bounds, so the answer is the
+/// nearest triangle's distance; seeding `best` with any triangle's distance (the link's last
+/// nearest) only prunes more.
 template <typename Shape>
 class MeshDistance {
  public:
-  MeshDistance(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Shape& shape,
+  MeshDistance(const MeshHierarchy& tree, const Shape& shape,
                const fcl::Transform3d& T_object_shape, const OrientedBox& box,
                const DistanceTolerance& tolerance)
-      : bvh_(bvh),
+      : tree_(tree),
         shape_(shape),
         T_(T_object_shape),
         box_(box),
         box_rotation_t_(box.axes.transpose()),
+        box_radius_(box.half.norm()),
         tolerance_(tolerance) {}
 
   /// Distance to triangle `t`; updates the best when nearer.
   void triangle(int t) {
-    const fcl::Triangle& tri = bvh_.tri_indices[t];
-    const Eigen::Vector3d& a = bvh_.vertices[tri[0]];
-    const Eigen::Vector3d& b = bvh_.vertices[tri[1]];
-    const Eigen::Vector3d& c = bvh_.vertices[tri[2]];
+    const MeshHierarchy::Triangle& tri = tree_.triangles[t];
+    const Eigen::Vector3d& a = tri.v[0];
+    const Eigen::Vector3d& b = tri.v[1];
+    const Eigen::Vector3d& c = tri.v[2];
     // In the shape's box frame: the separating-axis gap is a lower bound, <= 0 exactly when
     // the triangle meets the box.
     const Eigen::Matrix3d& Rt = box_rotation_t_;
@@ -123,7 +124,7 @@ class MeshDistance {
   }
 
   void descend() {
-    if (node_gap(bvh_.getBV(0).bv.obb) < prune_) visit(0);
+    if (node_gap(0) < prune_) visit(0);
   }
 
   /// The answer: every node or triangle skipped had a lower bound no less than the prune
@@ -140,43 +141,52 @@ class MeshDistance {
     return s;
   }
 
-  /// A lower bound of the distance from the shape's box to a hierarchy node's OBB: the larger
-  /// of the sphere around the OBB against the box (strong for nodes off to the side) and the
-  /// projection gaps on the face normals (strong for nodes facing the box), each group tried
-  /// only while the bound is below the prune threshold. In the box's frame, where the offset
-  /// is worked out once.
-  double node_gap(const fcl::OBBd& obb) const {
-    const Eigen::Vector3d q = box_rotation_t_ * (obb.To - box_.centre);
+  /// A lower bound of the distance from the shape's box to a hierarchy node's OBB, exact in
+  /// what it decides: a value >= the prune threshold skips the node, one below orders the
+  /// children. First the two bounding spheres (no rotation: most nodes of a query end here);
+  /// then the larger of the node's sphere against the box (strong for nodes off to the side)
+  /// and the projection gaps on the face normals (strong for nodes facing the box), each group
+  /// tried only while the bound is below the prune threshold. In the box's frame, where the
+  /// offset is worked out once.
+  double node_gap(int node) const {
+    const MeshHierarchy::Sphere& s = tree_.spheres[node];
+    const Eigen::Vector3d offset = s.centre - box_.centre;
+    const double reach = prune_ + s.radius + box_radius_;
+    // |offset| - radii > prune: the node is no nearer than the threshold (prune_ may be +inf,
+    // and then nothing is skipped here).
+    if (offset.squaredNorm() > reach * reach) return prune_;
+    const Eigen::Vector3d q = box_rotation_t_ * offset;
     const Eigen::Vector3d q_abs = q.cwiseAbs();
-    const double sphere = (q_abs - box_.half).cwiseMax(0.0).norm() - obb.extent.norm();
+    const double sphere = (q_abs - box_.half).cwiseMax(0.0).norm() - s.radius;
     if (sphere >= prune_) return sphere;
-    const Eigen::Matrix3d R = box_rotation_t_ * obb.axis;  // the node's axes, box frame
+    const MeshHierarchy::Box& obb = tree_.boxes[node];
+    const Eigen::Matrix3d R = box_rotation_t_ * obb.axes;  // the node's axes, box frame
     const Eigen::Matrix3d R_abs = R.cwiseAbs();
-    const double gap = std::max(sphere, (q_abs - box_.half - R_abs * obb.extent).maxCoeff());
+    const double gap = std::max(sphere, (q_abs - box_.half - R_abs * obb.half).maxCoeff());
     if (gap >= prune_) return gap;
     // On the node's axes: the offset there is R^T q.
     const Eigen::Vector3d t_node = R.transpose() * q;
-    return std::max(gap,
-                    (t_node.cwiseAbs() - obb.extent - R_abs.transpose() * box_.half).maxCoeff());
+    return std::max(gap, (t_node.cwiseAbs() - obb.half - R_abs.transpose() * box_.half).maxCoeff());
   }
 
   void visit(int node) {
     if (best_.distance <= 0.0) return;
-    const fcl::BVNode<fcl::OBBRSSd>& n = bvh_.getBV(node);
-    if (n.isLeaf()) return triangle(n.primitiveId());
-    int first = n.leftChild(), second = n.rightChild();
-    double d_first = node_gap(bvh_.getBV(first).bv.obb);
-    double d_second = node_gap(bvh_.getBV(second).bv.obb);
+    const int c = tree_.child[node];
+    if (c < 0) return triangle(-c - 1);
+    int first = c, second = c + 1;
+    double d_first = node_gap(first);
+    double d_second = node_gap(second);
     if (d_second < d_first) std::swap(first, second), std::swap(d_first, d_second);
     if (d_first < prune_) visit(first);
     if (d_second < prune_) visit(second);
   }
 
-  const fcl::BVHModel<fcl::OBBRSSd>& bvh_;
+  const MeshHierarchy& tree_;
   const Shape& shape_;
   const fcl::Transform3d& T_;
   const OrientedBox& box_;
   const Eigen::Matrix3d box_rotation_t_;  ///< object frame to the box's
+  const double box_radius_;               ///< m: the box's half diagonal
   const DistanceTolerance tolerance_;
   LinkObjectDistance best_;
   /// Nodes and triangles whose lower bound is no less than this are skipped: the best
@@ -185,12 +195,12 @@ class MeshDistance {
 };
 
 template <typename Shape>
-LinkObjectDistance mesh_distance(const fcl::BVHModel<fcl::OBBRSSd>& bvh,
-                                 const fcl::CollisionGeometryd& shape, const fcl::Transform3d& T,
-                                 const OrientedBox& box, int seed_triangle,
-                                 const DistanceTolerance& tolerance) {
-  MeshDistance<Shape> query(bvh, static_cast<const Shape&>(shape), T, box, tolerance);
-  if (seed_triangle >= 0 && seed_triangle < bvh.num_tris) query.triangle(seed_triangle);
+LinkObjectDistance mesh_distance(const MeshHierarchy& tree, const fcl::CollisionGeometryd& shape,
+                                 const fcl::Transform3d& T, const OrientedBox& box,
+                                 int seed_triangle, const DistanceTolerance& tolerance) {
+  MeshDistance<Shape> query(tree, static_cast<const Shape&>(shape), T, box, tolerance);
+  if (seed_triangle >= 0 && seed_triangle < static_cast<int>(tree.triangles.size()))
+    query.triangle(seed_triangle);
   query.descend();
   return query.best();
 }
@@ -437,7 +447,7 @@ LinkObjectDistance ContactWorld::distance_to_object(int link,
     if (g.mesh) return fcl_distance_to_object(link);  // link meshes: FCL's own traversal
     const OrientedBox box{T.linear(), T.translation(), g.half_extents};
     if (body.pieces.empty()) {
-      const fcl::BVHModel<fcl::OBBRSSd>& bvh = *body.bvh;
+      const MeshHierarchy& bvh = *body.hierarchy;
       const int seed = last_triangle_[link];
       LinkObjectDistance d;
       switch (g.shape.type) {

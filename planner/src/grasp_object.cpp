@@ -134,6 +134,7 @@ GraspObject::GraspObject(const Object& object, const GraspObjectRequest& request
     // Only a body without exact pieces collides as the mesh: fitting the hierarchy costs
     // milliseconds on a tessellated object, a good part of a whole plan.
     impl->bvh = make_bvh(impl->mesh());
+    impl->hierarchy = std::make_unique<const MeshHierarchy>(*impl->bvh);
   }
   impl_ = std::move(impl);
 }

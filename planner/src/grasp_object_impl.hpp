@@ -7,6 +7,8 @@
 #include <primgrasp/planner/grasp_object.hpp>
 #include <vector>
 
+#include "mesh_hierarchy.hpp"
+
 namespace primgrasp {
 
 struct GraspObject::Impl {
@@ -20,6 +22,8 @@ struct GraspObject::Impl {
   Eigen::AlignedBox3d bounds;
   bool from_primitives = false;
   std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh;  ///< of `mesh`, identity pose = object frame
+  /// The same hierarchy laid out for ContactWorld's descent (with bvh; else null).
+  std::unique_ptr<const MeshHierarchy> hierarchy;
   /// One FCL geometry per primitive when colliding exact primitives (else empty: use bvh).
   struct Piece {
     std::shared_ptr<fcl::CollisionGeometryd> geometry;

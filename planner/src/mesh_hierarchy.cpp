@@ -1,0 +1,25 @@
+#include "mesh_hierarchy.hpp"
+
+namespace primgrasp {
+
+MeshHierarchy::MeshHierarchy(const fcl::BVHModel<fcl::OBBRSSd>& bvh) {
+  const int nodes = bvh.getNumBVs();
+  spheres.resize(nodes);
+  boxes.resize(nodes);
+  child.resize(nodes);
+  for (int i = 0; i < nodes; ++i) {
+    const fcl::BVNode<fcl::OBBRSSd>& n = bvh.getBV(i);
+    const fcl::OBBd& obb = n.bv.obb;
+    spheres[i].centre = obb.To;
+    spheres[i].radius = obb.extent.norm();
+    boxes[i].axes = obb.axis;
+    boxes[i].half = obb.extent;
+    // FCL allocates a node's two children together: the right one is the left one's next.
+    child[i] = n.isLeaf() ? -(n.primitiveId() + 1) : n.leftChild();
+  }
+  triangles.resize(bvh.num_tris);
+  for (int t = 0; t < bvh.num_tris; ++t)
+    for (int k = 0; k < 3; ++k) triangles[t].v[k] = bvh.vertices[bvh.tri_indices[t][k]];
+}
+
+}  // namespace primgrasp
