@@ -428,7 +428,7 @@ double ContactWorld::object_distance_lower_bound(int link) const {
     double gap =
         ((T.translation() - box.center()).cwiseAbs() - 0.5 * box.sizes() - reach).maxCoeff();
     if (body.pieces.empty()) {
-      const fcl::OBBd& root = body.bvh->getBV(0).bv.obb;
+      const fcl::OBBd& root = body.bvh->getBV(0).bv;
       gap = std::max(gap, box_box_gap(T.linear(), T.translation(), g.half_extents, root.axis,
                                       root.To, root.extent));
     }
@@ -522,7 +522,7 @@ LinkObjectDistance ContactWorld::fcl_distance_to_object(int link) const {
     };
     if (body.pieces.empty()) {
       fcl::DistanceResultd result;
-      fcl::distance(body.bvh.get(), identity, g.fcl.get(), T, distance_request(), result);
+      fcl::distance(&body.reference_bvh(), identity, g.fcl.get(), T, distance_request(), result);
       consider(result, static_cast<int>(result.b1), -1);
       continue;
     }

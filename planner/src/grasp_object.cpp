@@ -17,8 +17,9 @@ namespace primgrasp {
 
 namespace {
 
-std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> make_bvh(const TriangleMesh& mesh) {
-  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+template <typename BV>
+std::shared_ptr<fcl::BVHModel<BV>> make_bvh(const TriangleMesh& mesh) {
+  auto bvh = std::make_shared<fcl::BVHModel<BV>>();
   std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
   std::vector<fcl::Triangle> triangles;
   triangles.reserve(mesh.triangles.size());
@@ -102,6 +103,11 @@ const TriangleMesh& GraspObject::Impl::mesh() const {
   return tessellated_mesh_;
 }
 
+const fcl::BVHModel<fcl::OBBRSSd>& GraspObject::Impl::reference_bvh() const {
+  std::call_once(reference_built_, [this] { reference_bvh_ = make_bvh<fcl::OBBRSSd>(mesh()); });
+  return *reference_bvh_;
+}
+
 GraspObject::GraspObject(const Object& object, const GraspObjectRequest& request) {
   if (object.primitives.empty() && !object.mesh)
     throw InputError("GraspObject: object '" + object.name +
@@ -133,7 +139,7 @@ GraspObject::GraspObject(const Object& object, const GraspObjectRequest& request
     impl->bounds = primgrasp::bounds(impl->mesh());
     // Only a body without exact pieces collides as the mesh: fitting the hierarchy costs
     // milliseconds on a tessellated object, a good part of a whole plan.
-    impl->bvh = make_bvh(impl->mesh());
+    impl->bvh = make_bvh<fcl::OBBd>(impl->mesh());
     impl->hierarchy = std::make_unique<const MeshHierarchy>(*impl->bvh);
   }
   impl_ = std::move(impl);

@@ -21,9 +21,15 @@ struct GraspObject::Impl {
   MassProperties mass;
   Eigen::AlignedBox3d bounds;
   bool from_primitives = false;
-  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh;  ///< of `mesh`, identity pose = object frame
+  /// The OBB hierarchy of `mesh` (identity pose = object frame) for collision tests, when the
+  /// body collides as the mesh (else null). FCL's OBBRSS tree has the same topology and boxes
+  /// and adds the RSS, whose fitting was half of the build; nothing but the reference needs it.
+  std::shared_ptr<fcl::BVHModel<fcl::OBBd>> bvh;
   /// The same hierarchy laid out for ContactWorld's descent (with bvh; else null).
   std::unique_ptr<const MeshHierarchy> hierarchy;
+  /// FCL's OBBRSS hierarchy of `mesh`, for fcl::distance (ContactWorld's reference distance),
+  /// built on first use (thread-safe).
+  const fcl::BVHModel<fcl::OBBRSSd>& reference_bvh() const;
   /// One FCL geometry per primitive when colliding exact primitives (else empty: use bvh).
   struct Piece {
     std::shared_ptr<fcl::CollisionGeometryd> geometry;
@@ -35,6 +41,8 @@ struct GraspObject::Impl {
  private:
   mutable std::once_flag tessellated_;
   mutable TriangleMesh tessellated_mesh_;  ///< of primitive bodies, under tessellated_
+  mutable std::once_flag reference_built_;
+  mutable std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> reference_bvh_;  ///< under reference_built_
 };
 
 }  // namespace primgrasp

@@ -2,14 +2,14 @@
 
 namespace primgrasp {
 
-MeshHierarchy::MeshHierarchy(const fcl::BVHModel<fcl::OBBRSSd>& bvh) {
+MeshHierarchy::MeshHierarchy(const fcl::BVHModel<fcl::OBBd>& bvh) {
   const int nodes = bvh.getNumBVs();
   spheres.resize(nodes);
   boxes.resize(nodes);
   child.resize(nodes);
   for (int i = 0; i < nodes; ++i) {
-    const fcl::BVNode<fcl::OBBRSSd>& n = bvh.getBV(i);
-    const fcl::OBBd& obb = n.bv.obb;
+    const fcl::BVNode<fcl::OBBd>& n = bvh.getBV(i);
+    const fcl::OBBd& obb = n.bv;
     spheres[i].centre = obb.To;
     spheres[i].radius = obb.extent.norm();
     boxes[i].axes = obb.axis;

@@ -7,9 +7,9 @@
 
 namespace primgrasp {
 
-/// FCL's OBBRSS tree (its topology and oriented boxes, bit for bit) laid out for the pruned
-/// descent: a node's bounding sphere (32 bytes) apart from its box (96 bytes), so the cheap
-/// sphere rejection reads a dense array; siblings adjacent, children by index; each leaf's
+/// FCL's OBB tree (the topology and oriented boxes of its OBBRSS tree, bit for bit) laid out for
+/// the pruned descent: a node's bounding sphere (32 bytes) apart from its box (96 bytes), so the
+/// cheap sphere rejection reads a dense array; siblings adjacent, children by index; each leaf's
 /// triangle as its three vertices side by side. FCL's nodes are 256 bytes with the RSS the
 /// descent never reads, and its triangles index a vertex array: two more cache misses a leaf.
 struct MeshHierarchy {
@@ -29,7 +29,7 @@ struct MeshHierarchy {
   };
 
   /// Copies `bvh` (built, triangles); node 0 is the root.
-  explicit MeshHierarchy(const fcl::BVHModel<fcl::OBBRSSd>& bvh);
+  explicit MeshHierarchy(const fcl::BVHModel<fcl::OBBd>& bvh);
 
   std::vector<Sphere> spheres;  ///< per node
   std::vector<Box> boxes;       ///< per node
