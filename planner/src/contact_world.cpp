@@ -68,7 +68,6 @@ class MeshDistance {
         T_(T_object_shape),
         box_(box),
         box_rotation_t_(box.axes.transpose()),
-        box_radius_(box.half.norm()),
         tolerance_(tolerance) {}
 
   /// Distance to triangle `t`; updates the best when nearer.
@@ -143,18 +142,13 @@ class MeshDistance {
 
   /// A lower bound of the distance from the shape's box to a hierarchy node's OBB, exact in
   /// what it decides: a value >= the prune threshold skips the node, one below orders the
-  /// children. First the two bounding spheres (no rotation: most nodes of a query end here);
-  /// then the larger of the node's sphere against the box (strong for nodes off to the side)
+  /// children. The larger of the node's sphere against the box (strong for nodes off to the side)
   /// and the projection gaps on the face normals (strong for nodes facing the box), each group
   /// tried only while the bound is below the prune threshold. In the box's frame, where the
   /// offset is worked out once.
   double node_gap(int node) const {
     const MeshHierarchy::Sphere& s = tree_.spheres[node];
     const Eigen::Vector3d offset = s.centre - box_.centre;
-    const double reach = prune_ + s.radius + box_radius_;
-    // |offset| - radii > prune: the node is no nearer than the threshold (prune_ may be +inf,
-    // and then nothing is skipped here).
-    if (offset.squaredNorm() > reach * reach) return prune_;
     const Eigen::Vector3d q = box_rotation_t_ * offset;
     const Eigen::Vector3d q_abs = q.cwiseAbs();
     const double sphere = (q_abs - box_.half).cwiseMax(0.0).norm() - s.radius;
@@ -186,7 +180,6 @@ class MeshDistance {
   const fcl::Transform3d& T_;
   const OrientedBox& box_;
   const Eigen::Matrix3d box_rotation_t_;  ///< object frame to the box's
-  const double box_radius_;               ///< m: the box's half diagonal
   const DistanceTolerance tolerance_;
   LinkObjectDistance best_;
   /// Nodes and triangles whose lower bound is no less than this are skipped: the best

@@ -9,7 +9,7 @@ namespace primgrasp {
 
 /// FCL's OBB tree (the topology and oriented boxes of its OBBRSS tree, bit for bit) laid out for
 /// the pruned descent: a node's bounding sphere (32 bytes) apart from its box (96 bytes), so the
-/// cheap sphere rejection reads a dense array; siblings adjacent, children by index; each leaf's
+/// first test (the sphere) reads a dense array; siblings adjacent, children by index; each leaf's
 /// triangle as its three vertices side by side. FCL's nodes are 256 bytes with the RSS the
 /// descent never reads, and its triangles index a vertex array: two more cache misses a leaf.
 struct MeshHierarchy {
