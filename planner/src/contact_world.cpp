@@ -147,13 +147,13 @@ class MeshDistance {
   /// tried only while the bound is below the prune threshold. In the box's frame, where the
   /// offset is worked out once.
   double node_gap(int node) const {
-    const MeshHierarchy::Sphere& s = tree_.spheres[node];
+    const MeshHierarchy::Node& s = tree_.nodes[node];
     const Eigen::Vector3d offset = s.centre - box_.centre;
     const Eigen::Vector3d q = box_rotation_t_ * offset;
     const Eigen::Vector3d q_abs = q.cwiseAbs();
     const double sphere = (q_abs - box_.half).cwiseMax(0.0).norm() - s.radius;
     if (sphere >= prune_) return sphere;
-    const MeshHierarchy::Box& obb = tree_.boxes[node];
+    const MeshHierarchy::Node& obb = s;
     const Eigen::Matrix3d R = box_rotation_t_ * obb.axes;  // the node's axes, box frame
     const Eigen::Matrix3d R_abs = R.cwiseAbs();
     const double gap = std::max(sphere, (q_abs - box_.half - R_abs * obb.half).maxCoeff());

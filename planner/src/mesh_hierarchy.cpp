@@ -3,17 +3,17 @@
 namespace primgrasp {
 
 MeshHierarchy::MeshHierarchy(const fcl::BVHModel<fcl::OBBd>& bvh) {
-  const int nodes = bvh.getNumBVs();
-  spheres.resize(nodes);
-  boxes.resize(nodes);
-  child.resize(nodes);
-  for (int i = 0; i < nodes; ++i) {
+  const int count = bvh.getNumBVs();
+  nodes.resize(count);
+  child.resize(count);
+  for (int i = 0; i < count; ++i) {
     const fcl::BVNode<fcl::OBBd>& n = bvh.getBV(i);
     const fcl::OBBd& obb = n.bv;
-    spheres[i].centre = obb.To;
-    spheres[i].radius = obb.extent.norm();
-    boxes[i].axes = obb.axis;
-    boxes[i].half = obb.extent;
+    Node& node = nodes[i];
+    node.centre = obb.To;
+    node.radius = obb.extent.norm();
+    node.axes = obb.axis;
+    node.half = obb.extent;
     // FCL allocates a node's two children together: the right one is the left one's next.
     child[i] = n.isLeaf() ? -(n.primitiveId() + 1) : n.leftChild();
   }
