@@ -51,7 +51,7 @@ double box_box_gap(const Eigen::Matrix3d& a_axes, const Eigen::Vector3d& a_centr
 }
 
 /// The exact distance between one convex link shape and a triangle mesh in the object frame,
-/// by depth-first descent of the mesh's hierarchy (MeshHierarchy: FCL's OBBRSS tree): children
+/// by depth-first descent of the mesh's hierarchy (MeshHierarchy: FCL's OBB tree): children
 /// nearest first, a node skipped when the gap of its OBB to the shape's box is no less than
 /// the best distance so far, and the leaves' triangles by the exact box-triangle distance (box
 /// links) or FCL's GJK (round links). The pruning bounds are lower bounds, so the answer is the
