@@ -94,9 +94,10 @@ class ContactWorld {
   /// body's root OBB). +inf for a link without geometry.
   double object_distance_lower_bound(int link) const;
   /// Exact distance and nearest points. +inf for a link without geometry. Against a mesh body
-  /// (primitive link shapes): a descent of the object's OBBRSS hierarchy pruned by box bounds
-  /// and started from the link's last nearest triangle, with FCL's GJK on the triangles left,
-  /// so the distance is FCL's (within GJK's tolerance) at a fraction of the cost. Exact
+  /// (primitive link shapes): a descent of the object's OBB hierarchy (a compact copy of FCL's
+  /// OBB tree) pruned by box bounds and started from the link's last nearest triangle; on the
+  /// triangles left an exact box-triangle distance for a box link (box_triangle_distance.hpp;
+  /// FCL's GJK is up to 0.2 mm high on thin triangles), FCL's GJK for other link shapes. Exact
   /// primitive pieces are FCL's shape distances, skipping pieces whose bounds are farther than
   /// the best so far; link meshes go through FCL's own traversal.
   LinkObjectDistance distance_to_object(int link) const;

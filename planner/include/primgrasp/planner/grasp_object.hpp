@@ -1,6 +1,6 @@
 #pragma once
-/// The immutable collision model of one object: its body as an FCL bounding-volume hierarchy
-/// (OBBRSS) built once, its mass properties and material. Shared between calls and threads;
+/// The immutable collision model of one object: its body as FCL primitive shapes or an FCL
+/// bounding-volume hierarchy (OBB) built once, its mass properties and material. Shared between calls and threads;
 /// every simulation keeps its own state (ContactWorld).
 // clang-format off
 // object.hpp uses TessellationRequest without including its header: include it first.
@@ -22,7 +22,7 @@ struct GraspObjectRequest {
   TessellationRequest tessellation{1e-4, 16};
   /// Objects without a mesh collide as FCL primitive shapes (sphere, cylinder, box, full cone,
   /// a plane patch's slab; a cone frustum as its own tessellation): exact and several times
-  /// faster than the tessellated hierarchy. false: every body collides as the OBBRSS mesh.
+  /// faster than the tessellated hierarchy. false: every body collides as the mesh hierarchy.
   bool exact_primitives = true;
 };
 
