@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "example_scenes.hpp"
 #include "grasp_fixtures.hpp"
 #include "test_data.hpp"
 
@@ -17,19 +18,7 @@ namespace primgrasp {
 namespace {
 
 using testing::barrett;
-
-std::vector<std::filesystem::path> example_scenes() {
-  std::vector<std::filesystem::path> files;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(testing::source_dir() / "examples" / "scenes"))
-    if (entry.path().extension() == ".json") files.push_back(entry.path());
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-Scene example(const std::string& file) {
-  return load_scene(testing::source_dir() / "examples" / "scenes" / file);
-}
+using testing::example_scenes;
 
 /// Every kept grasp (top_k large, with and without force closure), epsilon alone or with the
 /// volume.
@@ -94,7 +83,7 @@ TEST(PlanEpsilon, WithTheVolumeEveryGraspsEpsilonIsGraspQualityOfItsContacts) {
   // the heuristic's congruent grasp), the others pass 1's: either is the grasp's own
   // grasp_quality() within roundoff (qhull and the polytope agree within 1e-9 relative).
   for (const std::string file : {"soccer_ball.json", "bottle.json"}) {
-    const Scene scene = example(file);
+    const Scene scene = testing::example_scene(file);
     const PlanResult result = plan(scene, barrett(), every_grasp(true));
     const GraspObject object(scene.objects[0]);
     const WrenchSpaceRequest r = quality_request(object, true);
@@ -110,7 +99,7 @@ TEST(PlanEpsilon, WithTheVolumeEveryGraspsEpsilonIsGraspQualityOfItsContacts) {
 TEST(PlanEpsilon, SoccerBallClassMembersShareTheirEpsilonBitForBit) {
   // The sphere's rings of candidates: congruent grasps, one epsilon per class (the first
   // member's), so their ties are exact and the candidate index orders them.
-  const Scene scene = example("soccer_ball.json");
+  const Scene scene = testing::example_scene("soccer_ball.json");
   const PlanResult result = plan(scene, barrett(), every_grasp(false));
   const GraspObject object(scene.objects[0]);
   const WrenchSpaceRequest r = quality_request(object, false);
@@ -152,7 +141,7 @@ TEST(PlanEpsilon, SoccerBallClassMembersShareTheirEpsilonBitForBit) {
 }
 
 TEST(PlanEpsilon, SoccerBallSameBitsAtOneAndTwoThreads) {
-  const Scene scene = example("soccer_ball.json");
+  const Scene scene = testing::example_scene("soccer_ball.json");
   for (bool volume : {false, true}) {
     PlanRequest one = every_grasp(volume);
     PlanRequest two = one;
@@ -175,7 +164,7 @@ TEST(PlanEpsilon, SoccerBallSameBitsAtOneAndTwoThreads) {
 TEST(PlanEpsilon, PlanIgnoresTheRequestsComputeEpsilon) {
   // PlanRequest::grasp.compute_epsilon = false must not leave the heuristic grasp (executed
   // with the request's knobs) or any planner grasp without its epsilon.
-  const Scene scene = example("box.json");
+  const Scene scene = testing::example_scene("box.json");
   PlanRequest request;
   request.method = PlanMethod::Both;
   PlanRequest decision_only = request;
@@ -198,7 +187,7 @@ TEST(PlanEpsilon, PlanIgnoresTheRequestsComputeEpsilon) {
 TEST(PlanEpsilon, ForceClosureOnlyExecutionKeepsTheDecisionAndTheClosing) {
   // GraspRequest::compute_epsilon = false: the same back-offs and contacts as the full
   // quality, reported with epsilon 0 (what pass 1 runs).
-  const Scene scene = example("cuddly_toy.json");
+  const Scene scene = testing::example_scene("cuddly_toy.json");
   const HandModel& hand = barrett();
   const HandCollisionModel collision(hand);
   const GraspObject object(scene.objects[0]);

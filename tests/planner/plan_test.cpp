@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "example_scenes.hpp"
 #include "grasp_fixtures.hpp"
 #include "test_data.hpp"
 
@@ -20,16 +21,8 @@ namespace primgrasp {
 namespace {
 
 using testing::barrett;
+using testing::example_scenes;
 using ::testing::HasSubstr;
-
-std::vector<std::filesystem::path> example_scenes() {
-  std::vector<std::filesystem::path> files;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(testing::source_dir() / "examples" / "scenes"))
-    if (entry.path().extension() == ".json") files.push_back(entry.path());
-  std::sort(files.begin(), files.end());
-  return files;
-}
 
 struct PlannedScene {
   Scene scene;
@@ -189,7 +182,7 @@ TEST(Plan, PlannerBestIsAtLeastTheHeuristic) {
 void expect_same_as_executing_every_candidate_with_volume(
     const std::string& file, const std::vector<PlanRequest>& requests) {
   SCOPED_TRACE(file);
-  const Scene scene = load_scene(testing::source_dir() / "examples/scenes" / file);
+  const Scene scene = testing::example_scene(file);
   const HandModel& hand = barrett();
   const HandCollisionModel collision(hand);
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
@@ -276,7 +269,7 @@ TEST(Plan, VolumeFromStoredContactsEqualsExecutingWithTheVolume) {
 TEST(Plan, TopKChangesOnlyHowManyAreReturned) {
   // With top_k = 1 pass 2 scores only the best grasp and its ties; every kept grasp is still
   // counted, and the best is the same grasp with the same volume.
-  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/bottle.json");
+  const Scene scene = testing::example_scene("bottle.json");
   PlanRequest request;
   request.top_k = 1;
   const PlanResult one = plan(scene, barrett(), request);
@@ -293,7 +286,7 @@ TEST(Plan, RaisedVariantsCloseAboveTheLyingSpectacleCase) {
   // The thin case lying on the table (r 25 mm): its straight-down candidates get raised
   // variants; a raised one closes from above without touching the table and has force
   // closure, as the heuristic's raised grasp does.
-  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/spectacle_case.json");
+  const Scene scene = testing::example_scene("spectacle_case.json");
   const std::vector<GraspCandidate> candidates =
       plan_candidates(scene.objects[0], scene, barrett(), PlanRequest{});
   std::size_t raised = 0;
@@ -315,7 +308,7 @@ TEST(Plan, RaisedVariantsCloseAboveTheLyingSpectacleCase) {
 }
 
 TEST(Plan, CompareCountsPlannerGraspsBeatingTheHeuristic) {
-  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/bottle.json");
+  const Scene scene = testing::example_scene("bottle.json");
   const Comparison comparison = compare(scene, barrett());
   ASSERT_EQ(comparison.objects.size(), scene.objects.size());
   const ObjectComparison& row = comparison.objects[0];
@@ -330,7 +323,7 @@ TEST(Plan, CompareCountsPlannerGraspsBeatingTheHeuristic) {
 }
 
 TEST(Plan, SameResultAtAnyThreadCount) {
-  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/bottle.json");
+  const Scene scene = testing::example_scene("bottle.json");
   PlanRequest one;
   one.method = PlanMethod::Both;
   one.include_without_force_closure = true;
@@ -354,7 +347,7 @@ TEST(Plan, SameResultAtAnyThreadCount) {
 }
 
 TEST(Plan, WithoutForceClosureOnlyWhenAsked) {
-  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/bottle.json");
+  const Scene scene = testing::example_scene("bottle.json");
   PlanRequest request;
   request.top_k = 1000;
   const PlanResult strict = plan(scene, barrett(), request);
@@ -366,7 +359,7 @@ TEST(Plan, WithoutForceClosureOnlyWhenAsked) {
 }
 
 TEST(Plan, TopKLimitsThePlannerGrasps) {
-  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/bottle.json");
+  const Scene scene = testing::example_scene("bottle.json");
   PlanRequest request;
   request.top_k = 3;
   const PlanResult result = plan(scene, barrett(), request);
@@ -382,7 +375,7 @@ TEST(Plan, HeuristicExecutesOnTheFlatSponge) {
   // The sponge lies flat on the table: its heuristic grasp comes from the top, raised, and
   // executes (the side grasp it had started with the palm below the table): contacts on the
   // object, no table touch (plan() reports a failure for either), force closure.
-  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/sponge.json");
+  const Scene scene = testing::example_scene("sponge.json");
   PlanRequest request;
   request.method = PlanMethod::Heuristic;
   const PlanResult result = plan(scene, barrett(), request);
@@ -415,7 +408,7 @@ TEST(Plan, MeshOnlyObjectIsSampledFromItsPrincipalBox) {
 TEST(Plan, SoccerBallGetsCandidatesFromTheHandsOwnSpan) {
   // r 0.11 m: wider than CandidateRequest's fixed 0.18 m gate, within the open Barrett hand's
   // 0.31 m fingertip-to-thumb span.
-  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/soccer_ball.json");
+  const Scene scene = testing::example_scene("soccer_ball.json");
   PlanRequest fixed_gate;
   fixed_gate.max_span = CandidateRequest{}.max_span;
   EXPECT_EQ(plan(scene, barrett(), fixed_gate).objects[0].candidates, 0u);
@@ -425,7 +418,7 @@ TEST(Plan, SoccerBallGetsCandidatesFromTheHandsOwnSpan) {
 }
 
 TEST(Plan, BadRequestsNameTheField) {
-  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/bottle.json");
+  const Scene scene = testing::example_scene("bottle.json");
   auto message = [&](const PlanRequest& request) {
     try {
       plan(scene, barrett(), request);
@@ -485,7 +478,7 @@ TEST(Plan, SoccerBallEpsilonTiesFallIntoFewCongruenceClasses) {
   // What makes pass 2 cheap on the soccer ball: the simulator's grasps that tie in epsilon
   // (the sphere's rings of candidates) are congruent within the 1e-9 tolerance, so pass 2
   // needs a handful of hulls instead of one per tie.
-  const Scene scene = load_scene(testing::source_dir() / "examples/scenes/soccer_ball.json");
+  const Scene scene = testing::example_scene("soccer_ball.json");
   const HandModel& hand = barrett();
   const HandCollisionModel collision(hand);
   const GraspObject object(scene.objects[0]);
