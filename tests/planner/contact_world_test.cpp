@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/planner/approach_to_contact.hpp>
 #include <primgrasp/planner/box_triangle_distance.hpp>
 #include <primgrasp/planner/contact_world.hpp>
@@ -271,11 +270,7 @@ void expect_matches_fcl(const ContactWorld& world, const std::string& where,
 
 TEST(ContactWorld, MeshDistanceMatchesFclNearTheMug) {
   PRIMGRASP_REQUIRE_DATA(data);
-  Object mug;
-  mug.name = "graspit_mug";
-  mug.mesh = MeshBody{"graspit_mug.ply", Eigen::Isometry3d::Identity(), 1.0,
-                      load_mesh(data / "graspit_mug" / "graspit_mug.ply")};
-  const GraspObject model(mug);
+  const GraspObject model(testing::graspit_mug(data));
   const HandCollisionModel hand(barrett());
   const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
   std::mt19937_64 rng(11);
@@ -318,11 +313,7 @@ TEST(ContactWorld, MeshDistanceMatchesFclNearTheMug) {
 
 TEST(ContactWorld, ToleratedDistanceBracketsTheExactOneAndIsExactBelowItsThreshold) {
   PRIMGRASP_REQUIRE_DATA(data);
-  Object mug;
-  mug.name = "graspit_mug";
-  mug.mesh = MeshBody{"graspit_mug.ply", Eigen::Isometry3d::Identity(), 1.0,
-                      load_mesh(data / "graspit_mug" / "graspit_mug.ply")};
-  const GraspObject model(mug);
+  const GraspObject model(testing::graspit_mug(data));
   const HandCollisionModel hand(barrett());
   const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
   std::mt19937_64 rng(21);
