@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
@@ -145,19 +146,31 @@ const std::vector<Query>* queries_or_skip(benchmark::State& state, int object, i
   return &q;
 }
 
-void BM_DistanceToObject(benchmark::State& state) {
+/// Times `measure(query)` (a distance or a bound, in m) on the poses of object range(0) at a
+/// gap of range(1) um, taken in turn; returns the mean measure, or NaN when skipped.
+template <typename Measure>
+double time_at_gap(benchmark::State& state, Measure measure) {
   const int object = static_cast<int>(state.range(0));
   const int gap_um = static_cast<int>(state.range(1));
   const std::vector<Query>* found = queries_or_skip(state, object, gap_um);
-  if (found == nullptr) return;
+  if (found == nullptr) return std::numeric_limits<double>::quiet_NaN();
   const std::vector<Query>& q = *found;
   state.SetLabel(std::string(kObjects[object]) + " gap " + std::to_string(gap_um) + " um");
   size_t i = 0;
+  double sum = 0.0;
   for (auto _ : state) {
-    const Query& query = q[i++ % q.size()];
-    benchmark::DoNotOptimize(query.world->distance_to_object(query.link).distance);
+    const double value = measure(q[i++ % q.size()]);
+    sum += value;
+    benchmark::DoNotOptimize(value);
   }
   state.counters["poses"] = static_cast<double>(q.size());
+  return sum / static_cast<double>(state.iterations());
+}
+
+void BM_DistanceToObject(benchmark::State& state) {
+  time_at_gap(state, [](const Query& query) {
+    return query.world->distance_to_object(query.link).distance;
+  });
 }
 BENCHMARK(BM_DistanceToObject)
     ->ArgsProduct({{0, 1, 2, 3}, {100, 1000, 5000, 30000}})
@@ -166,19 +179,10 @@ BENCHMARK(BM_DistanceToObject)
 /// The same queries with the closing's tolerance (CloseRequest::distance_tolerance 0.2, exact
 /// below the 0.2 mm band): the lower bound sizing a closing step.
 void BM_DistanceToObjectTolerated(benchmark::State& state) {
-  const int object = static_cast<int>(state.range(0));
-  const int gap_um = static_cast<int>(state.range(1));
-  const std::vector<Query>* found = queries_or_skip(state, object, gap_um);
-  if (found == nullptr) return;
-  const std::vector<Query>& q = *found;
-  state.SetLabel(std::string(kObjects[object]) + " gap " + std::to_string(gap_um) + " um");
   const DistanceTolerance tolerance{0.2, 2e-4};
-  size_t i = 0;
-  for (auto _ : state) {
-    const Query& query = q[i++ % q.size()];
-    benchmark::DoNotOptimize(query.world->distance_to_object(query.link, tolerance).lower);
-  }
-  state.counters["poses"] = static_cast<double>(q.size());
+  time_at_gap(state, [&](const Query& query) {
+    return query.world->distance_to_object(query.link, tolerance).lower;
+  });
 }
 BENCHMARK(BM_DistanceToObjectTolerated)
     ->ArgsProduct({{0}, {100, 1000, 5000, 30000}})
@@ -226,22 +230,11 @@ void BM_DistanceAlongAdvance(benchmark::State& state) {
 BENCHMARK(BM_DistanceAlongAdvance)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 
 void BM_ObjectDistanceLowerBound(benchmark::State& state) {
-  const int object = static_cast<int>(state.range(0));
-  const int gap_um = static_cast<int>(state.range(1));
-  const std::vector<Query>* found = queries_or_skip(state, object, gap_um);
-  if (found == nullptr) return;
-  const std::vector<Query>& q = *found;
-  state.SetLabel(std::string(kObjects[object]) + " gap " + std::to_string(gap_um) + " um");
-  size_t i = 0;
-  double sum = 0.0;
-  for (auto _ : state) {
-    const Query& query = q[i++ % q.size()];
-    const double b = query.world->object_distance_lower_bound(query.link);
-    sum += b;
-    benchmark::DoNotOptimize(b);
-  }
+  const double mean = time_at_gap(state, [](const Query& query) {
+    return query.world->object_distance_lower_bound(query.link);
+  });
   // Mean bound over the poses, in um: how much of the gap the bound sees.
-  state.counters["mean_bound_um"] = 1e6 * sum / static_cast<double>(state.iterations());
+  if (!std::isnan(mean)) state.counters["mean_bound_um"] = 1e6 * mean;
 }
 BENCHMARK(BM_ObjectDistanceLowerBound)
     ->ArgsProduct({{0, 1, 2, 3}, {1000, 5000, 30000}})
