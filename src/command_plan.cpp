@@ -35,7 +35,7 @@ struct PlanOptions {
   std::string output;
   std::string units = "m";
   bool all = false;
-  bool no_volume = false;  ///< epsilon only: no qhull hull volume (milliseconds per grasp)
+  bool no_volume = false;  ///< epsilon only: no hull volume (about a millisecond per grasp)
 };
 
 std::string number(double value) {

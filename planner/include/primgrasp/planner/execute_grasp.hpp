@@ -38,7 +38,8 @@ struct GraspRequest {
   std::optional<double> mu;    ///< friction of every contact, > 0; nullopt: material table
   std::optional<Table> table;  ///< the table plane in the object frame; nullopt: none
   int cone_edges = 8;          ///< edges of each linearised friction cone, >= 3
-  /// Also the hull volume (qhull); false: epsilon alone by the faster expanding polytope,
+  /// Also the hull volume (WrenchSpaceRequest::volume_method: the whole hull from the
+  /// expanding polytope, qhull as its fallback); false: epsilon alone, by the faster search,
   /// volume 0 (WrenchSpaceRequest::compute_volume).
   bool compute_volume = true;
   /// Also epsilon and the nearest facet; false: the force-closure decision alone

@@ -142,7 +142,7 @@ struct PlanResult {
 /// epsilons are grasp_quality()'s of each grasp's contacts within roundoff and the same at any
 /// thread count. Pass 2 computes the hull volume (the second ranking key)
 /// from the stored contacts of the grasps returned and of those whose epsilon may tie with
-/// the k-th's or the heuristic's, one qhull hull per congruence class of them
+/// the k-th's or the heuristic's, one hull per congruence class of them
 /// (wrench_congruence_key(): grasps related by a rotation or reflection about the centre of
 /// mass, such as a sphere's rings, share force closure, epsilon and volume; a class
 /// congruent with the heuristic grasp takes the heuristic's quality). The result is the
