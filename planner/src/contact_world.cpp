@@ -15,6 +15,7 @@
 #include <type_traits>
 
 #include "grasp_object_impl.hpp"
+#include "piece_distance.hpp"
 
 namespace primgrasp {
 namespace {
@@ -475,17 +476,33 @@ LinkObjectDistance ContactWorld::distance_to_object(int link,
                       0.5 * piece.bounds.sizes() + Eigen::Vector3d::Constant(kPieceBoundsPad)) >=
               best.distance)
         continue;
-      fcl::DistanceResultd result;
-      fcl::distance(piece.geometry.get(), piece.pose, g.fcl.get(), T, distance_request(), result);
-      const double d = std::max(0.0, result.min_distance);
+      // A closed form where the pair has one (boxes, spheres, a box link's nearest point on a
+      // cylinder's side; within the tolerance on its caps), else FCL's GJK.
+      const std::optional<ShapePairNearest> closed = closed_form_piece_distance(
+          g.shape.type, g.half_extents, T, *piece.geometry, piece.pose, tolerance);
+      double d = 0.0, lower = 0.0;
+      Eigen::Vector3d p_object, p_link;
+      if (closed) {
+        d = closed->distance;
+        lower = closed->lower;
+        p_object = closed->on_second;
+        p_link = closed->on_first;
+      } else {
+        fcl::DistanceResultd result;
+        fcl::distance(piece.geometry.get(), piece.pose, g.fcl.get(), T, distance_request(),
+                      result);
+        d = lower = std::max(0.0, result.min_distance);
+        p_object = result.nearest_points[0];
+        p_link = result.nearest_points[1];
+      }
       if (d < best.distance) {
         best.distance = d;
-        best.p_object = result.nearest_points[0];
-        best.p_link = result.nearest_points[1];
+        best.p_object = p_object;
+        best.p_link = p_link;
         best.triangle = -1;
         best.primitive = static_cast<int>(k);
       }
-      best.lower = std::min(best.lower, d);
+      best.lower = std::min(best.lower, lower);
     }
   }
   if (best.triangle >= 0) last_triangle_[link] = best.triangle;

@@ -251,8 +251,13 @@ void expect_matches_fcl(const ContactWorld& world, const std::string& where,
       counts.gjk_off += fast.distance < exact.distance - 1e-6;
     } else {
       // GJK stops within its tolerance of the true distance, from above: on the palm's curved
-      // cylinder up to about 1e-3 of the distance.
-      EXPECT_GE(fast.distance, exact.distance - std::max(1e-6, 2e-3 * exact.distance))
+      // cylinder up to about 1e-3 of the distance; on a box link against an exact piece, which
+      // distance_to_object meets in closed form (primitive_distance_test checks it against
+      // brute force), up to about 1e-2.
+      const bool closed_form = world.object().exact_primitives() && link.shapes.size() == 1 &&
+                               link.shapes[0].type == LinkShape::Type::Box;
+      EXPECT_GE(fast.distance,
+                exact.distance - std::max(1e-6, (closed_form ? 2e-2 : 2e-3) * exact.distance))
           << where << " link " << l;
     }
     EXPECT_LE(world.object_distance_lower_bound(l), fast.distance + 1e-12)

@@ -1,0 +1,140 @@
+#include <algorithm>
+#include <cmath>
+#include <primgrasp/planner/box_triangle_distance.hpp>
+#include <primgrasp/planner/primitive_distance.hpp>
+
+namespace primgrasp {
+namespace {
+
+/// The point of the solid cylinder (centre, unit axis, radius, half height) nearest x.
+Eigen::Vector3d nearest_on_cylinder(const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                                    double radius, double half_height, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d w = x - centre;
+  const double z = w.dot(axis);
+  Eigen::Vector3d radial = w - z * axis;
+  const double rho = radial.norm();
+  if (rho > radius) radial *= radius / rho;
+  return centre + std::clamp(z, -half_height, half_height) * axis + radial;
+}
+
+/// The pair made of the shapes' points p_first, p_second (first shape's frame), mapped by T.
+ShapePairNearest pair_of(const Eigen::Isometry3d& T, const Eigen::Vector3d& p_first,
+                         const Eigen::Vector3d& p_second, double distance, double lower) {
+  ShapePairNearest r;
+  r.distance = distance;
+  r.lower = lower;
+  r.on_first = T * p_first;
+  r.on_second = T * p_second;
+  return r;
+}
+
+}  // namespace
+
+ShapePairNearest box_sphere_distance(const Eigen::Vector3d& half, const Eigen::Isometry3d& T_box,
+                                     const Eigen::Vector3d& centre, double radius) {
+  const Eigen::Vector3d c = T_box.inverse() * centre;
+  const Eigen::Vector3d q = c.cwiseMax(-half).cwiseMin(half);
+  const double e = (c - q).norm();
+  if (e <= radius) return pair_of(T_box, q, q, 0.0, 0.0);
+  const Eigen::Vector3d on_sphere = c + (radius / e) * (q - c);
+  return pair_of(T_box, q, on_sphere, e - radius, e - radius);
+}
+
+ShapePairNearest cylinder_sphere_distance(double radius, double half_height,
+                                          const Eigen::Isometry3d& T_cylinder,
+                                          const Eigen::Vector3d& centre, double sphere_radius) {
+  const Eigen::Vector3d c = T_cylinder.inverse() * centre;
+  const Eigen::Vector3d q = nearest_on_cylinder(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
+                                                radius, half_height, c);
+  const double e = (c - q).norm();
+  if (e <= sphere_radius) return pair_of(T_cylinder, q, q, 0.0, 0.0);
+  const Eigen::Vector3d on_sphere = c + (sphere_radius / e) * (q - c);
+  return pair_of(T_cylinder, q, on_sphere, e - sphere_radius, e - sphere_radius);
+}
+
+ShapePairNearest box_box_distance(const Eigen::Vector3d& half_a, const Eigen::Isometry3d& T_a,
+                                  const Eigen::Vector3d& half_b, const Eigen::Isometry3d& T_b) {
+  // In a's frame. A nearest point of b on face f (outward normal n, plane n . x = h) has a's
+  // nearest point beyond the plane, so only faces with a's support along n above h can hold
+  // it; none such: a lies in every slab of b, inside b.
+  const Eigen::Isometry3d T = T_a.inverse() * T_b;
+  const Eigen::Matrix3d& R = T.linear();
+  const Eigen::Vector3d& c = T.translation();
+  double best_distance = std::numeric_limits<double>::infinity();
+  BoxTriangleNearest best;
+  bool any_face = false;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d u = half_b[(k + 1) % 3] * R.col((k + 1) % 3);
+    const Eigen::Vector3d v = half_b[(k + 2) % 3] * R.col((k + 2) % 3);
+    for (double side : {-1.0, 1.0}) {
+      const Eigen::Vector3d n = side * R.col(k);
+      const double h = n.dot(c) + half_b[k];
+      if (n.cwiseAbs().dot(half_a) < h - 1e-12) continue;
+      any_face = true;
+      const Eigen::Vector3d f = c + side * half_b[k] * R.col(k);
+      const Eigen::Vector3d corners[4] = {f - u - v, f + u - v, f + u + v, f - u + v};
+      for (int t = 0; t < 2; ++t) {
+        const Eigen::Vector3d& p = corners[0];
+        const Eigen::Vector3d& q = corners[1 + t];
+        const Eigen::Vector3d& r = corners[2 + t];
+        const double gap = box_triangle_gap(half_a, p, q, r, best_distance);
+        if (gap >= best_distance) continue;
+        if (gap <= 0.0) {
+          const Eigen::Vector3d centroid = (p + q + r) / 3.0;
+          return pair_of(T_a, centroid, centroid, 0.0, 0.0);
+        }
+        const BoxTriangleNearest d = disjoint_box_triangle_distance(half_a, p, q, r);
+        if (d.distance < best_distance) best_distance = d.distance, best = d;
+      }
+    }
+  }
+  if (!any_face) return pair_of(T_a, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.0);
+  return pair_of(T_a, best.on_box, best.on_triangle, best_distance, best_distance);
+}
+
+std::optional<ShapePairNearest> box_cylinder_distance(const Eigen::Vector3d& half,
+                                                      const Eigen::Isometry3d& T_box, double radius,
+                                                      double half_height,
+                                                      const Eigen::Isometry3d& T_cylinder,
+                                                      double relative, double exact_below) {
+  // In the box's frame.
+  const Eigen::Isometry3d T = T_box.inverse() * T_cylinder;
+  const Eigen::Vector3d axis = T.linear().col(2);
+  const Eigen::Vector3d& centre = T.translation();
+  const Eigen::Vector3d e0 = centre - half_height * axis, e1 = centre + half_height * axis;
+  // The axis segment as a degenerate triangle: box_triangle_distance is then the exact
+  // segment-box distance (its separating axes and closest features reduce to the segment's).
+  const BoxTriangleNearest s = box_triangle_distance(half, e0, e1, e1);
+  if (s.distance <= 0.0) return pair_of(T_box, s.on_triangle, s.on_triangle, 0.0, 0.0);
+  const double along = (s.on_triangle - centre).dot(axis);
+  const double e = s.distance;
+  if (std::abs(along) < half_height * (1.0 - 1e-9)) {
+    // The capsule's nearest point is on the cylinder's side: exact.
+    if (e <= radius) return pair_of(T_box, s.on_box, s.on_box, 0.0, 0.0);
+    const Eigen::Vector3d on_cylinder = s.on_triangle + (radius / e) * (s.on_box - s.on_triangle);
+    return pair_of(T_box, s.on_box, on_cylinder, e - radius, e - radius);
+  }
+  // A cap or its rim nearest. Lower bounds: the capsule's distance, and the gap between the
+  // box's extent along the axis and the cylinder's slab. Upper bound: a few alternating
+  // projections between the two (each pair no farther apart than the last).
+  const double box_along = axis.cwiseAbs().dot(half);
+  const double centre_along = -centre.dot(axis);  // the box centre, cylinder coordinates
+  const double slab = std::abs(centre_along) - box_along - half_height;
+  const double lower = std::max({0.0, e - radius, slab});
+  Eigen::Vector3d on_box = s.on_box;
+  Eigen::Vector3d on_cylinder = nearest_on_cylinder(centre, axis, radius, half_height, on_box);
+  double upper = (on_box - on_cylinder).norm();
+  for (int i = 0; i < 4 && upper > lower; ++i) {
+    on_box = on_cylinder.cwiseMax(-half).cwiseMin(half);
+    on_cylinder = nearest_on_cylinder(centre, axis, radius, half_height, on_box);
+    upper = (on_box - on_cylinder).norm();
+  }
+  const double slack = upper - lower;
+  if (slack <= 1e-12 * std::max(1.0, upper))
+    return pair_of(T_box, on_box, on_cylinder, upper, std::min(lower, upper));
+  if (slack <= relative * std::max(0.0, upper - exact_below))
+    return pair_of(T_box, on_box, on_cylinder, upper, lower);
+  return std::nullopt;
+}
+
+}  // namespace primgrasp
