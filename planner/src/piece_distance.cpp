@@ -20,7 +20,8 @@ std::optional<ShapePairNearest> closed_form_piece_distance(LinkShape::Type type,
                                    static_cast<const fcl::Sphered&>(piece).radius);
       case fcl::GEOM_BOX:
         return box_box_distance(half, T_object_shape,
-                                0.5 * static_cast<const fcl::Boxd&>(piece).side, piece_pose);
+                                0.5 * static_cast<const fcl::Boxd&>(piece).side, piece_pose,
+                                tolerance.relative, tolerance.exact_below);
       case fcl::GEOM_CYLINDER: {
         const auto& cylinder = static_cast<const fcl::Cylinderd&>(piece);
         return box_cylinder_distance(half, T_object_shape, cylinder.radius, 0.5 * cylinder.lz,

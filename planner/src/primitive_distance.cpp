@@ -53,7 +53,93 @@ ShapePairNearest cylinder_sphere_distance(double radius, double half_height,
 }
 
 ShapePairNearest box_box_distance(const Eigen::Vector3d& half_a, const Eigen::Isometry3d& T_a,
-                                  const Eigen::Vector3d& half_b, const Eigen::Isometry3d& T_b) {
+                                  const Eigen::Vector3d& half_b, const Eigen::Isometry3d& T_b,
+                                  double relative, double exact_below) {
+  // In a's frame. First the face planes: a face plane of either box with the other box wholly
+  // beyond it by g bounds the distance from below by g; the other box's point nearest that
+  // plane, moved onto the face (clamped to it), and its nearest point on the other box make a
+  // pair whose distance bounds it from above. Equal (a vertex, edge or face of one box in
+  // front of a face of the other, the common case): exact.
+  const Eigen::Isometry3d T = T_a.inverse() * T_b;
+  const Eigen::Matrix3d& R = T.linear();
+  const Eigen::Vector3d& c = T.translation();
+  const Eigen::Matrix3d R_abs = R.cwiseAbs();
+  const Eigen::Vector3d c_b = R.transpose() * c;  // a's centre is -c_b in b's frame
+  double lower = -std::numeric_limits<double>::infinity();
+  int face = -1;  // 0..2: a's faces, 3..5: b's; the sign below
+  double face_side = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double a_gap = std::abs(c[k]) - R_abs.row(k).dot(half_b) - half_a[k];
+    if (a_gap > lower) lower = a_gap, face = k, face_side = c[k] >= 0.0 ? 1.0 : -1.0;
+    const double b_gap = std::abs(c_b[k]) - R_abs.col(k).dot(half_a) - half_b[k];
+    // a lies on the side -c_b[k] of b along b's axis k.
+    if (b_gap > lower) lower = b_gap, face = 3 + k, face_side = c_b[k] >= 0.0 ? -1.0 : 1.0;
+  }
+  if (lower > 0.0) {
+    // Where an edge or face of the nearer box is parallel to the plane (a component of the
+    // plane's normal nought but for rounding), its nearest points are tied: the middle of
+    // where it overlaps the face is taken (along that axis: the middle of the intersection
+    // of its extent and the face's), not an end chosen by rounding. It is the contact point,
+    // and stands for the whole touching region.
+    auto lowest = [](double normal, double half, double face_centre, double face_reach) {
+      if (normal > 1e-9) return -half;
+      if (normal < -1e-9) return half;
+      const double lo = std::max(-half, face_centre - face_reach);
+      const double hi = std::min(half, face_centre + face_reach);
+      return lo <= hi ? 0.5 * (lo + hi) : std::clamp(face_centre, -half, half);
+    };
+    Eigen::Vector3d on_a, on_b;
+    if (face < 3) {
+      // a's face k on side s: b's point lowest along s e_k, onto the face, then b's nearest.
+      const int k = face;
+      const Eigen::Vector3d face_centre_b =
+          R.transpose() * (face_side * half_a[k] * Eigen::Vector3d::Unit(k) - c);
+      Eigen::Vector3d local_b;
+      for (int j = 0; j < 3; ++j) {
+        // The reach of a's face along b's axis j: its other two half extents projected.
+        const double reach = R_abs.col(j).dot(half_a) - R_abs(k, j) * half_a[k];
+        local_b[j] = lowest(face_side * R(k, j), half_b[j], face_centre_b[j], reach);
+      }
+      on_a = (c + R * local_b).cwiseMax(-half_a).cwiseMin(half_a);
+      on_a[k] = face_side * half_a[k];
+      const Eigen::Vector3d q = R.transpose() * (on_a - c);
+      on_b = c + R * q.cwiseMax(-half_b).cwiseMin(half_b);
+    } else {
+      // b's face k on the side facing a (outward normal n): a's point lowest along n, onto
+      // the face, then a's nearest.
+      const int k = face - 3;
+      const Eigen::Vector3d n = face_side * R.col(k);  // from b towards a
+      const Eigen::Vector3d face_centre = c + face_side * half_b[k] * R.col(k);
+      Eigen::Vector3d u;
+      for (int j = 0; j < 3; ++j) {
+        const double reach = R_abs.row(j).dot(half_b) - R_abs(j, k) * half_b[k];
+        u[j] = lowest(n[j], half_a[j], face_centre[j], reach);
+      }
+      Eigen::Vector3d q = (R.transpose() * (u - c)).cwiseMax(-half_b).cwiseMin(half_b);
+      q[k] = face_side * half_b[k];
+      on_b = c + R * q;
+      on_a = on_b.cwiseMax(-half_a).cwiseMin(half_a);
+    }
+    double upper = (on_a - on_b).norm();
+    if (upper - lower <= 1e-12 * std::max(1.0, upper))
+      return pair_of(T_a, on_a, on_b, upper, std::min(lower, upper));
+    if (relative > 0.0) {
+      // Alternating projections tighten the pair; accepted within the tolerance.
+      for (int i = 0; i < 3; ++i) {
+        on_b = c + R * (R.transpose() * (on_a - c)).cwiseMax(-half_b).cwiseMin(half_b);
+        on_a = on_b.cwiseMax(-half_a).cwiseMin(half_a);
+      }
+      upper = (on_a - on_b).norm();
+      if (upper - lower <= relative * std::max(0.0, upper - exact_below))
+        return pair_of(T_a, on_a, on_b, upper, std::min(lower, upper));
+    }
+  }
+  return exact_box_box_distance(half_a, T_a, half_b, T_b);
+}
+
+ShapePairNearest exact_box_box_distance(const Eigen::Vector3d& half_a, const Eigen::Isometry3d& T_a,
+                                        const Eigen::Vector3d& half_b,
+                                        const Eigen::Isometry3d& T_b) {
   // In a's frame. A nearest point of b on face f (outward normal n, plane n . x = h) has a's
   // nearest point beyond the plane, so only faces with a's support along n above h can hold
   // it; none such: a lies in every slab of b, inside b.

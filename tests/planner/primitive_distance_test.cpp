@@ -190,12 +190,22 @@ TEST(PrimitiveDistance, CylinderSphereMatchesThePointCylinderDistance) {
 
 TEST(PrimitiveDistance, BoxBoxMatchesBruteForceAndFcl) {
   std::mt19937_64 rng(33);
-  int positive = 0, zero = 0;
+  int positive = 0, zero = 0, tolerated = 0;
   for (int i = 0; i < 600; ++i) {
     const Vector3d ha = random_half(rng), hb = random_half(rng);
     const Isometry3d Ta = random_pose(rng, 0.05), Tb = random_pose(rng, 0.05);
     const ShapePairNearest d = box_box_distance(ha, Ta, hb, Tb);
-    EXPECT_EQ(d.lower, d.distance);
+    const ShapePairNearest by_faces = exact_box_box_distance(ha, Ta, hb, Tb);
+    EXPECT_NEAR(d.distance, by_faces.distance, 1e-12) << i;
+    EXPECT_NEAR(d.lower, d.distance, 1e-12) << i;
+    // Within a tolerance: bounds around the exact distance, within it, exact below 1 mm.
+    const ShapePairNearest loose = box_box_distance(ha, Ta, hb, Tb, 0.5, 1e-3);
+    EXPECT_LE(loose.lower, by_faces.distance + 1e-12) << i;
+    EXPECT_GE(loose.distance, by_faces.distance - 1e-12) << i;
+    EXPECT_GE(loose.lower, loose.distance - 0.5 * std::max(0.0, loose.distance - 1e-3) - 1e-12)
+        << i;
+    EXPECT_NEAR((loose.on_first - loose.on_second).norm(), loose.distance, 1e-12) << i;
+    tolerated += loose.distance > loose.lower + 1e-9;
     EXPECT_NEAR((d.on_first - d.on_second).norm(), d.distance, 1e-12) << i;
     if (d.distance > 0.0) {  // an intersecting pair's points are only near the overlap
       EXPECT_LT(point_box_distance(ha, Ta, d.on_first), 1e-12) << i;
@@ -220,6 +230,7 @@ TEST(PrimitiveDistance, BoxBoxMatchesBruteForceAndFcl) {
   }
   EXPECT_GT(positive, 200);
   EXPECT_GT(zero, 50);
+  EXPECT_GT(tolerated, 10);
 }
 
 TEST(PrimitiveDistance, BoxBoxInsideAndAnalytic) {
@@ -231,6 +242,29 @@ TEST(PrimitiveDistance, BoxBoxInsideAndAnalytic) {
   EXPECT_NEAR(d.distance, 0.01, 1e-15);
   d = box_box_distance(Vector3d(0.01, 0.01, 0.01), Ta, Vector3d(0.05, 0.05, 0.05), Tb);
   EXPECT_EQ(d.distance, 0.0);
+}
+
+TEST(PrimitiveDistance, ParallelFacesMeetAtTheMiddleOfTheirOverlap) {
+  // Face to face 5 mm apart: the tied nearest points are the middle of the overlap, wherever
+  // the pair is moved to.
+  std::mt19937_64 rng(36);
+  const Vector3d ha(0.01, 0.01, 0.01), hb(0.05, 0.05, 0.005);
+  for (const auto& [x, expected_x] : {std::pair{0.03, 0.0}, std::pair{0.055, 0.0075}}) {
+    Isometry3d Tb = Isometry3d::Identity();
+    Tb.translation() = Vector3d(x, 0.0, 0.02);
+    for (int i = 0; i < 20; ++i) {
+      const Isometry3d M = i == 0 ? Isometry3d::Identity() : random_pose(rng, 1.0);
+      for (bool swapped : {false, true}) {
+        const ShapePairNearest d =
+            swapped ? box_box_distance(hb, M * Tb, ha, M) : box_box_distance(ha, M, hb, M * Tb);
+        const Vector3d on_a = M.inverse() * (swapped ? d.on_second : d.on_first);
+        const Vector3d on_b = M.inverse() * (swapped ? d.on_first : d.on_second);
+        EXPECT_NEAR(d.distance, 0.005, 1e-12);
+        EXPECT_LT((on_a - Vector3d(expected_x, 0.0, 0.01)).norm(), 1e-9) << x << " " << i;
+        EXPECT_LT((on_b - Vector3d(expected_x, 0.0, 0.015)).norm(), 1e-9) << x << " " << i;
+      }
+    }
+  }
 }
 
 TEST(PrimitiveDistance, BoxCylinderLiesBetweenInscribedAndCircumscribedPrisms) {

@@ -32,8 +32,19 @@ ShapePairNearest cylinder_sphere_distance(double radius, double half_height,
 /// Two boxes: the second box's faces that may hold its nearest point (those facing some point
 /// of the first box) as triangles, by the exact box-triangle distance
 /// (box_triangle_distance.hpp); 0 when one holds the other. Exact.
+ShapePairNearest exact_box_box_distance(const Eigen::Vector3d& half_a, const Eigen::Isometry3d& T_a,
+                                        const Eigen::Vector3d& half_b,
+                                        const Eigen::Isometry3d& T_b);
+
+/// Two boxes, cheaply where a face plane of one separates them: the largest such gap bounds
+/// the distance from below, and the other box's point nearest the plane, clamped onto the
+/// face, with its nearest point on the other box, from above; equal (one box in front of a
+/// face of the other), the distance is exact. When not, with a tolerance (as in
+/// box_cylinder_distance: `relative` in [0, 1), exact below `exact_below`, m) the pair
+/// tightened by alternating projections is accepted within it; else exact_box_box_distance.
 ShapePairNearest box_box_distance(const Eigen::Vector3d& half_a, const Eigen::Isometry3d& T_a,
-                                  const Eigen::Vector3d& half_b, const Eigen::Isometry3d& T_b);
+                                  const Eigen::Vector3d& half_b, const Eigen::Isometry3d& T_b,
+                                  double relative = 0.0, double exact_below = 0.0);
 
 /// A box and a cylinder. The cylinder lies in the capsule of its axis segment and radius, so
 /// the box's distance to that segment less the radius bounds the distance from below, and is
