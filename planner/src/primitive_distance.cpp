@@ -200,26 +200,37 @@ std::optional<ShapePairNearest> box_cylinder_distance(const Eigen::Vector3d& hal
     const Eigen::Vector3d on_cylinder = s.on_triangle + (radius / e) * (s.on_box - s.on_triangle);
     return pair_of(T_box, s.on_box, on_cylinder, e - radius, e - radius);
   }
-  // A cap or its rim nearest. Lower bounds: the capsule's distance, and the gap between the
-  // box's extent along the axis and the cylinder's slab. Upper bound: a few alternating
-  // projections between the two (each pair no farther apart than the last).
+  // A cap or its rim nearest. Lower bounds: the capsule's distance, the gap between the
+  // box's extent along the axis and the cylinder's slab, and the gap across the plane normal
+  // to the pair found (both shapes' support functions: it is the distance when the pair is
+  // the nearest). Upper bound: that pair, tightened by alternating projections between the
+  // two (each pair no farther apart than the last; they converge to the nearest pair).
   const double box_along = axis.cwiseAbs().dot(half);
   const double centre_along = -centre.dot(axis);  // the box centre, cylinder coordinates
   const double slab = std::abs(centre_along) - box_along - half_height;
-  const double lower = std::max({0.0, e - radius, slab});
+  double lower = std::max({0.0, e - radius, slab});
+  auto plane_gap = [&](const Eigen::Vector3d& on_box, const Eigen::Vector3d& on_cylinder) {
+    const Eigen::Vector3d n = (on_box - on_cylinder).normalized();  // towards the box
+    const double na = n.dot(axis);
+    const double cylinder_support = n.dot(centre) + half_height * std::abs(na) +
+                                    radius * std::sqrt(std::max(0.0, 1.0 - na * na));
+    return -n.cwiseAbs().dot(half) - cylinder_support;
+  };
   Eigen::Vector3d on_box = s.on_box;
   Eigen::Vector3d on_cylinder = nearest_on_cylinder(centre, axis, radius, half_height, on_box);
   double upper = (on_box - on_cylinder).norm();
-  for (int i = 0; i < 4 && upper > lower; ++i) {
+  auto accepted = [&] {
+    return upper - lower <= 1e-12 * std::max(1.0, upper) ||
+           upper - lower <= relative * std::max(0.0, upper - exact_below);
+  };
+  for (int i = 0; i < 8 && !accepted(); ++i) {
+    if (upper > 0.0) lower = std::max(lower, std::min(upper, plane_gap(on_box, on_cylinder)));
+    if (accepted()) break;
     on_box = on_cylinder.cwiseMax(-half).cwiseMin(half);
     on_cylinder = nearest_on_cylinder(centre, axis, radius, half_height, on_box);
     upper = (on_box - on_cylinder).norm();
   }
-  const double slack = upper - lower;
-  if (slack <= 1e-12 * std::max(1.0, upper))
-    return pair_of(T_box, on_box, on_cylinder, upper, std::min(lower, upper));
-  if (slack <= relative * std::max(0.0, upper - exact_below))
-    return pair_of(T_box, on_box, on_cylinder, upper, lower);
+  if (accepted()) return pair_of(T_box, on_box, on_cylinder, upper, std::min(lower, upper));
   return std::nullopt;
 }
 

@@ -308,8 +308,8 @@ TEST(PrimitiveDistance, BoxCylinderLiesBetweenInscribedAndCircumscribedPrisms) {
     EXPECT_NEAR(d->lower, d->distance, 1e-12) << i;
     EXPECT_GE(d->distance, outer - 1e-12) << i;
     EXPECT_LE(d->distance, inner + 1e-12) << i;
-    if (inner <= 0.0) {
-      EXPECT_EQ(d->distance, 0.0) << i;
+    if (inner <= 0.0) {  // intersecting: 0, or as good as (alternating projections)
+      EXPECT_LT(d->distance, 1e-11) << i;
     }
   }
   EXPECT_GT(exact, 100);
