@@ -36,6 +36,13 @@ struct LinkTrack {
   bool leap_measured = false;
   LinkObjectDistance nearest, leap_nearest;               ///< of `exact`, of `leap_exact`
   Eigen::Vector3d leap_normal = Eigen::Vector3d::Zero();  ///< as `normal`, at the far end
+  /// The directional steps worked out for this step's configuration (NaN: not yet): the
+  /// object's (with `plane_tried`: the link-plane bound too) and the table's. They change
+  /// only when the link's distance does, so the re-sizing of a step after an exact query of
+  /// another link reuses them.
+  double object_step = std::numeric_limits<double>::quiet_NaN();
+  double table_step = std::numeric_limits<double>::quiet_NaN();
+  bool plane_tried = false;
 };
 
 /// A leap is tried only when it is at least this much longer than the conservative step.
@@ -267,6 +274,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       t.has_normal = t.has_normal && t.normal.allFinite() && t.normal.squaredNorm() > 0.5;
       t.moved_since = 0.0;
       t.is_exact = true;
+      t.object_step = std::numeric_limits<double>::quiet_NaN();
       t.object_lower = t.exact;
       t.table = has_table ? world.distance_to_table(moved[i].link) : kInf;
       t.obstacle = std::min(t.exact, t.table);
@@ -284,16 +292,22 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
     // `floor`: the lever bound it would replace, returned when the directional one is no larger.
     auto directional_step = [&](size_t i, const Eigen::Vector3d& n, double h, double floor) {
       const ClosingChains::MovedLink& m = moved[i];
+      // Per axis, the approach rate of a link point p (link frame) about it is affine in p:
+      // n . (d x (x - o)) = (x - o) . (n x d) with x = T p, so p . R^T (n x d) + (t - o) . (n x
+      // d): worked out once per call, one dot product per point and axis.
       struct Axis {
-        Eigen::Vector3d origin, direction;  // object frame; direction signed by the closing
-        double multiplier;                  // |m_k|
-        bool prismatic;
+        Eigen::Vector3d rate = Eigen::Vector3d::Zero();  // R^T (n x d), link frame
+        double offset = 0.0;      // (t - o) . (n x d); a prismatic axis: n . d, its whole rate
+        double multiplier = 0.0;  // |m_k|
+        bool prismatic = false;
       };
       constexpr size_t kMaxChain = 8;
       if (m.chain.size() > kMaxChain) return floor;
       Axis axes[kMaxChain];
       size_t count = 0;
       double B = 0.0, distal = 0.0, fastest = 0.0;
+      const Eigen::Isometry3d& T = world.link_pose(m.link);
+      const Eigen::Matrix3d Rt = T.linear().transpose();
       for (const ClosingChains::ChainJoint& c : m.chain) {  // distal first
         if (result.state.latched(c.joint)) continue;
         const HandJoint& J = joints[c.joint];
@@ -302,21 +316,30 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
         distal += mk * c.lever;
         fastest = std::max(fastest, mk);
         const Eigen::Isometry3d& Tj = world.link_pose(J.child_link);
-        axes[count++] = {Tj.translation(), (J.multiplier < 0 ? -1.0 : 1.0) * (Tj.linear() * J.axis),
-                         mk, J.type == JointType::Prismatic};
+        // The axis direction, signed by the closing.
+        const Eigen::Vector3d d = (J.multiplier < 0 ? -1.0 : 1.0) * (Tj.linear() * J.axis);
+        Axis& a = axes[count++];
+        a.multiplier = mk;
+        a.prismatic = J.type == JointType::Prismatic;
+        if (a.prismatic) {
+          a.offset = n.dot(d);
+        } else {
+          const Eigen::Vector3d b = n.cross(d);
+          a.rate = Rt * b;
+          a.offset = b.dot(T.translation() - Tj.translation());
+        }
       }
       if (fastest == 0.0) return kInf;
-      const Eigen::Isometry3d& T = world.link_pose(m.link);
+      const Eigen::Vector3d n_link = Rt * n;
+      const double n_offset = n.dot(T.translation()) - h - half_band;
       double best = 1.0 / fastest;  // joints turn at most 1 rad (the sine bound holds)
       for (const ClosingChains::SupportPoint& p : m.support) {
-        const Eigen::Vector3d x = T * p.point;
-        const double gap = n.dot(x) - p.round - h - half_band;
+        const double gap = n_link.dot(p.point) + n_offset - p.round;
         if (gap <= 0.0) return floor;
         double A = 0.0;
         for (size_t k = 0; k < count; ++k) {
           const Axis& a = axes[k];
-          const double w =
-              a.prismatic ? n.dot(a.direction) : n.dot(a.direction.cross(x - a.origin)) - p.round;
+          const double w = a.prismatic ? a.offset : a.rate.dot(p.point) + a.offset - p.round;
           A += a.multiplier * std::max(0.0, -w);
         }
         best = std::min(best, 2.0 * gap / (A + std::sqrt(A * A + 4.0 * B * gap)));
@@ -352,17 +375,22 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
           (J.multiplier < 0 ? 1.0 : -1.0) * (Tj.linear() * J.axis).normalized();
       const Eigen::Vector3d toward = -n;  // from the link to the object
       const Eigen::Isometry3d& T = world.link_pose(m.link);
+      const Eigen::Vector3d toward_link = T.linear().transpose() * toward;
       double h = -kInf;  // the link's support along `toward`
       for (const ClosingChains::SupportPoint& p : m.support)
-        h = std::max(h, toward.dot(T * p.point) + p.round);
+        h = std::max(h, toward_link.dot(p.point) + p.round);
+      h += toward.dot(T.translation());
+      // For r = p - origin: toward . (a x r) = r . (toward x a), and toward . r_perp =
+      // toward . r - (r . a)(toward . a).
+      const Eigen::Vector3d turn = toward.cross(a);
+      const double toward_a = toward.dot(a);
       double best = 1.0 / mk;  // the joint turns at most 1 rad
       for (const ClosingChains::SupportPoint& p : object_points) {
         const double gap = toward.dot(p.point) - p.round - h - half_band;
         if (gap <= 0.0) return floor;
         const Eigen::Vector3d r = p.point - origin;
-        const Eigen::Vector3d r_perp = r - r.dot(a) * a;
-        const double A = mk * std::max(0.0, -toward.dot(a.cross(r)));
-        const double B = 0.5 * mk * mk * std::max(0.0, toward.dot(r_perp));
+        const double A = mk * std::max(0.0, -r.dot(turn));
+        const double B = 0.5 * mk * mk * std::max(0.0, toward.dot(r) - r.dot(a) * toward_a);
         best = std::min(best, 2.0 * gap / (A + std::sqrt(A * A + 4.0 * B * gap)));
         if (best <= floor) return floor;
       }
@@ -373,16 +401,28 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
     // directional bounds are only worked out when the lever bound is below `cap` (a step
     // already certified by another link).
     auto certified_step = [&](size_t i, double cap, bool& by_table) {
-      const LinkTrack& t = track[i];
+      LinkTrack& t = track[i];
       double object_step = (t.object_lower - half_band) / t.rate;
       double table_step = has_table ? (t.table - half_band) / t.rate : kInf;
       if (object_step < cap && t.is_exact && t.has_normal) {
-        const std::optional<double> h = object_support(body.primitives[0], t.normal);
-        if (h) object_step = directional_step(i, t.normal, *h, object_step);
-        if (object_step < cap) object_step = link_plane_step(i, t.normal, object_step);
+        if (std::isnan(t.object_step)) {
+          const std::optional<double> h = object_support(body.primitives[0], t.normal);
+          if (h) object_step = directional_step(i, t.normal, *h, object_step);
+          t.object_step = object_step;
+          t.plane_tried = false;
+        }
+        object_step = t.object_step;
+        if (object_step < cap && !t.plane_tried) {
+          object_step = t.object_step = link_plane_step(i, t.normal, object_step);
+          t.plane_tried = true;
+        }
       }
-      if (table_step < cap)
-        table_step = directional_step(i, world.table()->normal, -world.table()->offset, table_step);
+      if (table_step < cap) {
+        if (std::isnan(t.table_step))
+          t.table_step =
+              directional_step(i, world.table()->normal, -world.table()->offset, table_step);
+        table_step = t.table_step;
+      }
       by_table = table_step < object_step;
       return std::min(object_step, table_step);
     };
@@ -392,6 +432,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
         LinkTrack& t = track[i];
         t.moving = false;
         t.rate = 0.0;  // m per unit DOF
+        t.object_step = t.table_step = std::numeric_limits<double>::quiet_NaN();
         for (const ClosingChains::ChainJoint& c : moved[i].chain)
           if (!result.state.latched(c.joint)) {
             t.moving = true;
