@@ -470,7 +470,7 @@ LinkObjectDistance ContactWorld::distance_to_object(int link,
     for (size_t k = 0; k < body.pieces.size(); ++k) {
       const GraspObject::Impl::Piece& piece = body.pieces[k];
       // A piece whose padded bounds are no nearer than the best so far cannot be nearer.
-      if (body.pieces.size() > 1 &&
+      if (body.pieces.size() > 1 && best.distance < std::numeric_limits<double>::infinity() &&
           box_box_gap(box.axes, box.centre, box.half, Eigen::Matrix3d::Identity(),
                       piece.bounds.center(),
                       0.5 * piece.bounds.sizes() + Eigen::Vector3d::Constant(kPieceBoundsPad)) >=
