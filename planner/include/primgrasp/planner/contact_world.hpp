@@ -98,12 +98,16 @@ class ContactWorld {
   /// OBB tree) pruned by box bounds and started from the link's last nearest triangle; on the
   /// triangles left an exact box-triangle distance for a box link (box_triangle_distance.hpp;
   /// FCL's GJK is up to 0.2 mm high on thin triangles), FCL's GJK for other link shapes. Exact
-  /// primitive pieces are FCL's shape distances, skipping pieces whose bounds are farther than
-  /// the best so far; link meshes go through FCL's own traversal.
+  /// primitive pieces, skipping pieces whose bounds are farther than the best so far: closed
+  /// forms where the pair has one (primitive_distance.hpp: box links against boxes, spheres and
+  /// cylinders' sides, the palm against spheres), else FCL's shape distances; link meshes go
+  /// through FCL's own traversal.
   LinkObjectDistance distance_to_object(int link) const;
-  /// The same within `tolerance` on mesh bodies (exact primitive pieces and link meshes are
-  /// always exact): the descent also prunes the nodes that could be nearer only by less than
-  /// the tolerance, which spares most of its work when a link is not close. The answer's
+  /// The same within `tolerance` on mesh bodies (link meshes are always exact): the descent
+  /// also prunes the nodes that could be nearer only by less than the tolerance, which spares
+  /// most of its work when a link is not close; on exact primitive pieces the closed forms
+  /// take bounds within it where they have no exact answer (a box beside a box's edge, a
+  /// cylinder's cap), sparing GJK. The answer's
   /// `lower` bounds the true distance from below; the nearest points are those of `distance`.
   LinkObjectDistance distance_to_object(int link, const DistanceTolerance& tolerance) const;
   /// The same through FCL's own traversal (fcl::distance per body or piece), without pruning
