@@ -357,12 +357,75 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
     // g - A step - B step^2 >= 0, as in directional_step. Far tighter than the bound of a
     // plane fixed on the object when the link turns about an axis near the object (an inner
     // link rolling round a box's edge next to its joint). `floor` as in directional_step.
+    // The same for a link turned by several revolute joints (a fingertip before its inner
+    // link latches). Relative to the link the object's points are turned about the chain's
+    // current axes, proximal first: T_link(s)^-1 x = T_link(0)^-1 X_distal^-1 ... X_proximal^-1
+    // x, each X_k a turn by alpha_k <= |m_k| step about joint k's current axis. Turn k moves a
+    // point towards the plane by at most alpha_k max(0, -w_k) + alpha_k^2 L_k / 2, plus alpha_k
+    // times how far the earlier turns moved it (w_k is 1-Lipschitz in the point), with L_k a
+    // bound of its distance from axis k then: its distance now plus the earlier turns' reach
+    // (each joint turns at most 1 rad). So again g - A step - B step^2 >= 0 keeps a point with
+    // gap g beyond the plane over the whole step. `floor` as in directional_step.
+    auto chain_plane_step = [&](size_t i, const Eigen::Vector3d& n, double floor) {
+      const ClosingChains::MovedLink& m = moved[i];
+      struct Axis {
+        Eigen::Vector3d origin, direction, turn;  // turn: toward x direction
+        double multiplier;
+      };
+      constexpr size_t kMaxChain = 8;
+      if (m.chain.size() > kMaxChain || object_points.empty()) return floor;
+      const Eigen::Vector3d toward = -n;  // from the link to the object
+      Axis axes[kMaxChain];
+      size_t count = 0;
+      double fastest = 0.0;
+      for (auto c = m.chain.rbegin(); c != m.chain.rend(); ++c) {  // proximal first
+        if (result.state.latched(c->joint) || joints[c->joint].multiplier == 0.0) continue;
+        const HandJoint& J = joints[c->joint];
+        if (J.type == JointType::Prismatic) return floor;
+        const Eigen::Isometry3d& Tj = world.link_pose(J.child_link);
+        // The object turns about -a relative to the link, a signed by the closing.
+        const Eigen::Vector3d a =
+            (J.multiplier < 0 ? 1.0 : -1.0) * (Tj.linear() * J.axis).normalized();
+        axes[count++] = {Tj.translation(), a, toward.cross(a), std::abs(J.multiplier)};
+        fastest = std::max(fastest, std::abs(J.multiplier));
+      }
+      if (count == 0) return floor;
+      const Eigen::Isometry3d& T = world.link_pose(m.link);
+      const Eigen::Vector3d toward_link = T.linear().transpose() * toward;
+      double h = -kInf;  // the link's support along `toward`
+      for (const ClosingChains::SupportPoint& p : m.support)
+        h = std::max(h, toward_link.dot(p.point) + p.round);
+      h += toward.dot(T.translation());
+      double best = 1.0 / fastest;  // joints turn at most 1 rad
+      for (const ClosingChains::SupportPoint& p : object_points) {
+        const double gap = toward.dot(p.point) - p.round - h - half_band;
+        if (gap <= 0.0) return floor;
+        double A = 0.0, B = 0.0;
+        double reach = 0.0;  // sum of the earlier turns' L_j
+        double shift = 0.0;  // sum of |m_j| L_j of the earlier turns
+        for (size_t k = 0; k < count; ++k) {
+          const Axis& ax = axes[k];
+          const Eigen::Vector3d r = p.point - ax.origin;
+          const double along = r.dot(ax.direction);
+          const double L =
+              std::sqrt(std::max(0.0, r.squaredNorm() - along * along)) + p.round + reach;
+          A += ax.multiplier * std::max(0.0, -r.dot(ax.turn));
+          B += ax.multiplier * (0.5 * ax.multiplier * L + shift);
+          reach += L;
+          shift += ax.multiplier * L;
+        }
+        best = std::min(best, 2.0 * gap / (A + std::sqrt(A * A + 4.0 * B * gap)));
+        if (best <= floor) return floor;
+      }
+      return best;
+    };
     auto link_plane_step = [&](size_t i, const Eigen::Vector3d& n, double floor) {
       const ClosingChains::MovedLink& m = moved[i];
       const ClosingChains::ChainJoint* turning = nullptr;
       for (const ClosingChains::ChainJoint& c : m.chain) {
         if (result.state.latched(c.joint) || joints[c.joint].multiplier == 0.0) continue;
-        if (turning != nullptr || joints[c.joint].type == JointType::Prismatic) return floor;
+        if (joints[c.joint].type == JointType::Prismatic) return floor;
+        if (turning != nullptr) return chain_plane_step(i, n, floor);
         turning = &c;
       }
       if (turning == nullptr || object_points.empty()) return floor;
