@@ -1,0 +1,96 @@
+// close_fingers' step certificates on convex objects: replaying every step of many closings
+// at a fine resolution, no link it moves ever comes closer than half the contact band to the
+// object (the directional, link-plane and chain-plane bounds and the leaps certify the whole
+// step, including a fingertip turned by both joints before its inner link latches).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <primgrasp/planner/approach_to_contact.hpp>
+#include <primgrasp/planner/close_fingers.hpp>
+#include <primgrasp/planner/contact_world.hpp>
+#include <random>
+#include <string>
+
+#include "grasp_fixtures.hpp"
+
+namespace primgrasp {
+namespace {
+
+using testing::barrett;
+
+/// The state after `steps` closing steps of every DOF (close_fingers is deterministic, so this
+/// is the closing's own path).
+HandState after_steps(ContactWorld& world, const HandState& start, const CloseRequest& request,
+                      const ClosingChains& chains, int steps) {
+  CloseRequest r = request;
+  r.max_steps_per_dof = steps;
+  return close_fingers(world, start, r, chains).state;
+}
+
+TEST(CloseFingers, NoStepComesCloserThanHalfTheBand) {
+  const HandCollisionModel hand(barrett());
+  const ClosingChains chains(hand);
+  const CloseRequest request;
+  const double half_band = 0.5 * request.contact_band;
+  std::mt19937_64 rng(51);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int intervals = 0, near = 0;
+  for (const Object& object :
+       {testing::upright_cylinder(), testing::standing_box(), testing::ball()}) {
+    const GraspObject model(object);
+    const Eigen::Vector3d centre = model.bounds().center();
+    for (int pose = 0; pose < 10; ++pose) {
+      const Eigen::Vector3d towards = -Eigen::Vector3d(g(rng), g(rng), 0.3 * g(rng)).normalized();
+      const Eigen::Isometry3d start_pose = testing::palm_pose(
+          centre - 0.2 * towards, towards, Eigen::Vector3d(g(rng), g(rng), g(rng)));
+      const HandState open = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+      ContactWorld world(model, hand);
+      const ApproachResult approach = approach_to_contact(world, open, start_pose, {});
+      if (!approach.made_contact) continue;
+      world.set_configuration(approach.palm_pose, open);
+      HandState before = open;
+      for (int k = 1; k <= 40; ++k) {
+        const HandState after = after_steps(world, open, request, chains, k);
+        bool moved = false;
+        for (int f = 0; f < static_cast<int>(barrett().dofs().size()); ++f) {
+          const double from = before.dofs()[f], to = after.dofs()[f];
+          if (to == from) continue;
+          moved = true;
+          ++intervals;
+          // The step from `before`, with its latches, to the DOF value `after` reached.
+          ContactWorld replay(model, hand);
+          for (int sample = 0; sample <= 16; ++sample) {
+            HandState s = before;
+            s.set_dof(barrett(), f, from + (to - from) * sample / 16.0);
+            replay.set_configuration(approach.palm_pose, s);
+            for (const ClosingChains::MovedLink& m : chains.moved_links(f)) {
+              const double d = replay.distance_to_object(m.link).distance;
+              near += d < request.contact_band;
+              EXPECT_GE(d, half_band * (1.0 - 1e-9))
+                  << "pose " << pose << " step " << k << " dof " << f << " link " << m.link
+                  << " sample " << sample;
+            }
+          }
+        }
+        if (!moved && after.dofs() == before.dofs() && k > 2) {
+          // Nothing moved: latched or stopped; the closing may still latch and move on.
+          bool same_latches = true;
+          for (size_t j = 0; j < barrett().joints().size(); ++j)
+            same_latches = same_latches && after.latched(static_cast<int>(j)) ==
+                                               before.latched(static_cast<int>(j));
+          if (same_latches) break;
+        }
+        before = after;
+      }
+    }
+  }
+  std::printf("%d intervals, %d samples in the band\n", intervals, near);
+  EXPECT_GT(intervals, 100);
+  EXPECT_GT(near, 10);  // the fingers do reach the band
+}
+
+}  // namespace
+}  // namespace primgrasp
