@@ -77,8 +77,9 @@ class ClosingChains {
 /// per step, its points moving no farther per unit of DOF than the lever arms from the joint
 /// axes bound); on an object that is one convex primitive, and on the table, the directional
 /// bound (the link's support points against the obstacle's support plane, with a
-/// second-order bound of their motion); and a leap whose far end's distances, with the lever
-/// bound from both ends, cover it (tried where a distance fell slower than its bound allows).
+/// second-order bound of their motion, and the same for a plane carried by the link against
+/// the object's support points, turned about the link's joints); and a leap whose far end's
+/// distances, with the lever bound from both ends, cover it (tried where a distance fell slower than its bound allows).
 /// Steps therefore differ from GraspIt!'s fixed 0.01 rad ones, and a link stops anywhere in
 /// the band, not at a fixed sampling point. An inner link that
 /// blocks latches its breakaway joint and the outer keeps closing; a blocked non-breakaway
