@@ -79,8 +79,8 @@ class ClosingChains {
 /// bound (the link's support points against the obstacle's support plane, with a
 /// second-order bound of their motion, and the same for a plane carried by the link against
 /// the object's support points, turned about the link's joints); and a leap whose far end's
-/// distances, with the lever bound from both ends, cover it (tried where a distance fell slower than its bound allows).
-/// Steps therefore differ from GraspIt!'s fixed 0.01 rad ones, and a link stops anywhere in
+/// distances, with the lever bound from both ends, cover it (tried where a distance fell
+/// slower than its bound allows). Steps therefore differ from GraspIt!'s fixed 0.01 rad ones, and a link stops anywhere in
 /// the band, not at a fixed sampling point. An inner link that
 /// blocks latches its breakaway joint and the outer keeps closing; a blocked non-breakaway
 /// link or the DOF's limit stops the finger. Spread (a DOF that does not close) is held.
