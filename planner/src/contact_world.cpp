@@ -8,6 +8,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <primgrasp/objects/material.hpp>
 #include <primgrasp/planner/box_triangle_distance.hpp>
@@ -123,7 +124,12 @@ class MeshDistance {
   }
 
   void descend() {
-    if (node_gap(0) < prune_) visit(0);
+    if (root_gap() >= prune_) return;
+    if (tree_.root_below < 0) {
+      triangle(-tree_.root_below - 1);
+      return;
+    }
+    visit(tree_.root_below);
   }
 
   /// The answer: every node or triangle skipped had a lower bound no less than the prune
@@ -140,39 +146,77 @@ class MeshDistance {
     return s;
   }
 
-  /// A lower bound of the distance from the shape's box to a hierarchy node's OBB, exact in
-  /// what it decides: a value >= the prune threshold skips the node, one below orders the
-  /// children. The larger of the node's sphere against the box (strong for nodes off to the side)
-  /// and the projection gaps on the face normals (strong for nodes facing the box), each group
-  /// tried only while the bound is below the prune threshold. In the box's frame, where the
-  /// offset is worked out once.
-  double node_gap(int node) const {
-    const MeshHierarchy::Node& s = tree_.nodes[node];
-    const Eigen::Vector3d offset = s.centre - box_.centre;
-    const Eigen::Vector3d q = box_rotation_t_ * offset;
+  /// A lower bound of the distance from the shape's box to the root's OBB (as pair_gaps).
+  double root_gap() const {
+    const MeshHierarchy::Node& s = tree_.root;
+    const Eigen::Vector3d q = box_rotation_t_ * (s.centre - box_.centre);
     const Eigen::Vector3d q_abs = q.cwiseAbs();
     const double sphere = (q_abs - box_.half).cwiseMax(0.0).norm() - s.radius;
-    if (sphere >= prune_) return sphere;
-    const MeshHierarchy::Node& obb = s;
-    const Eigen::Matrix3d R = box_rotation_t_ * obb.axes;  // the node's axes, box frame
+    const Eigen::Matrix3d R = box_rotation_t_ * s.axes;  // the node's axes, box frame
     const Eigen::Matrix3d R_abs = R.cwiseAbs();
-    const double gap = std::max(sphere, (q_abs - box_.half - R_abs * obb.half).maxCoeff());
-    if (gap >= prune_) return gap;
-    // On the node's axes: the offset there is R^T q.
+    const double gap = std::max(sphere, (q_abs - box_.half - R_abs * s.half).maxCoeff());
     const Eigen::Vector3d t_node = R.transpose() * q;
-    return std::max(gap, (t_node.cwiseAbs() - obb.half - R_abs.transpose() * box_.half).maxCoeff());
+    return std::max(gap, (t_node.cwiseAbs() - s.half - R_abs.transpose() * box_.half).maxCoeff());
   }
 
-  void visit(int node) {
-    if (best_.distance <= 0.0) return;
-    const int c = tree_.child[node];
-    if (c < 0) return triangle(-c - 1);
-    int first = c, second = c + 1;
-    double d_first = node_gap(first);
-    double d_second = node_gap(second);
-    if (d_second < d_first) std::swap(first, second), std::swap(d_first, d_second);
-    if (d_first < prune_) visit(first);
-    if (d_second < prune_) visit(second);
+  using Lanes = Eigen::Array2d;
+  static Lanes lanes(const double (&v)[2]) { return Eigen::Map<const Lanes, Eigen::Aligned16>(v); }
+
+  /// Lower bounds of the distance from the shape's box to the two OBBs of `pair`, exact in
+  /// what they decide: a value >= the prune threshold skips the node, one below orders the
+  /// two. The larger of the node's sphere against the box (strong for nodes off to the side)
+  /// and the projection gaps on the face normals (strong for nodes facing the box), each group
+  /// worked out only while either bound is below the prune threshold. In the box's frame,
+  /// where the offset is worked out once; both nodes at once, lane by lane.
+  std::array<double, 2> pair_gaps(const MeshHierarchy::ChildPair& p) const {
+    const Eigen::Matrix3d& Rt = box_rotation_t_;  // rows: the box's axes
+    const Eigen::Vector3d& h = box_.half;
+    const Lanes ox = lanes(p.centre[0]) - box_.centre.x();
+    const Lanes oy = lanes(p.centre[1]) - box_.centre.y();
+    const Lanes oz = lanes(p.centre[2]) - box_.centre.z();
+    Lanes q[3], q_abs[3];  // the offsets in the box frame
+    for (int i = 0; i < 3; ++i) {
+      q[i] = Rt(i, 0) * ox + Rt(i, 1) * oy + Rt(i, 2) * oz;
+      q_abs[i] = q[i].abs();
+    }
+    const Lanes ex = (q_abs[0] - h.x()).max(0.0), ey = (q_abs[1] - h.y()).max(0.0),
+                ez = (q_abs[2] - h.z()).max(0.0);
+    Lanes gap = (ex * ex + ey * ey + ez * ez).sqrt() - lanes(p.radius);
+    if ((gap >= prune_).all()) return {gap[0], gap[1]};
+    // The nodes' axes in the box frame: R(i, k) = box axis i . node axis k.
+    Lanes R[3][3], R_abs[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) {
+        R[i][k] = Rt(i, 0) * lanes(p.axes[k]) + Rt(i, 1) * lanes(p.axes[3 + k]) +
+                  Rt(i, 2) * lanes(p.axes[6 + k]);
+        R_abs[i][k] = R[i][k].abs();
+      }
+    const Lanes H[3] = {lanes(p.half[0]), lanes(p.half[1]), lanes(p.half[2])};
+    for (int i = 0; i < 3; ++i)
+      gap =
+          gap.max(q_abs[i] - h[i] - (R_abs[i][0] * H[0] + R_abs[i][1] * H[1] + R_abs[i][2] * H[2]));
+    if ((gap >= prune_).all()) return {gap[0], gap[1]};
+    // On the nodes' axes: the offset there is R^T q.
+    for (int k = 0; k < 3; ++k) {
+      const Lanes t = R[0][k] * q[0] + R[1][k] * q[1] + R[2][k] * q[2];
+      gap = gap.max(t.abs() - H[k] -
+                    (R_abs[0][k] * h.x() + R_abs[1][k] * h.y() + R_abs[2][k] * h.z()));
+    }
+    return {gap[0], gap[1]};
+  }
+
+  /// Descends into the two children of a node that was not pruned: nearest first.
+  void visit(int pair) {
+    const std::array<double, 2> gap = pair_gaps(tree_.pairs[pair]);
+    const int first = gap[1] < gap[0] ? 1 : 0;
+    for (const int lane : {first, 1 - first}) {
+      if (gap[lane] >= prune_ || best_.distance <= 0.0) continue;
+      const int below = tree_.below[pair][lane];
+      if (below < 0)
+        triangle(-below - 1);
+      else
+        visit(below);
+    }
   }
 
   const MeshHierarchy& tree_;
