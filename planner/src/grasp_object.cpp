@@ -12,24 +12,11 @@
 #include <string>
 
 #include "grasp_object_impl.hpp"
+#include "mesh_tree_cache.hpp"
 
 namespace primgrasp {
 
 namespace {
-
-template <typename BV>
-std::shared_ptr<fcl::BVHModel<BV>> make_bvh(const TriangleMesh& mesh) {
-  auto bvh = std::make_shared<fcl::BVHModel<BV>>();
-  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
-  std::vector<fcl::Triangle> triangles;
-  triangles.reserve(mesh.triangles.size());
-  for (const Eigen::Vector3i& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
-  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-  bvh->addSubModel(vertices, triangles);
-  bvh->endModel();
-  bvh->computeLocalAABB();
-  return bvh;
-}
 
 /// A convex tessellation (a cone frustum's) as an FCL convex polytope: one GJK query against
 /// its vertices instead of a descent through a triangle hierarchy with a GJK per triangle
@@ -139,8 +126,10 @@ GraspObject::GraspObject(const Object& object, const GraspObjectRequest& request
     impl->bounds = primgrasp::bounds(impl->mesh());
     // Only a body without exact pieces collides as the mesh: fitting the hierarchy costs
     // milliseconds on a tessellated object, a good part of a whole plan.
-    impl->bvh = make_bvh<fcl::OBBd>(impl->mesh());
-    impl->hierarchy = std::make_unique<const MeshHierarchy>(*impl->bvh);
+    // Shared with other GraspObjects of the same mesh (mesh_trees).
+    MeshTrees trees = mesh_trees(impl->mesh());
+    impl->bvh = std::move(trees.bvh);
+    impl->hierarchy = std::move(trees.hierarchy);
   }
   impl_ = std::move(impl);
 }

@@ -24,9 +24,10 @@ struct GraspObject::Impl {
   /// The OBB hierarchy of `mesh` (identity pose = object frame) for collision tests, when the
   /// body collides as the mesh (else null). FCL's OBBRSS tree has the same topology and boxes
   /// and adds the RSS, whose fitting was half of the build; nothing but the reference needs it.
-  std::shared_ptr<fcl::BVHModel<fcl::OBBd>> bvh;
+  /// Immutable, and shared by the GraspObjects of one mesh (mesh_tree_cache.hpp).
+  std::shared_ptr<const fcl::BVHModel<fcl::OBBd>> bvh;
   /// The same hierarchy laid out for ContactWorld's descent (with bvh; else null).
-  std::unique_ptr<const MeshHierarchy> hierarchy;
+  std::shared_ptr<const MeshHierarchy> hierarchy;
   /// FCL's OBBRSS hierarchy of `mesh`, for fcl::distance (ContactWorld's reference distance),
   /// built on first use (thread-safe).
   const fcl::BVHModel<fcl::OBBRSSd>& reference_bvh() const;

@@ -371,6 +371,46 @@ TEST(ContactWorld, PieceDistanceMatchesFclOnMultiPrimitiveObjects) {
   EXPECT_GT(counts.positive, 600);
 }
 
+TEST(GraspObject, MeshesShareTheirTreesOnlyWhenEqual) {
+  // GraspObjects of one mesh share its OBB trees (built once); a mesh with the same numbers
+  // of vertices and triangles but other coordinates must get its own.
+  PRIMGRASP_REQUIRE_DATA(data);
+  const Object mug = testing::graspit_mug(data);
+  Object larger = mug;
+  larger.mesh->mesh = transformed(mug.mesh->mesh, Eigen::Isometry3d::Identity(), 1.25);
+  const GraspObject first(mug), scaled(larger), again(mug);
+  const HandCollisionModel hand(barrett());
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  std::mt19937_64 rng(31);
+  int compared = 0, differ = 0, touching = 0;
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Isometry3d T = pose_near(rng, scaled.bounds(), 0.02);
+    ContactWorld a(first, hand), b(scaled, hand), c(again, hand);
+    a.set_configuration(T, state);
+    b.set_configuration(T, state);
+    c.set_configuration(T, state);
+    for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
+      const HandLink& link = barrett().links()[l];
+      if (link.shapes.size() != 1 || link.shapes[0].type != LinkShape::Type::Box) continue;
+      const std::string where = "pose " + std::to_string(i) + " link " + std::to_string(l);
+      const double on_scaled = b.distance_to_object(l).distance;
+      EXPECT_NEAR(on_scaled, exhaustive_box_mesh_distance(b, l), 1e-12) << where;
+      EXPECT_EQ(c.distance_to_object(l).distance, a.distance_to_object(l).distance) << where;
+      EXPECT_EQ(c.collides_with_object(l), a.collides_with_object(l)) << where;
+      // Crossing the scaled mug's surface: its own collision tree sees it.
+      if (on_scaled <= 0.0) {
+        EXPECT_TRUE(b.collides_with_object(l)) << where;
+        ++touching;
+      }
+      ++compared;
+      differ += std::abs(on_scaled - a.distance_to_object(l).distance) > 1e-6;
+    }
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(differ, compared / 2);  // the scaled mug is another body
+  EXPECT_GT(touching, 0);
+}
+
 TEST(GraspObject, ObjectWithoutBodyIsRefused) {
   Object empty;
   empty.name = "nothing";
