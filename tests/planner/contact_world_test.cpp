@@ -311,6 +311,53 @@ TEST(ContactWorld, MeshDistanceMatchesFclNearTheMug) {
   EXPECT_LT(counts.gjk_off, counts.box_links / 100);
 }
 
+TEST(ContactWorld, MeshDistanceMatchesFclOnMeshesOfAFewTriangles) {
+  // Hierarchies whose root is a leaf (one triangle) or has leaves for children: the descent's
+  // edge cases, which the mug never reaches.
+  const HandCollisionModel hand(barrett());
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  std::mt19937_64 rng(41);
+  int compared = 0, positive = 0;
+  for (int triangles : {1, 2, 3, 5}) {
+    Object object;
+    object.name = "triangles";
+    TriangleMesh mesh;
+    // Equilateral, 20 mm from centre to corner, randomly placed. Box links only: on the palm's
+    // cylinder FCL's GJK, the reference, strays beyond its tolerance on such large triangles.
+    for (int t = 0; t < triangles; ++t) {
+      const Eigen::Isometry3d T = random_pose(rng, 0.05);
+      for (int k = 0; k < 3; ++k) {
+        const double a = 2.0 * M_PI * k / 3.0;
+        mesh.vertices.push_back(T * Eigen::Vector3d(0.02 * std::cos(a), 0.02 * std::sin(a), 0.0));
+      }
+      mesh.triangles.emplace_back(3 * t, 3 * t + 1, 3 * t + 2);
+    }
+    object.mesh = MeshBody{"triangles.ply", Eigen::Isometry3d::Identity(), 1.0, mesh};
+    const GraspObject model(object);
+    for (int i = 0; i < 30; ++i) {
+      ContactWorld world(model, hand);
+      world.set_configuration(pose_near(rng, model.bounds(), 0.03), state);
+      for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
+        const HandLink& link = barrett().links()[l];
+        if (link.shapes.size() != 1 || link.shapes[0].type != LinkShape::Type::Box) continue;
+        const std::string where = std::to_string(triangles) + " triangles, pose " +
+                                  std::to_string(i) + " link " + std::to_string(l);
+        const LinkObjectDistance fast = world.distance_to_object(l);
+        EXPECT_NEAR(fast.distance, exhaustive_box_mesh_distance(world, l), 1e-12) << where;
+        EXPECT_LE(fast.distance, world.fcl_distance_to_object(l).distance + 1e-6) << where;
+        EXPECT_LE(world.object_distance_lower_bound(l), fast.distance + 1e-12) << where;
+        if (fast.distance > 0.0) {
+          EXPECT_NEAR((fast.p_link - fast.p_object).norm(), fast.distance, 1e-9) << where;
+          ++positive;
+        }
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 400);
+  EXPECT_GT(positive, 300);
+}
+
 TEST(ContactWorld, ToleratedDistanceBracketsTheExactOneAndIsExactBelowItsThreshold) {
   PRIMGRASP_REQUIRE_DATA(data);
   const GraspObject model(testing::graspit_mug(data));
