@@ -316,6 +316,53 @@ TEST(ContactWorld, MeshDistanceMatchesFclNearTheMug) {
   EXPECT_LT(counts.gjk_off, counts.box_links / 100);
 }
 
+TEST(ContactWorld, MeshDistanceMatchesFclOnMeshesOfAFewTriangles) {
+  // Hierarchies whose root is a leaf (one triangle) or has leaves for children: the descent's
+  // edge cases, which the mug never reaches.
+  const HandCollisionModel hand(barrett());
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  std::mt19937_64 rng(41);
+  int compared = 0, positive = 0;
+  for (int triangles : {1, 2, 3, 5}) {
+    Object object;
+    object.name = "triangles";
+    TriangleMesh mesh;
+    // Equilateral, 20 mm from centre to corner, randomly placed. Box links only: on the palm's
+    // cylinder FCL's GJK, the reference, strays beyond its tolerance on such large triangles.
+    for (int t = 0; t < triangles; ++t) {
+      const Eigen::Isometry3d T = random_pose(rng, 0.05);
+      for (int k = 0; k < 3; ++k) {
+        const double a = 2.0 * M_PI * k / 3.0;
+        mesh.vertices.push_back(T * Eigen::Vector3d(0.02 * std::cos(a), 0.02 * std::sin(a), 0.0));
+      }
+      mesh.triangles.emplace_back(3 * t, 3 * t + 1, 3 * t + 2);
+    }
+    object.mesh = MeshBody{"triangles.ply", Eigen::Isometry3d::Identity(), 1.0, mesh};
+    const GraspObject model(object);
+    for (int i = 0; i < 30; ++i) {
+      ContactWorld world(model, hand);
+      world.set_configuration(pose_near(rng, model.bounds(), 0.03), state);
+      for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
+        const HandLink& link = barrett().links()[l];
+        if (link.shapes.size() != 1 || link.shapes[0].type != LinkShape::Type::Box) continue;
+        const std::string where = std::to_string(triangles) + " triangles, pose " +
+                                  std::to_string(i) + " link " + std::to_string(l);
+        const LinkObjectDistance fast = world.distance_to_object(l);
+        EXPECT_NEAR(fast.distance, exhaustive_box_mesh_distance(world, l), 1e-12) << where;
+        EXPECT_LE(fast.distance, world.fcl_distance_to_object(l).distance + 1e-6) << where;
+        EXPECT_LE(world.object_distance_lower_bound(l), fast.distance + 1e-12) << where;
+        if (fast.distance > 0.0) {
+          EXPECT_NEAR((fast.p_link - fast.p_object).norm(), fast.distance, 1e-9) << where;
+          ++positive;
+        }
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 400);
+  EXPECT_GT(positive, 300);
+}
+
 TEST(ContactWorld, ToleratedDistanceBracketsTheExactOneAndIsExactBelowItsThreshold) {
   PRIMGRASP_REQUIRE_DATA(data);
   const GraspObject model(testing::graspit_mug(data));
@@ -374,6 +421,46 @@ TEST(ContactWorld, PieceDistanceMatchesFclOnMultiPrimitiveObjects) {
     expect_matches_fcl(world, "pose " + std::to_string(i), counts);
   }
   EXPECT_GT(counts.positive, 600);
+}
+
+TEST(GraspObject, MeshesShareTheirTreesOnlyWhenEqual) {
+  // GraspObjects of one mesh share its OBB trees (built once); a mesh with the same numbers
+  // of vertices and triangles but other coordinates must get its own.
+  PRIMGRASP_REQUIRE_DATA(data);
+  const Object mug = testing::graspit_mug(data);
+  Object larger = mug;
+  larger.mesh->mesh = transformed(mug.mesh->mesh, Eigen::Isometry3d::Identity(), 1.25);
+  const GraspObject first(mug), scaled(larger), again(mug);
+  const HandCollisionModel hand(barrett());
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  std::mt19937_64 rng(31);
+  int compared = 0, differ = 0, touching = 0;
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Isometry3d T = pose_near(rng, scaled.bounds(), 0.02);
+    ContactWorld a(first, hand), b(scaled, hand), c(again, hand);
+    a.set_configuration(T, state);
+    b.set_configuration(T, state);
+    c.set_configuration(T, state);
+    for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
+      const HandLink& link = barrett().links()[l];
+      if (link.shapes.size() != 1 || link.shapes[0].type != LinkShape::Type::Box) continue;
+      const std::string where = "pose " + std::to_string(i) + " link " + std::to_string(l);
+      const double on_scaled = b.distance_to_object(l).distance;
+      EXPECT_NEAR(on_scaled, exhaustive_box_mesh_distance(b, l), 1e-12) << where;
+      EXPECT_EQ(c.distance_to_object(l).distance, a.distance_to_object(l).distance) << where;
+      EXPECT_EQ(c.collides_with_object(l), a.collides_with_object(l)) << where;
+      // Crossing the scaled mug's surface: its own collision tree sees it.
+      if (on_scaled <= 0.0) {
+        EXPECT_TRUE(b.collides_with_object(l)) << where;
+        ++touching;
+      }
+      ++compared;
+      differ += std::abs(on_scaled - a.distance_to_object(l).distance) > 1e-6;
+    }
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(differ, compared / 2);  // the scaled mug is another body
+  EXPECT_GT(touching, 0);
 }
 
 TEST(GraspObject, ObjectWithoutBodyIsRefused) {
