@@ -32,6 +32,10 @@ struct Facet {
   int orientation = 1;
   /// The vertices in increasing order, each packed with its slot (vertex << 3 | slot).
   std::array<std::uint32_t, 6> sorted{};
+  /// With volume tracking: det(vertices - interior) times orientation, over the interior's
+  /// depth beneath the plane (offset - normal . interior), i.e. +-5! times the facet's 5-D
+  /// content; the cone from the interior is content * depth / 6!.
+  double content = 0.0;
 };
 
 /// det of the six rows by Gaussian elimination with partial pivoting on a plain array, rows
@@ -270,8 +274,9 @@ class Polytope {
   /// The initial simplex of `points` (kept by reference until the next start()); false when
   /// they are flat, fewer than 7 or more than 65535 (ridge names pack vertex indices in 16
   /// bits). Forgets the previous polytope but keeps its memory.
-  bool start(const Points& points) {
+  bool start(const Points& points, bool track_volume) {
     points_ = &points;
+    track_volume_ = track_volume;
     if (points.cols() < 7 || points.cols() > 65535) return false;
     scale_ = std::sqrt(points.colwise().squaredNorm().maxCoeff());
     round_ = -1;
@@ -299,6 +304,7 @@ class Polytope {
       facet.neighbours = neighbours;
       facet.orientation = skip % 2 == 0 ? 1 : -1;  // the boundary of the simplex
       facet.sorted = sorted_vertices(vertices);
+      if (track_volume_) facet.content = exact_content(facet);
       facets_.push_back(facet);
     }
     return true;
@@ -344,6 +350,18 @@ class Polytope {
         }
         const int created = static_cast<int>(facets_.size());
         facet.orientation = facets_[f].orientation;
+        if (track_volume_) {
+          // The new facet shares the ridge without vertices[k] with f: their contents are
+          // as the heights of each one's own vertex off the ridge above the other's plane
+          // (p above f's, vertices[k] beneath the new one's), sign included (a fold flips
+          // it). From roundoff-sized heights the ratio means nothing: then the determinant.
+          const double above = heights_[f];
+          const double beneath =
+              facet.offset - facet.normal.dot(points_->col(facets_[f].vertices[k]));
+          facet.content = above > kContentTrust * scale_ && beneath > kContentTrust * scale_
+                              ? facets_[f].content * (above / beneath)
+                              : exact_content(facet);
+        }
         facet.neighbours.fill(-1);
         facet.neighbours[k] = g;
         auto& back = facets_[g].neighbours;
@@ -433,6 +451,17 @@ class Polytope {
     return true;
   }
 
+  /// Facet::content from the determinant of the facet's vertices less the interior point.
+  double exact_content(const Facet& facet) const {
+    std::array<std::array<double, 6>, 6> edges{};
+    for (int k = 0; k < 6; ++k) {
+      for (int d = 0; d < 6; ++d) edges[k][d] = (*points_)(d, facet.vertices[k]) - interior_(d);
+    }
+    return facet.orientation * determinant(edges) / depth(facet);
+  }
+  /// How far the interior point lies beneath the facet's plane (> 0).
+  double depth(const Facet& facet) const { return facet.offset - facet.normal.dot(interior_); }
+
   /// Signed height of p above facet f's plane.
   double height(int f, const Point& p) const {
     return facets_[f].normal.dot(p) - facets_[f].offset;
@@ -446,7 +475,11 @@ class Polytope {
   const std::vector<int>& created() const { return created_; }
 
  private:
+  /// Facet::content propagates from a facet to its successor on a horizon ridge when both
+  /// heights of the ratio exceed this (relative to the point scale); else the determinant.
+  static constexpr double kContentTrust = 1e-4;
   const Points* points_ = nullptr;
+  bool track_volume_ = false;
   double scale_ = 0.0;
   Point interior_ = Point::Zero();
   std::vector<Facet> facets_;
@@ -470,7 +503,7 @@ std::optional<NearestFacet> nearest_hull_facet(const Points& points, double stop
   // One polytope per thread, reused: its facets and tables keep their memory between calls
   // (fresh megabytes per hull cost more in page faults than the hull itself).
   thread_local Polytope polytope;
-  if (!polytope.start(points)) return std::nullopt;
+  if (!polytope.start(points, false)) return std::nullopt;
   std::vector<Facet>& facets = polytope.facets();
 
   using Entry = std::pair<double, int>;  // offset, facet index; dead facets are skipped
@@ -512,7 +545,7 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   // One polytope per thread, reused: its facets and tables keep their memory between calls
   // (fresh megabytes per hull cost more in page faults than the hull itself).
   thread_local Polytope polytope;
-  if (!polytope.start(points)) return std::nullopt;
+  if (!polytope.start(points, true)) return std::nullopt;
   std::vector<Facet>& facets = polytope.facets();
   const double tolerance = polytope.tolerance();
   const int count = static_cast<int>(points.cols());
@@ -560,12 +593,13 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   // then every cone from the interior point is positive in the coherent orientation, and the
   // oriented sum of the cones equals the sum of their sizes. Roundoff can break the first by
   // the tolerance, the second by about 1e-15 relative; more means a broken surface (a fold
-  // once came from a degenerate real grasp), and qhull answers.
+  // once came from a degenerate real grasp), and qhull answers. The cones' signs are the
+  // determinants' (Facet::content carries them: the ratio's sign flips where a new facet
+  // folds over the one it replaces).
   WholeHull hull;
   hull.volume = 0.0;
   double oriented_volume = 0.0;
   int nearest = -1;
-  const Point& interior = polytope.interior();
   for (int f = 0; f < static_cast<int>(facets.size()); ++f) {
     const Facet& facet = facets[f];
     if (!facet.alive) continue;
@@ -580,14 +614,10 @@ std::optional<WholeHull> whole_hull(const Points& points) {
         }
       }
     }
-    // The cone from the interior point: |det| / 6! is its volume.
-    std::array<std::array<double, 6>, 6> edges{};
-    for (int k = 0; k < 6; ++k) {
-      for (int d = 0; d < 6; ++d) edges[k][d] = points(d, facet.vertices[k]) - interior(d);
-    }
-    const double cone = determinant(edges) / 720.0;
+    // The cone from the interior point, oriented (> 0 unless folded).
+    const double cone = facet.content * polytope.depth(facet) / 720.0;
     hull.volume += std::abs(cone);
-    oriented_volume += facet.orientation * cone;
+    oriented_volume += cone;
     ++hull.facets;
     if (nearest < 0 || facet.offset < facets[nearest].offset) nearest = f;
   }
