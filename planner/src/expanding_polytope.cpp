@@ -30,12 +30,12 @@ struct Facet {
   /// (a new facet inherits the one of the facet it replaces on the horizon ridge, in whose
   /// slots it puts the apex).
   int orientation = 1;
-  /// The vertices in increasing order, each packed with its slot (vertex << 3 | slot).
-  std::array<std::uint32_t, 6> sorted{};
   /// With volume tracking: det(vertices - interior) times orientation, over the interior's
   /// depth beneath the plane (offset - normal . interior), i.e. +-5! times the facet's 5-D
   /// content; the cone from the interior is content * depth / 6!.
   double content = 0.0;
+  /// For at most 64 points: bit v set for each vertex v (names the apex ridges exactly).
+  std::uint64_t mask = 0;
 };
 
 /// det of the six rows by Gaussian elimination with partial pivoting on a plain array, rows
@@ -160,7 +160,7 @@ std::optional<std::array<int, 7>> initial_simplex(const Points& points, double s
 }
 
 /// The ridges of the new facets that contain the apex, each shared by exactly two new facets:
-/// a small open-addressing table keyed by the ridge's four other vertices pairs them.
+/// a small open-addressing table keyed by the ridge's vertex set (a bit mask) pairs them.
 class ApexRidgeTable {
  public:
   /// Starts a round; `entries` bounds the insertions of the round.
@@ -180,8 +180,7 @@ class ApexRidgeTable {
   /// and slot recorded earlier under the same key, or {-1, -1} for the first. A third
   /// facet on one ridge (roundoff broke the surface) gives {-2, -2}.
   std::pair<int, int> pair(std::uint64_t key, int facet, int slot) {
-    // Fibonacci hashing: the top bits of the product depend on all four vertices (lower
-    // bits ignore the first one, which the ridges around one apex often alone differ in).
+    // Fibonacci hashing: the top bits of the product depend on all the bits of the mask.
     for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> shift_;; i = (i + 1) & mask_) {
       Entry& entry = entries_[i];
       if (entry.key == kEmpty) {
@@ -220,63 +219,17 @@ class ApexRidgeTable {
   int shift_ = 58;  // 64 - log2 of this round's size
 };
 
-/// A facet's vertices in increasing order, each packed with its slot (vertex << 3 | slot).
-using SortedVertices = std::array<std::uint32_t, 6>;
-
-/// The sorted vertices of `vertices`, by insertion (for the simplex's facets only: a new
-/// facet's come from its parent's, apex_ridge_names()).
-SortedVertices sorted_vertices(const std::array<int, 6>& vertices) {
-  SortedVertices sorted{};
-  for (int j = 0; j < 6; ++j) {
-    const std::uint32_t packed = static_cast<std::uint32_t>(vertices[j]) << 3 | j;
-    int i = j;
-    for (; i > 0 && sorted[i - 1] > packed; --i) sorted[i] = sorted[i - 1];
-    sorted[i] = packed;
-  }
-  return sorted;
-}
-
-/// The names of the five apex ridges of the new facet that takes the vertices of the facet
-/// with sorted vertices `parent` but puts `apex` at slot `apex_slot` (into `sorted`, its own
-/// sorted vertices): names[m] for the ridge without vertices[m] (names[apex_slot] unused),
-/// each the four vertex indices (< 2^16) in increasing order, so independent of the facet
-/// they are seen from. No sort: the parent's order without the replaced vertex, the apex
-/// inserted after those below it.
-std::array<std::uint64_t, 6> apex_ridge_names(const SortedVertices& parent, int apex, int apex_slot,
-                                              SortedVertices& sorted) {
-  std::array<std::uint32_t, 6> five{};
-  int n = 0;
-  for (int j = 0; j < 6; ++j) {
-    five[n] = parent[j];
-    n += static_cast<int>(parent[j] & 7) != apex_slot;
-  }
-  std::array<std::uint64_t, 6> names{};
-  for (int omit = 0; omit < 5; ++omit) {
-    std::uint64_t name = 0;
-    for (int j = 0; j < 5; ++j) {
-      if (j != omit) name = name << 16 | static_cast<std::uint64_t>(five[j] >> 3);
-    }
-    names[five[omit] & 7] = name;
-  }
-  const std::uint32_t packed = static_cast<std::uint32_t>(apex) << 3 | apex_slot;
-  int below = 0;
-  for (int j = 0; j < 5; ++j) below += five[j] < packed;
-  for (int j = 0; j < 5; ++j) sorted[j + (j >= below)] = five[j];
-  sorted[below] = packed;
-  return names;
-}
-
 /// The growing polytope: a closed simplicial surface around an interior point, grown by
 /// beneath-beyond steps. nearest_hull_facet() grows it towards the origin's nearest boundary
 /// only; whole_hull() until no point lies beyond any facet.
 class Polytope {
  public:
   /// The initial simplex of `points` (kept by reference until the next start()); false when
-  /// they are flat, fewer than 7 or more than 65535 (ridge names pack vertex indices in 16
-  /// bits). Forgets the previous polytope but keeps its memory.
+  /// they are flat, fewer than 7 or more than 65535. Forgets the previous polytope but keeps its memory.
   bool start(const Points& points, bool track_volume) {
     points_ = &points;
     track_volume_ = track_volume;
+    use_masks_ = points.cols() <= 64;
     if (points.cols() < 7 || points.cols() > 65535) return false;
     scale_ = std::sqrt(points.colwise().squaredNorm().maxCoeff());
     round_ = -1;
@@ -303,8 +256,8 @@ class Polytope {
       if (!facet_plane(*points_, vertices, interior_, scale_, facet)) return false;
       facet.neighbours = neighbours;
       facet.orientation = skip % 2 == 0 ? 1 : -1;  // the boundary of the simplex
-      facet.sorted = sorted_vertices(vertices);
       if (track_volume_) facet.content = exact_content(facet);
+      for (int v : vertices) facet.mask |= std::uint64_t{1} << (v & 63);
       facets_.push_back(facet);
     }
     return true;
@@ -328,38 +281,48 @@ class Polytope {
     seen_beyond_.resize(facets_.size(), 0);
     heights_.resize(facets_.size());
     created_.clear();
+    parents_.clear();
+    parent_slots_.clear();
     walk(p, seen, false);
     if (!coplanar_.empty() && beyond_coplanar(p)) walk(p, seen, true);
-    std::size_t horizon = 0;
-    for (int f : visible_) {
-      for (int g : facets_[f].neighbours) horizon += !seen_beyond_[g];
+    // At most six new facets per visible one: room for all, so that references into facets_
+    // stay valid while they are made.
+    const std::size_t first_new = facets_.size();
+    if (facets_.capacity() < first_new + 6 * visible_.size()) {
+      facets_.reserve(std::max(2 * facets_.capacity(), first_new + 6 * visible_.size()));
     }
-    apex_ridges_.clear(5 * horizon);
+    if (use_masks_) {
+      std::size_t horizon = 0;
+      for (int f : visible_) {
+        for (int g : facets_[f].neighbours) horizon += !seen_beyond_[g];
+      }
+      apex_ridges_.clear(5 * horizon);
+    }
     for (int f : visible_) {
       for (int k = 0; k < 6; ++k) {
         const int g = facets_[f].neighbours[k];
         if (seen_beyond_[g]) continue;
         // Horizon ridge: f's vertices without vertices[k]; the new facet puts the apex there.
-        std::array<int, 6> vertices = facets_[f].vertices;
+        const int created = static_cast<int>(facets_.size());
+        Facet& facet = facets_.emplace_back();
+        const Facet& parent = facets_[f];
+        std::array<int, 6> vertices = parent.vertices;
         vertices[k] = apex;
-        Facet facet;
-        if (!pencil_plane(*points_, facets_[f], heights_[f], facets_[g], heights_[g], vertices,
+        if (!pencil_plane(*points_, parent, heights_[f], facets_[g], heights_[g], vertices,
                           interior_, scale_, facet) &&
             !facet_plane(*points_, vertices, interior_, scale_, facet)) {
           return false;
         }
-        const int created = static_cast<int>(facets_.size());
-        facet.orientation = facets_[f].orientation;
+        facet.orientation = parent.orientation;
         if (track_volume_) {
           // The new facet shares the ridge without vertices[k] with f: their contents are
           // as the heights of each one's own vertex off the ridge above the other's plane
           // (p above f's, vertices[k] beneath the new one's), sign included (a fold flips
           // it). From roundoff-sized heights the ratio means nothing: then the determinant.
           const double above = heights_[f];
-          const double beneath =
-              facet.offset - facet.normal.dot(points_->col(facets_[f].vertices[k]));
+          const double beneath = facet.offset - facet.normal.dot(points_->col(parent.vertices[k]));
           facet.content = above > kContentTrust * scale_ && beneath > kContentTrust * scale_
-                              ? facets_[f].content * (above / beneath)
+                              ? parent.content * (above / beneath)
                               : exact_content(facet);
         }
         facet.neighbours.fill(-1);
@@ -368,23 +331,84 @@ class Polytope {
         const auto link = std::find(back.begin(), back.end(), f);
         if (link == back.end()) return false;  // broken adjacency
         *link = created;
-        const std::array<std::uint64_t, 6> names =
-            apex_ridge_names(facets_[f].sorted, apex, k, facet.sorted);
-        for (int m = 0; m < 6; ++m) {
-          if (m == k) continue;
-          const auto [twin, twin_slot] = apex_ridges_.pair(names[m], created, m);
-          if (twin == -2) return false;  // not a closed simplicial surface
-          if (twin >= 0) {
-            facet.neighbours[m] = twin;
-            facets_[twin].neighbours[twin_slot] = created;
-          }
-        }
-        facets_.push_back(facet);
         created_.push_back(created);
+        if (use_masks_) {
+          // Each apex ridge by its vertex set: the twin is the other new facet holding it.
+          facet.mask = (parent.mask & ~(std::uint64_t{1} << parent.vertices[k])) |
+                       std::uint64_t{1} << apex;
+          for (int m = 0; m < 6; ++m) {
+            if (m == k) continue;
+            const std::uint64_t ridge = facet.mask & ~(std::uint64_t{1} << vertices[m]);
+            const auto [twin, twin_slot] = apex_ridges_.pair(ridge, created, m);
+            if (twin == -2) return false;  // not a closed simplicial surface
+            if (twin >= 0) {
+              facet.neighbours[m] = twin;
+              facets_[twin].neighbours[twin_slot] = created;
+            }
+          }
+        } else {
+          // f dies: its slot k now names the new facet on that ridge, for link_apex_ridges().
+          facets_[f].neighbours[k] = created;
+          parents_.push_back(f);
+          parent_slots_.push_back(k);
+        }
+      }
+    }
+    if (use_masks_) {
+      if (!apex_ridges_.all_paired()) return false;  // roundoff broke the surface
+    } else {
+      for (std::size_t i = 0; i < created_.size(); ++i) {
+        if (!link_apex_ridges(created_[i], parents_[i], parent_slots_[i], first_new)) return false;
       }
     }
     for (int f : visible_) facets_[f].alive = false;
-    return apex_ridges_.all_paired();  // else roundoff broke the surface
+    return true;
+  }
+
+
+  /// Finds the neighbours of the new facet `created` (made on slot k of the visible facet f)
+  /// across its ridges through the apex. The ridge without vertices[m] holds the 4-face Q of
+  /// f's vertices less vertices[k] and vertices[m], and the apex; its other facet is the new
+  /// one on the next horizon ridge around Q. So rotate about Q through the visible facets:
+  /// leave f across its ridge without vertices[m] (Q and b = vertices[k]); a visible facet
+  /// entered across Q + {b} holds one more vertex c and is left across Q + {c}, until the
+  /// facet across is a new one, made on that ridge: the twin. No hash of vertex sets; false
+  /// when the surface is broken (no twin within the visible facets, a ridge claimed twice).
+  bool link_apex_ridges(int created, int f, int k, std::size_t first_new) {
+    for (int m = 0; m < 6; ++m) {
+      if (m == k || facets_[created].neighbours[m] >= 0) continue;
+      int facet = f;
+      int cross = m;  // slot of the vertex whose opposite ridge is crossed next
+      int kept = k;   // slot of the vertex off Q on that ridge (b)
+      for (std::size_t steps = 0;; ++steps) {
+        if (steps > visible_.size()) return false;
+        const int across = facets_[facet].neighbours[cross];
+        if (across >= static_cast<int>(first_new)) {
+          // The new facet on that ridge: it put the apex in slot `cross`, and its ridge
+          // through the apex and Q omits b, in slot `kept`.
+          Facet& twin = facets_[across];
+          if (across == created || (twin.neighbours[kept] >= 0 && twin.neighbours[kept] != created)) {
+            return false;
+          }
+          twin.neighbours[kept] = created;
+          facets_[created].neighbours[m] = across;
+          break;
+        }
+        const Facet& next = facets_[across];
+        const int b = facets_[facet].vertices[kept];
+        int b_slot = -1;
+        int c_slot = -1;  // opposite the ridge shared with `facet`
+        for (int j = 0; j < 6; ++j) {
+          if (next.vertices[j] == b) b_slot = j;
+          if (next.neighbours[j] == facet) c_slot = j;
+        }
+        if (b_slot < 0 || c_slot < 0) return false;
+        facet = across;
+        cross = b_slot;
+        kept = c_slot;
+      }
+    }
+    return true;
   }
 
   /// The facets `p` sees, from `seen` on through their neighbours, into visible_ (and
@@ -494,7 +518,10 @@ class Polytope {
   std::vector<double> heights_;  // of this step's point above each facet classified
   std::vector<int> coplanar_;    // facets the walk found the point on (not taken)
   std::vector<int> stamp2_;      // round in which beyond_coplanar() looked at a facet
-  ApexRidgeTable apex_ridges_;
+  bool use_masks_ = false;         // apex ridges named by vertex masks (<= 64 points)
+  ApexRidgeTable apex_ridges_;     // pairs them then
+  std::vector<int> parents_;       // else: the visible facet each created one replaces
+  std::vector<int> parent_slots_;  // and the slot of its ridge that it holds
 };
 
 }  // namespace
