@@ -596,6 +596,12 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   };
   const std::vector<int> first = {0, 1, 2, 3, 4, 5, 6};
   for (int i = 0; i < count; ++i) assign(i, first);
+  // The points that are no vertex, for the last check: the simplex's (facets 0 and 1 hold
+  // all seven) and the apexes are.
+  std::vector<char> vertex(count, 0);
+  for (int f = 0; f < 2; ++f) {
+    for (int v : facets[f].vertices) vertex[v] = 1;
+  }
   std::vector<int> orphans;
   for (int step = 0;; ++step) {
     if (step > count) return std::nullopt;  // each point is added once at most
@@ -606,6 +612,7 @@ std::optional<WholeHull> whole_hull(const Points& points) {
     if (apex < 0) break;
     if (!polytope.add(apex, owner[apex])) return std::nullopt;
     owner[apex] = -1;
+    vertex[apex] = 1;
     // The points of the facets that died go to the new facets they are beyond, or inside.
     orphans.clear();
     for (int i = 0; i < count; ++i) {
@@ -650,6 +657,19 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   }
   if (nearest < 0 || !std::isfinite(hull.volume) || !(hull.volume > 0.0)) return std::nullopt;
   if (!(std::abs(oriented_volume) >= (1.0 - 1e-12) * hull.volume)) return std::nullopt;  // folded
+  // A convex polytope whose vertices are points: the hull if it holds the other points too.
+  // Each step gives the points beyond facets that die only to the new facets; should roundoff
+  // leave a surface that is not convex where they meet the old ones, a point beneath the new
+  // facets but beyond an old one would be lost (percents of volume, and no other check fails:
+  // seen with planes moved by 1e-13 of the scale). So every point that is no vertex (few:
+  // most are) must lie beneath every facet.
+  for (int i = 0; i < count; ++i) {
+    if (vertex[i]) continue;
+    const Point p = points.col(i);
+    for (const Facet& facet : facets) {
+      if (facet.alive && facet.normal.dot(p) - facet.offset > 1e2 * tolerance) return std::nullopt;
+    }
+  }
   if (!polytope.make_exact(nearest)) return std::nullopt;
   hull.nearest = NearestFacet{facets[nearest].offset, facets[nearest].normal};
   hull.created = static_cast<int>(facets.size());
