@@ -19,24 +19,27 @@ using Point = Eigen::Matrix<double, 6, 1>;
 /// A simplicial facet of the growing polytope with its six neighbours: neighbours[k] is the
 /// facet across the ridge that omits vertices[k] (quickhull's adjacency), so the horizon of a
 /// new point is found by walking from the facet it sees, not by matching all ridges.
+///
+/// Two cache lines: the plane and the neighbours (what the walks read) first.
 struct Facet {
-  std::array<int, 6> vertices{};
-  std::array<int, 6> neighbours{};
   Point normal;         // unit, pointing away from the interior point
   double offset = 0.0;  // normal . x = offset on the facet
-  bool alive = true;
-  bool exact = true;  // plane from the QR of its edges, not from its neighbours' planes
-  /// +1 or -1: the orientation of the vertex order in the surface's coherent orientation
-  /// (a new facet inherits the one of the facet it replaces on the horizon ridge, in whose
-  /// slots it puts the apex).
-  int orientation = 1;
+  std::array<int, 6> neighbours{};
+  std::array<int, 6> vertices{};
   /// With volume tracking: det(vertices - interior) times orientation, over the interior's
   /// depth beneath the plane (offset - normal . interior), i.e. +-5! times the facet's 5-D
   /// content; the cone from the interior is content * depth / 6!.
   double content = 0.0;
   /// For at most 64 points: bit v set for each vertex v (names the apex ridges exactly).
   std::uint64_t mask = 0;
+  bool alive = true;
+  bool exact = true;  // plane from the QR of its edges, not from its neighbours' planes
+  /// +1 or -1: the orientation of the vertex order in the surface's coherent orientation
+  /// (a new facet inherits the one of the facet it replaces on the horizon ridge, in whose
+  /// slots it puts the apex).
+  std::int8_t orientation = 1;
 };
+
 
 /// det of the six rows by Gaussian elimination with partial pivoting on a plain array, rows
 /// swapped by pointer (Eigen's LU of a 6 x 6 costs several times more through its general
@@ -163,17 +166,21 @@ std::optional<std::array<int, 7>> initial_simplex(const Points& points, double s
 /// a small open-addressing table keyed by the ridge's vertex set (a bit mask) pairs them.
 class ApexRidgeTable {
  public:
-  /// Starts a round; `entries` bounds the insertions of the round.
+  /// Starts a round; `entries` bounds the insertions of the round. Entries of earlier rounds
+  /// count as empty (no clearing).
   void clear(std::size_t entries) {
-    for (std::size_t slot : used_) entries_[slot].key = kEmpty;
-    used_.clear();
     std::size_t size = 64;
     shift_ = 58;
     while (size < 2 * entries) {
       size *= 2;
       --shift_;
     }
-    if (size > entries_.size()) entries_.assign(size, Entry{});
+    if (size > entries_.size() || round_ == std::numeric_limits<int>::max()) {
+      entries_.assign(std::max(size, entries_.size()), Entry{});
+      round_ = 0;
+    }
+    ++round_;
+    unpaired_ = 0;
     mask_ = size - 1;  // this round's part of the table only: fewer cache lines
   }
   /// Records that `slot` of facet `facet` is the ridge named by `key`; returns the facet
@@ -183,40 +190,36 @@ class ApexRidgeTable {
     // Fibonacci hashing: the top bits of the product depend on all the bits of the mask.
     for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> shift_;; i = (i + 1) & mask_) {
       Entry& entry = entries_[i];
-      if (entry.key == kEmpty) {
-        entry = Entry{key, facet, slot};
-        used_.push_back(i);
+      if (entry.round != round_) {
+        entry = Entry{key, facet << 3 | slot, round_};
+        ++unpaired_;
         return {-1, -1};
       }
       if (entry.key == key) {
-        const std::pair<int, int> first = {entry.facet, entry.slot};
-        if (first.first < 0) return {-2, -2};
-        entry.facet = entry.slot = -2;  // paired: a third claim is an error
+        if (entry.owner < 0) return {-2, -2};
+        const std::pair<int, int> first = {entry.owner >> 3, entry.owner & 7};
+        entry.owner = -1;  // paired: a third claim is an error
+        --unpaired_;
         return first;
       }
     }
   }
   /// Whether every ridge recorded this round was paired.
-  bool all_paired() const {
-    for (std::size_t slot : used_) {
-      if (entries_[slot].facet >= 0) return false;
-    }
-    return true;
-  }
+  bool all_paired() const { return unpaired_ == 0; }
 
  private:
-  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  /// A ridge's name and the first facet (and its slot) that named it: one cache line holds
-  /// four, key and owner together.
+  /// A ridge's name, the first facet that named it (facet << 3 | slot; -1 once paired) and
+  /// the round that wrote the entry: 16 bytes.
   struct Entry {
-    std::uint64_t key = kEmpty;
-    int facet = -1;
-    int slot = -1;
+    std::uint64_t key = 0;
+    int owner = -1;
+    int round = 0;
   };
   std::vector<Entry> entries_;
-  std::vector<std::size_t> used_;
   std::size_t mask_ = 0;
   int shift_ = 58;  // 64 - log2 of this round's size
+  int round_ = 0;
+  int unpaired_ = 0;
 };
 
 /// The growing polytope: a closed simplicial surface around an interior point, grown by
@@ -230,6 +233,9 @@ class Polytope {
     points_ = &points;
     track_volume_ = track_volume;
     use_masks_ = points.cols() <= 64;
+    // Dead facets' slots are reused only where no index outlives its facet: not in
+    // nearest_hull_facet()'s queue, not for link_apex_ridges() (new facets come last there).
+    recycle_ = track_volume && use_masks_;
     if (points.cols() < 7 || points.cols() > 65535) return false;
     scale_ = std::sqrt(points.colwise().squaredNorm().maxCoeff());
     round_ = -1;
@@ -242,6 +248,8 @@ class Polytope {
     for (int v : *simplex) interior_ += points_->col(v) / 7.0;
     facets_.clear();
     facets_.reserve(512);
+    free_.clear();
+    made_ = 7;
     // Facet k omits simplex vertex k; its neighbour across vertex j (j != k) omits j too.
     for (int skip = 0; skip < 7; ++skip) {
       std::array<int, 6> vertices{};
@@ -292,19 +300,35 @@ class Polytope {
       facets_.reserve(std::max(2 * facets_.capacity(), first_new + 6 * visible_.size()));
     }
     if (use_masks_) {
-      std::size_t horizon = 0;
+      // A new facet's apex ridges toward its siblings (the new facets on f's other horizon
+      // ridges) pair directly; the others, toward visible neighbours, go to the table.
+      std::size_t entries = 0;
       for (int f : visible_) {
+        std::size_t horizon = 0;
         for (int g : facets_[f].neighbours) horizon += !seen_beyond_[g];
+        entries += 5 * horizon;
       }
-      apex_ridges_.clear(5 * horizon);
+      apex_ridges_.clear(entries);
     }
     for (int f : visible_) {
+      const std::array<int, 6> around = facets_[f].neighbours;
+      std::array<int, 6> siblings;
+      siblings.fill(-1);
       for (int k = 0; k < 6; ++k) {
-        const int g = facets_[f].neighbours[k];
+        const int g = around[k];
         if (seen_beyond_[g]) continue;
         // Horizon ridge: f's vertices without vertices[k]; the new facet puts the apex there.
-        const int created = static_cast<int>(facets_.size());
-        Facet& facet = facets_.emplace_back();
+        int created = static_cast<int>(facets_.size());
+        if (recycle_ && !free_.empty()) {
+          created = free_.back();
+          free_.pop_back();
+          facets_[created].alive = true;  // every other field is set below
+          facets_[created].exact = true;
+        } else {
+          facets_.emplace_back();
+        }
+        Facet& facet = facets_[created];
+        ++made_;
         const Facet& parent = facets_[f];
         std::array<int, 6> vertices = parent.vertices;
         vertices[k] = apex;
@@ -332,6 +356,9 @@ class Polytope {
         if (link == back.end()) return false;  // broken adjacency
         *link = created;
         created_.push_back(created);
+        // The sibling on f's horizon ridge without vertices[m] shares the apex ridge without
+        // vertices[m] (here) and vertices[k] (there): f's vertices less both, and the apex.
+
         if (use_masks_) {
           // Each apex ridge by its vertex set: the twin is the other new facet holding it.
           facet.mask = (parent.mask & ~(std::uint64_t{1} << parent.vertices[k])) |
@@ -362,6 +389,9 @@ class Polytope {
       }
     }
     for (int f : visible_) facets_[f].alive = false;
+    // Their slots take the next step's new facets: fewer cache lines (the caller has read
+    // alive before that).
+    if (recycle_) free_.insert(free_.end(), visible_.begin(), visible_.end());
     return true;
   }
 
@@ -495,6 +525,8 @@ class Polytope {
   const Points& points() const { return *points_; }
   const Point& interior() const { return interior_; }
   std::vector<Facet>& facets() { return facets_; }
+  /// Facets made since start(), the simplex's included.
+  int made() const { return made_; }
   const std::vector<int>& visible() const { return visible_; }
   const std::vector<int>& created() const { return created_; }
 
@@ -519,6 +551,9 @@ class Polytope {
   std::vector<int> coplanar_;    // facets the walk found the point on (not taken)
   std::vector<int> stamp2_;      // round in which beyond_coplanar() looked at a facet
   bool use_masks_ = false;         // apex ridges named by vertex masks (<= 64 points)
+  bool recycle_ = false;           // new facets take the slots of those dead in earlier steps
+  std::vector<int> free_;          // those slots
+  int made_ = 0;
   ApexRidgeTable apex_ridges_;     // pairs them then
   std::vector<int> parents_;       // else: the visible facet each created one replaces
   std::vector<int> parent_slots_;  // and the slot of its ridge that it holds
@@ -672,7 +707,7 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   }
   if (!polytope.make_exact(nearest)) return std::nullopt;
   hull.nearest = NearestFacet{facets[nearest].offset, facets[nearest].normal};
-  hull.created = static_cast<int>(facets.size());
+  hull.created = polytope.made();
   return hull;
 }
 
