@@ -300,22 +300,15 @@ class Polytope {
       facets_.reserve(std::max(2 * facets_.capacity(), first_new + 6 * visible_.size()));
     }
     if (use_masks_) {
-      // A new facet's apex ridges toward its siblings (the new facets on f's other horizon
-      // ridges) pair directly; the others, toward visible neighbours, go to the table.
-      std::size_t entries = 0;
+      std::size_t horizon = 0;
       for (int f : visible_) {
-        std::size_t horizon = 0;
         for (int g : facets_[f].neighbours) horizon += !seen_beyond_[g];
-        entries += 5 * horizon;
       }
-      apex_ridges_.clear(entries);
+      apex_ridges_.clear(5 * horizon);
     }
     for (int f : visible_) {
-      const std::array<int, 6> around = facets_[f].neighbours;
-      std::array<int, 6> siblings;
-      siblings.fill(-1);
       for (int k = 0; k < 6; ++k) {
-        const int g = around[k];
+        const int g = facets_[f].neighbours[k];
         if (seen_beyond_[g]) continue;
         // Horizon ridge: f's vertices without vertices[k]; the new facet puts the apex there.
         int created = static_cast<int>(facets_.size());
@@ -356,8 +349,6 @@ class Polytope {
         if (link == back.end()) return false;  // broken adjacency
         *link = created;
         created_.push_back(created);
-        // The sibling on f's horizon ridge without vertices[m] shares the apex ridge without
-        // vertices[m] (here) and vertices[k] (there): f's vertices less both, and the apex.
 
         if (use_masks_) {
           // Each apex ridge by its vertex set: the twin is the other new facet holding it.

@@ -151,6 +151,32 @@ TEST(PolytopeVolume, EqualsQhullsOnRandomGrasps) {
   EXPECT_LE(breakdowns, 4);  // qhull answers for those
 }
 
+TEST(PolytopeVolume, EqualsQhullsWithMoreThan64Wrenches) {
+  // Beyond 64 wrenches the polytope pairs its new facets by rotating about their ridges'
+  // 4-faces instead of by vertex masks: 16-edge cones on 5-6 contacts (80-96 wrenches), and
+  // 9 contacts of 8 edges (72), against qhull's hull.
+  std::mt19937_64 rng(64);
+  std::uniform_real_distribution<double> mu(0.2, 0.8);
+  int compared = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const bool wide = trial % 3 != 2;
+    Grasp grasp = shape_grasp(rng, trial % 3, wide ? 5 + trial % 2 : 9, mu(rng));
+    grasp.request.cone_edges = wide ? 16 : 8;
+    const Wrenches wrenches = contact_wrenches(grasp.contacts, grasp.request);
+    ASSERT_GT(wrenches.cols(), 64);
+    const GraspQuality reference = wrench_hull_quality(wrenches, qhull_request(grasp.request));
+    if (reference.volume == 0.0) continue;
+    const auto hull = detail::whole_hull(wrenches);
+    if (!hull) continue;  // qhull answers for a breakdown (the random test bounds their count)
+    ++compared;
+    EXPECT_NEAR(hull->volume, reference.volume, 1e-9 * reference.volume) << "trial " << trial;
+    if (reference.force_closure) {
+      EXPECT_NEAR(hull->nearest.offset, reference.epsilon, 1e-9 * reference.epsilon) << trial;
+    }
+  }
+  EXPECT_GE(compared, 10);
+}
+
 TEST(PolytopeVolume, RightWhereQhullsFastOptionsAreNot) {
   // A 5-contact box grasp on which qhull's unmerged 'Qt Q0' reports no error but a volume
   // 5e-4 too small: the polytope gives the volume of qhull's merged defaults, as qhull's
