@@ -21,7 +21,7 @@ using Point = Eigen::Matrix<double, 6, 1>;
 /// new point is found by walking from the facet it sees, not by matching all ridges.
 ///
 /// Two cache lines: the plane and the neighbours (what the walks read) first.
-struct Facet {
+struct alignas(64) Facet {
   Point normal;         // unit, pointing away from the interior point
   double offset = 0.0;  // normal . x = offset on the facet
   std::array<int, 6> neighbours{};
@@ -30,8 +30,11 @@ struct Facet {
   /// depth beneath the plane (offset - normal . interior), i.e. +-5! times the facet's 5-D
   /// content; the cone from the interior is content * depth / 6!.
   double content = 0.0;
-  /// For at most 64 points: bit v set for each vertex v (names the apex ridges exactly).
-  std::uint64_t mask = 0;
+  /// A bound on how far roundoff leaves the facet's own vertices off its plane.
+  float spread = 0.0f;
+  /// A bound on the relative error of content carried from the facets it replaced (0 for a
+  /// determinant).
+  float drift = 0.0f;
   bool alive = true;
   bool exact = true;  // plane from the QR of its edges, not from its neighbours' planes
   /// +1 or -1: the orientation of the vertex order in the surface's coherent orientation
@@ -39,6 +42,7 @@ struct Facet {
   /// slots it puts the apex).
   std::int8_t orientation = 1;
 };
+static_assert(sizeof(Facet) == 128, "a facet fills two cache lines");
 
 
 /// det of the six rows by Gaussian elimination with partial pivoting on a plain array, rows
@@ -112,6 +116,7 @@ bool facet_plane(const Points& points, const std::array<int, 6>& vertices, const
     normal.tail(6 - k) -= betas[k] * dot * reflectors[k].tail(6 - k);
   }
   set_plane(facet, vertices, normal, normal.dot(origin), interior);
+  facet.spread = 0.0f;  // roundoff of the QR only
   return true;
 }
 
@@ -137,6 +142,7 @@ bool pencil_plane(const Points& points, const Facet& seen, double h_seen, const 
   }
   if (high - low > 1e-13 * scale) return false;
   set_plane(facet, vertices, normal, 0.5 * (low + high), interior);
+  facet.spread = static_cast<float>(0.5 * (high - low));
   facet.exact = false;
   return true;
 }
@@ -265,7 +271,6 @@ class Polytope {
       facet.neighbours = neighbours;
       facet.orientation = skip % 2 == 0 ? 1 : -1;  // the boundary of the simplex
       if (track_volume_) facet.content = exact_content(facet);
-      for (int v : vertices) facet.mask |= std::uint64_t{1} << (v & 63);
       facets_.push_back(facet);
     }
     return true;
@@ -335,12 +340,22 @@ class Polytope {
           // The new facet shares the ridge without vertices[k] with f: their contents are
           // as the heights of each one's own vertex off the ridge above the other's plane
           // (p above f's, vertices[k] beneath the new one's), sign included (a fold flips
-          // it). From roundoff-sized heights the ratio means nothing: then the determinant.
+          // it). From roundoff-sized heights the ratio means nothing, and each ratio adds
+          // the planes' errors over the heights to the error carried: the determinant when
+          // a height is small or the error bound would pass kMaxDrift.
           const double above = heights_[f];
           const double beneath = facet.offset - facet.normal.dot(points_->col(parent.vertices[k]));
-          facet.content = above > kContentTrust * scale_ && beneath > kContentTrust * scale_
-                              ? parent.content * (above / beneath)
-                              : exact_content(facet);
+          const double roundoff = 8.0 * std::numeric_limits<double>::epsilon() * scale_;
+          const double drift = parent.drift + (parent.spread + roundoff) / above +
+                               (facet.spread + roundoff) / beneath;
+          if (above > kContentTrust * scale_ && beneath > kContentTrust * scale_ &&
+              drift <= kMaxDrift) {
+            facet.content = parent.content * (above / beneath);
+            facet.drift = static_cast<float>(drift);
+          } else {
+            facet.content = exact_content(facet);
+            facet.drift = 0.0f;
+          }
         }
         facet.neighbours.fill(-1);
         facet.neighbours[k] = g;
@@ -352,11 +367,11 @@ class Polytope {
 
         if (use_masks_) {
           // Each apex ridge by its vertex set: the twin is the other new facet holding it.
-          facet.mask = (parent.mask & ~(std::uint64_t{1} << parent.vertices[k])) |
-                       std::uint64_t{1} << apex;
+          std::uint64_t mask = 0;
+          for (int v : vertices) mask |= std::uint64_t{1} << v;
           for (int m = 0; m < 6; ++m) {
             if (m == k) continue;
-            const std::uint64_t ridge = facet.mask & ~(std::uint64_t{1} << vertices[m]);
+            const std::uint64_t ridge = mask & ~(std::uint64_t{1} << vertices[m]);
             const auto [twin, twin_slot] = apex_ridges_.pair(ridge, created, m);
             if (twin == -2) return false;  // not a closed simplicial surface
             if (twin >= 0) {
@@ -525,6 +540,7 @@ class Polytope {
   /// Facet::content propagates from a facet to its successor on a horizon ridge when both
   /// heights of the ratio exceed this (relative to the point scale); else the determinant.
   static constexpr double kContentTrust = 1e-4;
+  static constexpr double kMaxDrift = 1e-11;
   const Points* points_ = nullptr;
   bool track_volume_ = false;
   double scale_ = 0.0;
