@@ -44,7 +44,6 @@ struct alignas(64) Facet {
 };
 static_assert(sizeof(Facet) == 128, "a facet fills two cache lines");
 
-
 /// det of the six rows by Gaussian elimination with partial pivoting on a plain array, rows
 /// swapped by pointer (Eigen's LU of a 6 x 6 costs several times more through its general
 /// blocked code).
@@ -234,7 +233,8 @@ class ApexRidgeTable {
 class Polytope {
  public:
   /// The initial simplex of `points` (kept by reference until the next start()); false when
-  /// they are flat, fewer than 7 or more than 65535. Forgets the previous polytope but keeps its memory.
+  /// they are flat, fewer than 7 or more than 65535. Forgets the previous polytope but keeps its
+  /// memory.
   bool start(const Points& points, bool track_volume) {
     points_ = &points;
     track_volume_ = track_volume;
@@ -401,7 +401,6 @@ class Polytope {
     return true;
   }
 
-
   /// Finds the neighbours of the new facet `created` (made on slot k of the visible facet f)
   /// across its ridges through the apex. The ridge without vertices[m] holds the 4-face Q of
   /// f's vertices less vertices[k] and vertices[m], and the apex; its other facet is the new
@@ -423,7 +422,8 @@ class Polytope {
           // The new facet on that ridge: it put the apex in slot `cross`, and its ridge
           // through the apex and Q omits b, in slot `kept`.
           Facet& twin = facets_[across];
-          if (across == created || (twin.neighbours[kept] >= 0 && twin.neighbours[kept] != created)) {
+          if (across == created ||
+              (twin.neighbours[kept] >= 0 && twin.neighbours[kept] != created)) {
             return false;
           }
           twin.neighbours[kept] = created;
@@ -554,13 +554,13 @@ class Polytope {
   std::vector<int> stack_;
   std::vector<int> stamp_;  // step in which a facet was classified, per facet
   std::vector<char> seen_beyond_;
-  std::vector<double> heights_;  // of this step's point above each facet classified
-  std::vector<int> coplanar_;    // facets the walk found the point on (not taken)
-  std::vector<int> stamp2_;      // round in which beyond_coplanar() looked at a facet
+  std::vector<double> heights_;    // of this step's point above each facet classified
+  std::vector<int> coplanar_;      // facets the walk found the point on (not taken)
+  std::vector<int> stamp2_;        // round in which beyond_coplanar() looked at a facet
   bool use_masks_ = false;         // apex ridges named by vertex masks (<= 64 points)
   bool recycle_ = false;           // new facets take the slots of those dead in earlier steps
   std::vector<int> free_;          // those slots
-  int made_ = 0;
+  int made_ = 0;                   // facets made since start()
   ApexRidgeTable apex_ridges_;     // pairs them then
   std::vector<int> parents_;       // else: the visible facet each created one replaces
   std::vector<int> parent_slots_;  // and the slot of its ridge that it holds
