@@ -540,7 +540,9 @@ class Polytope {
   /// Facet::content propagates from a facet to its successor on a horizon ridge when both
   /// heights of the ratio exceed this (relative to the point scale); else the determinant.
   static constexpr double kContentTrust = 1e-4;
-  static constexpr double kMaxDrift = 1e-11;
+  /// And when the bound on its relative error (Facet::drift) stays below this: a tenth of the
+  /// 1e-9 to which the tests hold the volume (1e-11 cost a quarter more time on real grasps).
+  static constexpr double kMaxDrift = 1e-10;
   const Points* points_ = nullptr;
   bool track_volume_ = false;
   double scale_ = 0.0;

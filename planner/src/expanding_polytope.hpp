@@ -45,9 +45,9 @@ struct WholeHull {
 /// numerical breakdown: the caller then asks qhull), and also when a ridge of the result is
 /// not convex beyond 1e3 times that tolerance, the surface folds, or a point that is no vertex
 /// lies beyond a facet by more than 1e2 times it (a point lost). Each facet's cone volume is
-/// carried from the facet it replaced by a ratio of two heights (a determinant only where
-/// those are below 1e-4 of the largest point: about 1e-13 relative in the sum). Thread-safe as
-/// nearest_hull_facet().
+/// carried from the facet it replaced by a ratio of two heights (a determinant where those are
+/// below 1e-4 of the largest point or a bound on the error carried would pass 1e-10 relative:
+/// about 1e-13 relative in the sum on random grasps). Thread-safe as nearest_hull_facet().
 std::optional<WholeHull> whole_hull(const Eigen::Matrix<double, 6, Eigen::Dynamic>& points);
 
 }  // namespace primgrasp::detail
