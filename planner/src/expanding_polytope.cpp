@@ -19,20 +19,30 @@ using Point = Eigen::Matrix<double, 6, 1>;
 /// A simplicial facet of the growing polytope with its six neighbours: neighbours[k] is the
 /// facet across the ridge that omits vertices[k] (quickhull's adjacency), so the horizon of a
 /// new point is found by walking from the facet it sees, not by matching all ridges.
-struct Facet {
-  std::array<int, 6> vertices{};
-  std::array<int, 6> neighbours{};
+///
+/// Two cache lines: the plane and the neighbours (what the walks read) first.
+struct alignas(64) Facet {
   Point normal;         // unit, pointing away from the interior point
   double offset = 0.0;  // normal . x = offset on the facet
+  std::array<int, 6> neighbours{};
+  std::array<int, 6> vertices{};
+  /// With volume tracking: det(vertices - interior) times orientation, over the interior's
+  /// depth beneath the plane (offset - normal . interior), i.e. +-5! times the facet's 5-D
+  /// content; the cone from the interior is content * depth / 6!.
+  double content = 0.0;
+  /// A bound on how far roundoff leaves the facet's own vertices off its plane.
+  float spread = 0.0f;
+  /// A bound on the relative error of content carried from the facets it replaced (0 for a
+  /// determinant).
+  float drift = 0.0f;
   bool alive = true;
   bool exact = true;  // plane from the QR of its edges, not from its neighbours' planes
   /// +1 or -1: the orientation of the vertex order in the surface's coherent orientation
   /// (a new facet inherits the one of the facet it replaces on the horizon ridge, in whose
   /// slots it puts the apex).
-  int orientation = 1;
-  /// The vertices in increasing order, each packed with its slot (vertex << 3 | slot).
-  std::array<std::uint32_t, 6> sorted{};
+  std::int8_t orientation = 1;
 };
+static_assert(sizeof(Facet) == 128, "a facet fills two cache lines");
 
 /// det of the six rows by Gaussian elimination with partial pivoting on a plain array, rows
 /// swapped by pointer (Eigen's LU of a 6 x 6 costs several times more through its general
@@ -105,6 +115,7 @@ bool facet_plane(const Points& points, const std::array<int, 6>& vertices, const
     normal.tail(6 - k) -= betas[k] * dot * reflectors[k].tail(6 - k);
   }
   set_plane(facet, vertices, normal, normal.dot(origin), interior);
+  facet.spread = 0.0f;  // roundoff of the QR only
   return true;
 }
 
@@ -130,6 +141,7 @@ bool pencil_plane(const Points& points, const Facet& seen, double h_seen, const 
   }
   if (high - low > 1e-13 * scale) return false;
   set_plane(facet, vertices, normal, 0.5 * (low + high), interior);
+  facet.spread = static_cast<float>(0.5 * (high - low));
   facet.exact = false;
   return true;
 }
@@ -156,111 +168,64 @@ std::optional<std::array<int, 7>> initial_simplex(const Points& points, double s
 }
 
 /// The ridges of the new facets that contain the apex, each shared by exactly two new facets:
-/// a small open-addressing table keyed by the ridge's four other vertices pairs them.
+/// a small open-addressing table keyed by the ridge's vertex set (a bit mask) pairs them.
 class ApexRidgeTable {
  public:
-  /// Starts a round; `entries` bounds the insertions of the round.
+  /// Starts a round; `entries` bounds the insertions of the round. Entries of earlier rounds
+  /// count as empty (no clearing).
   void clear(std::size_t entries) {
-    for (std::size_t slot : used_) entries_[slot].key = kEmpty;
-    used_.clear();
     std::size_t size = 64;
     shift_ = 58;
     while (size < 2 * entries) {
       size *= 2;
       --shift_;
     }
-    if (size > entries_.size()) entries_.assign(size, Entry{});
+    if (size > entries_.size() || round_ == std::numeric_limits<int>::max()) {
+      entries_.assign(std::max(size, entries_.size()), Entry{});
+      round_ = 0;
+    }
+    ++round_;
+    unpaired_ = 0;
     mask_ = size - 1;  // this round's part of the table only: fewer cache lines
   }
   /// Records that `slot` of facet `facet` is the ridge named by `key`; returns the facet
   /// and slot recorded earlier under the same key, or {-1, -1} for the first. A third
   /// facet on one ridge (roundoff broke the surface) gives {-2, -2}.
   std::pair<int, int> pair(std::uint64_t key, int facet, int slot) {
-    // Fibonacci hashing: the top bits of the product depend on all four vertices (lower
-    // bits ignore the first one, which the ridges around one apex often alone differ in).
+    // Fibonacci hashing: the top bits of the product depend on all the bits of the mask.
     for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> shift_;; i = (i + 1) & mask_) {
       Entry& entry = entries_[i];
-      if (entry.key == kEmpty) {
-        entry = Entry{key, facet, slot};
-        used_.push_back(i);
+      if (entry.round != round_) {
+        entry = Entry{key, facet << 3 | slot, round_};
+        ++unpaired_;
         return {-1, -1};
       }
       if (entry.key == key) {
-        const std::pair<int, int> first = {entry.facet, entry.slot};
-        if (first.first < 0) return {-2, -2};
-        entry.facet = entry.slot = -2;  // paired: a third claim is an error
+        if (entry.owner < 0) return {-2, -2};
+        const std::pair<int, int> first = {entry.owner >> 3, entry.owner & 7};
+        entry.owner = -1;  // paired: a third claim is an error
+        --unpaired_;
         return first;
       }
     }
   }
   /// Whether every ridge recorded this round was paired.
-  bool all_paired() const {
-    for (std::size_t slot : used_) {
-      if (entries_[slot].facet >= 0) return false;
-    }
-    return true;
-  }
+  bool all_paired() const { return unpaired_ == 0; }
 
  private:
-  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  /// A ridge's name and the first facet (and its slot) that named it: one cache line holds
-  /// four, key and owner together.
+  /// A ridge's name, the first facet that named it (facet << 3 | slot; -1 once paired) and
+  /// the round that wrote the entry: 16 bytes.
   struct Entry {
-    std::uint64_t key = kEmpty;
-    int facet = -1;
-    int slot = -1;
+    std::uint64_t key = 0;
+    int owner = -1;
+    int round = 0;
   };
   std::vector<Entry> entries_;
-  std::vector<std::size_t> used_;
   std::size_t mask_ = 0;
   int shift_ = 58;  // 64 - log2 of this round's size
+  int round_ = 0;
+  int unpaired_ = 0;
 };
-
-/// A facet's vertices in increasing order, each packed with its slot (vertex << 3 | slot).
-using SortedVertices = std::array<std::uint32_t, 6>;
-
-/// The sorted vertices of `vertices`, by insertion (for the simplex's facets only: a new
-/// facet's come from its parent's, apex_ridge_names()).
-SortedVertices sorted_vertices(const std::array<int, 6>& vertices) {
-  SortedVertices sorted{};
-  for (int j = 0; j < 6; ++j) {
-    const std::uint32_t packed = static_cast<std::uint32_t>(vertices[j]) << 3 | j;
-    int i = j;
-    for (; i > 0 && sorted[i - 1] > packed; --i) sorted[i] = sorted[i - 1];
-    sorted[i] = packed;
-  }
-  return sorted;
-}
-
-/// The names of the five apex ridges of the new facet that takes the vertices of the facet
-/// with sorted vertices `parent` but puts `apex` at slot `apex_slot` (into `sorted`, its own
-/// sorted vertices): names[m] for the ridge without vertices[m] (names[apex_slot] unused),
-/// each the four vertex indices (< 2^16) in increasing order, so independent of the facet
-/// they are seen from. No sort: the parent's order without the replaced vertex, the apex
-/// inserted after those below it.
-std::array<std::uint64_t, 6> apex_ridge_names(const SortedVertices& parent, int apex, int apex_slot,
-                                              SortedVertices& sorted) {
-  std::array<std::uint32_t, 6> five{};
-  int n = 0;
-  for (int j = 0; j < 6; ++j) {
-    five[n] = parent[j];
-    n += static_cast<int>(parent[j] & 7) != apex_slot;
-  }
-  std::array<std::uint64_t, 6> names{};
-  for (int omit = 0; omit < 5; ++omit) {
-    std::uint64_t name = 0;
-    for (int j = 0; j < 5; ++j) {
-      if (j != omit) name = name << 16 | static_cast<std::uint64_t>(five[j] >> 3);
-    }
-    names[five[omit] & 7] = name;
-  }
-  const std::uint32_t packed = static_cast<std::uint32_t>(apex) << 3 | apex_slot;
-  int below = 0;
-  for (int j = 0; j < 5; ++j) below += five[j] < packed;
-  for (int j = 0; j < 5; ++j) sorted[j + (j >= below)] = five[j];
-  sorted[below] = packed;
-  return names;
-}
 
 /// The growing polytope: a closed simplicial surface around an interior point, grown by
 /// beneath-beyond steps. nearest_hull_facet() grows it towards the origin's nearest boundary
@@ -268,10 +233,15 @@ std::array<std::uint64_t, 6> apex_ridge_names(const SortedVertices& parent, int 
 class Polytope {
  public:
   /// The initial simplex of `points` (kept by reference until the next start()); false when
-  /// they are flat, fewer than 7 or more than 65535 (ridge names pack vertex indices in 16
-  /// bits). Forgets the previous polytope but keeps its memory.
-  bool start(const Points& points) {
+  /// they are flat, fewer than 7 or more than 65535. Forgets the previous polytope but keeps its
+  /// memory.
+  bool start(const Points& points, bool track_volume) {
     points_ = &points;
+    track_volume_ = track_volume;
+    use_masks_ = points.cols() <= 64;
+    // Dead facets' slots are reused only where no index outlives its facet: not in
+    // nearest_hull_facet()'s queue, not for link_apex_ridges() (new facets come last there).
+    recycle_ = track_volume && use_masks_;
     if (points.cols() < 7 || points.cols() > 65535) return false;
     scale_ = std::sqrt(points.colwise().squaredNorm().maxCoeff());
     round_ = -1;
@@ -284,6 +254,8 @@ class Polytope {
     for (int v : *simplex) interior_ += points_->col(v) / 7.0;
     facets_.clear();
     facets_.reserve(512);
+    free_.clear();
+    made_ = 7;
     // Facet k omits simplex vertex k; its neighbour across vertex j (j != k) omits j too.
     for (int skip = 0; skip < 7; ++skip) {
       std::array<int, 6> vertices{};
@@ -298,7 +270,7 @@ class Polytope {
       if (!facet_plane(*points_, vertices, interior_, scale_, facet)) return false;
       facet.neighbours = neighbours;
       facet.orientation = skip % 2 == 0 ? 1 : -1;  // the boundary of the simplex
-      facet.sorted = sorted_vertices(vertices);
+      if (track_volume_) facet.content = exact_content(facet);
       facets_.push_back(facet);
     }
     return true;
@@ -322,51 +294,157 @@ class Polytope {
     seen_beyond_.resize(facets_.size(), 0);
     heights_.resize(facets_.size());
     created_.clear();
+    parents_.clear();
+    parent_slots_.clear();
     walk(p, seen, false);
     if (!coplanar_.empty() && beyond_coplanar(p)) walk(p, seen, true);
-    std::size_t horizon = 0;
-    for (int f : visible_) {
-      for (int g : facets_[f].neighbours) horizon += !seen_beyond_[g];
+    // At most six new facets per visible one: room for all, so that references into facets_
+    // stay valid while they are made.
+    const std::size_t first_new = facets_.size();
+    if (facets_.capacity() < first_new + 6 * visible_.size()) {
+      facets_.reserve(std::max(2 * facets_.capacity(), first_new + 6 * visible_.size()));
     }
-    apex_ridges_.clear(5 * horizon);
+    if (use_masks_) {
+      std::size_t horizon = 0;
+      for (int f : visible_) {
+        for (int g : facets_[f].neighbours) horizon += !seen_beyond_[g];
+      }
+      apex_ridges_.clear(5 * horizon);
+    }
     for (int f : visible_) {
       for (int k = 0; k < 6; ++k) {
         const int g = facets_[f].neighbours[k];
         if (seen_beyond_[g]) continue;
         // Horizon ridge: f's vertices without vertices[k]; the new facet puts the apex there.
-        std::array<int, 6> vertices = facets_[f].vertices;
+        int created = static_cast<int>(facets_.size());
+        if (recycle_ && !free_.empty()) {
+          created = free_.back();
+          free_.pop_back();
+          facets_[created].alive = true;  // every other field is set below
+          facets_[created].exact = true;
+        } else {
+          facets_.emplace_back();
+        }
+        Facet& facet = facets_[created];
+        ++made_;
+        const Facet& parent = facets_[f];
+        std::array<int, 6> vertices = parent.vertices;
         vertices[k] = apex;
-        Facet facet;
-        if (!pencil_plane(*points_, facets_[f], heights_[f], facets_[g], heights_[g], vertices,
+        if (!pencil_plane(*points_, parent, heights_[f], facets_[g], heights_[g], vertices,
                           interior_, scale_, facet) &&
             !facet_plane(*points_, vertices, interior_, scale_, facet)) {
           return false;
         }
-        const int created = static_cast<int>(facets_.size());
-        facet.orientation = facets_[f].orientation;
+        facet.orientation = parent.orientation;
+        if (track_volume_) {
+          // The new facet shares the ridge without vertices[k] with f: their contents are
+          // as the heights of each one's own vertex off the ridge above the other's plane
+          // (p above f's, vertices[k] beneath the new one's), sign included (a fold flips
+          // it). From roundoff-sized heights the ratio means nothing, and each ratio adds
+          // the planes' errors over the heights to the error carried: the determinant when
+          // a height is small or the error bound would pass kMaxDrift.
+          const double above = heights_[f];
+          const double beneath = facet.offset - facet.normal.dot(points_->col(parent.vertices[k]));
+          const double roundoff = 8.0 * std::numeric_limits<double>::epsilon() * scale_;
+          const double drift = parent.drift + (parent.spread + roundoff) / above +
+                               (facet.spread + roundoff) / beneath;
+          if (above > kContentTrust * scale_ && beneath > kContentTrust * scale_ &&
+              drift <= kMaxDrift) {
+            facet.content = parent.content * (above / beneath);
+            facet.drift = static_cast<float>(drift);
+          } else {
+            facet.content = exact_content(facet);
+            facet.drift = 0.0f;
+          }
+        }
         facet.neighbours.fill(-1);
         facet.neighbours[k] = g;
         auto& back = facets_[g].neighbours;
         const auto link = std::find(back.begin(), back.end(), f);
         if (link == back.end()) return false;  // broken adjacency
         *link = created;
-        const std::array<std::uint64_t, 6> names =
-            apex_ridge_names(facets_[f].sorted, apex, k, facet.sorted);
-        for (int m = 0; m < 6; ++m) {
-          if (m == k) continue;
-          const auto [twin, twin_slot] = apex_ridges_.pair(names[m], created, m);
-          if (twin == -2) return false;  // not a closed simplicial surface
-          if (twin >= 0) {
-            facet.neighbours[m] = twin;
-            facets_[twin].neighbours[twin_slot] = created;
-          }
-        }
-        facets_.push_back(facet);
         created_.push_back(created);
+
+        if (use_masks_) {
+          // Each apex ridge by its vertex set: the twin is the other new facet holding it.
+          std::uint64_t mask = 0;
+          for (int v : vertices) mask |= std::uint64_t{1} << v;
+          for (int m = 0; m < 6; ++m) {
+            if (m == k) continue;
+            const std::uint64_t ridge = mask & ~(std::uint64_t{1} << vertices[m]);
+            const auto [twin, twin_slot] = apex_ridges_.pair(ridge, created, m);
+            if (twin == -2) return false;  // not a closed simplicial surface
+            if (twin >= 0) {
+              facet.neighbours[m] = twin;
+              facets_[twin].neighbours[twin_slot] = created;
+            }
+          }
+        } else {
+          // f dies: its slot k now names the new facet on that ridge, for link_apex_ridges().
+          facets_[f].neighbours[k] = created;
+          parents_.push_back(f);
+          parent_slots_.push_back(k);
+        }
+      }
+    }
+    if (use_masks_) {
+      if (!apex_ridges_.all_paired()) return false;  // roundoff broke the surface
+    } else {
+      for (std::size_t i = 0; i < created_.size(); ++i) {
+        if (!link_apex_ridges(created_[i], parents_[i], parent_slots_[i], first_new)) return false;
       }
     }
     for (int f : visible_) facets_[f].alive = false;
-    return apex_ridges_.all_paired();  // else roundoff broke the surface
+    // Their slots take the next step's new facets: fewer cache lines (the caller has read
+    // alive before that).
+    if (recycle_) free_.insert(free_.end(), visible_.begin(), visible_.end());
+    return true;
+  }
+
+  /// Finds the neighbours of the new facet `created` (made on slot k of the visible facet f)
+  /// across its ridges through the apex. The ridge without vertices[m] holds the 4-face Q of
+  /// f's vertices less vertices[k] and vertices[m], and the apex; its other facet is the new
+  /// one on the next horizon ridge around Q. So rotate about Q through the visible facets:
+  /// leave f across its ridge without vertices[m] (Q and b = vertices[k]); a visible facet
+  /// entered across Q + {b} holds one more vertex c and is left across Q + {c}, until the
+  /// facet across is a new one, made on that ridge: the twin. No hash of vertex sets; false
+  /// when the surface is broken (no twin within the visible facets, a ridge claimed twice).
+  bool link_apex_ridges(int created, int f, int k, std::size_t first_new) {
+    for (int m = 0; m < 6; ++m) {
+      if (m == k || facets_[created].neighbours[m] >= 0) continue;
+      int facet = f;
+      int cross = m;  // slot of the vertex whose opposite ridge is crossed next
+      int kept = k;   // slot of the vertex off Q on that ridge (b)
+      for (std::size_t steps = 0;; ++steps) {
+        if (steps > visible_.size()) return false;
+        const int across = facets_[facet].neighbours[cross];
+        if (across >= static_cast<int>(first_new)) {
+          // The new facet on that ridge: it put the apex in slot `cross`, and its ridge
+          // through the apex and Q omits b, in slot `kept`.
+          Facet& twin = facets_[across];
+          if (across == created ||
+              (twin.neighbours[kept] >= 0 && twin.neighbours[kept] != created)) {
+            return false;
+          }
+          twin.neighbours[kept] = created;
+          facets_[created].neighbours[m] = across;
+          break;
+        }
+        const Facet& next = facets_[across];
+        const int b = facets_[facet].vertices[kept];
+        int b_slot = -1;
+        int c_slot = -1;  // opposite the ridge shared with `facet`
+        for (int j = 0; j < 6; ++j) {
+          if (next.vertices[j] == b) b_slot = j;
+          if (next.neighbours[j] == facet) c_slot = j;
+        }
+        if (b_slot < 0 || c_slot < 0) return false;
+        facet = across;
+        cross = b_slot;
+        kept = c_slot;
+      }
+    }
+    return true;
   }
 
   /// The facets `p` sees, from `seen` on through their neighbours, into visible_ (and
@@ -433,6 +511,17 @@ class Polytope {
     return true;
   }
 
+  /// Facet::content from the determinant of the facet's vertices less the interior point.
+  double exact_content(const Facet& facet) const {
+    std::array<std::array<double, 6>, 6> edges{};
+    for (int k = 0; k < 6; ++k) {
+      for (int d = 0; d < 6; ++d) edges[k][d] = (*points_)(d, facet.vertices[k]) - interior_(d);
+    }
+    return facet.orientation * determinant(edges) / depth(facet);
+  }
+  /// How far the interior point lies beneath the facet's plane (> 0).
+  double depth(const Facet& facet) const { return facet.offset - facet.normal.dot(interior_); }
+
   /// Signed height of p above facet f's plane.
   double height(int f, const Point& p) const {
     return facets_[f].normal.dot(p) - facets_[f].offset;
@@ -442,11 +531,20 @@ class Polytope {
   const Points& points() const { return *points_; }
   const Point& interior() const { return interior_; }
   std::vector<Facet>& facets() { return facets_; }
+  /// Facets made since start(), the simplex's included.
+  int made() const { return made_; }
   const std::vector<int>& visible() const { return visible_; }
   const std::vector<int>& created() const { return created_; }
 
  private:
+  /// Facet::content propagates from a facet to its successor on a horizon ridge when both
+  /// heights of the ratio exceed this (relative to the point scale); else the determinant.
+  static constexpr double kContentTrust = 1e-4;
+  /// And when the bound on its relative error (Facet::drift) stays below this: a tenth of the
+  /// 1e-9 to which the tests hold the volume (1e-11 cost a quarter more time on real grasps).
+  static constexpr double kMaxDrift = 1e-10;
   const Points* points_ = nullptr;
+  bool track_volume_ = false;
   double scale_ = 0.0;
   Point interior_ = Point::Zero();
   std::vector<Facet> facets_;
@@ -458,10 +556,16 @@ class Polytope {
   std::vector<int> stack_;
   std::vector<int> stamp_;  // step in which a facet was classified, per facet
   std::vector<char> seen_beyond_;
-  std::vector<double> heights_;  // of this step's point above each facet classified
-  std::vector<int> coplanar_;    // facets the walk found the point on (not taken)
-  std::vector<int> stamp2_;      // round in which beyond_coplanar() looked at a facet
-  ApexRidgeTable apex_ridges_;
+  std::vector<double> heights_;    // of this step's point above each facet classified
+  std::vector<int> coplanar_;      // facets the walk found the point on (not taken)
+  std::vector<int> stamp2_;        // round in which beyond_coplanar() looked at a facet
+  bool use_masks_ = false;         // apex ridges named by vertex masks (<= 64 points)
+  bool recycle_ = false;           // new facets take the slots of those dead in earlier steps
+  std::vector<int> free_;          // those slots
+  int made_ = 0;                   // facets made since start()
+  ApexRidgeTable apex_ridges_;     // pairs them then
+  std::vector<int> parents_;       // else: the visible facet each created one replaces
+  std::vector<int> parent_slots_;  // and the slot of its ridge that it holds
 };
 
 }  // namespace
@@ -470,7 +574,7 @@ std::optional<NearestFacet> nearest_hull_facet(const Points& points, double stop
   // One polytope per thread, reused: its facets and tables keep their memory between calls
   // (fresh megabytes per hull cost more in page faults than the hull itself).
   thread_local Polytope polytope;
-  if (!polytope.start(points)) return std::nullopt;
+  if (!polytope.start(points, false)) return std::nullopt;
   std::vector<Facet>& facets = polytope.facets();
 
   using Entry = std::pair<double, int>;  // offset, facet index; dead facets are skipped
@@ -512,7 +616,7 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   // One polytope per thread, reused: its facets and tables keep their memory between calls
   // (fresh megabytes per hull cost more in page faults than the hull itself).
   thread_local Polytope polytope;
-  if (!polytope.start(points)) return std::nullopt;
+  if (!polytope.start(points, true)) return std::nullopt;
   std::vector<Facet>& facets = polytope.facets();
   const double tolerance = polytope.tolerance();
   const int count = static_cast<int>(points.cols());
@@ -536,6 +640,12 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   };
   const std::vector<int> first = {0, 1, 2, 3, 4, 5, 6};
   for (int i = 0; i < count; ++i) assign(i, first);
+  // The points that are no vertex, for the last check: the simplex's (facets 0 and 1 hold
+  // all seven) and the apexes are.
+  std::vector<char> vertex(count, 0);
+  for (int f = 0; f < 2; ++f) {
+    for (int v : facets[f].vertices) vertex[v] = 1;
+  }
   std::vector<int> orphans;
   for (int step = 0;; ++step) {
     if (step > count) return std::nullopt;  // each point is added once at most
@@ -546,6 +656,7 @@ std::optional<WholeHull> whole_hull(const Points& points) {
     if (apex < 0) break;
     if (!polytope.add(apex, owner[apex])) return std::nullopt;
     owner[apex] = -1;
+    vertex[apex] = 1;
     // The points of the facets that died go to the new facets they are beyond, or inside.
     orphans.clear();
     for (int i = 0; i < count; ++i) {
@@ -560,12 +671,13 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   // then every cone from the interior point is positive in the coherent orientation, and the
   // oriented sum of the cones equals the sum of their sizes. Roundoff can break the first by
   // the tolerance, the second by about 1e-15 relative; more means a broken surface (a fold
-  // once came from a degenerate real grasp), and qhull answers.
+  // once came from a degenerate real grasp), and qhull answers. The cones' signs are the
+  // determinants' (Facet::content carries them: the ratio's sign flips where a new facet
+  // folds over the one it replaces).
   WholeHull hull;
   hull.volume = 0.0;
   double oriented_volume = 0.0;
   int nearest = -1;
-  const Point& interior = polytope.interior();
   for (int f = 0; f < static_cast<int>(facets.size()); ++f) {
     const Facet& facet = facets[f];
     if (!facet.alive) continue;
@@ -580,22 +692,31 @@ std::optional<WholeHull> whole_hull(const Points& points) {
         }
       }
     }
-    // The cone from the interior point: |det| / 6! is its volume.
-    std::array<std::array<double, 6>, 6> edges{};
-    for (int k = 0; k < 6; ++k) {
-      for (int d = 0; d < 6; ++d) edges[k][d] = points(d, facet.vertices[k]) - interior(d);
-    }
-    const double cone = determinant(edges) / 720.0;
+    // The cone from the interior point, oriented (> 0 unless folded).
+    const double cone = facet.content * polytope.depth(facet) / 720.0;
     hull.volume += std::abs(cone);
-    oriented_volume += facet.orientation * cone;
+    oriented_volume += cone;
     ++hull.facets;
     if (nearest < 0 || facet.offset < facets[nearest].offset) nearest = f;
   }
   if (nearest < 0 || !std::isfinite(hull.volume) || !(hull.volume > 0.0)) return std::nullopt;
   if (!(std::abs(oriented_volume) >= (1.0 - 1e-12) * hull.volume)) return std::nullopt;  // folded
+  // A convex polytope whose vertices are points: the hull if it holds the other points too.
+  // Each step gives the points beyond facets that die only to the new facets; should roundoff
+  // leave a surface that is not convex where they meet the old ones, a point beneath the new
+  // facets but beyond an old one would be lost (percents of volume, and no other check fails:
+  // seen with planes moved by 1e-13 of the scale). So every point that is no vertex (few:
+  // most are) must lie beneath every facet.
+  for (int i = 0; i < count; ++i) {
+    if (vertex[i]) continue;
+    const Point p = points.col(i);
+    for (const Facet& facet : facets) {
+      if (facet.alive && facet.normal.dot(p) - facet.offset > 1e2 * tolerance) return std::nullopt;
+    }
+  }
   if (!polytope.make_exact(nearest)) return std::nullopt;
   hull.nearest = NearestFacet{facets[nearest].offset, facets[nearest].normal};
-  hull.created = static_cast<int>(facets.size());
+  hull.created = polytope.made();
   return hull;
 }
 
