@@ -532,8 +532,7 @@ LinkObjectDistance ContactWorld::distance_to_object(int link,
         p_link = closed->on_first;
       } else {
         fcl::DistanceResultd result;
-        fcl::distance(piece.geometry.get(), piece.pose, g.fcl.get(), T, distance_request(),
-                      result);
+        fcl::distance(piece.geometry.get(), piece.pose, g.fcl.get(), T, distance_request(), result);
         d = lower = std::max(0.0, result.min_distance);
         p_object = result.nearest_points[0];
         p_link = result.nearest_points[1];

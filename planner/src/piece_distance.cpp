@@ -38,9 +38,9 @@ std::optional<ShapePairNearest> closed_form_piece_distance(LinkShape::Type type,
                                     static_cast<const fcl::Sphered&>(piece).radius);
   if (type == LinkShape::Type::Cylinder && piece_type == fcl::GEOM_BOX) {
     // The palm against a box: the box-cylinder distance with the roles swapped.
-    std::optional<ShapePairNearest> d = box_cylinder_distance(
-        0.5 * static_cast<const fcl::Boxd&>(piece).side, piece_pose, half.x(), half.z(),
-        T_object_shape, tolerance.relative, tolerance.exact_below);
+    std::optional<ShapePairNearest> d =
+        box_cylinder_distance(0.5 * static_cast<const fcl::Boxd&>(piece).side, piece_pose, half.x(),
+                              half.z(), T_object_shape, tolerance.relative, tolerance.exact_below);
     if (d) std::swap(d->on_first, d->on_second);
     return d;
   }

@@ -59,7 +59,7 @@ double segment_box_parameter(const Eigen::Vector3d& half, const Eigen::Vector3d&
     }
     double num = 0.0, den = 0.0;
     slope(0.5 * (start + ends[i]), &num, &den);  // inside the piece: its coordinates' sides
-    if (den <= 0.0) return start;              // inside the box there: flat
+    if (den <= 0.0) return start;                // inside the box there: flat
     return std::clamp(num / den, start, ends[i]);
   }
   return 1.0;
