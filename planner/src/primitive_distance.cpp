@@ -3,6 +3,8 @@
 #include <primgrasp/planner/box_triangle_distance.hpp>
 #include <primgrasp/planner/primitive_distance.hpp>
 
+#include "segment_box_parameter.hpp"
+
 namespace primgrasp {
 namespace {
 
@@ -15,54 +17,6 @@ Eigen::Vector3d nearest_on_cylinder(const Eigen::Vector3d& centre, const Eigen::
   const double rho = radial.norm();
   if (rho > radius) radial *= radius / rho;
   return centre + std::clamp(z, -half_height, half_height) * axis + radial;
-}
-
-/// The parameter t in [0, 1] of the point of the segment u + t w nearest the box [-half,
-/// half]. The squared distance to the box is convex and piecewise quadratic in t, its pieces
-/// ending where a coordinate crosses a face plane, and its slope nondecreasing: the minimum is
-/// in the first piece whose end has a non-negative slope, where the slope is linear.
-double segment_box_parameter(const Eigen::Vector3d& half, const Eigen::Vector3d& u,
-                             const Eigen::Vector3d& w) {
-  // Half the slope of the squared distance at t, and its linear form on a piece: num - den t
-  // (den the sum of w_k^2 over the coordinates outside their slab there).
-  auto slope = [&](double t, double* num, double* den) {
-    double s = 0.0, a = 0.0, b = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      const double x = u[k] + t * w[k];
-      const double face = x > half[k] ? half[k] : (x < -half[k] ? -half[k] : x);
-      if (face == x) continue;
-      s += (x - face) * w[k];
-      a += (face - u[k]) * w[k];
-      b += w[k] * w[k];
-    }
-    if (num) *num = a, *den = b;
-    return s;
-  };
-  if (slope(0.0, nullptr, nullptr) >= 0.0) return 0.0;
-  double ends[7];
-  int count = 0;
-  for (int k = 0; k < 3; ++k) {
-    if (w[k] == 0.0) continue;
-    for (double face : {-half[k], half[k]}) {
-      const double t = (face - u[k]) / w[k];
-      if (t > 0.0 && t < 1.0) ends[count++] = t;
-    }
-  }
-  for (int i = 1; i < count; ++i)  // at most six: insertion sort
-    for (int j = i; j > 0 && ends[j] < ends[j - 1]; --j) std::swap(ends[j], ends[j - 1]);
-  ends[count++] = 1.0;
-  double start = 0.0;
-  for (int i = 0; i < count; ++i) {
-    if (i + 1 < count && slope(ends[i], nullptr, nullptr) < 0.0) {
-      start = ends[i];
-      continue;
-    }
-    double num = 0.0, den = 0.0;
-    slope(0.5 * (start + ends[i]), &num, &den);  // inside the piece: its coordinates' sides
-    if (den <= 0.0) return start;                // inside the box there: flat
-    return std::clamp(num / den, start, ends[i]);
-  }
-  return 1.0;
 }
 
 /// The pair made of the shapes' points p_first, p_second (first shape's frame), mapped by T.
