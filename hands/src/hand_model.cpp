@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/hands/hand_state.hpp>
 #include <primgrasp/objects/error.hpp>
@@ -22,6 +24,40 @@ void check_size(const Eigen::VectorXd& values, std::size_t expected, const char*
   if (values.size() != static_cast<Eigen::Index>(expected))
     throw InputError("hand '" + hand + "': " + what + ": expected " + std::to_string(expected) +
                      " values, got " + std::to_string(values.size()));
+}
+
+/// Bitwise equality: a joint whose value has the same bits gives the same pose bits (== would
+/// take -0.0 for 0.0, whose sines differ in sign).
+bool same_bits(double a, double b) {
+  std::uint64_t x = 0, y = 0;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&y, &b, sizeof y);
+  return x == y;
+}
+
+/// Pose of link k (which hangs from joints[k - 1]) from its parent's pose in `poses` and the
+/// joint value q. The one place both link_poses and update_link_poses compute a pose, so their
+/// results agree bit for bit.
+void pose_link(const HandModel::Impl::KinematicStep& step, double q,
+               std::vector<Eigen::Isometry3d>& poses, std::size_t k) {
+  const Eigen::Isometry3d& parent = poses[static_cast<std::size_t>(step.parent_link)];
+  Eigen::Isometry3d& pose = poses[k];
+  pose.translation() = parent.translation() + parent.linear() * step.t0;
+  switch (step.type) {
+    case JointType::Revolute: {
+      const double c = std::cos(q), s = std::sin(q);
+      const Eigen::Matrix3d local = c * step.R0 + s * step.B + (1.0 - c) * step.C;
+      pose.linear().noalias() = parent.linear() * local;
+      break;
+    }
+    case JointType::Prismatic:
+      pose.translation().noalias() += parent.linear() * (q * step.R0_axis);
+      pose.linear().noalias() = parent.linear() * step.R0;
+      break;
+    case JointType::Fixed:
+      pose.linear().noalias() = parent.linear() * step.R0;
+      break;
+  }
 }
 
 }  // namespace
@@ -94,28 +130,40 @@ void HandModel::link_poses(const Eigen::VectorXd& joint_values,
   check_size(joint_values, m.joints.size(), "joint values", m.name);
   poses.resize(m.links.size());
   poses[0] = m.T_hand_root;
+  for (std::size_t k = 1; k < m.links.size(); ++k)
+    pose_link(m.steps[k - 1], joint_values[static_cast<Eigen::Index>(k - 1)], poses, k);
+}
+
+int HandModel::update_link_poses(const Eigen::VectorXd& joint_values,
+                                 Eigen::VectorXd& posed_joint_values,
+                                 std::vector<Eigen::Isometry3d>& poses,
+                                 std::vector<unsigned char>& moved) const {
+  const Impl& m = *impl_;
+  check_size(joint_values, m.joints.size(), "joint values", m.name);
+  // Without poses for known joint values every link is computed, as link_poses does.
+  const bool fresh = poses.size() != m.links.size() ||
+                     posed_joint_values.size() != static_cast<Eigen::Index>(m.joints.size());
+  poses.resize(m.links.size());
+  moved.assign(m.links.size(), 0);
+  int recomputed = 0;
+  if (fresh) {
+    poses[0] = m.T_hand_root;
+    moved[0] = 1;
+    ++recomputed;
+  }
   for (std::size_t k = 1; k < m.links.size(); ++k) {
     const Impl::KinematicStep& step = m.steps[k - 1];
-    const double q = joint_values[static_cast<Eigen::Index>(k - 1)];
-    const Eigen::Isometry3d& parent = poses[static_cast<std::size_t>(step.parent_link)];
-    Eigen::Isometry3d& pose = poses[k];
-    pose.translation() = parent.translation() + parent.linear() * step.t0;
-    switch (step.type) {
-      case JointType::Revolute: {
-        const double c = std::cos(q), s = std::sin(q);
-        const Eigen::Matrix3d local = c * step.R0 + s * step.B + (1.0 - c) * step.C;
-        pose.linear().noalias() = parent.linear() * local;
-        break;
-      }
-      case JointType::Prismatic:
-        pose.translation().noalias() += parent.linear() * (q * step.R0_axis);
-        pose.linear().noalias() = parent.linear() * step.R0;
-        break;
-      case JointType::Fixed:
-        pose.linear().noalias() = parent.linear() * step.R0;
-        break;
-    }
+    const Eigen::Index j = static_cast<Eigen::Index>(k - 1);
+    // Parents come first, so moved[parent] is final here.
+    if (!fresh && moved[static_cast<std::size_t>(step.parent_link)] == 0 &&
+        same_bits(joint_values[j], posed_joint_values[j]))
+      continue;
+    pose_link(step, joint_values[j], poses, k);
+    moved[k] = 1;
+    ++recomputed;
   }
+  posed_joint_values = joint_values;  // same size from the second call on: no allocation
+  return recomputed;
 }
 
 std::vector<Eigen::Isometry3d> HandModel::link_poses_for_dofs(const Eigen::VectorXd& dofs) const {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <primgrasp/objects/material.hpp>
 #include <primgrasp/planner/box_triangle_distance.hpp>
 #include <primgrasp/planner/contact_world.hpp>
@@ -432,8 +433,17 @@ ContactWorld::ContactWorld(const GraspObject& object, const HandCollisionModel& 
 
 void ContactWorld::set_configuration(const Eigen::Isometry3d& T_object_palm,
                                      const HandState& state) {
-  hand_->hand().link_poses(state.joints(), T_palm_link_);  // into the buffer: no allocation
-  set_palm_pose(T_object_palm);
+  // A closing step moves one finger: only its links are posed again (into the buffers, no
+  // allocation), by the same operations as a full pass, so every pose keeps its bits.
+  const int moved = hand_->hand().update_link_poses(state.joints(), posed_joints_, T_palm_link_,
+                                                    palm_link_moved_);
+  if (std::memcmp(T_object_palm.data(), T_object_palm_.data(), sizeof(double) * 16) != 0) {
+    set_palm_pose(T_object_palm);
+    return;
+  }
+  if (moved == 0) return;
+  for (size_t l = 0; l < T_palm_link_.size(); ++l)
+    if (palm_link_moved_[l] != 0) T_object_link_[l] = T_object_palm_ * T_palm_link_[l];
 }
 
 void ContactWorld::set_palm_pose(const Eigen::Isometry3d& T_object_palm) {

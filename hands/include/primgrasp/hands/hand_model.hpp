@@ -120,6 +120,20 @@ class HandModel {
   /// The same without allocating once `poses` has the capacity: for the inner loops of the
   /// contact simulator. Throws InputError when joint_values has the wrong size.
   void link_poses(const Eigen::VectorXd& joint_values, std::vector<Eigen::Isometry3d>& poses) const;
+  /// Incremental link_poses for a sequence of postures (the contact simulator's steps move one
+  /// finger at a time, so most links keep their poses). `posed_joint_values` holds the joint
+  /// values `poses` were last computed for by this function (empty, or any other size than
+  /// joints() or `poses` sized other than links(): none, every link is computed). Recomputes
+  /// only the links whose chain holds a joint whose value differs bitwise from the posed one,
+  /// each by the same operations link_poses uses, so `poses` end bit for bit equal to
+  /// link_poses(joint_values) (and no sin/cos is taken for an unchanged joint). On return
+  /// `posed_joint_values` = joint_values and `moved[k]` (sized like links()) is 1 when link k
+  /// was recomputed, else 0. Returns the number of links recomputed. The caller keeps the three
+  /// buffers together per call (they are state, never shared: the model stays immutable).
+  /// Throws InputError when joint_values has the wrong size.
+  int update_link_poses(const Eigen::VectorXd& joint_values, Eigen::VectorXd& posed_joint_values,
+                        std::vector<Eigen::Isometry3d>& poses,
+                        std::vector<unsigned char>& moved) const;
   /// Forward kinematics for DOF values: link_poses(joint_values(dofs)).
   std::vector<Eigen::Isometry3d> link_poses_for_dofs(const Eigen::VectorXd& dofs) const;
   /// Position of fingertip `tip` in the hand frame, given link_poses().

@@ -131,6 +131,11 @@ class ContactWorld {
   Eigen::Isometry3d T_object_palm_ = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Isometry3d> T_palm_link_;
   std::vector<Eigen::Isometry3d> T_object_link_;
+  /// The joint values T_palm_link_ was posed at (empty before the first set_configuration) and
+  /// which links the last one posed again: HandModel::update_link_poses' state. With
+  /// T_object_palm_ unchanged (bitwise) only those links' T_object_link_ are recomputed.
+  Eigen::VectorXd posed_joints_;
+  std::vector<unsigned char> palm_link_moved_;
   /// Per link, the mesh triangle nearest at its last distance query (-1: none): the next
   /// query starts from it, which prunes most of the hierarchy at once. A cache only (the
   /// distance does not depend on it beyond GJK's tolerance; among equally near triangles the
