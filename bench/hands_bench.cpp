@@ -38,6 +38,40 @@ void BM_BarrettLinkPosesReturned(benchmark::State& state) {
 }
 BENCHMARK(BM_BarrettLinkPosesReturned);
 
+// A closing step: finger 2 moves (both its joints through the coupling), the rest stays.
+// The full pass poses every link again...
+void BM_BarrettLinkPosesOneFingerStep(benchmark::State& state) {
+  const auto& hand = barrett();
+  primgrasp::HandState hand_state = hand.state_at(half_closed());
+  std::vector<Eigen::Isometry3d> poses;
+  double value = 0.0;
+  for (auto _ : state) {
+    value = value > 2.4 ? 0.0 : value + 0.01;
+    hand_state.set_dof(hand, 2, value);
+    hand.link_poses(hand_state.joints(), poses);
+    benchmark::DoNotOptimize(poses.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_BarrettLinkPosesOneFingerStep);
+
+// ... the incremental one only the links below the joints that changed (what ContactWorld does).
+void BM_BarrettUpdateLinkPosesOneFingerStep(benchmark::State& state) {
+  const auto& hand = barrett();
+  primgrasp::HandState hand_state = hand.state_at(half_closed());
+  Eigen::VectorXd posed;
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<unsigned char> moved;
+  double value = 0.0;
+  for (auto _ : state) {
+    value = value > 2.4 ? 0.0 : value + 0.01;
+    hand_state.set_dof(hand, 2, value);
+    benchmark::DoNotOptimize(hand.update_link_poses(hand_state.joints(), posed, poses, moved));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_BarrettUpdateLinkPosesOneFingerStep);
+
 void BM_BarrettJointValues(benchmark::State& state) {
   const auto& hand = barrett();
   const Eigen::VectorXd dofs = half_closed();
