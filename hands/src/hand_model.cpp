@@ -140,29 +140,38 @@ int HandModel::update_link_poses(const Eigen::VectorXd& joint_values,
                                  std::vector<unsigned char>& moved) const {
   const Impl& m = *impl_;
   check_size(joint_values, m.joints.size(), "joint values", m.name);
+  const std::size_t n_links = m.links.size();
   // Without poses for known joint values every link is computed, as link_poses does.
-  const bool fresh = poses.size() != m.links.size() ||
+  const bool fresh = poses.size() != n_links ||
                      posed_joint_values.size() != static_cast<Eigen::Index>(m.joints.size());
-  poses.resize(m.links.size());
-  moved.assign(m.links.size(), 0);
+  if (fresh) {
+    poses.resize(n_links);
+    posed_joint_values = joint_values;
+  }
+  moved.assign(n_links, 0);
+  // Raw pointers: the loop reads them once (pose_link's stores could alias the vectors' ends).
+  unsigned char* const is_moved = moved.data();
+  const double* const q = joint_values.data();
+  double* const posed = posed_joint_values.data();
+  const Impl::KinematicStep* const steps = m.steps.data();
   int recomputed = 0;
   if (fresh) {
     poses[0] = m.T_hand_root;
-    moved[0] = 1;
+    is_moved[0] = 1;
     ++recomputed;
   }
-  for (std::size_t k = 1; k < m.links.size(); ++k) {
-    const Impl::KinematicStep& step = m.steps[k - 1];
-    const Eigen::Index j = static_cast<Eigen::Index>(k - 1);
-    // Parents come first, so moved[parent] is final here.
-    if (!fresh && moved[static_cast<std::size_t>(step.parent_link)] == 0 &&
-        same_bits(joint_values[j], posed_joint_values[j]))
+  for (std::size_t k = 1; k < n_links; ++k) {
+    const Impl::KinematicStep& step = steps[k - 1];
+    const double q_k = q[k - 1];
+    // Parents come first, so is_moved[parent] is final here.
+    const bool joint_changed = !same_bits(q_k, posed[k - 1]);
+    if (!fresh && !joint_changed && is_moved[static_cast<std::size_t>(step.parent_link)] == 0)
       continue;
-    pose_link(step, joint_values[j], poses, k);
-    moved[k] = 1;
+    if (joint_changed) posed[k - 1] = q_k;
+    pose_link(step, q_k, poses, k);
+    is_moved[k] = 1;
     ++recomputed;
   }
-  posed_joint_values = joint_values;  // same size from the second call on: no allocation
   return recomputed;
 }
 
