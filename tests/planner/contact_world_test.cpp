@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/approach_to_contact.hpp>
 #include <primgrasp/planner/box_triangle_distance.hpp>
@@ -110,6 +111,48 @@ TEST(ContactWorld, DistanceInvariantUnderRigidMotionOfEverything) {
       EXPECT_NEAR(da, db, 1e-6) << i << " " << l;  // a box's mesh is exact: no chord error
     }
   }
+}
+
+TEST(ContactWorld, LinkPosesAfterManyConfigurationsEqualAFreshForwardKinematicsPass) {
+  // set_configuration poses again only the links below a changed joint, and set_palm_pose
+  // moves them all: after any sequence the poses are the palm's times a full pass, bit for bit.
+  const GraspObject model(testing::upright_cylinder());
+  const HandCollisionModel hand(barrett());
+  ContactWorld world(model, hand);
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> pick_dof(0, static_cast<int>(barrett().dofs().size()) - 1);
+  std::uniform_int_distribution<int> pick_action(0, 5);
+  HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  Eigen::Isometry3d palm = random_pose(rng, 0.1);
+  int compared = 0;
+  for (int step = 0; step < 400; ++step) {
+    const int action = pick_action(rng);
+    if (action <= 2) {  // one DOF moves, as a closing step does
+      const int dof = pick_dof(rng);
+      const HandDof& d = barrett().dofs()[dof];
+      std::uniform_real_distribution<double> value(d.lower, d.upper);
+      state.set_dof(barrett(), dof, value(rng));
+      world.set_configuration(palm, state);
+    } else if (action == 3) {  // the palm moves (a back-off), joints held
+      palm = random_pose(rng, 0.1);
+      world.set_palm_pose(palm);
+    } else if (action == 4) {  // both move
+      palm = random_pose(rng, 0.1);
+      state = barrett().state_at(barrett().pregrasp(Pregrasp::Spherical).dofs);
+      world.set_configuration(palm, state);
+    } else {  // nothing changes
+      world.set_configuration(palm, state);
+    }
+    const std::vector<Eigen::Isometry3d> full = barrett().link_poses(state.joints());
+    for (size_t l = 0; l < full.size(); ++l) {
+      const Eigen::Matrix4d expected = (palm * full[l]).matrix();
+      const Eigen::Matrix4d actual = world.link_pose(static_cast<int>(l)).matrix();
+      ASSERT_EQ(0, std::memcmp(expected.data(), actual.data(), sizeof(expected)))
+          << "step " << step << " action " << action << " link " << l;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 400 * static_cast<int>(barrett().links().size()));
 }
 
 TEST(ContactWorld, TableDistanceIsTheLowestPointOfTheLink) {
