@@ -347,6 +347,15 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       }
       return best;
     };
+    // The support of moved link m's points (with their rounding) along `toward`, object frame.
+    auto link_support = [&](const ClosingChains::MovedLink& m, const Eigen::Vector3d& toward) {
+      const Eigen::Isometry3d& T = world.link_pose(m.link);
+      const Eigen::Vector3d toward_link = T.linear().transpose() * toward;
+      double h = -kInf;
+      for (const ClosingChains::SupportPoint& p : m.support)
+        h = std::max(h, toward_link.dot(p.point) + p.round);
+      return h + toward.dot(T.translation());
+    };
     // Directional bound of a plane carried by the link: for a link turned by one revolute
     // joint alone, the plane through its support point facing the object, normal -n (n from
     // the object's nearest point to the link's), turns with it; in the link's frame the
@@ -390,12 +399,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
         fastest = std::max(fastest, std::abs(J.multiplier));
       }
       if (count == 0) return floor;
-      const Eigen::Isometry3d& T = world.link_pose(m.link);
-      const Eigen::Vector3d toward_link = T.linear().transpose() * toward;
-      double h = -kInf;  // the link's support along `toward`
-      for (const ClosingChains::SupportPoint& p : m.support)
-        h = std::max(h, toward_link.dot(p.point) + p.round);
-      h += toward.dot(T.translation());
+      const double h = link_support(m, toward);
       double best = 1.0 / fastest;  // joints turn at most 1 rad
       for (const ClosingChains::SupportPoint& p : object_points) {
         const double gap = toward.dot(p.point) - p.round - h - half_band;
@@ -437,12 +441,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       const Eigen::Vector3d a =
           (J.multiplier < 0 ? 1.0 : -1.0) * (Tj.linear() * J.axis).normalized();
       const Eigen::Vector3d toward = -n;  // from the link to the object
-      const Eigen::Isometry3d& T = world.link_pose(m.link);
-      const Eigen::Vector3d toward_link = T.linear().transpose() * toward;
-      double h = -kInf;  // the link's support along `toward`
-      for (const ClosingChains::SupportPoint& p : m.support)
-        h = std::max(h, toward_link.dot(p.point) + p.round);
-      h += toward.dot(T.translation());
+      const double h = link_support(m, toward);
       // For r = p - origin: toward . (a x r) = r . (toward x a), and toward . r_perp =
       // toward . r - (r . a)(toward . a).
       const Eigen::Vector3d turn = toward.cross(a);
