@@ -80,12 +80,11 @@ class ClosingChains {
 /// second-order bound of their motion, and the same for a plane carried by the link against
 /// the object's support points, turned about the link's joints); and a leap whose far end's
 /// distances, with the lever bound from both ends, cover it (tried where a distance fell
-/// slower than its bound allows). Steps therefore differ from GraspIt!'s fixed 0.01 rad ones, and a link stops anywhere in
-/// the band, not at a fixed sampling point. An inner link that
-/// blocks latches its breakaway joint and the outer keeps closing; a blocked non-breakaway
-/// link or the DOF's limit stops the finger. Spread (a DOF that does not close) is held.
-/// `world` is left posed at the result. Throws InputError when request.distance_tolerance is
-/// outside [0, 1).
+/// slower than its bound allows). Steps therefore differ from GraspIt!'s fixed 0.01 rad ones, and a
+/// link stops anywhere in the band, not at a fixed sampling point. An inner link that blocks
+/// latches its breakaway joint and the outer keeps closing; a blocked non-breakaway link or the
+/// DOF's limit stops the finger. Spread (a DOF that does not close) is held. `world` is left posed
+/// at the result. Throws InputError when request.distance_tolerance is outside [0, 1).
 CloseResult close_fingers(ContactWorld& world, const HandState& start,
                           const CloseRequest& request = {});
 /// The same with the hand's chains built beforehand (`chains` of world.hand()): no
