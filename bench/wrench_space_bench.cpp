@@ -75,15 +75,6 @@ void run_grasp_quality(benchmark::State& state, bool compute_volume, bool comput
 void BM_GraspQuality(benchmark::State& state) { run_grasp_quality(state, true); }
 BENCHMARK(BM_GraspQuality)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMillisecond);
 
-void BM_HullOnly(benchmark::State& state) {
-  const Eigen::Matrix<double, 6, Eigen::Dynamic> wrenches = primgrasp::contact_wrenches(
-      cylinder_contacts(static_cast<int>(state.range(0))), cylinder_request());
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(primgrasp::wrench_hull_quality(wrenches));
-  }
-}
-BENCHMARK(BM_HullOnly)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMillisecond);
-
 /// wrench_hull_quality() with the volume by `method` (qhull: fast options, fallback).
 void run_hull_volume(benchmark::State& state, primgrasp::HullVolumeMethod method) {
   const Eigen::Matrix<double, 6, Eigen::Dynamic> wrenches = primgrasp::contact_wrenches(
@@ -98,6 +89,11 @@ void run_hull_volume(benchmark::State& state, primgrasp::HullVolumeMethod method
   state.counters["volume"] = quality.volume;
   state.counters["epsilon"] = quality.epsilon;
 }
+
+void BM_HullOnly(benchmark::State& state) {
+  run_hull_volume(state, primgrasp::WrenchSpaceRequest{}.volume_method);  // the default
+}
+BENCHMARK(BM_HullOnly)->Arg(3)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMillisecond);
 
 void BM_HullVolumePolytope(benchmark::State& state) {
   run_hull_volume(state, primgrasp::HullVolumeMethod::polytope);
