@@ -158,7 +158,11 @@ void collect_contacts_known(const ContactWorld& world, const CloseRequest& reque
     if (k && k->valid && k->lower >= request.contact_band) continue;
     const bool reuse = k && k->valid && k->exact;
     queries += reuse ? 0 : 1;
-    const LinkObjectDistance d = reuse ? k->nearest : world.distance_to_object(l);
+    // Only a distance within the band matters here: a query exact below the band and free to
+    // stop short above it finds every contact, with the exact nearest points, and prunes most
+    // of the object for the links that are not touching.
+    const LinkObjectDistance d =
+        reuse ? k->nearest : world.distance_to_object(l, DistanceTolerance{0.99, request.contact_band});
     if (d.distance >= request.contact_band) continue;
     Contact c = world.contact(l, d, request.mu);
     bool merged = false;
