@@ -73,7 +73,10 @@ ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
               [&](int a, int b) { return bound[a] < bound[b] || (bound[a] == bound[b] && a < b); });
     for (int l : order) {
       if (bound[l] >= d_object || bound[l] == kInf) break;
-      const double d = world.distance_to_object(l, tolerance).lower;
+      // Only a link nearer than the best so far matters: its query may stop at that.
+      DistanceTolerance query = tolerance;
+      query.cutoff = d_object;
+      const double d = world.distance_to_object(l, query).lower;
       ++result.distance_queries;
       exact[l] = d;
       exact_at[l] = result.travel;

@@ -71,7 +71,8 @@ class MeshDistance {
         T_(T_object_shape),
         box_(box),
         box_rotation_t_(box.axes.transpose()),
-        tolerance_(tolerance) {}
+        tolerance_(tolerance),
+        prune_(tolerance.cutoff) {}
 
   /// Distance to triangle `t`; updates the best when nearer.
   void triangle(int t) {
@@ -121,7 +122,8 @@ class MeshDistance {
       best_.p_object = p_triangle;
       best_.p_link = p_shape;
       best_.triangle = t;
-      prune_ = d - tolerance_.relative * std::max(0.0, d - tolerance_.exact_below);
+      prune_ = std::min(tolerance_.cutoff,
+                        d - tolerance_.relative * std::max(0.0, d - tolerance_.exact_below));
     }
   }
 
@@ -228,8 +230,8 @@ class MeshDistance {
   const DistanceTolerance tolerance_;
   LinkObjectDistance best_;
   /// Nodes and triangles whose lower bound is no less than this are skipped: the best
-  /// distance less the tolerance.
-  double prune_ = std::numeric_limits<double>::infinity();
+  /// distance less the tolerance, and never more than the cutoff.
+  double prune_;
 };
 
 template <typename Shape>

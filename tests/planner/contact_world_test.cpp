@@ -448,6 +448,46 @@ TEST(ContactWorld, ToleratedDistanceBracketsTheExactOneAndIsExactBelowItsThresho
   EXPECT_GT(exact_below, 20);
 }
 
+TEST(ContactWorld, DistanceWithACutoffIsExactBelowItAndBoundedByItBeyond) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  const GraspObject model(testing::graspit_mug(data));
+  const HandCollisionModel hand(barrett());
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> share(0.5, 1.5);
+  int below = 0, beyond = 0, unresolved = 0;
+  for (int i = 0; i < 60; ++i) {
+    ContactWorld world(model, hand), reference(model, hand);
+    const Eigen::Isometry3d T = pose_near(rng, model.bounds(), 0.03);
+    world.set_configuration(T, state);
+    reference.set_configuration(T, state);
+    for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
+      if (!hand.has_geometry(l)) continue;
+      const double exact = reference.distance_to_object(l).distance;
+      if (!(exact > 0.0)) continue;
+      DistanceTolerance tolerance;
+      tolerance.cutoff = share(rng) * exact;
+      const LinkObjectDistance d = world.distance_to_object(l, tolerance);
+      const std::string where = "pose " + std::to_string(i) + " link " + std::to_string(l);
+      EXPECT_LE(d.lower, exact + 1e-12) << where;
+      EXPECT_GE(d.distance, exact - 1e-12) << where;
+      if (exact < tolerance.cutoff) {
+        ++below;
+        EXPECT_NEAR(d.distance, exact, 1e-12) << where;
+        EXPECT_EQ(d.lower, d.distance) << where;
+        EXPECT_NEAR((d.p_link - d.p_object).norm(), d.distance, 1e-9) << where;
+      } else {
+        ++beyond;
+        EXPECT_GE(d.lower, tolerance.cutoff - 1e-12) << where;
+        unresolved += d.distance > exact + 1e-9;
+      }
+    }
+  }
+  EXPECT_GT(below, 100);
+  EXPECT_GT(beyond, 100);
+  EXPECT_GT(unresolved, 0);  // the cutoff spares work: some answers stop short
+}
+
 TEST(ContactWorld, PieceDistanceMatchesFclOnMultiPrimitiveObjects) {
   // Several pieces: the pieces skipped by their bounds never hold the nearest point.
   Object object = testing::object_of(Cylinder{{0, 0, 0.05}, {0, 0, 1}, 0.04, 0.1});

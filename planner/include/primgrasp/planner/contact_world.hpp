@@ -65,10 +65,16 @@ struct LinkObjectDistance {
 /// How far a distance query may stop short of the exact distance: the answer d (the distance
 /// of nearest points found) may exceed the true one by relative * (d - exact_below), so the
 /// query returns the lower bound d - relative * max(0, d - exact_below) too. Distances below
-/// `exact_below` (and any answer below it) are exact. The default is exact.
+/// `exact_below` (and any answer below it) are exact. Distances at or beyond `cutoff` need
+/// not be resolved at all: on a mesh body the query then stops once its lower bound reaches
+/// the cutoff (an answer with `lower` >= cutoff and `distance` possibly +inf), all a caller
+/// needs who only looks for something nearer than a distance it already has. The default is
+/// exact.
 struct DistanceTolerance {
   double relative = 0.0;     ///< in [0, 1): share of the distance beyond exact_below
   double exact_below = 0.0;  ///< m: the query is exact when the distance is below this
+  /// m: distances no less than this may be left unresolved; +inf (default): none
+  double cutoff = std::numeric_limits<double>::infinity();
 };
 
 class ContactWorld {
