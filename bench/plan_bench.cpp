@@ -3,7 +3,9 @@
 // examples/scenes/*.json planned alone, with its scene's table) and for GraspIt!'s mug
 // ($PRIMGRASP_DATA/graspit_mug, skipped without it), on one and on two threads.
 // Targets: under 20 ms per example object and under 17 ms for the mug on one thread
-// (GraspIt! takes 16.8 s for the mug on this kind of machine).
+// (GraspIt! takes 16.8 s for the mug on this kind of machine). BM_PlanWithoutBackoffs shows what
+// GraspIt!'s back-offs (design.md section 5: up to 20 re-closings of a grasp without force
+// closure) cost: the same plan with every candidate closed once.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -23,10 +25,12 @@ const primgrasp::HandModel& barrett() {
   return hand;
 }
 
-void BM_Plan(benchmark::State& state, const primgrasp::Scene& scene, int threads, bool volume) {
+void BM_Plan(benchmark::State& state, const primgrasp::Scene& scene, int threads, bool volume,
+             int max_backoffs) {
   primgrasp::PlanRequest request;
   request.threads = threads;
   request.grasp.compute_volume = volume;  // false: epsilon alone (no qhull hull volume)
+  request.grasp.max_backoffs = max_backoffs;
   primgrasp::PlanResult result;
   for (auto _ : state) {
     result = primgrasp::plan(scene, barrett(), request);
@@ -58,6 +62,7 @@ std::vector<std::pair<std::string, primgrasp::Scene>> single_object_scenes(
 }  // namespace
 
 int main(int argc, char** argv) {
+  const int kBackoffs = primgrasp::GraspRequest{}.max_backoffs;  // the default: GraspIt!'s 20
   std::vector<std::pair<std::string, primgrasp::Scene>> scenes;
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(
@@ -78,11 +83,16 @@ int main(int argc, char** argv) {
     for (int threads : {1, 2})
       benchmark::RegisterBenchmark(
           ("BM_Plan/" + name + "/threads:" + std::to_string(threads)).c_str(), BM_Plan, scene,
-          threads, true)
+          threads, true, kBackoffs)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     benchmark::RegisterBenchmark(("BM_PlanEpsilonOnly/" + name + "/threads:1").c_str(), BM_Plan,
-                                 scene, 1, false)
+                                 scene, 1, false, kBackoffs)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    // What GraspIt!'s back-offs cost: the same without any (each candidate closes once).
+    benchmark::RegisterBenchmark(("BM_PlanWithoutBackoffs/" + name + "/threads:1").c_str(), BM_Plan,
+                                 scene, 1, false, 0)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }
