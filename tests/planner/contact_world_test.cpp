@@ -406,83 +406,82 @@ TEST(ContactWorld, MeshDistanceMatchesFclOnMeshesOfAFewTriangles) {
   EXPECT_GT(positive, 300);
 }
 
-TEST(ContactWorld, ToleratedDistanceBracketsTheExactOneAndIsExactBelowItsThreshold) {
-  PRIMGRASP_REQUIRE_DATA(data);
+/// For `poses` seeded random palm poses within 3 cm of the mug's bounds (the cylindrical
+/// pre-grasp), every link with geometry: f(world, link, exact, where) with `world` a fresh world
+/// at the pose (no cached triangle yet) and `exact` the link's exact distance, from another.
+template <typename F>
+void for_links_near_the_mug(const std::filesystem::path& data, unsigned seed, int poses, F&& f) {
   const GraspObject model(testing::graspit_mug(data));
   const HandCollisionModel hand(barrett());
   const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
-  std::mt19937_64 rng(21);
-  int loose = 0, exact_below = 0;
-  for (int i = 0; i < 60; ++i) {
+  std::mt19937_64 rng(seed);
+  for (int i = 0; i < poses; ++i) {
     ContactWorld world(model, hand), reference(model, hand);
     const Eigen::Isometry3d T = pose_near(rng, model.bounds(), 0.03);
     world.set_configuration(T, state);
     reference.set_configuration(T, state);
     for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
       if (!hand.has_geometry(l)) continue;
-      const double exact = reference.distance_to_object(l).distance;
-      for (const DistanceTolerance tolerance :
-           {DistanceTolerance{0.3, 2e-4}, DistanceTolerance{0.5, 5e-3}}) {
-        const LinkObjectDistance d = world.distance_to_object(l, tolerance);
-        const std::string where = "pose " + std::to_string(i) + " link " + std::to_string(l);
-        EXPECT_LE(d.lower, exact + 1e-12) << where;
-        EXPECT_GE(d.distance, exact - 1e-12) << where;
-        EXPECT_GE(d.lower,
-                  d.distance -
-                      tolerance.relative * std::max(0.0, d.distance - tolerance.exact_below) -
-                      1e-12)
-            << where;
-        loose += d.distance > exact + 1e-9;
-        if (d.distance < tolerance.exact_below) {
-          ++exact_below;
-          EXPECT_NEAR(d.distance, exact, 1e-12) << where;
-          EXPECT_EQ(d.lower, d.distance) << where;
-        }
-        if (exact > 0.0) {
-          EXPECT_NEAR((d.p_link - d.p_object).norm(), d.distance, 1e-9) << where;
-        }
-      }
+      f(world, l, reference.distance_to_object(l).distance,
+        "pose " + std::to_string(i) + " link " + std::to_string(l));
     }
   }
+}
+
+TEST(ContactWorld, ToleratedDistanceBracketsTheExactOneAndIsExactBelowItsThreshold) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  int loose = 0, exact_below = 0;
+  for_links_near_the_mug(
+      data, 21, 60, [&](const ContactWorld& world, int l, double exact, const std::string& where) {
+        for (const DistanceTolerance tolerance :
+             {DistanceTolerance{0.3, 2e-4}, DistanceTolerance{0.5, 5e-3}}) {
+          const LinkObjectDistance d = world.distance_to_object(l, tolerance);
+          EXPECT_LE(d.lower, exact + 1e-12) << where;
+          EXPECT_GE(d.distance, exact - 1e-12) << where;
+          EXPECT_GE(d.lower,
+                    d.distance -
+                        tolerance.relative * std::max(0.0, d.distance - tolerance.exact_below) -
+                        1e-12)
+              << where;
+          loose += d.distance > exact + 1e-9;
+          if (d.distance < tolerance.exact_below) {
+            ++exact_below;
+            EXPECT_NEAR(d.distance, exact, 1e-12) << where;
+            EXPECT_EQ(d.lower, d.distance) << where;
+          }
+          if (exact > 0.0) {
+            EXPECT_NEAR((d.p_link - d.p_object).norm(), d.distance, 1e-9) << where;
+          }
+        }
+      });
   EXPECT_GT(loose, 0);  // the tolerance prunes something
   EXPECT_GT(exact_below, 20);
 }
 
 TEST(ContactWorld, DistanceWithACutoffIsExactBelowItAndBoundedByItBeyond) {
   PRIMGRASP_REQUIRE_DATA(data);
-  const GraspObject model(testing::graspit_mug(data));
-  const HandCollisionModel hand(barrett());
-  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> share(0.5, 1.5);
   int below = 0, beyond = 0, unresolved = 0;
-  for (int i = 0; i < 60; ++i) {
-    ContactWorld world(model, hand), reference(model, hand);
-    const Eigen::Isometry3d T = pose_near(rng, model.bounds(), 0.03);
-    world.set_configuration(T, state);
-    reference.set_configuration(T, state);
-    for (int l = 0; l < static_cast<int>(barrett().links().size()); ++l) {
-      if (!hand.has_geometry(l)) continue;
-      const double exact = reference.distance_to_object(l).distance;
-      if (!(exact > 0.0)) continue;
-      DistanceTolerance tolerance;
-      tolerance.cutoff = share(rng) * exact;
-      const LinkObjectDistance d = world.distance_to_object(l, tolerance);
-      const std::string where = "pose " + std::to_string(i) + " link " + std::to_string(l);
-      EXPECT_LE(d.lower, exact + 1e-12) << where;
-      EXPECT_GE(d.distance, exact - 1e-12) << where;
-      if (exact < tolerance.cutoff) {
-        ++below;
-        EXPECT_NEAR(d.distance, exact, 1e-12) << where;
-        EXPECT_EQ(d.lower, d.distance) << where;
-        EXPECT_NEAR((d.p_link - d.p_object).norm(), d.distance, 1e-9) << where;
-      } else {
-        ++beyond;
-        EXPECT_GE(d.lower, tolerance.cutoff - 1e-12) << where;
-        unresolved += d.distance > exact + 1e-9;
-      }
-    }
-  }
+  for_links_near_the_mug(
+      data, 23, 60, [&](const ContactWorld& world, int l, double exact, const std::string& where) {
+        if (!(exact > 0.0)) return;
+        DistanceTolerance tolerance;
+        tolerance.cutoff = share(rng) * exact;
+        const LinkObjectDistance d = world.distance_to_object(l, tolerance);
+        EXPECT_LE(d.lower, exact + 1e-12) << where;
+        EXPECT_GE(d.distance, exact - 1e-12) << where;
+        if (exact < tolerance.cutoff) {
+          ++below;
+          EXPECT_NEAR(d.distance, exact, 1e-12) << where;
+          EXPECT_EQ(d.lower, d.distance) << where;
+          EXPECT_NEAR((d.p_link - d.p_object).norm(), d.distance, 1e-9) << where;
+        } else {
+          ++beyond;
+          EXPECT_GE(d.lower, tolerance.cutoff - 1e-12) << where;
+          unresolved += d.distance > exact + 1e-9;
+        }
+      });
   EXPECT_GT(below, 100);
   EXPECT_GT(beyond, 100);
   EXPECT_GT(unresolved, 0);  // the cutoff spares work: some answers stop short
