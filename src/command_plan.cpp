@@ -35,7 +35,8 @@ struct PlanOptions {
   std::string output;
   std::string units = "m";
   bool all = false;
-  bool no_volume = false;  ///< epsilon only: no hull volume (about a millisecond per grasp)
+  bool no_volume = false;       ///< epsilon only: no hull volume (about a millisecond per grasp)
+  std::optional<int> backoffs;  ///< re-closings without force closure; nullopt: GraspIt!'s 20
 };
 
 std::string number(double value) {
@@ -67,6 +68,11 @@ PlanRequest plan_request(const PlanOptions& options) {
   request.seed = options.seed;
   request.include_without_force_closure = options.all;
   request.grasp.compute_volume = !options.no_volume;
+  if (options.backoffs) {
+    if (*options.backoffs < 0)
+      throw InputError("--backoffs: must be >= 0, got " + std::to_string(*options.backoffs));
+    request.grasp.max_backoffs = *options.backoffs;
+  }
   if (options.units != "m" && options.units != "mm")
     throw InputError("--units: must be m or mm, got '" + options.units + "'");
   return request;
@@ -206,6 +212,9 @@ void add_options(CLI::App* command, PlanOptions& options) {
   command->add_flag("--no-volume", options.no_volume,
                     "rank by epsilon alone and skip the hull volume (reported as 0): the "
                     "fast path for a robot loop");
+  command->add_option("--backoffs", options.backoffs,
+                      "re-closings of a grasp without force closure, each 4 mm further back "
+                      "(default 20, as GraspIt!); 0: close once, the cheapest plan");
 }
 
 }  // namespace

@@ -132,6 +132,21 @@ TEST(CliPlan, NoVolumeKeepsTheEpsilonsAndReportsNoVolume) {
   }
 }
 
+TEST(CliPlan, FewerBackoffsFindFewerForceClosureGrasps) {
+  // The bottle needs back-offs on many candidates (GraspIt!'s default: up to 20): closing
+  // each candidate once keeps only those that hold at first contact.
+  auto force_closure = [](const std::string& extra) {
+    const auto r = run_cli("plan '" + kBottle + "' --json --no-volume --top-k 1000" + extra);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.status == 0 ? nlohmann::json::parse(r.out)["objects"][0]["grasps"].size() : 0u;
+  };
+  const std::size_t all = force_closure(""), twenty = force_closure(" --backoffs 20"),
+                    none = force_closure(" --backoffs 0");
+  EXPECT_EQ(twenty, all);  // 20 is the default
+  EXPECT_GT(none, 0u);
+  EXPECT_LT(none, all);
+}
+
 TEST(CliPlan, OneAndTwoThreadsGiveTheSameJson) {
   // The bottle with every grasp; the cracker box (flipped box thumbs, many equal epsilons) and
   // the spectacle case (raised variants) with their top 10.
@@ -227,6 +242,10 @@ TEST(CliPlanErrors, TopKZero) {
 TEST(CliPlanErrors, NegativeMu) {
   expect_one_line_error("plan '" + kBottle + "' --mu -1",
                         "--mu: must be a positive friction coefficient, got -1");
+}
+
+TEST(CliPlanErrors, NegativeBackoffs) {
+  expect_one_line_error("plan '" + kBottle + "' --backoffs -1", "--backoffs: must be >= 0, got -1");
 }
 
 TEST(CliPlanErrors, UnreadableHand) {
