@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <primgrasp/objects/material.hpp>
 #include <primgrasp/planner/box_triangle_distance.hpp>
@@ -18,6 +19,7 @@
 
 #include "grasp_object_impl.hpp"
 #include "piece_distance.hpp"
+#include "quad_box_gaps.hpp"
 
 namespace primgrasp {
 namespace {
@@ -72,7 +74,10 @@ class MeshDistance {
         box_(box),
         box_rotation_t_(box.axes.transpose()),
         tolerance_(tolerance),
-        prune_(tolerance.cutoff) {}
+        prune_(tolerance.cutoff),
+        query_(tree, box_rotation_t_, box.centre, box.half) {
+    update_prune_bits();
+  }
 
   /// Distance to triangle `t`; updates the best when nearer.
   void triangle(int t) {
@@ -124,6 +129,7 @@ class MeshDistance {
       best_.triangle = t;
       prune_ = std::min(tolerance_.cutoff,
                         d - tolerance_.relative * std::max(0.0, d - tolerance_.exact_below));
+      update_prune_bits();
     }
   }
 
@@ -150,75 +156,40 @@ class MeshDistance {
     return s;
   }
 
-  /// A lower bound of the distance from the shape's box to the root's OBB (as pair_gaps).
+  /// A lower bound of the distance from the shape's box to the root's box, in double.
   double root_gap() const {
-    const MeshHierarchy::Node& s = tree_.root;
-    const Eigen::Vector3d q = box_rotation_t_ * (s.centre - box_.centre);
-    const Eigen::Vector3d q_abs = q.cwiseAbs();
-    const double sphere = (q_abs - box_.half).cwiseMax(0.0).norm() - s.radius;
-    const Eigen::Matrix3d R = box_rotation_t_ * s.axes;  // the node's axes, box frame
-    const Eigen::Matrix3d R_abs = R.cwiseAbs();
-    const double gap = std::max(sphere, (q_abs - box_.half - R_abs * s.half).maxCoeff());
-    const Eigen::Vector3d t_node = R.transpose() * q;
-    return std::max(gap, (t_node.cwiseAbs() - s.half - R_abs.transpose() * box_.half).maxCoeff());
+    return node_box_gap(box_rotation_t_, box_.centre, box_.half, tree_.root);
   }
 
-  using Lanes = Eigen::Array2d;
-  static Lanes lanes(const double (&v)[2]) { return Eigen::Map<const Lanes, Eigen::Aligned16>(v); }
-
-  /// Lower bounds of the distance from the shape's box to the two OBBs of `pair`, exact in
-  /// what they decide: a value >= the prune threshold skips the node, one below orders the
-  /// two. The larger of the node's sphere against the box (strong for nodes off to the side)
-  /// and the projection gaps on the face normals (strong for nodes facing the box). In the
-  /// box's frame, where the offset is worked out once; both nodes at once, lane by lane, and
-  /// without early exits: 84% of the pairs on the mug need every group (a node passes in
-  /// three of five), and the exits' mispredicted branches cost more than the groups they spared.
-  std::array<double, 2> pair_gaps(const MeshHierarchy::ChildPair& p) const {
-    const Eigen::Matrix3d& Rt = box_rotation_t_;  // rows: the box's axes
-    const Eigen::Vector3d& h = box_.half;
-    const Lanes ox = lanes(p.centre[0]) - box_.centre.x();
-    const Lanes oy = lanes(p.centre[1]) - box_.centre.y();
-    const Lanes oz = lanes(p.centre[2]) - box_.centre.z();
-    Lanes q[3], q_abs[3];  // the offsets in the box frame
-    for (int i = 0; i < 3; ++i) {
-      q[i] = Rt(i, 0) * ox + Rt(i, 1) * oy + Rt(i, 2) * oz;
-      q_abs[i] = q[i].abs();
-    }
-    const Lanes ex = (q_abs[0] - h.x()).max(0.0), ey = (q_abs[1] - h.y()).max(0.0),
-                ez = (q_abs[2] - h.z()).max(0.0);
-    Lanes gap = (ex * ex + ey * ey + ez * ez).sqrt() - lanes(p.radius);
-    // The nodes' axes in the box frame: R(i, k) = box axis i . node axis k.
-    Lanes R[3][3], R_abs[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) {
-        R[i][k] = Rt(i, 0) * lanes(p.axes[k]) + Rt(i, 1) * lanes(p.axes[3 + k]) +
-                  Rt(i, 2) * lanes(p.axes[6 + k]);
-        R_abs[i][k] = R[i][k].abs();
-      }
-    const Lanes H[3] = {lanes(p.half[0]), lanes(p.half[1]), lanes(p.half[2])};
-    for (int i = 0; i < 3; ++i)
-      gap =
-          gap.max(q_abs[i] - h[i] - (R_abs[i][0] * H[0] + R_abs[i][1] * H[1] + R_abs[i][2] * H[2]));
-    // On the nodes' axes: the offset there is R^T q.
-    for (int k = 0; k < 3; ++k) {
-      const Lanes t = R[0][k] * q[0] + R[1][k] * q[1] + R[2][k] * q[2];
-      gap = gap.max(t.abs() - H[k] -
-                    (R_abs[0][k] * h.x() + R_abs[1][k] * h.y() + R_abs[2][k] * h.z()));
-    }
-    return {gap[0], gap[1]};
+  /// After prune_ or best_ changed: the float threshold of the node tests (none passes once a
+  /// triangle meets the shape).
+  void update_prune_bits() {
+    prune_bits_ = best_.distance <= 0.0 ? 0u : prune_bits(prune_, query_.margin);
   }
 
-  /// Descends into the two children of a node that was not pruned: nearest first.
-  void visit(int pair) {
-    const std::array<double, 2> gap = pair_gaps(tree_.pairs[pair]);
-    const int first = gap[1] < gap[0] ? 1 : 0;
-    for (const int lane : {first, 1 - first}) {
-      if (gap[lane] >= prune_ || best_.distance <= 0.0) continue;
-      const int below = tree_.below[pair][lane];
-      if (below < 0)
-        triangle(-below - 1);
-      else
+  /// Descends into the slots of a node that was not pruned, nearest first; once one is
+  /// pruned (its bound against the threshold of the time, which only falls) so are the rest.
+  void visit(int quad) {
+    std::uint32_t keys[4];
+    quad_box_gaps(query_, tree_.quads[quad]).store_order_keys(keys);
+    // A sorting network: five compare-exchanges, branch-free.
+    const auto order = [&keys](int i, int j) {
+      const std::uint32_t lo = std::min(keys[i], keys[j]), hi = std::max(keys[i], keys[j]);
+      keys[i] = lo;
+      keys[j] = hi;
+    };
+    order(0, 1);
+    order(2, 3);
+    order(0, 2);
+    order(1, 3);
+    order(1, 2);
+    for (const std::uint32_t key : keys) {
+      if (key >= prune_bits_) break;
+      const int below = tree_.below[quad][key & 3u];
+      if (below >= 0)
         visit(below);
+      else if (below != MeshHierarchy::kEmpty)
+        triangle(-below - 1);
     }
   }
 
@@ -232,6 +203,8 @@ class MeshDistance {
   /// Nodes and triangles whose lower bound is no less than this are skipped: the best
   /// distance less the tolerance, and never more than the cutoff.
   double prune_;
+  const QuadBoxQuery query_;  ///< the shape's box in float, for the node tests
+  std::uint32_t prune_bits_;  ///< prune_ for the float node tests (prune_bits)
 };
 
 template <typename Shape>
