@@ -63,8 +63,12 @@ struct Float4 {
   friend Float4 max(Float4 a, Float4 b) {
     return lanes(a, b, [](float x, float y) { return x > y ? x : y; });
   }
-  Float4 abs() const { return {{std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2]), std::fabs(v[3])}}; }
-  Float4 sqrt() const { return {{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])}}; }
+  Float4 abs() const {
+    return {{std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2]), std::fabs(v[3])}};
+  }
+  Float4 sqrt() const {
+    return {{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])}};
+  }
   void store(float* p) const { std::memcpy(p, v, sizeof(v)); }
   void store_order_keys(std::uint32_t* keys) const {
     for (std::uint32_t i = 0; i < 4; ++i) {

@@ -43,7 +43,8 @@ struct QuadBoxQuery {
     for (int i = 0; i < 3; ++i) {
       this->centre[i] = static_cast<float>(c[i]);
       this->half[i] = static_cast<float>(half[i]);
-      for (int j = 0; j < 3; ++j) this->rotation_t[3 * i + j] = static_cast<float>(rotation_t(i, j));
+      for (int j = 0; j < 3; ++j)
+        this->rotation_t[3 * i + j] = static_cast<float>(rotation_t(i, j));
     }
     // Rounding. With u = 2^-24 (a float's unit roundoff), L = tree.max_centre + max |c_j| (no
     // offset coordinate of a node centre from the box's exceeds it), S = h_x + h_y + h_z and
@@ -113,7 +114,8 @@ inline Float4 quad_box_gaps(const QuadBoxQuery& query, const MeshHierarchy::Quad
     }
   const Float4 H[3] = {Float4::load(p.half[0]), Float4::load(p.half[1]), Float4::load(p.half[2])};
   for (int i = 0; i < 3; ++i)
-    gap = max(gap, q_abs[i] - h[i] - (R_abs[i][0] * H[0] + R_abs[i][1] * H[1] + R_abs[i][2] * H[2]));
+    gap =
+        max(gap, q_abs[i] - h[i] - (R_abs[i][0] * H[0] + R_abs[i][1] * H[1] + R_abs[i][2] * H[2]));
   // On the nodes' axes: the offset there is R^T q.
   for (int k = 0; k < 3; ++k) {
     const Float4 t = R[0][k] * q[0] + R[1][k] * q[1] + R[2][k] * q[2];
