@@ -171,18 +171,7 @@ class MeshDistance {
   /// pruned (its bound against the threshold of the time, which only falls) so are the rest.
   void visit(int quad) {
     std::uint32_t keys[4];
-    quad_box_gaps(query_, tree_.quads[quad]).store_order_keys(keys);
-    // A sorting network: five compare-exchanges, branch-free.
-    const auto order = [&keys](int i, int j) {
-      const std::uint32_t lo = std::min(keys[i], keys[j]), hi = std::max(keys[i], keys[j]);
-      keys[i] = lo;
-      keys[j] = hi;
-    };
-    order(0, 1);
-    order(2, 3);
-    order(0, 2);
-    order(1, 3);
-    order(1, 2);
+    quad_box_gaps(query_, tree_.quads[quad]).store_sorted_keys(keys);
     for (const std::uint32_t key : keys) {
       if (key >= prune_bits_) break;
       const int below = tree_.below[quad][key & 3u];

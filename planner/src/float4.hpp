@@ -33,14 +33,24 @@ struct Float4 {
   Float4 sqrt() const { return {_mm_sqrt_ps(v)}; }
   /// To four floats at `p`, 16-byte aligned.
   void store(float* p) const { _mm_store_ps(p, v); }
-  /// Per lane i, the bits of max(value, +0) with the low two replaced by i: keys that sort the
-  /// lanes as their values up to the two bits dropped (a nonnegative float's bits order as
-  /// its value), ties by lane; without the lane bits a key never exceeds its value's bits.
-  void store_order_keys(std::uint32_t* keys) const {
+  /// Per lane i, the bits of max(value, +0) with the low two replaced by i, in ascending order:
+  /// keys that sort the lanes as their values up to the two bits dropped (a nonnegative
+  /// float's bits order as its value), ties by lane; without the lane bits a key never exceeds
+  /// its value's bits. Sorted without branches: each key's rank is the number of keys below
+  /// it (the keys are distinct, and below 2^31, so signed compares order them).
+  void store_sorted_keys(std::uint32_t* sorted) const {
     const __m128i bits = _mm_castps_si128(_mm_max_ps(v, _mm_setzero_ps()));
-    const __m128i keyed =
+    const __m128i keys =
         _mm_or_si128(_mm_and_si128(bits, _mm_set1_epi32(~3)), _mm_set_epi32(3, 2, 1, 0));
-    std::memcpy(keys, &keyed, sizeof(keyed));
+    const __m128i above = _mm_add_epi32(
+        _mm_add_epi32(_mm_cmpgt_epi32(keys, _mm_shuffle_epi32(keys, _MM_SHUFFLE(0, 3, 2, 1))),
+                      _mm_cmpgt_epi32(keys, _mm_shuffle_epi32(keys, _MM_SHUFFLE(1, 0, 3, 2)))),
+        _mm_cmpgt_epi32(keys, _mm_shuffle_epi32(keys, _MM_SHUFFLE(2, 1, 0, 3))));
+    alignas(16) std::uint32_t key[4];
+    alignas(16) std::int32_t rank[4];  // minus the rank (the compares give -1 for true)
+    _mm_store_si128(reinterpret_cast<__m128i*>(key), keys);
+    _mm_store_si128(reinterpret_cast<__m128i*>(rank), above);
+    for (int i = 0; i < 4; ++i) sorted[-rank[i]] = key[i];
   }
 #else
   float v[4];
@@ -70,12 +80,18 @@ struct Float4 {
     return {{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])}};
   }
   void store(float* p) const { std::memcpy(p, v, sizeof(v)); }
-  void store_order_keys(std::uint32_t* keys) const {
+  void store_sorted_keys(std::uint32_t* sorted) const {
+    std::uint32_t key[4];
     for (std::uint32_t i = 0; i < 4; ++i) {
       const float x = v[i] > 0.0f ? v[i] : 0.0f;
       std::uint32_t bits;
       std::memcpy(&bits, &x, sizeof(bits));
-      keys[i] = (bits & ~std::uint32_t{3}) | i;
+      key[i] = (bits & ~std::uint32_t{3}) | i;
+    }
+    for (int i = 0; i < 4; ++i) {
+      int rank = 0;
+      for (int j = 0; j < 4; ++j) rank += key[j] < key[i];
+      sorted[rank] = key[i];
     }
   }
 #endif

@@ -124,7 +124,7 @@ inline Float4 quad_box_gaps(const QuadBoxQuery& query, const MeshHierarchy::Quad
   return gap;
 }
 
-/// The prune threshold for Float4::store_order_keys keys: the bits of the least float no less
+/// The prune threshold for Float4::store_sorted_keys keys: the bits of the least float no less
 /// than `threshold + margin` (>= 0), rounded up to a multiple of 4. A key no less than it (as
 /// integers) is no less without its lane bits, so its value is no less than the float, and
 /// the slot's exact bound (so its distance) no less than `threshold`.

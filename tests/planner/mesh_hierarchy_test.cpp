@@ -229,27 +229,34 @@ TEST(QuadBoxGaps, PruneBitsAreTheLeastMultipleOfFourAtOrAboveTheThreshold) {
   EXPECT_EQ(prune_bits(-1.0, 0.5), 0u);  // below zero: nothing passes (keys are >= +0)
 }
 
-TEST(QuadBoxGaps, OrderKeysSortAsTheValuesAndNeverExceedThem) {
+TEST(QuadBoxGaps, SortedKeysOrderTheLanesAsTheirValuesAndNeverExceedThem) {
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   for (int i = 0; i < 1000; ++i) {
-    alignas(16) float v[4] = {u(rng), u(rng), u(rng), u(rng) * 1e-30f};
+    // Some equal values and a subnormal among them.
+    alignas(16) float v[4] = {u(rng), u(rng), u(rng), u(rng) * 1e-39f};
+    if (i % 3 == 0) v[2] = v[0];
     std::uint32_t keys[4];
-    Float4::load(v).store_order_keys(keys);
-    for (std::uint32_t lane = 0; lane < 4; ++lane) {
-      EXPECT_EQ(keys[lane] & 3u, lane);
-      const std::uint32_t bits = keys[lane] & ~3u;
+    Float4::load(v).store_sorted_keys(keys);
+    int seen[4] = {0, 0, 0, 0};
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t lane = keys[k] & 3u;
+      ++seen[lane];
+      const std::uint32_t bits = keys[k] & ~3u;
       float f;
       std::memcpy(&f, &bits, sizeof(f));
       EXPECT_LE(f, std::max(v[lane], 0.0f));
       EXPECT_GE(f, 0.0f);
-      for (std::uint32_t other = 0; other < 4; ++other) {
-        // Out of order only within the two bits dropped.
-        if (std::max(v[lane], 0.0f) < std::max(v[other], 0.0f) && keys[lane] > keys[other]) {
-          EXPECT_EQ(keys[lane] & ~3u, keys[other] & ~3u);
+      if (k > 0) {
+        EXPECT_LT(keys[k - 1], keys[k]);
+        // In the values' order but within the two bits dropped.
+        const float before = std::max(v[keys[k - 1] & 3u], 0.0f), here = std::max(v[lane], 0.0f);
+        if (before > here) {
+          EXPECT_EQ(keys[k - 1] & ~3u, bits);
         }
       }
     }
+    for (int lane = 0; lane < 4; ++lane) EXPECT_EQ(seen[lane], 1);
   }
 }
 
