@@ -188,6 +188,44 @@ BENCHMARK(BM_DistanceToObjectTolerated)
     ->ArgsProduct({{0}, {100, 1000, 5000, 30000}})
     ->Unit(benchmark::kMicrosecond);
 
+/// The same queries restricted to the box links (the fingers: most of a plan's queries on a
+/// mesh, each a descent of the object's hierarchy with exact box-triangle leaves; the palm's
+/// cylinder goes through GJK), exact and with the closing's tolerance.
+const std::vector<const Query*>& box_link_queries(int object, int gap_um) {
+  static std::map<std::pair<int, int>, std::vector<const Query*>> cache;
+  auto it = cache.find({object, gap_um});
+  if (it != cache.end()) return it->second;
+  std::vector<const Query*>& out = cache[{object, gap_um}];
+  for (const Query& q : cached_queries(object, gap_um)) {
+    const std::vector<LinkShape>& shapes = hand().links()[q.link].shapes;
+    if (shapes.size() == 1 && shapes[0].type == LinkShape::Type::Box) out.push_back(&q);
+  }
+  return out;
+}
+
+void BM_BoxLinkDistanceToObject(benchmark::State& state) {
+  const int gap_um = static_cast<int>(state.range(0));
+  const DistanceTolerance tolerance =
+      state.range(1) != 0 ? DistanceTolerance{0.2, 2e-4} : DistanceTolerance{};
+  if (queries_or_skip(state, 0, gap_um) == nullptr) return;
+  const std::vector<const Query*>& q = box_link_queries(0, gap_um);
+  if (q.empty()) {
+    state.SkipWithError("no box link pose found at this gap");
+    return;
+  }
+  state.SetLabel(std::string("mug gap ") + std::to_string(gap_um) + " um" +
+                 (state.range(1) != 0 ? " tolerated" : " exact"));
+  size_t i = 0;
+  for (auto _ : state) {
+    const Query& query = *q[i++ % q.size()];
+    benchmark::DoNotOptimize(query.world->distance_to_object(query.link, tolerance).lower);
+  }
+  state.counters["poses"] = static_cast<double>(q.size());
+}
+BENCHMARK(BM_BoxLinkDistanceToObject)
+    ->ArgsProduct({{100, 1000, 5000, 30000}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
+
 /// Conservative advancement of one link from a 30 mm gap: the hand moves towards the centre
 /// of the object's bounds by the distance less 0.1 mm until the link is within 0.2 mm, one
 /// query per step on the same world (as the approach and the closing query). Time per
