@@ -56,12 +56,13 @@ double box_box_gap(const Eigen::Matrix3d& a_axes, const Eigen::Vector3d& a_centr
 }
 
 /// The exact distance between one convex link shape and a triangle mesh in the object frame,
-/// by depth-first descent of the mesh's hierarchy (MeshHierarchy: FCL's OBB tree): children
-/// nearest first, a node skipped when the gap of its OBB to the shape's box is no less than
-/// the best distance so far, and the leaves' triangles by the exact box-triangle distance (box
-/// links) or FCL's GJK (round links). The pruning bounds are lower bounds, so the answer is the
-/// nearest triangle's distance; seeding `best` with any triangle's distance (the link's last
-/// nearest) only prunes more.
+/// by depth-first descent of the mesh's hierarchy (MeshHierarchy: FCL's OBB tree as a 4-ary
+/// tree of float boxes): a node's slots nearest first by their float bounds (quad_box_gaps,
+/// four at once), a slot skipped when its bound less the rounding margin is no less than the
+/// prune threshold (the best distance so far, less the tolerance), and the leaves' triangles
+/// by the exact box-triangle distance in double (box links) or FCL's GJK (round links). The
+/// pruning bounds are lower bounds, so the answer is the nearest triangle's distance; seeding
+/// `best` with any triangle's distance (the link's last nearest) only prunes more.
 template <typename Shape>
 class MeshDistance {
  public:
