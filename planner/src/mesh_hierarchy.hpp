@@ -1,5 +1,5 @@
 #pragma once
-// Private: a compact copy of an object's OBB hierarchy for ContactWorld's mesh descent.
+// Private: an object's OBB hierarchy laid out for ContactWorld's mesh descent.
 #include <fcl/geometry/bvh/BVH_model.h>
 
 #include <Eigen/Core>

@@ -100,8 +100,9 @@ class ContactWorld {
   /// body's root OBB). +inf for a link without geometry.
   double object_distance_lower_bound(int link) const;
   /// Exact distance and nearest points. +inf for a link without geometry. Against a mesh body
-  /// (primitive link shapes): a descent of the object's OBB hierarchy (a compact copy of FCL's
-  /// OBB tree) pruned by box bounds and started from the link's last nearest triangle; on the
+  /// (primitive link shapes): a descent of the object's OBB hierarchy (FCL's OBB tree as a
+  /// 4-ary tree of float boxes, whose bounds keep a rounding margin) pruned by box bounds and
+  /// started from the link's last nearest triangle; on the
   /// triangles left an exact box-triangle distance for a box link (box_triangle_distance.hpp;
   /// FCL's GJK is up to 0.2 mm high on thin triangles), FCL's GJK for other link shapes. Exact
   /// primitive pieces, skipping pieces whose bounds are farther than the best so far: closed
