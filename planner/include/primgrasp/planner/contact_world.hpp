@@ -102,9 +102,9 @@ class ContactWorld {
   /// Exact distance and nearest points. +inf for a link without geometry. Against a mesh body
   /// (primitive link shapes): a descent of the object's OBB hierarchy (FCL's OBB tree as a
   /// 4-ary tree of float boxes, whose bounds keep a rounding margin) pruned by box bounds and
-  /// started from the link's last nearest triangle; on the
-  /// triangles left an exact box-triangle distance for a box link (box_triangle_distance.hpp;
-  /// FCL's GJK is up to 0.2 mm high on thin triangles), FCL's GJK for other link shapes. Exact
+  /// started from the link's last nearest triangle; on the triangles left an exact
+  /// box-triangle distance for a box link (box_triangle_distance.hpp; FCL's GJK is up to 0.2
+  /// mm high on thin triangles), FCL's GJK for other link shapes. Exact
   /// primitive pieces, skipping pieces whose bounds are farther than the best so far: closed
   /// forms where the pair has one (primitive_distance.hpp: box links against boxes, spheres and
   /// cylinders' sides, the palm against spheres), else FCL's shape distances; link meshes go
