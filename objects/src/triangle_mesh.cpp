@@ -4,6 +4,7 @@
 #include <limits>
 #include <primgrasp/objects/triangle_mesh.hpp>
 #include <unordered_map>
+#include <vector>
 
 namespace primgrasp {
 
@@ -47,21 +48,24 @@ std::uint64_t edge_key(int from, int to) {
 
 bool is_closed(const TriangleMesh& mesh) {
   if (mesh.triangles.empty()) return false;
-  // Count directed edges: closed and consistently oriented iff each directed edge occurs once
-  // and its reverse occurs once too.
-  std::unordered_map<std::uint64_t, int> directed;
-  directed.reserve(mesh.triangles.size() * 3);
+  // Closed and consistently oriented iff each directed edge occurs once and its reverse occurs
+  // once too: the directed edges, sorted and without repeats, are the reversed ones sorted.
+  // Sorting two flat arrays: a plan builds its mesh objects afresh and checks this each time,
+  // and a hash map of the edges was 1% of planning GraspIt!'s mug.
+  std::vector<std::uint64_t> directed, reversed;
+  directed.reserve(3 * mesh.triangles.size());
+  reversed.reserve(3 * mesh.triangles.size());
   for (const Eigen::Vector3i& t : mesh.triangles) {
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return false;
-    for (int i = 0; i < 3; ++i)
-      if (++directed[edge_key(t[i], t[(i + 1) % 3])] > 1) return false;
+    for (int i = 0; i < 3; ++i) {
+      directed.push_back(edge_key(t[i], t[(i + 1) % 3]));
+      reversed.push_back(edge_key(t[(i + 1) % 3], t[i]));
+    }
   }
-  for (const auto& [key, count] : directed) {
-    const int from = static_cast<int>(key >> 32);
-    const int to = static_cast<int>(key & 0xffffffffu);
-    if (directed.find(edge_key(to, from)) == directed.end()) return false;
-  }
-  return true;
+  std::sort(directed.begin(), directed.end());
+  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end()) return false;
+  std::sort(reversed.begin(), reversed.end());
+  return directed == reversed;
 }
 
 int count_edges(const TriangleMesh& mesh) {

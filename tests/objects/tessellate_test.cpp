@@ -1,9 +1,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <numeric>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/mass_properties.hpp>
 #include <primgrasp/objects/tessellate.hpp>
+#include <vector>
 
 #include "random_primitives.hpp"
 
@@ -31,6 +34,34 @@ TEST(Tessellate, EveryPrimitiveIsClosedOrientedAndGenusZero) {
       const int f = static_cast<int>(mesh.triangles.size());
       EXPECT_EQ(v - count_edges(mesh) + f, 2);  // Euler characteristic of a sphere
       EXPECT_GT(signed_volume(mesh), 0.0);
+    }
+}
+
+TEST(Tessellate, ClosedMeshesStopBeingClosedWhenAnyTriangleIsFlippedDroppedOrRepeated) {
+  // is_closed: every directed edge once, and its reverse once. Each break of that, at a
+  // seeded random triangle of a closed tessellation, must be seen; relabelling the vertices
+  // must not matter.
+  std::mt19937_64 rng(13);
+  for (int kind = 0; kind < kPrimitiveKinds; ++kind)
+    for (int i = 0; i < 4; ++i) {
+      const TriangleMesh mesh = tessellate(random_primitive(kind, rng));
+      SCOPED_TRACE("kind " + std::to_string(kind) + " sample " + std::to_string(i));
+      ASSERT_TRUE(is_closed(mesh));
+      std::uniform_int_distribution<std::size_t> pick(0, mesh.triangles.size() - 1);
+      const std::size_t t = pick(rng);
+      TriangleMesh flipped = mesh, dropped = mesh, repeated = mesh, relabelled = mesh;
+      std::swap(flipped.triangles[t][1], flipped.triangles[t][2]);
+      dropped.triangles.erase(dropped.triangles.begin() + static_cast<std::ptrdiff_t>(t));
+      repeated.triangles.push_back(mesh.triangles[t]);
+      EXPECT_FALSE(is_closed(flipped));
+      EXPECT_FALSE(is_closed(dropped));
+      EXPECT_FALSE(is_closed(repeated));
+      std::vector<int> label(mesh.vertices.size());
+      std::iota(label.begin(), label.end(), 0);
+      std::shuffle(label.begin(), label.end(), rng);
+      for (Eigen::Vector3i& tri : relabelled.triangles)
+        for (int k = 0; k < 3; ++k) tri[k] = label[static_cast<std::size_t>(tri[k])];
+      EXPECT_TRUE(is_closed(relabelled));
     }
 }
 
