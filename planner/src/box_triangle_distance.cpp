@@ -72,7 +72,7 @@ double box_triangle_gap(const Eigen::Vector3d& half, const Eigen::Vector3d& a,
 BoxTriangleNearest disjoint_box_triangle_distance(const Eigen::Vector3d& half,
                                                   const Eigen::Vector3d& a,
                                                   const Eigen::Vector3d& b,
-                                                  const Eigen::Vector3d& c) {
+                                                  const Eigen::Vector3d& c, double beyond) {
   // Of two disjoint convex polytopes some nearest pair is vertex-face or edge-edge. A pair
   // with its triangle point inside the triangle has the box's point where the box comes
   // nearest the triangle's plane, on one side of it (were the box across the plane, the point
@@ -82,7 +82,7 @@ BoxTriangleNearest disjoint_box_triangle_distance(const Eigen::Vector3d& half,
   // inside, the pair is nearest outright: no point of the triangle is nearer the box than
   // its plane is. Otherwise a nearest pair has its triangle point on an edge of the triangle:
   // that edge's nearest point to the box (three segment-box distances, each skipped when the
-  // box is no nearer the edge's bounding box than the best pair so far).
+  // box is no nearer the edge's bounding box than the best pair so far, or than `beyond`).
   BoxTriangleNearest best;
   double best_squared = std::numeric_limits<double>::infinity();
   const Eigen::Vector3d n = (b - a).cross(c - a);
@@ -104,6 +104,7 @@ BoxTriangleNearest disjoint_box_triangle_distance(const Eigen::Vector3d& half,
       }
     }
   }
+  const double beyond_squared = beyond * beyond;
   const Eigen::Vector3d* vertices[3] = {&a, &b, &c};
   for (int e = 0; e < 3; ++e) {
     const Eigen::Vector3d& u = *vertices[e];
@@ -111,7 +112,7 @@ BoxTriangleNearest disjoint_box_triangle_distance(const Eigen::Vector3d& half,
     // The box's distance to the edge's bounding box bounds its distance to the edge.
     const Eigen::Vector3d outside =
         (u.cwiseMin(u_next) - half).cwiseMax(-half - u.cwiseMax(u_next)).cwiseMax(0.0);
-    if (outside.squaredNorm() >= best_squared) continue;
+    if (outside.squaredNorm() >= std::min(best_squared, beyond_squared)) continue;
     const Eigen::Vector3d w = u_next - u;
     const Eigen::Vector3d x = u + segment_box_parameter(half, u, w) * w;
     consider(x.cwiseMax(-half).cwiseMin(half), x, best_squared, best);

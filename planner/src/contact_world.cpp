@@ -96,7 +96,8 @@ class MeshDistance {
     if constexpr (!std::is_same_v<Shape, fcl::Boxd>) {
       // The shape lies in the box: the box's exact distance is a lower bound, tighter than
       // the gap and far cheaper than GJK.
-      if (gap > 0.0 && disjoint_box_triangle_distance(box_.half, va, vb, vc).distance >= prune_)
+      if (gap > 0.0 &&
+          disjoint_box_triangle_distance(box_.half, va, vb, vc, prune_).distance >= prune_)
         return;
     }
     double d = 0.0;
@@ -106,7 +107,8 @@ class MeshDistance {
       if (gap <= 0.0) {
         p_triangle = p_shape = (a + b + c) / 3.0;
       } else {
-        const BoxTriangleNearest nearest = disjoint_box_triangle_distance(box_.half, va, vb, vc);
+        const BoxTriangleNearest nearest =
+            disjoint_box_triangle_distance(box_.half, va, vb, vc, best_.distance);
         d = nearest.distance;
         if (d >= best_.distance) return;
         p_shape = box_.axes * nearest.on_box + box_.centre;

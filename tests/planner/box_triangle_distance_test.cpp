@@ -248,5 +248,56 @@ TEST(BoxTriangleDistance, InvariantUnderTheBoxsSymmetries) {
   }
 }
 
+TEST(BoxTriangleDistance, DisjointDistanceIsExactBelowBeyond) {
+  // With `beyond`, the answer is the exact one (to the bit, points too) when nearer than it,
+  // and some distance no less than it otherwise.
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> u(0.0, 0.06);
+  int below = 0, above = 0;
+  for (int i = 0; i < 5000; ++i) {
+    Vector3d h, a, b, c;
+    random_pair(rng, h, a, b, c);
+    if (box_triangle_gap(h, a, b, c) <= 0.0) continue;
+    const BoxTriangleNearest full = disjoint_box_triangle_distance(h, a, b, c);
+    const double beyond = rng() % 4 == 0 ? full.distance : u(rng);
+    const BoxTriangleNearest early = disjoint_box_triangle_distance(h, a, b, c, beyond);
+    if (full.distance < beyond) {
+      ++below;
+      EXPECT_EQ(early.distance, full.distance) << i;
+      EXPECT_EQ(early.on_box, full.on_box) << i;
+      EXPECT_EQ(early.on_triangle, full.on_triangle) << i;
+    } else {
+      ++above;
+      EXPECT_GE(early.distance, beyond) << i;
+    }
+  }
+  EXPECT_GT(below, 500);
+  EXPECT_GT(above, 500);
+}
+
+TEST(BoxTriangleDistance, GapAndDistanceInvariantUnderPermutingTheBoxsAxes) {
+  // Relabelling the axes (box extents and coordinates alike) is a rotation: the distance and
+  // the gap (which tries the axes across the box's longest one first) stay the same.
+  std::mt19937_64 rng(16);
+  const int permutations[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  auto permuted = [](const Vector3d& v, const int* p) {
+    return Vector3d(v[p[0]], v[p[1]], v[p[2]]);
+  };
+  for (int i = 0; i < 2000; ++i) {
+    Vector3d h, a, b, c;
+    random_pair(rng, h, a, b, c);
+    const double gap = box_triangle_gap(h, a, b, c);
+    const double d = box_triangle_distance(h, a, b, c).distance;
+    for (const int* p : permutations) {
+      const Vector3d ph = permuted(h, p), pa = permuted(a, p), pb = permuted(b, p),
+                     pc = permuted(c, p);
+      const double permuted_gap = box_triangle_gap(ph, pa, pb, pc);
+      EXPECT_NEAR(permuted_gap, gap, 1e-12) << i;
+      EXPECT_EQ(permuted_gap > 0.0, gap > 0.0) << i;
+      EXPECT_NEAR(box_triangle_distance(ph, pa, pb, pc).distance, d, 1e-12) << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace primgrasp

@@ -32,9 +32,11 @@ BoxTriangleNearest box_triangle_distance(const Eigen::Vector3d& half, const Eige
 
 /// The same for a pair already known to be disjoint (box_triangle_gap(...) > 0), skipping the
 /// intersection test. A pair that intersects gets a wrong, positive answer.
-BoxTriangleNearest disjoint_box_triangle_distance(const Eigen::Vector3d& half,
-                                                  const Eigen::Vector3d& a,
-                                                  const Eigen::Vector3d& b,
-                                                  const Eigen::Vector3d& c);
+/// `beyond` (m): when the distance is no less than it, the answer may be any distance no less
+/// than it (+inf included), its points meaningless, which spares work on a triangle farther
+/// than the nearest found so far; +inf: always exact.
+BoxTriangleNearest disjoint_box_triangle_distance(
+    const Eigen::Vector3d& half, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+    const Eigen::Vector3d& c, double beyond = std::numeric_limits<double>::infinity());
 
 }  // namespace primgrasp
