@@ -28,10 +28,14 @@ double box_triangle_gap(const Eigen::Vector3d& half, const Eigen::Vector3d& a,
   const Eigen::Vector3d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
   double gap = std::max((lo - half).maxCoeff(), (-half - hi).maxCoeff());
   if (gap >= enough) return gap;
+  // The triangle's normal n: |n| times the gap on it; the square root only when it may win.
   const Eigen::Vector3d n = (b - a).cross(c - a);
-  const double norm = n.norm();
-  if (norm > 0.0) gap = std::max(gap, (std::abs(n.dot(a)) - n.cwiseAbs().dot(half)) / norm);
-  if (gap >= enough) return gap;
+  const double plane = std::abs(n.dot(a)) - n.cwiseAbs().dot(half);
+  if (plane > 0.0) {
+    const double nn = n.squaredNorm();
+    if (gap <= 0.0 || plane * plane > gap * gap * nn) gap = plane / std::sqrt(nn);
+    if (gap >= enough) return gap;
+  }
   // The cross products e_k x f of the box's axes e_k and the edges f = q - p (opposite
   // vertex o), written out without the multiplications by zero. p and q project on e_k x f
   // alike, and o lands n_k further along: (e_k x f) . (o - p) = e_k . (f x (o - p)), and

@@ -18,7 +18,8 @@ struct BoxTriangleNearest {
 /// triangle a b c (the box's frame): the largest gap between their projections on the 13
 /// separating axes of the pair (the box's 3 axes, the triangle's normal, the 9 cross products
 /// of box axes and triangle edges). <= 0 exactly when they intersect (the separating axis
-/// theorem); equal to the distance when the nearest features are face-face or edge-edge.
+/// theorem; then some value <= 0, not necessarily the largest); equal to the distance when
+/// the nearest features are face-face or edge-edge.
 /// `enough`: it returns as soon as some axis shows a gap >= enough (that gap: a lower bound,
 /// not necessarily the largest); +inf: always the largest.
 double box_triangle_gap(const Eigen::Vector3d& half, const Eigen::Vector3d& a,
