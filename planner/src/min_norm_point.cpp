@@ -36,9 +36,10 @@ Weights affine_min_norm(const Points& points, const std::vector<int>& set) {
   return mu;
 }
 
-}  // namespace
-
-double min_norm_distance(const Points& points) {
+/// Wolfe's method; with a finite `certify_above`, returns +infinity as soon as an iterate x
+/// proves the distance larger than that (see min_norm_distance_above()). The iterations are
+/// the same either way: up to that point, the same floating-point operations.
+double wolfe(const Points& points, double certify_above) {
   const Eigen::Index n = points.cols();
   if (n == 0) return std::numeric_limits<double>::infinity();
   const double scale2 = points.colwise().squaredNorm().maxCoeff();
@@ -59,6 +60,8 @@ double min_norm_distance(const Points& points) {
     if (x2 <= stop) return 0.0;  // the origin is (numerically) in the hull
     Eigen::Index best = 0;
     const double most_opposite = (points.transpose() * x).minCoeff(&best);
+    // Every point lies at least most_opposite / |x| along x / |x|: so does the hull.
+    if (most_opposite > certify_above * std::sqrt(x2)) return std::numeric_limits<double>::infinity();
     if (x2 - most_opposite <= stop) break;                            // x is the nearest point
     if (std::find(set.begin(), set.end(), best) != set.end()) break;  // stalled by roundoff
     if (set.size() == 7) break;  // 7 affinely independent points span 6-D: cannot grow
@@ -103,6 +106,24 @@ double min_norm_distance(const Points& points) {
     x = next;
   }
   return x.norm();
+}
+
+}  // namespace
+
+double min_norm_distance(const Points& points) {
+  return wolfe(points, std::numeric_limits<double>::infinity());
+}
+
+bool min_norm_distance_above(const Points& points, double threshold) {
+  if (points.cols() == 0) return true;  // infinity
+  const double scale = std::sqrt(points.colwise().squaredNorm().maxCoeff());
+  // An iterate proves the distance above `threshold` when every point lies beyond it along
+  // the iterate's direction; and above Wolfe's own stop radius (sqrt(1e-12) of the largest
+  // point: an iterate within it ends the search at 0, but every iterate is a point of the
+  // hull, so none gets within the distance). The factor 1 + 1e-6 covers the roundoff of the
+  // products (about 1e-15 of the largest point) many times over.
+  const double certify_above = (1.0 + 1e-6) * std::max(threshold, 1e-6 * scale);
+  return wolfe(points, certify_above) > threshold;
 }
 
 }  // namespace primgrasp::detail

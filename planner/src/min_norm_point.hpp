@@ -9,4 +9,11 @@ namespace primgrasp::detail {
 /// lies in it, up to roundoff of about 1e-12 of the largest column); infinity for no points.
 double min_norm_distance(const Eigen::Matrix<double, 6, Eigen::Dynamic>& points);
 
+/// min_norm_distance(points) > threshold, the same answer, but the search stops as soon as one
+/// of its iterates x proves it: every point beyond max(threshold, 1e-6 of the largest point)
+/// along x / |x| (a lower bound of the distance). Far sets, e.g. most grasps without force
+/// closure, then take a few of the iterations.
+bool min_norm_distance_above(const Eigen::Matrix<double, 6, Eigen::Dynamic>& points,
+                             double threshold);
+
 }  // namespace primgrasp::detail

@@ -239,7 +239,7 @@ double largest_norm(const Wrenches& wrenches) {
 
 /// Wolfe's distance puts the origin outside (above 1e-9 of the largest wrench).
 bool far_from_hull(const Wrenches& wrenches) {
-  return detail::min_norm_distance(wrenches) > 1e-9 * largest_norm(wrenches);
+  return detail::min_norm_distance_above(wrenches, 1e-9 * largest_norm(wrenches));
 }
 
 /// The last resort when both qhull runs fail on a full-dimensional set (qhull's 6-D topology
