@@ -22,6 +22,10 @@ using Point = Eigen::Matrix<double, 6, 1>;
 ///
 /// Two cache lines: the plane and the neighbours (what the walks read) first.
 struct alignas(64) Facet {
+  /// User-provided, so that facets_.emplace_back() runs the initialisers below alone: the
+  /// value-initialisation of an implicit constructor zeroes all 128 bytes first (a rep stos
+  /// per new facet, a tenth of the time of add()).
+  Facet() {}
   Point normal;         // unit, pointing away from the interior point
   double offset = 0.0;  // normal . x = offset on the facet
   std::array<int, 6> neighbours{};

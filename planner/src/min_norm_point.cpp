@@ -61,7 +61,8 @@ double wolfe(const Points& points, double certify_above) {
     Eigen::Index best = 0;
     const double most_opposite = (points.transpose() * x).minCoeff(&best);
     // Every point lies at least most_opposite / |x| along x / |x|: so does the hull.
-    if (most_opposite > certify_above * std::sqrt(x2)) return std::numeric_limits<double>::infinity();
+    if (most_opposite > certify_above * std::sqrt(x2))
+      return std::numeric_limits<double>::infinity();
     if (x2 - most_opposite <= stop) break;                            // x is the nearest point
     if (std::find(set.begin(), set.end(), best) != set.end()) break;  // stalled by roundoff
     if (set.size() == 7) break;  // 7 affinely independent points span 6-D: cannot grow

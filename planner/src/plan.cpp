@@ -353,7 +353,11 @@ void score_epsilon_per_class(const std::vector<std::size_t>& keep,
       });
   std::vector<GraspQuality> shared(classes.size());
   for_each_index(classes.size(), request.threads, [&](std::size_t c) {
-    shared[c] = grasp_quality(outcomes[classes[c].members.front()].contacts, quality_request);
+    const GraspOutcome& first = outcomes[classes[c].members.front()];
+    WrenchSpaceRequest r = quality_request;
+    // Pass 1 decided with this request (compute_epsilon off): the same wrenches.
+    r.force_closure_known = first.quality.force_closure;
+    shared[c] = grasp_quality(first.contacts, r);
   });
   for (std::size_t c = 0; c < classes.size(); ++c)
     share_quality(classes[c], shared[c], 0, outcomes);

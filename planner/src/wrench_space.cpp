@@ -316,9 +316,12 @@ bool outside(const Wrenches& wrenches) {
 /// the margin and the flatness bound: beyond the bound the flatness test would pass and
 /// beyond the margin force closure holds, so the decision is the one the full search makes
 /// (the polytope only grows, its nearest facet only recedes); the caller discards epsilon.
+/// request.force_closure_known skips the min-norm test (a force closure implies its answer).
 GraspQuality epsilon_without_volume(const Wrenches& wrenches, const WrenchSpaceRequest& request,
                                     bool force_closure_only = false) {
-  if (wrenches.cols() < 7 || !wrenches.allFinite() || far_from_hull(wrenches)) return {};
+  const bool near_known = request.force_closure_known && !force_closure_only;
+  if (wrenches.cols() < 7 || !wrenches.allFinite() || (!near_known && far_from_hull(wrenches)))
+    return {};
   const double flat_bound = flat_epsilon_bound(wrenches, largest_norm(wrenches));
   const double stop_above = force_closure_only ? std::max(request.force_closure_margin, flat_bound)
                                                : std::numeric_limits<double>::infinity();

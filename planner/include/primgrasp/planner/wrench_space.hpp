@@ -60,6 +60,13 @@ struct WrenchSpaceRequest {
   /// known. It then reports epsilon = 0, volume = 0 and a zero nearest_facet_normal whatever
   /// the answer; compute_volume is ignored. For callers that only filter by force closure.
   bool compute_epsilon = true;
+  /// True: the caller has already found force closure for these contacts with grasp_quality()
+  /// and this request less compute_epsilon / compute_volume (plan() scores every closing with
+  /// compute_epsilon = false, then epsilon once per class of kept grasps). With
+  /// compute_epsilon and without compute_volume, the min-norm test then does not run: force
+  /// closure implies its answer (the origin near the hull), so the result is the same. Ignored
+  /// otherwise. Default false; a wrong true gives a meaningless result.
+  bool force_closure_known = false;
 };
 
 struct GraspQuality {
