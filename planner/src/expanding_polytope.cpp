@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <queue>
 #include <utility>
 #include <vector>
 
@@ -581,15 +580,28 @@ std::optional<NearestFacet> nearest_hull_facet(const Points& points, double stop
   if (!polytope.start(points, false)) return std::nullopt;
   std::vector<Facet>& facets = polytope.facets();
 
-  using Entry = std::pair<double, int>;  // offset, facet index; dead facets are skipped
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> nearest_first;
-  for (int f = 0; f < 7; ++f) nearest_first.emplace(facets[f].offset, f);
+  // A min-heap of (offset, facet index), as std::priority_queue keeps it (the same order,
+  // ties to the lower index) but on a vector kept per thread: no allocation per call. Dead
+  // facets are skipped.
+  using Entry = std::pair<double, int>;
+  thread_local std::vector<Entry> nearest_first;
+  nearest_first.clear();
+  const auto push = [](double offset, int f) {
+    nearest_first.emplace_back(offset, f);
+    std::push_heap(nearest_first.begin(), nearest_first.end(), std::greater<Entry>());
+  };
+  const auto pop = [] {
+    std::pop_heap(nearest_first.begin(), nearest_first.end(), std::greater<Entry>());
+    nearest_first.pop_back();
+  };
+  for (int f = 0; f < 7; ++f) push(facets[f].offset, f);
 
-  Eigen::Matrix<double, 1, Eigen::Dynamic> heights(1, points.cols());
+  thread_local Eigen::Matrix<double, 1, Eigen::Dynamic> heights;
+  heights.resize(1, points.cols());
   for (int iteration = 0; iteration < 10000 && !nearest_first.empty(); ++iteration) {
-    const int nearest = nearest_first.top().second;
+    const int nearest = nearest_first.front().second;
     if (!facets[nearest].alive) {
-      nearest_first.pop();
+      pop();
       continue;
     }
     if (facets[nearest].offset > stop_above) {
@@ -604,14 +616,14 @@ std::optional<NearestFacet> nearest_hull_facet(const Points& points, double stop
         // The answer's plane from its own vertices, as qhull computes it; the search goes
         // on should that plane differ (it moves by roundoff only).
         if (!polytope.make_exact(nearest)) return std::nullopt;
-        nearest_first.pop();
-        nearest_first.emplace(facets[nearest].offset, nearest);
+        pop();
+        push(facets[nearest].offset, nearest);
         continue;
       }
       return NearestFacet{facets[nearest].offset, facets[nearest].normal};
     }
     if (!polytope.add(static_cast<int>(apex), nearest)) return std::nullopt;
-    for (int f : polytope.created()) nearest_first.emplace(facets[f].offset, f);
+    for (int f : polytope.created()) push(facets[f].offset, f);
   }
   return std::nullopt;
 }
