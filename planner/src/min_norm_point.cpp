@@ -2,9 +2,9 @@
 
 #include <Eigen/QR>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
-#include <vector>
 
 namespace primgrasp::detail {
 namespace {
@@ -19,16 +19,25 @@ using Edges = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
 /// Barycentric coefficients of the point of the affine hull of the columns `set` nearest the
 /// origin: s_0 + D c with D = [s_i - s_0], c the least-squares solution (rank-revealing, so
 /// a set that is affinely dependent through roundoff still gives a solution).
-Weights affine_min_norm(const Points& points, const std::vector<int>& set) {
-  const int k = static_cast<int>(set.size());
+/// The active set: point indices, at most 7 (one more than 6 affinely independent ones is
+/// never added), in fixed storage.
+struct ActiveSet {
+  std::array<int, 8> index{};
+  int size = 0;
+  const int* begin() const { return index.data(); }
+  const int* end() const { return index.data() + size; }
+};
+
+Weights affine_min_norm(const Points& points, const ActiveSet& set) {
+  const int k = set.size;
   Weights mu(k);
   if (k == 1) {
     mu(0) = 1.0;
     return mu;
   }
-  const Point s0 = points.col(set[0]);
+  const Point s0 = points.col(set.index[0]);
   Edges D(6, k - 1);
-  for (int i = 1; i < k; ++i) D.col(i - 1) = points.col(set[i]) - s0;
+  for (int i = 1; i < k; ++i) D.col(i - 1) = points.col(set.index[i]) - s0;
   const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> c =
       Eigen::ColPivHouseholderQR<Edges>(D).solve(-s0);
   mu(0) = 1.0 - c.sum();
@@ -50,7 +59,12 @@ double wolfe(const Points& points, double certify_above) {
 
   Eigen::Index start = 0;
   points.colwise().squaredNorm().minCoeff(&start);
-  std::vector<int> set = {static_cast<int>(start)};
+  ActiveSet set;
+  set.index[0] = static_cast<int>(start);
+  set.size = 1;
+  // The products with every point, in storage kept per thread (no allocation per cycle).
+  thread_local Eigen::Matrix<double, Eigen::Dynamic, 1> products;
+  products.resize(n);
   Weights lambda = Weights::Ones(1);
   Point x = points.col(start);
 
@@ -59,14 +73,15 @@ double wolfe(const Points& points, double certify_above) {
     const double x2 = x.squaredNorm();
     if (x2 <= stop) return 0.0;  // the origin is (numerically) in the hull
     Eigen::Index best = 0;
-    const double most_opposite = (points.transpose() * x).minCoeff(&best);
+    products.noalias() = points.transpose() * x;
+    const double most_opposite = products.minCoeff(&best);
     // Every point lies at least most_opposite / |x| along x / |x|: so does the hull.
     if (most_opposite > certify_above * std::sqrt(x2))
       return std::numeric_limits<double>::infinity();
     if (x2 - most_opposite <= stop) break;                            // x is the nearest point
     if (std::find(set.begin(), set.end(), best) != set.end()) break;  // stalled by roundoff
-    if (set.size() == 7) break;  // 7 affinely independent points span 6-D: cannot grow
-    set.push_back(static_cast<int>(best));
+    if (set.size == 7) break;  // 7 affinely independent points span 6-D: cannot grow
+    set.index[set.size++] = static_cast<int>(best);
     lambda.conservativeResize(lambda.size() + 1);
     lambda(lambda.size() - 1) = 0.0;
 
@@ -85,24 +100,25 @@ double wolfe(const Points& points, double certify_above) {
         }
       }
       lambda = (1.0 - theta) * lambda + theta * mu;
-      std::vector<int> kept_set;
-      std::vector<double> kept_lambda;
+      ActiveSet kept_set;
+      Weights kept_lambda(lambda.size());
       for (Eigen::Index i = 0; i < lambda.size(); ++i) {
         if (lambda(i) > weight_floor) {
-          kept_set.push_back(set[i]);
-          kept_lambda.push_back(lambda(i));
+          kept_lambda(kept_set.size) = lambda(i);
+          kept_set.index[kept_set.size++] = set.index[i];
         }
       }
-      if (kept_set.empty()) {  // roundoff: keep the newest point alone
-        kept_set = {set.back()};
-        kept_lambda = {1.0};
+      if (kept_set.size == 0) {  // roundoff: keep the newest point alone
+        kept_set.index[0] = set.index[set.size - 1];
+        kept_set.size = 1;
+        kept_lambda(0) = 1.0;
       }
       set = kept_set;
-      lambda = Eigen::Map<const Weights>(kept_lambda.data(), kept_lambda.size());
+      lambda = kept_lambda.head(kept_set.size);
       lambda /= lambda.sum();
     }
     Point next = Point::Zero();
-    for (std::size_t i = 0; i < set.size(); ++i) next += lambda(i) * points.col(set[i]);
+    for (int i = 0; i < set.size; ++i) next += lambda(i) * points.col(set.index[i]);
     if (next.squaredNorm() >= x2) break;  // no progress: roundoff floor reached
     x = next;
   }
