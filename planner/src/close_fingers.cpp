@@ -162,7 +162,8 @@ void collect_contacts_known(const ContactWorld& world, const CloseRequest& reque
     // stop short above it finds every contact, with the exact nearest points, and prunes most
     // of the object for the links that are not touching.
     const LinkObjectDistance d =
-        reuse ? k->nearest : world.distance_to_object(l, DistanceTolerance{0.99, request.contact_band});
+        reuse ? k->nearest
+              : world.distance_to_object(l, DistanceTolerance{0.99, request.contact_band});
     if (d.distance >= request.contact_band) continue;
     Contact c = world.contact(l, d, request.mu);
     bool merged = false;
