@@ -75,7 +75,7 @@ TEST(MinNormPoint, EarlyStopEdgeCases) {
   EXPECT_FALSE(detail::min_norm_distance_above(origin, 0.0));
 }
 
-/// Contacts on a sphere of radius 5 cm, outward normals, the centre of mass off the centre.
+/// Contacts on a sphere of radius 5 cm about the origin, with outward normals.
 std::vector<Contact> sphere_contacts(std::mt19937_64& rng, int count, double mu) {
   std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<Contact> contacts;
