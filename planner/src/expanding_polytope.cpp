@@ -191,24 +191,24 @@ class ApexRidgeTable {
     unpaired_ = 0;
     mask_ = size - 1;  // this round's part of the table only: fewer cache lines
   }
-  /// Records that `slot` of facet `facet` is the ridge named by `key`; returns the facet
-  /// and slot recorded earlier under the same key, or {-1, -1} for the first. A third
-  /// facet on one ridge (roundoff broke the surface) gives {-2, -2}.
-  std::pair<int, int> pair(std::uint64_t key, int facet, int slot) {
+  /// Records that slot `owner & 7` of facet `owner >> 3` is the ridge named by `key`; returns
+  /// the owner recorded earlier under the same key, or -1 for the first. A third facet on one
+  /// ridge (roundoff broke the surface) gives -2.
+  ///
+  /// First and second claims come in no order a branch predictor could learn: the two cases
+  /// are told apart by selects, not by a branch (half the claims cost a misprediction else).
+  int pair(std::uint64_t key, int owner) {
     // Fibonacci hashing: the top bits of the product depend on all the bits of the mask.
     for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> shift_;; i = (i + 1) & mask_) {
       Entry& entry = entries_[i];
-      if (entry.round != round_) {
-        entry = Entry{key, facet << 3 | slot, round_};
-        ++unpaired_;
-        return {-1, -1};
-      }
-      if (entry.key == key) {
-        if (entry.owner < 0) return {-2, -2};
-        const std::pair<int, int> first = {entry.owner >> 3, entry.owner & 7};
-        entry.owner = -1;  // paired: a third claim is an error
-        --unpaired_;
-        return first;
+      const bool empty = entry.round != round_;
+      if (empty | (entry.key == key)) {
+        const int previous = empty ? -1 : entry.owner < 0 ? -2 : entry.owner;
+        entry.key = key;
+        entry.round = round_;
+        entry.owner = empty ? owner : -1;  // paired: a third claim is an error
+        unpaired_ += empty ? 1 : -1;
+        return previous;
       }
     }
   }
@@ -248,9 +248,7 @@ class Polytope {
     if (points.cols() < 7 || points.cols() > 65535) return false;
     scale_ = std::sqrt(points.colwise().squaredNorm().maxCoeff());
     round_ = -1;
-    stamp_.clear();  // the rounds start again: forget the old stamps
-    stamp2_.clear();
-    seen_beyond_.clear();
+    marks_.clear();  // the rounds start again: forget the old stamps
     const auto simplex = initial_simplex(*points_, scale_);
     if (!simplex) return false;
     interior_ = Point::Zero();
@@ -293,9 +291,7 @@ class Polytope {
   /// covers it, so the surface stays convex.
   bool add(int apex, int seen) {
     const Point p = points_->col(apex);
-    stamp_.resize(facets_.size(), -1);
-    seen_beyond_.resize(facets_.size(), 0);
-    heights_.resize(facets_.size());
+    marks_.resize(facets_.size());
     created_.clear();
     parents_.clear();
     parent_slots_.clear();
@@ -307,17 +303,10 @@ class Polytope {
     if (facets_.capacity() < first_new + 6 * visible_.size()) {
       facets_.reserve(std::max(2 * facets_.capacity(), first_new + 6 * visible_.size()));
     }
-    if (use_masks_) {
-      std::size_t horizon = 0;
-      for (int f : visible_) {
-        for (int g : facets_[f].neighbours) horizon += !seen_beyond_[g];
-      }
-      apex_ridges_.clear(5 * horizon);
-    }
-    for (int f : visible_) {
-      for (int k = 0; k < 6; ++k) {
+    if (use_masks_) apex_ridges_.clear(5 * horizon_.size());
+    for (const auto& [f, k] : horizon_) {
+      {
         const int g = facets_[f].neighbours[k];
-        if (seen_beyond_[g]) continue;
         // Horizon ridge: f's vertices without vertices[k]; the new facet puts the apex there.
         int created = static_cast<int>(facets_.size());
         if (recycle_ && !free_.empty()) {
@@ -333,8 +322,8 @@ class Polytope {
         const Facet& parent = facets_[f];
         std::array<int, 6> vertices = parent.vertices;
         vertices[k] = apex;
-        if (!pencil_plane(*points_, parent, heights_[f], facets_[g], heights_[g], vertices,
-                          interior_, scale_, facet) &&
+        if (!pencil_plane(*points_, parent, marks_[f].height, facets_[g], marks_[g].height,
+                          vertices, interior_, scale_, facet) &&
             !facet_plane(*points_, vertices, interior_, scale_, facet)) {
           return false;
         }
@@ -346,7 +335,7 @@ class Polytope {
           // it). From roundoff-sized heights the ratio means nothing, and each ratio adds
           // the planes' errors over the heights to the error carried: the determinant when
           // a height is small or the error bound would pass kMaxDrift.
-          const double above = heights_[f];
+          const double above = marks_[f].height;
           const double beneath = facet.offset - facet.normal.dot(points_->col(parent.vertices[k]));
           const double roundoff = 8.0 * std::numeric_limits<double>::epsilon() * scale_;
           const double drift = parent.drift + (parent.spread + roundoff) / above +
@@ -375,12 +364,13 @@ class Polytope {
           for (int m = 0; m < 6; ++m) {
             if (m == k) continue;
             const std::uint64_t ridge = mask & ~(std::uint64_t{1} << vertices[m]);
-            const auto [twin, twin_slot] = apex_ridges_.pair(ridge, created, m);
+            const int twin = apex_ridges_.pair(ridge, created << 3 | m);
             if (twin == -2) return false;  // not a closed simplicial surface
-            if (twin >= 0) {
-              facet.neighbours[m] = twin;
-              facets_[twin].neighbours[twin_slot] = created;
-            }
+            // The twin's slot names this facet; on a first claim a scratch slot does (no
+            // branch), and facet.neighbours[m] stays -1 (twin >> 3).
+            facet.neighbours[m] = twin >> 3;
+            int* const back_link = twin >= 0 ? &facets_[twin >> 3].neighbours[twin & 7] : &scratch_;
+            *back_link = created;
           }
         } else {
           // f dies: its slot k now names the new facet on that ridge, for link_apex_ridges().
@@ -451,32 +441,37 @@ class Polytope {
   }
 
   /// The facets `p` sees, from `seen` on through their neighbours, into visible_ (and
-  /// seen_beyond_ for this round; heights_ of all classified); coplanar ones count as seen
-  /// with `take_coplanar`, else go to coplanar_.
+  /// marks_ for this round: heights of all classified, whether beyond); coplanar ones count as
+  /// seen with `take_coplanar`, else go to coplanar_. The horizon ridges (visible facet, slot
+  /// of the hidden neighbour) into horizon_, in the order of visible_ and of the slots.
   void walk(const Point& p, int seen, bool take_coplanar) {
     ++round_;
     visible_.clear();
     coplanar_.clear();
+    horizon_.clear();
     stack_.assign(1, seen);
-    stamp_[seen] = round_;
-    seen_beyond_[seen] = 1;
-    heights_[seen] = height(seen, p);
+    marks_[seen].height = height(seen, p);
+    marks_[seen].stamp = 2 * round_ + 1;
     const double threshold = take_coplanar ? -tolerance() : tolerance();
     while (!stack_.empty()) {
       const int f = stack_.back();
       stack_.pop_back();
       visible_.push_back(f);
-      for (int g : facets_[f].neighbours) {
-        if (stamp_[g] == round_) continue;
-        stamp_[g] = round_;
-        heights_[g] = height(g, p);
-        const bool beyond = heights_[g] > threshold;
-        seen_beyond_[g] = beyond;
-        if (beyond) {
-          stack_.push_back(g);
-        } else if (heights_[g] >= -tolerance()) {
-          coplanar_.push_back(g);
+      for (int k = 0; k < 6; ++k) {
+        const int g = facets_[f].neighbours[k];
+        Mark& mark = marks_[g];
+        if (mark.stamp >> 1 != round_) {
+          const double h = height(g, p);
+          const bool beyond = h > threshold;
+          mark.height = h;
+          mark.stamp = 2 * round_ + beyond;
+          if (beyond) {
+            stack_.push_back(g);
+          } else if (h >= -tolerance()) {
+            coplanar_.push_back(g);
+          }
         }
+        if (!(mark.stamp & 1)) horizon_.push_back({f, k});
       }
     }
   }
@@ -484,16 +479,16 @@ class Polytope {
   /// Whether a facet beyond `p` by more than the tolerance, not yet visible, lies behind the
   /// coplanar facets the last walk met (through coplanar facets only).
   bool beyond_coplanar(const Point& p) {
-    stamp2_.resize(facets_.size(), -1);
     stack_ = coplanar_;
-    for (int f : coplanar_) stamp2_[f] = round_;
+    for (int f : coplanar_) marks_[f].stamp2 = round_;
     while (!stack_.empty()) {
       const int f = stack_.back();
       stack_.pop_back();
       for (int g : facets_[f].neighbours) {
-        if (stamp2_[g] == round_) continue;
-        stamp2_[g] = round_;
-        if (stamp_[g] == round_) continue;  // classified by the walk: visible or beneath
+        Mark& mark = marks_[g];
+        if (mark.stamp2 == round_) continue;
+        mark.stamp2 = round_;
+        if (mark.stamp >> 1 == round_) continue;  // classified by the walk: visible or beneath
         const double h = height(g, p);
         if (h > tolerance()) return true;
         if (h >= -tolerance()) stack_.push_back(g);
@@ -557,16 +552,22 @@ class Polytope {
   std::vector<int> visible_;
   std::vector<int> created_;
   std::vector<int> stack_;
-  std::vector<int> stamp_;  // step in which a facet was classified, per facet
-  std::vector<char> seen_beyond_;
-  std::vector<double> heights_;    // of this step's point above each facet classified
-  std::vector<int> coplanar_;      // facets the walk found the point on (not taken)
-  std::vector<int> stamp2_;        // round in which beyond_coplanar() looked at a facet
-  bool use_masks_ = false;         // apex ridges named by vertex masks (<= 64 points)
+  /// Per facet, what the walks of a step found: one array, so that a facet's marks share a
+  /// cache line.
+  struct Mark {
+    double height = 0.0;  // of this step's point above the facet, once classified
+    int stamp = -2;       // 2 * the walk's round that classified it, + 1 when beyond
+    int stamp2 = -1;      // round in which beyond_coplanar() looked at it
+  };
+  std::vector<Mark> marks_;
+  std::vector<std::pair<int, int>> horizon_;  // (visible facet, slot of the hidden neighbour)
+  std::vector<int> coplanar_;                 // facets the walk found the point on (not taken)
+  bool use_masks_ = false;                    // apex ridges named by vertex masks (<= 64 points)
   bool recycle_ = false;           // new facets take the slots of those dead in earlier steps
   std::vector<int> free_;          // those slots
   int made_ = 0;                   // facets made since start()
   ApexRidgeTable apex_ridges_;     // pairs them then
+  int scratch_ = 0;                // written instead of a twin's link on a first claim
   std::vector<int> parents_;       // else: the visible facet each created one replaces
   std::vector<int> parent_slots_;  // and the slot of its ridge that it holds
 };
