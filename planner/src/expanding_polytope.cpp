@@ -79,10 +79,12 @@ double determinant(std::array<std::array<double, 6>, 6>& rows) {
 /// `interior` lies beneath it.
 void set_plane(Facet& facet, const std::array<int, 6>& vertices, const Point& normal, double offset,
                const Point& interior) {
-  const bool flip = normal.dot(interior) > offset;
+  // By a factor +-1 (exact: the same bits as negating), not a branch: which way a new
+  // plane comes out is as good as random.
+  const double sign = normal.dot(interior) > offset ? -1.0 : 1.0;
   facet.vertices = vertices;
-  facet.normal = flip ? Point(-normal) : normal;
-  facet.offset = flip ? -offset : offset;
+  facet.normal = sign * normal;
+  facet.offset = sign * offset;
 }
 
 /// The hyperplane through `vertices`, oriented away from `interior`. False when the six
@@ -296,16 +298,17 @@ class Polytope {
     parents_.clear();
     parent_slots_.clear();
     walk(p, seen, false);
-    if (!coplanar_.empty() && beyond_coplanar(p)) walk(p, seen, true);
+    if (coplanars_ > 0 && beyond_coplanar(p)) walk(p, seen, true);
     // At most six new facets per visible one: room for all, so that references into facets_
     // stay valid while they are made.
     const std::size_t first_new = facets_.size();
     if (facets_.capacity() < first_new + 6 * visible_.size()) {
       facets_.reserve(std::max(2 * facets_.capacity(), first_new + 6 * visible_.size()));
     }
-    if (use_masks_) apex_ridges_.clear(5 * horizon_.size());
-    for (const auto& [f, k] : horizon_) {
+    if (use_masks_) apex_ridges_.clear(5 * horizon_ridges_);
+    for (std::size_t ridge = 0; ridge < horizon_ridges_; ++ridge) {
       {
+        const auto [f, k] = horizon_[ridge];
         const int g = facets_[f].neighbours[k];
         // Horizon ridge: f's vertices without vertices[k]; the new facet puts the apex there.
         int created = static_cast<int>(facets_.size());
@@ -351,10 +354,12 @@ class Polytope {
         }
         facet.neighbours.fill(-1);
         facet.neighbours[k] = g;
-        auto& back = facets_[g].neighbours;
-        const auto link = std::find(back.begin(), back.end(), f);
-        if (link == back.end()) return false;  // broken adjacency
-        *link = created;
+        // g's slot that names f (the first, as std::find), by selects: it is anywhere.
+        std::array<int, 6>& back = facets_[g].neighbours;
+        int link = -1;
+        for (int j = 5; j >= 0; --j) link = back[j] == f ? j : link;
+        if (link < 0) return false;  // broken adjacency
+        back[link] = created;
         created_.push_back(created);
 
         if (use_masks_) {
@@ -444,55 +449,77 @@ class Polytope {
   /// marks_ for this round: heights of all classified, whether beyond); coplanar ones count as
   /// seen with `take_coplanar`, else go to coplanar_. The horizon ridges (visible facet, slot
   /// of the hidden neighbour) into horizon_, in the order of visible_ and of the slots.
+  ///
+  /// Whether a neighbour is new this round, beyond, coplanar or hidden is as good as random:
+  /// branches on those mispredict often, so the lists grow by selects (each entry written,
+  /// kept by advancing the count) and every neighbour's height is computed (the same bits
+  /// for one classified already, whose mark stays).
   void walk(const Point& p, int seen, bool take_coplanar) {
     ++round_;
     visible_.clear();
-    coplanar_.clear();
-    horizon_.clear();
-    stack_.assign(1, seen);
+    // Each facet enters the stack and coplanar_ once a round at most; six horizon ridges
+    // per visible facet at most.
+    const std::size_t room = facets_.size() + 1;
+    if (stack_.size() < room) stack_.resize(room);
+    if (coplanar_.size() < room) coplanar_.resize(room);
+    if (horizon_.size() < 6 * room) horizon_.resize(6 * room);
+    int* const stack = stack_.data();
+    int* const coplanar = coplanar_.data();
+    std::pair<int, int>* const horizon = horizon_.data();
+    std::size_t top = 0;
+    std::size_t coplanars = 0;
+    std::size_t ridges = 0;
+    stack[top++] = seen;
     marks_[seen].height = height(seen, p);
     marks_[seen].stamp = 2 * round_ + 1;
     const double threshold = take_coplanar ? -tolerance() : tolerance();
-    while (!stack_.empty()) {
-      const int f = stack_.back();
-      stack_.pop_back();
+    while (top > 0) {
+      const int f = stack[--top];
       visible_.push_back(f);
+      const std::array<int, 6>& neighbours = facets_[f].neighbours;
       for (int k = 0; k < 6; ++k) {
-        const int g = facets_[f].neighbours[k];
+        const int g = neighbours[k];
         Mark& mark = marks_[g];
-        if (mark.stamp >> 1 != round_) {
-          const double h = height(g, p);
-          const bool beyond = h > threshold;
-          mark.height = h;
-          mark.stamp = 2 * round_ + beyond;
-          if (beyond) {
-            stack_.push_back(g);
-          } else if (h >= -tolerance()) {
-            coplanar_.push_back(g);
-          }
-        }
-        if (!(mark.stamp & 1)) horizon_.push_back({f, k});
+        const bool fresh = mark.stamp >> 1 != round_;
+        const double h = height(g, p);
+        const bool beyond = fresh ? h > threshold : (mark.stamp & 1) != 0;
+        mark.height = h;
+        mark.stamp = 2 * round_ + beyond;
+        stack[top] = g;
+        top += fresh & beyond;
+        coplanar[coplanars] = g;
+        coplanars += fresh & !beyond & (h >= -tolerance());
+        horizon[ridges] = {f, k};
+        ridges += !beyond;
       }
     }
+    coplanars_ = coplanars;
+    horizon_ridges_ = ridges;
   }
 
   /// Whether a facet beyond `p` by more than the tolerance, not yet visible, lies behind the
-  /// coplanar facets the last walk met (through coplanar facets only).
+  /// coplanar facets the last walk met (through coplanar facets only). By selects, as walk().
   bool beyond_coplanar(const Point& p) {
-    stack_ = coplanar_;
-    for (int f : coplanar_) marks_[f].stamp2 = round_;
-    while (!stack_.empty()) {
-      const int f = stack_.back();
-      stack_.pop_back();
+    int* const stack = stack_.data();  // room for each facet once, as in walk()
+    std::size_t top = 0;
+    for (std::size_t i = 0; i < coplanars_; ++i) {
+      stack[top++] = coplanar_[i];
+      marks_[coplanar_[i]].stamp2 = round_;
+    }
+    while (top > 0) {
+      const int f = stack[--top];
+      bool found = false;
       for (int g : facets_[f].neighbours) {
         Mark& mark = marks_[g];
-        if (mark.stamp2 == round_) continue;
+        // Not looked at yet, nor classified by the walk (visible or beneath).
+        const bool open = (mark.stamp2 != round_) & (mark.stamp >> 1 != round_);
         mark.stamp2 = round_;
-        if (mark.stamp >> 1 == round_) continue;  // classified by the walk: visible or beneath
         const double h = height(g, p);
-        if (h > tolerance()) return true;
-        if (h >= -tolerance()) stack_.push_back(g);
+        found |= open & (h > tolerance());
+        stack[top] = g;
+        top += open & (h >= -tolerance());
       }
+      if (found) return true;
     }
     return false;
   }
@@ -560,9 +587,12 @@ class Polytope {
     int stamp2 = -1;      // round in which beyond_coplanar() looked at it
   };
   std::vector<Mark> marks_;
-  std::vector<std::pair<int, int>> horizon_;  // (visible facet, slot of the hidden neighbour)
-  std::vector<int> coplanar_;                 // facets the walk found the point on (not taken)
-  bool use_masks_ = false;                    // apex ridges named by vertex masks (<= 64 points)
+  /// (visible facet, slot of the hidden neighbour): the first horizon_ridges_ entries.
+  std::vector<std::pair<int, int>> horizon_;
+  std::size_t horizon_ridges_ = 0;
+  std::size_t coplanars_ = 0;      // entries of coplanar_ this step
+  std::vector<int> coplanar_;      // facets the walk found the point on (not taken)
+  bool use_masks_ = false;         // apex ridges named by vertex masks (<= 64 points)
   bool recycle_ = false;           // new facets take the slots of those dead in earlier steps
   std::vector<int> free_;          // those slots
   int made_ = 0;                   // facets made since start()
@@ -698,10 +728,31 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   for (int f = 0; f < static_cast<int>(facets.size()); ++f) {
     const Facet& facet = facets[f];
     if (!facet.alive) continue;
+    // Each ridge once, either side tells: the slots whose neighbour comes later, gathered
+    // by selects (which do is as good as random: a branch on each mispredicts half the time).
+    std::array<int, 6> later{};
+    int count = 0;
     for (int k = 0; k < 6; ++k) {
-      // The neighbour's vertex off the shared ridge sits in the slot that names f.
-      if (facet.neighbours[k] < f) continue;  // each ridge once: either side tells
-      const Facet& neighbour = facets[facet.neighbours[k]];
+      later[count] = facet.neighbours[k];
+      count += facet.neighbours[k] >= f;
+    }
+    for (int i = 0; i < count; ++i) {
+      // The neighbour's vertex off the shared ridge sits in the slot that names f: found by
+      // selects too; the plain loop where not exactly one slot does (a broken surface).
+      const Facet& neighbour = facets[later[i]];
+      int slot = 0;
+      int matches = 0;
+      for (int j = 0; j < 6; ++j) {
+        const bool match = neighbour.neighbours[j] == f;
+        slot = match ? j : slot;
+        matches += match;
+      }
+      if (matches == 1) {
+        if (polytope.height(f, points.col(neighbour.vertices[slot])) > 1e3 * tolerance) {
+          return std::nullopt;
+        }
+        continue;
+      }
       for (int j = 0; j < 6; ++j) {
         if (neighbour.neighbours[j] == f &&
             polytope.height(f, points.col(neighbour.vertices[j])) > 1e3 * tolerance) {
