@@ -179,9 +179,12 @@ class ApexRidgeTable {
   /// Starts a round; `entries` bounds the insertions of the round. Entries of earlier rounds
   /// count as empty (no clearing).
   void clear(std::size_t entries) {
+    // At most one key per two insertions, and a table four times the insertions: a load of
+    // 1/8 to 1/4, so that a probe seldom runs on (each run-on a misprediction; twice the
+    // insertions measured ~3% slower on real grasps).
     std::size_t size = 64;
     shift_ = 58;
-    while (size < 2 * entries) {
+    while (size < 4 * entries) {
       size *= 2;
       --shift_;
     }
@@ -514,10 +517,13 @@ class Polytope {
         // Not looked at yet, nor classified by the walk (visible or beneath).
         const bool open = (mark.stamp2 != round_) & (mark.stamp >> 1 != round_);
         mark.stamp2 = round_;
+        // A branch on open, though: about a quarter are, and the heights of the others
+        // would be most of the work on some grasps (three contacts: 4x the heights).
+        if (!open) continue;
         const double h = height(g, p);
-        found |= open & (h > tolerance());
+        found |= h > tolerance();
         stack[top] = g;
-        top += open & (h >= -tolerance());
+        top += h >= -tolerance();
       }
       if (found) return true;
     }
@@ -731,12 +737,12 @@ std::optional<WholeHull> whole_hull(const Points& points) {
     // Each ridge once, either side tells: the slots whose neighbour comes later, gathered
     // by selects (which do is as good as random: a branch on each mispredicts half the time).
     std::array<int, 6> later{};
-    int count = 0;
+    int laters = 0;
     for (int k = 0; k < 6; ++k) {
-      later[count] = facet.neighbours[k];
-      count += facet.neighbours[k] >= f;
+      later[laters] = facet.neighbours[k];
+      laters += facet.neighbours[k] >= f;
     }
-    for (int i = 0; i < count; ++i) {
+    for (int i = 0; i < laters; ++i) {
       // The neighbour's vertex off the shared ridge sits in the slot that names f: found by
       // selects too; the plain loop where not exactly one slot does (a broken surface).
       const Facet& neighbour = facets[later[i]];
