@@ -310,82 +310,80 @@ class Polytope {
     }
     if (use_masks_) apex_ridges_.clear(5 * horizon_ridges_);
     for (std::size_t ridge = 0; ridge < horizon_ridges_; ++ridge) {
-      {
-        const auto [f, k] = horizon_[ridge];
-        const int g = facets_[f].neighbours[k];
-        // Horizon ridge: f's vertices without vertices[k]; the new facet puts the apex there.
-        int created = static_cast<int>(facets_.size());
-        if (recycle_ && !free_.empty()) {
-          created = free_.back();
-          free_.pop_back();
-          facets_[created].alive = true;  // every other field is set below
-          facets_[created].exact = true;
+      const auto [f, k] = horizon_[ridge];
+      const int g = facets_[f].neighbours[k];
+      // Horizon ridge: f's vertices without vertices[k]; the new facet puts the apex there.
+      int created = static_cast<int>(facets_.size());
+      if (recycle_ && !free_.empty()) {
+        created = free_.back();
+        free_.pop_back();
+        facets_[created].alive = true;  // every other field is set below
+        facets_[created].exact = true;
+      } else {
+        facets_.emplace_back();
+      }
+      Facet& facet = facets_[created];
+      ++made_;
+      const Facet& parent = facets_[f];
+      std::array<int, 6> vertices = parent.vertices;
+      vertices[k] = apex;
+      if (!pencil_plane(*points_, parent, marks_[f].height, facets_[g], marks_[g].height, vertices,
+                        interior_, scale_, facet) &&
+          !facet_plane(*points_, vertices, interior_, scale_, facet)) {
+        return false;
+      }
+      facet.orientation = parent.orientation;
+      if (track_volume_) {
+        // The new facet shares the ridge without vertices[k] with f: their contents are
+        // as the heights of each one's own vertex off the ridge above the other's plane
+        // (p above f's, vertices[k] beneath the new one's), sign included (a fold flips
+        // it). From roundoff-sized heights the ratio means nothing, and each ratio adds
+        // the planes' errors over the heights to the error carried: the determinant when
+        // a height is small or the error bound would pass kMaxDrift.
+        const double above = marks_[f].height;
+        const double beneath = facet.offset - facet.normal.dot(points_->col(parent.vertices[k]));
+        const double roundoff = 8.0 * std::numeric_limits<double>::epsilon() * scale_;
+        const double drift =
+            parent.drift + (parent.spread + roundoff) / above + (facet.spread + roundoff) / beneath;
+        if (above > kContentTrust * scale_ && beneath > kContentTrust * scale_ &&
+            drift <= kMaxDrift) {
+          facet.content = parent.content * (above / beneath);
+          facet.drift = static_cast<float>(drift);
         } else {
-          facets_.emplace_back();
+          facet.content = exact_content(facet);
+          facet.drift = 0.0f;
         }
-        Facet& facet = facets_[created];
-        ++made_;
-        const Facet& parent = facets_[f];
-        std::array<int, 6> vertices = parent.vertices;
-        vertices[k] = apex;
-        if (!pencil_plane(*points_, parent, marks_[f].height, facets_[g], marks_[g].height,
-                          vertices, interior_, scale_, facet) &&
-            !facet_plane(*points_, vertices, interior_, scale_, facet)) {
-          return false;
-        }
-        facet.orientation = parent.orientation;
-        if (track_volume_) {
-          // The new facet shares the ridge without vertices[k] with f: their contents are
-          // as the heights of each one's own vertex off the ridge above the other's plane
-          // (p above f's, vertices[k] beneath the new one's), sign included (a fold flips
-          // it). From roundoff-sized heights the ratio means nothing, and each ratio adds
-          // the planes' errors over the heights to the error carried: the determinant when
-          // a height is small or the error bound would pass kMaxDrift.
-          const double above = marks_[f].height;
-          const double beneath = facet.offset - facet.normal.dot(points_->col(parent.vertices[k]));
-          const double roundoff = 8.0 * std::numeric_limits<double>::epsilon() * scale_;
-          const double drift = parent.drift + (parent.spread + roundoff) / above +
-                               (facet.spread + roundoff) / beneath;
-          if (above > kContentTrust * scale_ && beneath > kContentTrust * scale_ &&
-              drift <= kMaxDrift) {
-            facet.content = parent.content * (above / beneath);
-            facet.drift = static_cast<float>(drift);
-          } else {
-            facet.content = exact_content(facet);
-            facet.drift = 0.0f;
-          }
-        }
-        facet.neighbours.fill(-1);
-        facet.neighbours[k] = g;
-        // g's slot that names f (the first, as std::find), by selects: it is anywhere.
-        std::array<int, 6>& back = facets_[g].neighbours;
-        int link = -1;
-        for (int j = 5; j >= 0; --j) link = back[j] == f ? j : link;
-        if (link < 0) return false;  // broken adjacency
-        back[link] = created;
-        created_.push_back(created);
+      }
+      facet.neighbours.fill(-1);
+      facet.neighbours[k] = g;
+      // g's slot that names f (the first, as std::find), by selects: it is anywhere.
+      std::array<int, 6>& back = facets_[g].neighbours;
+      int link = -1;
+      for (int j = 5; j >= 0; --j) link = back[j] == f ? j : link;
+      if (link < 0) return false;  // broken adjacency
+      back[link] = created;
+      created_.push_back(created);
 
-        if (use_masks_) {
-          // Each apex ridge by its vertex set: the twin is the other new facet holding it.
-          std::uint64_t mask = 0;
-          for (int v : vertices) mask |= std::uint64_t{1} << v;
-          for (int m = 0; m < 6; ++m) {
-            if (m == k) continue;
-            const std::uint64_t ridge = mask & ~(std::uint64_t{1} << vertices[m]);
-            const int twin = apex_ridges_.pair(ridge, created << 3 | m);
-            if (twin == -2) return false;  // not a closed simplicial surface
-            // The twin's slot names this facet; on a first claim a scratch slot does (no
-            // branch), and facet.neighbours[m] stays -1 (twin >> 3).
-            facet.neighbours[m] = twin >> 3;
-            int* const back_link = twin >= 0 ? &facets_[twin >> 3].neighbours[twin & 7] : &scratch_;
-            *back_link = created;
-          }
-        } else {
-          // f dies: its slot k now names the new facet on that ridge, for link_apex_ridges().
-          facets_[f].neighbours[k] = created;
-          parents_.push_back(f);
-          parent_slots_.push_back(k);
+      if (use_masks_) {
+        // Each apex ridge by its vertex set: the twin is the other new facet holding it.
+        std::uint64_t mask = 0;
+        for (int v : vertices) mask |= std::uint64_t{1} << v;
+        for (int m = 0; m < 6; ++m) {
+          if (m == k) continue;
+          const std::uint64_t ridge = mask & ~(std::uint64_t{1} << vertices[m]);
+          const int twin = apex_ridges_.pair(ridge, created << 3 | m);
+          if (twin == -2) return false;  // not a closed simplicial surface
+          // The twin's slot names this facet; on a first claim a scratch slot does (no
+          // branch), and facet.neighbours[m] stays -1 (twin >> 3).
+          facet.neighbours[m] = twin >> 3;
+          int* const back_link = twin >= 0 ? &facets_[twin >> 3].neighbours[twin & 7] : &scratch_;
+          *back_link = created;
         }
+      } else {
+        // f dies: its slot k now names the new facet on that ridge, for link_apex_ridges().
+        facets_[f].neighbours[k] = created;
+        parents_.push_back(f);
+        parent_slots_.push_back(k);
       }
     }
     if (use_masks_) {
