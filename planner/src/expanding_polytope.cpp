@@ -368,8 +368,10 @@ class Polytope {
         // Each apex ridge by its vertex set: the twin is the other new facet holding it.
         std::uint64_t mask = 0;
         for (int v : vertices) mask |= std::uint64_t{1} << v;
-        for (int m = 0; m < 6; ++m) {
-          if (m == k) continue;
+        // The five slots other than k, from k + 1 on: no branch on m == k, which is
+        // anywhere (the order of the claims changes no link, nor whether all pair).
+        for (int step = 1; step < 6; ++step) {
+          const int m = k + step < 6 ? k + step : k + step - 6;
           const std::uint64_t ridge = mask & ~(std::uint64_t{1} << vertices[m]);
           const int twin = apex_ridges_.pair(ridge, created << 3 | m);
           if (twin == -2) return false;  // not a closed simplicial surface
@@ -697,7 +699,7 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   for (int f = 0; f < 2; ++f) {
     for (int v : facets[f].vertices) vertex[v] = 1;
   }
-  std::vector<int> orphans;
+  std::vector<int> orphans(count);
   for (int step = 0;; ++step) {
     if (step > count) return std::nullopt;  // each point is added once at most
     int apex = -1;
@@ -709,11 +711,13 @@ std::optional<WholeHull> whole_hull(const Points& points) {
     owner[apex] = -1;
     vertex[apex] = 1;
     // The points of the facets that died go to the new facets they are beyond, or inside.
-    orphans.clear();
+    // (Gathered by selects: which died is as good as random.)
+    int orphan_count = 0;
     for (int i = 0; i < count; ++i) {
-      if (owner[i] >= 0 && !facets[owner[i]].alive) orphans.push_back(i);
+      orphans[orphan_count] = i;
+      orphan_count += owner[i] >= 0 && !facets[std::max(owner[i], 0)].alive;
     }
-    for (int i : orphans) assign(i, polytope.created());
+    for (int o = 0; o < orphan_count; ++o) assign(orphans[o], polytope.created());
   }
 
   // Local convexity at every ridge (the vertex of each neighbour not on the ridge beneath the
