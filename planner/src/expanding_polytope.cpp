@@ -198,22 +198,23 @@ class ApexRidgeTable {
   }
   /// Records that slot `owner & 7` of facet `owner >> 3` is the ridge named by `key`; returns
   /// the owner recorded earlier under the same key, or -1 for the first. A third facet on one
-  /// ridge (roundoff broke the surface) gives -2.
-  ///
-  /// First and second claims come in no order a branch predictor could learn: the two cases
-  /// are told apart by selects, not by a branch (half the claims cost a misprediction else).
+  /// ridge (roundoff broke the surface) gives -2. (Branches, not selects, for first and second
+  /// claims: selects measured slower here, a longer chain per claim.)
   int pair(std::uint64_t key, int owner) {
     // Fibonacci hashing: the top bits of the product depend on all the bits of the mask.
     for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> shift_;; i = (i + 1) & mask_) {
       Entry& entry = entries_[i];
-      const bool empty = entry.round != round_;
-      if (empty | (entry.key == key)) {
-        const int previous = empty ? -1 : entry.owner < 0 ? -2 : entry.owner;
-        entry.key = key;
-        entry.round = round_;
-        entry.owner = empty ? owner : -1;  // paired: a third claim is an error
-        unpaired_ += empty ? 1 : -1;
-        return previous;
+      if (entry.round != round_) {
+        entry = Entry{key, owner, round_};
+        ++unpaired_;
+        return -1;
+      }
+      if (entry.key == key) {
+        if (entry.owner < 0) return -2;
+        const int first = entry.owner;
+        entry.owner = -1;  // paired: a third claim is an error
+        --unpaired_;
+        return first;
       }
     }
   }
