@@ -79,10 +79,12 @@ double determinant(std::array<std::array<double, 6>, 6>& rows) {
 /// `interior` lies beneath it.
 void set_plane(Facet& facet, const std::array<int, 6>& vertices, const Point& normal, double offset,
                const Point& interior) {
-  const bool flip = normal.dot(interior) > offset;
+  // By a factor +-1 (exact: the same bits as negating), not a branch: which way a new
+  // plane comes out is as good as random.
+  const double sign = normal.dot(interior) > offset ? -1.0 : 1.0;
   facet.vertices = vertices;
-  facet.normal = flip ? Point(-normal) : normal;
-  facet.offset = flip ? -offset : offset;
+  facet.normal = sign * normal;
+  facet.offset = sign * offset;
 }
 
 /// The hyperplane through `vertices`, oriented away from `interior`. False when the six
@@ -177,9 +179,12 @@ class ApexRidgeTable {
   /// Starts a round; `entries` bounds the insertions of the round. Entries of earlier rounds
   /// count as empty (no clearing).
   void clear(std::size_t entries) {
+    // At most one key per two insertions, and a table four times the insertions: a load of
+    // 1/8 to 1/4, so that a probe seldom runs on (each run-on a misprediction; twice the
+    // insertions measured ~3% slower on real grasps).
     std::size_t size = 64;
     shift_ = 58;
-    while (size < 2 * entries) {
+    while (size < 4 * entries) {
       size *= 2;
       --shift_;
     }
@@ -191,21 +196,22 @@ class ApexRidgeTable {
     unpaired_ = 0;
     mask_ = size - 1;  // this round's part of the table only: fewer cache lines
   }
-  /// Records that `slot` of facet `facet` is the ridge named by `key`; returns the facet
-  /// and slot recorded earlier under the same key, or {-1, -1} for the first. A third
-  /// facet on one ridge (roundoff broke the surface) gives {-2, -2}.
-  std::pair<int, int> pair(std::uint64_t key, int facet, int slot) {
+  /// Records that slot `owner & 7` of facet `owner >> 3` is the ridge named by `key`; returns
+  /// the owner recorded earlier under the same key, or -1 for the first. A third facet on one
+  /// ridge (roundoff broke the surface) gives -2. (Branches, not selects, for first and second
+  /// claims: selects measured slower here, a longer chain per claim.)
+  int pair(std::uint64_t key, int owner) {
     // Fibonacci hashing: the top bits of the product depend on all the bits of the mask.
     for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> shift_;; i = (i + 1) & mask_) {
       Entry& entry = entries_[i];
       if (entry.round != round_) {
-        entry = Entry{key, facet << 3 | slot, round_};
+        entry = Entry{key, owner, round_};
         ++unpaired_;
-        return {-1, -1};
+        return -1;
       }
       if (entry.key == key) {
-        if (entry.owner < 0) return {-2, -2};
-        const std::pair<int, int> first = {entry.owner >> 3, entry.owner & 7};
+        if (entry.owner < 0) return -2;
+        const int first = entry.owner;
         entry.owner = -1;  // paired: a third claim is an error
         --unpaired_;
         return first;
@@ -248,9 +254,7 @@ class Polytope {
     if (points.cols() < 7 || points.cols() > 65535) return false;
     scale_ = std::sqrt(points.colwise().squaredNorm().maxCoeff());
     round_ = -1;
-    stamp_.clear();  // the rounds start again: forget the old stamps
-    stamp2_.clear();
-    seen_beyond_.clear();
+    marks_.clear();  // the rounds start again: forget the old stamps
     const auto simplex = initial_simplex(*points_, scale_);
     if (!simplex) return false;
     interior_ = Point::Zero();
@@ -293,101 +297,96 @@ class Polytope {
   /// covers it, so the surface stays convex.
   bool add(int apex, int seen) {
     const Point p = points_->col(apex);
-    stamp_.resize(facets_.size(), -1);
-    seen_beyond_.resize(facets_.size(), 0);
-    heights_.resize(facets_.size());
+    marks_.resize(facets_.size());
     created_.clear();
     parents_.clear();
     parent_slots_.clear();
     walk(p, seen, false);
-    if (!coplanar_.empty() && beyond_coplanar(p)) walk(p, seen, true);
+    if (coplanars_ > 0 && beyond_coplanar(p)) walk(p, seen, true);
     // At most six new facets per visible one: room for all, so that references into facets_
     // stay valid while they are made.
     const std::size_t first_new = facets_.size();
     if (facets_.capacity() < first_new + 6 * visible_.size()) {
       facets_.reserve(std::max(2 * facets_.capacity(), first_new + 6 * visible_.size()));
     }
-    if (use_masks_) {
-      std::size_t horizon = 0;
-      for (int f : visible_) {
-        for (int g : facets_[f].neighbours) horizon += !seen_beyond_[g];
+    if (use_masks_) apex_ridges_.clear(5 * horizon_ridges_);
+    for (std::size_t ridge = 0; ridge < horizon_ridges_; ++ridge) {
+      const auto [f, k] = horizon_[ridge];
+      const int g = facets_[f].neighbours[k];
+      // Horizon ridge: f's vertices without vertices[k]; the new facet puts the apex there.
+      int created = static_cast<int>(facets_.size());
+      if (recycle_ && !free_.empty()) {
+        created = free_.back();
+        free_.pop_back();
+        facets_[created].alive = true;  // every other field is set below
+        facets_[created].exact = true;
+      } else {
+        facets_.emplace_back();
       }
-      apex_ridges_.clear(5 * horizon);
-    }
-    for (int f : visible_) {
-      for (int k = 0; k < 6; ++k) {
-        const int g = facets_[f].neighbours[k];
-        if (seen_beyond_[g]) continue;
-        // Horizon ridge: f's vertices without vertices[k]; the new facet puts the apex there.
-        int created = static_cast<int>(facets_.size());
-        if (recycle_ && !free_.empty()) {
-          created = free_.back();
-          free_.pop_back();
-          facets_[created].alive = true;  // every other field is set below
-          facets_[created].exact = true;
+      Facet& facet = facets_[created];
+      ++made_;
+      const Facet& parent = facets_[f];
+      std::array<int, 6> vertices = parent.vertices;
+      vertices[k] = apex;
+      if (!pencil_plane(*points_, parent, marks_[f].height, facets_[g], marks_[g].height, vertices,
+                        interior_, scale_, facet) &&
+          !facet_plane(*points_, vertices, interior_, scale_, facet)) {
+        return false;
+      }
+      facet.orientation = parent.orientation;
+      if (track_volume_) {
+        // The new facet shares the ridge without vertices[k] with f: their contents are
+        // as the heights of each one's own vertex off the ridge above the other's plane
+        // (p above f's, vertices[k] beneath the new one's), sign included (a fold flips
+        // it). From roundoff-sized heights the ratio means nothing, and each ratio adds
+        // the planes' errors over the heights to the error carried: the determinant when
+        // a height is small or the error bound would pass kMaxDrift.
+        const double above = marks_[f].height;
+        const double beneath = facet.offset - facet.normal.dot(points_->col(parent.vertices[k]));
+        const double roundoff = 8.0 * std::numeric_limits<double>::epsilon() * scale_;
+        const double drift =
+            parent.drift + (parent.spread + roundoff) / above + (facet.spread + roundoff) / beneath;
+        if (above > kContentTrust * scale_ && beneath > kContentTrust * scale_ &&
+            drift <= kMaxDrift) {
+          facet.content = parent.content * (above / beneath);
+          facet.drift = static_cast<float>(drift);
         } else {
-          facets_.emplace_back();
+          facet.content = exact_content(facet);
+          facet.drift = 0.0f;
         }
-        Facet& facet = facets_[created];
-        ++made_;
-        const Facet& parent = facets_[f];
-        std::array<int, 6> vertices = parent.vertices;
-        vertices[k] = apex;
-        if (!pencil_plane(*points_, parent, heights_[f], facets_[g], heights_[g], vertices,
-                          interior_, scale_, facet) &&
-            !facet_plane(*points_, vertices, interior_, scale_, facet)) {
-          return false;
-        }
-        facet.orientation = parent.orientation;
-        if (track_volume_) {
-          // The new facet shares the ridge without vertices[k] with f: their contents are
-          // as the heights of each one's own vertex off the ridge above the other's plane
-          // (p above f's, vertices[k] beneath the new one's), sign included (a fold flips
-          // it). From roundoff-sized heights the ratio means nothing, and each ratio adds
-          // the planes' errors over the heights to the error carried: the determinant when
-          // a height is small or the error bound would pass kMaxDrift.
-          const double above = heights_[f];
-          const double beneath = facet.offset - facet.normal.dot(points_->col(parent.vertices[k]));
-          const double roundoff = 8.0 * std::numeric_limits<double>::epsilon() * scale_;
-          const double drift = parent.drift + (parent.spread + roundoff) / above +
-                               (facet.spread + roundoff) / beneath;
-          if (above > kContentTrust * scale_ && beneath > kContentTrust * scale_ &&
-              drift <= kMaxDrift) {
-            facet.content = parent.content * (above / beneath);
-            facet.drift = static_cast<float>(drift);
-          } else {
-            facet.content = exact_content(facet);
-            facet.drift = 0.0f;
-          }
-        }
-        facet.neighbours.fill(-1);
-        facet.neighbours[k] = g;
-        auto& back = facets_[g].neighbours;
-        const auto link = std::find(back.begin(), back.end(), f);
-        if (link == back.end()) return false;  // broken adjacency
-        *link = created;
-        created_.push_back(created);
+      }
+      facet.neighbours.fill(-1);
+      facet.neighbours[k] = g;
+      // g's slot that names f (the first, as std::find), by selects: it is anywhere.
+      std::array<int, 6>& back = facets_[g].neighbours;
+      int link = -1;
+      for (int j = 5; j >= 0; --j) link = back[j] == f ? j : link;
+      if (link < 0) return false;  // broken adjacency
+      back[link] = created;
+      created_.push_back(created);
 
-        if (use_masks_) {
-          // Each apex ridge by its vertex set: the twin is the other new facet holding it.
-          std::uint64_t mask = 0;
-          for (int v : vertices) mask |= std::uint64_t{1} << v;
-          for (int m = 0; m < 6; ++m) {
-            if (m == k) continue;
-            const std::uint64_t ridge = mask & ~(std::uint64_t{1} << vertices[m]);
-            const auto [twin, twin_slot] = apex_ridges_.pair(ridge, created, m);
-            if (twin == -2) return false;  // not a closed simplicial surface
-            if (twin >= 0) {
-              facet.neighbours[m] = twin;
-              facets_[twin].neighbours[twin_slot] = created;
-            }
-          }
-        } else {
-          // f dies: its slot k now names the new facet on that ridge, for link_apex_ridges().
-          facets_[f].neighbours[k] = created;
-          parents_.push_back(f);
-          parent_slots_.push_back(k);
+      if (use_masks_) {
+        // Each apex ridge by its vertex set: the twin is the other new facet holding it.
+        std::uint64_t mask = 0;
+        for (int v : vertices) mask |= std::uint64_t{1} << v;
+        // The five slots other than k, from k + 1 on: no branch on m == k, which is
+        // anywhere (the order of the claims changes no link, nor whether all pair).
+        for (int step = 1; step < 6; ++step) {
+          const int m = k + step < 6 ? k + step : k + step - 6;
+          const std::uint64_t ridge = mask & ~(std::uint64_t{1} << vertices[m]);
+          const int twin = apex_ridges_.pair(ridge, created << 3 | m);
+          if (twin == -2) return false;  // not a closed simplicial surface
+          // The twin's slot names this facet; on a first claim a scratch slot does (no
+          // branch), and facet.neighbours[m] stays -1 (twin >> 3).
+          facet.neighbours[m] = twin >> 3;
+          int* const back_link = twin >= 0 ? &facets_[twin >> 3].neighbours[twin & 7] : &scratch_;
+          *back_link = created;
         }
+      } else {
+        // f dies: its slot k now names the new facet on that ridge, for link_apex_ridges().
+        facets_[f].neighbours[k] = created;
+        parents_.push_back(f);
+        parent_slots_.push_back(k);
       }
     }
     if (use_masks_) {
@@ -451,53 +450,83 @@ class Polytope {
   }
 
   /// The facets `p` sees, from `seen` on through their neighbours, into visible_ (and
-  /// seen_beyond_ for this round; heights_ of all classified); coplanar ones count as seen
-  /// with `take_coplanar`, else go to coplanar_.
+  /// marks_ for this round: heights of all classified, whether beyond); coplanar ones count as
+  /// seen with `take_coplanar`, else go to coplanar_. The horizon ridges (visible facet, slot
+  /// of the hidden neighbour) into horizon_, in the order of visible_ and of the slots.
+  ///
+  /// Whether a neighbour is new this round, beyond, coplanar or hidden is as good as random:
+  /// branches on those mispredict often, so the lists grow by selects (each entry written,
+  /// kept by advancing the count) and every neighbour's height is computed (the same bits
+  /// for one classified already, whose mark stays).
   void walk(const Point& p, int seen, bool take_coplanar) {
     ++round_;
     visible_.clear();
-    coplanar_.clear();
-    stack_.assign(1, seen);
-    stamp_[seen] = round_;
-    seen_beyond_[seen] = 1;
-    heights_[seen] = height(seen, p);
+    // Each facet enters the stack and coplanar_ once a round at most; six horizon ridges
+    // per visible facet at most.
+    const std::size_t room = facets_.size() + 1;
+    if (stack_.size() < room) stack_.resize(room);
+    if (coplanar_.size() < room) coplanar_.resize(room);
+    if (horizon_.size() < 6 * room) horizon_.resize(6 * room);
+    int* const stack = stack_.data();
+    int* const coplanar = coplanar_.data();
+    std::pair<int, int>* const horizon = horizon_.data();
+    std::size_t top = 0;
+    std::size_t coplanars = 0;
+    std::size_t ridges = 0;
+    stack[top++] = seen;
+    marks_[seen].height = height(seen, p);
+    marks_[seen].stamp = 2 * round_ + 1;
     const double threshold = take_coplanar ? -tolerance() : tolerance();
-    while (!stack_.empty()) {
-      const int f = stack_.back();
-      stack_.pop_back();
+    while (top > 0) {
+      const int f = stack[--top];
       visible_.push_back(f);
-      for (int g : facets_[f].neighbours) {
-        if (stamp_[g] == round_) continue;
-        stamp_[g] = round_;
-        heights_[g] = height(g, p);
-        const bool beyond = heights_[g] > threshold;
-        seen_beyond_[g] = beyond;
-        if (beyond) {
-          stack_.push_back(g);
-        } else if (heights_[g] >= -tolerance()) {
-          coplanar_.push_back(g);
-        }
+      const std::array<int, 6>& neighbours = facets_[f].neighbours;
+      for (int k = 0; k < 6; ++k) {
+        const int g = neighbours[k];
+        Mark& mark = marks_[g];
+        const bool fresh = mark.stamp >> 1 != round_;
+        const double h = height(g, p);
+        const bool beyond = fresh ? h > threshold : (mark.stamp & 1) != 0;
+        mark.height = h;
+        mark.stamp = 2 * round_ + beyond;
+        stack[top] = g;
+        top += fresh & beyond;
+        coplanar[coplanars] = g;
+        coplanars += fresh & !beyond & (h >= -tolerance());
+        horizon[ridges] = {f, k};
+        ridges += !beyond;
       }
     }
+    coplanars_ = coplanars;
+    horizon_ridges_ = ridges;
   }
 
   /// Whether a facet beyond `p` by more than the tolerance, not yet visible, lies behind the
-  /// coplanar facets the last walk met (through coplanar facets only).
+  /// coplanar facets the last walk met (through coplanar facets only). By selects, as walk().
   bool beyond_coplanar(const Point& p) {
-    stamp2_.resize(facets_.size(), -1);
-    stack_ = coplanar_;
-    for (int f : coplanar_) stamp2_[f] = round_;
-    while (!stack_.empty()) {
-      const int f = stack_.back();
-      stack_.pop_back();
+    int* const stack = stack_.data();  // room for each facet once, as in walk()
+    std::size_t top = 0;
+    for (std::size_t i = 0; i < coplanars_; ++i) {
+      stack[top++] = coplanar_[i];
+      marks_[coplanar_[i]].stamp2 = round_;
+    }
+    while (top > 0) {
+      const int f = stack[--top];
+      bool found = false;
       for (int g : facets_[f].neighbours) {
-        if (stamp2_[g] == round_) continue;
-        stamp2_[g] = round_;
-        if (stamp_[g] == round_) continue;  // classified by the walk: visible or beneath
+        Mark& mark = marks_[g];
+        // Not looked at yet, nor classified by the walk (visible or beneath).
+        const bool open = (mark.stamp2 != round_) & (mark.stamp >> 1 != round_);
+        mark.stamp2 = round_;
+        // A branch on open, though: about a quarter are, and the heights of the others
+        // would be most of the work on some grasps (three contacts: 4x the heights).
+        if (!open) continue;
         const double h = height(g, p);
-        if (h > tolerance()) return true;
-        if (h >= -tolerance()) stack_.push_back(g);
+        found |= h > tolerance();
+        stack[top] = g;
+        top += h >= -tolerance();
       }
+      if (found) return true;
     }
     return false;
   }
@@ -557,16 +586,25 @@ class Polytope {
   std::vector<int> visible_;
   std::vector<int> created_;
   std::vector<int> stack_;
-  std::vector<int> stamp_;  // step in which a facet was classified, per facet
-  std::vector<char> seen_beyond_;
-  std::vector<double> heights_;    // of this step's point above each facet classified
+  /// Per facet, what the walks of a step found: one array, so that a facet's marks share a
+  /// cache line.
+  struct Mark {
+    double height = 0.0;  // of this step's point above the facet, once classified
+    int stamp = -2;       // 2 * the walk's round that classified it, + 1 when beyond
+    int stamp2 = -1;      // round in which beyond_coplanar() looked at it
+  };
+  std::vector<Mark> marks_;
+  /// (visible facet, slot of the hidden neighbour): the first horizon_ridges_ entries.
+  std::vector<std::pair<int, int>> horizon_;
+  std::size_t horizon_ridges_ = 0;
+  std::size_t coplanars_ = 0;      // entries of coplanar_ this step
   std::vector<int> coplanar_;      // facets the walk found the point on (not taken)
-  std::vector<int> stamp2_;        // round in which beyond_coplanar() looked at a facet
   bool use_masks_ = false;         // apex ridges named by vertex masks (<= 64 points)
   bool recycle_ = false;           // new facets take the slots of those dead in earlier steps
   std::vector<int> free_;          // those slots
   int made_ = 0;                   // facets made since start()
   ApexRidgeTable apex_ridges_;     // pairs them then
+  int scratch_ = 0;                // written instead of a twin's link on a first claim
   std::vector<int> parents_;       // else: the visible facet each created one replaces
   std::vector<int> parent_slots_;  // and the slot of its ridge that it holds
 };
@@ -662,7 +700,7 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   for (int f = 0; f < 2; ++f) {
     for (int v : facets[f].vertices) vertex[v] = 1;
   }
-  std::vector<int> orphans;
+  std::vector<int> orphans(count);
   for (int step = 0;; ++step) {
     if (step > count) return std::nullopt;  // each point is added once at most
     int apex = -1;
@@ -674,11 +712,13 @@ std::optional<WholeHull> whole_hull(const Points& points) {
     owner[apex] = -1;
     vertex[apex] = 1;
     // The points of the facets that died go to the new facets they are beyond, or inside.
-    orphans.clear();
+    // (Gathered by selects: which died is as good as random.)
+    int orphan_count = 0;
     for (int i = 0; i < count; ++i) {
-      if (owner[i] >= 0 && !facets[owner[i]].alive) orphans.push_back(i);
+      orphans[orphan_count] = i;
+      orphan_count += owner[i] >= 0 && !facets[std::max(owner[i], 0)].alive;
     }
-    for (int i : orphans) assign(i, polytope.created());
+    for (int o = 0; o < orphan_count; ++o) assign(orphans[o], polytope.created());
   }
 
   // Local convexity at every ridge (the vertex of each neighbour not on the ridge beneath the
@@ -697,10 +737,31 @@ std::optional<WholeHull> whole_hull(const Points& points) {
   for (int f = 0; f < static_cast<int>(facets.size()); ++f) {
     const Facet& facet = facets[f];
     if (!facet.alive) continue;
+    // Each ridge once, either side tells: the slots whose neighbour comes later, gathered
+    // by selects (which do is as good as random: a branch on each mispredicts half the time).
+    std::array<int, 6> later{};
+    int laters = 0;
     for (int k = 0; k < 6; ++k) {
-      // The neighbour's vertex off the shared ridge sits in the slot that names f.
-      if (facet.neighbours[k] < f) continue;  // each ridge once: either side tells
-      const Facet& neighbour = facets[facet.neighbours[k]];
+      later[laters] = facet.neighbours[k];
+      laters += facet.neighbours[k] >= f;
+    }
+    for (int i = 0; i < laters; ++i) {
+      // The neighbour's vertex off the shared ridge sits in the slot that names f: found by
+      // selects too; the plain loop where not exactly one slot does (a broken surface).
+      const Facet& neighbour = facets[later[i]];
+      int slot = 0;
+      int matches = 0;
+      for (int j = 0; j < 6; ++j) {
+        const bool match = neighbour.neighbours[j] == f;
+        slot = match ? j : slot;
+        matches += match;
+      }
+      if (matches == 1) {
+        if (polytope.height(f, points.col(neighbour.vertices[slot])) > 1e3 * tolerance) {
+          return std::nullopt;
+        }
+        continue;
+      }
       for (int j = 0; j < 6; ++j) {
         if (neighbour.neighbours[j] == f &&
             polytope.height(f, points.col(neighbour.vertices[j])) > 1e3 * tolerance) {
