@@ -15,7 +15,7 @@ enum class HullVolumeMethod {
   /// The expanding polytope grown to the whole hull (beneath-beyond with quickhull's outside
   /// sets, simplicial facets; a point within 1e-12 of the largest wrench of a facet's plane
   /// is on it, not beyond; the volume summed over the cones from an interior point, so the
-  /// origin may lie outside): about 0.06-1 ms for 3-6 contacts where qhull takes 0.7-18 ms
+  /// origin may lie outside): about 0.08-0.7 ms for 3-6 contacts where qhull takes 0.5-17 ms
   /// (wrench_space_bench), equal to qhull's volume and epsilon within 1e-9 relative, also on
   /// planar grasps where qhull needs its joggle (see the tests). qhull answers when the
   /// polytope breaks down numerically (a ridge not convex, a surface that does not close or
@@ -38,7 +38,7 @@ struct WrenchSpaceRequest {
   /// origin_outside_wrench_hull()): such grasps then get the zero quality, volume 0
   /// included. For callers that keep only force-closure grasps (the planner's ranking).
   bool skip_hull_without_force_closure = false;
-  /// The volume needs the whole hull (volume_method; about 0.5-1 ms for 5-6 contacts). Without
+  /// The volume needs the whole hull (volume_method; about 0.3-0.7 ms for 5-6 contacts). Without
   /// it (false), epsilon and the nearest facet come from an expanding polytope that builds
   /// only the part of the hull near the origin (tens of microseconds; equal to qhull's
   /// epsilon within 1e-9 relative, see the tests); volume is then 0, and the origin-outside
