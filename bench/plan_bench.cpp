@@ -3,9 +3,11 @@
 // examples/scenes/*.json planned alone, with its scene's table) and for GraspIt!'s mug
 // ($PRIMGRASP_DATA/graspit_mug, skipped without it), on one and on two threads.
 // Targets: under 20 ms per example object and under 17 ms for the mug on one thread
-// (GraspIt! takes 16.8 s for the mug on this kind of machine). BM_PlanWithoutBackoffs shows what
-// GraspIt!'s back-offs (design.md section 5: up to 20 re-closings of a grasp without force
-// closure) cost: the same plan with every candidate closed once.
+// (GraspIt! takes 16.8 s for the mug on this kind of machine, scoring epsilon alone, as
+// BM_PlanEpsilonOnly does). BM_PlanWithoutBackoffs shows what GraspIt!'s back-offs (design.md
+// section 5: up to 20 re-closings of a grasp without force closure) cost: BM_PlanEpsilonOnly's
+// plan with every candidate closed once; BM_PlanWithVolumeWithoutBackoffs the same with the
+// volume, as BM_Plan.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -93,6 +95,11 @@ int main(int argc, char** argv) {
     // What GraspIt!'s back-offs cost: the same without any (each candidate closes once).
     benchmark::RegisterBenchmark(("BM_PlanWithoutBackoffs/" + name + "/threads:1").c_str(), BM_Plan,
                                  scene, 1, false, 0)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(
+        ("BM_PlanWithVolumeWithoutBackoffs/" + name + "/threads:1").c_str(), BM_Plan, scene, 1,
+        true, 0)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }
