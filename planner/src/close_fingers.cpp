@@ -27,8 +27,8 @@ struct LinkTrack {
   /// Unit, from the object's nearest point to the link's, when `exact` is exact and > 0.
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   bool has_normal = false;
-  /// The exact distance measured before `exact` and the DOF values of both (for the rate at
-  /// which the distance actually falls).
+  /// The exact distance measured before `exact` and the closing progress (sign * DOF) of both (for
+  /// the rate at which the distance actually falls).
   double previous_exact = kInf, previous_exact_dof = 0.0, exact_dof = 0.0;
   /// At a leap's far end (see close_fingers): the lower bound of the obstacle distance there,
   /// whether it is an exact object distance, and the table distance.
@@ -259,6 +259,11 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
 
   for (int f = 0; f < static_cast<int>(dofs.size()); ++f) {
     if (!dofs[f].closes) continue;
+    // Closing drives the DOF towards its closed end: up for closing_sign +1 (the Barrett's
+    // fingers), down for -1 (a gripper's opening). Steps and leaps are lengths of that
+    // progress, sign * DOF, and a joint turns the way of sign * multiplier.
+    const double sign = dofs[f].closing_sign < 0 ? -1.0 : 1.0;
+    const double closed_end = sign > 0.0 ? dofs[f].upper : dofs[f].lower;
     const std::vector<ClosingChains::MovedLink>& moved = chains.moved_links(f);
     const size_t n = moved.size();
     // Per moved link: the last exact object distance and how far the link may have moved
@@ -269,7 +274,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       LinkTrack& t = track[i];
       t.previous_exact = t.exact;
       t.previous_exact_dof = t.exact_dof;
-      t.exact_dof = result.state.dofs()[f];
+      t.exact_dof = sign * result.state.dofs()[f];
       const LinkObjectDistance d = world.distance_to_object(moved[i].link, tolerance);
       ++result.distance_queries;
       t.nearest = d;
@@ -322,7 +327,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
         fastest = std::max(fastest, mk);
         const Eigen::Isometry3d& Tj = world.link_pose(J.child_link);
         // The axis direction, signed by the closing.
-        const Eigen::Vector3d d = (J.multiplier < 0 ? -1.0 : 1.0) * (Tj.linear() * J.axis);
+        const Eigen::Vector3d d = (J.multiplier * sign < 0 ? -1.0 : 1.0) * (Tj.linear() * J.axis);
         Axis& a = axes[count++];
         a.multiplier = mk;
         a.prismatic = J.type == JointType::Prismatic;
@@ -399,7 +404,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
         const Eigen::Isometry3d& Tj = world.link_pose(J.child_link);
         // The object turns about -a relative to the link, a signed by the closing.
         const Eigen::Vector3d a =
-            (J.multiplier < 0 ? 1.0 : -1.0) * (Tj.linear() * J.axis).normalized();
+            (J.multiplier * sign < 0 ? 1.0 : -1.0) * (Tj.linear() * J.axis).normalized();
         axes[count++] = {Tj.translation(), a, toward.cross(a), std::abs(J.multiplier)};
         fastest = std::max(fastest, std::abs(J.multiplier));
       }
@@ -444,7 +449,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       const Eigen::Vector3d origin = Tj.translation();
       // The object turns about -a relative to the link, a signed by the closing.
       const Eigen::Vector3d a =
-          (J.multiplier < 0 ? 1.0 : -1.0) * (Tj.linear() * J.axis).normalized();
+          (J.multiplier * sign < 0 ? 1.0 : -1.0) * (Tj.linear() * J.axis).normalized();
       const Eigen::Vector3d toward = -n;  // from the link to the object
       const double h = link_support(m, toward);
       // For r = p - origin: toward . (a x r) = r . (toward x a), and toward . r_perp =
@@ -521,7 +526,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       for (;;) {
         for (size_t i = 0; i < n; ++i)
           if (track[i].moving && !track[i].is_exact && track[i].obstacle < band) make_exact(i);
-        max_step = dofs[f].upper - result.state.dofs()[f];
+        max_step = sign * (closed_end - result.state.dofs()[f]);
         int limiting = -1;
         bool limited_by_table = false;
         for (size_t i = 0; i < n; ++i) {
@@ -579,7 +584,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       // where the last step showed a link's distance falling slower than its rate allows
       // (fingers sweeping past the object); else, or when the far end does not certify it,
       // the conservative step.
-      double leap = dofs[f].upper - dof_before;
+      double leap = sign * (closed_end - dof_before);
       for (size_t i = 0; i < n; ++i) {
         const LinkTrack& t = track[i];
         if (!t.moving || t.rate <= 0.0) continue;
@@ -593,7 +598,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       bool leapt = false, leap_tried = false;
       if (leap > kLeapGain * max_step) {
         leap_tried = true;
-        result.state.set_dof(hand, f, dof_before + leap);
+        result.state.set_dof(hand, f, dof_before + sign * leap);
         world.set_configuration(T_object_palm, result.state);
         leapt = true;
         for (size_t i = 0; i < n && leapt; ++i) {
@@ -624,7 +629,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
         if (!leapt) result.state.set_dof(hand, f, dof_before);  // the world is posed there
       }
       if (leapt) {
-        const double dof_after = result.state.dofs()[f];
+        const double progress_after = sign * result.state.dofs()[f];
         for (size_t i = 0; i < n; ++i) {
           LinkTrack& t = track[i];
           if (t.moving && t.leap_measured) {
@@ -632,7 +637,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
             t.previous_exact_dof = t.exact_dof;
             t.exact = t.leap_exact;
             t.nearest = t.leap_nearest;
-            t.exact_dof = dof_after;
+            t.exact_dof = progress_after;
             t.moved_since = 0.0;
             t.is_exact = true;
             t.obstacle = t.leap_obstacle;
@@ -659,7 +664,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
       // the step, which restores its joints, and halve.
       double delta = max_step;
       for (int tries = 0; tries < 30; ++tries) {
-        result.state.set_dof(hand, f, dof_before + delta);
+        result.state.set_dof(hand, f, dof_before + sign * delta);
         bool ok = true;
         for (int j : dofs[f].joints) {
           const double turned = std::abs(result.state.joints()[j] - joints_before[j]);

@@ -1,6 +1,7 @@
 #pragma once
 /// Closing the fingers on the object: every closing DOF from its current value towards its
-/// upper limit, with the hand's coupling and breakaway, stepped by motion bounds.
+/// closed end (HandDof::closing_sign: the upper limit for +1, the lower for -1), with the
+/// hand's coupling and breakaway, stepped by motion bounds.
 #include <optional>
 #include <primgrasp/hands/hand_state.hpp>
 #include <primgrasp/planner/contact.hpp>
