@@ -5,7 +5,6 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <filesystem>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
@@ -15,15 +14,12 @@
 #include <vector>
 
 #include "grasp_fixtures.hpp"
+#include "gripper.hpp"
 
 namespace primgrasp {
 namespace {
 
-const HandModel& gripper() {
-  static const HandModel hand = HandModel::load(std::filesystem::path(PRIMGRASP_TEST_SOURCE_DIR) /
-                                                "hands" / "gripper" / "parallel_jaw.hand.json");
-  return hand;
-}
+using testing::gripper;
 
 /// A box between the open jaws (they span z 0..50 mm of the palm frame, the jaws' inner faces
 /// at y = +-opening / 2): `width` along y, centred at y = `offset`.
