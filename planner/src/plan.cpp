@@ -220,6 +220,18 @@ void for_each_index(std::size_t n, int threads, const Body& body) {
   });
 }
 
+/// The hand's pre-grasp for a candidate of pre-grasp `kind`: `kind` when the hand has it, else
+/// the hand's first (the parallel-jaw gripper has pinch alone). Candidates name the Barrett's
+/// four (design.md section 6) with a palm pose each (palm y = -thumb direction, across the
+/// object); another hand closes its own way in the same palm frame. A hand without any keeps
+/// `kind` (its execution then fails, naming the pre-grasp).
+Pregrasp pregrasp_of(const HandModel& hand, Pregrasp kind) {
+  const std::vector<PregraspPosture>& own = hand.pregrasps();
+  for (const PregraspPosture& posture : own)
+    if (posture.kind == kind) return kind;
+  return own.empty() ? kind : own.front().kind;
+}
+
 /// The planner's candidates of a planning object (see plan_candidates()).
 std::vector<GraspCandidate> object_candidates(const Object& object, const Scene& scene,
                                               const HandModel& hand, const PlanRequest& request) {
@@ -230,7 +242,10 @@ std::vector<GraspCandidate> object_candidates(const Object& object, const Scene&
   candidate_request.max_span = request.max_span ? *request.max_span : open_hand_span(hand);
   candidate_request.table = scene.table;    // raised variants of top grasps on low objects
   candidate_request.box_face_flips = true;  // the hand's roll matters on flat faces
-  return sample_candidates(object, candidate_request);
+  std::vector<GraspCandidate> candidates = sample_candidates(object, candidate_request);
+  for (GraspCandidate& candidate : candidates)
+    candidate.pregrasp = pregrasp_of(hand, candidate.pregrasp);
+  return candidates;
 }
 
 /// The first two ranking keys of a grasp (ranks_before): force closure, then epsilon.
@@ -384,7 +399,8 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
       const Eigen::Vector3d to_object = grasp_object.mass_properties().center_of_mass;
       if (to_object.norm() > 1e-9) heuristic_request.viewing_direction = to_object;
     }
-    const GraspCandidate candidate = heuristic_grasp(object, heuristic_request);
+    GraspCandidate candidate = heuristic_grasp(object, heuristic_request);
+    candidate.pregrasp = pregrasp_of(hand, candidate.pregrasp);
     const GraspOutcome outcome = execute_raised(grasp_object, collision, chains, candidate,
                                                 execution_request(request, candidate, scene.table));
     if (!outcome.rejected.empty()) {

@@ -100,6 +100,22 @@ TEST(CliPlan, TableForPeople) {
   EXPECT_EQ(run.err, "");  // nothing to report for a scene file
 }
 
+TEST(CliPlan, AnotherHandPlansWithItsOwnPregrasp) {
+  // The parallel-jaw gripper has one pre-grasp, pinch: every grasp uses it, its one DOF
+  // ("opening") closed below the 85 mm it opens to, and the JSON names the hand.
+  const auto run = run_cli("plan '" + kBottle + "' --json --method both --hand '" + kSource +
+                           "/hands/gripper/parallel_jaw.hand.json'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  EXPECT_EQ(json["hand"], "parallel_jaw");
+  const auto& grasps = json["objects"][0]["grasps"];
+  ASSERT_FALSE(grasps.empty());
+  for (const auto& grasp : grasps) {
+    EXPECT_EQ(grasp["pregrasp"], "pinch");
+    EXPECT_LT(grasp["dofs"]["opening"].get<double>(), 0.085);
+  }
+}
+
 TEST(CliPlan, OutputFileGetsTheJson) {
   const std::string file = (primgrasp::testing::scratch_dir("cli") / "plan_output.json").string();
   std::remove(file.c_str());

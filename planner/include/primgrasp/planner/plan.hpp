@@ -154,6 +154,10 @@ struct PlanResult {
 /// A mesh-only object is sampled as the box spanned by its vertices along their principal
 /// axes (PCA of the vertices, the box centred on the extent midpoint), since the planner
 /// samples primitives only.
+///
+/// Candidates and the heuristic name the Barrett's pre-grasps; a hand without a candidate's
+/// pre-grasp executes it with its own first one, in the same palm pose (the parallel-jaw
+/// gripper: pinch for every candidate), and the result reports the pre-grasp executed.
 PlanResult plan(const Scene& scene, const HandModel& hand, const PlanRequest& request = {});
 
 /// The planner's candidates of one object of `scene`, as plan() samples and indexes them
@@ -162,8 +166,8 @@ PlanResult plan(const Scene& scene, const HandModel& hand, const PlanRequest& re
 /// request.max_span (default: the open hand's span), box faces with the 180 deg flips of
 /// their thumbs at every density (CandidateRequest::box_face_flips), and, with a table, the
 /// raised variants
-/// of top grasps whose open fingers would reach below it (CandidateRequest::table). Throws
-/// InputError for a bad request.
+/// of top grasps whose open fingers would reach below it (CandidateRequest::table), each with
+/// the pre-grasp `hand` executes it with (see plan()). Throws InputError for a bad request.
 std::vector<GraspCandidate> plan_candidates(const Object& object, const Scene& scene,
                                             const HandModel& hand, const PlanRequest& request = {});
 
