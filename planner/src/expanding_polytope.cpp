@@ -47,6 +47,22 @@ struct alignas(64) Facet {
 };
 static_assert(sizeof(Facet) == 128, "a facet fills two cache lines");
 
+/// The first of a facet's six neighbour slots that names facet `f` (-1: none), and how many do
+/// (one on a sound surface). By selects: the slot is anywhere, so a branch on each mispredicts.
+struct SlotNaming {
+  int first = -1;
+  int count = 0;
+};
+SlotNaming slot_naming(const std::array<int, 6>& neighbours, int f) {
+  SlotNaming slot;
+  for (int j = 5; j >= 0; --j) {
+    const bool match = neighbours[j] == f;
+    slot.first = match ? j : slot.first;
+    slot.count += match;
+  }
+  return slot;
+}
+
 /// det of the six rows by Gaussian elimination with partial pivoting on a plain array, rows
 /// swapped by pointer (Eigen's LU of a 6 x 6 costs several times more through its general
 /// blocked code).
@@ -357,10 +373,9 @@ class Polytope {
       }
       facet.neighbours.fill(-1);
       facet.neighbours[k] = g;
-      // g's slot that names f (the first, as std::find), by selects: it is anywhere.
+      // g's slot that names f (the first, as std::find).
       std::array<int, 6>& back = facets_[g].neighbours;
-      int link = -1;
-      for (int j = 5; j >= 0; --j) link = back[j] == f ? j : link;
+      const int link = slot_naming(back, f).first;
       if (link < 0) return false;  // broken adjacency
       back[link] = created;
       created_.push_back(created);
@@ -746,18 +761,12 @@ std::optional<WholeHull> whole_hull(const Points& points) {
       laters += facet.neighbours[k] >= f;
     }
     for (int i = 0; i < laters; ++i) {
-      // The neighbour's vertex off the shared ridge sits in the slot that names f: found by
-      // selects too; the plain loop where not exactly one slot does (a broken surface).
+      // The neighbour's vertex off the shared ridge sits in the slot that names f; the plain
+      // loop where not exactly one slot does (a broken surface).
       const Facet& neighbour = facets[later[i]];
-      int slot = 0;
-      int matches = 0;
-      for (int j = 0; j < 6; ++j) {
-        const bool match = neighbour.neighbours[j] == f;
-        slot = match ? j : slot;
-        matches += match;
-      }
-      if (matches == 1) {
-        if (polytope.height(f, points.col(neighbour.vertices[slot])) > 1e3 * tolerance) {
+      const SlotNaming slot = slot_naming(neighbour.neighbours, f);
+      if (slot.count == 1) {
+        if (polytope.height(f, points.col(neighbour.vertices[slot.first])) > 1e3 * tolerance) {
           return std::nullopt;
         }
         continue;
