@@ -9,22 +9,12 @@
 #include "example_scenes.hpp"
 #include "grasp_fixtures.hpp"
 #include "gripper.hpp"
+#include "planned_grasp_joints.hpp"
 
 namespace primgrasp {
 namespace {
 
 using testing::gripper;
-
-/// The joint values a planned grasp reports, by their URDF names.
-Eigen::VectorXd reported_joints(const PlannedGrasp& grasp, const HandModel& hand) {
-  Eigen::VectorXd joints = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(hand.joints().size()));
-  for (const auto& [name, value] : grasp.joints) {
-    const auto j = hand.joint_index(name);
-    EXPECT_TRUE(j.has_value()) << name;
-    if (j) joints[*j] = value;
-  }
-  return joints;
-}
 
 TEST(PlanOtherHand, TheGripperGraspsBoxCanAndBottleWithItsPinch) {
   PlanRequest request;
@@ -47,7 +37,7 @@ TEST(PlanOtherHand, TheGripperGraspsBoxCanAndBottleWithItsPinch) {
       ASSERT_EQ(grasp.dofs.size(), 1u);
       EXPECT_LT(grasp.dofs.front().second, 0.085) << file << " " << grasp.label;
       EXPECT_LT(testing::deepest_penetration(scene.objects.front(), gripper(), grasp.pose,
-                                             reported_joints(grasp, gripper())),
+                                             testing::joints_of(grasp, gripper())),
                 3e-4)
           << file << " " << grasp.label;
     }

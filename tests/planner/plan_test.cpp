@@ -15,6 +15,7 @@
 
 #include "example_scenes.hpp"
 #include "grasp_fixtures.hpp"
+#include "planned_grasp_joints.hpp"
 #include "test_data.hpp"
 
 namespace primgrasp {
@@ -23,6 +24,7 @@ namespace {
 using testing::barrett;
 using testing::example_scenes;
 using ::testing::HasSubstr;
+using testing::joints_of;
 
 struct PlannedScene {
   Scene scene;
@@ -43,19 +45,6 @@ const std::map<std::string, PlannedScene>& planned_examples() {
     return out;
   }();
   return planned;
-}
-
-/// The full joint vector of a reported grasp, rebuilt from its joints by URDF name.
-Eigen::VectorXd joints_of(const PlannedGrasp& grasp, const HandModel& hand) {
-  Eigen::VectorXd dofs(static_cast<Eigen::Index>(hand.dofs().size()));
-  for (const auto& [name, value] : grasp.dofs) dofs[*hand.dof_index(name)] = value;
-  Eigen::VectorXd joints = hand.joint_values(dofs);
-  for (const auto& [name, value] : grasp.joints) {
-    const auto j = hand.joint_index(name);
-    EXPECT_TRUE(j.has_value()) << name;
-    if (j) joints[*j] = value;
-  }
-  return joints;
 }
 
 /// Lowest signed height (m) of the hand's link geometry above the table plane.
