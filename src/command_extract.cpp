@@ -13,6 +13,7 @@
 #include "command_views.hpp"
 #include "commands.hpp"
 #include "output.hpp"
+#include "view_output.hpp"
 
 namespace primgrasp::cli {
 namespace {
@@ -27,6 +28,7 @@ struct ExtractOptions {
   int threads = 0;
   bool seed_given = false;
   bool threads_given = false;
+  ViewOptions view_output;  ///< --export, --html
 };
 
 std::vector<double> as_vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -100,6 +102,10 @@ void run_extract(const ExtractOptions& options) {
     if (!result.objects.empty()) text += "\n" + table.str();
   }
   if (!result.reason.empty()) std::cerr << "primgrasp extract: " << result.reason << '\n';
+  if (options.view_output.any()) {
+    ViewContent view{perception::to_scene(result), std::filesystem::path(options.cloud), out};
+    write_views(options.view_output, view, HandModel::barrett());
+  }
   write_output(options.output, text);
 }
 
@@ -136,6 +142,7 @@ void add_extract_command(CLI::App& app) {
   cloud->excludes(views);
   views->excludes(cloud);
   extract->add_flag("--json", options->json, "JSON on stdout instead of a table");
+  options->view_output.add_to(extract);
   extract->add_option("-o,--output", options->output, "write JSON to this file (atomically)");
   extract->add_option("--param", options->params,
                       "perception parameter name=value (repeatable), e.g. epsilon=0.004");

@@ -16,6 +16,7 @@
 #include "output.hpp"
 #include "plan_input.hpp"
 #include "plan_json.hpp"
+#include "view_output.hpp"
 
 namespace primgrasp::cli {
 
@@ -37,6 +38,7 @@ struct PlanOptions {
   bool all = false;
   bool no_volume = false;       ///< epsilon only: no hull volume (about a millisecond per grasp)
   std::optional<int> backoffs;  ///< re-closings without force closure; nullopt: GraspIt!'s 20
+  ViewOptions view_output;      ///< --export, --html
 };
 
 std::string number(double value) {
@@ -172,16 +174,21 @@ void run(const PlanOptions& options, bool comparing) {
   const PlanRequest request = plan_request(options);
   const HandModel hand = load_hand(options);
   const PlanInput input = read_input(options);
-  std::string json, text;
+  nlohmann::json result_json;
+  std::string text;
   if (comparing) {
     const Comparison comparison = compare(input.scene, hand, request);
-    json = compare_json(input, comparison, hand, options.seed).dump(2) + "\n";
+    result_json = compare_json(input, comparison, hand, options.seed);
     text = compare_text(input, comparison, hand);
   } else {
     const PlanResult result = plan(input.scene, hand, request);
-    json = plan_json(input, result, hand, options.seed).dump(2) + "\n";
+    result_json = plan_json(input, result, hand, options.seed);
     text = plan_text(input, result, hand);
   }
+  const std::string json = result_json.dump(2) + "\n";
+  ViewContent view{input.scene, std::nullopt, result_json};
+  if (input.kind == InputKind::Cloud) view.cloud_file = input.file;
+  write_views(options.view_output, view, hand);
   if (!options.output.empty()) write_output(options.output, json);
   if (options.json)
     write_output("-", json);
@@ -215,6 +222,7 @@ void add_options(CLI::App* command, PlanOptions& options) {
   command->add_option("--backoffs", options.backoffs,
                       "re-closings of a grasp without force closure, each 4 mm further back "
                       "(default 20, as GraspIt!); 0: close once, the cheapest plan");
+  options.view_output.add_to(command);
 }
 
 }  // namespace

@@ -67,9 +67,7 @@ PlanInput from_cloud(const std::filesystem::path& file, bool millimetres, unsign
   return input;
 }
 
-}  // namespace
-
-PlanInput load_plan_input(const std::filesystem::path& file, bool millimetres,
+PlanInput read_plan_input(const std::filesystem::path& file, bool millimetres,
                           unsigned long long seed, int threads) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw InputError(file.string() + ": no such file");
@@ -92,6 +90,16 @@ PlanInput load_plan_input(const std::filesystem::path& file, bool millimetres,
   throw InputError(file.string() +
                    ": unknown input type (expected a scene .json, a mesh .ply/.obj/.stl/.dae/"
                    ".gltf/.glb or a cloud .pcd/.ply)");
+}
+
+}  // namespace
+
+PlanInput load_plan_input(const std::filesystem::path& file, bool millimetres,
+                          unsigned long long seed, int threads) {
+  PlanInput input = read_plan_input(file, millimetres, seed, threads);
+  input.file = file;
+  input.millimetres = millimetres;
+  return input;
 }
 
 }  // namespace primgrasp::cli

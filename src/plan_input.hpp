@@ -13,7 +13,9 @@ enum class InputKind { Scene, Mesh, Cloud };
 
 struct PlanInput {
   InputKind kind = InputKind::Scene;
-  Scene scene;  ///< in the input frame (the camera frame for a cloud), metres
+  std::filesystem::path file;  ///< the file read (empty for tracked views)
+  bool millimetres = false;    ///< its lengths were in mm
+  Scene scene;                 ///< in the input frame (the camera frame for a cloud), metres
   /// Clouds only: per scene object, the inliers of each of its primitives.
   std::vector<std::vector<int>> inliers;
   double perception_ms = 0.0;  ///< wall-clock time of perception (0 without a cloud)

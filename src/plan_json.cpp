@@ -24,6 +24,12 @@ nlohmann::json header_json(const PlanInput& input, const HandModel& hand, std::u
   out["hand"] = hand.name();
   out["seed"] = seed;
   out["units"] = "SI";
+  if (!input.file.empty()) {
+    static const char* kinds[] = {"scene", "mesh", "cloud"};
+    out["input"] = {{"file", input.file.string()},
+                    {"kind", kinds[static_cast<int>(input.kind)]},
+                    {"units", input.millimetres ? "mm" : "m"}};
+  }
   out["timing_ms"] = {{"perception", input.perception_ms}, {"planning", planning_ms}};
   out["table"] = table_json(input.scene.table);
   return out;
