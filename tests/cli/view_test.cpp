@@ -134,7 +134,7 @@ TEST(CliView, PlanExportHasTheNamedNodesOfTheDesign) {
 }
 
 TEST(CliView, EveryContactLiesOnItsLinksExportedGeometry) {
-  for (const std::string& scene : {"bottle", "box", "soccer_ball"}) {
+  for (const std::string scene : {"bottle", "box", "soccer_ball"}) {
     const fs::path glb = scratch(scene + "_contacts.glb");
     const auto run = run_cli("plan '" + kSource + "/examples/scenes/" + scene +
                              ".json' --json --top-k 3 --export '" + glb.string() + "'");
