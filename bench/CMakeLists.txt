@@ -10,3 +10,7 @@ foreach(source ${bench_sources})
   target_link_libraries(${name} PRIVATE primgrasp::objects primgrasp::hands primgrasp::camera
     primgrasp::perception primgrasp::planner benchmark::benchmark)
 endforeach()
+if(TARGET batch_bench)
+  target_compile_definitions(batch_bench PRIVATE PRIMGRASP_CLI="$<TARGET_FILE:primgrasp>")
+  add_dependencies(batch_bench primgrasp)
+endif()

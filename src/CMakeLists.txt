@@ -1,8 +1,12 @@
 find_package(CLI11 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(TBB REQUIRED)
 file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(primgrasp ${cli_sources})
 target_compile_options(primgrasp PRIVATE -Wall -Wextra)
 target_compile_definitions(primgrasp PRIVATE PRIMGRASP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(primgrasp PRIVATE primgrasp::objects primgrasp::hands primgrasp::camera
-  primgrasp::perception primgrasp::planner CLI11::CLI11)
+  primgrasp::perception primgrasp::planner CLI11::CLI11 SQLite::SQLite3 OpenSSL::Crypto
+  TBB::tbb)
 install(TARGETS primgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

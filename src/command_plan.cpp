@@ -16,73 +16,21 @@
 #include "output.hpp"
 #include "plan_input.hpp"
 #include "plan_json.hpp"
+#include "plan_options.hpp"
 
 namespace primgrasp::cli {
 
 namespace {
 
-struct PlanOptions {
+/// plan's and compare's flags: the planning ones, the input and the output.
+struct PlanCommandOptions : PlanOptions {
   std::string input;
   std::string views;  ///< a manifest of several clouds with camera poses (particle filter)
-  std::string hand;   ///< description or URDF; empty = the Barrett hand
-  std::string method = "planner";
-  int top_k = 10;
-  int density = 2;
-  std::optional<double> mu;
-  unsigned long long seed = 1;
-  int threads = 1;
   bool json = false;
   std::string output;
-  std::string units = "m";
-  bool all = false;
-  bool no_volume = false;       ///< epsilon only: no hull volume (about a millisecond per grasp)
-  std::optional<int> backoffs;  ///< re-closings without force closure; nullopt: GraspIt!'s 20
 };
 
-std::string number(double value) {
-  std::ostringstream s;
-  s << value;
-  return s.str();
-}
-
-/// The flags as a PlanRequest; every bad value is reported with the flag's name.
-PlanRequest plan_request(const PlanOptions& options) {
-  PlanRequest request;
-  const std::optional<PlanMethod> method = parse_plan_method(options.method);
-  if (!method)
-    throw InputError("--method: must be planner, heuristic or both, got '" + options.method + "'");
-  request.method = *method;
-  if (options.top_k < 1)
-    throw InputError("--top-k: must be >= 1, got " + std::to_string(options.top_k));
-  request.top_k = options.top_k;
-  if (options.density < 1 || options.density > 3)
-    throw InputError("--density: must be 1, 2 or 3, got " + std::to_string(options.density));
-  request.density = options.density;
-  if (options.mu && !(std::isfinite(*options.mu) && *options.mu > 0.0))
-    throw InputError("--mu: must be a positive friction coefficient, got " + number(*options.mu));
-  request.mu = options.mu;
-  if (options.threads < 0)
-    throw InputError("--threads: must be >= 0 (0 = all cores), got " +
-                     std::to_string(options.threads));
-  request.threads = options.threads;
-  request.seed = options.seed;
-  request.include_without_force_closure = options.all;
-  request.grasp.compute_volume = !options.no_volume;
-  if (options.backoffs) {
-    if (*options.backoffs < 0)
-      throw InputError("--backoffs: must be >= 0, got " + std::to_string(*options.backoffs));
-    request.grasp.max_backoffs = *options.backoffs;
-  }
-  if (options.units != "m" && options.units != "mm")
-    throw InputError("--units: must be m or mm, got '" + options.units + "'");
-  return request;
-}
-
-HandModel load_hand(const PlanOptions& options) {
-  return options.hand.empty() ? HandModel::barrett() : HandModel::load(options.hand);
-}
-
-PlanInput read_input(const PlanOptions& options) {
+PlanInput read_input(const PlanCommandOptions& options) {
   if (!options.views.empty()) {
     perception::TrackerRequest request;
     request.seed = options.seed;
@@ -168,7 +116,7 @@ std::string compare_text(const PlanInput& input, const Comparison& comparison,
   return out.str();
 }
 
-void run(const PlanOptions& options, bool comparing) {
+void run(const PlanCommandOptions& options, bool comparing) {
   const PlanRequest request = plan_request(options);
   const HandModel hand = load_hand(options);
   const PlanInput input = read_input(options);
@@ -189,44 +137,28 @@ void run(const PlanOptions& options, bool comparing) {
     write_output("-", text);
 }
 
-void add_options(CLI::App* command, PlanOptions& options) {
+void add_options(CLI::App* command, PlanCommandOptions& options) {
   command->add_option("input", options.input,
                       "a scene (.json), a mesh (.ply .obj .stl .dae .gltf .glb) or a cloud "
                       "(.pcd, or a .ply without faces)");
   command->add_option("--views", options.views,
                       "manifest (JSON) of several clouds with camera poses: track them with the "
                       "particle filter, then plan in the manifest's world frame");
-  command->add_option("--hand", options.hand,
-                      "hand description (.hand.json) or URDF; default: the Barrett BH8-282");
-  command->add_option("--method", options.method, "planner, heuristic or both (default planner)");
-  command->add_option("--top-k", options.top_k, "planner grasps per object (default 10)");
-  command->add_option("--density", options.density, "candidate density 1, 2 or 3 (default 2)");
-  command->add_option("--mu", options.mu,
-                      "friction of every contact (default: the material table)");
-  command->add_option("--seed", options.seed, "seed of every randomised step (default 1)");
-  command->add_option("--threads", options.threads, "worker threads, 0 = all cores (default 1)");
+  add_planning_options(command, options);
   command->add_flag("--json", options.json, "JSON on stdout instead of tables");
   command->add_option("-o,--output", options.output, "also write the JSON to this file");
-  command->add_option("--units", options.units, "lengths of the input: m (default) or mm");
-  command->add_flag("--all", options.all, "keep grasps without force closure");
-  command->add_flag("--no-volume", options.no_volume,
-                    "rank by epsilon alone and skip the hull volume (reported as 0): the "
-                    "fast path for a robot loop");
-  command->add_option("--backoffs", options.backoffs,
-                      "re-closings of a grasp without force closure, each 4 mm further back "
-                      "(default 20, as GraspIt!); 0: close once, the cheapest plan");
 }
 
 }  // namespace
 
 void add_plan_commands(CLI::App& app) {
-  auto plan_options = std::make_shared<PlanOptions>();
+  auto plan_options = std::make_shared<PlanCommandOptions>();
   CLI::App* plan_command =
       app.add_subcommand("plan", "Ranked grasps per object of a scene, a mesh or a cloud");
   add_options(plan_command, *plan_options);
   plan_command->callback([plan_options] { run(*plan_options, false); });
 
-  auto compare_options = std::make_shared<PlanOptions>();
+  auto compare_options = std::make_shared<PlanCommandOptions>();
   CLI::App* compare_command = app.add_subcommand(
       "compare", "The thesis heuristic beside the planner's best grasp, per object");
   add_options(compare_command, *compare_options);

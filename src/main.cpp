@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   primgrasp::cli::add_render_command(app);
   primgrasp::cli::add_extract_command(app);
   primgrasp::cli::add_plan_commands(app);
+  primgrasp::cli::add_batch_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -24,6 +25,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's chosen status (batch --strict), already reported
   } catch (const CLI::ParseError& e) {
     std::cerr << "primgrasp: " << e.what() << '\n';
     return 2;

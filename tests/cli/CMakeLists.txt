@@ -1,5 +1,6 @@
 # End-to-end tests of the primgrasp command (run as a child process).
-primgrasp_add_test_suite(cli primgrasp::objects)
+find_package(SQLite3 REQUIRED)
+primgrasp_add_test_suite(cli primgrasp::objects SQLite::SQLite3)
 if(TARGET cli_tests)
   add_dependencies(cli_tests primgrasp)
   target_link_libraries(cli_tests PRIVATE pcl_io pcl_common)  # render_test reads PCD files
