@@ -8,7 +8,6 @@ function(primgrasp_add_module name)
   target_include_directories(primgrasp_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_compile_options(primgrasp_${name} PRIVATE -Wall -Wextra)
   install(TARGETS primgrasp_${name} EXPORT primgraspTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,7 +1,6 @@
 find_package(CLI11 REQUIRED)
 file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(primgrasp ${cli_sources})
-target_compile_options(primgrasp PRIVATE -Wall -Wextra)
 target_compile_definitions(primgrasp PRIVATE PRIMGRASP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(primgrasp PRIVATE primgrasp::objects primgrasp::hands primgrasp::camera
   primgrasp::perception primgrasp::planner CLI11::CLI11)

@@ -1,5 +1,7 @@
 #include "output.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -10,7 +12,6 @@
 #include <primgrasp/objects/scene.hpp>
 #include <sstream>
 #include <system_error>
-#include <unistd.h>
 
 namespace primgrasp::cli {
 
@@ -52,8 +53,8 @@ namespace {
 bool looks_numeric(const std::string& cell) {
   if (cell.empty()) return false;
   const char c = cell.front();
-  return std::isdigit(static_cast<unsigned char>(c)) || ((c == '-' || c == '+' || c == '.') &&
-                                                         cell.size() > 1);
+  return std::isdigit(static_cast<unsigned char>(c)) ||
+         ((c == '-' || c == '+' || c == '.') && cell.size() > 1);
 }
 }  // namespace
 

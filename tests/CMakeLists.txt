@@ -8,7 +8,6 @@ function(primgrasp_add_test_suite name)
     return()
   endif()
   add_executable(${name}_tests ${sources})
-  target_compile_options(${name}_tests PRIVATE -Wall -Wextra)
   target_include_directories(${name}_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")
   target_compile_definitions(${name}_tests PRIVATE
     PRIMGRASP_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -25,3 +24,9 @@ add_subdirectory(perception)
 add_subdirectory(planner)
 add_subdirectory(cli)
 add_subdirectory(install)
+
+# The code follows the root .clang-format (scripts/check-format: clang-format --dry-run --Werror
+# over the tracked C++ files; skipped without clang-format or outside a git checkout).
+add_test(NAME Format.TrackedCppFilesFollowClangFormat
+  COMMAND "${PROJECT_SOURCE_DIR}/scripts/check-format" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(Format.TrackedCppFilesFollowClangFormat PROPERTIES SKIP_RETURN_CODE 77)

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/objects/primitives.hpp>
 #include <primgrasp/objects/overloaded.hpp>
+#include <primgrasp/objects/primitives.hpp>
 
 #include "format_number.hpp"
 

@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
+#include <primgrasp/objects/overloaded.hpp>
 #include <primgrasp/objects/scene.hpp>
 #include <sstream>
 #include <system_error>
-#include <primgrasp/objects/overloaded.hpp>
 
 #include "format_number.hpp"
 

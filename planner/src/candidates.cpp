@@ -227,8 +227,8 @@ void sample(const Cone& cone, const Density& d, CandidateSink& sink) {
 
 /// A grid of n_u x n_v points at -L/2 + k L/(n+1) over a face with centre `center`, unit
 /// in-face axes u, v and extents; cylindrical with the thumb along u (t0) and rotated 90 deg
-/// (t90), plus t180, t270 for orientations = 4. `thumb_extent(k)` is the object's extent along the thumb
-/// of orientation k for the size gate.
+/// (t90), plus t180, t270 for orientations = 4. `thumb_extent(k)` is the object's extent along the
+/// thumb of orientation k for the size gate.
 template <class ExtentAlongThumb>
 void sample_face(CandidateSink& sink, int mode, int orientations, const Vector3d& center,
                  const Vector3d& approach, const Vector3d& u, double extent_u, const Vector3d& v,

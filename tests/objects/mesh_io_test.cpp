@@ -7,6 +7,7 @@
 #include <primgrasp/objects/mass_properties.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/tessellate.hpp>
+
 #include "../support/test_data.hpp"
 
 namespace primgrasp {

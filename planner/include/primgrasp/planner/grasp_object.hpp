@@ -1,7 +1,7 @@
 #pragma once
 /// The immutable collision model of one object: its body as FCL primitive shapes or an FCL
-/// bounding-volume hierarchy (OBB) built once, its mass properties and material. Shared between calls and threads;
-/// every simulation keeps its own state (ContactWorld).
+/// bounding-volume hierarchy (OBB) built once, its mass properties and material. Shared between
+/// calls and threads; every simulation keeps its own state (ContactWorld).
 // clang-format off
 // object.hpp uses TessellationRequest without including its header: include it first.
 #include <primgrasp/objects/tessellate.hpp>
