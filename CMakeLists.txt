@@ -31,6 +31,9 @@ add_subdirectory(perception)
 add_subdirectory(planner)
 add_subdirectory(src)
 
+if(PRIMGRASP_BUILD_TESTS OR PRIMGRASP_BUILD_BENCHMARKS)
+  add_subdirectory(tests/support)  # the fixtures tests and benches share
+endif()
 if(PRIMGRASP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -7,5 +7,5 @@ foreach(source ${bench_sources})
   add_executable(${name} ${source})
   target_compile_definitions(${name} PRIVATE PRIMGRASP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE primgrasp::objects primgrasp::hands primgrasp::camera
-    primgrasp::perception primgrasp::planner benchmark::benchmark)
+    primgrasp::perception primgrasp::planner primgrasp::test_support benchmark::benchmark)
 endforeach()

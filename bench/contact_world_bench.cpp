@@ -10,14 +10,11 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <primgrasp/objects/mesh_io.hpp>
+#include <primgrasp/planner/contact_world.hpp>
 #include <random>
 #include <string>
 #include <vector>
-// clang-format off
-#include <primgrasp/objects/tessellate.hpp>  // before object.hpp, which misses it
-// clang-format on
-#include <primgrasp/objects/mesh_io.hpp>
-#include <primgrasp/planner/contact_world.hpp>
 
 namespace {
 

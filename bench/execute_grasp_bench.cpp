@@ -7,16 +7,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
-#include <string>
-// clang-format off
-#include <primgrasp/objects/tessellate.hpp>  // before object.hpp, which misses it
-// clang-format on
 #include <primgrasp/planner/approach_to_contact.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
+#include <string>
 
 // The objects, poses and requests of the simulator tests (no include path needed: relative).
-#include "../tests/planner/grasp_fixtures.hpp"
+#include "support/grasp_fixtures.hpp"
 
 namespace {
 

@@ -3,9 +3,6 @@
 // plane and then a cylinder) on the same cloud, at 1 and 2 threads. The cloud is the real mug
 // scene when PRIMGRASP_DATA is set, else a rendered bottle, can and ball. Counters: radius of
 // the best cylinder found (m) and peak memory (VmHWM, MB).
-// clang-format off
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
 #include <benchmark/benchmark.h>
 #include <pcl/ModelCoefficients.h>
 #include <pcl/features/normal_3d.h>

@@ -7,7 +7,7 @@
 
 #include <primgrasp/perception/primitive_tracker.hpp>
 
-#include "../tests/perception/tracking_scenes.hpp"
+#include "support/tracking_scenes.hpp"
 
 namespace {
 

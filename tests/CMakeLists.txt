@@ -8,11 +8,8 @@ function(primgrasp_add_test_suite name)
     return()
   endif()
   add_executable(${name}_tests ${sources})
-  target_include_directories(${name}_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")
-  target_compile_definitions(${name}_tests PRIVATE
-    PRIMGRASP_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PRIMGRASP_CLI="$<TARGET_FILE:primgrasp>")
-  target_link_libraries(${name}_tests PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(${name}_tests PRIVATE ${ARGN} primgrasp::test_support GTest::gmock
+                        GTest::gtest_main)
   gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "PRIMGRASP_CLI=$<TARGET_FILE:primgrasp>")
 endfunction()

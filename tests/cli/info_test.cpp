@@ -8,8 +8,8 @@
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/tessellate.hpp>
 
-#include "run_cli.hpp"
-#include "test_data.hpp"
+#include "support/run_cli.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "run_cli.hpp"
-#include "test_data.hpp"
+#include "support/run_cli.hpp"
+#include "support/test_data.hpp"
 
 namespace {
 

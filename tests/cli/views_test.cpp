@@ -5,8 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../support/run_cli.hpp"
-#include "../support/test_data.hpp"
+#include "support/run_cli.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp::testing {
 namespace {

@@ -10,8 +10,8 @@
 #include <primgrasp/objects/scene.hpp>
 #include <random>
 
-#include "random_primitives.hpp"
-#include "test_data.hpp"
+#include "support/random_primitives.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

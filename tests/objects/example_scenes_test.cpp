@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <primgrasp/objects/scene.hpp>
 
-#include "test_data.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

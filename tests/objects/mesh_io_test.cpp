@@ -8,7 +8,7 @@
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/tessellate.hpp>
 
-#include "../support/test_data.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

@@ -5,7 +5,7 @@
 #include <primgrasp/objects/object.hpp>
 #include <primgrasp/objects/tessellate.hpp>
 
-#include "random_primitives.hpp"
+#include "support/random_primitives.hpp"
 
 namespace primgrasp {
 namespace {

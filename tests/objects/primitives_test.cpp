@@ -4,7 +4,7 @@
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/primitives.hpp>
 
-#include "random_primitives.hpp"
+#include "support/random_primitives.hpp"
 
 namespace primgrasp {
 namespace {

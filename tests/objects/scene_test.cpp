@@ -9,8 +9,8 @@
 #include <primgrasp/objects/scene.hpp>
 #include <primgrasp/objects/tessellate.hpp>
 
-#include "../support/test_data.hpp"
-#include "random_primitives.hpp"
+#include "support/random_primitives.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

@@ -8,7 +8,7 @@
 #include <primgrasp/objects/tessellate.hpp>
 #include <vector>
 
-#include "random_primitives.hpp"
+#include "support/random_primitives.hpp"
 
 namespace primgrasp {
 namespace {

@@ -10,7 +10,7 @@
 #include <set>
 #include <sstream>
 
-#include "../support/test_data.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp::perception {
 namespace {

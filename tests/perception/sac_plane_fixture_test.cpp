@@ -7,7 +7,7 @@
 #include <primgrasp/perception/shape_extraction.hpp>
 #include <random>
 
-#include "../support/test_data.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp::perception {
 namespace {

@@ -2,9 +2,6 @@
 // Synthetic ground truth for the perception tests: a scene on a table z = 0, rendered by the
 // virtual depth camera (primgrasp::camera, Kinect-like noise 1.5 mm at 1 m) from a camera
 // looking down at about 35 degrees, and the true primitives in the camera frame.
-// clang-format off
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
 #include <cmath>
 #include <primgrasp/camera/look_at.hpp>
 #include <primgrasp/camera/render.hpp>

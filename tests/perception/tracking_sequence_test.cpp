@@ -14,7 +14,7 @@
 #include <primgrasp/perception/primitive_tracker.hpp>
 #include <random>
 
-#include "tracking_scenes.hpp"
+#include "support/tracking_scenes.hpp"
 
 namespace primgrasp {
 namespace {

@@ -8,7 +8,7 @@
 #include <random>
 #include <set>
 
-#include "../objects/random_primitives.hpp"
+#include "support/random_primitives.hpp"
 
 namespace primgrasp {
 namespace {

@@ -15,8 +15,8 @@
 #include <random>
 #include <string>
 
-#include "../support/test_data.hpp"
-#include "grasp_fixtures.hpp"
+#include "support/grasp_fixtures.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

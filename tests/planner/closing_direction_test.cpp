@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "grasp_fixtures.hpp"
-#include "gripper.hpp"
+#include "support/grasp_fixtures.hpp"
+#include "support/gripper.hpp"
 
 namespace primgrasp {
 namespace {

@@ -11,8 +11,8 @@
 #include <primgrasp/planner/contact_world.hpp>
 #include <random>
 
-#include "../support/test_data.hpp"
-#include "grasp_fixtures.hpp"
+#include "support/grasp_fixtures.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

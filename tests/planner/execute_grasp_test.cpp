@@ -5,9 +5,6 @@
 
 #include <cmath>
 #include <filesystem>
-// clang-format off
-#include <primgrasp/objects/tessellate.hpp>  // before scene.hpp, which misses it
-// clang-format on
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/scene.hpp>
@@ -19,8 +16,8 @@
 #include <string>
 #include <thread>
 
-#include "grasp_fixtures.hpp"
-#include "test_data.hpp"
+#include "support/grasp_fixtures.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

@@ -6,7 +6,7 @@
 #include <primgrasp/planner/heuristic.hpp>
 #include <random>
 
-#include "../objects/random_primitives.hpp"
+#include "support/random_primitives.hpp"
 
 namespace primgrasp {
 namespace {

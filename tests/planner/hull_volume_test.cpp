@@ -11,54 +11,19 @@
 #include <vector>
 
 #include "../../planner/src/expanding_polytope.hpp"  // white box: which method answered
+#include "support/random_grasps.hpp"
 
 namespace primgrasp {
 namespace {
 
 using Wrenches = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
-Eigen::Vector3d random_unit(std::mt19937_64& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-}
+using Grasp = testing::RandomGrasp;
 
-struct Grasp {
-  std::vector<Contact> contacts;
-  WrenchSpaceRequest request;
-};
-
-/// `count` contacts with friction `mu` on one of the shapes the planner grasps, outward
-/// normals: kind 0 a sphere (radius 5 cm, centre of mass off the centre), 1 a cylinder side
-/// (radius 3.5 cm, height 10 cm), 2 a box (6 x 4 x 10 cm, random faces), 3 a box grasped in
-/// one plane (contacts on the four side faces at height 0: coplanar normals, degenerate).
+/// `count` contacts with friction `mu` on one of the shapes the planner grasps: kind 0 a
+/// sphere, 1 a cylinder side, 2 a box, 3 a box grasped in one plane (testing::GraspShape).
 Grasp shape_grasp(std::mt19937_64& rng, int kind, int count, double mu) {
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const Eigen::Vector3d half(0.03, 0.02, 0.05);
-  Grasp grasp;
-  for (int i = 0; i < count; ++i) {
-    Contact contact;
-    contact.mu = mu;
-    if (kind == 0) {
-      contact.normal = random_unit(rng);
-      contact.position = 0.05 * contact.normal;
-    } else if (kind == 1) {
-      const double angle = 2.0 * M_PI * unit(rng);
-      contact.normal = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
-      contact.position = 0.035 * contact.normal + Eigen::Vector3d(0.0, 0.0, 0.1 * unit(rng) - 0.05);
-    } else {
-      const int face = kind == 2 ? static_cast<int>(6 * unit(rng)) % 6 : i % 4;
-      const int axis = kind == 2 ? face / 2 : face / 2 == 0 ? 0 : 1;
-      const double sign = face % 2 == 0 ? 1.0 : -1.0;
-      contact.normal = sign * Eigen::Vector3d::Unit(axis);
-      for (int d = 0; d < 3; ++d) contact.position(d) = half(d) * (2.0 * unit(rng) - 1.0);
-      if (kind == 3) contact.position.z() = 0.0;
-      contact.position(axis) = sign * half(axis);
-    }
-    grasp.contacts.push_back(contact);
-  }
-  if (kind == 0) grasp.request.center_of_mass = 0.01 * random_unit(rng);
-  grasp.request.max_radius = kind == 0 ? 0.06 : kind == 1 ? std::hypot(0.035, 0.05) : half.norm();
-  return grasp;
+  return testing::random_grasp(rng, testing::kGraspShapes[kind], count, mu);
 }
 
 TEST(ForceClosureOnly, DecidesAsTheFullComputation) {

@@ -11,6 +11,8 @@
 #include <random>
 #include <vector>
 
+#include "support/random_grasps.hpp"
+
 namespace primgrasp {
 namespace {
 
@@ -77,16 +79,7 @@ TEST(MinNormPoint, EarlyStopEdgeCases) {
 
 /// Contacts on a sphere of radius 5 cm about the origin, with outward normals.
 std::vector<Contact> sphere_contacts(std::mt19937_64& rng, int count, double mu) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::vector<Contact> contacts;
-  for (int i = 0; i < count; ++i) {
-    Contact contact;
-    contact.normal = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-    contact.position = 0.05 * contact.normal;
-    contact.mu = mu;
-    contacts.push_back(contact);
-  }
-  return contacts;
+  return testing::random_grasp(rng, testing::GraspShape::Sphere, count, mu).contacts;
 }
 
 TEST(WrenchSpace, KnownForceClosureGivesTheSameEpsilon) {

@@ -11,7 +11,7 @@
 #include <random>
 #include <string>
 
-#include "grasp_fixtures.hpp"
+#include "support/grasp_fixtures.hpp"
 
 namespace primgrasp {
 namespace {

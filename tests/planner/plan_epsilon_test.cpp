@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "example_scenes.hpp"
-#include "grasp_fixtures.hpp"
-#include "test_data.hpp"
+#include "support/example_scenes.hpp"
+#include "support/grasp_fixtures.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

@@ -6,10 +6,10 @@
 #include <primgrasp/planner/plan.hpp>
 #include <string>
 
-#include "example_scenes.hpp"
-#include "grasp_fixtures.hpp"
-#include "gripper.hpp"
-#include "planned_grasp_joints.hpp"
+#include "support/example_scenes.hpp"
+#include "support/grasp_fixtures.hpp"
+#include "support/gripper.hpp"
+#include "support/planned_grasp_joints.hpp"
 
 namespace primgrasp {
 namespace {

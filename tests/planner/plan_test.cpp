@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "example_scenes.hpp"
-#include "grasp_fixtures.hpp"
-#include "planned_grasp_joints.hpp"
-#include "test_data.hpp"
+#include "support/example_scenes.hpp"
+#include "support/grasp_fixtures.hpp"
+#include "support/planned_grasp_joints.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

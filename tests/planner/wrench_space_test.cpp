@@ -12,6 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include "support/random_grasps.hpp"
+
 namespace primgrasp {
 namespace {
 
@@ -19,42 +21,15 @@ using ::testing::HasSubstr;
 using Wrenches = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 using Wrench = Eigen::Matrix<double, 6, 1>;
 
-Eigen::Vector3d random_unit(std::mt19937_64& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-}
+using testing::GraspShape;
+using testing::random_motion;
+using testing::random_unit;
+using testing::RandomGrasp;
 
-Eigen::Isometry3d random_motion(std::mt19937_64& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::uniform_real_distribution<double> shift(-1.0, 1.0);
-  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-  motion.linear() = Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng))
-                        .normalized()
-                        .toRotationMatrix();
-  motion.translation() = Eigen::Vector3d(shift(rng), shift(rng), shift(rng));
-  return motion;
-}
-
-/// A random grasp: `count` contacts on a sphere of radius 5 cm about the origin, outward
-/// normals, the centre of mass somewhat off the centre (so p - c is not along the normals).
-struct RandomGrasp {
-  std::vector<Contact> contacts;
-  WrenchSpaceRequest request;
-};
-
+/// A random grasp on a sphere of radius 5 cm about the origin, the centre of mass off the
+/// centre (testing::GraspShape::Sphere).
 RandomGrasp random_grasp(std::mt19937_64& rng, int count, double mu) {
-  RandomGrasp grasp;
-  const double radius = 0.05;
-  for (int i = 0; i < count; ++i) {
-    Contact contact;
-    contact.normal = random_unit(rng);
-    contact.position = radius * contact.normal;
-    contact.mu = mu;
-    grasp.contacts.push_back(contact);
-  }
-  grasp.request.center_of_mass = 0.01 * random_unit(rng);
-  grasp.request.max_radius = radius + 0.01;
-  return grasp;
+  return testing::random_grasp(rng, GraspShape::Sphere, count, mu);
 }
 
 /// Four contacts at the vertices of a regular tetrahedron inscribed in a sphere (radius r,
@@ -597,21 +572,10 @@ TEST(WrenchSpace, EpsilonWithoutVolumeEqualsQhulls) {
 /// mass off the centre); on a sphere about the centre of mass; on a cylinder side about its
 /// axis (normals horizontal, many lever arms along the normals); all in one plane.
 RandomGrasp varied_grasp(std::mt19937_64& rng, int kind, int count, double mu) {
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   if (kind == 0) return random_grasp(rng, count, mu);
   if (kind == 1) return centred_sphere_grasp(rng, count, mu);
-  RandomGrasp grasp;
-  for (int i = 0; i < count; ++i) {
-    const double angle = 2.0 * M_PI * unit(rng);
-    Contact contact;
-    contact.normal = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
-    const double height = kind == 2 ? 0.04 * (unit(rng) - 0.5) * (i % 2) : 0.0;
-    contact.position = 0.035 * contact.normal + Eigen::Vector3d(0.0, 0.0, height);
-    contact.mu = mu;
-    grasp.contacts.push_back(contact);
-  }
-  grasp.request.max_radius = 0.05;
-  return grasp;
+  return testing::random_grasp(rng, kind == 2 ? GraspShape::StaggeredRing : GraspShape::Ring, count,
+                               mu);
 }
 
 TEST(WrenchSpace, EpsilonWithoutVolumeEqualsQhullsOnVariedGrasps) {

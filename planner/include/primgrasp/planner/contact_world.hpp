@@ -3,10 +3,6 @@
 /// pose, the shared object model, and the table. Everything is in the object frame. A
 /// ContactWorld is per-call state; the HandCollisionModel and GraspObject it reads are
 /// immutable and may be shared between threads.
-// clang-format off
-// object.hpp uses TessellationRequest without including its header: include it first.
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
 #include <Eigen/Geometry>
 #include <limits>
 #include <memory>

@@ -2,10 +2,6 @@
 /// One grasp executed in the contact simulator, as GraspIt! does it: approach to contact,
 /// close the fingers with their coupling and breakaway, score the contacts; without force
 /// closure back off and close again.
-// clang-format off
-// object.hpp uses TessellationRequest without including its header: include it first.
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
 #include <Eigen/Geometry>
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>

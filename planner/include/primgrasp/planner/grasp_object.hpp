@@ -2,14 +2,11 @@
 /// The immutable collision model of one object: its body as FCL primitive shapes or an FCL
 /// bounding-volume hierarchy (OBB) built once, its mass properties and material. Shared between
 /// calls and threads; every simulation keeps its own state (ContactWorld).
-// clang-format off
-// object.hpp uses TessellationRequest without including its header: include it first.
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
 #include <Eigen/Geometry>
 #include <memory>
 #include <primgrasp/objects/mass_properties.hpp>
 #include <primgrasp/objects/object.hpp>
+#include <primgrasp/objects/tessellate.hpp>
 #include <primgrasp/objects/triangle_mesh.hpp>
 
 namespace primgrasp {

@@ -7,10 +7,6 @@
 /// frame of a scene file, the camera frame of a cloud). Each object's body is taken as the
 /// scene gives it (its primitives, or its mesh, already posed in that frame), so every pose,
 /// approach, contact and normal of a PlanResult is in the input frame without a transform.
-// clang-format off
-// object.hpp uses TessellationRequest without including its header: include it first.
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>

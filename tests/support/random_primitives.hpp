@@ -1,5 +1,5 @@
 #pragma once
-// Seeded random primitives and rigid motions for the property tests of the objects module.
+// Seeded random primitives and rigid motions for the property tests (objects, planner).
 #include <primgrasp/objects/primitives.hpp>
 #include <random>
 

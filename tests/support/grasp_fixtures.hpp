@@ -1,12 +1,8 @@
 #pragma once
-// Shared pieces of the simulator tests and of bench/execute_grasp_bench.cpp (which includes
-// this file by its relative path): the Barrett hand, test objects, palm poses and the grasp
-// requests both use.
-#include <primgrasp/hands/hand_model.hpp>
-// clang-format off
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
+// Shared pieces of the simulator tests and of bench/execute_grasp_bench.cpp: the Barrett hand,
+// test objects, palm poses and the grasp requests both use.
 #include <filesystem>
+#include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <primgrasp/planner/contact_world.hpp>

@@ -3,7 +3,7 @@
 // one DOF, its opening, closing towards its lower limit, and one pre-grasp, pinch.
 #include <primgrasp/hands/hand_model.hpp>
 
-#include "test_data.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp::testing {
 

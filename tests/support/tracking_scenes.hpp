@@ -2,9 +2,6 @@
 // Rendered view sequences for the tracking tests: a bottle (cylinder + sphere) and a ball on a
 // table, seen by the virtual camera moving on an arc; the first view has the ball half hidden
 // behind the bottle.
-// clang-format off
-#include <primgrasp/objects/tessellate.hpp>  // first: object.hpp needs it
-// clang-format on
 #include <Eigen/Geometry>
 #include <primgrasp/camera/render.hpp>
 #include <primgrasp/camera/view_arc.hpp>
