@@ -6,6 +6,10 @@ foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_compile_definitions(${name} PRIVATE PRIMGRASP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Benches time private steps too: every module's private headers (MODULE/src/*.hpp) by name.
+  foreach(module objects hands camera perception planner)
+    target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/${module}/src")
+  endforeach()
   target_link_libraries(${name} PRIVATE primgrasp::objects primgrasp::hands primgrasp::camera
     primgrasp::perception primgrasp::planner primgrasp::test_support benchmark::benchmark)
 endforeach()

@@ -7,10 +7,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
-#include <primgrasp/planner/approach_to_contact.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
 #include <string>
+
+#include "approach_to_contact.hpp"
 
 // The objects, poses and requests of the simulator tests (no include path needed: relative).
 #include "support/grasp_fixtures.hpp"

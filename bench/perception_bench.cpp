@@ -19,13 +19,14 @@
 #include <fstream>
 #include <primgrasp/camera/look_at.hpp>
 #include <primgrasp/camera/render.hpp>
-#include <primgrasp/perception/clusters.hpp>
-#include <primgrasp/perception/normals.hpp>
-#include <primgrasp/perception/object_points.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <primgrasp/perception/shape_extraction.hpp>
-#include <primgrasp/perception/table_plane.hpp>
 #include <string>
+
+#include "clusters.hpp"
+#include "normals.hpp"
+#include "object_points.hpp"
+#include "table_plane.hpp"
 
 namespace pp = primgrasp::perception;
 

@@ -10,6 +10,10 @@ function(primgrasp_add_test_suite name)
   add_executable(${name}_tests ${sources})
   target_link_libraries(${name}_tests PRIVATE ${ARGN} primgrasp::test_support GTest::gmock
                         GTest::gtest_main)
+  # White-box tests reach the module's private headers (NAME/src/*.hpp) by name.
+  if(IS_DIRECTORY "${PROJECT_SOURCE_DIR}/${name}/src")
+    target_include_directories(${name}_tests PRIVATE "${PROJECT_SOURCE_DIR}/${name}/src")
+  endif()
   gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "PRIMGRASP_CLI=$<TARGET_FILE:primgrasp>")
 endfunction()

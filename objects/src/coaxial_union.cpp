@@ -1,8 +1,9 @@
+#include "coaxial_union.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
-#include <primgrasp/objects/coaxial_union.hpp>
 #include <primgrasp/objects/overloaded.hpp>
 
 namespace primgrasp {

@@ -1,7 +1,8 @@
+#include "box_from_planes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <primgrasp/perception/box_from_planes.hpp>
 #include <vector>
 
 namespace primgrasp::perception {

@@ -1,10 +1,11 @@
+#include "clusters.hpp"
+
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
 #include <algorithm>
 #include <limits>
-#include <primgrasp/perception/clusters.hpp>
 
 namespace primgrasp::perception {
 

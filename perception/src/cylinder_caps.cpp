@@ -1,5 +1,6 @@
+#include "cylinder_caps.hpp"
+
 #include <cmath>
-#include <primgrasp/perception/cylinder_caps.hpp>
 
 namespace primgrasp::perception {
 

@@ -1,7 +1,7 @@
+#include "normals.hpp"
+
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/search/kdtree.h>
-
-#include <primgrasp/perception/normals.hpp>
 
 namespace primgrasp::perception {
 

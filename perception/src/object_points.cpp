@@ -1,9 +1,9 @@
+#include "object_points.hpp"
+
 #include <pcl/ModelCoefficients.h>
 #include <pcl/filters/project_inliers.h>
 #include <pcl/segmentation/extract_polygonal_prism_data.h>
 #include <pcl/surface/convex_hull.h>
-
-#include <primgrasp/perception/object_points.hpp>
 
 namespace primgrasp::perception {
 

@@ -1,6 +1,7 @@
+#include "organized_normals.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <primgrasp/perception/organized_normals.hpp>
 
 namespace primgrasp::perception {
 

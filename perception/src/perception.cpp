@@ -5,17 +5,18 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <primgrasp/perception/box_from_planes.hpp>
-#include <primgrasp/perception/clusters.hpp>
-#include <primgrasp/perception/cylinder_caps.hpp>
-#include <primgrasp/perception/normals.hpp>
-#include <primgrasp/perception/object_points.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <primgrasp/perception/shape_extraction.hpp>
-#include <primgrasp/perception/shape_sizes.hpp>
-#include <primgrasp/perception/table_plane.hpp>
 #include <sstream>
 #include <thread>
+
+#include "box_from_planes.hpp"
+#include "clusters.hpp"
+#include "cylinder_caps.hpp"
+#include "normals.hpp"
+#include "object_points.hpp"
+#include "shape_sizes.hpp"
+#include "table_plane.hpp"
 
 namespace primgrasp::perception {
 

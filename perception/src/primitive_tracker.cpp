@@ -7,12 +7,13 @@
 #include <limits>
 #include <numeric>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/perception/normals.hpp>
-#include <primgrasp/perception/organized_normals.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <primgrasp/perception/primitive_tracker.hpp>
 #include <sstream>
 #include <thread>
+
+#include "normals.hpp"
+#include "organized_normals.hpp"
 
 namespace primgrasp::perception {
 

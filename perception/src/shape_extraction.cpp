@@ -1,7 +1,8 @@
 #include <algorithm>
 #include <cmath>
 #include <primgrasp/perception/shape_extraction.hpp>
-#include <primgrasp/perception/shape_refinement.hpp>
+
+#include "shape_refinement.hpp"
 
 namespace primgrasp::perception {
 

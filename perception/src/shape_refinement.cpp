@@ -1,7 +1,8 @@
+#include "shape_refinement.hpp"
+
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <cmath>
-#include <primgrasp/perception/shape_refinement.hpp>
 
 namespace primgrasp::perception {
 

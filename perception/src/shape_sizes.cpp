@@ -1,9 +1,10 @@
+#include "shape_sizes.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <primgrasp/perception/shape_sizes.hpp>
 
 namespace primgrasp::perception {
 

@@ -1,13 +1,15 @@
+#include "table_plane.hpp"
+
 #include <pcl/common/point_tests.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <primgrasp/perception/normals.hpp>
 #include <primgrasp/perception/plane_model.hpp>
-#include <primgrasp/perception/table_plane.hpp>
 #include <random>
 #include <sstream>
+
+#include "normals.hpp"
 
 namespace primgrasp::perception {
 

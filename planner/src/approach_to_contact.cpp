@@ -1,8 +1,9 @@
+#include "approach_to_contact.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/planner/approach_to_contact.hpp>
 #include <string>
 #include <vector>
 

@@ -1,8 +1,9 @@
+#include "box_triangle_distance.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <primgrasp/planner/box_triangle_distance.hpp>
 #include <utility>
 
 #include "segment_box_parameter.hpp"

@@ -13,10 +13,10 @@
 #include <cstdint>
 #include <cstring>
 #include <primgrasp/objects/material.hpp>
-#include <primgrasp/planner/box_triangle_distance.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <type_traits>
 
+#include "box_triangle_distance.hpp"
 #include "grasp_object_impl.hpp"
 #include "piece_distance.hpp"
 #include "quad_box_gaps.hpp"

@@ -1,9 +1,10 @@
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/planner/approach_to_contact.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
 #include <sstream>
+
+#include "approach_to_contact.hpp"
 
 namespace primgrasp {
 

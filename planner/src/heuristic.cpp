@@ -1,8 +1,9 @@
+#include "heuristic.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/planner/heuristic.hpp>
 #include <string>
 #include <variant>
 

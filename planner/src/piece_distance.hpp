@@ -6,7 +6,8 @@
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/planner/contact_world.hpp>
-#include <primgrasp/planner/primitive_distance.hpp>
+
+#include "primitive_distance.hpp"
 
 namespace primgrasp {
 

@@ -13,9 +13,10 @@
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <primgrasp/planner/grasp_object.hpp>
-#include <primgrasp/planner/heuristic.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <sstream>
+
+#include "heuristic.hpp"
 
 namespace primgrasp {
 

@@ -1,8 +1,9 @@
+#include "primitive_distance.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <primgrasp/planner/box_triangle_distance.hpp>
-#include <primgrasp/planner/primitive_distance.hpp>
 
+#include "box_triangle_distance.hpp"
 #include "segment_box_parameter.hpp"
 
 namespace primgrasp {

@@ -6,8 +6,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <primgrasp/perception/shape_model.hpp>
-#include <primgrasp/perception/shape_refinement.hpp>
 #include <random>
+
+#include "shape_refinement.hpp"
 
 namespace primgrasp::perception {
 namespace {

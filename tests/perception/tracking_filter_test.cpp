@@ -5,11 +5,12 @@
 
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/perception/organized_normals.hpp>
 #include <primgrasp/perception/particle_filter.hpp>
 #include <primgrasp/perception/primitive_tracker.hpp>
 #include <primgrasp/perception/sensor_model.hpp>
 #include <random>
+
+#include "organized_normals.hpp"
 
 namespace primgrasp {
 namespace {

@@ -1,6 +1,8 @@
 // The analytic box-triangle distance against a brute force over every feature pair and
 // against FCL's GJK (an upper bound, equal within its tolerance on all but slivers), on many seeded
 // random pairs, and in analytic cases.
+#include "box_triangle_distance.hpp"
+
 #include <fcl/geometry/shape/box.h>
 #include <fcl/narrowphase/detail/gjk_solver_indep.h>
 #include <gtest/gtest.h>
@@ -9,7 +11,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <primgrasp/planner/box_triangle_distance.hpp>
 #include <random>
 #include <vector>
 

@@ -9,12 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <primgrasp/planner/approach_to_contact.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <random>
 #include <string>
 
+#include "approach_to_contact.hpp"
 #include "support/grasp_fixtures.hpp"
 #include "support/test_data.hpp"
 

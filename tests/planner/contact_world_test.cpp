@@ -6,11 +6,11 @@
 #include <cmath>
 #include <cstring>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/planner/approach_to_contact.hpp>
-#include <primgrasp/planner/box_triangle_distance.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <random>
 
+#include "approach_to_contact.hpp"
+#include "box_triangle_distance.hpp"
 #include "support/grasp_fixtures.hpp"
 #include "support/test_data.hpp"
 

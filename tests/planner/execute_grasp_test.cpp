@@ -8,7 +8,6 @@
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/scene.hpp>
-#include <primgrasp/planner/approach_to_contact.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
 #include <random>
@@ -16,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "approach_to_contact.hpp"
 #include "support/grasp_fixtures.hpp"
 #include "support/test_data.hpp"
 

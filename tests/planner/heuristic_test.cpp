@@ -1,9 +1,10 @@
+#include "heuristic.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/planner/heuristic.hpp>
 #include <random>
 
 #include "support/random_primitives.hpp"

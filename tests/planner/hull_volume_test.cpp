@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "../../planner/src/expanding_polytope.hpp"  // white box: which method answered
+#include "expanding_polytope.hpp"  // white box: which method answered
 #include "support/random_grasps.hpp"
 
 namespace primgrasp {

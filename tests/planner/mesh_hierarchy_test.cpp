@@ -8,13 +8,13 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <primgrasp/planner/box_triangle_distance.hpp>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "../../planner/src/mesh_tree_cache.hpp"
-#include "../../planner/src/quad_box_gaps.hpp"
+#include "box_triangle_distance.hpp"
+#include "mesh_tree_cache.hpp"
+#include "quad_box_gaps.hpp"
 
 namespace primgrasp {
 namespace {

@@ -1,7 +1,7 @@
 // The min-norm test's early stop (min_norm_distance_above) and the quality with a known force
 // closure (WrenchSpaceRequest::force_closure_known): both must give the answers of the full
 // computations, bit for bit.
-#include "../../planner/src/min_norm_point.hpp"  // white box: the early stop
+#include "min_norm_point.hpp"  // white box: the early stop
 
 #include <gtest/gtest.h>
 

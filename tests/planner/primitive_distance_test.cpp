@@ -2,6 +2,8 @@
 // brute force over the features (box-box, box-sphere), against the boxes' distances to a fine
 // inscribed and a circumscribed prism of the cylinder (box-cylinder), against FCL's GJK, with
 // nearest points on both shapes, invariant under rigid motions, and in analytic cases.
+#include "primitive_distance.hpp"
+
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/narrowphase/distance.h>
@@ -11,10 +13,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <primgrasp/planner/box_triangle_distance.hpp>
-#include <primgrasp/planner/primitive_distance.hpp>
 #include <random>
 #include <vector>
+
+#include "box_triangle_distance.hpp"
 
 namespace primgrasp {
 namespace {

@@ -1,8 +1,9 @@
 #pragma once
 /// Object points (design.md 3.3, thesis 4.1.2): the points inside the polygonal prism over the
 /// convex hull of the table, between a minimum and a maximum height above it.
-#include <primgrasp/perception/table_plane.hpp>
 #include <vector>
+
+#include "table_plane.hpp"
 
 namespace primgrasp::perception {
 
