@@ -31,3 +31,10 @@ add_subdirectory(install)
 add_test(NAME Format.TrackedCppFilesFollowClangFormat
   COMMAND "${PROJECT_SOURCE_DIR}/scripts/check-format" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(Format.TrackedCppFilesFollowClangFormat PROPERTIES SKIP_RETURN_CODE 77)
+
+# Every public header is used outside its module (scripts/check-public-headers; the others
+# belong in MODULE/src/).
+add_test(NAME Headers.EveryPublicHeaderIsIncludedOutsideItsModule
+  COMMAND "${PROJECT_SOURCE_DIR}/scripts/check-public-headers" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(Headers.EveryPublicHeaderIsIncludedOutsideItsModule
+  PROPERTIES SKIP_RETURN_CODE 77)

@@ -5,10 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <primgrasp/perception/primitive_tracker.hpp>
+#include <random>
 #include <sstream>
 #include <thread>
 
@@ -25,14 +28,8 @@ double elapsed_ms(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
 }
 
-std::string number_text(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-
 void require(bool ok, const std::string& field, const std::string& rule, double value) {
-  if (!ok) throw InputError(field + ": " + rule + ", got " + number_text(value));
+  if (!ok) throw InputError(field + ": " + rule + ", got " + format_number(value));
 }
 
 void validate_noise(const ParticleNoise& noise, const std::string& where) {
@@ -88,8 +85,8 @@ void validate(const TrackerRequest& r) {
   require(r.particles_per_group >= 1, "particles_per_group", "must be >= 1", r.particles_per_group);
   validate_noise(r.initial_noise, "initial_noise");
   validate_noise(r.motion_noise, "motion_noise");
-  require(std::isfinite(r.support.epsilon) && r.support.epsilon > 0.0, "support.epsilon",
-          "must be positive", r.support.epsilon);
+  require(std::isfinite(r.support.inlier_distance) && r.support.inlier_distance > 0.0,
+          "support.inlier_distance", "must be positive", r.support.inlier_distance);
   require(std::isfinite(r.support.alpha) && r.support.alpha > 0.0 && r.support.alpha < M_PI / 2,
           "support.alpha", "must be in (0, pi/2)", r.support.alpha);
   require(std::isfinite(r.selectivity) && r.selectivity >= 0.0, "selectivity", "must be >= 0",
@@ -117,7 +114,76 @@ void validate(const TrackerRequest& r) {
   validate(r.perception);
 }
 
+/// The tracker's state: per object its groups of particles, in the frame of the last camera.
+struct PrimitiveTracker::State {
+  struct Group {
+    int id = 0;
+    std::vector<Primitive> particles;  ///< frame of the last camera
+    Primitive best;                    ///< best particle of the last view in which it was seen
+    double raw_weight = 1.0;           ///< before the per-object normalisation
+    double weight = 0.0;               ///< share of the object
+    int support = 0;
+    int views_seen = 0;
+    int low_views = 0;
+    bool from_ransac = true;
+  };
+  struct ObjectState {
+    int id = 0;
+    int first_view = 0;
+    std::vector<Group> groups;
+  };
+
+  explicit State(TrackerRequest request);
+  void update(const Cloud& cloud, const Eigen::Isometry3d& T_world_camera);
+  int add_hypothesis(const Primitive& primitive_in_world, std::optional<int> object_id);
+  std::vector<TrackedObject> estimates() const;
+  std::vector<Primitive> particles(int group_id) const;
+
+  Group new_group(const Primitive& primitive_in_camera, bool from_ransac);
+  void update_extent(Group& group, const OrientedPoints& view, const std::vector<int>& candidates);
+  void detect_new_objects(const Cloud& cloud);
+  Eigen::Vector3d centroid_in_camera(const ObjectState& object) const;
+
+  TrackerRequest request_;
+  std::mt19937_64 rng_;
+  std::vector<ObjectState> objects_;
+  Eigen::Isometry3d T_world_camera_ = Eigen::Isometry3d::Identity();  ///< of the last view
+  std::optional<Table> table_world_;
+  int views_ = 0;
+  int next_object_ = 0;
+  int next_group_ = 0;
+  TrackerTimes times_;
+};
+
 PrimitiveTracker::PrimitiveTracker(TrackerRequest request)
+    : state_(std::make_unique<State>(std::move(request))) {}
+PrimitiveTracker::PrimitiveTracker(const PrimitiveTracker& other)
+    : state_(std::make_unique<State>(*other.state_)) {}
+PrimitiveTracker::PrimitiveTracker(PrimitiveTracker&& other) noexcept = default;
+PrimitiveTracker& PrimitiveTracker::operator=(const PrimitiveTracker& other) {
+  if (this != &other) state_ = std::make_unique<State>(*other.state_);
+  return *this;
+}
+PrimitiveTracker& PrimitiveTracker::operator=(PrimitiveTracker&& other) noexcept = default;
+PrimitiveTracker::~PrimitiveTracker() = default;
+
+void PrimitiveTracker::update(const Cloud& cloud_in_camera,
+                              const Eigen::Isometry3d& T_world_camera) {
+  state_->update(cloud_in_camera, T_world_camera);
+}
+int PrimitiveTracker::add_hypothesis(const Primitive& primitive_in_world,
+                                     std::optional<int> object_id) {
+  return state_->add_hypothesis(primitive_in_world, object_id);
+}
+std::vector<TrackedObject> PrimitiveTracker::estimates() const { return state_->estimates(); }
+std::optional<Table> PrimitiveTracker::table() const { return state_->table_world_; }
+int PrimitiveTracker::views() const { return state_->views_; }
+const TrackerTimes& PrimitiveTracker::last_times() const { return state_->times_; }
+std::vector<Primitive> PrimitiveTracker::particles(int group_id) const {
+  return state_->particles(group_id);
+}
+
+PrimitiveTracker::State::State(TrackerRequest request)
     : request_(std::move(request)), rng_(request_.seed) {
   validate(request_);
   if (request_.threads == 0) {
@@ -125,8 +191,8 @@ PrimitiveTracker::PrimitiveTracker(TrackerRequest request)
   }
 }
 
-PrimitiveTracker::Group PrimitiveTracker::new_group(const Primitive& primitive_in_camera,
-                                                    bool from_ransac) {
+PrimitiveTracker::State::Group PrimitiveTracker::State::new_group(
+    const Primitive& primitive_in_camera, bool from_ransac) {
   Group group;
   group.id = next_group_++;
   group.best = primitive_in_camera;
@@ -140,8 +206,8 @@ PrimitiveTracker::Group PrimitiveTracker::new_group(const Primitive& primitive_i
   return group;
 }
 
-int PrimitiveTracker::add_hypothesis(const Primitive& primitive_in_world,
-                                     std::optional<int> object_id) {
+int PrimitiveTracker::State::add_hypothesis(const Primitive& primitive_in_world,
+                                            std::optional<int> object_id) {
   Primitive primitive = primitive_in_world;
   validate(primitive, "hypothesis", true);
   // Particles live in the frame of the last camera (identity before the first view: the
@@ -165,7 +231,7 @@ int PrimitiveTracker::add_hypothesis(const Primitive& primitive_in_world,
                    std::to_string(*object_id));
 }
 
-Eigen::Vector3d PrimitiveTracker::centroid_in_camera(const ObjectState& object) const {
+Eigen::Vector3d PrimitiveTracker::State::centroid_in_camera(const ObjectState& object) const {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double total = 0.0;
   for (const auto& group : object.groups) total += group.weight;
@@ -177,7 +243,7 @@ Eigen::Vector3d PrimitiveTracker::centroid_in_camera(const ObjectState& object) 
   return norm > 0.0 ? Eigen::Vector3d(sum / norm) : sum;
 }
 
-void PrimitiveTracker::detect_new_objects(const Cloud& cloud) {
+void PrimitiveTracker::State::detect_new_objects(const Cloud& cloud) {
   PerceptionRequest perception = request_.perception;
   perception.seed = view_seed(perception.seed, views_);
   perception.threads = request_.threads;
@@ -215,7 +281,7 @@ void PrimitiveTracker::detect_new_objects(const Cloud& cloud) {
   }
 }
 
-void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_world_camera) {
+void PrimitiveTracker::State::update(const Cloud& cloud, const Eigen::Isometry3d& T_world_camera) {
   validate_pose(T_world_camera, "T_world_camera");
   const auto start = Clock::now();
   times_ = TrackerTimes{};
@@ -246,7 +312,7 @@ void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_wor
 
   // --- the view's points near the particles, with normals (computed once per view)
   stage = Clock::now();
-  const double epsilon = request_.support.epsilon;
+  const double inlier_distance = request_.support.inlier_distance;
   struct GroupRef {
     std::size_t object, group;
     Eigen::AlignedBox3d bounds;  // holds every point that can support one of its particles
@@ -257,7 +323,7 @@ void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_wor
     for (std::size_t g = 0; g < objects_[o].groups.size(); ++g) {
       Eigen::AlignedBox3d bounds;
       for (const auto& particle : objects_[o].groups[g].particles) {
-        bounds.extend(support_bounds(particle, epsilon));
+        bounds.extend(support_bounds(particle, inlier_distance));
       }
       refs.push_back({o, g, bounds, {}});
     }
@@ -413,8 +479,8 @@ void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_wor
   times_.total = elapsed_ms(start);
 }
 
-void PrimitiveTracker::update_extent(Group& group, const OrientedPoints& view,
-                                     const std::vector<int>& candidates) {
+void PrimitiveTracker::State::update_extent(Group& group, const OrientedPoints& view,
+                                            const std::vector<int>& candidates) {
   if (!(request_.extent_margin > 0.0)) return;
   const double margin = request_.extent_margin;
   // The table in the current camera frame, for extending standing shapes down to it.
@@ -439,7 +505,7 @@ void PrimitiveTracker::update_extent(Group& group, const OrientedPoints& view,
       if (t_table < lo && lo - t_table <= request_.table_gap) lo = t_table;
       if (t_table > hi && t_table - hi <= request_.table_gap) hi = t_table;
     }
-    return hi - lo > request_.support.epsilon;
+    return hi - lo > request_.support.inlier_distance;
   };
   if (auto* c = std::get_if<Cylinder>(&group.best)) {
     Cylinder lengthened = *c;
@@ -472,7 +538,7 @@ void PrimitiveTracker::update_extent(Group& group, const OrientedPoints& view,
   }
 }
 
-std::vector<TrackedObject> PrimitiveTracker::estimates() const {
+std::vector<TrackedObject> PrimitiveTracker::State::estimates() const {
   std::vector<TrackedObject> out;
   for (const auto& object : objects_) {
     TrackedObject tracked;
@@ -497,7 +563,7 @@ std::vector<TrackedObject> PrimitiveTracker::estimates() const {
   return out;
 }
 
-std::vector<Primitive> PrimitiveTracker::particles(int group_id) const {
+std::vector<Primitive> PrimitiveTracker::State::particles(int group_id) const {
   std::vector<Primitive> out;
   for (const auto& object : objects_) {
     for (const auto& group : object.groups) {
@@ -537,7 +603,7 @@ TrackingResult track_views(const std::filesystem::path& manifest, const TrackerR
 
 Scene to_scene(const TrackingResult& result, double min_weight) {
   Scene scene;
-  scene.frame = result.frame;
+  scene.frame = is_scene_frame(result.frame) ? result.frame : "world";
   scene.table = result.table;
   for (const auto& tracked : result.objects) {
     Object object;

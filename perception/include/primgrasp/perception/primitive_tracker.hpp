@@ -4,6 +4,7 @@
 /// hypothesis, new hypotheses from RANSAC (extract()) for objects not yet held.
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <primgrasp/objects/primitives.hpp>
 #include <primgrasp/objects/scene.hpp>
@@ -12,7 +13,6 @@
 #include <primgrasp/perception/perception_request.hpp>
 #include <primgrasp/perception/sensor_model.hpp>
 #include <primgrasp/perception/view_manifest.hpp>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -29,8 +29,8 @@ struct TrackerRequest {
   /// Small: it also sets how finely the particles sample the optimum, and so the estimate's
   /// accuracy (0.5 mm, 0.3 deg, 0.2 mm, 0.17 deg).
   ParticleNoise motion_noise{5e-4, 5e-3, 2e-4, 3e-3};
-  /// The sensor model's support test (thesis 4.3.2). epsilon is below perception's 5 mm: the
-  /// views' noise (about 1-2 mm at 1 m) fits within 3 mm, and a tighter band keeps a
+  /// The sensor model's support test (thesis 4.3.2). inlier_distance is below perception's 5 mm:
+  /// the views' noise (about 1-2 mm at 1 m) fits within 3 mm, and a tighter band keeps a
   /// neighbouring surface (the bottle's shoulder) out of a cylinder's support.
   SupportThresholds support{0.003, 0.44};
   /// How supporting points score (Quadratic: closer points count more; Count: the thesis).
@@ -125,10 +125,16 @@ struct TrackerTimes {
 
 /// The tracker of a sequence of views. Holds per-call state only; the request is copied.
 /// Not thread-safe (one tracker per sequence); the work inside an update uses request.threads.
+/// Its groups of particles and the filter's random state live in a private implementation.
 class PrimitiveTracker {
  public:
   /// Throws InputError when the request breaks a rule.
   explicit PrimitiveTracker(TrackerRequest request = {});
+  PrimitiveTracker(const PrimitiveTracker& other);  ///< a copy continues the same sequence
+  PrimitiveTracker(PrimitiveTracker&& other) noexcept;
+  PrimitiveTracker& operator=(const PrimitiveTracker& other);
+  PrimitiveTracker& operator=(PrimitiveTracker&& other) noexcept;
+  ~PrimitiveTracker();
 
   /// One view as robot code gets it: the cloud in the camera frame and the camera pose in the
   /// world. Runs the motion model (from the previous pose), RANSAC for new objects when due,
@@ -147,46 +153,17 @@ class PrimitiveTracker {
   std::vector<TrackedObject> estimates() const;
 
   /// The table of the last view in which RANSAC found one, world frame.
-  std::optional<Table> table() const { return table_world_; }
+  std::optional<Table> table() const;
 
-  int views() const { return views_; }
-  const TrackerTimes& last_times() const { return times_; }
+  int views() const;
+  const TrackerTimes& last_times() const;
 
   /// All particles of a group (world frame), for inspection; empty for an unknown id.
   std::vector<Primitive> particles(int group) const;
 
  private:
-  struct Group {
-    int id = 0;
-    std::vector<Primitive> particles;  ///< frame of the last camera
-    Primitive best;                    ///< best particle of the last view in which it was seen
-    double raw_weight = 1.0;           ///< before the per-object normalisation
-    double weight = 0.0;               ///< share of the object
-    int support = 0;
-    int views_seen = 0;
-    int low_views = 0;
-    bool from_ransac = true;
-  };
-  struct ObjectState {
-    int id = 0;
-    int first_view = 0;
-    std::vector<Group> groups;
-  };
-
-  Group new_group(const Primitive& primitive_in_camera, bool from_ransac);
-  void update_extent(Group& group, const OrientedPoints& view, const std::vector<int>& candidates);
-  void detect_new_objects(const Cloud& cloud);
-  Eigen::Vector3d centroid_in_camera(const ObjectState& object) const;
-
-  TrackerRequest request_;
-  std::mt19937_64 rng_;
-  std::vector<ObjectState> objects_;
-  Eigen::Isometry3d T_world_camera_ = Eigen::Isometry3d::Identity();  ///< of the last view
-  std::optional<Table> table_world_;
-  int views_ = 0;
-  int next_object_ = 0;
-  int next_group_ = 0;
-  TrackerTimes times_;
+  struct State;
+  std::unique_ptr<State> state_;  ///< never null, except in a moved-from tracker
 };
 
 /// The tracker's outcome over a sequence, world frame.
@@ -204,8 +181,10 @@ TrackingResult track_views(const std::vector<View>& views, const TrackerRequest&
 TrackingResult track_views(const std::filesystem::path& manifest,
                            const TrackerRequest& request = {});
 
-/// The tracked objects as a Scene in the world frame ("object_0", ... by id), with the table:
-/// each object holds its hypotheses of weight >= min_weight (the estimate always), so a
+/// The tracked objects as a Scene in the world frame ("object_0", ... by id), with the table.
+/// Its frame is the result's when that is a scene frame (kSceneFrames: "world", "table", ...),
+/// else "world", so that save_scene() writes a file load_scene() reads back. Each object
+/// holds its hypotheses of weight >= min_weight (the estimate always), so a
 /// planner does not grasp a rejected one. Objects without primitives are left out.
 Scene to_scene(const TrackingResult& result, double min_weight = 0.1);
 
