@@ -1,12 +1,9 @@
 #include <cmath>
 #include <primgrasp/camera/camera_intrinsics.hpp>
 #include <primgrasp/objects/error.hpp>
-
-#include "message.hpp"
+#include <primgrasp/objects/format_number.hpp>
 
 namespace primgrasp {
-
-using camera_detail::number;
 
 void validate(const CameraIntrinsics& intrinsics, const std::string& where) {
   if (intrinsics.width <= 0)
@@ -17,19 +14,19 @@ void validate(const CameraIntrinsics& intrinsics, const std::string& where) {
                      std::to_string(intrinsics.height));
   if (!(std::isfinite(intrinsics.fx) && intrinsics.fx > 0))
     throw InputError(where + ".fx: focal length must be positive (pixels), got " +
-                     number(intrinsics.fx));
+                     format_number(intrinsics.fx));
   if (!(std::isfinite(intrinsics.fy) && intrinsics.fy > 0))
     throw InputError(where + ".fy: focal length must be positive (pixels), got " +
-                     number(intrinsics.fy));
+                     format_number(intrinsics.fy));
   if (!std::isfinite(intrinsics.cx))
-    throw InputError(where + ".cx: must be finite, got " + number(intrinsics.cx));
+    throw InputError(where + ".cx: must be finite, got " + format_number(intrinsics.cx));
   if (!std::isfinite(intrinsics.cy))
-    throw InputError(where + ".cy: must be finite, got " + number(intrinsics.cy));
+    throw InputError(where + ".cy: must be finite, got " + format_number(intrinsics.cy));
 }
 
 CameraIntrinsics scaled(const CameraIntrinsics& intrinsics, double scale) {
   if (!(std::isfinite(scale) && scale > 0))
-    throw InputError("scale: must be positive, got " + number(scale));
+    throw InputError("scale: must be positive, got " + format_number(scale));
   CameraIntrinsics out = intrinsics;
   out.width = static_cast<int>(std::lround(intrinsics.width * scale));
   out.height = static_cast<int>(std::lround(intrinsics.height * scale));

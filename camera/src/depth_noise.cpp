@@ -2,25 +2,23 @@
 #include <limits>
 #include <primgrasp/camera/depth_noise.hpp>
 #include <primgrasp/objects/error.hpp>
-
-#include "message.hpp"
+#include <primgrasp/objects/format_number.hpp>
 
 namespace primgrasp {
-
-using camera_detail::number;
 
 void validate(const DepthNoiseModel& model, const std::string& where) {
   if (!(std::isfinite(model.axial_sigma_at_1m) && model.axial_sigma_at_1m >= 0))
     throw InputError(where + ".axial_sigma_at_1m: must be finite and >= 0 (m), got " +
-                     number(model.axial_sigma_at_1m));
+                     format_number(model.axial_sigma_at_1m));
   if (!(std::isfinite(model.baseline) && model.baseline > 0))
-    throw InputError(where + ".baseline: must be positive (m), got " + number(model.baseline));
+    throw InputError(where + ".baseline: must be positive (m), got " +
+                     format_number(model.baseline));
   if (!(std::isfinite(model.disparity_focal_length) && model.disparity_focal_length > 0))
     throw InputError(where + ".disparity_focal_length: must be positive (pixels), got " +
-                     number(model.disparity_focal_length));
+                     format_number(model.disparity_focal_length));
   if (!(std::isfinite(model.subpixel) && model.subpixel >= 0))
     throw InputError(where + ".subpixel: must be finite and >= 0 (pixels), got " +
-                     number(model.subpixel));
+                     format_number(model.subpixel));
 }
 
 double axial_sigma(const DepthNoiseModel& model, double z) {

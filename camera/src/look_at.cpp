@@ -1,23 +1,21 @@
 #include <primgrasp/camera/look_at.hpp>
 #include <primgrasp/objects/error.hpp>
-
-#include "message.hpp"
+#include <primgrasp/objects/format_number.hpp>
 
 namespace primgrasp {
-
-using camera_detail::vector3;
 
 Eigen::Isometry3d look_at(const Eigen::Vector3d& camera_position, const Eigen::Vector3d& target,
                           const Eigen::Vector3d& up) {
   if (!camera_position.allFinite())
-    throw InputError("look_at: camera position must be finite, got " + vector3(camera_position));
+    throw InputError("look_at: camera position must be finite, got " +
+                     format_vector(camera_position));
   if (!target.allFinite())
-    throw InputError("look_at: target must be finite, got " + vector3(target));
+    throw InputError("look_at: target must be finite, got " + format_vector(target));
   if (!up.allFinite() || up.norm() == 0)
-    throw InputError("look_at: up must be a finite non-zero vector, got " + vector3(up));
+    throw InputError("look_at: up must be a finite non-zero vector, got " + format_vector(up));
   const Eigen::Vector3d view = target - camera_position;
   if (view.norm() < 1e-9)
-    throw InputError("look_at: target " + vector3(target) +
+    throw InputError("look_at: target " + format_vector(target) +
                      " equals the camera position: there is no viewing direction");
   const Eigen::Vector3d z = view.normalized();
   // A top view has no "up" in the image: stand in the scene y (or x) axis, so a camera

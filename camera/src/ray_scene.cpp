@@ -7,8 +7,6 @@
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/object.hpp>
 
-#include "message.hpp"
-
 namespace primgrasp::camera_detail {
 
 struct RayScene::Body {

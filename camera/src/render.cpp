@@ -6,16 +6,13 @@
 #include <limits>
 #include <primgrasp/camera/render.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <random>
 
-#include "message.hpp"
 #include "ray_scene.hpp"
 
 namespace primgrasp {
-
-using camera_detail::number;
-using camera_detail::vector3;
 
 namespace {
 
@@ -28,18 +25,20 @@ void validate_request(const RenderRequest& request) {
     throw InputError(
         "T_scene_camera: the rotation must be orthonormal and right-handed (use look_at)");
   if (!(std::isfinite(request.min_depth) && request.min_depth >= 0))
-    throw InputError("min_depth: must be finite and >= 0 (m), got " + number(request.min_depth));
+    throw InputError("min_depth: must be finite and >= 0 (m), got " +
+                     format_number(request.min_depth));
   if (!(std::isfinite(request.max_depth) && request.max_depth > request.min_depth))
     throw InputError("max_depth: must be finite and greater than min_depth " +
-                     number(request.min_depth) + " m, got " + number(request.max_depth));
+                     format_number(request.min_depth) + " m, got " +
+                     format_number(request.max_depth));
   const TableTopRequest& table = request.table;
   for (auto [name, value] :
        {std::pair{"table.length", table.length}, std::pair{"table.width", table.width},
         std::pair{"table.thickness", table.thickness}})
     if (!(std::isfinite(value) && value > 0))
-      throw InputError(std::string(name) + ": must be positive (m), got " + number(value));
+      throw InputError(std::string(name) + ": must be positive (m), got " + format_number(value));
   if (table.center && !table.center->allFinite())
-    throw InputError("table.center: must be finite, got " + vector3(*table.center));
+    throw InputError("table.center: must be finite, got " + format_vector(*table.center));
   if (request.threads < 0)
     throw InputError("threads: must be >= 0 (0: all cores), got " +
                      std::to_string(request.threads));
@@ -50,7 +49,7 @@ void check_camera_outside(const Scene& scene, const Eigen::Vector3d& camera) {
     const Object& object = scene.objects[i];
     if (object.primitives.empty() && !object.mesh) continue;
     if (signed_distance(object, camera) <= 0)
-      throw InputError("camera position " + vector3(camera) + " is inside object " +
+      throw InputError("camera position " + format_vector(camera) + " is inside object " +
                        std::to_string(i) + " '" + object.name +
                        "': a depth camera must look at objects from outside");
   }

@@ -2,12 +2,9 @@
 #include <primgrasp/camera/look_at.hpp>
 #include <primgrasp/camera/view_arc.hpp>
 #include <primgrasp/objects/error.hpp>
-
-#include "message.hpp"
+#include <primgrasp/objects/format_number.hpp>
 
 namespace primgrasp {
-
-using camera_detail::number;
 
 std::vector<Eigen::Isometry3d> view_arc_poses(const ViewArc& arc, int count) {
   if (count < 1) throw InputError("views: must be at least 1, got " + std::to_string(count));
@@ -15,14 +12,15 @@ std::vector<Eigen::Isometry3d> view_arc_poses(const ViewArc& arc, int count) {
   if (!arc.up.allFinite() || arc.up.norm() == 0)
     throw InputError("arc.up: must be a finite non-zero vector");
   if (!(std::isfinite(arc.radius) && arc.radius > 0))
-    throw InputError("arc.radius: must be positive (m), got " + number(arc.radius));
+    throw InputError("arc.radius: must be positive (m), got " + format_number(arc.radius));
   if (!(std::isfinite(arc.elevation) && std::abs(arc.elevation) < M_PI / 2))
     throw InputError("arc.elevation: must lie strictly between -90 and 90 deg, got " +
-                     number(arc.elevation * 180 / M_PI) + " deg");
+                     format_number(arc.elevation * 180 / M_PI) + " deg");
   if (!std::isfinite(arc.azimuth))
-    throw InputError("arc.azimuth: must be finite, got " + number(arc.azimuth));
+    throw InputError("arc.azimuth: must be finite, got " + format_number(arc.azimuth));
   if (!(std::isfinite(arc.span) && arc.span >= 0))
-    throw InputError("arc.span: must be >= 0, got " + number(arc.span * 180 / M_PI) + " deg");
+    throw InputError("arc.span: must be >= 0, got " + format_number(arc.span * 180 / M_PI) +
+                     " deg");
 
   const Eigen::Vector3d up = arc.up.normalized();
   Eigen::Vector3d x = Eigen::Vector3d::UnitX() - up.x() * up;

@@ -1,8 +1,7 @@
 #include <algorithm>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/objects/mass_properties.hpp>
-
-#include "format_number.hpp"
 
 namespace primgrasp {
 
@@ -23,8 +22,7 @@ MassProperties mass_properties(const TriangleMesh& mesh) {
   }
   if (!(six_volume > 0.0))
     throw InputError("mass properties: the mesh encloses no positive volume (signed volume " +
-                     detail::format_number(six_volume / 6.0) +
-                     " m^3): it is open or oriented inwards");
+                     format_number(six_volume / 6.0) + " m^3): it is open or oriented inwards");
   MassProperties mp;
   mp.volume = six_volume / 6.0;
   mp.center_of_mass = ref + moment / (4.0 * six_volume);

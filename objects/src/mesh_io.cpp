@@ -11,10 +11,9 @@
 #include <map>
 #include <memory>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
 #include <system_error>
-
-#include "format_number.hpp"
 
 namespace primgrasp {
 namespace {
@@ -113,8 +112,7 @@ TriangleMesh with_readable_first_vertex(const TriangleMesh& mesh) {
 TriangleMesh load_mesh(const fs::path& file, double scale) {
   const std::string name = file.string();
   if (!std::isfinite(scale) || !(scale > 0.0))
-    throw InputError(name + ": scale: must be finite and positive, got " +
-                     detail::format_number(scale));
+    throw InputError(name + ": scale: must be finite and positive, got " + format_number(scale));
   std::error_code ec;
   if (!fs::exists(file, ec)) throw InputError(name + ": no such file");
   if (fs::is_directory(file, ec)) throw InputError(name + ": is a directory, not a mesh file");

@@ -3,16 +3,14 @@
 #include <cmath>
 #include <limits>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/objects/overloaded.hpp>
 #include <primgrasp/objects/primitives.hpp>
-
-#include "format_number.hpp"
 
 namespace primgrasp {
 namespace {
 
-using detail::format_number;
-using detail::format_vector;
+using format_vector;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 

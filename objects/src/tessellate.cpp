@@ -1,10 +1,9 @@
 #include <algorithm>
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/objects/tessellate.hpp>
 #include <vector>
-
-#include "format_number.hpp"
 
 namespace primgrasp {
 namespace {
@@ -81,7 +80,7 @@ int segments_for_radius(double r, const TessellationRequest& request) {
 void check_request(const TessellationRequest& request) {
   if (!(request.max_chord_error > 0.0) || !std::isfinite(request.max_chord_error))
     throw InputError("tessellation request: max_chord_error: must be finite and positive, got " +
-                     detail::format_number(request.max_chord_error));
+                     format_number(request.max_chord_error));
   if (request.min_segments < 3 || request.min_segments > 100000)
     throw InputError("tessellation request: min_segments: must be in [3, 100000], got " +
                      std::to_string(request.min_segments));

@@ -2,18 +2,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/perception/view_manifest.hpp>
 #include <sstream>
 
 namespace primgrasp::perception {
 
 namespace {
-
-std::string number_text(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
 
 // The numbers of a JSON array of exactly `size` finite numbers.
 std::vector<double> finite_numbers(const nlohmann::json& json, std::size_t size,
@@ -31,7 +26,7 @@ std::vector<double> finite_numbers(const nlohmann::json& json, std::size_t size,
     const double value = json[i].get<double>();
     if (!std::isfinite(value)) {
       throw InputError(where + "[" + std::to_string(i) + "]: must be finite, got " +
-                       number_text(value));
+                       format_number(value));
     }
     values.push_back(value);
   }
@@ -53,8 +48,8 @@ void validate_pose(const Eigen::Isometry3d& T, const std::string& where) {
   const double error = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (error > 1e-6 || R.determinant() < 0.0) {
     throw InputError(where + ": the rotation must be orthonormal with determinant +1 (within " +
-                     "1e-6), got deviation " + number_text(error) + " and determinant " +
-                     number_text(R.determinant()));
+                     "1e-6), got deviation " + format_number(error) + " and determinant " +
+                     format_number(R.determinant()));
   }
 }
 
@@ -124,8 +119,8 @@ ViewSequence load_view_sequence(const std::filesystem::path& manifest) {
     const double norm = orientation.norm();
     if (std::abs(norm - 1.0) > kUnitQuaternionTolerance) {
       throw InputError(where + ".pose.orientation: must be a unit quaternion [x, y, z, w] (norm " +
-                       "within " + number_text(kUnitQuaternionTolerance) + " of 1), got norm " +
-                       number_text(norm));
+                       "within " + format_number(kUnitQuaternionTolerance) + " of 1), got norm " +
+                       format_number(norm));
     }
     orientation.normalize();
     View view;

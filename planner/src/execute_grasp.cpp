@@ -1,5 +1,6 @@
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
 #include <sstream>
@@ -10,16 +11,10 @@ namespace primgrasp {
 
 namespace {
 
-std::string number(double value) {
-  std::ostringstream s;
-  s << value;
-  return s.str();
-}
-
 void check_positive(double value, const char* field) {
   if (!(std::isfinite(value) && value > 0.0))
     throw InputError(std::string("GraspRequest.") + field + ": must be finite and positive, got " +
-                     number(value));
+                     format_number(value));
 }
 
 void validate(const GraspRequest& request, const HandModel& hand) {
@@ -28,7 +23,7 @@ void validate(const GraspRequest& request, const HandModel& hand) {
   check_positive(request.backoff_step, "backoff_step");
   if (!(std::isfinite(request.merge_radius) && request.merge_radius >= 0.0))
     throw InputError("GraspRequest.merge_radius: must be finite and >= 0, got " +
-                     number(request.merge_radius));
+                     format_number(request.merge_radius));
   if (request.max_backoffs < 0)
     throw InputError("GraspRequest.max_backoffs: must be >= 0, got " +
                      std::to_string(request.max_backoffs));
