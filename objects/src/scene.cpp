@@ -1,24 +1,22 @@
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/overloaded.hpp>
 #include <primgrasp/objects/scene.hpp>
 #include <sstream>
 #include <system_error>
 
-#include "format_number.hpp"
-
 namespace primgrasp {
 namespace {
 
 namespace fs = std::filesystem;
-using detail::format_number;
-using detail::format_vector;
 using nlohmann::json;
 
 // Every reader takes `path`: the input's name and the JSON path of the value, ready to prefix a
@@ -187,6 +185,16 @@ Object read_object(const json& j, const std::string& path, const fs::path& base_
   return object;
 }
 
+/// The rule of Scene::frame, for messages: must be "table", "camera", "object" or "world".
+std::string scene_frame_rule() {
+  std::string rule = "must be ";
+  for (std::size_t i = 0; i < kSceneFrames.size(); ++i) {
+    if (i > 0) rule += i + 1 == kSceneFrames.size() ? " or " : ", ";
+    rule += "\"" + std::string(kSceneFrames[i]) + "\"";
+  }
+  return rule;
+}
+
 }  // namespace
 
 json primitive_to_json(const Primitive& primitive) {
@@ -274,15 +282,18 @@ Primitive primitive_from_json(const json& j, const std::string& where) {
   return result;
 }
 
+bool is_scene_frame(std::string_view frame) {
+  return std::find(kSceneFrames.begin(), kSceneFrames.end(), frame) != kSceneFrames.end();
+}
+
 Scene scene_from_json(const json& j, const std::string& source, const fs::path& base_dir) {
   const std::string root = source + ": ";
   if (!j.is_object()) fail(source, "the scene must be a JSON object, got " + describe(j));
   Scene scene;
   if (const json* f = optional_field(j, "frame")) {
     scene.frame = read_string(*f, root + "frame");
-    if (scene.frame != "table" && scene.frame != "camera" && scene.frame != "object")
-      fail(root + "frame",
-           "must be \"table\", \"camera\" or \"object\", got \"" + scene.frame + "\"");
+    if (!is_scene_frame(scene.frame))
+      fail(root + "frame", scene_frame_rule() + ", got \"" + scene.frame + "\"");
   }
   if (const json* t = optional_field(j, "table")) scene.table = read_table(*t, root + "table");
   const json& objects = require(j, "objects", root);
@@ -336,6 +347,9 @@ json scene_to_json(const Scene& scene) {
 }
 
 void save_scene(const Scene& scene, const fs::path& file) {
+  if (!is_scene_frame(scene.frame))
+    throw InputError(file.string() + ": Scene.frame: " + scene_frame_rule() + ", got \"" +
+                     scene.frame + "\"");
   const std::string text = scene_to_json(scene).dump(2) + "\n";
   const fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   const fs::path temp = dir / ("." + file.filename().string() + ".tmp" + std::to_string(getpid()));

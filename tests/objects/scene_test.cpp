@@ -209,6 +209,34 @@ TEST(SceneErrors, UnknownPrimitiveType) {
               HasSubstr("objects[0].primitives[1].type: unknown primitive type \"torus\""));
 }
 
+TEST(SceneErrors, UnknownFrameNamesEveryFrameAScenePoseMayBeIn) {
+  EXPECT_THAT(error_for([](json& j) { j["frame"] = "moon"; }),
+              HasSubstr("frame: must be \"table\", \"camera\", \"object\" or \"world\", got "
+                        "\"moon\""));
+}
+
+TEST(Scene, EverySceneFrameRoundTrips) {
+  for (const std::string_view frame : kSceneFrames) {
+    Scene scene = load_scene(write_file("frame.json", kBottle));
+    scene.frame = std::string(frame);
+    const fs::path file = temp_dir() / "frame_round_trip.json";
+    save_scene(scene, file);
+    EXPECT_EQ(load_scene(file).frame, frame);
+  }
+}
+
+TEST(SceneErrors, SavingAnUnknownFrameWritesNothing) {
+  Scene scene = load_scene(write_file("frame.json", kBottle));
+  scene.frame = "lab";
+  const fs::path file = temp_dir() / "unknown_frame.json";
+  fs::remove(file);
+  EXPECT_THAT([&] { save_scene(scene, file); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("unknown_frame.json: Scene.frame: must be \"table\", \"camera\", "
+                            "\"object\" or \"world\", got \"lab\"")));
+  EXPECT_FALSE(fs::exists(file));
+}
+
 TEST(SceneErrors, UnknownMaterial) {
   EXPECT_THAT(error_for([](json& j) { j["objects"][0]["material"] = "cheese"; }),
               HasSubstr("objects[0].material: unknown material \"cheese\""));

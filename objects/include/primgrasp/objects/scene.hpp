@@ -1,10 +1,12 @@
 #pragma once
 /// The scene file (design.md section 2): a table and objects, read and written as JSON.
+#include <array>
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <primgrasp/objects/object.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace primgrasp {
@@ -15,8 +17,17 @@ struct Table {
   double offset = 0.0;
 };
 
+/// The frames a scene's poses may be in: "table" (z up, the table top at z = 0: the example
+/// scenes), "camera" (a depth cloud's: +z forward, +x right, +y down), "object" (a mesh alone)
+/// and "world" (a tracked sequence of views: the frame its camera poses are in).
+inline constexpr std::array<std::string_view, 4> kSceneFrames = {"table", "camera", "object",
+                                                                 "world"};
+
+/// Whether `frame` is one of kSceneFrames.
+bool is_scene_frame(std::string_view frame);
+
 struct Scene {
-  std::string frame = "table";  ///< the frame every pose is in ("table", "camera", "object")
+  std::string frame = "table";  ///< the frame every pose is in: one of kSceneFrames
   std::optional<Table> table;
   std::vector<Object> objects;
 };
@@ -37,7 +48,8 @@ nlohmann::json scene_to_json(const Scene& scene);
 Scene scene_from_json(const nlohmann::json& json, const std::string& source,
                       const std::filesystem::path& base_dir);
 
-/// Writes scene_to_json through a temporary file renamed into place.
+/// Writes scene_to_json through a temporary file renamed into place. Throws InputError when
+/// scene.frame is not one of kSceneFrames (load_scene would refuse the file).
 void save_scene(const Scene& scene, const std::filesystem::path& file);
 
 /// A mesh file as a scene: one object named after the file's stem, the mesh (scaled by
