@@ -54,13 +54,12 @@ PlanInput from_cloud(const std::filesystem::path& file, bool millimetres, unsign
   input.kind = InputKind::Cloud;
   input.perception_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  input.scene = perception::to_scene(result);
+  perception::PerceivedScene perceived = perception::to_scene(result);
+  input.scene = std::move(perceived.scene);
   input.reason = result.reason;
-  for (const Object& object : input.scene.objects) {
-    // to_scene names the objects "object_<index in result.objects>".
-    const std::size_t index = std::stoul(object.name.substr(object.name.rfind('_') + 1));
+  for (const std::size_t index : perceived.detected_object) {
     std::vector<int> inliers;
-    for (const auto& detected : result.objects.at(index).primitives)
+    for (const auto& detected : result.objects[index].primitives)
       inliers.push_back(detected.inliers);
     input.inliers.push_back(std::move(inliers));
   }

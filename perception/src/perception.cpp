@@ -67,7 +67,7 @@ std::vector<DetectedPrimitive> cluster_primitives(const OrientedPoints& cluster,
       auto& plane_entry = primitives[*it];
       const auto& patch = std::get<PlanePatch>(plane_entry.primitive);
       if (plane_entry.inliers > 0 &&
-          is_cylinder_cap(*cylinder, patch, request.alpha, 2.0 * request.epsilon + 0.005)) {
+          is_cylinder_cap(*cylinder, patch, request.alpha, 2.0 * request.inlier_distance + 0.005)) {
         *cylinder = with_cap(*cylinder, patch);
         cylinder_entry.indices.insert(cylinder_entry.indices.end(), plane_entry.indices.begin(),
                                       plane_entry.indices.end());
@@ -231,7 +231,7 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
   sizes.table = table.plane;
   sizes.standing_angle = request.plane_angle;
   sizes.max_table_gap =
-      request.extend_to_table ? request.prism_min_height + 2.0 * request.epsilon : 0.0;
+      request.extend_to_table ? request.prism_min_height + 2.0 * request.inlier_distance : 0.0;
   result.objects.resize(clusters.size());
   std::atomic<std::size_t> next{0};
   auto work = [&]() {
@@ -262,8 +262,9 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
   return result;
 }
 
-Scene to_scene(const PerceptionResult& result) {
-  Scene scene;
+PerceivedScene to_scene(const PerceptionResult& result) {
+  PerceivedScene perceived;
+  Scene& scene = perceived.scene;
   scene.frame = "camera";
   scene.table = result.table;
   for (std::size_t i = 0; i < result.objects.size(); ++i) {
@@ -274,8 +275,9 @@ Scene to_scene(const PerceptionResult& result) {
       object.primitives.push_back(detected.primitive);
     }
     scene.objects.push_back(std::move(object));
+    perceived.detected_object.push_back(i);
   }
-  return scene;
+  return perceived;
 }
 
 }  // namespace primgrasp::perception

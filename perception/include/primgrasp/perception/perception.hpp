@@ -1,6 +1,7 @@
 #pragma once
 /// Perception (design.md section 3): from a cloud to the table and the objects' primitives.
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <optional>
 #include <primgrasp/objects/primitives.hpp>
 #include <primgrasp/objects/scene.hpp>
@@ -49,7 +50,17 @@ struct PerceptionResult {
 /// breaks a rule; a cloud without a table or objects gives an empty result with its reason.
 PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request = {});
 
-/// The objects as a Scene in the camera frame ("object_0", "object_1", ...), with the table.
-Scene to_scene(const PerceptionResult& result);
+/// A perception result as a scene, and which detected object (cluster) each object came from.
+struct PerceivedScene {
+  /// Camera frame, with the table; an object per detected object with primitives, named
+  /// "object_<i>" after its index i in PerceptionResult::objects.
+  Scene scene;
+  /// Per object of `scene`, its index in PerceptionResult::objects (clusters without
+  /// primitives have no object, so the indices can skip).
+  std::vector<std::size_t> detected_object;
+};
+
+/// The detected objects with primitives as a Scene in the camera frame, with the table.
+PerceivedScene to_scene(const PerceptionResult& result);
 
 }  // namespace primgrasp::perception
