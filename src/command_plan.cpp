@@ -9,6 +9,7 @@
 #include <primgrasp/planner/plan.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "command_views.hpp"
@@ -39,42 +40,48 @@ struct PlanOptions {
   std::optional<int> backoffs;  ///< re-closings without force closure; nullopt: GraspIt!'s 20
 };
 
-std::string number(double value) {
-  std::ostringstream s;
-  s << value;
-  return s.str();
+/// The flag that sets each PlanRequest field: validate() names the field, the CLI the flag.
+const std::pair<const char*, const char*> kFlagOfField[] = {
+    {"PlanRequest.top_k", "--top-k"},
+    {"PlanRequest.density", "--density"},
+    {"PlanRequest.mu", "--mu"},
+    {"PlanRequest.threads", "--threads"},
+    {"PlanRequest.grasp.max_backoffs", "--backoffs"},
+};
+
+/// The API's validate(), its messages naming the flag instead of the field.
+void validate_flags(const PlanRequest& request) {
+  try {
+    validate(request);
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    for (const auto& [field, flag] : kFlagOfField) {
+      const std::string prefix = std::string(field) + ":";
+      if (message.compare(0, prefix.size(), prefix) == 0)
+        throw InputError(flag + message.substr(prefix.size() - 1));
+    }
+    throw;
+  }
 }
 
-/// The flags as a PlanRequest; every bad value is reported with the flag's name.
+/// The flags as a PlanRequest, checked by the API's validate(); every bad value is reported
+/// with the flag's name.
 PlanRequest plan_request(const PlanOptions& options) {
   PlanRequest request;
   const std::optional<PlanMethod> method = parse_plan_method(options.method);
   if (!method)
     throw InputError("--method: must be planner, heuristic or both, got '" + options.method + "'");
   request.method = *method;
-  if (options.top_k < 1)
-    throw InputError("--top-k: must be >= 1, got " + std::to_string(options.top_k));
   request.top_k = options.top_k;
-  if (options.density < 1 || options.density > 3)
-    throw InputError("--density: must be 1, 2 or 3, got " + std::to_string(options.density));
   request.density = options.density;
-  if (options.mu && !(std::isfinite(*options.mu) && *options.mu > 0.0))
-    throw InputError("--mu: must be a positive friction coefficient, got " + number(*options.mu));
   request.mu = options.mu;
-  if (options.threads < 0)
-    throw InputError("--threads: must be >= 0 (0 = all cores), got " +
-                     std::to_string(options.threads));
   request.threads = options.threads;
-  request.seed = options.seed;
   request.include_without_force_closure = options.all;
   request.grasp.compute_volume = !options.no_volume;
-  if (options.backoffs) {
-    if (*options.backoffs < 0)
-      throw InputError("--backoffs: must be >= 0, got " + std::to_string(*options.backoffs));
-    request.grasp.max_backoffs = *options.backoffs;
-  }
+  if (options.backoffs) request.grasp.max_backoffs = *options.backoffs;
   if (options.units != "m" && options.units != "mm")
     throw InputError("--units: must be m or mm, got '" + options.units + "'");
+  validate_flags(request);
   return request;
 }
 
@@ -203,7 +210,9 @@ void add_options(CLI::App* command, PlanOptions& options) {
   command->add_option("--density", options.density, "candidate density 1, 2 or 3 (default 2)");
   command->add_option("--mu", options.mu,
                       "friction of every contact (default: the material table)");
-  command->add_option("--seed", options.seed, "seed of every randomised step (default 1)");
+  command->add_option("--seed", options.seed,
+                      "seed of perception's RANSAC (cloud INPUT) and of the tracker's particle "
+                      "filter (--views); the planner is deterministic (default 1)");
   command->add_option("--threads", options.threads, "worker threads, 0 = all cores (default 1)");
   command->add_flag("--json", options.json, "JSON on stdout instead of tables");
   command->add_option("-o,--output", options.output, "also write the JSON to this file");

@@ -9,12 +9,12 @@
 #include <functional>
 #include <limits>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/planner/candidates.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <primgrasp/planner/grasp_object.hpp>
 #include <primgrasp/planner/plan.hpp>
-#include <sstream>
 
 #include "heuristic.hpp"
 
@@ -48,12 +48,6 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-std::string number(double value) {
-  std::ostringstream s;
-  s << value;
-  return s.str();
 }
 
 /// The candidates' sampling frame: z along the table normal (so sphere poles and the first
@@ -395,10 +389,10 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
     heuristic_request.table = scene.table;
     heuristic_request.standoff = request.standoff;
     if (request.view_direction) {
-      heuristic_request.viewing_direction = *request.view_direction;
+      heuristic_request.view_direction = *request.view_direction;
     } else if (scene.frame == "camera") {
       const Eigen::Vector3d to_object = grasp_object.mass_properties().center_of_mass;
-      if (to_object.norm() > 1e-9) heuristic_request.viewing_direction = to_object;
+      if (to_object.norm() > 1e-9) heuristic_request.view_direction = to_object;
     }
     GraspCandidate candidate = heuristic_grasp(object, heuristic_request);
     candidate.pregrasp = pregrasp_of(hand, candidate.pregrasp);
@@ -539,16 +533,20 @@ void validate(const PlanRequest& request) {
   if (request.top_k < 1)
     throw InputError("PlanRequest.top_k: must be >= 1, got " + std::to_string(request.top_k));
   if (request.mu && !(std::isfinite(*request.mu) && *request.mu > 0.0))
-    throw InputError("PlanRequest.mu: must be finite and positive, got " + number(*request.mu));
+    throw InputError("PlanRequest.mu: must be finite and positive, got " +
+                     format_number(*request.mu));
   if (request.threads < 0)
     throw InputError("PlanRequest.threads: must be >= 0 (0 = all cores), got " +
                      std::to_string(request.threads));
+  if (request.grasp.max_backoffs < 0)
+    throw InputError("PlanRequest.grasp.max_backoffs: must be >= 0, got " +
+                     std::to_string(request.grasp.max_backoffs));
   if (!(std::isfinite(request.standoff) && request.standoff >= 0.0))
     throw InputError("PlanRequest.standoff: must be finite and >= 0, got " +
-                     number(request.standoff));
+                     format_number(request.standoff));
   if (request.max_span && !(std::isfinite(*request.max_span) && *request.max_span > 0.0))
     throw InputError("PlanRequest.max_span: must be finite and positive, got " +
-                     number(*request.max_span));
+                     format_number(*request.max_span));
   if (request.view_direction &&
       !(request.view_direction->allFinite() && request.view_direction->norm() > 1e-12))
     throw InputError("PlanRequest.view_direction: must be finite and non-zero");

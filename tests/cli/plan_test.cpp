@@ -8,7 +8,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/planner/plan.hpp>
 #include <string>
 #include <vector>
 
@@ -17,6 +20,8 @@
 
 namespace {
 
+using primgrasp::InputError;
+using primgrasp::PlanRequest;
 using primgrasp::testing::run_cli;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
@@ -257,7 +262,46 @@ TEST(CliPlanErrors, TopKZero) {
 
 TEST(CliPlanErrors, NegativeMu) {
   expect_one_line_error("plan '" + kBottle + "' --mu -1",
-                        "--mu: must be a positive friction coefficient, got -1");
+                        "--mu: must be finite and positive, got -1");
+}
+
+// The message of the API's own validate() for a request with one field edited.
+std::string api_message(const std::function<void(PlanRequest&)>& edit) {
+  PlanRequest request;
+  edit(request);
+  try {
+    primgrasp::validate(request);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(CliPlanErrors, FlagErrorsAreTheApisRulesNamedByTheFlag) {
+  // The CLI checks its flags with validate(PlanRequest): the same rule and value, the field's
+  // name replaced by the flag's.
+  const struct {
+    const char* args;
+    const char* field;
+    const char* flag;
+    std::function<void(PlanRequest&)> edit;
+  } cases[] = {
+      {" --top-k 0", "PlanRequest.top_k", "--top-k", [](PlanRequest& r) { r.top_k = 0; }},
+      {" --density 5", "PlanRequest.density", "--density", [](PlanRequest& r) { r.density = 5; }},
+      {" --mu -0.5", "PlanRequest.mu", "--mu", [](PlanRequest& r) { r.mu = -0.5; }},
+      {" --threads -3", "PlanRequest.threads", "--threads", [](PlanRequest& r) { r.threads = -3; }},
+      {" --backoffs -2", "PlanRequest.grasp.max_backoffs", "--backoffs",
+       [](PlanRequest& r) { r.grasp.max_backoffs = -2; }},
+  };
+  for (const auto& c : cases) {
+    const std::string api = api_message(c.edit);
+    ASSERT_EQ(api.rfind(std::string(c.field) + ": ", 0), 0u) << api;
+    const std::string expected =
+        "primgrasp: " + std::string(c.flag) + api.substr(std::string(c.field).size()) + "\n";
+    const auto run = run_cli("plan '" + kBottle + "'" + c.args);
+    EXPECT_EQ(run.status, 2) << c.args;
+    EXPECT_EQ(run.err, expected) << c.args;
+  }
 }
 
 TEST(CliPlanErrors, NegativeBackoffs) {

@@ -47,9 +47,7 @@ struct PlanRequest {
   /// Keep planner grasps without force closure (ranked after all force-closure ones, by
   /// volume then candidate index); default false: drop them.
   bool include_without_force_closure = false;
-  int threads = 1;         ///< worker threads over candidates, >= 0; 0 = all cores
-  std::uint64_t seed = 1;  ///< seed of every randomised step (echoed in results; the
-                           ///< sampling and simulator are deterministic today)
+  int threads = 1;  ///< worker threads over candidates, >= 0; 0 = all cores
   /// The camera's viewing direction (input frame, any length > 0) for the heuristic; nullopt
   /// (default): from the input frame's origin to the object's centre of mass when the scene is
   /// in the camera frame ("camera"), else HeuristicRequest's default (-1, 0, -1) / sqrt 2: a
