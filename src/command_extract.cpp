@@ -138,7 +138,7 @@ void add_extract_command(CLI::App& app) {
   extract->add_flag("--json", options->json, "JSON on stdout instead of a table");
   extract->add_option("-o,--output", options->output, "write JSON to this file (atomically)");
   extract->add_option("--param", options->params,
-                      "perception parameter name=value (repeatable), e.g. epsilon=0.004");
+                      "perception parameter name=value (repeatable), e.g. inlier_distance=0.004");
   CLI::Option* seed = extract->add_option("--seed", options->seed, "RANSAC seed (default 1)");
   CLI::Option* threads =
       extract->add_option("--threads", options->threads, "worker threads (0 = all cores)");

@@ -99,7 +99,7 @@ const std::map<std::string, Setter>& setters() {
       {"min_cluster_size", number(&PerceptionRequest::min_cluster_size)},
       {"max_cluster_size", number(&PerceptionRequest::max_cluster_size)},
       {"max_float_height", number(&PerceptionRequest::max_float_height)},
-      {"epsilon", number(&PerceptionRequest::epsilon)},
+      {"inlier_distance", number(&PerceptionRequest::inlier_distance)},
       {"alpha", number(&PerceptionRequest::alpha)},
       {"th1", number(&PerceptionRequest::th1)},
       {"th2", number(&PerceptionRequest::th2)},
@@ -184,7 +184,7 @@ void validate(const PerceptionRequest& r) {
   require(r.min_cluster_size >= 1, "min_cluster_size", "must be at least 1", r.min_cluster_size);
   require(r.max_cluster_size >= r.min_cluster_size, "max_cluster_size",
           "must be at least min_cluster_size", r.max_cluster_size);
-  require(r.epsilon > 0.0, "epsilon", "must be positive", r.epsilon);
+  require(r.inlier_distance > 0.0, "inlier_distance", "must be positive", r.inlier_distance);
   require(r.alpha > 0.0 && r.alpha <= M_PI / 2, "alpha", "must be in (0, pi/2] rad", r.alpha);
   require(r.th1 > 0.0 && r.th1 <= 1.0, "th1", "must be in (0, 1]", r.th1);
   require(r.th2 > 0.0 && r.th2 <= 1.0, "th2", "must be in (0, 1]", r.th2);

@@ -103,18 +103,18 @@ void for_each_support(const Test& test, const Eigen::AlignedBox3d& bounds,
     if (!bounds.contains(p)) continue;
     const Eigen::Vector3d& n = view.normals[i];
     if (!std::isfinite(n.x())) continue;  // no normal: cannot support (thesis 4.3.2)
-    const double d = test(p, n, thresholds.epsilon, cos_alpha);
+    const double d = test(p, n, thresholds.inlier_distance, cos_alpha);
     if (d >= 0.0) visit(index, d);
   }
 }
 
 }  // namespace
 
-// A cone's supporting point between its caps can lie epsilon / cos(half-angle) off its surface
-// radially (epsilon is measured across the slant).
-Eigen::AlignedBox3d support_bounds(const Primitive& particle, double epsilon) {
+// A cone's supporting point between its caps can lie inlier_distance / cos(half-angle) off its
+// surface radially (inlier_distance is measured across the slant).
+Eigen::AlignedBox3d support_bounds(const Primitive& particle, double inlier_distance) {
   Eigen::AlignedBox3d bounds = bounding_box(particle);
-  double margin = epsilon;
+  double margin = inlier_distance;
   if (const auto* cone = std::get_if<Cone>(&particle)) margin /= std::cos(cone->half_angle);
   bounds.min().array() -= margin;
   bounds.max().array() += margin;
@@ -122,15 +122,15 @@ Eigen::AlignedBox3d support_bounds(const Primitive& particle, double epsilon) {
 }
 
 bool supports_particle(const Primitive& particle, const Eigen::Vector3d& p,
-                       const Eigen::Vector3d& n, double epsilon, double cos_alpha) {
+                       const Eigen::Vector3d& n, double inlier_distance, double cos_alpha) {
   if (!n.allFinite()) return false;
   return with_test(particle,
-                   [&](const auto& test) { return test(p, n, epsilon, cos_alpha) >= 0.0; });
+                   [&](const auto& test) { return test(p, n, inlier_distance, cos_alpha) >= 0.0; });
 }
 
 int count_support(const Primitive& particle, const OrientedPoints& view,
                   const std::vector<int>& candidates, const SupportThresholds& thresholds) {
-  const Eigen::AlignedBox3d bounds = support_bounds(particle, thresholds.epsilon);
+  const Eigen::AlignedBox3d bounds = support_bounds(particle, thresholds.inlier_distance);
   return with_test(particle, [&](const auto& test) {
     int count = 0;
     for_each_support(test, bounds, view, candidates, thresholds, [&](int, double) { ++count; });
@@ -141,8 +141,8 @@ int count_support(const Primitive& particle, const OrientedPoints& view,
 double support_score(const Primitive& particle, const OrientedPoints& view,
                      const std::vector<int>& candidates, const SupportThresholds& thresholds,
                      SupportKernel kernel) {
-  const Eigen::AlignedBox3d bounds = support_bounds(particle, thresholds.epsilon);
-  const double inverse_square = 1.0 / (thresholds.epsilon * thresholds.epsilon);
+  const Eigen::AlignedBox3d bounds = support_bounds(particle, thresholds.inlier_distance);
+  const double inverse_square = 1.0 / (thresholds.inlier_distance * thresholds.inlier_distance);
   return with_test(particle, [&](const auto& test) {
     double score = 0.0;
     for_each_support(test, bounds, view, candidates, thresholds, [&](int, double d) {
@@ -155,7 +155,7 @@ double support_score(const Primitive& particle, const OrientedPoints& view,
 std::vector<int> supporting_indices(const Primitive& particle, const OrientedPoints& view,
                                     const std::vector<int>& candidates,
                                     const SupportThresholds& thresholds) {
-  const Eigen::AlignedBox3d bounds = support_bounds(particle, thresholds.epsilon);
+  const Eigen::AlignedBox3d bounds = support_bounds(particle, thresholds.inlier_distance);
   std::vector<int> indices;
   with_test(particle, [&](const auto& test) {
     for_each_support(test, bounds, view, candidates, thresholds,

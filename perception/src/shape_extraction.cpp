@@ -10,7 +10,7 @@ namespace {
 
 // Thresholds shared by every candidate of one cluster.
 struct Limits {
-  double epsilon;
+  double inlier_distance;
   double cos_alpha;
   double max_radius;
   double min_cone_angle;
@@ -72,7 +72,7 @@ std::optional<ShapeModel> candidate(ShapeType type, const OrientedPoints& cloud,
   for (int i = 0; i < set_size; ++i) {
     const bool ok = std::visit(
         [&](const auto& m) {
-          return supports(m, P[sample[i]], N[sample[i]], limits.epsilon, limits.cos_alpha);
+          return supports(m, P[sample[i]], N[sample[i]], limits.inlier_distance, limits.cos_alpha);
         },
         *shape);
     if (!ok) return std::nullopt;
@@ -88,7 +88,8 @@ int support_count(const ShapeModel& shape, const OrientedPoints& cloud,
       [&](const auto& m) {
         int hits = 0, misses = 0;
         for (int i : points) {
-          if (supports(m, cloud.points[i], cloud.normals[i], limits.epsilon, limits.cos_alpha)) {
+          if (supports(m, cloud.points[i], cloud.normals[i], limits.inlier_distance,
+                       limits.cos_alpha)) {
             ++hits;
           } else if (++misses > max_misses) {
             return -1;
@@ -150,16 +151,16 @@ struct Polished {
   double quality = 0.0;  // MSAC-style: each inlier weighs by how well it fits
 };
 
-// Sum over the inliers of (1 - (d/epsilon)^2) (1 - (1 - |cos|)/(1 - cos alpha)): the count of
-// inliers, discounted for loose fits, so that a tight cylinder beats a sphere that merely
-// grazes the same band of points.
+// Sum over the inliers of (1 - (d/inlier_distance)^2) (1 - (1 - |cos|)/(1 - cos alpha)): the count
+// of inliers, discounted for loose fits, so that a tight cylinder beats a sphere that merely grazes
+// the same band of points.
 double fit_quality(const ShapeModel& model, const OrientedPoints& cloud,
                    const std::vector<int>& inliers, const Limits& limits) {
   return std::visit(
       [&](const auto& m) {
         double sum = 0.0;
         for (int i : inliers) {
-          const double d = signed_distance(m, cloud.points[i]) / limits.epsilon;
+          const double d = signed_distance(m, cloud.points[i]) / limits.inlier_distance;
           const double c = std::abs(surface_normal(m, cloud.points[i]).dot(cloud.normals[i]));
           sum += std::max(0.0, 1.0 - d * d) *
                  std::max(0.0, 1.0 - (1.0 - c) / (1.0 - limits.cos_alpha));
@@ -191,7 +192,8 @@ std::vector<int> inliers_of(const ShapeModel& model, const OrientedPoints& cloud
   std::visit(
       [&](const auto& m) {
         for (int i : pool) {
-          if (supports(m, cloud.points[i], cloud.normals[i], limits.epsilon, limits.cos_alpha)) {
+          if (supports(m, cloud.points[i], cloud.normals[i], limits.inlier_distance,
+                       limits.cos_alpha)) {
             inliers.push_back(i);
           }
         }
@@ -236,14 +238,14 @@ Polished polish(const ShapeModel& shape, const OrientedPoints& cloud, const std:
 }  // namespace
 
 std::vector<int> supporting_points(const ShapeModel& model, const OrientedPoints& cloud,
-                                   const std::vector<int>& candidates, double epsilon,
+                                   const std::vector<int>& candidates, double inlier_distance,
                                    double alpha) {
   const double cos_alpha = std::cos(alpha);
   std::vector<int> inliers;
   std::visit(
       [&](const auto& m) {
         for (int i : candidates) {
-          if (supports(m, cloud.points[i], cloud.normals[i], epsilon, cos_alpha)) {
+          if (supports(m, cloud.points[i], cloud.normals[i], inlier_distance, cos_alpha)) {
             inliers.push_back(i);
           }
         }
@@ -264,7 +266,7 @@ std::vector<ExtractedShape> extract_shapes(const OrientedPoints& cluster,
   }
   if (remaining.size() < 3) return shapes;
   Limits limits;
-  limits.epsilon = request.epsilon;
+  limits.inlier_distance = request.inlier_distance;
   limits.cos_alpha = std::cos(request.alpha);
   limits.diagonal = box.diagonal().norm();
   limits.center = box.center();

@@ -58,8 +58,8 @@ void check_request(const Object& object, const HeuristicRequest& request) {
                      std::to_string(object.primitives.size()) + ", got " +
                      std::to_string(*request.primitive_index));
   }
-  if (!request.viewing_direction.allFinite() || request.viewing_direction.norm() < 1e-12) {
-    throw InputError("heuristic: viewing_direction: must be finite and non-zero");
+  if (!request.view_direction.allFinite() || request.view_direction.norm() < 1e-12) {
+    throw InputError("heuristic: view_direction: must be finite and non-zero");
   }
   if (!std::isfinite(request.standoff) || request.standoff < 0.0) {
     throw InputError("heuristic: standoff: must be finite and >= 0, got " +
@@ -84,7 +84,7 @@ GraspCandidate heuristic_grasp(const Object& object, const HeuristicRequest& req
   const Vector3d up = request.table ? request.table->normal : Vector3d::UnitZ();
   // The approach of side grasps: the view projected on the table (camera straight above:
   // the object frame's x, or y if x is vertical).
-  Vector3d side = horizontal(request.viewing_direction.normalized(), up, 1e-3);
+  Vector3d side = horizontal(request.view_direction.normalized(), up, 1e-3);
   if (side.isZero()) side = horizontal(Vector3d::UnitX(), up, 0.5);
   if (side.isZero()) side = horizontal(Vector3d::UnitY(), up, 0.5);
 

@@ -18,7 +18,7 @@ struct HeuristicRequest {
   std::optional<Table> table;
   /// Camera -> object (any length > 0). Default: a camera on the +x side looking down at
   /// 45 deg, as a robot's head camera sees a table: (-1, 0, -1) / sqrt 2 in a z-up frame.
-  Eigen::Vector3d viewing_direction = Eigen::Vector3d(-1.0, 0.0, -1.0).normalized();
+  Eigen::Vector3d view_direction = Eigen::Vector3d(-1.0, 0.0, -1.0).normalized();
   double standoff = 0.08;  ///< m, >= 0: the start pose's distance before the surface
   /// The primitive to grasp. Empty: the first, the best one, since perception lists an
   /// object's primitives in the order it accepts them (largest support first), as the

@@ -135,9 +135,9 @@ TEST(CliExtract, BadParamIsOneLineAndStatus2) {
   EXPECT_EQ(run.status, 2);
   EXPECT_THAT(run.err, HasSubstr("--param colour=red: unknown parameter 'colour'"));
   EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1);
-  const auto bad_value = run_cli("extract '" + can_on_table_pcd() + "' --param epsilon=-2");
+  const auto bad_value = run_cli("extract '" + can_on_table_pcd() + "' --param inlier_distance=-2");
   EXPECT_EQ(bad_value.status, 2);
-  EXPECT_THAT(bad_value.err, HasSubstr("epsilon: must be positive, got -2"));
+  EXPECT_THAT(bad_value.err, HasSubstr("inlier_distance: must be positive, got -2"));
 }
 
 TEST(CliExtract, MissingOrBadCloudIsOneLineNamingTheFileAndStatus2) {

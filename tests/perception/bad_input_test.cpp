@@ -181,12 +181,12 @@ TEST(CloudIo, ReadsPly) {
 
 TEST(PerceptionRequest, SetParamSetsEachKindOfField) {
   PerceptionRequest request;
-  set_param(request, "epsilon=0.006");
+  set_param(request, "inlier_distance=0.006");
   set_param(request, "normal_neighbours = 30");
   set_param(request, "detect_cones=false");
   set_param(request, "up=0,-1,0");
   set_param(request, "seed=7");
-  EXPECT_DOUBLE_EQ(request.epsilon, 0.006);
+  EXPECT_DOUBLE_EQ(request.inlier_distance, 0.006);
   EXPECT_EQ(request.normal_neighbours, 30);
   EXPECT_FALSE(request.detect_cones);
   ASSERT_TRUE(request.up);
@@ -205,13 +205,15 @@ TEST(PerceptionRequest, SetParamRejectsBadTextWithAClearMessage) {
     return std::string("no error");
   };
   EXPECT_THAT(message("radius=3"), HasSubstr("--param radius=3: unknown parameter 'radius'"));
-  EXPECT_THAT(message("epsilon=abc"), HasSubstr("expected a finite number, got 'abc'"));
-  EXPECT_THAT(message("epsilon=-1"), HasSubstr("epsilon: must be positive, got -1"));
+  EXPECT_THAT(message("inlier_distance=abc"), HasSubstr("expected a finite number, got 'abc'"));
+  EXPECT_THAT(message("inlier_distance=-1"),
+              HasSubstr("inlier_distance: must be positive, got -1"));
   EXPECT_THAT(message("iterations=2.5"), HasSubstr("expected an integer, got '2.5'"));
   EXPECT_THAT(message("refine=maybe"), HasSubstr("expected true or false, got 'maybe'"));
   EXPECT_THAT(message("up=1,2"), HasSubstr("expected three numbers"));
-  EXPECT_THAT(message("epsilon"), HasSubstr("expected name=value"));
-  EXPECT_DOUBLE_EQ(request.epsilon, PerceptionRequest{}.epsilon);  // unchanged after errors
+  EXPECT_THAT(message("inlier_distance"), HasSubstr("expected name=value"));
+  EXPECT_DOUBLE_EQ(request.inlier_distance,
+                   PerceptionRequest{}.inlier_distance);  // unchanged after errors
 }
 
 TEST(PerceptionRequest, ExtractValidatesTheRequest) {

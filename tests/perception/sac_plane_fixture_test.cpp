@@ -26,7 +26,7 @@ TEST(SacPlaneFixture, OurPlaneModelPassesPclsPlaneTest) {
   // PCL's test: threshold 0.03 m. Its NORMAL_PLANE variant weighs normals lightly (0.01), so
   // the normal only confirms here (a wide alpha); take the first shape, as PCL takes one model.
   PerceptionRequest request;
-  request.epsilon = 0.03;
+  request.inlier_distance = 0.03;
   request.alpha = 60.0 * M_PI / 180.0;
   request.th2 = 0.1;
   std::mt19937_64 rng(1);

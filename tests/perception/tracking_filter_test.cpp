@@ -119,9 +119,9 @@ TEST(TrackingSensorModel, CountsTheCylindersOwnSurfaceAndNothingBeyondEpsilonOrA
   const SupportThresholds thresholds;  // 5 mm, 25 deg
   EXPECT_EQ(count_support(truth, view, all_of(view), thresholds), 720);
   Cylinder wider = truth;
-  wider.radius += 0.006;  // beyond epsilon
+  wider.radius += 0.006;  // beyond inlier_distance
   EXPECT_EQ(count_support(wider, view, all_of(view), thresholds), 0);
-  wider.radius = truth.radius + 0.004;  // within epsilon
+  wider.radius = truth.radius + 0.004;  // within inlier_distance
   EXPECT_EQ(count_support(wider, view, all_of(view), thresholds), 720);
   Cylinder shorter = truth;
   shorter.height = 0.075;  // half the rings lie beyond its caps
@@ -157,13 +157,13 @@ TEST(TrackingSensorModel, SupportIsInvariantUnderRigidMotion) {
       // Keep points clear of every threshold (many land exactly on an edge or a cap rim, where
       // rounding decides), so the count must not change at all under motion.
       const bool supported =
-          supports_particle(primitive, p, n_noisy, thresholds.epsilon, cos_alpha);
+          supports_particle(primitive, p, n_noisy, thresholds.inlier_distance, cos_alpha);
       bool clear = true;
       for (int axis = 0; axis < 3 && clear; ++axis) {
         for (double step : {-1e-5, 1e-5}) {
           const Eigen::Vector3d nudged = p + step * Eigen::Vector3d::Unit(axis);
-          if (supports_particle(primitive, nudged, n_noisy, thresholds.epsilon, cos_alpha) !=
-              supported) {
+          if (supports_particle(primitive, nudged, n_noisy, thresholds.inlier_distance,
+                                cos_alpha) != supported) {
             clear = false;
           }
         }

@@ -50,7 +50,7 @@ TEST(Heuristic, StandingCylinderFromTheViewingDirection) {
   EXPECT_FALSE(c.max_approach.has_value());
 
   HeuristicRequest from_y = on_table();
-  from_y.viewing_direction = Vector3d(0.0, -2.0, -1.0);  // camera on the +y side
+  from_y.view_direction = Vector3d(0.0, -2.0, -1.0);  // camera on the +y side
   EXPECT_LT((heuristic_grasp(object_of(bottle), from_y).approach() - Vector3d(0, -1, 0)).norm(),
             1e-12);
 }
@@ -235,7 +235,7 @@ TEST(Heuristic, MovesRigidlyWithObjectTableAndCamera) {
       request.table->offset = 0.05;  // the table below the object frame's origin
       // Random views: straight down (the fallback to the object frame's x, which does not
       // move with the object) has probability zero.
-      request.viewing_direction = testing::random_unit(rng);
+      request.view_direction = testing::random_unit(rng);
       const GraspCandidate original = heuristic_grasp(object_of(primitive), request);
       expect_proper(original);
 
@@ -243,7 +243,7 @@ TEST(Heuristic, MovesRigidlyWithObjectTableAndCamera) {
       HeuristicRequest moved = request;
       moved.table->normal = T.linear() * request.table->normal;
       moved.table->offset = request.table->offset - moved.table->normal.dot(T.translation());
-      moved.viewing_direction = T.linear() * request.viewing_direction;
+      moved.view_direction = T.linear() * request.view_direction;
       const GraspCandidate c = heuristic_grasp(object_of(transformed(primitive, T)), moved);
       EXPECT_EQ(c.label, original.label);
       EXPECT_EQ(c.pregrasp, original.pregrasp);
@@ -267,9 +267,9 @@ TEST(Heuristic, BadInputThrowsWithMessage) {
       [&] { heuristic_grasp(ball, request); },
       ::testing::ThrowsMessage<InputError>(HasSubstr("primitive_index: must be below 1, got 3")));
   request = {};
-  request.viewing_direction.setZero();
+  request.view_direction.setZero();
   EXPECT_THAT([&] { heuristic_grasp(ball, request); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("viewing_direction")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("view_direction")));
   request = {};
   request.standoff = -1.0;
   EXPECT_THAT([&] { heuristic_grasp(ball, request); },

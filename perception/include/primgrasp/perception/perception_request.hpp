@@ -40,11 +40,11 @@ struct PerceptionRequest {
   double max_float_height = 0.06;
 
   // --- shapes (3.5, thesis Algorithm 4.1)
-  double epsilon = 0.004;  ///< m, a point supports a shape when its distance is below this
-  double alpha = 0.35;     ///< rad (20 deg), ... and its normal deviates less than this
-  double th1 = 0.3;        ///< stop when fewer than th1 * |cluster| points remain
-  double th2 = 0.1;        ///< accept a shape when its support exceeds th2 * |cluster|
-  int iterations = 300;    ///< minimal-set samples per shape type per extraction round
+  double inlier_distance = 0.004;  ///< m, a point supports a shape when its distance is below this
+  double alpha = 0.35;             ///< rad (20 deg), ... and its normal deviates less than this
+  double th1 = 0.3;                ///< stop when fewer than th1 * |cluster| points remain
+  double th2 = 0.1;                ///< accept a shape when its support exceeds th2 * |cluster|
+  int iterations = 300;            ///< minimal-set samples per shape type per extraction round
   int score_sample = 800;  ///< candidates are ranked on this many random points, then counted
   /// A more complex shape (plane < sphere < cylinder < cone) replaces a simpler one only when
   /// its support is larger by this fraction (0.1 = 10 %).
@@ -63,7 +63,7 @@ struct PerceptionRequest {
   bool fit_boxes = true;       ///< two or three perpendicular planes of a cluster -> a box
   double box_angle = 0.17;     ///< rad (10 deg), tolerance on perpendicularity
   /// Shapes standing on the table (axis within plane_angle of the table normal, lower end
-  /// within prism_min_height + 2 epsilon of it) are extended down to the table.
+  /// within prism_min_height + 2 inlier_distance of it) are extended down to the table.
   bool extend_to_table = true;
 
   // --- execution
@@ -76,7 +76,7 @@ struct PerceptionRequest {
 /// unknown name, a malformed value or one that breaks the field's rule.
 void set_param(PerceptionRequest& request, const std::string& name_equals_value);
 
-/// Throws InputError naming the first field that breaks its rule (e.g. "epsilon: must be
+/// Throws InputError naming the first field that breaks its rule (e.g. "inlier_distance: must be
 /// positive, got -1").
 void validate(const PerceptionRequest& request);
 

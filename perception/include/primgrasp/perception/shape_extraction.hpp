@@ -27,7 +27,7 @@ std::vector<ExtractedShape> extract_shapes(const OrientedPoints& cluster,
 
 /// The indices among `candidates` that support `model` (thesis 4.2.1).
 std::vector<int> supporting_points(const ShapeModel& model, const OrientedPoints& cloud,
-                                   const std::vector<int>& candidates, double epsilon,
+                                   const std::vector<int>& candidates, double inlier_distance,
                                    double alpha);
 
 }  // namespace primgrasp::perception

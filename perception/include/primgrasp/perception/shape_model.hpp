@@ -25,13 +25,13 @@ std::string shape_type_name(ShapeType type);
 double signed_distance(const ShapeModel& shape, const Eigen::Vector3d& p);
 Eigen::Vector3d surface_normal(const ShapeModel& shape, const Eigen::Vector3d& p);
 
-/// Thesis 4.2.1: p supports the shape when |distance| < epsilon and the angle between its
+/// Thesis 4.2.1: p supports the shape when |distance| < inlier_distance and the angle between its
 /// normal n and the surface normal (either sign: PCA normals have no reliable side) is below
 /// alpha, given as cos_alpha = cos(alpha).
 template <typename Model>
 inline bool supports(const Model& model, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
-                     double epsilon, double cos_alpha) {
-  if (std::abs(signed_distance(model, p)) >= epsilon) return false;
+                     double inlier_distance, double cos_alpha) {
+  if (std::abs(signed_distance(model, p)) >= inlier_distance) return false;
   return std::abs(surface_normal(model, p).dot(n)) >= cos_alpha;
 }
 
