@@ -373,145 +373,203 @@ void score_epsilon_per_class(const std::vector<std::size_t>& keep,
     share_quality(classes[c], shared[c], 0, outcomes);
 }
 
-ObjectPlan plan_object(const Object& input_object, const Scene& scene,
-                       const HandCollisionModel& collision, const ClosingChains& chains,
-                       const PlanRequest& request) {
-  const Clock::time_point start = Clock::now();
-  const HandModel& hand = collision.hand();
-  ObjectPlan result;
-  result.name = input_object.name;
-  const Object object = planning_object(input_object);
-  const GraspObject grasp_object(object);
+/// What plan_object() knows of one object: its planning object and collision
+/// body, the hand, the scene and the request.
+struct ObjectPlanning {
+  const Object& object;  ///< planning_object(): with a box when it has a mesh alone
+  const GraspObject& grasp_object;
+  const Scene& scene;
+  const HandCollisionModel& collision;
+  const ClosingChains& chains;
+  const PlanRequest& request;
+};
 
-  // The heuristic first: its epsilon decides which planner grasps need their volume.
-  if (request.method != PlanMethod::Planner) {
-    HeuristicRequest heuristic_request;
-    heuristic_request.table = scene.table;
-    heuristic_request.standoff = request.standoff;
-    if (request.view_direction) {
-      heuristic_request.view_direction = *request.view_direction;
-    } else if (scene.frame == "camera") {
-      const Eigen::Vector3d to_object = grasp_object.mass_properties().center_of_mass;
-      if (to_object.norm() > 1e-9) heuristic_request.view_direction = to_object;
-    }
-    GraspCandidate candidate = heuristic_grasp(object, heuristic_request);
-    candidate.pregrasp = pregrasp_of(hand, candidate.pregrasp);
-    const GraspOutcome outcome = execute_raised(grasp_object, collision, chains, candidate,
-                                                execution_request(request, candidate, scene.table));
-    if (!outcome.rejected.empty()) {
-      result.heuristic_failure = outcome.rejected;
-    } else if (outcome.touched_table) {
-      result.heuristic_failure = "the hand touches the table while closing";
-    } else if (!outcome.made_contact) {
-      result.heuristic_failure = "the hand does not reach the object";
-    } else {
-      result.heuristic = planned_grasp(outcome, candidate, hand, GraspMethod::Heuristic, 0);
-    }
+/// The heuristic grasp of the object, executed: into result.heuristic, or why
+/// not into result.heuristic_failure.
+void execute_heuristic(const ObjectPlanning& p, ObjectPlan& result) {
+  const HandModel& hand = p.collision.hand();
+  HeuristicRequest heuristic_request;
+  heuristic_request.table = p.scene.table;
+  heuristic_request.standoff = p.request.standoff;
+  if (p.request.view_direction) {
+    heuristic_request.view_direction = *p.request.view_direction;
+  } else if (p.scene.frame == "camera") {
+    const Eigen::Vector3d to_object = p.grasp_object.mass_properties().center_of_mass;
+    if (to_object.norm() > 1e-9) heuristic_request.view_direction = to_object;
   }
+  GraspCandidate candidate = heuristic_grasp(p.object, heuristic_request);
+  candidate.pregrasp = pregrasp_of(hand, candidate.pregrasp);
+  const GraspOutcome outcome =
+      execute_raised(p.grasp_object, p.collision, p.chains, candidate,
+                     execution_request(p.request, candidate, p.scene.table));
+  if (!outcome.rejected.empty()) {
+    result.heuristic_failure = outcome.rejected;
+  } else if (outcome.touched_table) {
+    result.heuristic_failure = "the hand touches the table while closing";
+  } else if (!outcome.made_contact) {
+    result.heuristic_failure = "the hand does not reach the object";
+  } else {
+    result.heuristic = planned_grasp(outcome, candidate, hand, GraspMethod::Heuristic, 0);
+  }
+}
 
-  std::vector<PlannedGrasp> kept;
-  if (request.method != PlanMethod::Heuristic) {
-    const std::vector<GraspCandidate> candidates = object_candidates(object, scene, hand, request);
-    result.candidates = candidates.size();
-    // Pass 1: every candidate, with the force-closure decision alone at every closing (the hull
-    // volume costs most of a closing's time, epsilon most of the rest); then epsilon once per
-    // congruence class of the kept grasps (the soccer ball's 112 force-closure grasps fall in a
-    // few classes).
-    // The congruence keys of the grasps that may be kept, for both passes' classes (the key
-    // depends on the cone edges, centre of mass and max radius only, the same in both).
-    const WrenchSpaceRequest key_request =
-        quality_request_for(grasp_object, scoring_request(request));
-    std::vector<GraspOutcome> outcomes(candidates.size());
-    std::vector<WrenchCongruenceKey> keys(candidates.size());
-    for_each_index(candidates.size(), request.threads, [&](std::size_t i) {
-      GraspRequest r = execution_request(request, candidates[i], scene.table);
-      r.compute_volume = false;
-      r.compute_epsilon = false;  // the decision alone; epsilon per class below
-      outcomes[i] = execute_raised(grasp_object, collision, chains, candidates[i], r);
-      const GraspOutcome& outcome = outcomes[i];
-      if (executed(outcome) && !outcome.touched_table &&
-          (outcome.quality.force_closure || request.include_without_force_closure))
-        keys[i] = wrench_congruence_key(outcome.contacts, key_request);
-    });
-    std::vector<std::size_t> keep;
-    for (std::size_t i = 0; i < candidates.size(); ++i) {
-      const GraspOutcome& outcome = outcomes[i];
-      result.closings += static_cast<std::size_t>(outcome.closings);
-      if (!executed(outcome)) continue;
-      ++result.executed;
-      if (outcome.touched_table) continue;  // the table is an obstacle: rejected
-      if (outcome.quality.force_closure) ++result.force_closure;
-      if (outcome.quality.force_closure || request.include_without_force_closure) keep.push_back(i);
-    }
-    score_epsilon_per_class(keep, keys, outcomes, grasp_object, request);
-    // Pass 2: the volume (the second ranking key, and reported) of the grasps that are
-    // returned or may tie with them, from the contacts pass 1 stored: the same contacts a
-    // re-execution with the volume would find, so the same quality, for one hull each.
-    if (request.grasp.compute_volume) {
-      std::optional<RankKey> heuristic_key;
-      if (result.heuristic)
-        heuristic_key =
-            RankKey{result.heuristic->quality.force_closure, result.heuristic->quality.epsilon};
-      const std::vector<std::size_t> rescore =
-          needing_volume(keep, outcomes, static_cast<std::size_t>(request.top_k), heuristic_key);
-      const WrenchSpaceRequest& quality_request = key_request;
-      // One hull per congruence class: grasps whose wrench sets are congruent under an
-      // orthogonal map of R^6 (wrench_congruence_key(): a rotation or reflection of the grasp
-      // about the centre of mass, e.g. the rings of a sphere) have the same force closure,
-      // epsilon and volume, so each member gets its class's first grasp's quality (its facet
-      // normal carried over by the map). Ties within a class are then exact and fall to the
-      // candidate index. Classes are formed in the order of `rescore`: the same at any
-      // thread count.
-      // A class congruent with the heuristic grasp (same scoring: both or neither after a
-      // back-off) takes the heuristic's quality, scored by the same qhull call on the same
-      // kind of contacts: the two then tie exactly, and the heuristic ranks first among
-      // equals (ranks_before()) instead of by roundoff.
-      std::vector<CongruenceClass> classes =
-          congruence_classes(rescore, keys, [&](std::size_t a, std::size_t b) {
-            return scored_alike(outcomes[a].backoffs, outcomes[b].backoffs);
-          });
-      std::vector<bool> from_heuristic(classes.size(), false);
-      if (result.heuristic) {
-        const WrenchCongruenceKey heuristic_congruence =
-            wrench_congruence_key(result.heuristic->contacts, quality_request);
-        for (std::size_t c = 0; c < classes.size(); ++c) {
-          if (!scored_alike(outcomes[classes[c].members.front()].backoffs,
-                            result.heuristic->backoffs) ||
-              !congruent(heuristic_congruence, classes[c].key))
-            continue;
-          from_heuristic[c] = true;
-          const Eigen::Matrix<double, 6, 6> to_first =
-              congruence_map(heuristic_congruence, classes[c].key);
-          for (Eigen::Matrix<double, 6, 6>& map : classes[c].maps) map = map * to_first;
-        }
-      }
-      for_each_index(classes.size(), request.threads, [&](std::size_t c) {
-        if (from_heuristic[c]) return;
-        GraspOutcome& outcome = outcomes[classes[c].members.front()];
-        WrenchSpaceRequest r = quality_request;
-        // As execute_grasp scores a back-off closing (only force closure can be reported).
-        r.skip_hull_without_force_closure = outcome.backoffs > 0;
-        outcome.quality = grasp_quality(outcome.contacts, r);
+/// Whether plan() keeps an executed outcome: not touching the table, with force
+/// closure or asked for without.
+bool keeps(const GraspOutcome& outcome, const PlanRequest& request) {
+  return executed(outcome) && !outcome.touched_table &&
+         (outcome.quality.force_closure || request.include_without_force_closure);
+}
+
+/// Pass 1's executions: every candidate, with the force-closure decision alone
+/// at every closing (the hull volume costs most of a closing's time, epsilon
+/// most of the rest), and the congruence keys of the grasps that may be kept,
+/// for both passes' classes (the key depends on the cone edges, centre of mass
+/// and max radius only, the same in both).
+struct ExecutedCandidates {
+  std::vector<GraspOutcome> outcomes;     ///< per candidate
+  std::vector<WrenchCongruenceKey> keys;  ///< per candidate; set where keeps() holds
+};
+
+ExecutedCandidates execute_with_decision_alone(const ObjectPlanning& p,
+                                               const std::vector<GraspCandidate>& candidates,
+                                               const WrenchSpaceRequest& key_request) {
+  ExecutedCandidates executed_candidates;
+  std::vector<GraspOutcome>& outcomes = executed_candidates.outcomes;
+  std::vector<WrenchCongruenceKey>& keys = executed_candidates.keys;
+  outcomes.resize(candidates.size());
+  keys.resize(candidates.size());
+  for_each_index(candidates.size(), p.request.threads, [&](std::size_t i) {
+    GraspRequest r = execution_request(p.request, candidates[i], p.scene.table);
+    r.compute_volume = false;
+    r.compute_epsilon = false;  // the decision alone; epsilon per class below
+    outcomes[i] = execute_raised(p.grasp_object, p.collision, p.chains, candidates[i], r);
+    if (keeps(outcomes[i], p.request))
+      keys[i] = wrench_congruence_key(outcomes[i].contacts, key_request);
+  });
+  return executed_candidates;
+}
+
+/// Counts the closings, executions and force closures into `result`; returns
+/// the kept candidates' indices, ascending.
+std::vector<std::size_t> count_and_keep(const std::vector<GraspOutcome>& outcomes,
+                                        const PlanRequest& request, ObjectPlan& result) {
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    const GraspOutcome& outcome = outcomes[i];
+    result.closings += static_cast<std::size_t>(outcome.closings);
+    if (!executed(outcome)) continue;
+    ++result.executed;
+    if (outcome.touched_table) continue;  // the table is an obstacle: rejected
+    if (outcome.quality.force_closure) ++result.force_closure;
+    if (outcome.quality.force_closure || request.include_without_force_closure) keep.push_back(i);
+  }
+  return keep;
+}
+
+/// Marks the classes congruent with the heuristic grasp (same scoring: both or
+/// neither after a back-off) and composes their maps with the map from the
+/// heuristic's wrench set: such a class takes the heuristic's quality, scored
+/// by the same qhull call on the same kind of contacts, so the two tie exactly
+/// and the heuristic ranks first among equals (ranks_before()) instead of by
+/// roundoff.
+std::vector<bool> congruent_with_heuristic(std::vector<CongruenceClass>& classes,
+                                           const std::vector<GraspOutcome>& outcomes,
+                                           const PlannedGrasp& heuristic,
+                                           const WrenchSpaceRequest& quality_request) {
+  std::vector<bool> from_heuristic(classes.size(), false);
+  const WrenchCongruenceKey heuristic_congruence =
+      wrench_congruence_key(heuristic.contacts, quality_request);
+  for (std::size_t c = 0; c < classes.size(); ++c) {
+    if (!scored_alike(outcomes[classes[c].members.front()].backoffs, heuristic.backoffs) ||
+        !congruent(heuristic_congruence, classes[c].key))
+      continue;
+    from_heuristic[c] = true;
+    const Eigen::Matrix<double, 6, 6> to_first =
+        congruence_map(heuristic_congruence, classes[c].key);
+    for (Eigen::Matrix<double, 6, 6>& map : classes[c].maps) map = map * to_first;
+  }
+  return from_heuristic;
+}
+
+/// Pass 2: the volume (the second ranking key, and reported) of the grasps that
+/// are returned or may tie with them, from the contacts pass 1 stored: the same
+/// contacts a re-execution with the volume would find, so the same quality, for
+/// one hull each. One hull per congruence class: grasps whose wrench sets are
+/// congruent under an orthogonal map of R^6 (wrench_congruence_key(): a
+/// rotation or reflection of the grasp about the centre of mass, e.g. the rings
+/// of a sphere) have the same force closure, epsilon and volume, so each member
+/// gets its class's first grasp's quality (its facet normal carried over by the
+/// map). Ties within a class are then exact and fall to the candidate index.
+/// Classes are formed in the order of the grasps to rescore: the same at any
+/// thread count.
+void score_volume_per_class(const std::vector<std::size_t>& keep, const ExecutedCandidates& pass_1,
+                            std::vector<GraspOutcome>& outcomes,
+                            const std::optional<PlannedGrasp>& heuristic,
+                            const WrenchSpaceRequest& quality_request, const PlanRequest& request) {
+  std::optional<RankKey> heuristic_key;
+  if (heuristic)
+    heuristic_key = RankKey{heuristic->quality.force_closure, heuristic->quality.epsilon};
+  const std::vector<std::size_t> rescore =
+      needing_volume(keep, outcomes, static_cast<std::size_t>(request.top_k), heuristic_key);
+  std::vector<CongruenceClass> classes =
+      congruence_classes(rescore, pass_1.keys, [&](std::size_t a, std::size_t b) {
+        return scored_alike(outcomes[a].backoffs, outcomes[b].backoffs);
       });
-      for (std::size_t c = 0; c < classes.size(); ++c) {
-        const CongruenceClass& group = classes[c];
-        // Copied: the first member's quality is overwritten in the loop.
-        const GraspQuality shared =
-            from_heuristic[c] ? result.heuristic->quality : outcomes[group.members.front()].quality;
-        share_quality(group, shared, from_heuristic[c] ? 0 : 1, outcomes);
-      }
-    }
-    for (std::size_t i : keep) {
-      const GraspOutcome& outcome = outcomes[i];
-      if (outcome.quality.force_closure || request.include_without_force_closure)
-        kept.push_back(planned_grasp(outcome, candidates[i], hand, GraspMethod::Planner, i));
-    }
-    std::sort(kept.begin(), kept.end(), ranks_before);
-    if (result.heuristic)
-      for (const PlannedGrasp& g : kept)
-        if (ranks_before(g, *result.heuristic)) ++result.beat_heuristic;
+  const std::vector<bool> from_heuristic =
+      heuristic ? congruent_with_heuristic(classes, outcomes, *heuristic, quality_request)
+                : std::vector<bool>(classes.size(), false);
+  for_each_index(classes.size(), request.threads, [&](std::size_t c) {
+    if (from_heuristic[c]) return;
+    GraspOutcome& outcome = outcomes[classes[c].members.front()];
+    WrenchSpaceRequest r = quality_request;
+    // As execute_grasp scores a back-off closing (only force closure can be
+    // reported).
+    r.skip_hull_without_force_closure = outcome.backoffs > 0;
+    outcome.quality = grasp_quality(outcome.contacts, r);
+  });
+  for (std::size_t c = 0; c < classes.size(); ++c) {
+    const CongruenceClass& group = classes[c];
+    // Copied: the first member's quality is overwritten in the loop.
+    const GraspQuality shared =
+        from_heuristic[c] ? heuristic->quality : outcomes[group.members.front()].quality;
+    share_quality(group, shared, from_heuristic[c] ? 0 : 1, outcomes);
   }
+}
 
+/// The planner's kept grasps, ranked (ranks_before()); counts in
+/// result.beat_heuristic those that rank before the heuristic grasp.
+std::vector<PlannedGrasp> ranked_planner_grasps(const ObjectPlanning& p, ObjectPlan& result) {
+  const HandModel& hand = p.collision.hand();
+  const std::vector<GraspCandidate> candidates =
+      object_candidates(p.object, p.scene, hand, p.request);
+  result.candidates = candidates.size();
+  const WrenchSpaceRequest key_request =
+      quality_request_for(p.grasp_object, scoring_request(p.request));
+  ExecutedCandidates pass_1 = execute_with_decision_alone(p, candidates, key_request);
+  std::vector<GraspOutcome>& outcomes = pass_1.outcomes;
+  const std::vector<std::size_t> keep = count_and_keep(outcomes, p.request, result);
+  // Epsilon once per congruence class of the kept grasps (the soccer ball's 112
+  // force-closure grasps fall in a few classes).
+  score_epsilon_per_class(keep, pass_1.keys, outcomes, p.grasp_object, p.request);
+  if (p.request.grasp.compute_volume)
+    score_volume_per_class(keep, pass_1, outcomes, result.heuristic, key_request, p.request);
+  std::vector<PlannedGrasp> kept;
+  for (std::size_t i : keep) {
+    const GraspOutcome& outcome = outcomes[i];
+    if (outcome.quality.force_closure || p.request.include_without_force_closure)
+      kept.push_back(planned_grasp(outcome, candidates[i], hand, GraspMethod::Planner, i));
+  }
+  std::sort(kept.begin(), kept.end(), ranks_before);
+  if (result.heuristic)
+    for (const PlannedGrasp& g : kept)
+      if (ranks_before(g, *result.heuristic)) ++result.beat_heuristic;
+  return kept;
+}
+
+/// The planner's top_k and the heuristic grasp ranked among them, into
+/// result.grasps.
+void rank_top_k_with_heuristic(std::vector<PlannedGrasp> kept, const PlanRequest& request,
+                               ObjectPlan& result) {
   result.planner_kept = kept.size();
   if (kept.size() > static_cast<std::size_t>(request.top_k))
     kept.resize(static_cast<std::size_t>(request.top_k));
@@ -520,6 +578,23 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
     result.grasps.push_back(*result.heuristic);
     std::stable_sort(result.grasps.begin(), result.grasps.end(), ranks_before);
   }
+}
+
+/// One object planned: the heuristic first (its epsilon decides which planner
+/// grasps need their volume), the planner's two passes, then the ranking.
+ObjectPlan plan_object(const Object& input_object, const Scene& scene,
+                       const HandCollisionModel& collision, const ClosingChains& chains,
+                       const PlanRequest& request) {
+  const Clock::time_point start = Clock::now();
+  ObjectPlan result;
+  result.name = input_object.name;
+  const Object object = planning_object(input_object);
+  const GraspObject grasp_object(object);
+  const ObjectPlanning planning{object, grasp_object, scene, collision, chains, request};
+  if (request.method != PlanMethod::Planner) execute_heuristic(planning, result);
+  std::vector<PlannedGrasp> kept;
+  if (request.method != PlanMethod::Heuristic) kept = ranked_planner_grasps(planning, result);
+  rank_top_k_with_heuristic(std::move(kept), request, result);
   result.planning_ms = ms_since(start);
   return result;
 }
