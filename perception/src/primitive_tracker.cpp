@@ -132,6 +132,12 @@ struct PrimitiveTracker::State {
     int first_view = 0;
     std::vector<Group> groups;
   };
+  /// One group of particles as a view sees it: where its particles can find support.
+  struct GroupView {
+    std::size_t object = 0, group = 0;  ///< indices into the tracker's objects and their groups
+    Eigen::AlignedBox3d bounds;         ///< holds every point that can support one of its particles
+    std::vector<int> candidates;        ///< the view's points inside bounds (indices)
+  };
 
   explicit State(TrackerRequest request);
   void update(const Cloud& cloud, const Eigen::Isometry3d& T_world_camera);
@@ -141,6 +147,17 @@ struct PrimitiveTracker::State {
 
   Group new_group(const Primitive& primitive_in_camera, bool from_ransac);
   void update_extent(Group& group, const OrientedPoints& view, const std::vector<int>& candidates);
+  // The steps of update(), in order.
+  void apply_motion_model(const Eigen::Isometry3d& T_world_camera);
+  bool detection_due() const;
+  std::vector<GroupView> group_views() const;
+  OrientedPoints points_near_particles(const Cloud& cloud, std::vector<GroupView>& groups);
+  std::vector<std::vector<double>> particle_support(const std::vector<GroupView>& groups,
+                                                    const OrientedPoints& view) const;
+  void reweigh_and_resample(ObjectState& object, const std::vector<std::vector<double>>& support,
+                            const std::vector<GroupView>& groups, std::size_t first,
+                            const OrientedPoints& view, std::vector<int>& claimed);
+  void drop_rejected_groups(ObjectState& object) const;
   void detect_new_objects(const Cloud& cloud);
   Eigen::Vector3d centroid_in_camera(const ObjectState& object) const;
 
@@ -286,8 +303,42 @@ void PrimitiveTracker::State::update(const Cloud& cloud, const Eigen::Isometry3d
   const auto start = Clock::now();
   times_ = TrackerTimes{};
 
-  // --- motion model (thesis 4.3.1): into the new camera frame, plus noise
   auto stage = Clock::now();
+  apply_motion_model(T_world_camera);
+  times_.resampling += elapsed_ms(stage);
+
+  if (detection_due()) {
+    stage = Clock::now();
+    detect_new_objects(cloud);
+    times_.detection = elapsed_ms(stage);
+  }
+
+  stage = Clock::now();
+  std::vector<GroupView> groups = group_views();
+  const OrientedPoints view = points_near_particles(cloud, groups);
+  times_.normals = elapsed_ms(stage);
+
+  stage = Clock::now();
+  const std::vector<std::vector<double>> support = particle_support(groups, view);
+  times_.sensor_model = elapsed_ms(stage);
+
+  stage = Clock::now();
+  std::vector<int> claimed(view.points.size(), -1);  // object that explains the point
+  std::size_t first = 0;                             // the object's first group in `groups`
+  for (ObjectState& object : objects_) {
+    const std::size_t count = object.groups.size();
+    reweigh_and_resample(object, support, groups, first, view, claimed);
+    first += count;
+    drop_rejected_groups(object);
+  }
+  times_.resampling += elapsed_ms(stage);
+  ++views_;
+  times_.total = elapsed_ms(start);
+}
+
+/// Motion model (thesis 4.3.1): every particle into the new camera frame, plus noise after
+/// the first view.
+void PrimitiveTracker::State::apply_motion_model(const Eigen::Isometry3d& T_world_camera) {
   const Eigen::Isometry3d M = sensor_motion(T_world_camera_, T_world_camera);
   for (auto& object : objects_) {
     for (auto& group : object.groups) {
@@ -299,37 +350,36 @@ void PrimitiveTracker::State::update(const Cloud& cloud, const Eigen::Isometry3d
     }
   }
   T_world_camera_ = T_world_camera;
-  times_.resampling += elapsed_ms(stage);
+}
 
-  // --- new hypotheses from RANSAC for objects not yet held
-  const bool detect =
-      views_ == 0 || (request_.detect_every > 0 && views_ % request_.detect_every == 0);
-  if (detect) {
-    stage = Clock::now();
-    detect_new_objects(cloud);
-    times_.detection = elapsed_ms(stage);
-  }
+/// Whether this view runs RANSAC for new hypotheses of objects not yet held.
+bool PrimitiveTracker::State::detection_due() const {
+  return views_ == 0 || (request_.detect_every > 0 && views_ % request_.detect_every == 0);
+}
 
-  // --- the view's points near the particles, with normals (computed once per view)
-  stage = Clock::now();
+/// Every group with the bounds of its particles' support; candidates still empty.
+std::vector<PrimitiveTracker::State::GroupView> PrimitiveTracker::State::group_views() const {
   const double inlier_distance = request_.support.inlier_distance;
-  struct GroupRef {
-    std::size_t object, group;
-    Eigen::AlignedBox3d bounds;  // holds every point that can support one of its particles
-    std::vector<int> candidates;
-  };
-  std::vector<GroupRef> refs;
+  std::vector<GroupView> groups;
   for (std::size_t o = 0; o < objects_.size(); ++o) {
     for (std::size_t g = 0; g < objects_[o].groups.size(); ++g) {
       Eigen::AlignedBox3d bounds;
       for (const auto& particle : objects_[o].groups[g].particles) {
         bounds.extend(support_bounds(particle, inlier_distance));
       }
-      refs.push_back({o, g, bounds, {}});
+      groups.push_back({o, g, bounds, {}});
     }
   }
+  return groups;
+}
+
+/// The view's points near some group (within normal_margin of its bounds), with normals
+/// (computed once per view); sets each group's candidates among them.
+OrientedPoints PrimitiveTracker::State::points_near_particles(const Cloud& cloud,
+                                                              std::vector<GroupView>& groups) {
   std::vector<Eigen::AlignedBox3d> neighbourhoods;
-  for (const auto& ref : refs) neighbourhoods.push_back(grown(ref.bounds, request_.normal_margin));
+  for (const auto& group : groups)
+    neighbourhoods.push_back(grown(group.bounds, request_.normal_margin));
   std::vector<int> near_pixels;
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     const auto& point = cloud.points[i];
@@ -366,117 +416,122 @@ void PrimitiveTracker::State::update(const Cloud& cloud, const Eigen::Isometry3d
                                  : Eigen::Vector3d::Constant(std::nan("")));
     }
   }
-  for (auto& ref : refs) {
+  for (auto& group : groups) {
     for (std::size_t i = 0; i < view.points.size(); ++i) {
-      if (ref.bounds.contains(view.points[i])) ref.candidates.push_back(static_cast<int>(i));
+      if (group.bounds.contains(view.points[i])) group.candidates.push_back(static_cast<int>(i));
     }
   }
-  times_.normals = elapsed_ms(stage);
+  return view;
+}
 
-  // --- sensor model (thesis 4.3.2): each particle's support, in parallel over particles
-  stage = Clock::now();
-  std::vector<std::vector<double>> support(refs.size());
+/// Sensor model (thesis 4.3.2): each particle's support, per group, in parallel over particles.
+std::vector<std::vector<double>> PrimitiveTracker::State::particle_support(
+    const std::vector<GroupView>& groups, const OrientedPoints& view) const {
+  std::vector<std::vector<double>> support(groups.size());
   std::vector<std::pair<std::size_t, std::size_t>> tasks;
-  for (std::size_t r = 0; r < refs.size(); ++r) {
-    const auto& group = objects_[refs[r].object].groups[refs[r].group];
+  for (std::size_t r = 0; r < groups.size(); ++r) {
+    const auto& group = objects_[groups[r].object].groups[groups[r].group];
     support[r].assign(group.particles.size(), 0.0);
     for (std::size_t i = 0; i < group.particles.size(); ++i) tasks.emplace_back(r, i);
   }
   parallel_for(tasks.size(), request_.threads, [&](std::size_t k) {
     const auto [r, i] = tasks[k];
-    const auto& group = objects_[refs[r].object].groups[refs[r].group];
-    support[r][i] = support_score(group.particles[i], view, refs[r].candidates, request_.support,
+    const auto& group = objects_[groups[r].object].groups[groups[r].group];
+    support[r][i] = support_score(group.particles[i], view, groups[r].candidates, request_.support,
                                   request_.kernel);
   });
-  times_.sensor_model = elapsed_ms(stage);
+  return support;
+}
 
-  // --- normalisation (thesis 4.3.3) and resampling (4.3.4), per object
-  stage = Clock::now();
-  std::vector<int> claimed(view.points.size(), -1);  // object that explains the point
-  std::size_t r0 = 0;
-  for (std::size_t o = 0; o < objects_.size(); ++o) {
-    auto& object = objects_[o];
-    const std::size_t count = object.groups.size();
-    std::vector<std::vector<double>> weights(count);
-    std::vector<std::size_t> best(count, 0);
-    std::vector<std::size_t> order;  // seen groups, most support first
-    for (std::size_t g = 0; g < count; ++g) {
-      const auto& s = support[r0 + g];
-      best[g] = static_cast<std::size_t>(std::max_element(s.begin(), s.end()) - s.begin());
-      const int points = count_support(object.groups[g].particles[best[g]], view,
-                                       refs[r0 + g].candidates, request_.support);
-      if (points >= request_.min_support) {
-        object.groups[g].support = points;
-        order.push_back(g);
-      }
+/// Normalisation (thesis 4.3.3) and resampling (4.3.4) of one object's groups, whose support
+/// is support[first + g]. A seen group (best particle with min_support points) weighs its
+/// tempered weights' mean times the ramp of its exclusive support (what it explains that a
+/// better group of the object does not); shares are normalised over the object; seen groups
+/// are resampled and their extents follow the view. `claimed`: scratch, one per view point.
+void PrimitiveTracker::State::reweigh_and_resample(ObjectState& object,
+                                                   const std::vector<std::vector<double>>& support,
+                                                   const std::vector<GroupView>& groups,
+                                                   std::size_t first, const OrientedPoints& view,
+                                                   std::vector<int>& claimed) {
+  const std::size_t count = object.groups.size();
+  std::vector<std::vector<double>> weights(count);
+  std::vector<std::size_t> best(count, 0);
+  std::vector<std::size_t> order;  // seen groups, most support first
+  for (std::size_t g = 0; g < count; ++g) {
+    const auto& s = support[first + g];
+    best[g] = static_cast<std::size_t>(std::max_element(s.begin(), s.end()) - s.begin());
+    const int points = count_support(object.groups[g].particles[best[g]], view,
+                                     groups[first + g].candidates, request_.support);
+    if (points >= request_.min_support) {
+      object.groups[g].support = points;
+      order.push_back(g);
     }
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return support[r0 + a][best[a]] > support[r0 + b][best[b]];
-    });
-    // Exclusive support: what a hypothesis explains that a better one of the object does not.
-    std::fill(claimed.begin(), claimed.end(), -1);
-    for (std::size_t g : order) {
-      auto& group = object.groups[g];
-      const auto& s = support[r0 + g];
-      group.best = group.particles[best[g]];
-      ++group.views_seen;
-      const auto indices =
-          supporting_indices(group.best, view, refs[r0 + g].candidates, request_.support);
-      int exclusive = 0;
-      for (int index : indices) {
-        if (claimed[static_cast<std::size_t>(index)] < 0) ++exclusive;
-      }
-      for (int index : indices) claimed[static_cast<std::size_t>(index)] = static_cast<int>(g);
-      const double q = indices.empty() ? 0.0 : static_cast<double>(exclusive) / indices.size();
-      const double ramp = std::clamp(
-          (q - request_.exclusive_min) / (request_.exclusive_full - request_.exclusive_min), 0.0,
-          1.0);
-      weights[g] = group_weights(s, request_.selectivity);
-      const double mean =
-          std::accumulate(weights[g].begin(), weights[g].end(), 0.0) / weights[g].size();
-      group.raw_weight = ramp * mean;
-    }
-    double total = 0.0;
-    for (const auto& group : object.groups) total += group.raw_weight;
-    for (auto& group : object.groups) {
-      group.weight = total > 0.0 ? group.raw_weight / total : 1.0 / count;
-    }
-    for (std::size_t g : order) {
-      auto& group = object.groups[g];
-      group.low_views = group.weight < request_.drop_weight ? group.low_views + 1 : 0;
-      const double sum = std::accumulate(weights[g].begin(), weights[g].end(), 0.0);
-      if (!(sum > 0.0)) continue;
-      const auto chosen = systematic_resample(weights[g], group.particles.size(), rng_);
-      std::vector<Primitive> resampled;
-      resampled.reserve(chosen.size());
-      for (std::size_t i : chosen) resampled.push_back(group.particles[i]);
-      group.particles = std::move(resampled);
-      update_extent(group, view, refs[r0 + g].candidates);
-    }
-    r0 += count;
-    // Drop rejected hypotheses, never the object's last one.
-    std::vector<Group> kept;
-    for (auto& group : object.groups) {
-      if (group.low_views < request_.drop_after) kept.push_back(std::move(group));
-    }
-    if (kept.empty()) {
-      auto heaviest =
-          std::max_element(object.groups.begin(), object.groups.end(),
-                           [](const Group& a, const Group& b) { return a.weight < b.weight; });
-      kept.push_back(std::move(*heaviest));
-    }
-    if (kept.size() != object.groups.size()) {
-      total = 0.0;
-      for (const auto& group : kept) total += group.raw_weight;
-      for (auto& group : kept) {
-        group.weight = total > 0.0 ? group.raw_weight / total : 1.0 / kept.size();
-      }
-    }
-    object.groups = std::move(kept);
   }
-  times_.resampling += elapsed_ms(stage);
-  ++views_;
-  times_.total = elapsed_ms(start);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return support[first + a][best[a]] > support[first + b][best[b]];
+  });
+  std::fill(claimed.begin(), claimed.end(), -1);
+  for (std::size_t g : order) {
+    auto& group = object.groups[g];
+    const auto& s = support[first + g];
+    group.best = group.particles[best[g]];
+    ++group.views_seen;
+    const auto indices =
+        supporting_indices(group.best, view, groups[first + g].candidates, request_.support);
+    int exclusive = 0;
+    for (int index : indices) {
+      if (claimed[static_cast<std::size_t>(index)] < 0) ++exclusive;
+    }
+    for (int index : indices) claimed[static_cast<std::size_t>(index)] = static_cast<int>(g);
+    const double q = indices.empty() ? 0.0 : static_cast<double>(exclusive) / indices.size();
+    const double ramp = std::clamp(
+        (q - request_.exclusive_min) / (request_.exclusive_full - request_.exclusive_min), 0.0,
+        1.0);
+    weights[g] = group_weights(s, request_.selectivity);
+    const double mean =
+        std::accumulate(weights[g].begin(), weights[g].end(), 0.0) / weights[g].size();
+    group.raw_weight = ramp * mean;
+  }
+  double total = 0.0;
+  for (const auto& group : object.groups) total += group.raw_weight;
+  for (auto& group : object.groups) {
+    group.weight = total > 0.0 ? group.raw_weight / total : 1.0 / count;
+  }
+  for (std::size_t g : order) {
+    auto& group = object.groups[g];
+    group.low_views = group.weight < request_.drop_weight ? group.low_views + 1 : 0;
+    const double sum = std::accumulate(weights[g].begin(), weights[g].end(), 0.0);
+    if (!(sum > 0.0)) continue;
+    const auto chosen = systematic_resample(weights[g], group.particles.size(), rng_);
+    std::vector<Primitive> resampled;
+    resampled.reserve(chosen.size());
+    for (std::size_t i : chosen) resampled.push_back(group.particles[i]);
+    group.particles = std::move(resampled);
+    update_extent(group, view, groups[first + g].candidates);
+  }
+}
+
+/// Drops the groups rejected for drop_after views, never the object's last one (the heaviest
+/// stays), and renormalises the shares of the rest.
+void PrimitiveTracker::State::drop_rejected_groups(ObjectState& object) const {
+  std::vector<Group> kept;
+  for (auto& group : object.groups) {
+    if (group.low_views < request_.drop_after) kept.push_back(std::move(group));
+  }
+  if (kept.empty()) {
+    auto heaviest =
+        std::max_element(object.groups.begin(), object.groups.end(),
+                         [](const Group& a, const Group& b) { return a.weight < b.weight; });
+    kept.push_back(std::move(*heaviest));
+  }
+  if (kept.size() != object.groups.size()) {
+    double total = 0.0;
+    for (const auto& group : kept) total += group.raw_weight;
+    for (auto& group : kept) {
+      group.weight = total > 0.0 ? group.raw_weight / total : 1.0 / kept.size();
+    }
+  }
+  object.groups = std::move(kept);
 }
 
 void PrimitiveTracker::State::update_extent(Group& group, const OrientedPoints& view,
