@@ -10,7 +10,6 @@
 namespace primgrasp {
 namespace {
 
-using format_vector;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
