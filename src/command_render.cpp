@@ -11,6 +11,9 @@
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/scene.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "commands.hpp"
 #include "output.hpp"
@@ -59,8 +62,9 @@ std::string summary(const fs::path& file, const RenderedCloud& rendered) {
   return out.str();
 }
 
-void run_render(const RenderOptions& options) {
-  const Scene scene = load_scene(options.scene);
+/// The flags as a RenderRequest (the camera pose is set per view); bad intrinsics are
+/// reported with the flag's name.
+RenderRequest render_request(const RenderOptions& options) {
   RenderRequest request;
   request.intrinsics = options.intrinsics;
   request.min_depth = options.min_depth;
@@ -77,27 +81,86 @@ void run_render(const RenderOptions& options) {
     // "intrinsics.fx: ..." -> "--fx: ...": name the option the user typed.
     throw InputError("--" + std::string(e.what()).substr(std::string("intrinsics.").size()));
   }
-  const PcdEncoding encoding =
-      options.compressed ? PcdEncoding::BinaryCompressed : PcdEncoding::Binary;
-  const Eigen::Vector3d up =
-      scene.table ? Eigen::Vector3d(scene.table->normal.normalized()) : Eigen::Vector3d::UnitZ();
-  // Look at the given point, else at the objects' centre, else at the scene origin.
-  const Eigen::Vector3d target = !options.look_at.empty()
-                                     ? vector_of(options.look_at)
-                                     : objects_center(scene).value_or(Eigen::Vector3d::Zero());
+  return request;
+}
 
-  if (options.views == 0) {
-    if (options.camera.empty())
-      throw InputError(
-          "--camera: required (x,y,z of the camera in the scene frame) unless "
-          "--views N is given");
-    request.T_scene_camera = look_at(vector_of(options.camera), target, up);
-    const RenderedCloud rendered = render(scene, request);
-    save_cloud(rendered.cloud, options.output, encoding);
-    std::cerr << summary(options.output, rendered) << '\n';
-    return;
+PcdEncoding encoding_of(const RenderOptions& options) {
+  return options.compressed ? PcdEncoding::BinaryCompressed : PcdEncoding::Binary;
+}
+
+/// One view from --camera, looking at `target`, into the cloud file -o.
+void render_one_view(const Scene& scene, RenderRequest request, const RenderOptions& options,
+                     const Eigen::Vector3d& target, const Eigen::Vector3d& up) {
+  if (options.camera.empty())
+    throw InputError(
+        "--camera: required (x,y,z of the camera in the scene frame) unless "
+        "--views N is given");
+  request.T_scene_camera = look_at(vector_of(options.camera), target, up);
+  const RenderedCloud rendered = render(scene, request);
+  save_cloud(rendered.cloud, options.output, encoding_of(options));
+  std::cerr << summary(options.output, rendered) << '\n';
+}
+
+/// Where an arc's files go: -o DIR/ (or an existing folder): DIR/view_000.pcd ... and
+/// DIR/views.json; -o PREFIX: PREFIX_000.pcd ... and PREFIX.json.
+struct ArcOutput {
+  fs::path folder;
+  fs::path manifest;
+  std::string stem;  ///< of the view files: stem_000.pcd, ...
+};
+
+ArcOutput arc_output(const std::string& out) {
+  ArcOutput output;
+  if ((!out.empty() && out.back() == '/') || fs::is_directory(out)) {
+    output.folder = fs::path(out);
+    std::error_code error;
+    fs::create_directories(output.folder, error);
+    if (error) throw InputError("-o " + out + ": cannot create the folder: " + error.message());
+    output.manifest = output.folder / "views.json";
+    output.stem = "view";
+  } else {
+    output.folder = fs::path(out).parent_path();
+    output.stem = fs::path(out).filename().string();
+    output.manifest = fs::path(out + ".json");
   }
+  return output;
+}
 
+/// The scene file as seen from the folder of `file` (the manifest), like the view files.
+std::string scene_relative_to(const std::string& scene, const fs::path& file) {
+  std::error_code error;
+  const fs::path relative =
+      fs::relative(fs::absolute(scene), fs::absolute(file).parent_path(), error);
+  return error || relative.empty() ? scene : relative.string();
+}
+
+/// The manifest of an arc of views (load_view_sequence() reads it).
+nlohmann::ordered_json arc_manifest(const RenderOptions& options, const RenderRequest& request,
+                                    const ViewArc& arc, const fs::path& manifest,
+                                    nlohmann::ordered_json views) {
+  const CameraIntrinsics& K = request.intrinsics;
+  return {{"scene", scene_relative_to(options.scene, manifest)},
+          {"frame", options.frame},
+          {"noise", request.noise},
+          {"intrinsics",
+           {{"width", K.width},
+            {"height", K.height},
+            {"fx", K.fx},
+            {"fy", K.fy},
+            {"cx", K.cx},
+            {"cy", K.cy}}},
+          {"arc",
+           {{"target", {arc.target.x(), arc.target.y(), arc.target.z()}},
+            {"radius", arc.radius},
+            {"elevation_deg", options.arc_elevation_deg},
+            {"azimuth_deg", options.arc_azimuth_deg},
+            {"span_deg", options.arc_span_deg}}},
+          {"views", std::move(views)}};
+}
+
+/// --views N cameras on an arc around `target`, each its own noise seed, and their manifest.
+void render_arc(const Scene& scene, RenderRequest request, const RenderOptions& options,
+                const Eigen::Vector3d& target, const Eigen::Vector3d& up) {
   if (!options.camera.empty())
     throw InputError("--camera: not with --views (the arc places the cameras)");
   ViewArc arc;
@@ -108,65 +171,39 @@ void run_render(const RenderOptions& options) {
   arc.azimuth = options.arc_azimuth_deg * M_PI / 180.0;
   arc.span = options.arc_span_deg * M_PI / 180.0;
   const std::vector<Eigen::Isometry3d> poses = view_arc_poses(arc, options.views);
-
-  // -o DIR/ (or an existing folder): DIR/view_000.pcd ... and DIR/views.json;
-  // -o PREFIX: PREFIX_000.pcd ... and PREFIX.json.
-  const std::string& out = options.output;
-  const bool into_folder = (!out.empty() && out.back() == '/') || fs::is_directory(out);
-  fs::path folder, manifest;
-  std::string stem;
-  if (into_folder) {
-    folder = fs::path(out);
-    std::error_code error;
-    fs::create_directories(folder, error);
-    if (error) throw InputError("-o " + out + ": cannot create the folder: " + error.message());
-    manifest = folder / "views.json";
-    stem = "view";
-  } else {
-    folder = fs::path(out).parent_path();
-    stem = fs::path(out).filename().string();
-    manifest = fs::path(out + ".json");
-  }
-  // The scene as seen from the manifest's folder, like the view files.
-  auto scene_relative_to = [&](const fs::path& file) {
-    std::error_code error;
-    const fs::path relative =
-        fs::relative(fs::absolute(options.scene), fs::absolute(file).parent_path(), error);
-    return error || relative.empty() ? options.scene : relative.string();
-  };
+  const ArcOutput output = arc_output(options.output);
   nlohmann::ordered_json views = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < poses.size(); ++i) {
     std::ostringstream name_stream;
-    name_stream << stem << '_' << std::setw(3) << std::setfill('0') << i << ".pcd";
+    name_stream << output.stem << '_' << std::setw(3) << std::setfill('0') << i << ".pcd";
     const std::string name = name_stream.str();
     request.T_scene_camera = poses[i];
     request.seed = options.seed + i;  // each view its own noise, reproducibly
     const RenderedCloud rendered = render(scene, request);
-    save_cloud(rendered.cloud, folder / name, encoding);
-    std::cerr << summary(folder / name, rendered) << '\n';
+    save_cloud(rendered.cloud, output.folder / name, encoding_of(options));
+    std::cerr << summary(output.folder / name, rendered) << '\n';
     views.push_back({{"file", name}, {"seed", request.seed}, {"pose", pose_json(poses[i])}});
   }
-  const CameraIntrinsics& K = request.intrinsics;
-  const nlohmann::ordered_json json = {{"scene", scene_relative_to(manifest)},
-                                       {"frame", options.frame},
-                                       {"noise", request.noise},
-                                       {"intrinsics",
-                                        {{"width", K.width},
-                                         {"height", K.height},
-                                         {"fx", K.fx},
-                                         {"fy", K.fy},
-                                         {"cx", K.cx},
-                                         {"cy", K.cy}}},
-                                       {"arc",
-                                        {{"target", {target.x(), target.y(), target.z()}},
-                                         {"radius", arc.radius},
-                                         {"elevation_deg", options.arc_elevation_deg},
-                                         {"azimuth_deg", options.arc_azimuth_deg},
-                                         {"span_deg", options.arc_span_deg}}},
-                                       {"views", views}};
-  write_output(manifest.string(), json.dump(2) + "\n");
-  std::cerr << "primgrasp render: wrote " << manifest.string() << " (" << poses.size()
+  const nlohmann::ordered_json json =
+      arc_manifest(options, request, arc, output.manifest, std::move(views));
+  write_output(output.manifest.string(), json.dump(2) + "\n");
+  std::cerr << "primgrasp render: wrote " << output.manifest.string() << " (" << poses.size()
             << " views)\n";
+}
+
+void run_render(const RenderOptions& options) {
+  const Scene scene = load_scene(options.scene);
+  const RenderRequest request = render_request(options);
+  const Eigen::Vector3d up =
+      scene.table ? Eigen::Vector3d(scene.table->normal.normalized()) : Eigen::Vector3d::UnitZ();
+  // Look at the given point, else at the objects' centre, else at the scene origin.
+  const Eigen::Vector3d target = !options.look_at.empty()
+                                     ? vector_of(options.look_at)
+                                     : objects_center(scene).value_or(Eigen::Vector3d::Zero());
+  if (options.views == 0)
+    render_one_view(scene, request, options, target, up);
+  else
+    render_arc(scene, request, options, target, up);
 }
 
 }  // namespace
