@@ -1,10 +1,10 @@
-// The whole plan of one object (design.md section 8): candidates at density 2, every one
+// The whole plan of one object (docs/design.md section 8): candidates at density 2, every one
 // executed in the contact simulator and scored, ranked. Per example object (each object of
 // examples/scenes/*.json planned alone, with its scene's table) and for GraspIt!'s mug
 // ($PRIMGRASP_DATA/graspit_mug, skipped without it), on one and on two threads.
 // Targets: under 20 ms per example object and under 17 ms for the mug on one thread
 // (GraspIt! takes 16.8 s for the mug on this kind of machine, scoring epsilon alone, as
-// BM_PlanEpsilonOnly does). BM_PlanWithoutBackoffs shows what GraspIt!'s back-offs (design.md
+// BM_PlanEpsilonOnly does). BM_PlanWithoutBackoffs shows what GraspIt!'s back-offs (docs/design.md
 // section 5: up to 20 re-closings of a grasp without force closure) cost: BM_PlanEpsilonOnly's
 // plan with every candidate closed once; BM_PlanWithVolumeWithoutBackoffs the same with the
 // volume, as BM_Plan.

@@ -1,4 +1,4 @@
-// Time of one view update of the particle filter (design.md 3.7) on a 640 x 480 cloud: the
+// Time of one view update of the particle filter (docs/design.md 3.7) on a 640 x 480 cloud: the
 // bottle-and-ball scene of the tracking tests, 500 particles per group (2 groups: the
 // bottle's cylinder and the ball), the view after the first one (motion model, normals near
 // the particles, sensor model, normalisation, resampling), without and with the RANSAC for

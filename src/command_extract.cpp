@@ -1,4 +1,4 @@
-// primgrasp extract CLOUD: perception (design.md section 3) on a PCD/PLY cloud: the table
+// primgrasp extract CLOUD: perception (docs/design.md section 3) on a PCD/PLY cloud: the table
 // plane and, per object, its primitives in the cloud (camera) frame.
 #include <Eigen/Geometry>
 #include <iostream>

@@ -1,6 +1,7 @@
 #pragma once
 /// The input of `primgrasp plan` and `compare`: a scene file, a mesh or a point cloud, read
-/// into a Scene in SI units (design.md section 2: millimetres are converted here, at the edge).
+/// into a Scene in SI units (docs/design.md section 2: millimetres are converted here, at the
+/// edge).
 #include <filesystem>
 #include <optional>
 #include <primgrasp/objects/scene.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-/// The result JSON of `primgrasp plan` (design.md section 2) and of `primgrasp compare`.
+/// The result JSON of `primgrasp plan` (docs/design.md section 2) and of `primgrasp compare`.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <primgrasp/hands/hand_model.hpp>

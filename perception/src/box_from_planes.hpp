@@ -1,5 +1,5 @@
 #pragma once
-/// A box from two or three mutually perpendicular plane patches of one object (design.md 3.8,
+/// A box from two or three mutually perpendicular plane patches of one object (docs/design.md 3.8,
 /// the thesis's future work): a carton is a box, not a set of loose faces.
 #include <optional>
 #include <primgrasp/objects/primitives.hpp>

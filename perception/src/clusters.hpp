@@ -1,5 +1,5 @@
 #pragma once
-/// Object clusters (design.md 3.4, thesis 4.1.3): Euclidean flood fill over a kd-tree.
+/// Object clusters (docs/design.md 3.4, thesis 4.1.3): Euclidean flood fill over a kd-tree.
 #include <primgrasp/perception/cloud.hpp>
 #include <vector>
 

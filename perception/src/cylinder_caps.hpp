@@ -1,5 +1,5 @@
 #pragma once
-/// The flat end of a can is the cap of its cylinder, not a separate plane (design.md 3.5, the
+/// The flat end of a can is the cap of its cylinder, not a separate plane (docs/design.md 3.5, the
 /// choice between competing shapes): a plane patch normal to a cylinder's axis, centred on the
 /// axis within the radius, at one end of the cylinder, joins it.
 #include <primgrasp/objects/primitives.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-/// Surface normals (design.md 3.1, thesis eq. 4.1-4.3): PCA over the k nearest neighbours,
+/// Surface normals (docs/design.md 3.1, thesis eq. 4.1-4.3): PCA over the k nearest neighbours,
 /// oriented to the viewpoint, with pcl::NormalEstimationOMP.
 #include <pcl/point_types.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-/// Object points (design.md 3.3, thesis 4.1.2): the points inside the polygonal prism over the
+/// Object points (docs/design.md 3.3, thesis 4.1.2): the points inside the polygonal prism over the
 /// convex hull of the table, between a minimum and a maximum height above it.
 #include <vector>
 

@@ -11,7 +11,7 @@
 namespace primgrasp::perception {
 
 struct OrganizedNormalOptions {
-  int half_window = 2;         ///< pixels; 2 gives 5 x 5 = 25 neighbours (k of design.md 3.1)
+  int half_window = 2;         ///< pixels; 2 gives 5 x 5 = 25 neighbours (k of docs/design.md 3.1)
   double max_distance = 0.01;  ///< m, neighbours farther from the centre point are skipped
   int min_neighbours = 5;      ///< fewer finite neighbours (centre included): a NaN normal
 };

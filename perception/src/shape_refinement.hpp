@@ -1,5 +1,5 @@
 #pragma once
-/// Least-squares refinement of an accepted shape on its inliers (design.md 3.5): the plane by
+/// Least-squares refinement of an accepted shape on its inliers (docs/design.md 3.5): the plane by
 /// PCA, the others by Levenberg-Marquardt on the geometric distances.
 #include <primgrasp/perception/shape_model.hpp>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-/// Sizes of the infinite shapes (design.md 3.6, thesis 4.2.6): the bounded primitive that the
+/// Sizes of the infinite shapes (docs/design.md 3.6, thesis 4.2.6): the bounded primitive that the
 /// inliers span.
 #include <optional>
 #include <primgrasp/objects/primitives.hpp>

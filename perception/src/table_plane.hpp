@@ -1,5 +1,5 @@
 #pragma once
-/// The dominant horizontal plane (design.md 3.2, thesis 4.1.1): RANSAC planes from 3 points
+/// The dominant horizontal plane (docs/design.md 3.2, thesis 4.1.1): RANSAC planes from 3 points
 /// whose point normals confirm them, on a strided subset of the cloud, then refined by least
 /// squares and counted on the whole cloud.
 #include <Eigen/Geometry>

@@ -114,7 +114,7 @@ ViewSequence load_view_sequence(const std::filesystem::path& manifest) {
                                          where + ".pose.position", "a position [x, y, z]");
     const auto q = finite_numbers(member(pose, "orientation", where + ".pose"), 4,
                                   where + ".pose.orientation", "a quaternion [x, y, z, w]");
-    // [x, y, z, w] in files (design.md 2); Eigen's constructor takes w first.
+    // [x, y, z, w] in files (docs/design.md 2); Eigen's constructor takes w first.
     Eigen::Quaterniond orientation(q[3], q[0], q[1], q[2]);
     const double norm = orientation.norm();
     if (std::abs(norm - 1.0) > kUnitQuaternionTolerance) {

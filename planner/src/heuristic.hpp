@@ -1,5 +1,5 @@
 #pragma once
-/// The pre-grasp heuristic of the source thesis (section 4.4; design.md section 7): one grasp
+/// The pre-grasp heuristic of the source thesis (section 4.4; docs/design.md section 7): one grasp
 /// from an object's best primitive, to be executed and scored like a planner candidate.
 #include <Eigen/Core>
 #include <cmath>

@@ -217,7 +217,7 @@ void for_each_index(std::size_t n, int threads, const Body& body) {
 
 /// The hand's pre-grasp for a candidate of pre-grasp `kind`: `kind` when the hand has it, else
 /// the hand's first (the parallel-jaw gripper has pinch alone). Candidates name the Barrett's
-/// four (design.md section 6) with a palm pose each (palm y = -thumb direction, across the
+/// four (docs/design.md section 6) with a palm pose each (palm y = -thumb direction, across the
 /// object); another hand closes its own way in the same palm frame. A hand without any keeps
 /// `kind` (its execution then fails, naming the pre-grasp).
 Pregrasp pregrasp_of(const HandModel& hand, Pregrasp kind) {

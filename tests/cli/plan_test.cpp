@@ -1,4 +1,4 @@
-// primgrasp plan and compare end to end: the result JSON of design.md section 2 on every
+// primgrasp plan and compare end to end: the result JSON of docs/design.md section 2 on every
 // example scene, the tables, determinism over thread counts, and one line with exit status 2
 // on bad input.
 #include <gmock/gmock.h>

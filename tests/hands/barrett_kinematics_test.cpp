@@ -1,5 +1,5 @@
 // Forward kinematics of the Barrett BH8-282 against positions computed by hand from the
-// dimensions of design.md section 4 (hands/barrett/README.md gives the layout).
+// dimensions of docs/design.md section 4 (hands/barrett/README.md gives the layout).
 #include <gtest/gtest.h>
 
 #include <cmath>

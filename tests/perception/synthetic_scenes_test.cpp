@@ -1,6 +1,6 @@
 // Acceptance on synthetic ground truth (issue 7): the virtual camera's clouds of single
 // primitives, the bottle and two close objects. Tolerances: radius 2 mm, axis 2 deg, centre
-// 3 mm (design.md section 8, 1.5 mm noise at 1 m).
+// 3 mm (docs/design.md section 8, 1.5 mm noise at 1 m).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

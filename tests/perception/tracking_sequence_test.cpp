@@ -101,7 +101,7 @@ TEST(TrackingSequence, FilterIsMoreAccurateThanSingleViewRansacOnTheFirstViewOve
       sum->ball_radius += one.ball_radius / 5;
       sum->ball_center += one.ball_center / 5;
     }
-    // Every seed on its own: the filter's estimates are accurate (design.md 8: radius within
+    // Every seed on its own: the filter's estimates are accurate (docs/design.md 8: radius within
     // 2 mm, centre within 3 mm).
     EXPECT_LT(f.cylinder_radius, 2e-3) << "seed " << seed;
     EXPECT_LT(f.ball_radius, 2e-3) << "seed " << seed;

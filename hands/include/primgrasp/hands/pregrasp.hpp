@@ -1,5 +1,5 @@
 #pragma once
-/// The four pre-grasps of the Barrett hand (design.md section 4); other hands name the ones
+/// The four pre-grasps of the Barrett hand (docs/design.md section 4); other hands name the ones
 /// they have.
 #include <optional>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-/// Contact materials and the friction table (design.md section 5, as GraspIt! has it).
+/// Contact materials and the friction table (docs/design.md section 5, as GraspIt! has it).
 #include <optional>
 #include <string>
 

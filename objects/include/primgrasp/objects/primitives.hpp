@@ -1,5 +1,5 @@
 #pragma once
-/// Shape primitives (design.md section 2). SI units; all positions/directions in the frame of
+/// Shape primitives (docs/design.md section 2). SI units; all positions/directions in the frame of
 /// the object (or scene) that holds them.
 #include <Eigen/Geometry>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-/// The scene file (design.md section 2): a table and objects, read and written as JSON.
+/// The scene file (docs/design.md section 2): a table and objects, read and written as JSON.
 #include <array>
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-/// The pieces of the particle filter over primitives (design.md 3.7, thesis 4.3): noise,
+/// The pieces of the particle filter over primitives (docs/design.md 3.7, thesis 4.3): noise,
 /// the motion model, the normalisation of a group's weights and low-variance resampling.
 /// PrimitiveTracker puts them together.
 #include <Eigen/Geometry>

@@ -1,5 +1,5 @@
 #pragma once
-/// Perception (design.md section 3): from a cloud to the table and the objects' primitives.
+/// Perception (docs/design.md section 3): from a cloud to the table and the objects' primitives.
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <optional>
@@ -46,7 +46,7 @@ struct PerceptionResult {
   StageTimes times;
 };
 
-/// Runs design.md 3.1-3.6 (and 3.8, boxes) on `cloud`. Throws InputError when the request
+/// Runs docs/design.md 3.1-3.6 (and 3.8, boxes) on `cloud`. Throws InputError when the request
 /// breaks a rule; a cloud without a table or objects gives an empty result with its reason.
 PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request = {});
 

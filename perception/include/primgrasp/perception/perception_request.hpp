@@ -7,7 +7,7 @@
 namespace primgrasp::perception {
 
 struct PerceptionRequest {
-  // --- normals (design.md 3.1)
+  // --- normals (docs/design.md 3.1)
   int normal_neighbours = 25;  ///< k of the k-nearest-neighbour PCA normals, >= 3
   /// Point the normals are oriented to (camera frame, m); absent: the cloud's sensor origin
   /// (the PCD VIEWPOINT, else the origin).

@@ -1,6 +1,6 @@
 #pragma once
 /// Tracking and validating primitives over several views with known camera poses
-/// (design.md 3.7, thesis 4.3): a particle filter with one group of particles per primitive
+/// (docs/design.md 3.7, thesis 4.3): a particle filter with one group of particles per primitive
 /// hypothesis, new hypotheses from RANSAC (extract()) for objects not yet held.
 #include <Eigen/Geometry>
 #include <filesystem>
@@ -35,7 +35,7 @@ struct TrackerRequest {
   SupportThresholds support{0.003, 0.44};
   /// How supporting points score (Quadratic: closer points count more; Count: the thesis).
   SupportKernel kernel = SupportKernel::Quadratic;
-  /// Extents (design.md 3.6) follow the views: after each view in which a cylinder or cone
+  /// Extents (docs/design.md 3.6) follow the views: after each view in which a cylinder or cone
   /// group is seen, its height (cone: offset and height) becomes the extent along the axis of
   /// the points that support its best particle lengthened by this much at both ends (m, >= 0),
   /// so an extent can grow as well as shrink; 0 keeps the extents of RANSAC.

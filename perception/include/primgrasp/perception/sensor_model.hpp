@@ -1,7 +1,7 @@
 #pragma once
-/// The sensor model of the particle filter (design.md 3.7, thesis 4.3.2): a particle (a bounded
-/// primitive) weighs as many points of the current view as lie within inlier_distance of its
-/// surface with a normal that deviates less than alpha from the surface's.
+/// The sensor model of the particle filter (docs/design.md 3.7, thesis 4.3.2): a particle (a
+/// bounded primitive) weighs as many points of the current view as lie within inlier_distance of
+/// its surface with a normal that deviates less than alpha from the surface's.
 #include <Eigen/Geometry>
 #include <primgrasp/objects/primitives.hpp>
 #include <primgrasp/perception/shape_extraction.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-/// Shape search in one cluster (design.md 3.5, thesis Algorithm 4.1): candidates from minimal
+/// Shape search in one cluster (docs/design.md 3.5, thesis Algorithm 4.1): candidates from minimal
 /// sets of every enabled type, the best one (simpler types preferred), accepted when it
 /// explains more than th2 of the cluster, its points removed, until fewer than th1 remain.
 #include <Eigen/Core>

@@ -1,6 +1,6 @@
 #pragma once
 /// A sequence of views: clouds in their camera frames with the camera poses in one world frame,
-/// read from the manifest that `primgrasp render --views N` writes (design.md 3.7):
+/// read from the manifest that `primgrasp render --views N` writes (docs/design.md 3.7):
 ///
 ///   { "frame": "camera",                      // optional: the clouds' frame, "camera" (default)
 ///                                             // or "scene" (points already in the world frame)

@@ -1,5 +1,5 @@
 #pragma once
-/// Miller-style grasp candidates sampled from shape primitives (design.md section 6, as
+/// Miller-style grasp candidates sampled from shape primitives (docs/design.md section 6, as
 /// GraspIt!'s grasp_planner does it, with its quirks fixed).
 #include <Eigen/Geometry>
 #include <cmath>
@@ -16,7 +16,7 @@ namespace primgrasp {
 
 /// One candidate: where the palm starts, how the hand is shaped, where it came from.
 ///
-/// The palm frame (every hand, design.md section 2): origin at the centre of the palm surface,
+/// The palm frame (every hand, docs/design.md section 2): origin at the centre of the palm surface,
 /// +z the approach direction, +y = -thumb direction (the Barrett thumb, finger 3, lies on the
 /// palm's -y side), x = y cross z. The approach ray from the palm origin along +z meets the
 /// primitive's surface first at `surface_point`, exactly `standoff` (default 80 mm) ahead:
@@ -88,7 +88,7 @@ struct CandidateRequest {
   /// (default): none, and no raised variants (the candidates GraspIt! samples). With a table,
   /// every candidate that approaches from above (within raise_max_tilt of -up) and whose open
   /// fingers would reach below the table at the surface point gets a raised variant after it
-  /// (see raised_variant()), as the thesis heuristic raises its top grasps (design.md
+  /// (see raised_variant()), as the thesis heuristic raises its top grasps (docs/design.md
   /// section 7): a thin object lying on the table is then also closed on from above, where
   /// the approach-to-contact candidate drives its fingers into the table.
   std::optional<Table> table;
@@ -117,7 +117,7 @@ std::optional<GraspCandidate> raised_variant(const GraspCandidate& candidate, co
 /// gets primitive_index 0. Throws InputError for a density outside 1..3, a negative standoff,
 /// a sampling frame that is not a rotation, an invalid primitive (validate()).
 ///
-/// Per primitive (design.md section 6):
+/// Per primitive (docs/design.md section 6):
 ///   sphere: approaches through the centre from latitude rings at polar angles k 2pi/S,
 ///     k = 0..S/2, the poles once, int(S sin theta) + 1 azimuths per ring (none repeated at
 ///     2pi); spherical, R rolls.

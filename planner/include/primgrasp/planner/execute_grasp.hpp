@@ -69,7 +69,7 @@ CloseRequest close_request_for(const GraspRequest& request);
 
 /// The quality options of a grasp request on `object`: its cone edges, compute_volume and
 /// compute_epsilon, torques about the object's centre of mass scaled by its max radius
-/// (design.md section 5).
+/// (docs/design.md section 5).
 WrenchSpaceRequest quality_request_for(const GraspObject& object, const GraspRequest& request);
 
 /// Back-offs are GraspIt!'s: every one re-opens the hand and closes it again from the open

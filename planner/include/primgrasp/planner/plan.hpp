@@ -1,6 +1,6 @@
 #pragma once
-/// The planning API (design.md section 6): per object of a scene, Miller candidates from all its
-/// primitives, each executed in the contact simulator against the whole object and the table,
+/// The planning API (docs/design.md section 6): per object of a scene, Miller candidates from all
+/// its primitives, each executed in the contact simulator against the whole object and the table,
 /// ranked by force-closure quality; the thesis heuristic beside it.
 ///
 /// Frames: the simulator works in the scene's own frame (the frame of the input: the table
@@ -42,7 +42,7 @@ struct PlanRequest {
   int density = 2;                          ///< GraspIt!'s candidate density mode, 1..3
   int top_k = 10;                           ///< planner grasps kept per object, >= 1
   /// Friction of every contact, > 0; nullopt (default): the material table (hand link
-  /// material against the object's material, design.md section 5).
+  /// material against the object's material, docs/design.md section 5).
   std::optional<double> mu;
   /// Keep planner grasps without force closure (ranked after all force-closure ones, by
   /// volume then candidate index); default false: drop them.

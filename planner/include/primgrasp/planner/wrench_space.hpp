@@ -1,5 +1,5 @@
 #pragma once
-/// Grasp wrench space (L1, design.md section 5): friction cones as edges, wrenches about the
+/// Grasp wrench space (L1, docs/design.md section 5): friction cones as edges, wrenches about the
 /// centre of mass scaled by 1/max radius, the 6-D convex hull from an expanding polytope
 /// (grown near the origin for epsilon alone, to the whole hull for the volume), with
 /// re-entrant qhull as its fallback and reference; for a certain "no force closure", the
