@@ -15,6 +15,7 @@ primgrasp_find(nlohmann_json 3)
 primgrasp_find(assimp)
 primgrasp_find(urdfdom)
 primgrasp_find(fcl)
+primgrasp_find(octomap)  # the observed-points obstacle: fcl::OcTree over an octomap::OcTree
 primgrasp_find(Qhull)
 primgrasp_find(Bullet MODULE)  # CMake's FindBullet: absolute paths (Debian's BulletConfig has relative ones)
 primgrasp_find(TBB)

@@ -1,4 +1,4 @@
 primgrasp_add_module(planner)
 target_link_libraries(primgrasp_planner
   PUBLIC primgrasp::objects primgrasp::hands
-  PRIVATE fcl Qhull::qhull_r TBB::tbb)
+  PRIVATE fcl octomap Qhull::qhull_r TBB::tbb)

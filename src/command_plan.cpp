@@ -37,6 +37,7 @@ struct PlanOptions {
   bool all = false;
   bool no_volume = false;       ///< epsilon only: no hull volume (about a millisecond per grasp)
   std::optional<int> backoffs;  ///< re-closings without force closure; nullopt: GraspIt!'s 20
+  bool no_cloud_obstacles = false;  ///< plan a cloud against its primitives and the table alone
 };
 
 std::string number(double value) {
@@ -169,9 +170,15 @@ std::string compare_text(const PlanInput& input, const Comparison& comparison,
 }
 
 void run(const PlanOptions& options, bool comparing) {
-  const PlanRequest request = plan_request(options);
+  PlanRequest request = plan_request(options);
   const HandModel hand = load_hand(options);
   const PlanInput input = read_input(options);
+  // A cloud's obstacle is what the camera saw; its neighbours' primitives are only a rough
+  // model of the same points, so --no-cloud-obstacles leaves no obstacle at all.
+  if (input.kind == InputKind::Cloud && options.no_cloud_obstacles)
+    request.neighbours_as_obstacles = false;
+  else
+    request.observed = input.observed;
   std::string json, text;
   if (comparing) {
     const Comparison comparison = compare(input.scene, hand, request);
@@ -209,6 +216,9 @@ void add_options(CLI::App* command, PlanOptions& options) {
   command->add_option("-o,--output", options.output, "also write the JSON to this file");
   command->add_option("--units", options.units, "lengths of the input: m (default) or mm");
   command->add_flag("--all", options.all, "keep grasps without force closure");
+  command->add_flag("--no-cloud-obstacles", options.no_cloud_obstacles,
+                    "a cloud: plan against the primitives and the table alone, not against the "
+                    "observed points they do not explain nor the other objects");
   command->add_flag("--no-volume", options.no_volume,
                     "rank by epsilon alone and skip the hull volume (reported as 0): the "
                     "fast path for a robot loop");

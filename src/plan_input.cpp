@@ -9,6 +9,8 @@
 #include <primgrasp/perception/perception.hpp>
 #include <sstream>
 
+#include "observed_points.hpp"
+
 namespace primgrasp::cli {
 
 namespace {
@@ -57,13 +59,12 @@ PlanInput from_cloud(const std::filesystem::path& file, bool millimetres, unsign
   input.scene = perception::to_scene(result);
   input.reason = result.reason;
   for (const Object& object : input.scene.objects) {
-    // to_scene names the objects "object_<index in result.objects>".
-    const std::size_t index = std::stoul(object.name.substr(object.name.rfind('_') + 1));
     std::vector<int> inliers;
-    for (const auto& detected : result.objects.at(index).primitives)
+    for (const auto& detected : result.objects.at(cluster_index(object)).primitives)
       inliers.push_back(detected.inliers);
     input.inliers.push_back(std::move(inliers));
   }
+  input.observed = observed_points(cloud, result, input.scene);
   return input;
 }
 

@@ -2,8 +2,10 @@
 /// The input of `primgrasp plan` and `compare`: a scene file, a mesh or a point cloud, read
 /// into a Scene in SI units (design.md section 2: millimetres are converted here, at the edge).
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <primgrasp/objects/scene.hpp>
+#include <primgrasp/planner/obstacle_cloud.hpp>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,9 @@ struct PlanInput {
   Scene scene;  ///< in the input frame (the camera frame for a cloud), metres
   /// Clouds only: per scene object, the inliers of each of its primitives.
   std::vector<std::vector<int>> inliers;
+  /// Clouds only: every object cluster's points (input frame), owned by their scene object
+  /// (-1: a cluster without primitives); null for other inputs.
+  std::shared_ptr<const ObservedPoints> observed;
   double perception_ms = 0.0;  ///< wall-clock time of perception (0 without a cloud)
   std::string reason;          ///< a cloud without objects: why perception found none
 };

@@ -55,6 +55,8 @@ nlohmann::json grasp_json(const PlannedGrasp& grasp, int rank) {
                         {"position", vector_json(c.position)},
                         {"normal", vector_json(c.normal)}});
   out["contacts"] = contacts;
+  // Only with an obstacle: a plan with nothing to avoid keeps its JSON.
+  if (std::isfinite(grasp.clearance)) out["clearance_m"] = clean(grasp.clearance);
   return out;
 }
 

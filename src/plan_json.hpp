@@ -13,7 +13,8 @@ namespace primgrasp::cli {
 double clean(double value);
 
 /// One grasp: rank, method, pregrasp, pose {position, orientation [x,y,z,w]}, approach,
-/// dofs, joints, quality {epsilon, volume, force_closure}, contacts [{link, position, normal}].
+/// dofs, joints, quality {epsilon, volume, force_closure}, contacts [{link, position, normal}],
+/// and clearance_m (how near the hand came to the observed points) when there was an obstacle.
 nlohmann::json grasp_json(const PlannedGrasp& grasp, int rank);
 
 /// { hand, seed, units, timing_ms {perception, planning}, table, objects [{name, primitives

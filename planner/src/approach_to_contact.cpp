@@ -36,12 +36,18 @@ ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
       result.rejected = "start pose in collision: link '" + links[l].name + "' is below the table";
       return result;
     }
+    if (world.distance_to_obstacles(l, request.contact_band) < request.contact_band) {
+      result.rejected =
+          "start pose in collision: link '" + links[l].name + "' meets the observed points";
+      return result;
+    }
   }
 
   const Eigen::Vector3d z = T_object_palm_start.linear().col(2);  // the approach, object frame
   // How fast the table distance shrinks per metre of travel (0 when moving away or no table).
   const double table_rate = world.table() ? std::max(0.0, -world.table()->normal.dot(z)) : 0.0;
   const double half_band = 0.5 * request.contact_band;
+  const bool has_obstacles = world.has_obstacles();
   // Lower bounds size the steps; below the band they are exact, and so is the contact.
   const DistanceTolerance tolerance{request.distance_tolerance, request.contact_band};
 
@@ -51,12 +57,17 @@ ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
   std::vector<double> exact_at(n, 0.0);
   std::vector<int> order(n);
   std::vector<double> bound(n, kInf);  // this step's lower bounds, reused: no allocation per step
+  // The same for the observed points: the last answer (a lower bound) and the travel then.
+  std::vector<double> points_known(n, 0.0);
+  std::vector<double> points_at(n, 0.0);
 
   for (result.steps = 0; result.steps < request.max_steps; ++result.steps) {
     double d_object = kInf;
     int nearest = -1;
     double d_table = kInf;
     int table_link = -1;
+    double d_points = kInf;  // the observed points: a translation by s moves every point by s
+    int points_link = -1;
     for (int l = 0; l < n; ++l) {
       bound[l] = kInf;
       if (!hand.has_geometry(l)) continue;
@@ -84,11 +95,35 @@ ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
     }
     result.distance = d_object;
     result.touching_link = nearest;
+    // The observed points matter only as near as the step the object and the table allow
+    // (and the band): a query may stop there, and a link's last answer less the travel since
+    // bounds its distance without one.
+    if (has_obstacles) {
+      double limit = d_object;
+      if (table_rate > 0.0) limit = std::min(limit, (d_table - half_band) / table_rate + half_band);
+      limit = std::max(limit, request.contact_band);
+      for (int l = 0; l < n; ++l) {
+        if (!hand.has_geometry(l)) continue;
+        double p = points_known[l] - (result.travel - points_at[l]);
+        if (p < limit) {
+          p = points_known[l] = world.distance_to_obstacles(l, limit);
+          points_at[l] = result.travel;
+        }
+        if (p < d_points) d_points = p, points_link = l;
+      }
+    }
 
     if (d_table < request.contact_band) {
       result.rejected = "hand touches the table: link '" + links[table_link].name +
                         "' reaches the table after " + std::to_string(result.travel) +
                         " m of approach";
+      return result;
+    }
+    // Like the table, observed points refuse the candidate wherever the hand meets them on
+    // the way: the fingers are open, so any link there would push into what the camera saw.
+    if (d_points < request.contact_band) {
+      result.rejected = "hand meets the observed points: link '" + links[points_link].name +
+                        "' reaches them after " + std::to_string(result.travel) + " m of approach";
       return result;
     }
     if (d_object < request.contact_band) {
@@ -97,6 +132,7 @@ ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
     }
     double step = d_object - half_band;
     if (table_rate > 0.0) step = std::min(step, (d_table - half_band) / table_rate);
+    step = std::min(step, d_points - half_band);
     if (result.travel >= request.max_travel) return result;
     step = std::min(step, request.max_travel - result.travel);
     result.travel += step;

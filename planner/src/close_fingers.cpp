@@ -24,6 +24,12 @@ struct LinkTrack {
   bool on_table = false;       ///< `obstacle` is the table's distance
   double object_lower = kInf;  ///< lower bound of its object distance (m)
   double table = kInf;         ///< its table distance (m), +inf without a table
+  double points = kInf;        ///< lower bound of its distance to the observed points (m)
+  /// The last answer of distance_to_obstacles (a lower bound, exact below its cutoff) and a
+  /// bound of how far the link moved since (m): points_known - points_moved bounds `points`.
+  double points_known = 0.0, points_moved = 0.0;
+  bool leap_points_measured = false;  ///< leap_points is an answer at the leap's far end
+  bool on_points = false;             ///< `obstacle` is the observed points' distance
   /// Unit, from the object's nearest point to the link's, when `exact` is exact and > 0.
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   bool has_normal = false;
@@ -31,8 +37,9 @@ struct LinkTrack {
   /// the rate at which the distance actually falls).
   double previous_exact = kInf, previous_exact_dof = 0.0, exact_dof = 0.0;
   /// At a leap's far end (FingerClosing::try_leap): the lower bound of the obstacle distance
-  /// there, the table distance, and whether the object distance was measured exactly.
-  double leap_obstacle = kInf, leap_table = kInf;
+  /// there, the table's and the observed points' distances, and whether the object distance
+  /// was measured exactly.
+  double leap_obstacle = kInf, leap_table = kInf, leap_points = kInf;
   bool leap_measured = false;
   LinkObjectDistance nearest;       ///< the answer of `exact`
   LinkObjectDistance leap_nearest;  ///< the answer at the leap's far end, when leap_measured
@@ -45,6 +52,12 @@ struct LinkTrack {
   bool plane_tried = false;
 };
 
+/// The observed points are measured again when a link's bound of their distance falls below
+/// kPointsRefresh (m), by a query that may stop at kPointsCutoff (m): links farther away cost
+/// no octree traversal, and a bound of 1 cm still lets a finger close in steps of about
+/// 1 cm / its rate.
+constexpr double kPointsRefresh = 0.01;
+constexpr double kPointsCutoff = 0.02;
 /// A leap is tried only when it is at least this much longer than the conservative step.
 constexpr double kLeapGain = 1.5;
 /// The rate at which a distance fell over the last step, times this, is what a leap assumes.
@@ -209,8 +222,9 @@ class FingerClosing {
   void record_known_distances();
 
   void measure_exactly(size_t i);
-  void accept_exact(LinkTrack& t, const LinkObjectDistance& d, double table);
-  double certified_step(size_t i, double cap, bool& by_table);
+  double points_lower_bound(LinkTrack& t, int link);
+  void accept_exact(LinkTrack& t, const LinkObjectDistance& d, double table, double points);
+  double certified_step(size_t i, double cap, bool& by_surroundings);
   double directional_step(size_t i, const Eigen::Vector3d& n, double h, double floor) const;
   double link_support(const ClosingChains::MovedLink& m, const Eigen::Vector3d& toward) const;
   double link_plane_step(size_t i, const Eigen::Vector3d& n, double floor) const;
@@ -342,8 +356,10 @@ void FingerClosing::bound_distances() {
     if (t.exact < kInf) lower = std::max(lower, t.exact - t.moved_since);
     t.object_lower = lower;
     t.table = has_table_ ? world_.distance_to_table(m.link) : kInf;
-    t.obstacle = std::min(lower, t.table);
-    t.on_table = t.table <= lower;
+    t.points = points_lower_bound(t, m.link);
+    t.obstacle = std::min({lower, t.table, t.points});
+    t.on_table = t.table <= lower && t.table <= t.points;
+    t.on_points = t.points < t.table && t.points <= lower;
   }
 }
 
@@ -355,15 +371,17 @@ double FingerClosing::size_step() {
       if (track_[i].moving && !track_[i].is_exact && track_[i].obstacle < band_) measure_exactly(i);
     double max_step = sign_ * (closed_end_ - result_.state.dofs()[f_]);
     int limiting = -1;
-    bool limited_by_table = false;
+    bool limited_by_surroundings = false;
     for (size_t i = 0; i < n_; ++i) {
       const LinkTrack& t = track_[i];
       if (!t.moving || t.rate <= 0.0 || t.obstacle < band_) continue;
-      bool by_table = false;
-      const double s = certified_step(i, max_step, by_table);
-      if (s < max_step) max_step = s, limiting = static_cast<int>(i), limited_by_table = by_table;
+      bool by_surroundings = false;
+      const double s = certified_step(i, max_step, by_surroundings);
+      if (s < max_step)
+        max_step = s, limiting = static_cast<int>(i), limited_by_surroundings = by_surroundings;
     }
-    if (limiting < 0 || track_[limiting].is_exact || limited_by_table) return max_step;
+    // An exact object distance cannot lengthen a step the table or the points limit.
+    if (limiting < 0 || track_[limiting].is_exact || limited_by_surroundings) return max_step;
     measure_exactly(static_cast<size_t>(limiting));
   }
 }
@@ -375,6 +393,7 @@ FingerClosing::Blocking FingerClosing::latch_or_stop_blocked_links() {
   for (size_t i = 0; i < n_; ++i) {
     if (!track_[i].moving || track_[i].obstacle >= band_) continue;
     result_.touched_table |= track_[i].on_table;
+    result_.touched_obstacle |= track_[i].on_points;
     const std::vector<ClosingChains::ChainJoint>& chain = (*moved_)[i].chain;
     bool all_breakaway = true;
     for (const ClosingChains::ChainJoint& c : chain)
@@ -453,19 +472,23 @@ bool FingerClosing::try_leap(double dof_before, double leap) {
     if (!t.moving) continue;
     const double motion = motion_since_step_start(i);
     t.leap_table = has_table_ ? world_.distance_to_table(link) : kInf;
+    t.leap_points = t.points_known - t.points_moved - motion;
+    t.leap_points_measured = t.leap_points < kPointsRefresh;
+    if (t.leap_points_measured) t.leap_points = world_.distance_to_obstacles(link, kPointsCutoff);
     double lower = world_.object_distance_lower_bound(link);
     if (t.exact < kInf) lower = std::max(lower, t.exact - t.moved_since - motion);
-    t.leap_obstacle = std::min(lower, t.leap_table);
+    const double surroundings = std::min(t.leap_table, t.leap_points);
+    t.leap_obstacle = std::min(lower, surroundings);
     const double reach_before = t.obstacle - half_band_;
     if (reach_before + t.leap_obstacle - half_band_ >= motion) continue;
-    if (t.leap_table <= lower) {
-      leapt = false;  // the table limits: an exact object distance cannot help
+    if (surroundings <= lower) {
+      leapt = false;  // the table or the points limit: an exact object distance cannot help
       break;
     }
     t.leap_nearest = world_.distance_to_object(link, tolerance_);
     ++result_.distance_queries;
     t.leap_measured = true;
-    t.leap_obstacle = std::min(t.leap_nearest.lower, t.leap_table);
+    t.leap_obstacle = std::min(t.leap_nearest.lower, surroundings);
     leapt = reach_before + t.leap_obstacle - half_band_ >= motion;
   }
   if (!leapt) result_.state.set_dof(hand_, f_, dof_before);
@@ -476,10 +499,17 @@ bool FingerClosing::try_leap(double dof_before, double leap) {
 void FingerClosing::accept_leap() {
   for (size_t i = 0; i < n_; ++i) {
     LinkTrack& t = track_[i];
+    const double motion = motion_since_step_start(i);
+    if (t.moving && t.leap_points_measured) {
+      t.points_known = t.leap_points;
+      t.points_moved = 0.0;
+    } else {
+      t.points_moved += motion;
+    }
     if (t.moving && t.leap_measured)
-      accept_exact(t, t.leap_nearest, t.leap_table);
+      accept_exact(t, t.leap_nearest, t.leap_table, t.points_known - t.points_moved);
     else
-      t.moved_since += motion_since_step_start(i);
+      t.moved_since += motion;
   }
 }
 
@@ -505,7 +535,11 @@ bool FingerClosing::take_certified_step(double dof_before, double max_step, bool
   }
   const bool joints_moved = joints_moved_since_step_start();
   ++result_.steps;
-  for (size_t i = 0; i < n_; ++i) track_[i].moved_since += motion_since_step_start(i);
+  for (size_t i = 0; i < n_; ++i) {
+    const double motion = motion_since_step_start(i);
+    track_[i].moved_since += motion;
+    track_[i].points_moved += motion;
+  }
   // After a failed leap the world is posed at the leap's far end: pose it here.
   if (joints_moved || leap_tried) world_.set_configuration(T_object_palm_, result_.state);
   return joints_moved;
@@ -524,17 +558,30 @@ void FingerClosing::record_known_distances() {
   }
 }
 
+/// The link's bound of its distance to the observed points, measured again when it is below
+/// kPointsRefresh.
+double FingerClosing::points_lower_bound(LinkTrack& t, int link) {
+  if (t.points_known - t.points_moved < kPointsRefresh) {
+    t.points_known = world_.distance_to_obstacles(link, kPointsCutoff);
+    t.points_moved = 0.0;
+  }
+  return t.points_known - t.points_moved;
+}
+
 /// An exact object distance of moved link i, at the current configuration.
 void FingerClosing::measure_exactly(size_t i) {
   const int link = (*moved_)[i].link;
   const LinkObjectDistance d = world_.distance_to_object(link, tolerance_);
   ++result_.distance_queries;
-  accept_exact(track_[i], d, has_table_ ? world_.distance_to_table(link) : kInf);
+  accept_exact(track_[i], d, has_table_ ? world_.distance_to_table(link) : kInf,
+               points_lower_bound(track_[i], link));
 }
 
-/// Takes `d` (an answer of distance_to_object at the current configuration) and the table
-/// distance `table` there as the link's exact distances.
-void FingerClosing::accept_exact(LinkTrack& t, const LinkObjectDistance& d, double table) {
+/// Takes `d` (an answer of distance_to_object at the current configuration), the table
+/// distance `table` and the observed points' distance `points` there as the link's exact
+/// distances.
+void FingerClosing::accept_exact(LinkTrack& t, const LinkObjectDistance& d, double table,
+                                 double points) {
   t.previous_exact = t.exact;
   t.previous_exact_dof = t.exact_dof;
   t.exact_dof = sign_ * result_.state.dofs()[f_];
@@ -550,8 +597,10 @@ void FingerClosing::accept_exact(LinkTrack& t, const LinkObjectDistance& d, doub
   t.object_step = std::numeric_limits<double>::quiet_NaN();
   t.object_lower = t.exact;
   t.table = table;
-  t.obstacle = std::min(t.exact, t.table);
-  t.on_table = t.table <= t.exact;
+  t.points = points;
+  t.obstacle = std::min({t.exact, t.table, t.points});
+  t.on_table = t.table <= t.exact && t.table <= t.points;
+  t.on_points = t.points < t.table && t.points <= t.exact;
 }
 
 // Directional bound of a step: the largest DOF step over which no point of link i crosses
@@ -734,10 +783,10 @@ double FingerClosing::link_plane_step(size_t i, const Eigen::Vector3d& n, double
   return best;
 }
 // The step link i certifies: for each obstacle the better of the lever bound and the
-// directional one, the smaller over the obstacles; `by_table`: the table limits it. The
-// directional bounds are only worked out when the lever bound is below `cap` (a step
-// already certified by another link).
-double FingerClosing::certified_step(size_t i, double cap, bool& by_table) {
+// directional one, the smaller over the obstacles; `by_surroundings`: the table or the
+// observed points limit it. The directional bounds are only worked out when the lever bound is
+// below `cap` (a step already certified by another link).
+double FingerClosing::certified_step(size_t i, double cap, bool& by_surroundings) {
   LinkTrack& t = track_[i];
   double object_step = (t.object_lower - half_band_) / t.rate;
   double table_step = has_table_ ? (t.table - half_band_) / t.rate : kInf;
@@ -760,8 +809,11 @@ double FingerClosing::certified_step(size_t i, double cap, bool& by_table) {
           directional_step(i, world_.table()->normal, -world_.table()->offset, table_step);
     table_step = t.table_step;
   }
-  by_table = table_step < object_step;
-  return std::min(object_step, table_step);
+  // The observed points: the lever bound alone (voxels have no support plane worth the work).
+  const double points_step = (t.points - half_band_) / t.rate;
+  const double surroundings_step = std::min(table_step, points_step);
+  by_surroundings = surroundings_step < object_step;
+  return std::min(object_step, surroundings_step);
 }
 }  // namespace
 

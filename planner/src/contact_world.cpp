@@ -18,6 +18,7 @@
 #include <type_traits>
 
 #include "grasp_object_impl.hpp"
+#include "obstacle_cloud_impl.hpp"
 #include "piece_distance.hpp"
 #include "quad_box_gaps.hpp"
 
@@ -384,8 +385,11 @@ bool HandCollisionModel::has_geometry(int link) const { return !impl_->links[lin
 double HandCollisionModel::reach(int link) const { return impl_->links[link].reach; }
 
 ContactWorld::ContactWorld(const GraspObject& object, const HandCollisionModel& hand,
-                           const std::optional<Table>& table)
-    : object_(&object), hand_(&hand), table_(table) {
+                           const std::optional<Table>& table, const ObstacleCloud* obstacles)
+    : object_(&object),
+      hand_(&hand),
+      table_(table),
+      obstacles_(obstacles && !obstacles->empty() ? obstacles : nullptr) {
   if (table_) {
     // Keep the plane's normal unit so distances are metres.
     const double norm = table_->normal.norm();
@@ -574,6 +578,47 @@ double ContactWorld::distance_to_table(int link) const {
       d = std::min(d, shape_plane_distance(g.shape, T, *table_));
     }
   }
+  return d;
+}
+
+double ContactWorld::distance_to_obstacles(int link, double cutoff) const {
+  const LinkCollision& lc = hand_->impl().links[link];
+  if (!obstacles_ || lc.shapes.empty()) return std::numeric_limits<double>::infinity();
+  double d = cutoff;
+  for (const ShapeGeometry& g : lc.shapes) {
+    if (g.mesh) return std::min(cutoff, fcl_distance_to_obstacles(link));
+    d = obstacles_->impl().voxels.distance(g.shape, T_object_link_[link] * g.origin, d);
+  }
+  return d;
+}
+
+double ContactWorld::fcl_distance_to_obstacles(int link) const {
+  const LinkCollision& lc = hand_->impl().links[link];
+  if (!obstacles_ || lc.shapes.empty()) return std::numeric_limits<double>::infinity();
+  const fcl::OcTreed& tree = *obstacles_->impl().tree;
+  const fcl::Transform3d identity = fcl::Transform3d::Identity();
+  fcl::DistanceRequestd request;
+  request.gjk_solver_type = fcl::GST_INDEP;
+  double d = std::numeric_limits<double>::infinity();
+  for (const ShapeGeometry& g : lc.shapes) {
+    fcl::DistanceResultd result;
+    fcl::distance(&tree, identity, g.fcl.get(), T_object_link_[link] * g.origin, request, result);
+    d = std::min(d, std::max(0.0, result.min_distance));
+  }
+  return d;
+}
+
+double ContactWorld::obstacle_clearance() const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (!obstacles_) return kInf;
+  const int n = static_cast<int>(T_object_link_.size());
+  // Most hands end within a few centimetres of some point: a short query first.
+  constexpr double kNear = 0.02;
+  double d = kInf;
+  for (int l = 0; l < n; ++l) d = std::min(d, distance_to_obstacles(l, std::min(d, kNear)));
+  if (d < kNear) return d;
+  d = kInf;
+  for (int l = 0; l < n; ++l) d = std::min(d, distance_to_obstacles(l, d));
   return d;
 }
 

@@ -90,7 +90,7 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
   outcome.final_state = open_state;
   outcome.palm_pose = request.start_pose;
 
-  ContactWorld world(object, collision, request.table);
+  ContactWorld world(object, collision, request.table, request.obstacles.get());
   ApproachRequest approach_request;
   approach_request.contact_band = request.contact_band;
   approach_request.max_travel = request.max_travel;
@@ -127,12 +127,17 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
         outcome.quality = quality;
         outcome.backoffs = backoff;
         outcome.touched_table = closed.touched_table;
+        outcome.touched_obstacle = closed.touched_obstacle;
       }
       if (quality.force_closure) break;
     }
   }
   outcome.dofs = outcome.final_state.dofs();
   outcome.joints = outcome.final_state.joints();
+  if (world.has_obstacles()) {
+    world.set_configuration(outcome.palm_pose, outcome.final_state);
+    outcome.clearance = world.obstacle_clearance();
+  }
   return outcome;
 }
 

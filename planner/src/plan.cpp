@@ -124,6 +124,7 @@ PlannedGrasp planned_grasp(const GraspOutcome& outcome, const GraspCandidate& ca
   grasp.candidate = index;
   grasp.closings = outcome.closings;
   grasp.backoffs = outcome.backoffs;
+  grasp.clearance = outcome.clearance;
   return grasp;
 }
 
@@ -141,14 +142,51 @@ GraspRequest scoring_request(const PlanRequest& request) {
 }
 
 GraspRequest execution_request(const PlanRequest& request, const GraspCandidate& candidate,
-                               const std::optional<Table>& table) {
+                               const std::optional<Table>& table,
+                               const std::shared_ptr<const ObstacleCloud>& obstacles = nullptr) {
   GraspRequest grasp = scoring_request(request);
   grasp.pregrasp = candidate.pregrasp;
   grasp.pregrasp_dofs.reset();
   grasp.start_pose = candidate.start_pose;
   grasp.mu = request.mu;
   grasp.table = table;
+  grasp.obstacles = obstacles;
   return grasp;
+}
+
+/// The obstacle of object `index` of the scene (`body`: as planned): the observed points its
+/// primitives do not explain and every other observed point; with
+/// request.neighbours_as_obstacles also the surface of each other object that owns no observed
+/// point (a scene file's objects; a cloud's objects are their points). Null when there is
+/// nothing to avoid.
+///
+/// The unexplained points of the object's own cluster are obstacles, not contacts: they lie
+/// beyond the noise margin of every primitive, so the model has no surface there (no normal
+/// a friction cone could stand on, no share in the mass properties), and a finger on a handle
+/// the model does not know would score a wrench the real object may not give.
+std::shared_ptr<const ObstacleCloud> object_obstacles(const Scene& scene, std::size_t index,
+                                                      const Object& body,
+                                                      const PlanRequest& request) {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<char> owns_points(scene.objects.size(), 0);
+  if (request.observed) {
+    points = unexplained_points(*request.observed, static_cast<int>(index), body, request.obstacle);
+    for (int owner : request.observed->owner)
+      if (owner >= 0 && static_cast<std::size_t>(owner) < owns_points.size())
+        owns_points[owner] = 1;
+  }
+  if (request.neighbours_as_obstacles) {
+    // Half a voxel apart: every voxel the surface crosses holds a sample.
+    const double spacing = 0.5 * request.obstacle.resolution;
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+      if (o == index || owns_points[o]) continue;
+      const std::vector<Eigen::Vector3d> surface =
+          surface_points(planning_object(scene.objects[o]), spacing);
+      points.insert(points.end(), surface.begin(), surface.end());
+    }
+  }
+  if (points.empty()) return nullptr;
+  return std::make_shared<const ObstacleCloud>(points, request.obstacle.resolution);
 }
 
 /// A candidate executed: approach to contact and close (execute_grasp). A raised top grasp
@@ -166,7 +204,7 @@ GraspOutcome execute_raised(const GraspObject& object, const HandCollisionModel&
   // No contact within max_approach: close at the end of the approach.
   const HandModel& hand = collision.hand();
   const HandState open = hand.state_at(hand.pregrasp(request.pregrasp).dofs);
-  ContactWorld world(object, collision, request.table);
+  ContactWorld world(object, collision, request.table, request.obstacles.get());
   Eigen::Isometry3d pose = request.start_pose;
   pose.translation() += *candidate.max_approach * pose.linear().col(2);
   world.set_configuration(pose, open);
@@ -183,6 +221,9 @@ GraspOutcome execute_raised(const GraspObject& object, const HandCollisionModel&
   outcome.backoffs = 0;
   outcome.travel = *candidate.max_approach;
   outcome.touched_table = closed.touched_table;
+  outcome.touched_obstacle = closed.touched_obstacle;
+  outcome.clearance =
+      world.has_obstacles() ? world.obstacle_clearance() : std::numeric_limits<double>::infinity();
   return outcome;
 }
 
@@ -378,15 +419,17 @@ void score_epsilon_per_class(const std::vector<std::size_t>& keep,
     share_quality(classes[c], shared[c], 0, outcomes);
 }
 
-ObjectPlan plan_object(const Object& input_object, const Scene& scene,
-                       const HandCollisionModel& collision, const ClosingChains& chains,
-                       const PlanRequest& request) {
+ObjectPlan plan_object(std::size_t index, const Scene& scene, const HandCollisionModel& collision,
+                       const ClosingChains& chains, const PlanRequest& request) {
+  const Object& input_object = scene.objects[index];
   const Clock::time_point start = Clock::now();
   const HandModel& hand = collision.hand();
   ObjectPlan result;
   result.name = input_object.name;
   const Object object = planning_object(input_object);
   const GraspObject grasp_object(object);
+  const std::shared_ptr<const ObstacleCloud> obstacles =
+      object_obstacles(scene, index, object, request);
 
   // The heuristic first: its epsilon decides which planner grasps need their volume.
   if (request.method != PlanMethod::Planner) {
@@ -401,8 +444,9 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
     }
     GraspCandidate candidate = heuristic_grasp(object, heuristic_request);
     candidate.pregrasp = pregrasp_of(hand, candidate.pregrasp);
-    const GraspOutcome outcome = execute_raised(grasp_object, collision, chains, candidate,
-                                                execution_request(request, candidate, scene.table));
+    const GraspOutcome outcome =
+        execute_raised(grasp_object, collision, chains, candidate,
+                       execution_request(request, candidate, scene.table, obstacles));
     if (!outcome.rejected.empty()) {
       result.heuristic_failure = outcome.rejected;
     } else if (outcome.touched_table) {
@@ -429,7 +473,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
     std::vector<GraspOutcome> outcomes(candidates.size());
     std::vector<WrenchCongruenceKey> keys(candidates.size());
     for_each_index(candidates.size(), request.threads, [&](std::size_t i) {
-      GraspRequest r = execution_request(request, candidates[i], scene.table);
+      GraspRequest r = execution_request(request, candidates[i], scene.table, obstacles);
       r.compute_volume = false;
       r.compute_epsilon = false;  // the decision alone; epsilon per class below
       outcomes[i] = execute_raised(grasp_object, collision, chains, candidates[i], r);
@@ -551,6 +595,11 @@ void validate(const PlanRequest& request) {
   if (request.view_direction &&
       !(request.view_direction->allFinite() && request.view_direction->norm() > 1e-12))
     throw InputError("PlanRequest.view_direction: must be finite and non-zero");
+  validate(request.obstacle);
+  if (request.observed && request.observed->owner.size() != request.observed->points.size())
+    throw InputError("PlanRequest.observed: owner must have one entry per point (" +
+                     std::to_string(request.observed->points.size()) + "), got " +
+                     std::to_string(request.observed->owner.size()));
 }
 
 std::vector<GraspCandidate> plan_candidates(const Object& object, const Scene& scene,
@@ -584,8 +633,8 @@ PlanResult plan(const Scene& scene, const HandModel& hand, const PlanRequest& re
   const ClosingChains chains(collision);  // configuration-free: once for every closing
   PlanResult result;
   result.objects.reserve(scene.objects.size());
-  for (const Object& object : scene.objects)
-    result.objects.push_back(plan_object(object, scene, collision, chains, request));
+  for (std::size_t o = 0; o < scene.objects.size(); ++o)
+    result.objects.push_back(plan_object(o, scene, collision, chains, request));
   result.planning_ms = ms_since(start);
   return result;
 }

@@ -29,6 +29,7 @@ struct CloseResult {
   std::vector<Contact> contacts;   ///< with the object, one per touching link (region)
   std::vector<int> contact_links;  ///< link index of each contact
   bool touched_table = false;      ///< some link was stopped by the table
+  bool touched_obstacle = false;   ///< some link was stopped by the observed points
   int steps = 0;                   ///< closing steps taken (all DOFs)
   /// Link-object distance queries made (ContactWorld::distance_to_object, steps and contacts):
   /// what the closing costs, for benchmarks and tests of the step sizing.

@@ -16,6 +16,7 @@
 #include <primgrasp/objects/scene.hpp>
 #include <primgrasp/planner/contact.hpp>
 #include <primgrasp/planner/grasp_object.hpp>
+#include <primgrasp/planner/obstacle_cloud.hpp>
 #include <vector>
 
 namespace primgrasp {
@@ -79,13 +80,18 @@ struct DistanceTolerance {
 
 class ContactWorld {
  public:
-  /// `table` is in the object frame (n . x + d = 0, n up); nullopt: no table.
+  /// `table` is in the object frame (n . x + d = 0, n up); nullopt: no table. `obstacles`
+  /// (object frame; null: none) are observed points the hand must not enter, kept alive by
+  /// the caller.
   ContactWorld(const GraspObject& object, const HandCollisionModel& hand,
-               const std::optional<Table>& table = std::nullopt);
+               const std::optional<Table>& table = std::nullopt,
+               const ObstacleCloud* obstacles = nullptr);
 
   const GraspObject& object() const { return *object_; }
   const HandCollisionModel& hand() const { return *hand_; }
   const std::optional<Table>& table() const { return table_; }
+  /// True when the world holds observed points (a non-empty ObstacleCloud).
+  bool has_obstacles() const { return obstacles_ != nullptr; }
 
   /// Poses every link: palm frame in the object frame, and the hand's joint values.
   void set_configuration(const Eigen::Isometry3d& T_object_palm, const HandState& state);
@@ -123,6 +129,17 @@ class ContactWorld {
   /// Signed distance (m) of the link to the table plane: negative when it is below. +inf
   /// without a table or link geometry.
   double distance_to_table(int link) const;
+  /// A lower bound (m, >= 0) of the link's distance to the observed points' occupied voxels,
+  /// within half a voxel diagonal of it (4.3 mm at 5 mm voxels: the distance to the voxels'
+  /// centres less their reach), 0 when it may touch one; at or beyond `cutoff` the answer is
+  /// `cutoff`. Link meshes: fcl_distance_to_obstacles. +inf without obstacles or link geometry.
+  double distance_to_obstacles(int link,
+                               double cutoff = std::numeric_limits<double>::infinity()) const;
+  /// The exact distance to the voxels by FCL's shape-octree distance (fcl::OcTree): the
+  /// reference distance_to_obstacles is tested against.
+  double fcl_distance_to_obstacles(int link) const;
+  /// The least distance_to_obstacles over the hand's links as posed (m); +inf without.
+  double obstacle_clearance() const;
   /// True when the link intersects the object's surface or lies (partly) inside it.
   bool collides_with_object(int link) const;
 
@@ -135,6 +152,7 @@ class ContactWorld {
   const GraspObject* object_;
   const HandCollisionModel* hand_;
   std::optional<Table> table_;
+  const ObstacleCloud* obstacles_ = nullptr;  ///< null when there are none (or it is empty)
   Eigen::Isometry3d T_object_palm_ = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Isometry3d> T_palm_link_;
   std::vector<Eigen::Isometry3d> T_object_link_;

@@ -7,6 +7,8 @@
 #include <primgrasp/objects/tessellate.hpp>
 // clang-format on
 #include <Eigen/Geometry>
+#include <limits>
+#include <memory>
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/hands/hand_state.hpp>
@@ -17,6 +19,7 @@
 #include <primgrasp/planner/contact.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <primgrasp/planner/grasp_object.hpp>
+#include <primgrasp/planner/obstacle_cloud.hpp>
 #include <primgrasp/planner/wrench_space.hpp>
 #include <string>
 #include <vector>
@@ -37,7 +40,12 @@ struct GraspRequest {
   double merge_radius = 3e-3;  ///< contacts of one link closer than this merge (m), >= 0
   std::optional<double> mu;    ///< friction of every contact, > 0; nullopt: material table
   std::optional<Table> table;  ///< the table plane in the object frame; nullopt: none
-  int cone_edges = 8;          ///< edges of each linearised friction cone, >= 3
+  /// Observed points the hand must not enter (object frame); null (default): none. The
+  /// approach refuses a candidate whose hand meets them, as it does at the table; a closing
+  /// finger that meets them stops there (a breakaway joint latches). They are not the object:
+  /// no contact with them enters the wrench space.
+  std::shared_ptr<const ObstacleCloud> obstacles;
+  int cone_edges = 8;  ///< edges of each linearised friction cone, >= 3
   /// Also the hull volume (WrenchSpaceRequest::volume_method: the whole hull from the
   /// expanding polytope, qhull as its fallback); false: epsilon alone, by the faster search,
   /// volume 0 (WrenchSpaceRequest::compute_volume).
@@ -62,10 +70,14 @@ struct GraspOutcome {
   std::vector<Contact> contacts;                                ///< with the object, at the end
   std::vector<int> contact_links;                               ///< hand link index of each contact
   GraspQuality quality;                                         ///< of `contacts`
-  int closings = 0;            ///< finger closings carried out (1 + back-offs tried)
-  int backoffs = 0;            ///< back-off steps of the reported grasp
-  double travel = 0.0;         ///< approach distance (m) from start_pose to contact
-  bool touched_table = false;  ///< a link was stopped by the table while closing
+  int closings = 0;               ///< finger closings carried out (1 + back-offs tried)
+  int backoffs = 0;               ///< back-off steps of the reported grasp
+  double travel = 0.0;            ///< approach distance (m) from start_pose to contact
+  bool touched_table = false;     ///< a link was stopped by the table while closing
+  bool touched_obstacle = false;  ///< a link was stopped by the observed points while closing
+  /// m: the least distance of the hand's links, at the end, to the observed points' voxels
+  /// (GraspRequest::obstacles); +inf without them.
+  double clearance = std::numeric_limits<double>::infinity();
 };
 
 /// The closing's options of a grasp request: its contact band, merge radius and mu.

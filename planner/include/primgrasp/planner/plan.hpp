@@ -14,6 +14,8 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <memory>
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/hands/pregrasp.hpp>
@@ -22,6 +24,7 @@
 #include <primgrasp/planner/contact.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
 #include <primgrasp/planner/grasp_object.hpp>
+#include <primgrasp/planner/obstacle_cloud.hpp>
 #include <primgrasp/planner/wrench_space.hpp>
 #include <string>
 #include <utility>
@@ -66,8 +69,20 @@ struct PlanRequest {
   /// fixed 0.18 m (GraspIt!'s limit, now compared with diameters) would leave a soccer ball
   /// (r 0.11 m) without a candidate although the Barrett hand closes around it.
   std::optional<double> max_span;
+  /// The points the camera saw (input frame, shared and immutable); null (default): none.
+  /// Each object's plan then avoids the points its own primitives do not explain and every
+  /// other observed point (unexplained_points()).
+  std::shared_ptr<const ObservedPoints> observed;
+  /// The other objects of the scene are obstacles of each object's plan (default true): by
+  /// their observed points when they own some, else by their bodies' surfaces (sampled at
+  /// half obstacle.resolution). A scene whose objects stand apart plans the same either way
+  /// (nothing to avoid).
+  bool neighbours_as_obstacles = true;
+  /// Resolution and noise margin of the obstacle (observed points or neighbours).
+  ObstacleRequest obstacle;
   /// Knobs of every execution (contact band, travel, back-offs, merge radius, cone edges).
-  /// Its pregrasp, pregrasp_dofs, start_pose, mu and table are set by plan() per candidate;
+  /// Its pregrasp, pregrasp_dofs, start_pose, mu, table and obstacles are set by plan() per
+  /// candidate;
   /// its compute_epsilon is ignored (plan() always reports epsilon, see plan()).
   GraspRequest grasp;
 };
@@ -93,6 +108,8 @@ struct PlannedGrasp {
   std::size_t candidate = 0;      ///< index in the object's candidate list (planner)
   int closings = 0;               ///< finger closings of this execution
   int backoffs = 0;               ///< back-off steps of the reported grasp
+  /// m: how near the hand came to the obstacle (GraspOutcome::clearance); +inf without one.
+  double clearance = std::numeric_limits<double>::infinity();
 };
 
 /// The order of ranking: force closure first, then epsilon, then volume (both larger first),
