@@ -9,6 +9,8 @@
 #include <primgrasp/perception/perception.hpp>
 #include <sstream>
 
+#include "observed_points.hpp"
+
 namespace primgrasp::cli {
 
 namespace {
@@ -63,6 +65,7 @@ PlanInput from_cloud(const std::filesystem::path& file, bool millimetres, unsign
       inliers.push_back(detected.inliers);
     input.inliers.push_back(std::move(inliers));
   }
+  input.observed = observed_points(cloud, result, perceived);
   return input;
 }
 

@@ -3,8 +3,10 @@
 /// into a Scene in SI units (docs/design.md section 2: millimetres are converted here, at the
 /// edge).
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <primgrasp/objects/scene.hpp>
+#include <primgrasp/planner/obstacle_cloud.hpp>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,9 @@ struct PlanInput {
   Scene scene;  ///< in the input frame (the camera frame for a cloud), metres
   /// Clouds only: per scene object, the inliers of each of its primitives.
   std::vector<std::vector<int>> inliers;
+  /// Clouds only: every object cluster's points (input frame), owned by their scene object
+  /// (-1: a cluster without primitives); null for other inputs.
+  std::shared_ptr<const ObservedPoints> observed;
   double perception_ms = 0.0;  ///< wall-clock time of perception (0 without a cloud)
   std::string reason;          ///< a cloud without objects: why perception found none
 };

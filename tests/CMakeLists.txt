@@ -24,6 +24,7 @@ add_subdirectory(camera)
 add_subdirectory(perception)
 add_subdirectory(planner)
 add_subdirectory(cli)
+add_subdirectory(obstacles)
 add_subdirectory(install)
 
 # The code follows the root .clang-format (scripts/check-format: clang-format --dry-run --Werror
