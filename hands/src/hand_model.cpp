@@ -78,6 +78,9 @@ const std::vector<Fingertip>& HandModel::fingertips() const { return impl_->fing
 const std::filesystem::path& HandModel::description_file() const { return impl_->description_file; }
 const std::filesystem::path& HandModel::urdf_file() const { return impl_->urdf_file; }
 int HandModel::palm_link() const { return impl_->palm_link; }
+const std::string& HandModel::flange_link() const { return impl_->flange_link; }
+const Eigen::Isometry3d& HandModel::T_palm_flange() const { return impl_->T_palm_flange; }
+const Eigen::Isometry3d& HandModel::T_palm_tcp() const { return impl_->T_palm_tcp; }
 
 std::optional<int> HandModel::link_index(const std::string& name) const {
   return find(impl_->link_by_name, name);

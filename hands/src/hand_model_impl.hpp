@@ -13,6 +13,9 @@ struct HandModel::Impl {
   std::filesystem::path description_file;
   std::filesystem::path urdf_file;
   int palm_link = 0;
+  std::string flange_link;  ///< the mounting link's name
+  Eigen::Isometry3d T_palm_flange = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_palm_tcp = Eigen::Isometry3d::Identity();
   /// Links parents first (depth-first from the root, children by name); links[k] for k >= 1
   /// hangs from joints[k - 1], so one forward pass over the joints gives every pose.
   std::vector<HandLink> links;

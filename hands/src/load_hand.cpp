@@ -11,6 +11,7 @@
 #include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <sstream>
@@ -424,6 +425,37 @@ void assign_fingers(HandModel::Impl& hand) {
   }
 }
 
+/// Pose of link `link` in the root link's frame. Every joint between them must be fixed: the
+/// name of the first one that moves is returned otherwise.
+std::optional<std::string> rigid_pose_in_root(const HandModel::Impl& hand, int link,
+                                              Eigen::Isometry3d& T_root_link) {
+  T_root_link = Eigen::Isometry3d::Identity();
+  for (int j = hand.links[static_cast<std::size_t>(link)].parent_joint; j >= 0;) {
+    const HandJoint& joint = hand.joints[static_cast<std::size_t>(j)];
+    if (joint.type != JointType::Fixed) return joint.name;
+    T_root_link = joint.origin * T_root_link;
+    j = hand.links[static_cast<std::size_t>(joint.parent_link)].parent_joint;
+  }
+  return std::nullopt;
+}
+
+/// {"position": [x, y, z], "orientation": [x, y, z, w]} (m, unit quaternion) at `where`.
+Eigen::Isometry3d read_pose(const Description& d, const json& frame, const std::string& where) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() =
+      vector3(d, d.member(frame, "position", where, json::value_t::array), where + ".position");
+  const json& q = d.member(frame, "orientation", where, json::value_t::array);
+  if (q.size() != 4 ||
+      !std::all_of(q.begin(), q.end(), [](const json& v) { return v.is_number(); }))
+    d.fail(where + ".orientation", "must be [x, y, z, w], got " + q.dump());
+  const Eigen::Quaterniond rotation(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(),
+                                    q[2].get<double>());
+  if (std::abs(rotation.norm() - 1.0) > 1e-6)
+    d.fail(where + ".orientation", "must be a unit quaternion, got " + q.dump());
+  T.linear() = rotation.normalized().toRotationMatrix();
+  return T;
+}
+
 void read_palm(const Description& d, const fs::path& urdf_file, HandModel::Impl& hand) {
   const std::string palm = d.string(d.root, "palm_link", "");
   const auto found = hand.link_by_name.find(palm);
@@ -431,31 +463,44 @@ void read_palm(const Description& d, const fs::path& urdf_file, HandModel::Impl&
     d.fail("palm_link", "no link '" + palm + "' in " + urdf_file.filename().string());
   hand.palm_link = found->second;
   // Root -> palm must be rigid, so the hand frame is fixed in the root link.
-  Eigen::Isometry3d T_root_palm = Eigen::Isometry3d::Identity();
-  for (int j = hand.links[static_cast<std::size_t>(found->second)].parent_joint; j >= 0;) {
-    const HandJoint& joint = hand.joints[static_cast<std::size_t>(j)];
-    if (joint.type != JointType::Fixed)
-      d.fail("palm_link", "joint '" + joint.name + "' between the root and the palm moves");
-    T_root_palm = joint.origin * T_root_palm;
-    j = hand.links[static_cast<std::size_t>(joint.parent_link)].parent_joint;
-  }
+  Eigen::Isometry3d T_root_palm;
+  if (const auto moving = rigid_pose_in_root(hand, found->second, T_root_palm))
+    d.fail("palm_link", "joint '" + *moving + "' between the root and the palm moves");
   Eigen::Isometry3d T_palm_hand = Eigen::Isometry3d::Identity();
   const json& frame = d.member(d.root, "palm_frame", "", json::value_t::object, false);
   if (!frame.is_null()) {
     check_fields(d, frame, "palm_frame", {"position", "orientation"});
-    T_palm_hand.translation() = vector3(
-        d, d.member(frame, "position", "palm_frame", json::value_t::array), "palm_frame.position");
-    const json& q = d.member(frame, "orientation", "palm_frame", json::value_t::array);
-    if (q.size() != 4 ||
-        !std::all_of(q.begin(), q.end(), [](const json& v) { return v.is_number(); }))
-      d.fail("palm_frame.orientation", "must be [x, y, z, w], got " + q.dump());
-    const Eigen::Quaterniond rotation(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(),
-                                      q[2].get<double>());
-    if (std::abs(rotation.norm() - 1.0) > 1e-6)
-      d.fail("palm_frame.orientation", "must be a unit quaternion, got " + q.dump());
-    T_palm_hand.linear() = rotation.normalized().toRotationMatrix();
+    T_palm_hand = read_pose(d, frame, "palm_frame");
   }
   hand.T_hand_root = (T_root_palm * T_palm_hand).inverse();
+}
+
+/// The flange and the tool frame (hands/README.md): links rigidly attached to the palm, or
+/// (the TCP) a pose in the palm frame.
+void read_tool_frames(const Description& d, const fs::path& urdf_file, HandModel::Impl& hand) {
+  const std::string urdf_name = urdf_file.filename().string();
+  auto rigid_link_in_hand = [&](const std::string& name, const std::string& element) {
+    const auto found = hand.link_by_name.find(name);
+    if (found == hand.link_by_name.end()) d.fail(element, "no link '" + name + "' in " + urdf_name);
+    Eigen::Isometry3d T_root_link;
+    if (const auto moving = rigid_pose_in_root(hand, found->second, T_root_link))
+      d.fail(element,
+             "link '" + name + "' is not rigid with the palm (joint '" + *moving + "' moves)");
+    return Eigen::Isometry3d(hand.T_hand_root * T_root_link);
+  };
+  const json& flange = d.member(d.root, "flange", "", json::value_t::string, false);
+  hand.flange_link = flange.is_null() ? hand.links.front().name : flange.get<std::string>();
+  hand.T_palm_flange = rigid_link_in_hand(hand.flange_link, "flange");
+  const json& tcp = d.member(d.root, "tcp", "", json::value_t::object, false);
+  if (tcp.is_null()) return;
+  check_fields(d, tcp, "tcp", {"link", "position", "orientation"});
+  if (tcp.contains("link")) {
+    if (tcp.contains("position") || tcp.contains("orientation"))
+      d.fail("tcp", "give either a link or a position and orientation, not both");
+    hand.T_palm_tcp = rigid_link_in_hand(d.string(tcp, "link", "tcp"), "tcp.link");
+  } else {
+    hand.T_palm_tcp = read_pose(d, tcp, "tcp");
+  }
 }
 
 void check_collision_geometry(const fs::path& urdf_file, const HandModel::Impl& hand) {
@@ -584,9 +629,9 @@ HandModel HandModel::load(const fs::path& file) {
   }
   if (!d.root.is_object()) throw InputError(description_file.string() + ": must be a JSON object");
   hand->description_file = description_file;
-  check_fields(
-      d, d.root, "",
-      {"name", "urdf", "palm_link", "palm_frame", "dofs", "fingertips", "materials", "pregrasps"});
+  check_fields(d, d.root, "",
+               {"name", "urdf", "palm_link", "palm_frame", "flange", "tcp", "dofs", "fingertips",
+                "materials", "pregrasps"});
   hand->name = d.string(d.root, "name", "");
   const fs::path urdf_file = description_file.parent_path() / d.string(d.root, "urdf", "");
   hand->urdf_file = urdf_file;
@@ -596,6 +641,7 @@ HandModel HandModel::load(const fs::path& file) {
   read_dofs(d, urdf_file, *urdf, *hand);
   assign_fingers(*hand);
   read_palm(d, urdf_file, *hand);
+  read_tool_frames(d, urdf_file, *hand);
   check_collision_geometry(urdf_file, *hand);
   read_materials(d, *hand);
   read_fingertips(d, *hand);

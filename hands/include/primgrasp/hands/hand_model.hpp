@@ -101,6 +101,14 @@ class HandModel {
   const std::filesystem::path& urdf_file() const;
   /// Index of the palm link (the hand frame is fixed to it).
   int palm_link() const;
+  /// The URDF link the hand is mounted by (the end effector's parent link, e.g. panda_link8):
+  /// the description's "flange", by default the hand's root link.
+  const std::string& flange_link() const;
+  /// The flange link's frame in the hand (palm) frame.
+  const Eigen::Isometry3d& T_palm_flange() const;
+  /// The tool frame (TCP) in the hand (palm) frame: the description's "tcp" (a link, or a
+  /// pose in the palm frame), by default the palm frame itself (identity).
+  const Eigen::Isometry3d& T_palm_tcp() const;
   std::optional<int> link_index(const std::string& name) const;
   std::optional<int> joint_index(const std::string& name) const;
   std::optional<int> dof_index(const std::string& name) const;
