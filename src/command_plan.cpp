@@ -5,6 +5,9 @@
 #include <memory>
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/io/moveit_grasp.hpp>
+#include <primgrasp/io/plan_input.hpp>
+#include <primgrasp/io/plan_json.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <sstream>
@@ -13,9 +16,8 @@
 
 #include "command_views.hpp"
 #include "commands.hpp"
+#include "grasp_text.hpp"
 #include "output.hpp"
-#include "plan_input.hpp"
-#include "plan_json.hpp"
 
 namespace primgrasp::cli {
 
@@ -32,6 +34,7 @@ struct PlanOptions {
   unsigned long long seed = 1;
   int threads = 1;
   bool json = false;
+  std::string format;  ///< text, json or moveit; empty: json with --json, else text
   std::string output;
   std::string units = "m";
   bool all = false;
@@ -108,7 +111,7 @@ PlanInput read_input(const PlanOptions& options) {
 }
 
 std::vector<double> to_vector(const Eigen::Vector3d& v) {
-  return {clean(v.x()), clean(v.y()), clean(v.z())};
+  return {json_number(v.x()), json_number(v.y()), json_number(v.z())};
 }
 
 std::string plan_text(const PlanInput& input, const PlanResult& result, const HandModel& hand) {
@@ -123,15 +126,17 @@ std::string plan_text(const PlanInput& input, const PlanResult& result, const Ha
     if (!object.heuristic_failure.empty())
       out << "heuristic: no grasp: " << object.heuristic_failure << '\n';
     if (object.grasps.empty()) {
-      out << "no grasp\n";
+      out << "no grasp: " << no_grasp_reason(object) << '\n';
       continue;
     }
-    Table table({"rank", "method", "pregrasp", "epsilon", "volume", "approach", "position"});
+    Table table(
+        {"rank", "method", "pregrasp", "epsilon", "volume", "approach", "roll (deg)", "position"});
     for (std::size_t g = 0; g < object.grasps.size(); ++g) {
       const PlannedGrasp& grasp = object.grasps[g];
       table.add_row({std::to_string(g + 1), grasp_method_name(grasp.method),
-                     pregrasp_name(grasp.pregrasp), fixed(grasp.quality.epsilon),
-                     fixed(grasp.quality.volume, 6), fixed(to_vector(grasp.approach), 3),
+                     pregrasp_name(grasp.pregrasp), epsilon_text(grasp.quality.epsilon),
+                     volume_text(grasp.quality.volume), fixed(to_vector(grasp.approach), 3),
+                     roll_text(grasp.pose, input.scene.table),
                      fixed(to_vector(grasp.pose.translation()), 4)});
     }
     out << table.str();
@@ -145,30 +150,47 @@ std::string compare_text(const PlanInput& input, const Comparison& comparison,
   out << "hand " << hand.name() << "; heuristic and planner, poses in the " << input.scene.frame
       << " frame (m)\n\n";
   Table table({"object", "method", "pregrasp", "epsilon", "volume", "force closure", "approach",
-               "position", "planner grasps better"});
+               "roll (deg)", "position", "planner grasps better"});
   auto row = [&](const std::string& name, const char* method,
                  const std::optional<PlannedGrasp>& grasp, const std::string& why,
                  const std::string& better) {
     if (!grasp) {
-      table.add_row({name, method, "-", fixed(0.0), fixed(0.0, 6), "no", "-", why, better});
+      table.add_row({name, method, "-", "-", "-", "no", "-", "-", why, better});
       return;
     }
-    table.add_row({name, method, pregrasp_name(grasp->pregrasp), fixed(grasp->quality.epsilon),
-                   fixed(grasp->quality.volume, 6), grasp->quality.force_closure ? "yes" : "no",
-                   fixed(to_vector(grasp->approach), 3),
+    table.add_row({name, method, pregrasp_name(grasp->pregrasp),
+                   epsilon_text(grasp->quality.epsilon), volume_text(grasp->quality.volume),
+                   grasp->quality.force_closure ? "yes" : "no",
+                   fixed(to_vector(grasp->approach), 3), roll_text(grasp->pose, input.scene.table),
                    fixed(to_vector(grasp->pose.translation()), 4), better});
   };
   for (const ObjectComparison& object : comparison.objects) {
     row(object.name, "heuristic", object.heuristic,
         object.heuristic ? "" : "(" + object.heuristic_failure + ")",
         std::to_string(object.beat_heuristic) + " of " + std::to_string(object.planner_grasps));
-    row("", "planner", object.planner_best, "(no force-closure grasp)", "");
+    row("", "planner", object.planner_best,
+        "(" + (object.planner_failure.empty() ? "no force-closure grasp" : object.planner_failure) +
+            ")",
+        "");
   }
   out << table.str();
   return out.str();
 }
 
+/// The output format: --format, else json with --json, else text.
+std::string output_format(const PlanOptions& options, bool comparing) {
+  const std::string format =
+      options.format.empty() ? (options.json ? "json" : "text") : options.format;
+  if (format != "text" && format != "json" && format != "moveit")
+    throw InputError("--format: must be text, json or moveit, got '" + format + "'");
+  if (options.json && format != "json") throw InputError("--json: contradicts --format " + format);
+  if (comparing && format == "moveit")
+    throw InputError("--format moveit: only plan writes MoveIt grasps, not compare");
+  return format;
+}
+
 void run(const PlanOptions& options, bool comparing) {
+  const std::string format = output_format(options, comparing);
   const PlanRequest request = plan_request(options);
   const HandModel hand = load_hand(options);
   const PlanInput input = read_input(options);
@@ -179,14 +201,17 @@ void run(const PlanOptions& options, bool comparing) {
     text = compare_text(input, comparison, hand);
   } else {
     const PlanResult result = plan(input.scene, hand, request);
-    json = plan_json(input, result, hand, options.seed).dump(2) + "\n";
+    if (format == "moveit") {
+      MoveItGraspRequest moveit;
+      moveit.approach_distance = request.standoff;
+      json = moveit_grasps(result, input.scene, hand, moveit).dump(2) + "\n";
+    } else {
+      json = plan_json(input, result, hand, options.seed).dump(2) + "\n";
+    }
     text = plan_text(input, result, hand);
   }
   if (!options.output.empty()) write_output(options.output, json);
-  if (options.json)
-    write_output("-", json);
-  else
-    write_output("-", text);
+  write_output("-", format == "text" ? text : json);
 }
 
 void add_options(CLI::App* command, PlanOptions& options) {
@@ -205,7 +230,10 @@ void add_options(CLI::App* command, PlanOptions& options) {
                       "friction of every contact (default: the material table)");
   command->add_option("--seed", options.seed, "seed of every randomised step (default 1)");
   command->add_option("--threads", options.threads, "worker threads, 0 = all cores (default 1)");
-  command->add_flag("--json", options.json, "JSON on stdout instead of tables");
+  command->add_flag("--json", options.json, "JSON on stdout instead of tables (--format json)");
+  command->add_option("--format", options.format,
+                      "text (default), json, or moveit (plan only: a JSON array of "
+                      "moveit_msgs/Grasp, docs/moveit.md); -o writes the JSON of the format");
   command->add_option("-o,--output", options.output, "also write the JSON to this file");
   command->add_option("--units", options.units, "lengths of the input: m (default) or mm");
   command->add_flag("--all", options.all, "keep grasps without force closure");

@@ -17,6 +17,8 @@
 #include <primgrasp/planner/plan.hpp>
 #include <sstream>
 
+#include "planner_failure.hpp"
+
 namespace primgrasp {
 
 std::string plan_method_name(PlanMethod method) {
@@ -112,6 +114,8 @@ PlannedGrasp planned_grasp(const GraspOutcome& outcome, const GraspCandidate& ca
   grasp.pregrasp = candidate.pregrasp;
   grasp.pose = outcome.palm_pose;
   grasp.approach = outcome.palm_pose.linear().col(2).normalized();
+  grasp.approach_travel =
+      (outcome.palm_pose.translation() - candidate.start_pose.translation()).dot(grasp.approach);
   for (std::size_t d = 0; d < hand.dofs().size(); ++d)
     grasp.dofs.emplace_back(hand.dofs()[d].name, outcome.dofs[static_cast<Eigen::Index>(d)]);
   for (std::size_t j = 0; j < hand.joints().size(); ++j) {
@@ -415,6 +419,7 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
   }
 
   std::vector<PlannedGrasp> kept;
+  std::size_t table_force_closure = 0;  // closings in force closure that touch the table
   if (request.method != PlanMethod::Heuristic) {
     const std::vector<GraspCandidate> candidates = object_candidates(object, scene, hand, request);
     result.candidates = candidates.size();
@@ -442,9 +447,14 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       const GraspOutcome& outcome = outcomes[i];
       result.closings += static_cast<std::size_t>(outcome.closings);
+      // approach_to_contact() words every start-pose refusal so.
+      if (outcome.rejected.rfind("start pose in collision", 0) == 0) ++result.start_in_collision;
       if (!executed(outcome)) continue;
       ++result.executed;
-      if (outcome.touched_table) continue;  // the table is an obstacle: rejected
+      if (outcome.touched_table) {  // the table is an obstacle: rejected
+        if (outcome.quality.force_closure) ++table_force_closure;
+        continue;
+      }
       if (outcome.quality.force_closure) ++result.force_closure;
       if (outcome.quality.force_closure || request.include_without_force_closure) keep.push_back(i);
     }
@@ -518,6 +528,11 @@ ObjectPlan plan_object(const Object& input_object, const Scene& scene,
   }
 
   result.planner_kept = kept.size();
+  if (kept.empty() && request.method != PlanMethod::Heuristic)
+    result.planner_failure =
+        planner_failure({result.candidates, result.start_in_collision, result.executed,
+                         result.closings, result.force_closure, table_force_closure,
+                         request.max_span ? *request.max_span : open_hand_span(hand)});
   if (kept.size() > static_cast<std::size_t>(request.top_k))
     kept.resize(static_cast<std::size_t>(request.top_k));
   result.grasps = std::move(kept);
@@ -601,6 +616,7 @@ Comparison compare(const Scene& scene, const HandModel& hand, const PlanRequest&
     row.name = object.name;
     row.heuristic = object.heuristic;
     row.heuristic_failure = object.heuristic_failure;
+    row.planner_failure = object.planner_failure;
     for (const PlannedGrasp& g : object.grasps)
       if (g.method == GraspMethod::Planner) {
         row.planner_best = g;

@@ -85,9 +85,12 @@ struct PlannedGrasp {
   Pregrasp pregrasp = Pregrasp::Cylindrical;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< palm frame at the end
   Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();     ///< unit, the palm's +z
-  std::vector<std::pair<std::string, double>> dofs;        ///< final DOF values, hand order
-  std::vector<std::pair<std::string, double>> joints;      ///< final values by URDF joint name
-  GraspQuality quality;                                    ///< epsilon, volume, force closure
+  /// m, from the candidate's start pose to `pose` along `approach`: the way the hand came,
+  /// free of collision (negative when back-offs ended behind the start).
+  double approach_travel = 0.0;
+  std::vector<std::pair<std::string, double>> dofs;    ///< final DOF values, hand order
+  std::vector<std::pair<std::string, double>> joints;  ///< final values by URDF joint name
+  GraspQuality quality;                                ///< epsilon, volume, force closure
   std::vector<Contact> contacts;  ///< on the object surface, normals out of the object
   std::string label;              ///< the candidate's label ("cylinder side p1 s3 wrap")
   std::size_t candidate = 0;      ///< index in the object's candidate list (planner)
@@ -110,10 +113,16 @@ struct ObjectPlan {
   std::optional<PlannedGrasp> heuristic;
   /// Why there is no heuristic grasp although it was asked for (empty otherwise).
   std::string heuristic_failure;
-  std::size_t candidates = 0;     ///< planner candidates sampled
-  std::size_t executed = 0;       ///< of them, executed to a closing (not refused at the start
-                                  ///< or on the approach, and touching the object)
-  std::size_t closings = 0;       ///< finger closings over all candidates (with back-offs)
+  /// Why the planner kept no grasp although it was asked for, in words (empty otherwise): no
+  /// candidate fits the hand's span; every candidate collides at the start; the approaches
+  /// miss the object or hit the table; no closing reached force closure (with the best
+  /// epsilon of the closings that touched the table, when any did).
+  std::string planner_failure;
+  std::size_t candidates = 0;          ///< planner candidates sampled
+  std::size_t start_in_collision = 0;  ///< of them, refused at the start pose
+  std::size_t executed = 0;            ///< of them, executed to a closing (not refused at the start
+                                       ///< or on the approach, and touching the object)
+  std::size_t closings = 0;            ///< finger closings over all candidates (with back-offs)
   std::size_t force_closure = 0;  ///< executed grasps with force closure, not touching the table
   /// Planner grasps (all kept ones, before top_k) that rank before the heuristic grasp; 0
   /// without one.
@@ -192,6 +201,7 @@ struct ObjectComparison {
   std::string name;
   std::optional<PlannedGrasp> heuristic;     ///< the heuristic's grasp, when executed
   std::string heuristic_failure;             ///< why there is none
+  std::string planner_failure;               ///< why planner_best is empty (ObjectPlan's)
   std::optional<PlannedGrasp> planner_best;  ///< the planner's best grasp, when any
   std::size_t planner_grasps = 0;            ///< planner grasps kept (before top_k)
   std::size_t beat_heuristic = 0;            ///< of them, ranking before the heuristic's

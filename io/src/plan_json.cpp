@@ -1,29 +1,48 @@
-#include "plan_json.hpp"
-
 #include <cmath>
+#include <primgrasp/io/plan_json.hpp>
 #include <primgrasp/objects/scene.hpp>
 
-namespace primgrasp::cli {
+namespace primgrasp {
 
-double clean(double value) { return std::abs(value) < 1e-12 ? 0.0 : value; }
+double json_number(double value) { return std::abs(value) < 1e-12 ? 0.0 : value; }
+
+std::string grasp_id(const std::string& object_name, int rank) {
+  return object_name + "/" + std::to_string(rank);
+}
+
+std::string no_grasp_reason(const ObjectPlan& plan) {
+  if (!plan.grasps.empty()) return "";
+  if (plan.heuristic_failure.empty()) return plan.planner_failure;
+  if (plan.planner_failure.empty()) return plan.heuristic_failure;
+  return "planner: " + plan.planner_failure + "; heuristic: " + plan.heuristic_failure;
+}
 
 namespace {
 
 nlohmann::json vector_json(const Eigen::Vector3d& v) {
-  return nlohmann::json::array({clean(v.x()), clean(v.y()), clean(v.z())});
+  return nlohmann::json::array({json_number(v.x()), json_number(v.y()), json_number(v.z())});
+}
+
+nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
+  const Eigen::Quaterniond q(pose.linear());
+  return {{"position", vector_json(pose.translation())},
+          {"orientation",
+           {json_number(q.x()), json_number(q.y()), json_number(q.z()), json_number(q.w())}}};
 }
 
 nlohmann::json table_json(const std::optional<Table>& table) {
   if (!table) return nullptr;
-  return {{"normal", vector_json(table->normal)}, {"offset", clean(table->offset)}};
+  return {{"normal", vector_json(table->normal)}, {"offset", json_number(table->offset)}};
 }
 
 nlohmann::json header_json(const PlanInput& input, const HandModel& hand, std::uint64_t seed,
                            double planning_ms) {
   nlohmann::json out;
   out["hand"] = hand.name();
+  out["flange_link"] = hand.flange_link();
   out["seed"] = seed;
   out["units"] = "SI";
+  out["frame"] = input.scene.frame;
   out["timing_ms"] = {{"perception", input.perception_ms}, {"planning", planning_ms}};
   out["table"] = table_json(input.scene.table);
   return out;
@@ -31,20 +50,23 @@ nlohmann::json header_json(const PlanInput& input, const HandModel& hand, std::u
 
 }  // namespace
 
-nlohmann::json grasp_json(const PlannedGrasp& grasp, int rank) {
+nlohmann::json grasp_json(const PlannedGrasp& grasp, const std::string& object_name, int rank,
+                          const HandModel& hand) {
   nlohmann::json out;
+  out["id"] = grasp_id(object_name, rank);
   out["rank"] = rank;
   out["method"] = grasp_method_name(grasp.method);
   out["pregrasp"] = pregrasp_name(grasp.pregrasp);
-  const Eigen::Quaterniond q(grasp.pose.linear());
-  out["pose"] = {{"position", vector_json(grasp.pose.translation())},
-                 {"orientation", {clean(q.x()), clean(q.y()), clean(q.z()), clean(q.w())}}};
+  out["pose"] = pose_json(grasp.pose);
+  out["tcp_pose"] = pose_json(grasp.pose * hand.T_palm_tcp());
+  out["flange_pose"] = pose_json(grasp.pose * hand.T_palm_flange());
   out["approach"] = vector_json(grasp.approach);
+  out["approach_travel"] = json_number(grasp.approach_travel);
   nlohmann::json dofs = nlohmann::json::object();
-  for (const auto& [name, value] : grasp.dofs) dofs[name] = clean(value);
+  for (const auto& [name, value] : grasp.dofs) dofs[name] = json_number(value);
   out["dofs"] = dofs;
   nlohmann::json joints = nlohmann::json::object();
-  for (const auto& [name, value] : grasp.joints) joints[name] = clean(value);
+  for (const auto& [name, value] : grasp.joints) joints[name] = json_number(value);
   out["joints"] = joints;
   out["quality"] = {{"epsilon", grasp.quality.epsilon},
                     {"volume", grasp.quality.volume},
@@ -74,8 +96,11 @@ nlohmann::json plan_json(const PlanInput& input, const PlanResult& result, const
     }
     nlohmann::json grasps = nlohmann::json::array();
     for (std::size_t g = 0; g < plan.grasps.size(); ++g)
-      grasps.push_back(grasp_json(plan.grasps[g], static_cast<int>(g) + 1));
-    out["objects"].push_back({{"name", plan.name}, {"primitives", primitives}, {"grasps", grasps}});
+      grasps.push_back(grasp_json(plan.grasps[g], plan.name, static_cast<int>(g) + 1, hand));
+    out["objects"].push_back({{"name", plan.name},
+                              {"primitives", primitives},
+                              {"grasps", grasps},
+                              {"no_grasp_reason", no_grasp_reason(plan)}});
   }
   return out;
 }
@@ -87,12 +112,13 @@ nlohmann::json compare_json(const PlanInput& input, const Comparison& comparison
   for (const ObjectComparison& row : comparison.objects) {
     nlohmann::json object;
     object["name"] = row.name;
-    object["heuristic"] = row.heuristic
-                              ? grasp_json(*row.heuristic, static_cast<int>(row.beat_heuristic) + 1)
-                              : nlohmann::json(nullptr);
+    object["heuristic"] = row.heuristic ? grasp_json(*row.heuristic, row.name,
+                                                     static_cast<int>(row.beat_heuristic) + 1, hand)
+                                        : nlohmann::json(nullptr);
     object["heuristic_failure"] = row.heuristic_failure;
-    object["planner_best"] =
-        row.planner_best ? grasp_json(*row.planner_best, 1) : nlohmann::json(nullptr);
+    object["planner_failure"] = row.planner_failure;
+    object["planner_best"] = row.planner_best ? grasp_json(*row.planner_best, row.name, 1, hand)
+                                              : nlohmann::json(nullptr);
     object["planner_grasps"] = row.planner_grasps;
     object["beat_heuristic"] = row.beat_heuristic;
     out["objects"].push_back(object);
@@ -100,4 +126,4 @@ nlohmann::json compare_json(const PlanInput& input, const Comparison& comparison
   return out;
 }
 
-}  // namespace primgrasp::cli
+}  // namespace primgrasp

@@ -1,15 +1,14 @@
-#include "plan_input.hpp"
-
 #include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <fstream>
+#include <primgrasp/io/plan_input.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/perception/cloud.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <sstream>
 
-namespace primgrasp::cli {
+namespace primgrasp {
 
 namespace {
 
@@ -38,13 +37,20 @@ bool ply_has_faces(const std::filesystem::path& file) {
   throw InputError(file.string() + ": PLY header has no end_header");
 }
 
-PlanInput from_cloud(const std::filesystem::path& file, bool millimetres, unsigned long long seed,
-                     int threads) {
+PlanInput from_cloud_file(const std::filesystem::path& file, bool millimetres,
+                          unsigned long long seed, int threads) {
   perception::Cloud cloud = perception::load_cloud(file);
   if (millimetres) {
     for (auto& p : cloud.points) p.x *= 1e-3f, p.y *= 1e-3f, p.z *= 1e-3f;
     cloud.sensor_origin_.head<3>() *= 1e-3f;
   }
+  return plan_input_from_cloud(cloud, seed, threads);
+}
+
+}  // namespace
+
+PlanInput plan_input_from_cloud(const perception::Cloud& cloud, unsigned long long seed,
+                                int threads) {
   perception::PerceptionRequest request;
   request.seed = seed;
   request.threads = threads;
@@ -67,8 +73,6 @@ PlanInput from_cloud(const std::filesystem::path& file, bool millimetres, unsign
   return input;
 }
 
-}  // namespace
-
 PlanInput load_plan_input(const std::filesystem::path& file, bool millimetres,
                           unsigned long long seed, int threads) {
   std::error_code ec;
@@ -88,10 +92,10 @@ PlanInput load_plan_input(const std::filesystem::path& file, bool millimetres,
     input.scene = scene_from_mesh_file(file, scale);
     return input;
   }
-  if (ext == ".pcd" || ext == ".ply") return from_cloud(file, millimetres, seed, threads);
+  if (ext == ".pcd" || ext == ".ply") return from_cloud_file(file, millimetres, seed, threads);
   throw InputError(file.string() +
                    ": unknown input type (expected a scene .json, a mesh .ply/.obj/.stl/.dae/"
                    ".gltf/.glb or a cloud .pcd/.ply)");
 }
 
-}  // namespace primgrasp::cli
+}  // namespace primgrasp

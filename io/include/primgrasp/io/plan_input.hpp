@@ -1,13 +1,15 @@
 #pragma once
-/// The input of `primgrasp plan` and `compare`: a scene file, a mesh or a point cloud, read
-/// into a Scene in SI units (design.md section 2: millimetres are converted here, at the edge).
+/// The input of a plan (`primgrasp plan`, `compare`, the Python module's plan()): a scene file, a
+/// mesh or a point cloud, read into a Scene in SI units (design.md section 2: millimetres are
+/// converted here, at the edge).
 #include <filesystem>
 #include <optional>
 #include <primgrasp/objects/scene.hpp>
+#include <primgrasp/perception/cloud.hpp>
 #include <string>
 #include <vector>
 
-namespace primgrasp::cli {
+namespace primgrasp {
 
 enum class InputKind { Scene, Mesh, Cloud };
 
@@ -28,4 +30,9 @@ struct PlanInput {
 PlanInput load_plan_input(const std::filesystem::path& file, bool millimetres,
                           unsigned long long seed, int threads);
 
-}  // namespace primgrasp::cli
+/// A cloud (camera frame, metres) through perception with the default PerceptionRequest,
+/// seeded by `seed`, on `threads` threads: the table and the objects' primitives.
+PlanInput plan_input_from_cloud(const perception::Cloud& cloud, unsigned long long seed,
+                                int threads);
+
+}  // namespace primgrasp
