@@ -28,6 +28,7 @@ add_subdirectory(perception)
 add_subdirectory(planner)
 add_subdirectory(io)
 add_subdirectory(src)
+add_subdirectory(python)
 
 if(PRIMGRASP_BUILD_TESTS)
   enable_testing()
