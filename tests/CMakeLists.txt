@@ -8,12 +8,12 @@ function(primgrasp_add_test_suite name)
     return()
   endif()
   add_executable(${name}_tests ${sources})
-  target_compile_options(${name}_tests PRIVATE -Wall -Wextra)
-  target_include_directories(${name}_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")
-  target_compile_definitions(${name}_tests PRIVATE
-    PRIMGRASP_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PRIMGRASP_CLI="$<TARGET_FILE:primgrasp>")
-  target_link_libraries(${name}_tests PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(${name}_tests PRIVATE ${ARGN} primgrasp::test_support GTest::gmock
+                        GTest::gtest_main)
+  # White-box tests reach the module's private headers (NAME/src/*.hpp) by name.
+  if(IS_DIRECTORY "${PROJECT_SOURCE_DIR}/${name}/src")
+    target_include_directories(${name}_tests PRIVATE "${PROJECT_SOURCE_DIR}/${name}/src")
+  endif()
   gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "PRIMGRASP_CLI=$<TARGET_FILE:primgrasp>")
 endfunction()
@@ -27,3 +27,16 @@ add_subdirectory(io)
 add_subdirectory(cli)
 add_subdirectory(python)
 add_subdirectory(install)
+
+# The code follows the root .clang-format (scripts/check-format: clang-format --dry-run --Werror
+# over the tracked C++ files; skipped without clang-format or outside a git checkout).
+add_test(NAME Format.TrackedCppFilesFollowClangFormat
+  COMMAND "${PROJECT_SOURCE_DIR}/scripts/check-format" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(Format.TrackedCppFilesFollowClangFormat PROPERTIES SKIP_RETURN_CODE 77)
+
+# Every public header is used outside its module (scripts/check-public-headers; the others
+# belong in MODULE/src/).
+add_test(NAME Headers.EveryPublicHeaderIsIncludedOutsideItsModule
+  COMMAND "${PROJECT_SOURCE_DIR}/scripts/check-public-headers" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(Headers.EveryPublicHeaderIsIncludedOutsideItsModule
+  PROPERTIES SKIP_RETURN_CODE 77)

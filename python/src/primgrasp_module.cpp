@@ -116,7 +116,8 @@ py::list plan_objects(const Plan& plan) {
 }
 
 /// The input of plan(): a file (str or os.PathLike), a cloud array, a Scene or an Input.
-PlanInput plan_input_of(const py::object& source, const PlanRequest& request) {
+/// `seed` seeds perception's RANSAC (a cloud); perception runs on request.threads.
+PlanInput plan_input_of(const py::object& source, const PlanRequest& request, std::uint64_t seed) {
   if (py::isinstance<Input>(source)) return source.cast<const Input&>().input;
   if (py::isinstance<Scene>(source)) {
     PlanInput input;
@@ -126,12 +127,12 @@ PlanInput plan_input_of(const py::object& source, const PlanRequest& request) {
   if (py::isinstance<py::array>(source)) {
     const perception::Cloud cloud = cloud_from_array(source.cast<py::array>());
     py::gil_scoped_release release;
-    return plan_input_from_cloud(cloud, request.seed, request.threads);
+    return plan_input_from_cloud(cloud, seed, request.threads);
   }
   if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
     const std::filesystem::path file = existing(source.cast<std::filesystem::path>());
     py::gil_scoped_release release;
-    return load_plan_input(file, false, request.seed, request.threads);
+    return load_plan_input(file, false, seed, request.threads);
   }
   throw py::type_error(
       "plan(): input: expected a file path, an (N,3) or (H,W,3) array, a Scene "
@@ -140,12 +141,12 @@ PlanInput plan_input_of(const py::object& source, const PlanRequest& request) {
 }
 
 Plan run_plan(const py::object& source, const std::shared_ptr<const HandModel>& hand,
-              const py::kwargs& kwargs) {
+              std::uint64_t seed, const py::kwargs& kwargs) {
   const PlanRequest request = plan_request_from(kwargs);
   Plan plan;
-  plan.input = plan_input_of(source, request);
+  plan.input = plan_input_of(source, request, seed);
   plan.hand = hand ? hand : std::make_shared<const HandModel>(HandModel::barrett());
-  plan.seed = request.seed;
+  plan.seed = seed;
   {
     py::gil_scoped_release release;
     plan.result = primgrasp::plan(plan.input.scene, *plan.hand, request);
@@ -182,7 +183,7 @@ py::object extraction_object(const perception::PerceptionResult& result) {
   out["objects"] = objects;
   out["reason"] = result.reason;
   out["frame"] = "camera";
-  out["scene"] = perception::to_scene(result);
+  out["scene"] = perception::to_scene(result).scene;
   return namespace_of(out);
 }
 
@@ -322,10 +323,10 @@ PYBIND11_MODULE(primgrasp, m) {
 
   m.def(
       "plan",
-      [](const py::object& input, std::shared_ptr<HandModel> hand, const py::kwargs& kwargs) {
-        return run_plan(input, hand, kwargs);
-      },
-      py::arg("input"), py::kw_only(), py::arg("hand") = nullptr,
+      [](const py::object& input, std::shared_ptr<HandModel> hand, std::uint64_t seed,
+         const py::kwargs& kwargs) { return run_plan(input, hand, seed, kwargs); },
+      py::arg("input"), py::kw_only(), py::arg("hand") = nullptr, py::arg("seed") = 1,
       "Plans every object of `input` (a file, a cloud array, a Scene or an Input) with `hand` "
-      "(default: the Barrett hand); keywords are PlanRequest's fields");
+      "(default: the Barrett hand); `seed` seeds perception's RANSAC for a cloud (the command's "
+      "--seed); the other keywords are PlanRequest's fields");
 }

@@ -84,7 +84,6 @@ Setters<PlanRequest> plan_setters() {
          r.include_without_force_closure = v.cast<bool>();
        }},
       {"threads", [](PlanRequest& r, const py::handle& v) { r.threads = v.cast<int>(); }},
-      {"seed", [](PlanRequest& r, const py::handle& v) { r.seed = v.cast<std::uint64_t>(); }},
       {"view_direction",
        [](PlanRequest& r, const py::handle& v) {
          if (v.is_none())

@@ -10,7 +10,7 @@
 namespace primgrasp::python {
 
 /// PlanRequest from keywords: method ("planner", "heuristic", "both"), density, top_k, mu,
-/// include_without_force_closure, threads, seed, view_direction (3 floats), standoff,
+/// include_without_force_closure, threads, view_direction (3 floats), standoff,
 /// max_span, grasp (a dict of GraspRequest fields: contact_band, max_travel, max_backoffs,
 /// backoff_step, merge_radius, cone_edges, compute_volume). Throws TypeError for an unknown
 /// keyword, ValueError (the C++ InputError) for a value that breaks a rule.

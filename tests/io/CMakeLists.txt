@@ -2,5 +2,4 @@
 primgrasp_add_test_suite(io primgrasp::io primgrasp::hands urdfdom::urdfdom_model)
 if(TARGET io_tests)
   add_dependencies(io_tests primgrasp)
-  target_include_directories(io_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/planner")
 endif()

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <primgrasp/hands/hand_model.hpp>
@@ -15,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "example_scenes.hpp"
-#include "run_cli.hpp"
+#include "support/example_scenes.hpp"
+#include "support/run_cli.hpp"
 
 namespace {
 
@@ -297,6 +298,21 @@ TEST(MoveItGrasp, PosturesArePregraspAndContactPositionsWithTheSqueezeAsEffort) 
         EXPECT_TRUE(effort == 2.0 || effort == 1.0) << name << " " << effort;
     }
   }
+}
+
+TEST(MoveItGrasp, TheDocsExampleIsAGraspMessage) {
+  // docs/moveit.md's example cannot rot: its one JSON block is an array of Grasp messages.
+  std::ifstream in(kSource + "/docs/moveit.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const std::size_t begin = doc.find("```json\n");
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = doc.find("```", begin + 8);
+  const json example = json::parse(doc.substr(begin + 8, end - begin - 8));
+  ASSERT_EQ(example.size(), 1u);
+  EXPECT_THAT(grasp_errors(example[0]), ::testing::IsEmpty());
+  EXPECT_EQ(example[0]["id"], "bottle/1");
 }
 
 TEST(MoveItGrasp, CompareRefusesTheMoveItFormatWithOneLine) {

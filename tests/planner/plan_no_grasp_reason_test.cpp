@@ -6,7 +6,7 @@
 
 #include <primgrasp/planner/plan.hpp>
 
-#include "example_scenes.hpp"
+#include "support/example_scenes.hpp"
 
 namespace {
 

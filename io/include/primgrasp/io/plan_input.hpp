@@ -1,6 +1,6 @@
 #pragma once
 /// The input of a plan (`primgrasp plan`, `compare`, the Python module's plan()): a scene file, a
-/// mesh or a point cloud, read into a Scene in SI units (design.md section 2: millimetres are
+/// mesh or a point cloud, read into a Scene in SI units (docs/design.md section 2: millimetres are
 /// converted here, at the edge).
 #include <filesystem>
 #include <optional>

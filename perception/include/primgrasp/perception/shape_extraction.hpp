@@ -1,5 +1,5 @@
 #pragma once
-/// Shape search in one cluster (design.md 3.5, thesis Algorithm 4.1): candidates from minimal
+/// Shape search in one cluster (docs/design.md 3.5, thesis Algorithm 4.1): candidates from minimal
 /// sets of every enabled type, the best one (simpler types preferred), accepted when it
 /// explains more than th2 of the cluster, its points removed, until fewer than th1 remain.
 #include <Eigen/Core>
@@ -27,7 +27,7 @@ std::vector<ExtractedShape> extract_shapes(const OrientedPoints& cluster,
 
 /// The indices among `candidates` that support `model` (thesis 4.2.1).
 std::vector<int> supporting_points(const ShapeModel& model, const OrientedPoints& cloud,
-                                   const std::vector<int>& candidates, double epsilon,
+                                   const std::vector<int>& candidates, double inlier_distance,
                                    double alpha);
 
 }  // namespace primgrasp::perception

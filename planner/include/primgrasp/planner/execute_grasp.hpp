@@ -2,10 +2,6 @@
 /// One grasp executed in the contact simulator, as GraspIt! does it: approach to contact,
 /// close the fingers with their coupling and breakaway, score the contacts; without force
 /// closure back off and close again.
-// clang-format off
-// object.hpp uses TessellationRequest without including its header: include it first.
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
 #include <Eigen/Geometry>
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>
@@ -73,7 +69,7 @@ CloseRequest close_request_for(const GraspRequest& request);
 
 /// The quality options of a grasp request on `object`: its cone edges, compute_volume and
 /// compute_epsilon, torques about the object's centre of mass scaled by its max radius
-/// (design.md section 5).
+/// (docs/design.md section 5).
 WrenchSpaceRequest quality_request_for(const GraspObject& object, const GraspRequest& request);
 
 /// Back-offs are GraspIt!'s: every one re-opens the hand and closes it again from the open
