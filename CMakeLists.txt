@@ -29,7 +29,9 @@ add_subdirectory(hands)
 add_subdirectory(camera)
 add_subdirectory(perception)
 add_subdirectory(planner)
+add_subdirectory(io)
 add_subdirectory(src)
+add_subdirectory(python)
 
 if(PRIMGRASP_BUILD_TESTS OR PRIMGRASP_BUILD_BENCHMARKS)
   add_subdirectory(tests/support)  # the fixtures tests and benches share

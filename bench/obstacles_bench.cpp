@@ -12,6 +12,7 @@
 #include <iostream>
 #include <memory>
 #include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/io/plan_input.hpp>
 #include <primgrasp/perception/cloud.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <primgrasp/planner/obstacle_cloud.hpp>
@@ -19,7 +20,6 @@
 #include <string>
 #include <vector>
 
-#include "../src/observed_points.hpp"
 
 namespace {
 
@@ -35,13 +35,9 @@ struct PerceivedCloud {
 };
 
 PerceivedCloud perceive(const std::filesystem::path& file) {
-  const primgrasp::perception::Cloud cloud = primgrasp::perception::load_cloud(file);
-  const primgrasp::perception::PerceptionResult result = primgrasp::perception::extract(cloud);
-  PerceivedCloud out;
-  const primgrasp::perception::PerceivedScene perceived = primgrasp::perception::to_scene(result);
-  out.scene = perceived.scene;
-  out.observed = primgrasp::cli::observed_points(cloud, result, perceived);
-  return out;
+  primgrasp::PlanInput input =
+      primgrasp::plan_input_from_cloud(primgrasp::perception::load_cloud(file), 1, 1);
+  return {std::move(input.scene), input.observed};
 }
 
 void BM_PlanCloud(benchmark::State& state, const PerceivedCloud& cloud, bool obstacle,

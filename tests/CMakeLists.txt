@@ -23,8 +23,10 @@ add_subdirectory(hands)
 add_subdirectory(camera)
 add_subdirectory(perception)
 add_subdirectory(planner)
+add_subdirectory(io)
 add_subdirectory(cli)
 add_subdirectory(obstacles)
+add_subdirectory(python)
 add_subdirectory(install)
 
 # The code follows the root .clang-format (scripts/check-format: clang-format --dry-run --Werror

@@ -17,6 +17,7 @@
 #include <primgrasp/planner/plan.hpp>
 
 #include "heuristic.hpp"
+#include "planner_failure.hpp"
 
 namespace primgrasp {
 
@@ -107,6 +108,8 @@ PlannedGrasp planned_grasp(const GraspOutcome& outcome, const GraspCandidate& ca
   grasp.pregrasp = candidate.pregrasp;
   grasp.pose = outcome.palm_pose;
   grasp.approach = outcome.palm_pose.linear().col(2).normalized();
+  grasp.approach_travel =
+      (outcome.palm_pose.translation() - candidate.start_pose.translation()).dot(grasp.approach);
   for (std::size_t d = 0; d < hand.dofs().size(); ++d)
     grasp.dofs.emplace_back(hand.dofs()[d].name, outcome.dofs[static_cast<Eigen::Index>(d)]);
   for (std::size_t j = 0; j < hand.joints().size(); ++j) {
@@ -491,17 +494,24 @@ ExecutedCandidates execute_with_decision_alone(const ObjectPlanning& p,
   return executed_candidates;
 }
 
-/// Counts the closings, executions and force closures into `result`; returns
-/// the kept candidates' indices, ascending.
+/// Counts the closings, start-pose refusals, executions and force closures into `result`
+/// (and the force closures touching the table into `table_force_closure`); returns the kept
+/// candidates' indices, ascending.
 std::vector<std::size_t> count_and_keep(const std::vector<GraspOutcome>& outcomes,
-                                        const PlanRequest& request, ObjectPlan& result) {
+                                        const PlanRequest& request, ObjectPlan& result,
+                                        std::size_t& table_force_closure) {
   std::vector<std::size_t> keep;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     const GraspOutcome& outcome = outcomes[i];
     result.closings += static_cast<std::size_t>(outcome.closings);
+    // approach_to_contact() words every start-pose refusal so.
+    if (outcome.rejected.rfind("start pose in collision", 0) == 0) ++result.start_in_collision;
     if (!executed(outcome)) continue;
     ++result.executed;
-    if (outcome.touched_table) continue;  // the table is an obstacle: rejected
+    if (outcome.touched_table) {  // the table is an obstacle: rejected
+      if (outcome.quality.force_closure) ++table_force_closure;
+      continue;
+    }
     if (outcome.quality.force_closure) ++result.force_closure;
     if (outcome.quality.force_closure || request.include_without_force_closure) keep.push_back(i);
   }
@@ -589,7 +599,9 @@ std::vector<PlannedGrasp> ranked_planner_grasps(const ObjectPlanning& p, ObjectP
       quality_request_for(p.grasp_object, scoring_request(p.request));
   ExecutedCandidates pass_1 = execute_with_decision_alone(p, candidates, key_request);
   std::vector<GraspOutcome>& outcomes = pass_1.outcomes;
-  const std::vector<std::size_t> keep = count_and_keep(outcomes, p.request, result);
+  std::size_t table_force_closure = 0;
+  const std::vector<std::size_t> keep =
+      count_and_keep(outcomes, p.request, result, table_force_closure);
   // Epsilon once per congruence class of the kept grasps (the soccer ball's 112
   // force-closure grasps fall in a few classes).
   score_epsilon_per_class(keep, pass_1.keys, outcomes, p.grasp_object, p.request);
@@ -602,6 +614,11 @@ std::vector<PlannedGrasp> ranked_planner_grasps(const ObjectPlanning& p, ObjectP
       kept.push_back(planned_grasp(outcome, candidates[i], hand, GraspMethod::Planner, i));
   }
   std::sort(kept.begin(), kept.end(), ranks_before);
+  if (kept.empty())
+    result.planner_failure =
+        planner_failure({result.candidates, result.start_in_collision, result.executed,
+                         result.closings, result.force_closure, table_force_closure,
+                         p.request.max_span ? *p.request.max_span : open_hand_span(hand)});
   if (result.heuristic)
     for (const PlannedGrasp& g : kept)
       if (ranks_before(g, *result.heuristic)) ++result.beat_heuristic;
@@ -724,6 +741,7 @@ Comparison compare(const Scene& scene, const HandModel& hand, const PlanRequest&
     row.name = object.name;
     row.heuristic = object.heuristic;
     row.heuristic_failure = object.heuristic_failure;
+    row.planner_failure = object.planner_failure;
     for (const PlannedGrasp& g : object.grasps)
       if (g.method == GraspMethod::Planner) {
         row.planner_best = g;

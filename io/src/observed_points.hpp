@@ -1,8 +1,7 @@
 #pragma once
 /// The observed points of a perceived cloud, as the planner's obstacle takes them: every
 /// object cluster's points, each owned by the scene object perception made of its cluster.
-/// Header-only: the command and bench/obstacles_bench.cpp (by its relative path) share it,
-/// since it joins perception and planner, which no library may.
+/// Here, in primgrasp::io, because it joins perception and planner, which neither library may.
 #include <memory>
 #include <primgrasp/objects/scene.hpp>
 #include <primgrasp/perception/cloud.hpp>
@@ -11,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace primgrasp::cli {
+namespace primgrasp {
 
 /// `result` of `cloud`, with `perceived` = perception::to_scene(result): the clusters' points,
 /// owned by their scene object (-1: a cluster perception gave no primitive).
@@ -31,4 +30,4 @@ inline std::shared_ptr<const ObservedPoints> observed_points(
   return observed;
 }
 
-}  // namespace primgrasp::cli
+}  // namespace primgrasp
