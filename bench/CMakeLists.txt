@@ -10,3 +10,10 @@ foreach(source ${bench_sources})
   target_link_libraries(${name} PRIVATE primgrasp::objects primgrasp::hands primgrasp::camera
     primgrasp::perception primgrasp::planner benchmark::benchmark)
 endforeach()
+
+# The segmentation evaluation on labelled clouds (mOSD): a program, not a benchmark. It uses
+# perception's LCCP step (a private header) to run PCL's LCCP the same way as the reference.
+add_executable(segmentation_eval segmentation_eval.cpp)
+target_compile_options(segmentation_eval PRIVATE -Wall -Wextra)
+target_include_directories(segmentation_eval PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
+target_link_libraries(segmentation_eval PRIVATE primgrasp::perception)

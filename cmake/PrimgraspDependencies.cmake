@@ -18,5 +18,5 @@ primgrasp_find(fcl)
 primgrasp_find(Qhull)
 primgrasp_find(Bullet MODULE)  # CMake's FindBullet: absolute paths (Debian's BulletConfig has relative ones)
 primgrasp_find(TBB)
-primgrasp_find(PCL 1.10 COMPONENTS common io kdtree search features filters sample_consensus
+primgrasp_find(PCL 1.10 COMPONENTS common io kdtree search features filters sample_consensus octree
                segmentation surface)

@@ -17,6 +17,9 @@
 #include <sstream>
 #include <thread>
 
+#include "floating_clusters.hpp"
+#include "touching_objects.hpp"
+
 namespace primgrasp::perception {
 
 namespace {
@@ -36,29 +39,38 @@ std::uint64_t cluster_seed(std::uint64_t seed, std::size_t cluster) {
   return z ^ (z >> 31);
 }
 
-// The primitives of one cluster: shapes (Algorithm 4.1), their sizes, and a box in place of
-// two or three perpendicular planes.
-std::vector<DetectedPrimitive> cluster_primitives(const OrientedPoints& cluster,
-                                                  const std::vector<int>& cloud_indices,
-                                                  const PerceptionRequest& request,
-                                                  const SizeOptions& sizes, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  const auto shapes = extract_shapes(cluster, request, rng);
+// The detected primitives of the shapes of one object, sized by their inliers.
+std::vector<DetectedPrimitive> sized_primitives(const std::vector<ExtractedShape>& shapes,
+                                                const OrientedPoints& object,
+                                                const std::vector<int>& cloud_indices,
+                                                const SizeOptions& sizes) {
   std::vector<DetectedPrimitive> primitives;
-  std::vector<std::size_t> planes;  // positions in `primitives`
   for (const auto& shape : shapes) {
     std::vector<Eigen::Vector3d> points;
     DetectedPrimitive detected;
     for (int i : shape.inliers) {
-      points.push_back(cluster.points[static_cast<std::size_t>(i)]);
+      points.push_back(object.points[static_cast<std::size_t>(i)]);
       detected.indices.push_back(cloud_indices[static_cast<std::size_t>(i)]);
     }
     detected.primitive = bounded_primitive(shape.model, points, sizes);
     detected.inliers = static_cast<int>(detected.indices.size());
-    if (shape_type(shape.model) == ShapeType::Plane) planes.push_back(primitives.size());
     primitives.push_back(std::move(detected));
   }
-  // A plane at the end of a cylinder is its cap: one cylinder (a can with its lid).
+  return primitives;
+}
+
+std::vector<std::size_t> plane_positions(const std::vector<DetectedPrimitive>& primitives) {
+  std::vector<std::size_t> planes;
+  for (std::size_t k = 0; k < primitives.size(); ++k) {
+    if (std::holds_alternative<PlanePatch>(primitives[k].primitive)) planes.push_back(k);
+  }
+  return planes;
+}
+
+// A plane at the end of a cylinder is its cap: one cylinder (a can with its lid).
+void merge_cylinder_caps(std::vector<DetectedPrimitive>& primitives,
+                         const PerceptionRequest& request) {
+  std::vector<std::size_t> planes = plane_positions(primitives);
   for (auto& cylinder_entry : primitives) {
     auto* cylinder = std::get_if<Cylinder>(&cylinder_entry.primitive);
     if (!cylinder) continue;
@@ -83,56 +95,133 @@ std::vector<DetectedPrimitive> cluster_primitives(const OrientedPoints& cluster,
   primitives.erase(std::remove_if(primitives.begin(), primitives.end(),
                                   [](const DetectedPrimitive& d) { return d.inliers == 0; }),
                    primitives.end());
-  planes.clear();
+}
+
+// Two or three perpendicular planes -> one box: the first plane and those parallel or
+// perpendicular to it are its faces.
+void replace_planes_by_box(std::vector<DetectedPrimitive>& primitives, const OrientedPoints& object,
+                           const std::vector<int>& cloud_indices, const PerceptionRequest& request,
+                           const SizeOptions& sizes) {
+  const std::vector<std::size_t> planes = plane_positions(primitives);
+  if (!request.fit_boxes || planes.size() < 2) return;
+  const Eigen::Vector3d n0 = std::get<PlanePatch>(primitives[planes[0]].primitive).normal;
+  std::vector<std::size_t> members;
+  std::vector<PlanePatch> member_faces;
+  for (std::size_t k : planes) {
+    const auto& face = std::get<PlanePatch>(primitives[k].primitive);
+    const double c = std::abs(face.normal.dot(n0));
+    if (c < std::sin(request.box_angle) || c > std::cos(request.box_angle)) {
+      members.push_back(k);
+      member_faces.push_back(face);
+    }
+  }
+  // The member faces' points (cloud index -> position in the sorted object).
+  std::vector<int> indices;
+  std::vector<Eigen::Vector3d> points;
+  for (std::size_t k : members) {
+    for (int index : primitives[k].indices) {
+      indices.push_back(index);
+      const auto position = std::lower_bound(cloud_indices.begin(), cloud_indices.end(), index) -
+                            cloud_indices.begin();
+      points.push_back(object.points[static_cast<std::size_t>(position)]);
+    }
+  }
+  auto box =
+      box_from_planes(member_faces, points, request.box_angle, sizes.table, sizes.max_table_gap);
+  if (!box) return;
+  DetectedPrimitive detected;
+  detected.primitive = *box;
+  std::sort(indices.begin(), indices.end());
+  detected.indices = std::move(indices);
+  detected.inliers = static_cast<int>(detected.indices.size());
+  std::vector<DetectedPrimitive> kept;
   for (std::size_t k = 0; k < primitives.size(); ++k) {
-    if (std::holds_alternative<PlanePatch>(primitives[k].primitive)) planes.push_back(k);
+    if (std::find(members.begin(), members.end(), k) == members.end())
+      kept.push_back(std::move(primitives[k]));
   }
-  if (request.fit_boxes && planes.size() >= 2) {
-    std::vector<PlanePatch> faces;
-    std::vector<Eigen::Vector3d> points;
-    for (std::size_t k : planes) faces.push_back(std::get<PlanePatch>(primitives[k].primitive));
-    // The faces of the box: the first plane and those parallel or perpendicular to it.
-    const Eigen::Vector3d n0 = faces[0].normal;
-    std::vector<std::size_t> members;
-    std::vector<PlanePatch> member_faces;
-    for (std::size_t j = 0; j < faces.size(); ++j) {
-      const double c = std::abs(faces[j].normal.dot(n0));
-      if (c < std::sin(request.box_angle) || c > std::cos(request.box_angle)) {
-        members.push_back(planes[j]);
-        member_faces.push_back(faces[j]);
-      }
-    }
-    // The member faces' points (cloud index -> position in the sorted cluster).
-    std::vector<int> indices;
-    for (std::size_t k : members) {
-      for (int index : primitives[k].indices) {
-        indices.push_back(index);
-        const auto position = std::lower_bound(cloud_indices.begin(), cloud_indices.end(), index) -
-                              cloud_indices.begin();
-        points.push_back(cluster.points[static_cast<std::size_t>(position)]);
-      }
-    }
-    if (auto box = box_from_planes(member_faces, points, request.box_angle, sizes.table,
-                                   sizes.max_table_gap)) {
-      DetectedPrimitive detected;
-      detected.primitive = *box;
-      std::sort(indices.begin(), indices.end());
-      detected.indices = std::move(indices);
-      detected.inliers = static_cast<int>(detected.indices.size());
-      std::vector<DetectedPrimitive> kept;
-      for (std::size_t k = 0; k < primitives.size(); ++k) {
-        if (std::find(members.begin(), members.end(), k) == members.end()) {
-          kept.push_back(std::move(primitives[k]));
-        }
-      }
-      kept.push_back(std::move(detected));
-      primitives = std::move(kept);
-    }
-  }
+  kept.push_back(std::move(detected));
+  primitives = std::move(kept);
+}
+
+// The primitives of one object: shapes (Algorithm 4.1), their sizes, caps merged into their
+// cylinders, and a box in place of two or three perpendicular planes; most inliers first.
+std::vector<DetectedPrimitive> object_primitives(const OrientedPoints& object,
+                                                 const std::vector<int>& cloud_indices,
+                                                 const PerceptionRequest& request,
+                                                 const SizeOptions& sizes, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto primitives =
+      sized_primitives(extract_shapes(object, request, rng), object, cloud_indices, sizes);
+  merge_cylinder_caps(primitives, request);
+  replace_planes_by_box(primitives, object, cloud_indices, request, sizes);
   std::stable_sort(
       primitives.begin(), primitives.end(),
       [](const DetectedPrimitive& a, const DetectedPrimitive& b) { return a.inliers > b.inliers; });
   return primitives;
+}
+
+std::vector<int> finite_indices(const Cloud& cloud) {
+  std::vector<int> valid;
+  valid.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (pcl::isFinite(cloud[i])) valid.push_back(static_cast<int>(i));
+  }
+  return valid;
+}
+
+// The objects' points with their normals, neighbours among the objects' points only (not the
+// table); `indices` ascending, normals[k] that of cloud index indices[k].
+struct ObjectNormals {
+  std::vector<int> indices;
+  pcl::PointCloud<pcl::Normal> normals;
+};
+
+ObjectNormals object_normals(const Cloud& cloud, const std::vector<std::vector<int>>& objects,
+                             const Eigen::Vector3d& viewpoint, int neighbours, int threads) {
+  ObjectNormals out;
+  for (const auto& object : objects)
+    out.indices.insert(out.indices.end(), object.begin(), object.end());
+  std::sort(out.indices.begin(), out.indices.end());
+  Cloud object_cloud;
+  object_cloud.reserve(out.indices.size());
+  for (int index : out.indices) object_cloud.push_back(cloud[static_cast<std::size_t>(index)]);
+  out.normals = estimate_normals(object_cloud, neighbours, viewpoint, threads);
+  return out;
+}
+
+OrientedPoints oriented_points(const Cloud& cloud, const std::vector<int>& object,
+                               const ObjectNormals& normals) {
+  OrientedPoints points;
+  for (int index : object) {
+    const auto position = static_cast<std::size_t>(
+        std::lower_bound(normals.indices.begin(), normals.indices.end(), index) -
+        normals.indices.begin());
+    points.points.push_back(cloud[static_cast<std::size_t>(index)].getVector3fMap().cast<double>());
+    points.normals.push_back(
+        normals.normals[position].getNormalVector3fMap().cast<double>().normalized());
+  }
+  return points;
+}
+
+// Each object's primitives, objects shared out to `threads` workers (each object's generator
+// is seeded by its rank, so the result does not depend on the thread count).
+void fit_objects(const Cloud& cloud, const std::vector<std::vector<int>>& objects,
+                 const ObjectNormals& normals, const PerceptionRequest& request,
+                 const SizeOptions& sizes, int threads, std::vector<DetectedObject>& out) {
+  out.resize(objects.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&]() {
+    for (std::size_t c = next++; c < objects.size(); c = next++) {
+      out[c].indices = objects[c];
+      out[c].primitives = object_primitives(oriented_points(cloud, objects[c], normals), objects[c],
+                                            request, sizes, cluster_seed(request.seed, c));
+    }
+  };
+  const int workers = std::min<int>(threads, static_cast<int>(objects.size()));
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (auto& thread : pool) thread.join();
 }
 
 }  // namespace
@@ -141,19 +230,16 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
   validate(request);
   const auto start = Clock::now();
   PerceptionResult result;
-  if (cloud.empty()) {
-    result.reason = "the cloud is empty";
+  const auto finish = [&](std::string reason) {
+    result.reason = std::move(reason);
+    result.times.total = elapsed_ms(start);
     return result;
-  }
-  std::vector<int> valid;
-  valid.reserve(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (pcl::isFinite(cloud[i])) valid.push_back(static_cast<int>(i));
-  }
+  };
+  if (cloud.empty()) return finish("the cloud is empty");
+  const std::vector<int> valid = finite_indices(cloud);
   if (valid.empty()) {
-    result.reason = "the cloud has no finite points (all " + std::to_string(cloud.size()) +
-                    " are NaN or infinite)";
-    return result;
+    return finish("the cloud has no finite points (all " + std::to_string(cloud.size()) +
+                  " are NaN or infinite)");
   }
   const Eigen::Vector3d viewpoint =
       request.viewpoint ? *request.viewpoint : cloud.sensor_origin_.head<3>().cast<double>();
@@ -165,11 +251,7 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
   auto stage = Clock::now();
   const TableDetection table = detect_table(cloud, valid, effective, viewpoint);
   result.times.table_plane = elapsed_ms(stage);
-  if (!table.found) {
-    result.reason = table.reason;
-    result.times.total = elapsed_ms(start);
-    return result;
-  }
+  if (!table.found) return finish(table.reason);
   result.table = table.plane;
   result.T_camera_table = table.T_camera_table;
   result.table_indices = table.inliers;
@@ -182,46 +264,26 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
     std::ostringstream reason;
     reason << "no points between " << request.prism_min_height << " and "
            << request.prism_max_height << " m above the table";
-    result.reason = reason.str();
-    result.times.total = elapsed_ms(start);
-    return result;
+    return finish(reason.str());
   }
 
   stage = Clock::now();
   auto clusters = euclidean_clusters(cloud, above, request.cluster_tolerance,
                                      request.min_cluster_size, request.max_cluster_size);
-  if (request.max_float_height > 0.0) {
-    const auto floats = [&](const std::vector<int>& cluster) {
-      double lowest = std::numeric_limits<double>::infinity();
-      for (int index : cluster) {
-        const Eigen::Vector3d p =
-            cloud[static_cast<std::size_t>(index)].getVector3fMap().cast<double>();
-        lowest = std::min(lowest, table.plane.normal.dot(p) + table.plane.offset);
-      }
-      return lowest > request.max_float_height;
-    };
-    clusters.erase(std::remove_if(clusters.begin(), clusters.end(), floats), clusters.end());
-  }
+  remove_floating_clusters(cloud, table.plane, viewpoint, request.max_float_height, clusters);
   result.times.clusters = elapsed_ms(stage);
   if (clusters.empty()) {
-    result.reason = "no cluster of at least " + std::to_string(request.min_cluster_size) +
-                    " points among the " + std::to_string(above.size()) + " points above the table";
-    result.times.total = elapsed_ms(start);
-    return result;
+    return finish("no cluster of at least " + std::to_string(request.min_cluster_size) +
+                  " points among the " + std::to_string(above.size()) + " points above the table");
   }
 
-  // Object normals only for the clusters' points, neighbours among them (not the table).
   stage = Clock::now();
-  std::vector<int> object_indices;
-  for (const auto& cluster : clusters) {
-    object_indices.insert(object_indices.end(), cluster.begin(), cluster.end());
-  }
-  std::sort(object_indices.begin(), object_indices.end());
-  Cloud object_cloud;
-  object_cloud.reserve(object_indices.size());
-  for (int index : object_indices) object_cloud.push_back(cloud[static_cast<std::size_t>(index)]);
-  const auto object_normals =
-      estimate_normals(object_cloud, request.normal_neighbours, viewpoint, effective.threads);
+  const auto objects = split_touching_objects(cloud, std::move(clusters), request);
+  result.times.split = elapsed_ms(stage);
+
+  stage = Clock::now();
+  const ObjectNormals normals =
+      object_normals(cloud, objects, viewpoint, request.normal_neighbours, effective.threads);
   result.times.object_normals = elapsed_ms(stage);
 
   stage = Clock::now();
@@ -231,31 +293,7 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
   sizes.standing_angle = request.plane_angle;
   sizes.max_table_gap =
       request.extend_to_table ? request.prism_min_height + 2.0 * request.epsilon : 0.0;
-  result.objects.resize(clusters.size());
-  std::atomic<std::size_t> next{0};
-  auto work = [&]() {
-    for (std::size_t c = next++; c < clusters.size(); c = next++) {
-      OrientedPoints points;
-      for (int index : clusters[c]) {
-        // `object_indices` is sorted: the position of a cloud index in it is its normal's.
-        const auto position = static_cast<std::size_t>(
-            std::lower_bound(object_indices.begin(), object_indices.end(), index) -
-            object_indices.begin());
-        points.points.push_back(
-            cloud[static_cast<std::size_t>(index)].getVector3fMap().cast<double>());
-        points.normals.push_back(
-            object_normals[position].getNormalVector3fMap().cast<double>().normalized());
-      }
-      result.objects[c].indices = clusters[c];
-      result.objects[c].primitives =
-          cluster_primitives(points, clusters[c], request, sizes, cluster_seed(request.seed, c));
-    }
-  };
-  const int workers = std::min<int>(effective.threads, static_cast<int>(clusters.size()));
-  std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
-  work();
-  for (auto& thread : pool) thread.join();
+  fit_objects(cloud, objects, normals, request, sizes, effective.threads, result.objects);
   result.times.shapes = elapsed_ms(stage);
   result.times.total = elapsed_ms(start);
   return result;

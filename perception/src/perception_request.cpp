@@ -99,6 +99,11 @@ const std::map<std::string, Setter>& setters() {
       {"min_cluster_size", number(&PerceptionRequest::min_cluster_size)},
       {"max_cluster_size", number(&PerceptionRequest::max_cluster_size)},
       {"max_float_height", number(&PerceptionRequest::max_float_height)},
+      {"split_touching", number(&PerceptionRequest::split_touching)},
+      {"split_voxel", number(&PerceptionRequest::split_voxel)},
+      {"split_seed", number(&PerceptionRequest::split_seed)},
+      {"split_concavity", number(&PerceptionRequest::split_concavity)},
+      {"split_min_fraction", number(&PerceptionRequest::split_min_fraction)},
       {"epsilon", number(&PerceptionRequest::epsilon)},
       {"alpha", number(&PerceptionRequest::alpha)},
       {"th1", number(&PerceptionRequest::th1)},
@@ -184,6 +189,13 @@ void validate(const PerceptionRequest& r) {
   require(r.min_cluster_size >= 1, "min_cluster_size", "must be at least 1", r.min_cluster_size);
   require(r.max_cluster_size >= r.min_cluster_size, "max_cluster_size",
           "must be at least min_cluster_size", r.max_cluster_size);
+  require(r.split_voxel > 0.0, "split_voxel", "must be positive", r.split_voxel);
+  require(r.split_seed >= r.split_voxel, "split_seed", "must be at least split_voxel",
+          r.split_seed);
+  require(r.split_concavity >= 0.0 && r.split_concavity < M_PI / 2, "split_concavity",
+          "must be in [0, pi/2) rad", r.split_concavity);
+  require(r.split_min_fraction >= 0.0 && r.split_min_fraction <= 1.0, "split_min_fraction",
+          "must be in [0, 1]", r.split_min_fraction);
   require(r.epsilon > 0.0, "epsilon", "must be positive", r.epsilon);
   require(r.alpha > 0.0 && r.alpha <= M_PI / 2, "alpha", "must be in (0, pi/2] rad", r.alpha);
   require(r.th1 > 0.0 && r.th1 <= 1.0, "th1", "must be in (0, 1]", r.th1);

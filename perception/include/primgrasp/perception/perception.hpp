@@ -19,7 +19,7 @@ struct DetectedPrimitive {
 };
 
 struct DetectedObject {
-  std::vector<int> indices;                   ///< the cluster, cloud indices ascending
+  std::vector<int> indices;                   ///< its points, cloud indices ascending
   std::vector<DetectedPrimitive> primitives;  ///< most inliers first: [0] is the best
 };
 
@@ -29,6 +29,7 @@ struct StageTimes {
   double table_plane = 0.0;
   double object_points = 0.0;
   double clusters = 0.0;
+  double split = 0.0;  ///< cutting clusters into touching objects
   double object_normals = 0.0;
   double shapes = 0.0;
   double total = 0.0;

@@ -39,6 +39,15 @@ struct PerceptionRequest {
   /// large ball is several centimetres up. <= 0 keeps every cluster.
   double max_float_height = 0.06;
 
+  // --- touching objects: each cluster cut at concave edges (supervoxels + LCCP)
+  bool split_touching = true;       ///< false: one object per cluster (the thesis)
+  double split_voxel = 0.0075;      ///< m, supervoxel leaf (PCL's LCCP example)
+  double split_seed = 0.03;         ///< m, supervoxel seed spacing (PCL's LCCP example)
+  double split_concavity = 0.1745;  ///< rad (10 deg); a concave edge flatter than this joins
+  /// A piece of a cluster is its own object when it holds at least this fraction of the
+  /// cluster and min_cluster_size points; smaller pieces join the nearest large piece.
+  double split_min_fraction = 0.1;
+
   // --- shapes (3.5, thesis Algorithm 4.1)
   double epsilon = 0.004;  ///< m, a point supports a shape when its distance is below this
   double alpha = 0.35;     ///< rad (20 deg), ... and its normal deviates less than this
