@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "floating_clusters.hpp"
+#include "supported_shapes.hpp"
 #include "touching_objects.hpp"
 
 namespace primgrasp::perception {
@@ -143,8 +144,42 @@ void replace_planes_by_box(std::vector<DetectedPrimitive>& primitives, const Ori
   primitives = std::move(kept);
 }
 
-// The primitives of one object: shapes (Algorithm 4.1), their sizes, caps merged into their
-// cylinders, and a box in place of two or three perpendicular planes; most inliers first.
+// A primitive larger than the object's points allow is a phantom (a sphere through a can's
+// rim and the far edge of its lid): it describes no object.
+void drop_phantoms(std::vector<DetectedPrimitive>& primitives, const OrientedPoints& object,
+                   double margin) {
+  primitives.erase(std::remove_if(primitives.begin(), primitives.end(),
+                                  [&](const DetectedPrimitive& d) {
+                                    return is_phantom(d.primitive, object.points, margin);
+                                  }),
+                   primitives.end());
+}
+
+// An object seen by faces alone (no two perpendicular) is the box of its largest face, sized
+// by its points: never a slab of a face. Its other faces' points join the box.
+void box_of_faces(std::vector<DetectedPrimitive>& primitives, const OrientedPoints& object,
+                  const SizeOptions& sizes) {
+  if (!sizes.table || primitives.empty()) return;
+  std::size_t largest = 0;
+  for (std::size_t k = 0; k < primitives.size(); ++k) {
+    if (!std::holds_alternative<PlanePatch>(primitives[k].primitive)) return;
+    if (primitives[k].inliers > primitives[largest].inliers) largest = k;
+  }
+  const auto box = box_of_face(std::get<PlanePatch>(primitives[largest].primitive), object.points,
+                               *sizes.table, sizes.standing_angle, sizes.max_table_gap);
+  if (!box) return;
+  DetectedPrimitive detected;
+  detected.primitive = *box;
+  for (const auto& d : primitives)
+    detected.indices.insert(detected.indices.end(), d.indices.begin(), d.indices.end());
+  std::sort(detected.indices.begin(), detected.indices.end());
+  detected.inliers = static_cast<int>(detected.indices.size());
+  primitives = {std::move(detected)};
+}
+
+// The primitives of one object: shapes (Algorithm 4.1), their sizes, phantoms dropped, caps
+// merged into their cylinders, a box in place of two or three perpendicular planes or of the
+// faces alone; most inliers first.
 std::vector<DetectedPrimitive> object_primitives(const OrientedPoints& object,
                                                  const std::vector<int>& cloud_indices,
                                                  const PerceptionRequest& request,
@@ -152,8 +187,10 @@ std::vector<DetectedPrimitive> object_primitives(const OrientedPoints& object,
   std::mt19937_64 rng(seed);
   auto primitives =
       sized_primitives(extract_shapes(object, request, rng), object, cloud_indices, sizes);
+  drop_phantoms(primitives, object, 2.0 * request.epsilon);
   merge_cylinder_caps(primitives, request);
   replace_planes_by_box(primitives, object, cloud_indices, request, sizes);
+  box_of_faces(primitives, object, sizes);
   std::stable_sort(
       primitives.begin(), primitives.end(),
       [](const DetectedPrimitive& a, const DetectedPrimitive& b) { return a.inliers > b.inliers; });
@@ -278,7 +315,7 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
   }
 
   stage = Clock::now();
-  const auto objects = split_touching_objects(cloud, std::move(clusters), request);
+  const auto objects = split_touching_objects(cloud, table.plane, std::move(clusters), request);
   result.times.split = elapsed_ms(stage);
 
   stage = Clock::now();

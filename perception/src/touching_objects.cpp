@@ -1,5 +1,10 @@
 #include "touching_objects.hpp"
 
+#include <pcl/ModelCoefficients.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,6 +19,101 @@ Eigen::Vector3d centroid(const Cloud& cloud, const std::vector<int>& indices) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int i : indices) sum += cloud[static_cast<std::size_t>(i)].getVector3fMap().cast<double>();
   return sum / static_cast<double>(std::max<std::size_t>(1, indices.size()));
+}
+
+double height(const Table& table, const Cloud& cloud, int index) {
+  return table.normal.dot(cloud[static_cast<std::size_t>(index)].getVector3fMap().cast<double>()) +
+         table.offset;
+}
+
+// The fraction of the side points of `indices` (heights 10-90 % of their top, so lids stay
+// out) that lie within 4 mm of one upright circle found by RANSAC (PCL's 2-D circle model on
+// the points in the table plane); 0 when there are too few.
+double upright_circle_fraction(const Cloud& cloud, const Table& table,
+                               const std::vector<int>& indices) {
+  double top = 0.0;
+  for (int i : indices) top = std::max(top, height(table, cloud, i));
+  const Eigen::Vector3d x = table.normal.unitOrthogonal(), y = table.normal.cross(x);
+  auto flat = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (int i : indices) {
+    const double h = height(table, cloud, i);
+    if (h < 0.1 * top || h > 0.9 * top) continue;
+    const Eigen::Vector3d p = cloud[static_cast<std::size_t>(i)].getVector3fMap().cast<double>();
+    flat->push_back(pcl::PointXYZ(static_cast<float>(x.dot(p)), static_cast<float>(y.dot(p)), 0));
+  }
+  if (flat->size() < 50) return 0.0;
+  pcl::SACSegmentation<pcl::PointXYZ> ransac;
+  ransac.setModelType(pcl::SACMODEL_CIRCLE2D);
+  ransac.setMethodType(pcl::SAC_RANSAC);
+  ransac.setDistanceThreshold(0.004);
+  ransac.setRadiusLimits(0.015, 0.15);
+  ransac.setMaxIterations(200);
+  ransac.setInputCloud(flat);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients circle;
+  ransac.segment(inliers, circle);
+  return static_cast<double>(inliers.indices.size()) / static_cast<double>(flat->size());
+}
+
+// Joins pieces of one cluster whose union lies on one upright circle as well as each piece
+// does on its own (a can cut by noise in its surface); two cans side by side do not.
+void join_pieces_of_one_cylinder(const Cloud& cloud, const Table& table,
+                                 std::vector<std::vector<int>>& pieces) {
+  constexpr double kOnCircle = 0.8;  // fraction of side points; Kinect noise leaves ~10 % off
+  for (bool joined = true; joined && pieces.size() > 1;) {
+    joined = false;
+    for (std::size_t a = 0; a < pieces.size() && !joined; ++a) {
+      for (std::size_t b = a + 1; b < pieces.size() && !joined; ++b) {
+        std::vector<int> both = pieces[a];
+        both.insert(both.end(), pieces[b].begin(), pieces[b].end());
+        if (upright_circle_fraction(cloud, table, both) < kOnCircle) continue;
+        std::sort(both.begin(), both.end());
+        pieces[a] = std::move(both);
+        pieces.erase(pieces.begin() + static_cast<long>(b));
+        joined = true;
+      }
+    }
+  }
+}
+
+// The height of the horizontal face an object stands on inside `object` (the top of a lower
+// box: a dense layer of points with at least `min_above` points more than 1.5 cm above it and
+// no more than a third of the object's points in the layer, unlike a lid); none: -1.
+double stacking_face_height(const Cloud& cloud, const Table& table, const std::vector<int>& object,
+                            double min_above) {
+  constexpr double kBin = 0.005;  // m, about twice the sensor's depth noise at 1 m
+  std::vector<double> heights;
+  for (int i : object) heights.push_back(height(table, cloud, i));
+  std::sort(heights.begin(), heights.end());
+  const double top = heights.back();
+  const auto bins = static_cast<std::size_t>(std::max(1.0, std::ceil(top / kBin)));
+  std::vector<int> count(bins + 1, 0);
+  for (double h : heights) ++count[static_cast<std::size_t>(std::max(0.0, h / kBin))];
+  // The mean layer: a vertical face gives about this many points per bin.
+  const double mean = static_cast<double>(object.size()) / static_cast<double>(bins);
+  for (std::size_t k = 2; k + 4 < bins; ++k) {
+    const double h = (static_cast<double>(k) + 0.5) * kBin;
+    const int layer = count[k - 1] + count[k] + count[k + 1];
+    if (layer < 6.0 * mean || 3 * layer > static_cast<int>(object.size())) continue;
+    const auto above = heights.end() - std::upper_bound(heights.begin(), heights.end(), h + 0.015);
+    if (static_cast<double>(above) >= min_above) return h;
+  }
+  return -1.0;
+}
+
+// An object standing on another's top face is cut off at that face (LCCP sees no concave edge
+// where two boxes stand flush).
+void cut_stacked_objects(const Cloud& cloud, const Table& table, double min_size,
+                         std::vector<std::vector<int>>& objects) {
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    const double face = stacking_face_height(cloud, table, objects[k], min_size);
+    if (face < 0.0) continue;
+    std::vector<int> lower, upper;
+    for (int i : objects[k]) (height(table, cloud, i) > face + 0.01 ? upper : lower).push_back(i);
+    if (static_cast<double>(lower.size()) < min_size) continue;
+    objects[k] = std::move(lower);
+    objects.push_back(std::move(upper));  // looked at again: a third box may stand on it
+  }
 }
 
 // The cluster's pieces: the large ones, then every small piece (and every point no supervoxel
@@ -53,7 +153,7 @@ std::vector<std::vector<int>> objects_of_cluster(const Cloud& cloud,
 
 }  // namespace
 
-std::vector<std::vector<int>> split_touching_objects(const Cloud& cloud,
+std::vector<std::vector<int>> split_touching_objects(const Cloud& cloud, const Table& table,
                                                      std::vector<std::vector<int>> clusters,
                                                      const PerceptionRequest& request) {
   if (!request.split_touching) return clusters;
@@ -63,8 +163,12 @@ std::vector<std::vector<int>> split_touching_objects(const Cloud& cloud,
   options.concavity_tolerance = static_cast<float>(request.split_concavity * 180.0 / M_PI);
   std::vector<std::vector<int>> objects;
   for (const auto& cluster : clusters) {
-    for (auto& object : objects_of_cluster(cloud, cluster, options, request))
-      objects.push_back(std::move(object));
+    auto pieces = objects_of_cluster(cloud, cluster, options, request);
+    join_pieces_of_one_cylinder(cloud, table, pieces);
+    const double min_size =
+        std::max<double>(request.min_cluster_size, request.split_min_fraction * cluster.size());
+    cut_stacked_objects(cloud, table, min_size, pieces);
+    for (auto& object : pieces) objects.push_back(std::move(object));
   }
   std::stable_sort(objects.begin(), objects.end(),
                    [](const auto& a, const auto& b) { return a.size() > b.size(); });

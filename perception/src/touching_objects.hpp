@@ -2,6 +2,7 @@
 /// Objects that touch or stand closer than the clustering distance share one Euclidean cluster;
 /// this step cuts each cluster into its physical objects where their surfaces meet in a concave
 /// edge (supervoxels + LCCP). A cluster that is one object stays whole (the thesis's path).
+#include <primgrasp/objects/scene.hpp>
 #include <primgrasp/perception/cloud.hpp>
 #include <primgrasp/perception/perception_request.hpp>
 #include <vector>
@@ -11,8 +12,11 @@ namespace primgrasp::perception {
 /// The objects of `clusters` (cloud indices, each ascending): every cluster's LCCP pieces of at
 /// least request.split_min_fraction of it and request.min_cluster_size points become objects,
 /// the other pieces' points join the large piece with the nearest centroid; a cluster with one
-/// large piece is kept as it is. Objects ascending, largest first.
-std::vector<std::vector<int>> split_touching_objects(const Cloud& cloud,
+/// large piece is kept as it is. Two pieces whose side points lie on one upright circle (a can
+/// that sensor noise creased) are one object again. Then an object on top of another (its
+/// points above a horizontal face of the lower one, seen from above) is cut from it at the
+/// face. Objects ascending, largest first.
+std::vector<std::vector<int>> split_touching_objects(const Cloud& cloud, const Table& table,
                                                      std::vector<std::vector<int>> clusters,
                                                      const PerceptionRequest& request);
 

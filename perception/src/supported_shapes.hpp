@@ -1,0 +1,29 @@
+#pragma once
+/// Primitives that describe the object their points come from: none larger than the points
+/// allow, and a face seen from above as the box standing under it.
+#include <Eigen/Core>
+#include <optional>
+#include <primgrasp/objects/primitives.hpp>
+#include <primgrasp/objects/scene.hpp>
+#include <vector>
+
+namespace primgrasp::perception {
+
+/// True when `primitive` is larger than `object_points` allow: a sphere's or cylinder's
+/// diameter, or a cylinder's or plane's length, beyond 1.2 times the points' largest extent
+/// across (for a cylinder: across its axis; a camera sees about half of a round body, whose
+/// chord is then its diameter) plus `margin` m. Boxes are bounded by construction.
+bool is_phantom(const Primitive& primitive, const std::vector<Eigen::Vector3d>& object_points,
+                double margin);
+
+/// The box one seen face belongs to, for an object seen by faces alone: a face seen from above
+/// (normal within `standing_angle` rad of the table normal) is its top, a side face (normal
+/// within it of horizontal) its front; its other extents are those of `object_points` (robust
+/// 0.5-99.5 % percentiles); it reaches down to the table when its points' lowest is within
+/// `max_table_gap` m of it (a top face always does: seen from above, the object stands).
+/// nullopt for a slanted face.
+std::optional<Box> box_of_face(const PlanePatch& face,
+                               const std::vector<Eigen::Vector3d>& object_points,
+                               const Table& table, double standing_angle, double max_table_gap);
+
+}  // namespace primgrasp::perception
