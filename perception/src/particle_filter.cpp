@@ -1,7 +1,7 @@
 #include <algorithm>
 #include <cmath>
-#include <primgrasp/objects/overloaded.hpp>
 #include <primgrasp/perception/particle_filter.hpp>
+#include <primgrasp/objects/overloaded.hpp>
 
 namespace primgrasp::perception {
 

@@ -1,7 +1,7 @@
 #include <cmath>
-#include <primgrasp/objects/overloaded.hpp>
 #include <primgrasp/perception/cone_model.hpp>
 #include <primgrasp/perception/sensor_model.hpp>
+#include <primgrasp/objects/overloaded.hpp>
 
 namespace primgrasp::perception {
 
