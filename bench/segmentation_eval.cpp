@@ -160,8 +160,9 @@ std::string describe(const primgrasp::Primitive& primitive, const Eigen::Vector3
 }
 
 std::vector<Reported> run_primgrasp(const pp::Cloud& cloud, const Options& options,
-                                    const Eigen::Vector3d& up) {
+                                    const Eigen::Vector3d& up, pp::StageTimes& times) {
   const pp::PerceptionResult result = pp::extract(cloud, options.request);
+  times = result.times;
   std::vector<Reported> reported;
   for (const auto& object : result.objects) {
     Reported r;
@@ -322,6 +323,7 @@ int main(int argc, char** argv) {
                 "best primitive of found objects");
     SceneScore total;
     std::vector<double> times;
+    double split_ms = 0.0, perception_ms = 0.0;
     for (const auto& file : options.clouds) {
       pcl::PointCloud<pcl::PointXYZRGBL> labelled_cloud;
       if (pcl::io::loadPCDFile(file.string(), labelled_cloud) != 0)
@@ -333,9 +335,12 @@ int main(int argc, char** argv) {
       const Eigen::Vector4d table = labelled_table(cloud, labels);
       const auto objects = labelled_objects(cloud, labels, table);
       const auto start = std::chrono::steady_clock::now();
+      pp::StageTimes stages;
       const auto reported = options.method == "lccp"
                                 ? run_lccp(cloud)
-                                : run_primgrasp(cloud, options, table.head<3>());
+                                : run_primgrasp(cloud, options, table.head<3>(), stages);
+      split_ms += stages.split;
+      perception_ms += stages.total;
       SceneScore s = score(objects, reported, options.verbose);
       s.milliseconds =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)

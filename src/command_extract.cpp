@@ -1,6 +1,10 @@
 // primgrasp extract CLOUD: perception (design.md section 3) on a PCD/PLY cloud: the table
 // plane and, per object, its primitives in the cloud (camera) frame.
+#include <pcl/exceptions.h>
+#include <pcl/io/pcd_io.h>
+
 #include <Eigen/Geometry>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -22,6 +26,7 @@ struct ExtractOptions {
   std::string views;  ///< a manifest of several clouds with camera poses (particle filter)
   bool json = false;
   std::string output;
+  std::string labels;  ///< a PCD of the input's points with a label per point
   std::vector<std::string> params;
   unsigned long long seed = 1;
   int threads = 0;
@@ -30,6 +35,39 @@ struct ExtractOptions {
 };
 
 std::vector<double> as_vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// The input's points with mOSD's labels (0: no object or invalid, 1: the table, 2 + i: the
+// i-th object), organized as the input; written to a temporary file, then renamed.
+void write_labels(const std::string& file, const perception::Cloud& cloud,
+                  const perception::PerceptionResult& result) {
+  pcl::PointCloud<pcl::PointXYZL> labelled;
+  pcl::copyPointCloud(cloud, labelled);
+  for (auto& point : labelled) point.label = 0;
+  for (int index : result.table_indices) labelled[static_cast<std::size_t>(index)].label = 1;
+  for (std::size_t i = 0; i < result.objects.size(); ++i) {
+    for (int index : result.objects[i].indices)
+      labelled[static_cast<std::size_t>(index)].label = static_cast<std::uint32_t>(2 + i);
+  }
+  const std::filesystem::path target(file);
+  const std::filesystem::path temporary = target.string() + ".tmp";
+  bool written = false;
+  try {
+    written = pcl::io::savePCDFileBinaryCompressed(temporary.string(), labelled) == 0;
+  } catch (const pcl::PCLException&) {
+    written = false;  // PCL throws when the file cannot be opened
+  }
+  if (!written) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw InputError("--labels " + file + ": cannot write the file");
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, target, error);
+  if (error) {
+    std::filesystem::remove(temporary, error);
+    throw InputError("--labels " + file + ": cannot write (" + error.message() + ")");
+  }
+}
 
 void run_extract(const ExtractOptions& options) {
   perception::PerceptionRequest request;
@@ -44,6 +82,7 @@ void run_extract(const ExtractOptions& options) {
   }
   const perception::Cloud cloud = perception::load_cloud(options.cloud);
   const perception::PerceptionResult result = perception::extract(cloud, request);
+  if (!options.labels.empty()) write_labels(options.labels, cloud, result);
 
   nlohmann::json out;
   out["cloud"] = options.cloud;
@@ -108,6 +147,7 @@ void run_extract(const ExtractOptions& options) {
 void run_extract_views(const ExtractOptions& options) {
   if (!options.params.empty())
     throw InputError("--param: not used with --views (the tracker has its own defaults)");
+  if (!options.labels.empty()) throw InputError("--labels: not used with --views (one cloud only)");
   perception::TrackerRequest request;
   if (options.seed_given) request.seed = options.seed;
   if (options.threads_given) {
@@ -137,6 +177,9 @@ void add_extract_command(CLI::App& app) {
   views->excludes(cloud);
   extract->add_flag("--json", options->json, "JSON on stdout instead of a table");
   extract->add_option("-o,--output", options->output, "write JSON to this file (atomically)");
+  extract->add_option("--labels", options->labels,
+                      "write the cloud's points with a label each (0 none, 1 table, 2 + i "
+                      "object i) to this PCD");
   extract->add_option("--param", options->params,
                       "perception parameter name=value (repeatable), e.g. epsilon=0.004");
   CLI::Option* seed = extract->add_option("--seed", options->seed, "RANSAC seed (default 1)");

@@ -331,6 +331,7 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
   sizes.max_table_gap =
       request.extend_to_table ? request.prism_min_height + 2.0 * request.epsilon : 0.0;
   fit_objects(cloud, objects, normals, request, sizes, effective.threads, result.objects);
+  if (request.split_touching) split_side_by_side_cylinders(cloud, result.objects);
   result.times.shapes = elapsed_ms(stage);
   result.times.total = elapsed_ms(start);
   return result;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "convex_segments.hpp"
@@ -77,8 +78,8 @@ void join_pieces_of_one_cylinder(const Cloud& cloud, const Table& table,
 }
 
 // The height of the horizontal face an object stands on inside `object` (the top of a lower
-// box: a dense layer of points with at least `min_above` points more than 1.5 cm above it and
-// no more than a third of the object's points in the layer, unlike a lid); none: -1.
+// box: a dense layer of points with at least `min_above` points more than 1.5 cm above it,
+// unlike a lid); none: -1.
 double stacking_face_height(const Cloud& cloud, const Table& table, const std::vector<int>& object,
                             double min_above) {
   constexpr double kBin = 0.005;  // m, about twice the sensor's depth noise at 1 m
@@ -94,7 +95,7 @@ double stacking_face_height(const Cloud& cloud, const Table& table, const std::v
   for (std::size_t k = 2; k + 4 < bins; ++k) {
     const double h = (static_cast<double>(k) + 0.5) * kBin;
     const int layer = count[k - 1] + count[k] + count[k + 1];
-    if (layer < 6.0 * mean || 3 * layer > static_cast<int>(object.size())) continue;
+    if (layer < 6.0 * mean) continue;
     const auto above = heights.end() - std::upper_bound(heights.begin(), heights.end(), h + 0.015);
     if (static_cast<double>(above) >= min_above) return h;
   }
@@ -173,6 +174,89 @@ std::vector<std::vector<int>> split_touching_objects(const Cloud& cloud, const T
   std::stable_sort(objects.begin(), objects.end(),
                    [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return objects;
+}
+
+namespace {
+
+double distance_to_surface(const Cylinder& c, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d a = c.axis.normalized();
+  const Eigen::Vector3d d = p - c.center;
+  const double along = d.dot(a);
+  const double radial = std::abs((d - along * a).norm() - c.radius);
+  const double beyond = std::max(0.0, std::abs(along) - 0.5 * c.height);
+  return std::hypot(radial, beyond);
+}
+
+bool side_by_side(const Cylinder& a, const Cylinder& b) {
+  const Eigen::Vector3d axis = a.axis.normalized();
+  if (std::abs(axis.dot(b.axis.normalized())) < std::cos(10.0 * M_PI / 180.0)) return false;
+  const Eigen::Vector3d d = b.center - a.center;
+  return (d - d.dot(axis) * axis).norm() > 0.8 * (a.radius + b.radius);
+}
+
+// The cylinders of `object` that stand side by side with another: the first cylinder and every
+// later one side by side with all kept so far. Empty when fewer than two.
+std::vector<std::size_t> separate_cylinders(const DetectedObject& object) {
+  std::vector<std::size_t> kept;
+  for (std::size_t k = 0; k < object.primitives.size(); ++k) {
+    const auto* c = std::get_if<Cylinder>(&object.primitives[k].primitive);
+    if (!c) continue;
+    bool apart = true;
+    for (std::size_t j : kept)
+      apart = apart && side_by_side(std::get<Cylinder>(object.primitives[j].primitive), *c);
+    if (apart) kept.push_back(k);
+  }
+  if (kept.size() < 2) kept.clear();
+  return kept;
+}
+
+std::vector<DetectedObject> split_object(const Cloud& cloud, const DetectedObject& object,
+                                         const std::vector<std::size_t>& seeds) {
+  std::vector<DetectedObject> parts(seeds.size());
+  for (int index : object.indices) {
+    const Eigen::Vector3d p =
+        cloud[static_cast<std::size_t>(index)].getVector3fMap().cast<double>();
+    std::size_t nearest = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t s = 0; s < seeds.size(); ++s) {
+      const double d =
+          distance_to_surface(std::get<Cylinder>(object.primitives[seeds[s]].primitive), p);
+      if (d < best) best = d, nearest = s;
+    }
+    parts[nearest].indices.push_back(index);  // stays ascending
+  }
+  for (std::size_t k = 0; k < object.primitives.size(); ++k) {
+    const auto& detected = object.primitives[k];
+    std::size_t owner = 0, most = 0;
+    for (std::size_t s = 0; s < parts.size(); ++s) {
+      std::vector<int> common;
+      std::set_intersection(detected.indices.begin(), detected.indices.end(),
+                            parts[s].indices.begin(), parts[s].indices.end(),
+                            std::back_inserter(common));
+      if (seeds[s] == k) most = std::numeric_limits<std::size_t>::max(), owner = s;
+      if (common.size() > most) most = common.size(), owner = s;
+    }
+    parts[owner].primitives.push_back(detected);
+  }
+  return parts;
+}
+
+}  // namespace
+
+void split_side_by_side_cylinders(const Cloud& cloud, std::vector<DetectedObject>& objects) {
+  std::vector<DetectedObject> out;
+  for (auto& object : objects) {
+    const auto seeds = separate_cylinders(object);
+    if (seeds.empty()) {
+      out.push_back(std::move(object));
+      continue;
+    }
+    for (auto& part : split_object(cloud, object, seeds)) out.push_back(std::move(part));
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return a.indices.size() > b.indices.size();
+  });
+  objects = std::move(out);
 }
 
 }  // namespace primgrasp::perception

@@ -4,6 +4,7 @@
 /// edge (supervoxels + LCCP). A cluster that is one object stays whole (the thesis's path).
 #include <primgrasp/objects/scene.hpp>
 #include <primgrasp/perception/cloud.hpp>
+#include <primgrasp/perception/perception.hpp>
 #include <primgrasp/perception/perception_request.hpp>
 #include <vector>
 
@@ -19,5 +20,12 @@ namespace primgrasp::perception {
 std::vector<std::vector<int>> split_touching_objects(const Cloud& cloud, const Table& table,
                                                      std::vector<std::vector<int>> clusters,
                                                      const PerceptionRequest& request);
+
+/// The split by the primitives: an object holding two or more parallel cylinders side by side
+/// (their axes further apart than 0.8 times the sum of their radii: two cans, not a can and its
+/// rim) is one object per cylinder; each point goes to the cylinder whose surface is nearest,
+/// each other primitive to the object holding most of its inliers. `objects` stays largest
+/// first.
+void split_side_by_side_cylinders(const Cloud& cloud, std::vector<DetectedObject>& objects);
 
 }  // namespace primgrasp::perception

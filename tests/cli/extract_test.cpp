@@ -7,8 +7,10 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <set>
 
 #include "run_cli.hpp"
 #include "test_data.hpp"
@@ -164,6 +166,57 @@ TEST(CliExtract, EmptyResultPrintsItsReason) {
   EXPECT_TRUE(json.at("table").is_null());
   EXPECT_THAT(json.at("reason").get<std::string>(), HasSubstr("too few finite points"));
   EXPECT_THAT(run.err, HasSubstr("too few finite points"));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliExtractLabels, OneLabelPerJsonObjectAndTheTableLabelOnTheTablesInliers) {
+  const std::string labels = (primgrasp::testing::scratch_dir("cli") / "labels.pcd").string();
+  const auto run = run_cli("extract '" + can_on_table_pcd() + "' --json --labels '" + labels + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  ASSERT_EQ(pcl::io::loadPCDFile(labels, cloud), 0);
+  pcl::PointCloud<pcl::PointXYZ> input;
+  ASSERT_EQ(pcl::io::loadPCDFile(can_on_table_pcd(), input), 0);
+  EXPECT_EQ(cloud.size(), input.size()) << "every input point, labelled";
+  std::map<std::uint32_t, std::size_t> count;
+  for (const auto& p : cloud) ++count[p.label];
+  EXPECT_EQ(count[1], json["table"]["points"].get<std::size_t>());
+  std::size_t objects = 0;
+  for (const auto& [label, n] : count) {
+    if (label >= 2) {
+      ++objects;
+      EXPECT_EQ(n, json["objects"][label - 2]["points"].get<std::size_t>()) << "label " << label;
+    }
+  }
+  EXPECT_EQ(objects, json["objects"].size());
+}
+
+TEST(CliExtractLabels, KeepsAnOrganizedCloudOrganized) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  const std::string labels = (primgrasp::testing::scratch_dir("cli") / "labels36.pcd").string();
+  const auto run = run_cli("extract '" + (data / "real" / "mosd_test36_cylinders.pcd").string() +
+                           "' --json --labels '" + labels + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  ASSERT_EQ(pcl::io::loadPCDFile(labels, cloud), 0);
+  EXPECT_EQ(cloud.width, 640u);
+  EXPECT_EQ(cloud.height, 480u);
+  std::set<std::uint32_t> objects;
+  for (const auto& p : cloud) {
+    if (p.label >= 2) objects.insert(p.label);
+    if (!std::isfinite(p.x)) EXPECT_EQ(p.label, 0u) << "an invalid point has no object";
+  }
+  EXPECT_EQ(objects.size(), nlohmann::json::parse(run.out)["objects"].size());
+}
+
+TEST(CliExtractLabels, AnUnwritableFileIsOneLineNamingItAndStatus2) {
+  const auto run = run_cli("extract '" + can_on_table_pcd() + "' --labels /nonexistent/dir/l.pcd");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.err, "primgrasp: --labels /nonexistent/dir/l.pcd: cannot write the file\n");
 }
 
 }  // namespace

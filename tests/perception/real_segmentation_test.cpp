@@ -1,0 +1,136 @@
+// Segmentation and primitives on the real labelled clouds of ../shared/data (mOSD): the
+// figures their READMEs give. Skipped without PRIMGRASP_DATA.
+#include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <primgrasp/perception/perception.hpp>
+
+#include "../support/test_data.hpp"
+
+namespace primgrasp::perception {
+namespace {
+
+PerceptionRequest two_threads() {
+  PerceptionRequest request;
+  request.threads = 2;
+  return request;
+}
+
+Eigen::Vector3d at(const Cloud& cloud, int i) {
+  return cloud[static_cast<std::size_t>(i)].getVector3fMap().cast<double>();
+}
+
+// The largest distance between two of the object's points along the table-frame axes x, y
+// (horizontal, any pair orthogonal to the normal) and z (up), as a box diagonal.
+double points_diagonal(const Cloud& cloud, const std::vector<int>& indices, const Table& table) {
+  const Eigen::Vector3d z = table.normal.normalized(), x = z.unitOrthogonal(), y = z.cross(x);
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(1e9), high = -low;
+  for (int i : indices) {
+    const Eigen::Vector3d p = at(cloud, i);
+    const Eigen::Vector3d q(x.dot(p), y.dot(p), z.dot(p));
+    low = low.cwiseMin(q);
+    high = high.cwiseMax(q);
+  }
+  return (high - low).norm();
+}
+
+TEST(RealSegmentation, MosdTest12EveryBoxIsABoxWithTheReadmesHeightAndSeenWidth) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  const Cloud cloud = load_cloud(data / "real" / "mosd_test12_boxes.pcd");
+  const auto result = extract(cloud, two_threads());
+  ASSERT_TRUE(result.table);
+  ASSERT_EQ(result.objects.size(), 3u);
+  // README: height above the table; the longer side of the seen points' rectangle.
+  const std::vector<std::pair<double, double>> readme = {
+      {0.268, 0.204}, {0.267, 0.199}, {0.246, 0.138}};
+  std::vector<std::pair<double, double>> found;  // height, seen width
+  for (const auto& object : result.objects) {
+    ASSERT_FALSE(object.primitives.empty());
+    const auto* box = std::get_if<Box>(&object.primitives[0].primitive);
+    ASSERT_NE(box, nullptr) << "a box of mosd_test12 is a box";
+    const Eigen::Matrix3d axes = box->orientation.toRotationMatrix();
+    Eigen::Index up = 0;
+    (axes.transpose() * result.table->normal).cwiseAbs().maxCoeff(&up);
+    double width = 0.0;
+    for (Eigen::Index k = 0; k < 3; ++k) {
+      if (k != up) width = std::max(width, box->size(k));
+    }
+    found.emplace_back(box->size(up), width);
+  }
+  // The README's boxes matched to the found ones so that the largest error is smallest.
+  std::vector<std::size_t> order = {0, 1, 2}, best_order = order;
+  double best = 1e9;
+  do {
+    double worst = 0.0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      worst = std::max({worst, std::abs(found[k].first - readme[order[k]].first),
+                        std::abs(found[k].second - readme[order[k]].second)});
+    }
+    if (worst < best) best = worst, best_order = order;
+  } while (std::next_permutation(order.begin(), order.end()));
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_NEAR(found[k].first, readme[best_order[k]].first, 0.01) << "height of box " << k;
+    EXPECT_NEAR(found[k].second, readme[best_order[k]].second, 0.01) << "width of box " << k;
+  }
+}
+
+TEST(RealSegmentation, MosdTest36HasNoPrimitiveLargerThanItsPoints) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  const Cloud cloud = load_cloud(data / "real" / "mosd_test36_cylinders.pcd");
+  const auto result = extract(cloud, two_threads());
+  ASSERT_TRUE(result.table);
+  ASSERT_EQ(result.objects.size(), 3u);
+  std::vector<double> radii;
+  for (const auto& object : result.objects) {
+    const double diagonal = points_diagonal(cloud, object.indices, *result.table);
+    ASSERT_FALSE(object.primitives.empty());
+    for (const auto& detected : object.primitives) {
+      if (const auto* s = std::get_if<Sphere>(&detected.primitive)) {
+        EXPECT_LE(2.0 * s->radius, diagonal) << "a phantom sphere";
+      }
+      if (const auto* c = std::get_if<Cylinder>(&detected.primitive)) {
+        EXPECT_LE(2.0 * c->radius, diagonal) << "a phantom cylinder";
+      }
+    }
+    const auto* cylinder = std::get_if<Cylinder>(&object.primitives[0].primitive);
+    ASSERT_NE(cylinder, nullptr) << "every object of mosd_test36 is a can";
+    radii.push_back(cylinder->radius);
+  }
+  std::sort(radii.begin(), radii.end());
+  EXPECT_NEAR(radii[0], 0.054, 0.005);  // README: 0.054 (red lid), 0.055 (dark), 0.100 (tin)
+  EXPECT_NEAR(radii[1], 0.055, 0.005);
+  EXPECT_NEAR(radii[2], 0.100, 0.005);
+}
+
+// learn42: a can standing on a round tin; the thesis's clusters made them one object.
+TEST(RealSegmentation, MosdLearnCanStandingOnATinIsTwoObjectsMatchingTheLabels) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  const auto file = data / "mosd_learn" / "learn42.pcd";
+  pcl::PointCloud<pcl::PointXYZRGBL> labelled;
+  ASSERT_EQ(pcl::io::loadPCDFile(file.string(), labelled), 0);
+  std::map<std::uint32_t, std::vector<int>> truth;
+  for (std::size_t i = 0; i < labelled.size(); ++i) {
+    if (labelled[i].label >= 20) truth[labelled[i].label / 10].push_back(static_cast<int>(i));
+  }
+  ASSERT_EQ(truth.size(), 2u);
+  const auto result = extract(load_cloud(file), two_threads());
+  ASSERT_EQ(result.objects.size(), 2u);
+  for (const auto& [id, points] : truth) {
+    double best = 0.0;
+    for (const auto& object : result.objects) {
+      std::vector<int> common;
+      std::set_intersection(points.begin(), points.end(), object.indices.begin(),
+                            object.indices.end(), std::back_inserter(common));
+      best = std::max(best, double(common.size()) /
+                                double(points.size() + object.indices.size() - common.size()));
+    }
+    EXPECT_GE(best, 0.5) << "labelled object " << id << ": best intersection-over-union";
+  }
+}
+
+}  // namespace
+}  // namespace primgrasp::perception
