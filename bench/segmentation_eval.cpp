@@ -359,6 +359,13 @@ int main(int argc, char** argv) {
         100.0 * total.merges / std::max(1, total.reported), total.splits,
         100.0 * total.radius_within_5mm / std::max(1, total.upright), total.radius_within_5mm,
         total.upright);
+    if (perception_ms > 0.0) {
+      std::printf(
+          "perception: mean %.1f ms per cloud, of which the split of touching objects "
+          "%.1f ms (%.0f %%)\n",
+          perception_ms / double(times.size()), split_ms / double(times.size()),
+          100.0 * split_ms / perception_ms);
+    }
     return 0;
   } catch (const std::invalid_argument& error) {
     std::cerr << "segmentation_eval: " << error.what() << '\n';
