@@ -10,10 +10,11 @@ namespace primgrasp::perception {
 
 namespace {
 
-// The points' largest extent across `axis` (in the plane perpendicular to it, along that
-// plane's two principal directions); a zero axis: the largest extent in 3-D.
-double largest_extent(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& axis) {
-  if (points.empty()) return 0.0;
+// The points' extents along the principal directions of their projection on the plane across
+// `axis` (a zero axis: in 3-D); the axis itself has extent 0.
+Eigen::Vector3d principal_extents(const std::vector<Eigen::Vector3d>& points,
+                                  const Eigen::Vector3d& axis) {
+  if (points.empty()) return Eigen::Vector3d::Zero();
   const Eigen::Vector3d a = axis.norm() > 0.0 ? axis.normalized() : Eigen::Vector3d::Zero();
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : points) mean += p;
@@ -24,7 +25,7 @@ double largest_extent(const std::vector<Eigen::Vector3d>& points, const Eigen::V
     covariance += q * q.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
-  double largest = 0.0;
+  Eigen::Vector3d extents;
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d direction = solver.eigenvectors().col(k);
     double low = std::numeric_limits<double>::infinity(), high = -low;
@@ -33,9 +34,9 @@ double largest_extent(const std::vector<Eigen::Vector3d>& points, const Eigen::V
       low = std::min(low, t);
       high = std::max(high, t);
     }
-    largest = std::max(largest, high - low);
+    extents(k) = high - low;
   }
-  return largest;
+  return extents;
 }
 
 }  // namespace
@@ -43,20 +44,21 @@ double largest_extent(const std::vector<Eigen::Vector3d>& points, const Eigen::V
 bool is_phantom(const Primitive& primitive, const std::vector<Eigen::Vector3d>& object_points,
                 double margin) {
   constexpr double kSeenFraction = 1.05;
-  const auto bound = [&](const Eigen::Vector3d& axis) {
-    return kSeenFraction * largest_extent(object_points, axis) + margin;
-  };
   const Eigen::Vector3d none = Eigen::Vector3d::Zero();
-  if (const auto* s = std::get_if<Sphere>(&primitive)) return 2.0 * s->radius > bound(none);
+  const double diagonal = principal_extents(object_points, none).norm() + margin;
+  const auto across = [&](const Eigen::Vector3d& axis) {
+    return kSeenFraction * principal_extents(object_points, axis).maxCoeff() + margin;
+  };
+  if (const auto* s = std::get_if<Sphere>(&primitive)) return 2.0 * s->radius > diagonal;
   if (const auto* c = std::get_if<Cylinder>(&primitive)) {
-    return 2.0 * c->radius > bound(c->axis) || c->height > bound(none);
+    return 2.0 * c->radius > across(c->axis) || c->height > diagonal;
   }
   if (const auto* c = std::get_if<Cone>(&primitive)) {
     const double far_radius = (c->offset + c->height) * std::tan(c->half_angle);
-    return 2.0 * far_radius > bound(c->axis) || c->height > bound(none);
+    return 2.0 * far_radius > across(c->axis) || c->height > diagonal;
   }
   if (const auto* p = std::get_if<PlanePatch>(&primitive)) {
-    return std::max(p->width, p->height) > bound(none);
+    return std::max(p->width, p->height) > diagonal;
   }
   return false;
 }

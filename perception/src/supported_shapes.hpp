@@ -9,10 +9,11 @@
 
 namespace primgrasp::perception {
 
-/// True when `primitive` is larger than `object_points` allow: a sphere's or cylinder's
-/// diameter, or a cylinder's or plane's length, beyond 1.2 times the points' largest extent
-/// across (for a cylinder: across its axis; a camera sees about half of a round body, whose
-/// chord is then its diameter) plus `margin` m. Boxes are bounded by construction.
+/// True when `primitive` is larger than `object_points` allow (plus `margin` m): a sphere's
+/// diameter, or a plane's or cylinder's length, beyond the diagonal of the points' box (a ball
+/// half hidden still fits in it); a cylinder's or cone's diameter beyond 1.05 times the points'
+/// largest extent across its axis (a camera sees about half of a round body, whose chord is
+/// then its diameter). Boxes are bounded by construction.
 bool is_phantom(const Primitive& primitive, const std::vector<Eigen::Vector3d>& object_points,
                 double margin);
 
