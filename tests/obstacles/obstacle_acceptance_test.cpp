@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "hand_penetration.hpp"
-#include "run_cli.hpp"
-#include "test_data.hpp"
+#include "support/run_cli.hpp"
+#include "support/test_data.hpp"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include <random>
 #include <vector>
 
-#include "grasp_fixtures.hpp"
+#include "support/grasp_fixtures.hpp"
 
 namespace primgrasp {
 namespace {
