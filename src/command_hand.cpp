@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "hand_option.hpp"
 #include "output.hpp"
 
 namespace primgrasp::cli {
@@ -17,7 +18,8 @@ namespace primgrasp::cli {
 namespace {
 
 struct HandOptions {
-  std::string hand;  ///< description or URDF; empty = the Barrett hand
+  HandArgs hand;  ///< the hand, --package-path, --root-link
+  bool list = false;
   bool json = false;
   std::string output;
 };
@@ -172,9 +174,29 @@ std::string hand_text(const HandModel& hand) {
   return out.str();
 }
 
+/// The shipped hands by name, with the description each stands for.
+std::string hand_list(bool as_json) {
+  nlohmann::json out = nlohmann::json::array();
+  std::string text;
+  for (const std::string& name : HandModel::hand_names()) {
+    std::string file;
+    try {
+      file = HandModel::shipped_hand_file(name)->string();
+    } catch (const std::exception& e) {
+      file = e.what();
+    }
+    out.push_back({{"name", name}, {"description", file}});
+    text += name + "  " + file + "\n";
+  }
+  return as_json ? out.dump(2) + "\n" : text;
+}
+
 void run_hand(const HandOptions& options) {
-  const HandModel hand =
-      options.hand.empty() ? HandModel::barrett() : HandModel::load(options.hand);
+  if (options.list) {
+    write_output(options.output, hand_list(options.json));
+    return;
+  }
+  const HandModel hand = load_hand(options.hand);
   write_output(options.output, options.json ? hand_json(hand).dump(2) + "\n" : hand_text(hand));
 }
 
@@ -184,9 +206,9 @@ void add_hand_command(CLI::App& app) {
   auto options = std::make_shared<HandOptions>();
   CLI::App* command = app.add_subcommand(
       "hand", "Print a hand model: DOFs, joints, limits, pre-grasps and fingertip positions");
-  command->add_option("hand", options->hand,
-                      "hand description (.hand.json), or a URDF with <stem>.hand.json beside "
-                      "it; default: the Barrett BH8-282");
+  command->add_option("hand", options->hand.hand, hand_argument_help());
+  add_hand_source_options(command, options->hand);
+  command->add_flag("--list", options->list, "list the shipped hands by name and file");
   command->add_flag("--json", options->json, "JSON on stdout instead of tables");
   command->add_option("-o,--output", options->output, "write to this file instead of stdout");
   command->callback([options] { run_hand(*options); });

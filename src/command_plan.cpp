@@ -13,6 +13,7 @@
 
 #include "command_views.hpp"
 #include "commands.hpp"
+#include "hand_option.hpp"
 #include "output.hpp"
 #include "plan_input.hpp"
 #include "plan_json.hpp"
@@ -24,7 +25,7 @@ namespace {
 struct PlanOptions {
   std::string input;
   std::string views;  ///< a manifest of several clouds with camera poses (particle filter)
-  std::string hand;   ///< description or URDF; empty = the Barrett hand
+  HandArgs hand;      ///< --hand, --package-path, --root-link
   std::string method = "planner";
   int top_k = 10;
   int density = 2;
@@ -76,10 +77,6 @@ PlanRequest plan_request(const PlanOptions& options) {
   if (options.units != "m" && options.units != "mm")
     throw InputError("--units: must be m or mm, got '" + options.units + "'");
   return request;
-}
-
-HandModel load_hand(const PlanOptions& options) {
-  return options.hand.empty() ? HandModel::barrett() : HandModel::load(options.hand);
 }
 
 PlanInput read_input(const PlanOptions& options) {
@@ -170,7 +167,7 @@ std::string compare_text(const PlanInput& input, const Comparison& comparison,
 
 void run(const PlanOptions& options, bool comparing) {
   const PlanRequest request = plan_request(options);
-  const HandModel hand = load_hand(options);
+  const HandModel hand = load_hand(options.hand);
   const PlanInput input = read_input(options);
   std::string json, text;
   if (comparing) {
@@ -196,8 +193,8 @@ void add_options(CLI::App* command, PlanOptions& options) {
   command->add_option("--views", options.views,
                       "manifest (JSON) of several clouds with camera poses: track them with the "
                       "particle filter, then plan in the manifest's world frame");
-  command->add_option("--hand", options.hand,
-                      "hand description (.hand.json) or URDF; default: the Barrett BH8-282");
+  command->add_option("--hand", options.hand.hand, hand_argument_help());
+  add_hand_source_options(command, options.hand);
   command->add_option("--method", options.method, "planner, heuristic or both (default planner)");
   command->add_option("--top-k", options.top_k, "planner grasps per object (default 10)");
   command->add_option("--density", options.density, "candidate density 1, 2 or 3 (default 2)");

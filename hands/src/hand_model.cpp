@@ -13,7 +13,8 @@ namespace primgrasp {
 
 namespace {
 
-std::optional<int> find(const std::unordered_map<std::string, int>& map, const std::string& key) {
+std::optional<int> index_of(const std::unordered_map<std::string, int>& map,
+                            const std::string& key) {
   const auto it = map.find(key);
   if (it == map.end()) return std::nullopt;
   return it->second;
@@ -83,13 +84,13 @@ const Eigen::Isometry3d& HandModel::T_palm_flange() const { return impl_->T_palm
 const Eigen::Isometry3d& HandModel::T_palm_tcp() const { return impl_->T_palm_tcp; }
 
 std::optional<int> HandModel::link_index(const std::string& name) const {
-  return find(impl_->link_by_name, name);
+  return index_of(impl_->link_by_name, name);
 }
 std::optional<int> HandModel::joint_index(const std::string& name) const {
-  return find(impl_->joint_by_name, name);
+  return index_of(impl_->joint_by_name, name);
 }
 std::optional<int> HandModel::dof_index(const std::string& name) const {
-  return find(impl_->dof_by_name, name);
+  return index_of(impl_->dof_by_name, name);
 }
 
 const PregraspPosture& HandModel::pregrasp(Pregrasp kind) const {
@@ -189,23 +190,5 @@ Eigen::Vector3d HandModel::fingertip_position(const std::vector<Eigen::Isometry3
 }
 
 HandState HandModel::state_at(const Eigen::VectorXd& dofs) const { return HandState(*this, dofs); }
-
-HandModel HandModel::barrett() {
-  const std::filesystem::path relative = std::filesystem::path("barrett") / "bh8_282.hand.json";
-  std::vector<std::filesystem::path> dirs;
-  if (const char* env = std::getenv("PRIMGRASP_HANDS_DIR"); env != nullptr && *env != '\0')
-    dirs.emplace_back(env);
-  dirs.emplace_back(PRIMGRASP_SOURCE_HANDS_DIR);
-  dirs.emplace_back(PRIMGRASP_INSTALL_HANDS_DIR);
-  std::string tried;
-  for (const auto& dir : dirs) {
-    const auto file = dir / relative;
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(file, ec)) return load(file);
-    tried += (tried.empty() ? "" : ", ") + file.string();
-  }
-  throw InputError("Barrett hand: " + relative.string() +
-                   " not found (set PRIMGRASP_HANDS_DIR); tried " + tried);
-}
 
 }  // namespace primgrasp

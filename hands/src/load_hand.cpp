@@ -16,8 +16,11 @@
 #include <primgrasp/objects/error.hpp>
 #include <sstream>
 
+#include "derive_description.hpp"
 #include "hand_model_impl.hpp"
 #include "link_mesh.hpp"
+#include "mesh_cache.hpp"
+#include "package_uri.hpp"
 
 namespace primgrasp {
 
@@ -135,108 +138,169 @@ void check_fields(const Description& d, const json& object, const std::string& w
     }
 }
 
-/// The URDF as our tree: links parents first, joints[k - 1] the parent joint of links[k].
+/// One <collision> primitive as a LinkShape; nullopt for a <mesh>.
+std::optional<LinkShape> primitive_shape(const urdf::Collision& collision,
+                                         const std::string& element) {
+  LinkShape shape;
+  shape.origin = to_isometry(collision.origin);
+  const auto& g = collision.geometry;
+  switch (g->type) {
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(*g);
+      shape.type = LinkShape::Type::Box;
+      shape.box_size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+      if ((shape.box_size.array() <= 0.0).any())
+        throw InputError(element + ": <box size> must be positive");
+      return shape;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& cylinder = static_cast<const urdf::Cylinder&>(*g);
+      shape.type = LinkShape::Type::Cylinder;
+      shape.radius = cylinder.radius;
+      shape.length = cylinder.length;
+      if (shape.radius <= 0.0 || shape.length <= 0.0)
+        throw InputError(element + ": <cylinder> radius and length must be positive");
+      return shape;
+    }
+    case urdf::Geometry::SPHERE:
+      shape.type = LinkShape::Type::Sphere;
+      shape.radius = static_cast<const urdf::Sphere&>(*g).radius;
+      if (shape.radius <= 0.0) throw InputError(element + ": <sphere radius> must be positive");
+      return shape;
+    default:
+      return std::nullopt;
+  }
+}
+
+/// A <mesh> collision in the link frame: the file (resolved, read once per file), scaled per
+/// axis, then placed by the collision's origin.
+TriangleMesh mesh_collision(const urdf::Collision& collision, const fs::path& urdf_file,
+                            const HandLoadOptions& options, const std::string& element) {
+  const auto& mesh = static_cast<const urdf::Mesh&>(*collision.geometry);
+  const std::string where = element + ": <mesh filename=\"" + mesh.filename + "\">";
+  const fs::path file = resolve_reference(mesh.filename, urdf_file.parent_path(), options, where);
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) throw InputError(where + ": " + file.string() + " not found");
+  const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+  if (!(scale.array() > 0.0).all() || !scale.allFinite())
+    throw InputError(where + ": scale must be positive");
+  std::shared_ptr<const TriangleMesh> shared;
+  try {
+    shared = cached_mesh(file);
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+  TriangleMesh placed = *shared;
+  const Eigen::Isometry3d origin = to_isometry(collision.origin);
+  for (Eigen::Vector3d& v : placed.vertices) v = origin * scale.cwiseProduct(v);
+  return placed;
+}
+
+/// Every <collision> of a link: primitives as shapes (and tessellated into the link's mesh),
+/// <mesh> elements into the mesh. A link with a <mesh> keeps its geometry as the mesh alone
+/// (no shapes), so the planner collides the whole link as one BVH.
+void read_collisions(const urdf::Link& link, const fs::path& urdf_file,
+                     const HandLoadOptions& options, HandLink& out) {
+  TriangleMesh meshes;
+  for (std::size_t c = 0; c < link.collision_array.size(); ++c) {
+    const auto& collision = link.collision_array[c];
+    if (!collision || !collision->geometry) continue;
+    const std::string element =
+        urdf_file.string() + ": link '" + link.name + "': <collision>" +
+        (link.collision_array.size() > 1 ? "[" + std::to_string(c) + "]" : std::string());
+    if (auto shape = primitive_shape(*collision, element))
+      out.shapes.push_back(*shape);
+    else
+      append(meshes, mesh_collision(*collision, urdf_file, options, element));
+  }
+  out.mesh = link_mesh(out.shapes);
+  if (meshes.empty()) return;
+  append(out.mesh, meshes);
+  out.shapes.clear();
+}
+
+/// A URDF joint as ours (its child link not yet placed).
+HandJoint read_joint(const urdf::Joint& joint, const fs::path& urdf_file, int parent_link) {
+  HandJoint j;
+  j.name = joint.name;
+  j.parent_link = parent_link;
+  j.origin = to_isometry(joint.parent_to_joint_origin_transform);
+  const std::string element = urdf_file.string() + ": joint '" + joint.name + "'";
+  switch (joint.type) {
+    case urdf::Joint::REVOLUTE:
+    case urdf::Joint::CONTINUOUS:
+      j.type = JointType::Revolute;
+      break;
+    case urdf::Joint::PRISMATIC:
+      j.type = JointType::Prismatic;
+      break;
+    case urdf::Joint::FIXED:
+      j.type = JointType::Fixed;
+      break;
+    default:
+      throw InputError(element + ": type must be revolute, continuous, prismatic or fixed");
+  }
+  if (j.type == JointType::Fixed) return j;
+  j.axis = Eigen::Vector3d(joint.axis.x, joint.axis.y, joint.axis.z);
+  if (!(j.axis.norm() > 1e-9)) throw InputError(element + ": <axis> must not be zero");
+  j.axis.normalize();
+  if (joint.type == urdf::Joint::CONTINUOUS || !joint.limits) {
+    j.lower = -std::numeric_limits<double>::infinity();
+    j.upper = std::numeric_limits<double>::infinity();
+  } else {
+    j.lower = joint.limits->lower;
+    j.upper = joint.limits->upper;
+    if (!(j.lower <= j.upper))
+      throw InputError(element + ": <limit> lower " + std::to_string(j.lower) + " is above upper " +
+                       std::to_string(j.upper));
+  }
+  return j;
+}
+
+/// The subtree below `root_link` as our tree: links parents first (depth first, children by
+/// name), joints[k - 1] the parent joint of links[k]. With an explicit stack, so a chain of
+/// any length builds without deep recursion.
 void build_tree(const fs::path& urdf_file, const urdf::ModelInterface& urdf,
+                const std::string& root_link, const HandLoadOptions& options,
                 HandModel::Impl& hand) {
-  const auto root = urdf.getRoot();
-  if (!root) throw InputError(urdf_file.string() + ": URDF has no root link");
-  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit =
-      [&](const urdf::LinkConstSharedPtr& link, int parent_joint) {
-        const int index = static_cast<int>(hand.links.size());
-        HandLink out;
-        out.name = link->name;
-        out.parent_joint = parent_joint;
-        if (link->inertial) out.mass = link->inertial->mass;
-        for (const auto& collision : link->collision_array) {
-          if (!collision || !collision->geometry) continue;
-          LinkShape shape;
-          shape.origin = to_isometry(collision->origin);
-          const auto& g = collision->geometry;
-          const std::string element =
-              urdf_file.string() + ": link '" + link->name + "': <collision>";
-          switch (g->type) {
-            case urdf::Geometry::BOX: {
-              const auto& box = static_cast<const urdf::Box&>(*g);
-              shape.type = LinkShape::Type::Box;
-              shape.box_size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
-              if ((shape.box_size.array() <= 0.0).any())
-                throw InputError(element + ": <box size> must be positive");
-              break;
-            }
-            case urdf::Geometry::CYLINDER: {
-              const auto& cylinder = static_cast<const urdf::Cylinder&>(*g);
-              shape.type = LinkShape::Type::Cylinder;
-              shape.radius = cylinder.radius;
-              shape.length = cylinder.length;
-              if (shape.radius <= 0.0 || shape.length <= 0.0)
-                throw InputError(element + ": <cylinder> radius and length must be positive");
-              break;
-            }
-            case urdf::Geometry::SPHERE: {
-              shape.type = LinkShape::Type::Sphere;
-              shape.radius = static_cast<const urdf::Sphere&>(*g).radius;
-              if (shape.radius <= 0.0)
-                throw InputError(element + ": <sphere radius> must be positive");
-              break;
-            }
-            default:
-              throw InputError(element +
-                               ": <mesh> geometry is not supported (use box, cylinder, sphere)");
-          }
-          out.shapes.push_back(shape);
-        }
-        hand.link_by_name[out.name] = index;
-        hand.links.push_back(std::move(out));
-        // Children by name, so the order does not depend on urdfdom's containers.
-        std::vector<urdf::JointConstSharedPtr> children(link->child_joints.begin(),
-                                                        link->child_joints.end());
-        std::sort(children.begin(), children.end(), [](const auto& a, const auto& b) {
-          return a->child_link_name < b->child_link_name;
-        });
-        for (const auto& joint : children) {
-          const int joint_index = static_cast<int>(hand.joints.size());
-          HandJoint j;
-          j.name = joint->name;
-          j.parent_link = index;
-          j.origin = to_isometry(joint->parent_to_joint_origin_transform);
-          const std::string element = urdf_file.string() + ": joint '" + joint->name + "'";
-          switch (joint->type) {
-            case urdf::Joint::REVOLUTE:
-            case urdf::Joint::CONTINUOUS:
-              j.type = JointType::Revolute;
-              break;
-            case urdf::Joint::PRISMATIC:
-              j.type = JointType::Prismatic;
-              break;
-            case urdf::Joint::FIXED:
-              j.type = JointType::Fixed;
-              break;
-            default:
-              throw InputError(element + ": type must be revolute, continuous, prismatic or fixed");
-          }
-          if (j.type != JointType::Fixed) {
-            j.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
-            if (!(j.axis.norm() > 1e-9)) throw InputError(element + ": <axis> must not be zero");
-            j.axis.normalize();
-            if (joint->type == urdf::Joint::CONTINUOUS || !joint->limits) {
-              j.lower = -std::numeric_limits<double>::infinity();
-              j.upper = std::numeric_limits<double>::infinity();
-            } else {
-              j.lower = joint->limits->lower;
-              j.upper = joint->limits->upper;
-              if (!(j.lower <= j.upper))
-                throw InputError(element + ": <limit> lower " + std::to_string(j.lower) +
-                                 " is above upper " + std::to_string(j.upper));
-            }
-          }
-          hand.joint_by_name[j.name] = joint_index;
-          hand.joints.push_back(j);
-          const auto child = urdf.getLink(joint->child_link_name);
-          hand.joints.back().child_link = static_cast<int>(hand.links.size());
-          visit(child, joint_index);
-        }
-      };
-  visit(root, -1);
+  urdf::LinkConstSharedPtr root = root_link.empty() ? urdf.getRoot() : urdf.getLink(root_link);
+  if (!root) {
+    if (root_link.empty()) throw InputError(urdf_file.string() + ": URDF has no root link");
+    throw InputError(urdf_file.string() + ": root link '" + root_link +
+                     "': no link of that name in the URDF");
+  }
+  auto add_link = [&](const urdf::Link& link, int parent_joint) {
+    HandLink out;
+    out.name = link.name;
+    out.parent_joint = parent_joint;
+    if (link.inertial) out.mass = link.inertial->mass;
+    read_collisions(link, urdf_file, options, out);
+    const int index = static_cast<int>(hand.links.size());
+    hand.link_by_name[out.name] = index;
+    hand.links.push_back(std::move(out));
+    return index;
+  };
+  // Pending joints, the next to take on top: a link's children go on in reverse name order.
+  std::vector<std::pair<urdf::JointConstSharedPtr, int>> pending;
+  auto push_children = [&](const urdf::Link& link, int index) {
+    std::vector<urdf::JointConstSharedPtr> children(link.child_joints.begin(),
+                                                    link.child_joints.end());
+    std::sort(children.begin(), children.end(),
+              [](const auto& a, const auto& b) { return a->child_link_name > b->child_link_name; });
+    for (const auto& joint : children) pending.emplace_back(joint, index);
+  };
+  push_children(*root, add_link(*root, -1));
+  while (!pending.empty()) {
+    const auto [joint, parent] = pending.back();
+    pending.pop_back();
+    const int joint_index = static_cast<int>(hand.joints.size());
+    HandJoint j = read_joint(*joint, urdf_file, parent);
+    j.child_link = static_cast<int>(hand.links.size());
+    hand.joint_by_name[j.name] = joint_index;
+    hand.joints.push_back(std::move(j));
+    const auto child = urdf.getLink(joint->child_link_name);
+    push_children(*child, add_link(*child, joint_index));
+  }
 }
 
 /// joint = offset + multiplier * dof for one joint of a DOF.
@@ -271,91 +335,84 @@ void check_mimics(const fs::path& urdf_file, const urdf::ModelInterface& urdf,
   }
 }
 
-void read_dofs(const Description& d, const fs::path& urdf_file, const urdf::ModelInterface& urdf,
-               HandModel::Impl& hand) {
-  const json& dofs = d.member(d.root, "dofs", "", json::value_t::array);
-  if (dofs.empty()) d.fail("dofs", "needs at least one DOF");
-  std::vector<std::optional<Coupling>> coupling(hand.joints.size());
-  const std::string urdf_name = urdf_file.filename().string();
-  for (std::size_t i = 0; i < dofs.size(); ++i) {
-    const std::string where = "dofs[" + std::to_string(i) + "]";
-    const json& entry = dofs[i];
-    if (!entry.is_object()) d.fail(where, "must be an object");
-    check_fields(d, entry, where, {"name", "joints", "closing", "breakaway", "lower", "upper"});
-    HandDof dof;
-    dof.name = d.string(entry, "name", where);
-    if (hand.dof_by_name.count(dof.name))
-      d.fail(where + ".name", "duplicate DOF '" + dof.name + "'");
-    const json& closing = d.member(entry, "closing", where, json::value_t::string, false);
-    const std::string closing_text = closing.is_null() ? "positive" : closing.get<std::string>();
-    if (closing_text == "positive")
-      dof.closing_sign = 1;
-    else if (closing_text == "negative")
-      dof.closing_sign = -1;
-    else if (closing_text == "none")
-      dof.closing_sign = 0;
-    else
-      d.fail(where + ".closing", "must be positive, negative or none, got '" + closing_text + "'");
-    dof.closes = dof.closing_sign != 0;
-    const int dof_index = static_cast<int>(hand.dofs.size());
-    const json& joints = d.member(entry, "joints", where, json::value_t::array);
-    if (joints.empty()) d.fail(where + ".joints", "needs at least one joint");
-    for (std::size_t n = 0; n < joints.size(); ++n) {
-      const std::string jwhere = where + ".joints[" + std::to_string(n) + "]";
-      const json& jentry = joints[n];
-      std::string name;
-      std::optional<Coupling> given;
-      if (jentry.is_string()) {
-        name = jentry.get<std::string>();
-      } else if (jentry.is_object()) {
-        check_fields(d, jentry, jwhere, {"joint", "multiplier", "offset"});
-        name = d.string(jentry, "joint", jwhere);
-        Coupling c;
-        c.multiplier =
-            d.member(jentry, "multiplier", jwhere, json::value_t::number_float, false).is_null()
-                ? 1.0
-                : jentry["multiplier"].get<double>();
-        c.offset = d.member(jentry, "offset", jwhere, json::value_t::number_float, false).is_null()
-                       ? 0.0
-                       : jentry["offset"].get<double>();
-        given = c;
-      } else {
-        d.fail(jwhere, "must be a joint name or {joint, multiplier, offset}");
-      }
-      const auto found = hand.joint_by_name.find(name);
-      if (found == hand.joint_by_name.end())
-        d.fail(jwhere, "no joint '" + name + "' in " + urdf_name);
-      HandJoint& joint = hand.joints[static_cast<std::size_t>(found->second)];
-      if (joint.type == JointType::Fixed)
-        d.fail(jwhere, "joint '" + name + "' is fixed in " + urdf_name);
-      if (joint.dof >= 0)
-        d.fail(jwhere, "joint '" + name + "' is driven by DOF '" +
-                           hand.dofs[static_cast<std::size_t>(joint.dof)].name + "' already");
-      const auto mimic = urdf.getJoint(name)->mimic;
-      if (!given && mimic) {
-        // The URDF's <mimic>, composed along the chain to a joint this DOF drives.
-        const auto target = hand.joint_by_name.find(mimic->joint_name);
-        const int t = target->second;
-        if (hand.joints[static_cast<std::size_t>(t)].dof != dof_index)
-          d.fail(jwhere, "joint '" + name + "' mimics '" + mimic->joint_name + "', which DOF '" +
-                             dof.name + "' does not drive (list it first)");
-        const Coupling& base = *coupling[static_cast<std::size_t>(t)];
-        given = Coupling{mimic->multiplier * base.multiplier,
-                         mimic->offset + mimic->multiplier * base.offset};
-      }
-      if (!given) {
-        if (n != 0)
-          d.fail(jwhere,
-                 "joint '" + name + "' has no <mimic> in " + urdf_name + " and no multiplier here");
-        given = Coupling{};
-      }
-      coupling[static_cast<std::size_t>(found->second)] = given;
-      joint.dof = dof_index;
-      joint.multiplier = given->multiplier;
-      joint.offset = given->offset;
-      dof.joints.push_back(found->second);
+/// dofs[].closing as a closing sign: +1 positive (default), -1 negative, 0 none.
+int read_closing(const Description& d, const json& entry, const std::string& where) {
+  const json& closing = d.member(entry, "closing", where, json::value_t::string, false);
+  const std::string text = closing.is_null() ? "positive" : closing.get<std::string>();
+  if (text == "positive") return 1;
+  if (text == "negative") return -1;
+  if (text == "none") return 0;
+  d.fail(where + ".closing", "must be positive, negative or none, got '" + text + "'");
+}
+
+/// One dofs[].joints entry: the joint's name and the coupling it gives (none for a plain name).
+std::pair<std::string, std::optional<Coupling>> read_joint_entry(const Description& d,
+                                                                 const json& entry,
+                                                                 const std::string& where) {
+  if (entry.is_string()) return {entry.get<std::string>(), std::nullopt};
+  if (!entry.is_object()) d.fail(where, "must be a joint name or {joint, multiplier, offset}");
+  check_fields(d, entry, where, {"joint", "multiplier", "offset"});
+  Coupling c;
+  const json& multiplier = d.member(entry, "multiplier", where, json::value_t::number_float, false);
+  const json& offset = d.member(entry, "offset", where, json::value_t::number_float, false);
+  if (!multiplier.is_null()) c.multiplier = multiplier.get<double>();
+  if (!offset.is_null()) c.offset = offset.get<double>();
+  return {d.string(entry, "joint", where), c};
+}
+
+/// The state read_dofs builds up: each joint's coupling to its DOF once known.
+struct DofReader {
+  const Description& d;
+  const urdf::ModelInterface& urdf;
+  std::string urdf_name;
+  HandModel::Impl& hand;
+  std::vector<std::optional<Coupling>> coupling;
+
+  /// Joint entry n of DOF `dof` (index dof_index): checked, coupled and driven by it.
+  void add_joint(const json& entry, std::size_t n, const std::string& where, HandDof& dof,
+                 int dof_index) {
+    auto [name, given] = read_joint_entry(d, entry, where);
+    const auto found = hand.joint_by_name.find(name);
+    if (found == hand.joint_by_name.end()) d.fail(where, "no joint '" + name + "' in " + urdf_name);
+    HandJoint& joint = hand.joints[static_cast<std::size_t>(found->second)];
+    if (joint.type == JointType::Fixed)
+      d.fail(where, "joint '" + name + "' is fixed in " + urdf_name);
+    if (joint.dof == dof_index)
+      d.fail(where, "joint '" + name + "' is listed twice in DOF '" + dof.name + "'");
+    if (joint.dof >= 0)
+      d.fail(where, "joint '" + name + "' is driven by DOF '" +
+                        hand.dofs[static_cast<std::size_t>(joint.dof)].name + "' already");
+    if (!given) given = mimic_coupling(name, where, dof, dof_index);
+    if (!given) {
+      if (n != 0)
+        d.fail(where,
+               "joint '" + name + "' has no <mimic> in " + urdf_name + " and no multiplier here");
+      given = Coupling{};
     }
-    // Limits: given, or those of the first joint mapped back through its coupling.
+    coupling[static_cast<std::size_t>(found->second)] = given;
+    joint.dof = dof_index;
+    joint.multiplier = given->multiplier;
+    joint.offset = given->offset;
+    dof.joints.push_back(found->second);
+  }
+
+  /// The URDF's <mimic> of joint `name`, composed along the chain to a joint this DOF drives;
+  /// nullopt for a joint without one.
+  std::optional<Coupling> mimic_coupling(const std::string& name, const std::string& where,
+                                         const HandDof& dof, int dof_index) const {
+    const auto mimic = urdf.getJoint(name)->mimic;
+    if (!mimic) return std::nullopt;
+    const int t = hand.joint_by_name.at(mimic->joint_name);
+    if (hand.joints[static_cast<std::size_t>(t)].dof != dof_index)
+      d.fail(where, "joint '" + name + "' mimics '" + mimic->joint_name + "', which DOF '" +
+                        dof.name + "' does not drive (list it first)");
+    const Coupling& base = *coupling[static_cast<std::size_t>(t)];
+    return Coupling{mimic->multiplier * base.multiplier,
+                    mimic->offset + mimic->multiplier * base.offset};
+  }
+
+  /// The DOF's range: given, or that of its first joint mapped back through its coupling.
+  void read_limits(const json& entry, const std::string& where, HandDof& dof) const {
     const HandJoint& first = hand.joints[static_cast<std::size_t>(dof.joints.front())];
     double lower = (first.lower - first.offset) / first.multiplier;
     double upper = (first.upper - first.offset) / first.multiplier;
@@ -367,6 +424,11 @@ void read_dofs(const Description& d, const fs::path& urdf_file, const urdf::Mode
     if (!(dof.lower <= dof.upper))
       d.fail(where,
              "lower " + std::to_string(dof.lower) + " is above upper " + std::to_string(dof.upper));
+  }
+
+  /// dofs[].breakaway: joints of this DOF that latch (HandState).
+  void read_breakaway(const json& entry, const std::string& where, const HandDof& dof,
+                      int dof_index) {
     const json& breakaway = d.member(entry, "breakaway", where, json::value_t::array, false);
     for (std::size_t n = 0; n < breakaway.size(); ++n) {
       const std::string bwhere = where + ".breakaway[" + std::to_string(n) + "]";
@@ -378,13 +440,35 @@ void read_dofs(const Description& d, const fs::path& urdf_file, const urdf::Mode
       HandJoint& joint = hand.joints[static_cast<std::size_t>(found->second)];
       if (joint.dof != dof_index)
         d.fail(bwhere, "joint '" + name + "' is not one of this DOF's joints");
-      if (!dof.closes) d.fail(bwhere, "a DOF that does not close cannot break away");
+      if (!dof.closes()) d.fail(bwhere, "a DOF that does not close cannot break away");
       joint.breakaway = true;
     }
+  }
+
+  /// dofs[i] of the description.
+  void read_dof(const json& entry, std::size_t i) {
+    const std::string where = "dofs[" + std::to_string(i) + "]";
+    if (!entry.is_object()) d.fail(where, "must be an object");
+    check_fields(d, entry, where, {"name", "joints", "closing", "breakaway", "lower", "upper"});
+    HandDof dof;
+    dof.name = d.string(entry, "name", where);
+    if (hand.dof_by_name.count(dof.name))
+      d.fail(where + ".name", "duplicate DOF '" + dof.name + "'");
+    dof.closing_sign = read_closing(d, entry, where);
+    const int dof_index = static_cast<int>(hand.dofs.size());
+    const json& joints = d.member(entry, "joints", where, json::value_t::array);
+    if (joints.empty()) d.fail(where + ".joints", "needs at least one joint");
+    for (std::size_t n = 0; n < joints.size(); ++n)
+      add_joint(joints[n], n, where + ".joints[" + std::to_string(n) + "]", dof, dof_index);
+    read_limits(entry, where, dof);
+    read_breakaway(entry, where, dof, dof_index);
     hand.dof_by_name[dof.name] = dof_index;
     hand.dofs.push_back(std::move(dof));
   }
-  // URDF joints that mimic a driven joint but are not listed follow it too.
+};
+
+/// URDF joints that mimic a driven joint but are not listed follow it too (composed).
+void adopt_unlisted_mimics(const urdf::ModelInterface& urdf, HandModel::Impl& hand) {
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t j = 0; j < hand.joints.size(); ++j) {
@@ -392,8 +476,8 @@ void read_dofs(const Description& d, const fs::path& urdf_file, const urdf::Mode
       if (joint.dof >= 0 || joint.type == JointType::Fixed) continue;
       const auto mimic = urdf.getJoint(joint.name)->mimic;
       if (!mimic) continue;
-      const int t = hand.joint_by_name.at(mimic->joint_name);
-      const HandJoint& target = hand.joints[static_cast<std::size_t>(t)];
+      const HandJoint& target =
+          hand.joints[static_cast<std::size_t>(hand.joint_by_name.at(mimic->joint_name))];
       if (target.dof < 0) continue;
       joint.dof = target.dof;
       joint.multiplier = mimic->multiplier * target.multiplier;
@@ -402,6 +486,16 @@ void read_dofs(const Description& d, const fs::path& urdf_file, const urdf::Mode
       changed = true;
     }
   }
+}
+
+void read_dofs(const Description& d, const fs::path& urdf_file, const urdf::ModelInterface& urdf,
+               HandModel::Impl& hand) {
+  const json& dofs = d.member(d.root, "dofs", "", json::value_t::array);
+  if (dofs.empty()) d.fail("dofs", "needs at least one DOF");
+  DofReader reader{d, urdf, urdf_file.filename().string(), hand,
+                   std::vector<std::optional<Coupling>>(hand.joints.size())};
+  for (std::size_t i = 0; i < dofs.size(); ++i) reader.read_dof(dofs[i], i);
+  adopt_unlisted_mimics(urdf, hand);
   // Proximal first: links are ordered parents first, so joint order is proximal first.
   for (HandDof& dof : hand.dofs) std::sort(dof.joints.begin(), dof.joints.end());
   hand.rest_value.assign(hand.joints.size(), 0.0);
@@ -416,7 +510,7 @@ void assign_fingers(HandModel::Impl& hand) {
     link.finger = -1;
     for (int j = link.parent_joint; j >= 0;) {
       const HandJoint& joint = hand.joints[static_cast<std::size_t>(j)];
-      if (joint.dof >= 0 && hand.dofs[static_cast<std::size_t>(joint.dof)].closes) {
+      if (joint.dof >= 0 && hand.dofs[static_cast<std::size_t>(joint.dof)].closes()) {
         link.finger = joint.dof;
         break;
       }
@@ -507,7 +601,7 @@ void check_collision_geometry(const fs::path& urdf_file, const HandModel::Impl& 
   for (std::size_t k = 0; k < hand.links.size(); ++k) {
     const HandLink& link = hand.links[k];
     const bool needed = static_cast<int>(k) == hand.palm_link || link.finger >= 0;
-    if (needed && link.shapes.empty())
+    if (needed && link.mesh.empty())
       throw InputError(urdf_file.string() + ": link '" + link.name +
                        "': no <collision> geometry (the palm and every finger link need one)");
   }
@@ -605,39 +699,56 @@ void read_pregrasps(const Description& d, HandModel::Impl& hand) {
   if (hand.pregrasps.empty()) d.fail("pregrasps", "needs at least one pre-grasp");
 }
 
-}  // namespace
-
-HandModel HandModel::load(const fs::path& file) {
-  fs::path description_file = file;
+/// The description's JSON: the file, or (a URDF with none beside it) nothing yet.
+Description read_description(const fs::path& file, bool& derived) {
+  Description d;
+  d.file = file;
+  derived = false;
   if (file.extension() == ".urdf") {
-    description_file = file.parent_path() / (file.stem().string() + ".hand.json");
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) throw InputError(file.string() + ": URDF file not found");
-    if (!fs::is_regular_file(description_file, ec))
-      throw InputError(file.string() + ": no hand description " +
-                       description_file.filename().string() +
-                       " beside it (a URDF loads as a hand with its description)");
+    const fs::path beside = file.parent_path() / (file.stem().string() + ".hand.json");
+    if (!fs::is_regular_file(beside, ec)) {
+      derived = true;
+      return d;
+    }
+    d.file = beside;
   }
-  auto hand = std::make_shared<Impl>();
-  Description d;
-  d.file = description_file;
-  const std::string text = read_text(description_file, "hand description");
+  const std::string text = read_text(d.file, "hand description");
   try {
     d.root = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw InputError(description_file.string() + ": malformed JSON: " + e.what());
+    throw InputError(d.file.string() + ": malformed JSON: " + e.what());
   }
-  if (!d.root.is_object()) throw InputError(description_file.string() + ": must be a JSON object");
-  hand->description_file = description_file;
+  if (!d.root.is_object()) throw InputError(d.file.string() + ": must be a JSON object");
   check_fields(d, d.root, "",
-               {"name", "urdf", "palm_link", "palm_frame", "flange", "tcp", "dofs", "fingertips",
-                "materials", "pregrasps"});
-  hand->name = d.string(d.root, "name", "");
-  const fs::path urdf_file = description_file.parent_path() / d.string(d.root, "urdf", "");
+               {"name", "urdf", "root_link", "palm_link", "palm_frame", "flange", "tcp", "dofs",
+                "fingertips", "materials", "pregrasps"});
+  return d;
+}
+
+}  // namespace
+
+HandModel HandModel::load(const fs::path& file, const HandLoadOptions& options) {
+  bool derived = false;
+  Description d = read_description(file, derived);
+  auto hand = std::make_shared<Impl>();
+  hand->description_file = d.file;
+  const fs::path urdf_file =
+      derived ? file
+              : resolve_reference(d.string(d.root, "urdf", ""), d.file.parent_path(), options,
+                                  d.file.string() + ": urdf");
   hand->urdf_file = urdf_file;
   const auto urdf = parse_urdf(urdf_file, read_text(urdf_file, "URDF file"));
-  build_tree(urdf_file, *urdf, *hand);
+  std::string root_link = options.root_link;
+  if (root_link.empty() && !derived) {
+    const json& given = d.member(d.root, "root_link", "", json::value_t::string, false);
+    if (!given.is_null()) root_link = given.get<std::string>();
+  }
+  build_tree(urdf_file, *urdf, root_link, options, *hand);
   check_mimics(urdf_file, *urdf, *hand);
+  if (derived) d.root = derive_description(urdf_file, *urdf, *hand);
+  hand->name = d.string(d.root, "name", "");
   read_dofs(d, urdf_file, *urdf, *hand);
   assign_fingers(*hand);
   read_palm(d, urdf_file, *hand);
@@ -646,7 +757,6 @@ HandModel HandModel::load(const fs::path& file) {
   read_materials(d, *hand);
   read_fingertips(d, *hand);
   read_pregrasps(d, *hand);
-  for (HandLink& link : hand->links) link.mesh = link_mesh(link.shapes);
   for (const HandJoint& j : hand->joints) {
     Impl::KinematicStep step;
     step.type = j.type;

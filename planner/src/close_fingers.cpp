@@ -258,7 +258,7 @@ CloseResult close_fingers(ContactWorld& world, const HandState& start, const Clo
   if (convex_object) add_object_support_points(body.primitives[0], object_points);
 
   for (int f = 0; f < static_cast<int>(dofs.size()); ++f) {
-    if (!dofs[f].closes) continue;
+    if (!dofs[f].closes()) continue;
     // Closing drives the DOF towards its closed end: up for closing_sign +1 (the Barrett's
     // fingers), down for -1 (a gripper's opening). Steps and leaps are lengths of that
     // progress, sign * DOF, and a joint turns the way of sign * multiplier.

@@ -82,13 +82,14 @@ TEST(CliHand, MissingFileIsOneLineAndStatus2) {
   EXPECT_TRUE(run.out.empty());
 }
 
-TEST(CliHand, UrdfWithoutDescriptionIsOneLineAndStatus2) {
+TEST(CliHand, UrdfWithoutDescriptionOrGeometryIsOneLineAndStatus2) {
   const std::string urdf = (primgrasp::testing::scratch_dir("cli") / "cli_lonely.urdf").string();
   std::ofstream(urdf) << "<robot name=\"lonely\"><link name=\"a\"/></robot>\n";
   const auto run = run_cli("hand '" + urdf + "'");
   EXPECT_EQ(run.status, 2);
   EXPECT_EQ(lines(run.err), 1) << run.err;
-  EXPECT_THAT(run.err, HasSubstr("cli_lonely.hand.json beside it"));
+  EXPECT_THAT(run.err, HasSubstr("cli_lonely.urdf: no link rigid with the root link 'a' has "
+                                 "collision geometry"));
 }
 
 TEST(CliHand, InvalidUrdfIsOneLineAndStatus2) {
@@ -103,6 +104,63 @@ TEST(CliHand, InvalidUrdfIsOneLineAndStatus2) {
   EXPECT_EQ(run.status, 2);
   EXPECT_EQ(lines(run.err), 1) << run.err;
   EXPECT_THAT(run.err, HasSubstr("primgrasp_cli_bad.urdf"));
+}
+
+TEST(CliHand, ListNamesTheShippedHandsAndTheirFiles) {
+  const auto run = run_cli("hand --list");
+  ASSERT_EQ(run.status, 0) << run.err;
+  for (const char* line : {"allegro  ", "barrett  ", "gripper  ", "panda  "})
+    EXPECT_THAT(run.out, HasSubstr(line));
+  EXPECT_THAT(run.out, HasSubstr("hands/panda.hand.json"));
+  EXPECT_THAT(run.out, HasSubstr("hands/gripper/parallel_jaw.hand.json"));
+}
+
+TEST(CliHand, HandsByName) {
+  const auto run = run_cli("hand gripper --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(nlohmann::json::parse(run.out)["hand"], "parallel_jaw");
+}
+
+TEST(CliHand, UnknownHandNameIsOneLineListingTheNamesAndStatus2) {
+  const auto run = run_cli("plan '" + std::string(PRIMGRASP_TEST_SOURCE_DIR) +
+                           "/examples/scenes/can.json' --hand shadow");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(lines(run.err), 1) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("hand 'shadow': no shipped hand of that name (shipped: "
+                                 "allegro, barrett, gripper, panda"));
+  EXPECT_TRUE(run.out.empty());
+}
+
+TEST(CliHand, UnresolvedPackageUriNamesTheUriAndThePathSearched) {
+  const auto run = run_cli("hand panda --package-path /nonexistent/packages");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(lines(run.err), 1) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("cannot resolve 'package://example-robot-data/robots/"
+                                 "panda_description/urdf/panda.urdf'"));
+  EXPECT_THAT(run.err, HasSubstr("searched /nonexistent/packages"));
+}
+
+TEST(CliHand, PandaFromTheDataWithItsPackagePath) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  const auto run = run_cli("hand panda --json --package-path '" + (data / "hands").string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  EXPECT_EQ(json["hand"], "franka_panda_hand");
+  ASSERT_EQ(json["dofs"].size(), 1u);
+  EXPECT_EQ(json["dofs"][0]["closing"], "negative");
+}
+
+TEST(CliHand, RootLinkNotInTheUrdfIsOneLineAndStatus2) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  const auto run =
+      run_cli("hand '" +
+              (data / "hands/example-robot-data/robots/panda_description/urdf/"
+                      "panda.urdf")
+                  .string() +
+              "' --root-link panda_link9 --package-path '" + (data / "hands").string() + "'");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(lines(run.err), 1) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("root link 'panda_link9': no link of that name in the URDF"));
 }
 
 }  // namespace

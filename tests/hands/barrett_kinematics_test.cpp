@@ -74,7 +74,7 @@ TEST(BarrettKinematics, HasFourDofsEightMovingJointsAndFourPregrasps) {
   const HandModel& hand = barrett();
   ASSERT_EQ(hand.dofs().size(), 4u);
   EXPECT_EQ(hand.dofs()[0].name, "spread");
-  EXPECT_FALSE(hand.dofs()[0].closes);
+  EXPECT_FALSE(hand.dofs()[0].closes());
   int moving = 0;
   for (const HandJoint& j : hand.joints()) moving += j.type != JointType::Fixed;
   EXPECT_EQ(moving, 8);

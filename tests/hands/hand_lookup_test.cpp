@@ -59,13 +59,14 @@ TEST(HandLookup, UrdfPathLoadsTheDescriptionBesideIt) {
   EXPECT_EQ(hand.description_file().filename(), "parallel_jaw.hand.json");
 }
 
-TEST(HandLookup, UrdfWithoutDescriptionNamesTheMissingFile) {
+TEST(HandLookup, UrdfWithoutDescriptionOrPalmGeometryNamesTheProblem) {
   const fs::path urdf = fs::path(::testing::TempDir()) / "primgrasp_lonely.urdf";
   std::ofstream(urdf) << "<robot name=\"lonely\"><link name=\"a\"/></robot>\n";
   EXPECT_THAT([&] { HandModel::load(urdf); },
               ::testing::ThrowsMessage<InputError>(::testing::AllOf(
                   ::testing::HasSubstr("primgrasp_lonely.urdf"),
-                  ::testing::HasSubstr("no hand description primgrasp_lonely.hand.json"))));
+                  ::testing::HasSubstr("no link rigid with the root link 'a' has collision "
+                                       "geometry (no palm)"))));
 }
 
 TEST(HandLookup, CopiesShareTheModel) {

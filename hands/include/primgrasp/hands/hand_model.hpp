@@ -26,9 +26,13 @@ struct LinkShape {
 
 struct HandLink {
   std::string name;
-  int parent_joint = -1;          ///< index into joints(); -1 for the root link
-  std::vector<LinkShape> shapes;  ///< may be empty (a link without collision geometry)
-  TriangleMesh mesh;              ///< all shapes tessellated, in the link frame
+  int parent_joint = -1;  ///< index into joints(); -1 for the root link
+  /// The link's primitive collision shapes; empty for a link without collision geometry and
+  /// for a link with a URDF <mesh> collision (then `mesh` holds all of its geometry).
+  std::vector<LinkShape> shapes;
+  /// All collision geometry as one triangle mesh, in the link frame: the shapes tessellated
+  /// and every <mesh> collision (read through assimp once per file and scale).
+  TriangleMesh mesh;
   Material material = Material::Plastic;
   double mass = 0.0;  ///< kg
   int finger = -1;    ///< index into dofs() of the finger DOF that moves it; -1 if none
@@ -54,15 +58,16 @@ struct HandJoint {
 struct HandDof {
   std::string name;  ///< "spread", "f1", ...
   double lower = 0.0, upper = 0.0;
-  bool closes = true;  ///< a finger DOF that closing moves (false: spread, held)
   /// +1: closing increases the DOF (Barrett fingers), -1: closing decreases it (a gripper's
-  /// opening); 0 when the DOF does not close (spread).
+  /// opening); 0 when the DOF does not close (spread, held while the fingers close).
   int closing_sign = 1;
   std::vector<int> joints;  ///< joints it drives, proximal first
   /// The DOF value of the open hand: the end of its range away from closing (lower for
   /// closing_sign +1, upper for -1; 0 clamped to the range for a DOF that does not close or
   /// whose open end is unbounded).
   double open_value() const;
+  /// A finger DOF that closing moves (closing_sign != 0).
+  bool closes() const { return closing_sign != 0; }
 };
 
 /// A point on a finger that the CLI and reports show, e.g. the middle of a fingertip's end.
@@ -78,13 +83,36 @@ struct PregraspPosture {
 
 class HandState;
 
+/// How HandModel::load finds what a description or URDF refers to.
+struct HandLoadOptions {
+  /// Folders that package://NAME/... URIs resolve against, searched first: each either holds
+  /// package NAME as a sub-folder or is itself the folder NAME. Then the folders of the
+  /// ROS_PACKAGE_PATH environment variable (':'-separated), the same way. Default: none.
+  std::vector<std::filesystem::path> package_path;
+  /// The hand's root link when the hand is part of a larger robot (the hand is the subtree
+  /// below it, e.g. "panda_link8"). Empty (default): the description's "root_link", else the
+  /// URDF's root.
+  std::string root_link;
+};
+
 class HandModel {
  public:
   /// Loads a hand description (JSON, documented in hands/README.md) and the URDF it names
   /// (relative to the description). A path ending in ".urdf" stands for the description beside
   /// it with the same stem ("x.urdf" -> "x.hand.json"). Throws InputError
   /// "<file>: <element>: <problem>".
-  static HandModel load(const std::filesystem::path& description_file);
+  /// A URDF without a description beside it loads alone: its DOFs, closing directions and
+  /// pre-grasp are derived (hands/README.md).
+  static HandModel load(const std::filesystem::path& description_file,
+                        const HandLoadOptions& options = {});
+  /// A shipped hand by name (one of hand_names()), else a path to a description or URDF.
+  /// Throws InputError "unknown hand '<name>' (shipped: ...)" when it is neither.
+  static HandModel find(const std::string& name_or_path, const HandLoadOptions& options = {});
+  /// The names find() knows, sorted: "allegro", "barrett", "gripper", "panda".
+  static std::vector<std::string> hand_names();
+  /// The description file a shipped hand's name stands for (found as barrett() finds its
+  /// own); nullopt for another name.
+  static std::optional<std::filesystem::path> shipped_hand_file(const std::string& name);
   /// The Barrett BH8-282 shipped with primgrasp (found in the source or install tree).
   static HandModel barrett();
 
