@@ -5,14 +5,18 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/perception/normals.hpp>
-#include <primgrasp/perception/organized_normals.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <primgrasp/perception/primitive_tracker.hpp>
+#include <random>
 #include <sstream>
 #include <thread>
+
+#include "normals.hpp"
+#include "organized_normals.hpp"
 
 namespace primgrasp::perception {
 
@@ -24,14 +28,8 @@ double elapsed_ms(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
 }
 
-std::string number_text(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-
 void require(bool ok, const std::string& field, const std::string& rule, double value) {
-  if (!ok) throw InputError(field + ": " + rule + ", got " + number_text(value));
+  if (!ok) throw InputError(field + ": " + rule + ", got " + format_number(value));
 }
 
 void validate_noise(const ParticleNoise& noise, const std::string& where) {
@@ -87,8 +85,8 @@ void validate(const TrackerRequest& r) {
   require(r.particles_per_group >= 1, "particles_per_group", "must be >= 1", r.particles_per_group);
   validate_noise(r.initial_noise, "initial_noise");
   validate_noise(r.motion_noise, "motion_noise");
-  require(std::isfinite(r.support.epsilon) && r.support.epsilon > 0.0, "support.epsilon",
-          "must be positive", r.support.epsilon);
+  require(std::isfinite(r.support.inlier_distance) && r.support.inlier_distance > 0.0,
+          "support.inlier_distance", "must be positive", r.support.inlier_distance);
   require(std::isfinite(r.support.alpha) && r.support.alpha > 0.0 && r.support.alpha < M_PI / 2,
           "support.alpha", "must be in (0, pi/2)", r.support.alpha);
   require(std::isfinite(r.selectivity) && r.selectivity >= 0.0, "selectivity", "must be >= 0",
@@ -116,7 +114,93 @@ void validate(const TrackerRequest& r) {
   validate(r.perception);
 }
 
+/// The tracker's state: per object its groups of particles, in the frame of the last camera.
+struct PrimitiveTracker::State {
+  struct Group {
+    int id = 0;
+    std::vector<Primitive> particles;  ///< frame of the last camera
+    Primitive best;                    ///< best particle of the last view in which it was seen
+    double raw_weight = 1.0;           ///< before the per-object normalisation
+    double weight = 0.0;               ///< share of the object
+    int support = 0;
+    int views_seen = 0;
+    int low_views = 0;
+    bool from_ransac = true;
+  };
+  struct ObjectState {
+    int id = 0;
+    int first_view = 0;
+    std::vector<Group> groups;
+  };
+  /// One group of particles as a view sees it: where its particles can find support.
+  struct GroupView {
+    std::size_t object = 0, group = 0;  ///< indices into the tracker's objects and their groups
+    Eigen::AlignedBox3d bounds;         ///< holds every point that can support one of its particles
+    std::vector<int> candidates;        ///< the view's points inside bounds (indices)
+  };
+
+  explicit State(TrackerRequest request);
+  void update(const Cloud& cloud, const Eigen::Isometry3d& T_world_camera);
+  int add_hypothesis(const Primitive& primitive_in_world, std::optional<int> object_id);
+  std::vector<TrackedObject> estimates() const;
+  std::vector<Primitive> particles(int group_id) const;
+
+  Group new_group(const Primitive& primitive_in_camera, bool from_ransac);
+  void update_extent(Group& group, const OrientedPoints& view, const std::vector<int>& candidates);
+  // The steps of update(), in order.
+  void apply_motion_model(const Eigen::Isometry3d& T_world_camera);
+  bool detection_due() const;
+  std::vector<GroupView> group_views() const;
+  OrientedPoints points_near_particles(const Cloud& cloud, std::vector<GroupView>& groups);
+  std::vector<std::vector<double>> particle_support(const std::vector<GroupView>& groups,
+                                                    const OrientedPoints& view) const;
+  void reweigh_and_resample(ObjectState& object, const std::vector<std::vector<double>>& support,
+                            const std::vector<GroupView>& groups, std::size_t first,
+                            const OrientedPoints& view, std::vector<int>& claimed);
+  void drop_rejected_groups(ObjectState& object) const;
+  void detect_new_objects(const Cloud& cloud);
+  Eigen::Vector3d centroid_in_camera(const ObjectState& object) const;
+
+  TrackerRequest request_;
+  std::mt19937_64 rng_;
+  std::vector<ObjectState> objects_;
+  Eigen::Isometry3d T_world_camera_ = Eigen::Isometry3d::Identity();  ///< of the last view
+  std::optional<Table> table_world_;
+  int views_ = 0;
+  int next_object_ = 0;
+  int next_group_ = 0;
+  TrackerTimes times_;
+};
+
 PrimitiveTracker::PrimitiveTracker(TrackerRequest request)
+    : state_(std::make_unique<State>(std::move(request))) {}
+PrimitiveTracker::PrimitiveTracker(const PrimitiveTracker& other)
+    : state_(std::make_unique<State>(*other.state_)) {}
+PrimitiveTracker::PrimitiveTracker(PrimitiveTracker&& other) noexcept = default;
+PrimitiveTracker& PrimitiveTracker::operator=(const PrimitiveTracker& other) {
+  if (this != &other) state_ = std::make_unique<State>(*other.state_);
+  return *this;
+}
+PrimitiveTracker& PrimitiveTracker::operator=(PrimitiveTracker&& other) noexcept = default;
+PrimitiveTracker::~PrimitiveTracker() = default;
+
+void PrimitiveTracker::update(const Cloud& cloud_in_camera,
+                              const Eigen::Isometry3d& T_world_camera) {
+  state_->update(cloud_in_camera, T_world_camera);
+}
+int PrimitiveTracker::add_hypothesis(const Primitive& primitive_in_world,
+                                     std::optional<int> object_id) {
+  return state_->add_hypothesis(primitive_in_world, object_id);
+}
+std::vector<TrackedObject> PrimitiveTracker::estimates() const { return state_->estimates(); }
+std::optional<Table> PrimitiveTracker::table() const { return state_->table_world_; }
+int PrimitiveTracker::views() const { return state_->views_; }
+const TrackerTimes& PrimitiveTracker::last_times() const { return state_->times_; }
+std::vector<Primitive> PrimitiveTracker::particles(int group_id) const {
+  return state_->particles(group_id);
+}
+
+PrimitiveTracker::State::State(TrackerRequest request)
     : request_(std::move(request)), rng_(request_.seed) {
   validate(request_);
   if (request_.threads == 0) {
@@ -124,8 +208,8 @@ PrimitiveTracker::PrimitiveTracker(TrackerRequest request)
   }
 }
 
-PrimitiveTracker::Group PrimitiveTracker::new_group(const Primitive& primitive_in_camera,
-                                                    bool from_ransac) {
+PrimitiveTracker::State::Group PrimitiveTracker::State::new_group(
+    const Primitive& primitive_in_camera, bool from_ransac) {
   Group group;
   group.id = next_group_++;
   group.best = primitive_in_camera;
@@ -139,8 +223,8 @@ PrimitiveTracker::Group PrimitiveTracker::new_group(const Primitive& primitive_i
   return group;
 }
 
-int PrimitiveTracker::add_hypothesis(const Primitive& primitive_in_world,
-                                     std::optional<int> object_id) {
+int PrimitiveTracker::State::add_hypothesis(const Primitive& primitive_in_world,
+                                            std::optional<int> object_id) {
   Primitive primitive = primitive_in_world;
   validate(primitive, "hypothesis", true);
   // Particles live in the frame of the last camera (identity before the first view: the
@@ -164,7 +248,7 @@ int PrimitiveTracker::add_hypothesis(const Primitive& primitive_in_world,
                    std::to_string(*object_id));
 }
 
-Eigen::Vector3d PrimitiveTracker::centroid_in_camera(const ObjectState& object) const {
+Eigen::Vector3d PrimitiveTracker::State::centroid_in_camera(const ObjectState& object) const {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double total = 0.0;
   for (const auto& group : object.groups) total += group.weight;
@@ -176,7 +260,7 @@ Eigen::Vector3d PrimitiveTracker::centroid_in_camera(const ObjectState& object) 
   return norm > 0.0 ? Eigen::Vector3d(sum / norm) : sum;
 }
 
-void PrimitiveTracker::detect_new_objects(const Cloud& cloud) {
+void PrimitiveTracker::State::detect_new_objects(const Cloud& cloud) {
   PerceptionRequest perception = request_.perception;
   perception.seed = view_seed(perception.seed, views_);
   perception.threads = request_.threads;
@@ -214,13 +298,47 @@ void PrimitiveTracker::detect_new_objects(const Cloud& cloud) {
   }
 }
 
-void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_world_camera) {
+void PrimitiveTracker::State::update(const Cloud& cloud, const Eigen::Isometry3d& T_world_camera) {
   validate_pose(T_world_camera, "T_world_camera");
   const auto start = Clock::now();
   times_ = TrackerTimes{};
 
-  // --- motion model (thesis 4.3.1): into the new camera frame, plus noise
   auto stage = Clock::now();
+  apply_motion_model(T_world_camera);
+  times_.resampling += elapsed_ms(stage);
+
+  if (detection_due()) {
+    stage = Clock::now();
+    detect_new_objects(cloud);
+    times_.detection = elapsed_ms(stage);
+  }
+
+  stage = Clock::now();
+  std::vector<GroupView> groups = group_views();
+  const OrientedPoints view = points_near_particles(cloud, groups);
+  times_.normals = elapsed_ms(stage);
+
+  stage = Clock::now();
+  const std::vector<std::vector<double>> support = particle_support(groups, view);
+  times_.sensor_model = elapsed_ms(stage);
+
+  stage = Clock::now();
+  std::vector<int> claimed(view.points.size(), -1);  // object that explains the point
+  std::size_t first = 0;                             // the object's first group in `groups`
+  for (ObjectState& object : objects_) {
+    const std::size_t count = object.groups.size();
+    reweigh_and_resample(object, support, groups, first, view, claimed);
+    first += count;
+    drop_rejected_groups(object);
+  }
+  times_.resampling += elapsed_ms(stage);
+  ++views_;
+  times_.total = elapsed_ms(start);
+}
+
+/// Motion model (thesis 4.3.1): every particle into the new camera frame, plus noise after
+/// the first view.
+void PrimitiveTracker::State::apply_motion_model(const Eigen::Isometry3d& T_world_camera) {
   const Eigen::Isometry3d M = sensor_motion(T_world_camera_, T_world_camera);
   for (auto& object : objects_) {
     for (auto& group : object.groups) {
@@ -232,37 +350,36 @@ void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_wor
     }
   }
   T_world_camera_ = T_world_camera;
-  times_.resampling += elapsed_ms(stage);
+}
 
-  // --- new hypotheses from RANSAC for objects not yet held
-  const bool detect =
-      views_ == 0 || (request_.detect_every > 0 && views_ % request_.detect_every == 0);
-  if (detect) {
-    stage = Clock::now();
-    detect_new_objects(cloud);
-    times_.detection = elapsed_ms(stage);
-  }
+/// Whether this view runs RANSAC for new hypotheses of objects not yet held.
+bool PrimitiveTracker::State::detection_due() const {
+  return views_ == 0 || (request_.detect_every > 0 && views_ % request_.detect_every == 0);
+}
 
-  // --- the view's points near the particles, with normals (computed once per view)
-  stage = Clock::now();
-  const double epsilon = request_.support.epsilon;
-  struct GroupRef {
-    std::size_t object, group;
-    Eigen::AlignedBox3d bounds;  // holds every point that can support one of its particles
-    std::vector<int> candidates;
-  };
-  std::vector<GroupRef> refs;
+/// Every group with the bounds of its particles' support; candidates still empty.
+std::vector<PrimitiveTracker::State::GroupView> PrimitiveTracker::State::group_views() const {
+  const double inlier_distance = request_.support.inlier_distance;
+  std::vector<GroupView> groups;
   for (std::size_t o = 0; o < objects_.size(); ++o) {
     for (std::size_t g = 0; g < objects_[o].groups.size(); ++g) {
       Eigen::AlignedBox3d bounds;
       for (const auto& particle : objects_[o].groups[g].particles) {
-        bounds.extend(support_bounds(particle, epsilon));
+        bounds.extend(support_bounds(particle, inlier_distance));
       }
-      refs.push_back({o, g, bounds, {}});
+      groups.push_back({o, g, bounds, {}});
     }
   }
+  return groups;
+}
+
+/// The view's points near some group (within normal_margin of its bounds), with normals
+/// (computed once per view); sets each group's candidates among them.
+OrientedPoints PrimitiveTracker::State::points_near_particles(const Cloud& cloud,
+                                                              std::vector<GroupView>& groups) {
   std::vector<Eigen::AlignedBox3d> neighbourhoods;
-  for (const auto& ref : refs) neighbourhoods.push_back(grown(ref.bounds, request_.normal_margin));
+  for (const auto& group : groups)
+    neighbourhoods.push_back(grown(group.bounds, request_.normal_margin));
   std::vector<int> near_pixels;
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     const auto& point = cloud.points[i];
@@ -299,121 +416,126 @@ void PrimitiveTracker::update(const Cloud& cloud, const Eigen::Isometry3d& T_wor
                                  : Eigen::Vector3d::Constant(std::nan("")));
     }
   }
-  for (auto& ref : refs) {
+  for (auto& group : groups) {
     for (std::size_t i = 0; i < view.points.size(); ++i) {
-      if (ref.bounds.contains(view.points[i])) ref.candidates.push_back(static_cast<int>(i));
+      if (group.bounds.contains(view.points[i])) group.candidates.push_back(static_cast<int>(i));
     }
   }
-  times_.normals = elapsed_ms(stage);
+  return view;
+}
 
-  // --- sensor model (thesis 4.3.2): each particle's support, in parallel over particles
-  stage = Clock::now();
-  std::vector<std::vector<double>> support(refs.size());
+/// Sensor model (thesis 4.3.2): each particle's support, per group, in parallel over particles.
+std::vector<std::vector<double>> PrimitiveTracker::State::particle_support(
+    const std::vector<GroupView>& groups, const OrientedPoints& view) const {
+  std::vector<std::vector<double>> support(groups.size());
   std::vector<std::pair<std::size_t, std::size_t>> tasks;
-  for (std::size_t r = 0; r < refs.size(); ++r) {
-    const auto& group = objects_[refs[r].object].groups[refs[r].group];
+  for (std::size_t r = 0; r < groups.size(); ++r) {
+    const auto& group = objects_[groups[r].object].groups[groups[r].group];
     support[r].assign(group.particles.size(), 0.0);
     for (std::size_t i = 0; i < group.particles.size(); ++i) tasks.emplace_back(r, i);
   }
   parallel_for(tasks.size(), request_.threads, [&](std::size_t k) {
     const auto [r, i] = tasks[k];
-    const auto& group = objects_[refs[r].object].groups[refs[r].group];
-    support[r][i] = support_score(group.particles[i], view, refs[r].candidates, request_.support,
+    const auto& group = objects_[groups[r].object].groups[groups[r].group];
+    support[r][i] = support_score(group.particles[i], view, groups[r].candidates, request_.support,
                                   request_.kernel);
   });
-  times_.sensor_model = elapsed_ms(stage);
-
-  // --- normalisation (thesis 4.3.3) and resampling (4.3.4), per object
-  stage = Clock::now();
-  std::vector<int> claimed(view.points.size(), -1);  // object that explains the point
-  std::size_t r0 = 0;
-  for (std::size_t o = 0; o < objects_.size(); ++o) {
-    auto& object = objects_[o];
-    const std::size_t count = object.groups.size();
-    std::vector<std::vector<double>> weights(count);
-    std::vector<std::size_t> best(count, 0);
-    std::vector<std::size_t> order;  // seen groups, most support first
-    for (std::size_t g = 0; g < count; ++g) {
-      const auto& s = support[r0 + g];
-      best[g] = static_cast<std::size_t>(std::max_element(s.begin(), s.end()) - s.begin());
-      const int points = count_support(object.groups[g].particles[best[g]], view,
-                                       refs[r0 + g].candidates, request_.support);
-      if (points >= request_.min_support) {
-        object.groups[g].support = points;
-        order.push_back(g);
-      }
-    }
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return support[r0 + a][best[a]] > support[r0 + b][best[b]];
-    });
-    // Exclusive support: what a hypothesis explains that a better one of the object does not.
-    std::fill(claimed.begin(), claimed.end(), -1);
-    for (std::size_t g : order) {
-      auto& group = object.groups[g];
-      const auto& s = support[r0 + g];
-      group.best = group.particles[best[g]];
-      ++group.views_seen;
-      const auto indices =
-          supporting_indices(group.best, view, refs[r0 + g].candidates, request_.support);
-      int exclusive = 0;
-      for (int index : indices) {
-        if (claimed[static_cast<std::size_t>(index)] < 0) ++exclusive;
-      }
-      for (int index : indices) claimed[static_cast<std::size_t>(index)] = static_cast<int>(g);
-      const double q = indices.empty() ? 0.0 : static_cast<double>(exclusive) / indices.size();
-      const double ramp = std::clamp(
-          (q - request_.exclusive_min) / (request_.exclusive_full - request_.exclusive_min), 0.0,
-          1.0);
-      weights[g] = group_weights(s, request_.selectivity);
-      const double mean =
-          std::accumulate(weights[g].begin(), weights[g].end(), 0.0) / weights[g].size();
-      group.raw_weight = ramp * mean;
-    }
-    double total = 0.0;
-    for (const auto& group : object.groups) total += group.raw_weight;
-    for (auto& group : object.groups) {
-      group.weight = total > 0.0 ? group.raw_weight / total : 1.0 / count;
-    }
-    for (std::size_t g : order) {
-      auto& group = object.groups[g];
-      group.low_views = group.weight < request_.drop_weight ? group.low_views + 1 : 0;
-      const double sum = std::accumulate(weights[g].begin(), weights[g].end(), 0.0);
-      if (!(sum > 0.0)) continue;
-      const auto chosen = systematic_resample(weights[g], group.particles.size(), rng_);
-      std::vector<Primitive> resampled;
-      resampled.reserve(chosen.size());
-      for (std::size_t i : chosen) resampled.push_back(group.particles[i]);
-      group.particles = std::move(resampled);
-      update_extent(group, view, refs[r0 + g].candidates);
-    }
-    r0 += count;
-    // Drop rejected hypotheses, never the object's last one.
-    std::vector<Group> kept;
-    for (auto& group : object.groups) {
-      if (group.low_views < request_.drop_after) kept.push_back(std::move(group));
-    }
-    if (kept.empty()) {
-      auto heaviest =
-          std::max_element(object.groups.begin(), object.groups.end(),
-                           [](const Group& a, const Group& b) { return a.weight < b.weight; });
-      kept.push_back(std::move(*heaviest));
-    }
-    if (kept.size() != object.groups.size()) {
-      total = 0.0;
-      for (const auto& group : kept) total += group.raw_weight;
-      for (auto& group : kept) {
-        group.weight = total > 0.0 ? group.raw_weight / total : 1.0 / kept.size();
-      }
-    }
-    object.groups = std::move(kept);
-  }
-  times_.resampling += elapsed_ms(stage);
-  ++views_;
-  times_.total = elapsed_ms(start);
+  return support;
 }
 
-void PrimitiveTracker::update_extent(Group& group, const OrientedPoints& view,
-                                     const std::vector<int>& candidates) {
+/// Normalisation (thesis 4.3.3) and resampling (4.3.4) of one object's groups, whose support
+/// is support[first + g]. A seen group (best particle with min_support points) weighs its
+/// tempered weights' mean times the ramp of its exclusive support (what it explains that a
+/// better group of the object does not); shares are normalised over the object; seen groups
+/// are resampled and their extents follow the view. `claimed`: scratch, one per view point.
+void PrimitiveTracker::State::reweigh_and_resample(ObjectState& object,
+                                                   const std::vector<std::vector<double>>& support,
+                                                   const std::vector<GroupView>& groups,
+                                                   std::size_t first, const OrientedPoints& view,
+                                                   std::vector<int>& claimed) {
+  const std::size_t count = object.groups.size();
+  std::vector<std::vector<double>> weights(count);
+  std::vector<std::size_t> best(count, 0);
+  std::vector<std::size_t> order;  // seen groups, most support first
+  for (std::size_t g = 0; g < count; ++g) {
+    const auto& s = support[first + g];
+    best[g] = static_cast<std::size_t>(std::max_element(s.begin(), s.end()) - s.begin());
+    const int points = count_support(object.groups[g].particles[best[g]], view,
+                                     groups[first + g].candidates, request_.support);
+    if (points >= request_.min_support) {
+      object.groups[g].support = points;
+      order.push_back(g);
+    }
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return support[first + a][best[a]] > support[first + b][best[b]];
+  });
+  std::fill(claimed.begin(), claimed.end(), -1);
+  for (std::size_t g : order) {
+    auto& group = object.groups[g];
+    const auto& s = support[first + g];
+    group.best = group.particles[best[g]];
+    ++group.views_seen;
+    const auto indices =
+        supporting_indices(group.best, view, groups[first + g].candidates, request_.support);
+    int exclusive = 0;
+    for (int index : indices) {
+      if (claimed[static_cast<std::size_t>(index)] < 0) ++exclusive;
+    }
+    for (int index : indices) claimed[static_cast<std::size_t>(index)] = static_cast<int>(g);
+    const double q = indices.empty() ? 0.0 : static_cast<double>(exclusive) / indices.size();
+    const double ramp = std::clamp(
+        (q - request_.exclusive_min) / (request_.exclusive_full - request_.exclusive_min), 0.0,
+        1.0);
+    weights[g] = group_weights(s, request_.selectivity);
+    const double mean =
+        std::accumulate(weights[g].begin(), weights[g].end(), 0.0) / weights[g].size();
+    group.raw_weight = ramp * mean;
+  }
+  double total = 0.0;
+  for (const auto& group : object.groups) total += group.raw_weight;
+  for (auto& group : object.groups) {
+    group.weight = total > 0.0 ? group.raw_weight / total : 1.0 / count;
+  }
+  for (std::size_t g : order) {
+    auto& group = object.groups[g];
+    group.low_views = group.weight < request_.drop_weight ? group.low_views + 1 : 0;
+    const double sum = std::accumulate(weights[g].begin(), weights[g].end(), 0.0);
+    if (!(sum > 0.0)) continue;
+    const auto chosen = systematic_resample(weights[g], group.particles.size(), rng_);
+    std::vector<Primitive> resampled;
+    resampled.reserve(chosen.size());
+    for (std::size_t i : chosen) resampled.push_back(group.particles[i]);
+    group.particles = std::move(resampled);
+    update_extent(group, view, groups[first + g].candidates);
+  }
+}
+
+/// Drops the groups rejected for drop_after views, never the object's last one (the heaviest
+/// stays), and renormalises the shares of the rest.
+void PrimitiveTracker::State::drop_rejected_groups(ObjectState& object) const {
+  std::vector<Group> kept;
+  for (auto& group : object.groups) {
+    if (group.low_views < request_.drop_after) kept.push_back(std::move(group));
+  }
+  if (kept.empty()) {
+    auto heaviest =
+        std::max_element(object.groups.begin(), object.groups.end(),
+                         [](const Group& a, const Group& b) { return a.weight < b.weight; });
+    kept.push_back(std::move(*heaviest));
+  }
+  if (kept.size() != object.groups.size()) {
+    double total = 0.0;
+    for (const auto& group : kept) total += group.raw_weight;
+    for (auto& group : kept) {
+      group.weight = total > 0.0 ? group.raw_weight / total : 1.0 / kept.size();
+    }
+  }
+  object.groups = std::move(kept);
+}
+
+void PrimitiveTracker::State::update_extent(Group& group, const OrientedPoints& view,
+                                            const std::vector<int>& candidates) {
   if (!(request_.extent_margin > 0.0)) return;
   const double margin = request_.extent_margin;
   // The table in the current camera frame, for extending standing shapes down to it.
@@ -438,7 +560,7 @@ void PrimitiveTracker::update_extent(Group& group, const OrientedPoints& view,
       if (t_table < lo && lo - t_table <= request_.table_gap) lo = t_table;
       if (t_table > hi && t_table - hi <= request_.table_gap) hi = t_table;
     }
-    return hi - lo > request_.support.epsilon;
+    return hi - lo > request_.support.inlier_distance;
   };
   if (auto* c = std::get_if<Cylinder>(&group.best)) {
     Cylinder lengthened = *c;
@@ -471,7 +593,7 @@ void PrimitiveTracker::update_extent(Group& group, const OrientedPoints& view,
   }
 }
 
-std::vector<TrackedObject> PrimitiveTracker::estimates() const {
+std::vector<TrackedObject> PrimitiveTracker::State::estimates() const {
   std::vector<TrackedObject> out;
   for (const auto& object : objects_) {
     TrackedObject tracked;
@@ -496,7 +618,7 @@ std::vector<TrackedObject> PrimitiveTracker::estimates() const {
   return out;
 }
 
-std::vector<Primitive> PrimitiveTracker::particles(int group_id) const {
+std::vector<Primitive> PrimitiveTracker::State::particles(int group_id) const {
   std::vector<Primitive> out;
   for (const auto& object : objects_) {
     for (const auto& group : object.groups) {
@@ -536,7 +658,7 @@ TrackingResult track_views(const std::filesystem::path& manifest, const TrackerR
 
 Scene to_scene(const TrackingResult& result, double min_weight) {
   Scene scene;
-  scene.frame = result.frame;
+  scene.frame = is_scene_frame(result.frame) ? result.frame : "world";
   scene.table = result.table;
   for (const auto& tracked : result.objects) {
     Object object;

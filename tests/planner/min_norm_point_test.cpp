@@ -1,7 +1,7 @@
 // The min-norm test's early stop (min_norm_distance_above) and the quality with a known force
 // closure (WrenchSpaceRequest::force_closure_known): both must give the answers of the full
 // computations, bit for bit.
-#include "../../planner/src/min_norm_point.hpp"  // white box: the early stop
+#include "min_norm_point.hpp"  // white box: the early stop
 
 #include <gtest/gtest.h>
 
@@ -10,6 +10,8 @@
 #include <primgrasp/planner/wrench_space.hpp>
 #include <random>
 #include <vector>
+
+#include "support/random_grasps.hpp"
 
 namespace primgrasp {
 namespace {
@@ -77,16 +79,7 @@ TEST(MinNormPoint, EarlyStopEdgeCases) {
 
 /// Contacts on a sphere of radius 5 cm about the origin, with outward normals.
 std::vector<Contact> sphere_contacts(std::mt19937_64& rng, int count, double mu) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::vector<Contact> contacts;
-  for (int i = 0; i < count; ++i) {
-    Contact contact;
-    contact.normal = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-    contact.position = 0.05 * contact.normal;
-    contact.mu = mu;
-    contacts.push_back(contact);
-  }
-  return contacts;
+  return testing::random_grasp(rng, testing::GraspShape::Sphere, count, mu).contacts;
 }
 
 TEST(WrenchSpace, KnownForceClosureGivesTheSameEpsilon) {

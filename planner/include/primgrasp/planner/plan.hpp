@@ -1,16 +1,12 @@
 #pragma once
-/// The planning API (design.md section 6): per object of a scene, Miller candidates from all its
-/// primitives, each executed in the contact simulator against the whole object and the table,
+/// The planning API (docs/design.md section 6): per object of a scene, Miller candidates from all
+/// its primitives, each executed in the contact simulator against the whole object and the table,
 /// ranked by force-closure quality; the thesis heuristic beside it.
 ///
 /// Frames: the simulator works in the scene's own frame (the frame of the input: the table
 /// frame of a scene file, the camera frame of a cloud). Each object's body is taken as the
 /// scene gives it (its primitives, or its mesh, already posed in that frame), so every pose,
 /// approach, contact and normal of a PlanResult is in the input frame without a transform.
-// clang-format off
-// object.hpp uses TessellationRequest without including its header: include it first.
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
@@ -46,14 +42,12 @@ struct PlanRequest {
   int density = 2;                          ///< GraspIt!'s candidate density mode, 1..3
   int top_k = 10;                           ///< planner grasps kept per object, >= 1
   /// Friction of every contact, > 0; nullopt (default): the material table (hand link
-  /// material against the object's material, design.md section 5).
+  /// material against the object's material, docs/design.md section 5).
   std::optional<double> mu;
   /// Keep planner grasps without force closure (ranked after all force-closure ones, by
   /// volume then candidate index); default false: drop them.
   bool include_without_force_closure = false;
-  int threads = 1;         ///< worker threads over candidates, >= 0; 0 = all cores
-  std::uint64_t seed = 1;  ///< seed of every randomised step (echoed in results; the
-                           ///< sampling and simulator are deterministic today)
+  int threads = 1;  ///< worker threads over candidates, >= 0; 0 = all cores
   /// The camera's viewing direction (input frame, any length > 0) for the heuristic; nullopt
   /// (default): from the input frame's origin to the object's centre of mass when the scene is
   /// in the camera frame ("camera"), else HeuristicRequest's default (-1, 0, -1) / sqrt 2: a
