@@ -26,6 +26,10 @@ namespace {
 
 struct ShapeGeometry {
   std::shared_ptr<fcl::CollisionGeometryd> fcl;
+  /// A mesh shape's BVH for fcl::collide against a mesh object: FCL collides two BVH models
+  /// only when they share their bounding-volume type, and the object's is OBB (fcl, OBBRSS,
+  /// is what FCL's BVH distance needs). Null for primitives.
+  std::shared_ptr<fcl::CollisionGeometryd> fcl_obb;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in link frame
   LinkShape shape;  ///< for the analytic table distance (Primitives only)
   bool mesh = false;
@@ -289,6 +293,20 @@ const fcl::DistanceRequestd& distance_request() {
   return request;
 }
 
+/// A link's triangle mesh as an FCL BVH model with bounding volumes BV.
+template <typename BV>
+std::shared_ptr<fcl::BVHModel<BV>> link_bvh(const TriangleMesh& mesh) {
+  auto bvh = std::make_shared<fcl::BVHModel<BV>>();
+  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Triangle> triangles;
+  for (const Eigen::Vector3i& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+  bvh->addSubModel(vertices, triangles);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  return bvh;
+}
+
 /// How far a primitive piece's surface may lie outside the bounds of its tessellation (the
 /// tessellation's chord error is 0.1 mm by default; GraspObject pads the whole body by 1 mm).
 constexpr double kPieceBoundsPad = 1e-3;
@@ -335,16 +353,9 @@ HandCollisionModel::HandCollisionModel(const HandModel& hand, LinkGeometry geome
 
     const bool use_mesh = geometry == LinkGeometry::Meshes || link.shapes.empty();
     if (use_mesh && !link.mesh.empty()) {
-      auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      std::vector<fcl::Vector3d> vertices(link.mesh.vertices.begin(), link.mesh.vertices.end());
-      std::vector<fcl::Triangle> triangles;
-      for (const Eigen::Vector3i& t : link.mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
-      bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-      bvh->addSubModel(vertices, triangles);
-      bvh->endModel();
-      bvh->computeLocalAABB();
       ShapeGeometry g;
-      g.fcl = bvh;
+      g.fcl = link_bvh<fcl::OBBRSSd>(link.mesh);
+      g.fcl_obb = link_bvh<fcl::OBBd>(link.mesh);
       g.mesh = true;
       lc.shapes.push_back(std::move(g));
       continue;
@@ -588,7 +599,8 @@ bool ContactWorld::collides_with_object(int link) const {
     const fcl::Transform3d T = T_object_link_[link] * g.origin;
     fcl::CollisionResultd result;
     if (body.pieces.empty()) {
-      if (fcl::collide(body.bvh.get(), identity, g.fcl.get(), T, request, result) > 0) return true;
+      const fcl::CollisionGeometryd* shape = g.fcl_obb ? g.fcl_obb.get() : g.fcl.get();
+      if (fcl::collide(body.bvh.get(), identity, shape, T, request, result) > 0) return true;
     } else {
       for (const GraspObject::Impl::Piece& piece : body.pieces)
         if (fcl::collide(piece.geometry.get(), piece.pose, g.fcl.get(), T, request, result) > 0)

@@ -12,7 +12,7 @@
 #include <random>
 #include <sstream>
 
-#include "test_data.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

@@ -9,7 +9,7 @@
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/triangle_mesh.hpp>
 
-#include "test_data.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

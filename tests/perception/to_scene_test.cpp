@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <primgrasp/objects/scene.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <primgrasp/perception/primitive_tracker.hpp>

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/tessellate.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <random>
 
@@ -198,6 +199,24 @@ TEST(ContactWorld, PrimitiveAndMeshLinkGeometryAgree) {
       EXPECT_NEAR(da, db, 1e-3) << i << " " << barrett().links()[l].name;
     }
   }
+}
+
+TEST(ContactWorld, MeshLinkCollidesWithAMeshObjectWhenCrossingIt) {
+  // FCL collides two BVH models only when their bounding volumes are of one type: a mesh link
+  // must meet a mesh object's OBB tree with one of its own, or no crossing is ever found.
+  Object box;
+  box.name = "mesh_box";
+  box.mesh = MeshBody{};
+  box.mesh->mesh = tessellate(Box{{0, 0, 0}, {0.4, 0.4, 0.4}, Eigen::Quaterniond::Identity()});
+  const GraspObject model(box);
+  const HandCollisionModel meshes(barrett(), LinkGeometry::Meshes);
+  ContactWorld world(model, meshes);
+  const HandState state = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  const int palm = *barrett().link_index("bh_palm_link");
+  world.set_configuration(testing::palm_pose({0, 0, 0.2}, {0, 0, 1}, {1, 0, 0}), state);
+  EXPECT_TRUE(world.collides_with_object(palm));  // crossing the top face
+  world.set_configuration(testing::palm_pose({0, 0, 0.3}, {0, 0, 1}, {1, 0, 0}), state);
+  EXPECT_FALSE(world.collides_with_object(palm));
 }
 
 TEST(ContactWorld, CollisionWhenCrossingOrInside) {

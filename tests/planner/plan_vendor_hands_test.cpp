@@ -8,10 +8,10 @@
 #include <primgrasp/planner/plan.hpp>
 #include <string>
 
-#include "example_scenes.hpp"
-#include "grasp_fixtures.hpp"
-#include "planned_grasp_joints.hpp"
-#include "test_data.hpp"
+#include "support/example_scenes.hpp"
+#include "support/grasp_fixtures.hpp"
+#include "support/planned_grasp_joints.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {
@@ -44,9 +44,10 @@ void expect_force_closure_without_penetration(const HandModel& hand, const std::
     const Eigen::VectorXd joints = testing::joints_of(grasp, hand);
     EXPECT_LT(testing::deepest_penetration(scene.objects.front(), hand, grasp.pose, joints), 5e-4)
         << hand.name() << " " << file << " " << grasp.label;
-    if (scene.table)
+    if (scene.table) {
       EXPECT_GT(lowest_above_table(*scene.table, hand, grasp.pose, joints), -5e-4)
           << hand.name() << " " << file << " " << grasp.label;
+    }
   }
 }
 
