@@ -18,6 +18,7 @@
 
 #include "box_triangle_distance.hpp"
 #include "grasp_object_impl.hpp"
+#include "mesh_tree_cache.hpp"
 #include "piece_distance.hpp"
 #include "quad_box_gaps.hpp"
 
@@ -293,20 +294,6 @@ const fcl::DistanceRequestd& distance_request() {
   return request;
 }
 
-/// A link's triangle mesh as an FCL BVH model with bounding volumes BV.
-template <typename BV>
-std::shared_ptr<fcl::BVHModel<BV>> link_bvh(const TriangleMesh& mesh) {
-  auto bvh = std::make_shared<fcl::BVHModel<BV>>();
-  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
-  std::vector<fcl::Triangle> triangles;
-  for (const Eigen::Vector3i& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
-  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-  bvh->addSubModel(vertices, triangles);
-  bvh->endModel();
-  bvh->computeLocalAABB();
-  return bvh;
-}
-
 /// How far a primitive piece's surface may lie outside the bounds of its tessellation (the
 /// tessellation's chord error is 0.1 mm by default; GraspObject pads the whole body by 1 mm).
 constexpr double kPieceBoundsPad = 1e-3;
@@ -354,8 +341,8 @@ HandCollisionModel::HandCollisionModel(const HandModel& hand, LinkGeometry geome
     const bool use_mesh = geometry == LinkGeometry::Meshes || link.shapes.empty();
     if (use_mesh && !link.mesh.empty()) {
       ShapeGeometry g;
-      g.fcl = link_bvh<fcl::OBBRSSd>(link.mesh);
-      g.fcl_obb = link_bvh<fcl::OBBd>(link.mesh);
+      g.fcl = make_bvh<fcl::OBBRSSd>(link.mesh);
+      g.fcl_obb = make_bvh<fcl::OBBd>(link.mesh);
       g.mesh = true;
       lc.shapes.push_back(std::move(g));
       continue;
