@@ -18,6 +18,7 @@
 #include "command_views.hpp"
 #include "commands.hpp"
 #include "grasp_text.hpp"
+#include "hand_option.hpp"
 #include "output.hpp"
 
 namespace primgrasp::cli {
@@ -27,7 +28,7 @@ namespace {
 struct PlanOptions {
   std::string input;
   std::string views;  ///< a manifest of several clouds with camera poses (particle filter)
-  std::string hand;   ///< description or URDF; empty = the Barrett hand
+  HandArgs hand;      ///< --hand, --package-path, --root-link
   std::string method = "planner";
   int top_k = 10;
   int density = 2;
@@ -87,10 +88,6 @@ PlanRequest plan_request(const PlanOptions& options) {
     throw InputError("--units: must be m or mm, got '" + options.units + "'");
   validate_flags(request);
   return request;
-}
-
-HandModel load_hand(const PlanOptions& options) {
-  return options.hand.empty() ? HandModel::barrett() : HandModel::load(options.hand);
 }
 
 PlanInput read_input(const PlanOptions& options) {
@@ -200,7 +197,7 @@ std::string output_format(const PlanOptions& options, bool comparing) {
 void run(const PlanOptions& options, bool comparing) {
   const std::string format = output_format(options, comparing);
   PlanRequest request = plan_request(options);
-  const HandModel hand = load_hand(options);
+  const HandModel hand = load_hand(options.hand);
   const PlanInput input = read_input(options);
   // A cloud's obstacle is what the camera saw; its neighbours' primitives are only a rough
   // model of the same points, so --no-cloud-obstacles leaves no obstacle at all.
@@ -235,8 +232,8 @@ void add_options(CLI::App* command, PlanOptions& options) {
   command->add_option("--views", options.views,
                       "manifest (JSON) of several clouds with camera poses: track them with the "
                       "particle filter, then plan in the manifest's world frame");
-  command->add_option("--hand", options.hand,
-                      "hand description (.hand.json) or URDF; default: the Barrett BH8-282");
+  command->add_option("--hand", options.hand.hand, hand_argument_help());
+  add_hand_source_options(command, options.hand);
   command->add_option("--method", options.method, "planner, heuristic or both (default planner)");
   command->add_option("--top-k", options.top_k, "planner grasps per object (default 10)");
   command->add_option("--density", options.density, "candidate density 1, 2 or 3 (default 2)");
