@@ -1,5 +1,7 @@
 // The primgrasp program: subcommands in command_*.cpp. Every error a user can cause ends in
 // one line on stderr and exit status 2; a bug (anything else thrown) in exit status 1.
+#include <pcl/console/print.h>
+
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
@@ -8,6 +10,8 @@
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
+  // PCL's readers and filters print their own diagnostics; the user gets primgrasp's one line.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   CLI::App app{"primgrasp: from a tabletop point cloud to ranked grasps"};
   app.set_version_flag("--version", std::string("primgrasp ") + PRIMGRASP_VERSION);
   app.require_subcommand(1);

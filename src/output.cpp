@@ -8,9 +8,9 @@
 #include <iostream>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/scene.hpp>
+#include <primgrasp/objects/temporary_file.hpp>
 #include <sstream>
 #include <system_error>
-#include <unistd.h>
 
 namespace primgrasp::cli {
 
@@ -22,8 +22,7 @@ void write_output(const std::string& file, const std::string& text) {
   }
   namespace fs = std::filesystem;
   const fs::path target(file);
-  const fs::path temp =
-      target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(getpid()));
+  const fs::path temp = temporary_beside(target);
   {
     std::ofstream out(temp, std::ios::binary);
     if (!out) throw InputError(file + ": cannot open for writing");

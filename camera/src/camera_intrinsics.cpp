@@ -1,6 +1,7 @@
 #include <cmath>
 #include <primgrasp/camera/camera_intrinsics.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/limits.hpp>
 
 #include "message.hpp"
 
@@ -9,12 +10,15 @@ namespace primgrasp {
 using camera_detail::number;
 
 void validate(const CameraIntrinsics& intrinsics, const std::string& where) {
-  if (intrinsics.width <= 0)
-    throw InputError(where + ".width: must be a positive number of pixels, got " +
+  if (intrinsics.width <= 0 || intrinsics.width > kMaxImageSide)
+    throw InputError(where + ".width: must be within [1, 16384] pixels, got " +
                      std::to_string(intrinsics.width));
-  if (intrinsics.height <= 0)
-    throw InputError(where + ".height: must be a positive number of pixels, got " +
+  if (intrinsics.height <= 0 || intrinsics.height > kMaxImageSide)
+    throw InputError(where + ".height: must be within [1, 16384] pixels, got " +
                      std::to_string(intrinsics.height));
+  if (double(intrinsics.width) * intrinsics.height > kMaxImagePixels)
+    throw InputError(where + ": width x height must be at most 8192 x 8192 pixels, got " +
+                     std::to_string(intrinsics.width) + " x " + std::to_string(intrinsics.height));
   if (!(std::isfinite(intrinsics.fx) && intrinsics.fx > 0))
     throw InputError(where + ".fx: focal length must be positive (pixels), got " +
                      number(intrinsics.fx));

@@ -1,8 +1,8 @@
 #include <pcl/io/pcd_io.h>
-#include <unistd.h>
 
 #include <primgrasp/camera/cloud_io.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/temporary_file.hpp>
 #include <system_error>
 
 namespace primgrasp {
@@ -12,7 +12,7 @@ void save_cloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::filesyst
   namespace fs = std::filesystem;
   // A temporary name in the same folder, so the rename is atomic and no half-written PCD
   // is ever seen under the real name.
-  const fs::path temp = file.string() + ".tmp" + std::to_string(::getpid());
+  const fs::path temp = temporary_beside(file);
   int status = -1;
   try {
     status = encoding == PcdEncoding::Binary

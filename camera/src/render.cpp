@@ -6,6 +6,7 @@
 #include <limits>
 #include <primgrasp/camera/render.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/limits.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <random>
 
@@ -40,8 +41,8 @@ void validate_request(const RenderRequest& request) {
       throw InputError(std::string(name) + ": must be positive (m), got " + number(value));
   if (table.center && !table.center->allFinite())
     throw InputError("table.center: must be finite, got " + vector3(*table.center));
-  if (request.threads < 0)
-    throw InputError("threads: must be >= 0 (0: all cores), got " +
+  if (request.threads < 0 || request.threads > kMaxThreads)
+    throw InputError("threads: must be within [0, 256] (0: all cores), got " +
                      std::to_string(request.threads));
 }
 

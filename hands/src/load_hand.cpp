@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/json_input.hpp>
 #include <sstream>
 
 #include "hand_model_impl.hpp"
@@ -47,7 +48,34 @@ class UrdfMessages : public console_bridge::OutputHandler {
   std::string first_error;
 };
 
+/// Deepest element nesting a URDF may have: TinyXML parses (and urdfdom walks) elements
+/// recursively, so 100,000 nested elements would overflow the stack. A URDF nests about 4 deep.
+constexpr int kMaxXmlDepth = 256;
+
+/// Whether the elements of `text` nest at most `limit` deep, counted by tags alone ("<a" opens,
+/// "</a" and "/>" close; comments, declarations and processing instructions are skipped): an
+/// over-count at worst, so a real URDF always passes.
+bool xml_nesting_within(const std::string& text, int limit) {
+  int depth = 0;
+  for (std::size_t i = 0; i + 1 < text.size(); ++i) {
+    if (text[i] == '<') {
+      const char next = text[i + 1];
+      if (next == '/') {
+        --depth;
+      } else if (next != '!' && next != '?') {
+        if (++depth > limit) return false;
+      }
+    } else if (text[i] == '/' && text[i + 1] == '>') {
+      --depth;
+    }
+  }
+  return true;
+}
+
 urdf::ModelInterfaceSharedPtr parse_urdf(const fs::path& file, const std::string& text) {
+  if (!xml_nesting_within(text, kMaxXmlDepth))
+    throw InputError(file.string() + ": XML nested deeper than " + std::to_string(kMaxXmlDepth) +
+                     " elements");
   // urdfdom reports bad XML without a position; TinyXML (which urdfdom uses) gives line/column.
   TiXmlDocument document;
   document.Parse(text.c_str());
@@ -134,108 +162,125 @@ void check_fields(const Description& d, const json& object, const std::string& w
     }
 }
 
-/// The URDF as our tree: links parents first, joints[k - 1] the parent joint of links[k].
+/// A link's collision shapes and mass, as HandLink.
+HandLink read_link(const fs::path& urdf_file, const urdf::Link* link, int parent_joint) {
+  HandLink out;
+  out.name = link->name;
+  out.parent_joint = parent_joint;
+  if (link->inertial) out.mass = link->inertial->mass;
+  for (const auto& collision : link->collision_array) {
+    if (!collision || !collision->geometry) continue;
+    LinkShape shape;
+    shape.origin = to_isometry(collision->origin);
+    const auto& g = collision->geometry;
+    const std::string element = urdf_file.string() + ": link '" + link->name + "': <collision>";
+    switch (g->type) {
+      case urdf::Geometry::BOX: {
+        const auto& box = static_cast<const urdf::Box&>(*g);
+        shape.type = LinkShape::Type::Box;
+        shape.box_size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+        if ((shape.box_size.array() <= 0.0).any())
+          throw InputError(element + ": <box size> must be positive");
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& cylinder = static_cast<const urdf::Cylinder&>(*g);
+        shape.type = LinkShape::Type::Cylinder;
+        shape.radius = cylinder.radius;
+        shape.length = cylinder.length;
+        if (shape.radius <= 0.0 || shape.length <= 0.0)
+          throw InputError(element + ": <cylinder> radius and length must be positive");
+        break;
+      }
+      case urdf::Geometry::SPHERE: {
+        shape.type = LinkShape::Type::Sphere;
+        shape.radius = static_cast<const urdf::Sphere&>(*g).radius;
+        if (shape.radius <= 0.0) throw InputError(element + ": <sphere radius> must be positive");
+        break;
+      }
+      default:
+        throw InputError(element +
+                         ": <mesh> geometry is not supported (use box, cylinder, sphere)");
+    }
+    out.shapes.push_back(shape);
+  }
+  return out;
+}
+
+/// A joint's type, origin, axis and limits, as HandJoint (child_link set by the caller).
+HandJoint read_joint(const fs::path& urdf_file, const urdf::Joint& joint, int parent_link) {
+  HandJoint j;
+  j.name = joint.name;
+  j.parent_link = parent_link;
+  j.origin = to_isometry(joint.parent_to_joint_origin_transform);
+  const std::string element = urdf_file.string() + ": joint '" + joint.name + "'";
+  switch (joint.type) {
+    case urdf::Joint::REVOLUTE:
+    case urdf::Joint::CONTINUOUS:
+      j.type = JointType::Revolute;
+      break;
+    case urdf::Joint::PRISMATIC:
+      j.type = JointType::Prismatic;
+      break;
+    case urdf::Joint::FIXED:
+      j.type = JointType::Fixed;
+      break;
+    default:
+      throw InputError(element + ": type must be revolute, continuous, prismatic or fixed");
+  }
+  if (j.type != JointType::Fixed) {
+    j.axis = Eigen::Vector3d(joint.axis.x, joint.axis.y, joint.axis.z);
+    if (!(j.axis.norm() > 1e-9)) throw InputError(element + ": <axis> must not be zero");
+    j.axis.normalize();
+    if (joint.type == urdf::Joint::CONTINUOUS || !joint.limits) {
+      j.lower = -std::numeric_limits<double>::infinity();
+      j.upper = std::numeric_limits<double>::infinity();
+    } else {
+      j.lower = joint.limits->lower;
+      j.upper = joint.limits->upper;
+      if (!(j.lower <= j.upper))
+        throw InputError(element + ": <limit> lower " + std::to_string(j.lower) +
+                         " is above upper " + std::to_string(j.upper));
+    }
+  }
+  return j;
+}
+
+/// The URDF as our tree: links parents first, joints[k - 1] the parent joint of links[k]; a
+/// depth-first walk with children by name, so the order does not depend on urdfdom's
+/// containers. An explicit stack, not recursion: a chain of 20,000 links is a valid URDF.
 void build_tree(const fs::path& urdf_file, const urdf::ModelInterface& urdf,
                 HandModel::Impl& hand) {
   const auto root = urdf.getRoot();
   if (!root) throw InputError(urdf_file.string() + ": URDF has no root link");
-  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit =
-      [&](const urdf::LinkConstSharedPtr& link, int parent_joint) {
-        const int index = static_cast<int>(hand.links.size());
-        HandLink out;
-        out.name = link->name;
-        out.parent_joint = parent_joint;
-        if (link->inertial) out.mass = link->inertial->mass;
-        for (const auto& collision : link->collision_array) {
-          if (!collision || !collision->geometry) continue;
-          LinkShape shape;
-          shape.origin = to_isometry(collision->origin);
-          const auto& g = collision->geometry;
-          const std::string element =
-              urdf_file.string() + ": link '" + link->name + "': <collision>";
-          switch (g->type) {
-            case urdf::Geometry::BOX: {
-              const auto& box = static_cast<const urdf::Box&>(*g);
-              shape.type = LinkShape::Type::Box;
-              shape.box_size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
-              if ((shape.box_size.array() <= 0.0).any())
-                throw InputError(element + ": <box size> must be positive");
-              break;
-            }
-            case urdf::Geometry::CYLINDER: {
-              const auto& cylinder = static_cast<const urdf::Cylinder&>(*g);
-              shape.type = LinkShape::Type::Cylinder;
-              shape.radius = cylinder.radius;
-              shape.length = cylinder.length;
-              if (shape.radius <= 0.0 || shape.length <= 0.0)
-                throw InputError(element + ": <cylinder> radius and length must be positive");
-              break;
-            }
-            case urdf::Geometry::SPHERE: {
-              shape.type = LinkShape::Type::Sphere;
-              shape.radius = static_cast<const urdf::Sphere&>(*g).radius;
-              if (shape.radius <= 0.0)
-                throw InputError(element + ": <sphere radius> must be positive");
-              break;
-            }
-            default:
-              throw InputError(element +
-                               ": <mesh> geometry is not supported (use box, cylinder, sphere)");
-          }
-          out.shapes.push_back(shape);
-        }
-        hand.link_by_name[out.name] = index;
-        hand.links.push_back(std::move(out));
-        // Children by name, so the order does not depend on urdfdom's containers.
-        std::vector<urdf::JointConstSharedPtr> children(link->child_joints.begin(),
-                                                        link->child_joints.end());
-        std::sort(children.begin(), children.end(), [](const auto& a, const auto& b) {
-          return a->child_link_name < b->child_link_name;
-        });
-        for (const auto& joint : children) {
-          const int joint_index = static_cast<int>(hand.joints.size());
-          HandJoint j;
-          j.name = joint->name;
-          j.parent_link = index;
-          j.origin = to_isometry(joint->parent_to_joint_origin_transform);
-          const std::string element = urdf_file.string() + ": joint '" + joint->name + "'";
-          switch (joint->type) {
-            case urdf::Joint::REVOLUTE:
-            case urdf::Joint::CONTINUOUS:
-              j.type = JointType::Revolute;
-              break;
-            case urdf::Joint::PRISMATIC:
-              j.type = JointType::Prismatic;
-              break;
-            case urdf::Joint::FIXED:
-              j.type = JointType::Fixed;
-              break;
-            default:
-              throw InputError(element + ": type must be revolute, continuous, prismatic or fixed");
-          }
-          if (j.type != JointType::Fixed) {
-            j.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
-            if (!(j.axis.norm() > 1e-9)) throw InputError(element + ": <axis> must not be zero");
-            j.axis.normalize();
-            if (joint->type == urdf::Joint::CONTINUOUS || !joint->limits) {
-              j.lower = -std::numeric_limits<double>::infinity();
-              j.upper = std::numeric_limits<double>::infinity();
-            } else {
-              j.lower = joint->limits->lower;
-              j.upper = joint->limits->upper;
-              if (!(j.lower <= j.upper))
-                throw InputError(element + ": <limit> lower " + std::to_string(j.lower) +
-                                 " is above upper " + std::to_string(j.upper));
-            }
-          }
-          hand.joint_by_name[j.name] = joint_index;
-          hand.joints.push_back(j);
-          const auto child = urdf.getLink(joint->child_link_name);
-          hand.joints.back().child_link = static_cast<int>(hand.links.size());
-          visit(child, joint_index);
-        }
-      };
-  visit(root, -1);
+  struct PendingJoint {
+    const urdf::Joint* joint;
+    int parent_link;
+  };
+  std::vector<PendingJoint> pending;
+  const auto add_link = [&](const urdf::Link* link, int parent_joint) {
+    const int index = static_cast<int>(hand.links.size());
+    HandLink out = read_link(urdf_file, link, parent_joint);
+    hand.link_by_name[out.name] = index;
+    hand.links.push_back(std::move(out));
+    std::vector<const urdf::Joint*> children;
+    for (const auto& joint : link->child_joints) children.push_back(joint.get());
+    // Reverse name order on the stack: the first by name is walked first.
+    std::sort(children.begin(), children.end(),
+              [](const auto* a, const auto* b) { return a->child_link_name > b->child_link_name; });
+    for (const urdf::Joint* joint : children) pending.push_back({joint, index});
+  };
+  add_link(root.get(), -1);
+  while (!pending.empty()) {
+    const PendingJoint next = pending.back();
+    pending.pop_back();
+    const int joint_index = static_cast<int>(hand.joints.size());
+    HandJoint j = read_joint(urdf_file, *next.joint, next.parent_link);
+    j.child_link = static_cast<int>(hand.links.size());
+    hand.joint_by_name[j.name] = joint_index;
+    hand.joints.push_back(j);
+    add_link(urdf.getLink(next.joint->child_link_name).get(), joint_index);
+  }
 }
 
 /// joint = offset + multiplier * dof for one joint of a DOF.
@@ -327,6 +372,8 @@ void read_dofs(const Description& d, const fs::path& urdf_file, const urdf::Mode
       HandJoint& joint = hand.joints[static_cast<std::size_t>(found->second)];
       if (joint.type == JointType::Fixed)
         d.fail(jwhere, "joint '" + name + "' is fixed in " + urdf_name);
+      if (joint.dof == dof_index)
+        d.fail(jwhere, "joint '" + name + "' is listed twice in DOF '" + dof.name + "'");
       if (joint.dof >= 0)
         d.fail(jwhere, "joint '" + name + "' is driven by DOF '" +
                            hand.dofs[static_cast<std::size_t>(joint.dof)].name + "' already");
@@ -408,19 +455,18 @@ void read_dofs(const Description& d, const fs::path& urdf_file, const urdf::Mode
     hand.rest_value[j] = std::clamp(0.0, hand.joints[j].lower, hand.joints[j].upper);
 }
 
-/// Which finger DOF moves each link: the nearest closing DOF on the way to the root.
+/// Which finger DOF moves each link: the nearest closing DOF on the way to the root. Links are
+/// parents first, so each takes its parent joint's DOF or its parent link's finger (linear in
+/// the links: a walk to the root from each would be quadratic in a long chain).
 void assign_fingers(HandModel::Impl& hand) {
-  for (std::size_t k = 0; k < hand.links.size(); ++k) {
-    HandLink& link = hand.links[k];
+  for (HandLink& link : hand.links) {
     link.finger = -1;
-    for (int j = link.parent_joint; j >= 0;) {
-      const HandJoint& joint = hand.joints[static_cast<std::size_t>(j)];
-      if (joint.dof >= 0 && hand.dofs[static_cast<std::size_t>(joint.dof)].closes) {
-        link.finger = joint.dof;
-        break;
-      }
-      j = hand.links[static_cast<std::size_t>(joint.parent_link)].parent_joint;
-    }
+    if (link.parent_joint < 0) continue;
+    const HandJoint& joint = hand.joints[static_cast<std::size_t>(link.parent_joint)];
+    if (joint.dof >= 0 && hand.dofs[static_cast<std::size_t>(joint.dof)].closes)
+      link.finger = joint.dof;
+    else
+      link.finger = hand.links[static_cast<std::size_t>(joint.parent_link)].finger;
   }
 }
 
@@ -576,12 +622,8 @@ HandModel HandModel::load(const fs::path& file) {
   auto hand = std::make_shared<Impl>();
   Description d;
   d.file = description_file;
-  const std::string text = read_text(description_file, "hand description");
-  try {
-    d.root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(description_file.string() + ": malformed JSON: " + e.what());
-  }
+  std::istringstream text(read_text(description_file, "hand description"));
+  d.root = parse_json_input(text, description_file.string());
   if (!d.root.is_object()) throw InputError(description_file.string() + ": must be a JSON object");
   hand->description_file = description_file;
   check_fields(

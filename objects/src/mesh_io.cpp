@@ -1,7 +1,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-#include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
@@ -12,6 +12,8 @@
 #include <memory>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
+#include <primgrasp/objects/temporary_file.hpp>
+#include <sstream>
 #include <system_error>
 
 #include "format_number.hpp"
@@ -64,20 +66,112 @@ bool is_space_byte(unsigned char c) {
   return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
 }
 
-// assimp 5.2's PLY reader skips whitespace after "end_header", so a binary PLY whose first data
-// byte happens to be a whitespace byte is misread and trips an assertion that aborts the
-// process. Such a file is refused with a message instead of a crash.
-void refuse_misread_binary_ply(const fs::path& file) {
+/// The bytes of a PLY scalar type in binary data; 0 for a name that is not one.
+int ply_type_size(const std::string& type) {
+  static const std::map<std::string, int> sizes = {
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  const auto it = sizes.find(type);
+  return it == sizes.end() ? 0 : it->second;
+}
+
+/// Non-blank lines from `offset` to the end of the file; -1 when a byte there is not text (a
+/// NUL or another control byte in ASCII data makes assimp misread the numbers around it).
+double ascii_data_lines(const fs::path& file, std::size_t offset) {
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(offset));
+  double lines = 0;
+  for (std::string line; std::getline(in, line);) {
+    for (const char c : line)
+      if (c != '\t' && c != '\r' && !(c >= 0x20 && c < 0x7f)) return -1;
+    if (line.find_first_not_of(" \t\r") != std::string::npos) ++lines;
+  }
+  return lines;
+}
+
+// A PLY's header, checked before assimp reads the file: assimp 5.2 loops forever on a header
+// without "end_header", trusts element counts (a cut-off file then crashes its
+// post-processing) and skips whitespace after "end_header", so a binary PLY whose first data
+// byte happens to be a whitespace byte is misread and trips an assertion that aborts; a header
+// line it does not understand makes it misread the data, and its triangulation asserts on the
+// faces that come out. Each is refused with a message instead.
+void check_ply_header(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::string head(65536, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<size_t>(in.gcount()));
-  if (head.rfind("ply", 0) != 0 || head.find("format binary") == std::string::npos) return;
+  if (head.rfind("ply", 0) != 0) return;
   const size_t end = head.find("end_header");
-  if (end == std::string::npos) return;
+  if (end == std::string::npos)
+    throw InputError(file.string() + ": PLY header without end_header in its first 64 KiB");
+  // Each element is a line of ASCII data, or at least its scalar properties' bytes (and its
+  // lists' counts) of binary data: a cut-off file is refused here, not misread by assimp.
+  std::error_code ec;
+  const auto file_size = static_cast<double>(fs::file_size(file, ec));
+  std::istringstream header(head.substr(0, end));
+  double elements = 0.0, min_bytes = 0.0, element_count = 0.0;
+  bool ascii = false;
+  int number = 0;
+  for (std::string line; std::getline(header, line);) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto refuse = [&](const std::string& problem) {
+      throw InputError(file.string() + ": PLY header line " + std::to_string(number) + ": " +
+                       problem);
+    };
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (number == 1 || keyword == "comment" || keyword == "obj_info") continue;
+    if (!std::all_of(line.begin(), line.end(),
+                     [](char c) { return c == '\t' || (c >= 0x20 && c < 0x7f); }))
+      refuse("not text");
+    if (keyword.empty()) continue;
+    if (keyword == "format") {
+      std::string format;
+      if (!(words >> format) ||
+          (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian"))
+        refuse("format must be ascii, binary_little_endian or binary_big_endian");
+      ascii = format == "ascii";
+    } else if (keyword == "element") {
+      std::string name;
+      if (!(words >> name >> element_count) || !(words >> std::ws).eof() ||
+          !(element_count >= 0.0) || element_count != std::floor(element_count))
+        refuse("malformed element '" + line + "'");
+      elements += element_count;
+    } else if (keyword == "property") {
+      std::string type, name;
+      if (!(words >> type)) refuse("property without a type");
+      int bytes = 0;
+      if (type == "list") {
+        std::string count_type;
+        if (!(words >> count_type >> type) || ply_type_size(count_type) == 0)
+          refuse("malformed list property '" + line + "'");
+        bytes = ply_type_size(count_type);
+      } else {
+        bytes = ply_type_size(type);
+      }
+      if (ply_type_size(type) == 0 || !(words >> name) || !(words >> std::ws).eof())
+        refuse("malformed property '" + line + "'");
+      min_bytes += element_count * bytes;
+    } else {
+      refuse("unknown keyword '" + keyword + "'");
+    }
+  }
   size_t data = end + 10;
   if (data < head.size() && head[data] == '\r') ++data;
-  if (data < head.size() && head[data] == '\n') ++data;
+  if (data >= head.size() || head[data] != '\n')
+    throw InputError(file.string() + ": PLY header: end_header must end its line");
+  ++data;
+  const double data_bytes = file_size - static_cast<double>(data);
+  const double lines = ascii ? ascii_data_lines(file, data) : 0.0;
+  if (ascii && lines < 0)
+    throw InputError(file.string() + ": ASCII PLY data holds a byte that is not text");
+  if (ascii ? lines < elements : data_bytes < min_bytes)
+    throw InputError(file.string() + ": PLY data is shorter than its header's " +
+                     detail::format_number(elements) + " elements need (a cut-off file?)");
+  if (ascii) return;
   if (data < head.size() && is_space_byte(static_cast<unsigned char>(head[data])))
     throw InputError(file.string() +
                      ": binary PLY whose data starts with a whitespace byte, which assimp 5.2 "
@@ -93,7 +187,7 @@ unsigned char first_ply_byte(const Eigen::Vector3d& v) {
 }
 
 // The same mesh with a vertex whose x does not start with a whitespace byte moved to the front,
-// so assimp reads the binary PLY back (see refuse_misread_binary_ply).
+// so assimp reads the binary PLY back (see check_ply_header).
 TriangleMesh with_readable_first_vertex(const TriangleMesh& mesh) {
   TriangleMesh out = mesh;
   for (size_t k = 0; k < mesh.vertices.size(); ++k) {
@@ -118,10 +212,14 @@ TriangleMesh load_mesh(const fs::path& file, double scale) {
   std::error_code ec;
   if (!fs::exists(file, ec)) throw InputError(name + ": no such file");
   if (fs::is_directory(file, ec)) throw InputError(name + ": is a directory, not a mesh file");
-  refuse_misread_binary_ply(file);
+  if (!fs::is_regular_file(file, ec)) throw InputError(name + ": not a regular file");
+  check_ply_header(file);
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      name, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  // ValidateDataStructure first: it refuses what a corrupt file leaves (face indices out of
+  // range, empty meshes) before the other steps would read through it.
+  const aiScene* scene =
+      importer.ReadFile(name, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                  aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     std::string why = importer.GetErrorString();
     for (char& c : why)
@@ -177,8 +275,7 @@ void save_mesh(const TriangleMesh& given, const fs::path& file, const std::strin
   // so export into a private folder beside the target under the final name, then move every
   // file into place, the main file last.
   const fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
-  const fs::path temp_dir =
-      dir / ("." + file.filename().string() + ".tmp" + std::to_string(getpid()));
+  const fs::path temp_dir = temporary_beside(file);
   std::error_code ec;
   fs::remove_all(temp_dir, ec);
   if (!fs::create_directory(temp_dir, ec))

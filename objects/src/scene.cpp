@@ -1,15 +1,15 @@
-#include <unistd.h>
-
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/json_input.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
+#include <primgrasp/objects/overloaded.hpp>
 #include <primgrasp/objects/scene.hpp>
+#include <primgrasp/objects/temporary_file.hpp>
 #include <sstream>
 #include <system_error>
-#include <primgrasp/objects/overloaded.hpp>
 
 #include "format_number.hpp"
 
@@ -94,7 +94,10 @@ Eigen::Matrix<double, N, 1> read_array(const json& j, const std::string& path) {
 // A direction: any non-zero vector, normalised unless already unit to 1e-12 (kept exact then).
 Eigen::Vector3d read_direction(const json& j, const std::string& path) {
   Eigen::Vector3d v = read_array<3>(j, path);
-  const double n = v.norm();
+  // norm() overflows for components near 1e200 ([1e200, 1e200, 0] would become [0, 0, 0]);
+  // the scaled norm is used only then, so every other direction stays bit for bit as it was.
+  double n = v.norm();
+  if (!std::isfinite(n)) n = v.stableNorm();
   if (!(n > 1e-12)) fail(path, "must be non-zero, got " + format_vector(v));
   if (std::abs(n - 1.0) > 1e-12) v /= n;
   return v;
@@ -102,10 +105,14 @@ Eigen::Vector3d read_direction(const json& j, const std::string& path) {
 
 Eigen::Quaterniond read_quaternion(const json& j, const std::string& path) {
   const Eigen::Vector4d xyzw = read_array<4>(j, path);
-  const double n = xyzw.norm();
+  const bool overflows = !std::isfinite(xyzw.norm());  // as in read_direction()
+  const double n = overflows ? xyzw.stableNorm() : xyzw.norm();
   if (!(n > 1e-12)) fail(path, "must be a non-zero quaternion [x, y, z, w], got all zeros");
   Eigen::Quaterniond q(xyzw[3], xyzw[0], xyzw[1], xyzw[2]);
-  if (std::abs(n - 1.0) > 1e-12) q.normalize();
+  if (overflows)
+    q.coeffs() /= n;
+  else if (std::abs(n - 1.0) > 1e-12)
+    q.normalize();
   return q;
 }
 
@@ -299,13 +306,7 @@ Scene load_scene(const fs::path& file) {
   if (fs::is_directory(file, ec)) throw InputError(name + ": is a directory, not a scene file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(name + ": cannot open for reading");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {  // syntax errors, and numbers too large for a double
-    throw InputError(name + ": malformed JSON: " + e.what());
-  }
-  return scene_from_json(j, name, file.parent_path());
+  return scene_from_json(parse_json_input(in, name), name, file.parent_path());
 }
 
 json scene_to_json(const Scene& scene) {
@@ -337,8 +338,7 @@ json scene_to_json(const Scene& scene) {
 
 void save_scene(const Scene& scene, const fs::path& file) {
   const std::string text = scene_to_json(scene).dump(2) + "\n";
-  const fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
-  const fs::path temp = dir / ("." + file.filename().string() + ".tmp" + std::to_string(getpid()));
+  const fs::path temp = temporary_beside(file);
   {
     std::ofstream out(temp, std::ios::binary);
     if (!out) throw InputError(file.string() + ": cannot open for writing");

@@ -2,6 +2,7 @@
 #include <functional>
 #include <map>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/limits.hpp>
 #include <primgrasp/perception/perception_request.hpp>
 #include <sstream>
 
@@ -201,7 +202,8 @@ void validate(const PerceptionRequest& r) {
           r.refine_iterations);
   require(r.box_angle > 0.0 && r.box_angle < M_PI / 4, "box_angle", "must be in (0, pi/4) rad",
           r.box_angle);
-  require(r.threads >= 0, "threads", "must not be negative (0 = all hardware threads)", r.threads);
+  require(r.threads >= 0 && r.threads <= kMaxThreads, "threads",
+          "must be within [0, 256] (0 = all hardware threads)", r.threads);
 }
 
 }  // namespace primgrasp::perception

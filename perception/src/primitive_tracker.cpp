@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/limits.hpp>
 #include <primgrasp/perception/normals.hpp>
 #include <primgrasp/perception/organized_normals.hpp>
 #include <primgrasp/perception/perception.hpp>
@@ -112,7 +113,8 @@ void validate(const TrackerRequest& r) {
   require(r.detect_every >= 0, "detect_every", "must be >= 0", r.detect_every);
   require(std::isfinite(r.match_distance) && r.match_distance > 0.0, "match_distance",
           "must be positive", r.match_distance);
-  require(r.threads >= 0, "threads", "must be >= 0", r.threads);
+  require(r.threads >= 0 && r.threads <= kMaxThreads, "threads", "must be within [0, 256]",
+          r.threads);
   validate(r.perception);
 }
 

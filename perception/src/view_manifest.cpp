@@ -2,6 +2,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/json_input.hpp>
 #include <primgrasp/perception/view_manifest.hpp>
 #include <sstream>
 
@@ -65,12 +66,7 @@ ViewSequence load_view_sequence(const std::filesystem::path& manifest) {
     throw InputError(name + ": cannot read the view manifest: no such file");
   }
   std::ifstream in(manifest);
-  nlohmann::json json;
-  try {
-    in >> json;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(name + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json json = parse_json_input(in, name);
   ViewSequence sequence;
   const nlohmann::json* views = &json;
   std::string prefix = "views";

@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/limits.hpp>
 #include <primgrasp/planner/candidates.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/contact_world.hpp>
@@ -16,6 +17,8 @@
 #include <primgrasp/planner/heuristic.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <sstream>
+
+#include "scene_limits.hpp"
 
 namespace primgrasp {
 
@@ -539,8 +542,8 @@ void validate(const PlanRequest& request) {
     throw InputError("PlanRequest.top_k: must be >= 1, got " + std::to_string(request.top_k));
   if (request.mu && !(std::isfinite(*request.mu) && *request.mu > 0.0))
     throw InputError("PlanRequest.mu: must be finite and positive, got " + number(*request.mu));
-  if (request.threads < 0)
-    throw InputError("PlanRequest.threads: must be >= 0 (0 = all cores), got " +
+  if (request.threads < 0 || request.threads > kMaxThreads)
+    throw InputError("PlanRequest.threads: must be within [0, 256] (0 = all cores), got " +
                      std::to_string(request.threads));
   if (!(std::isfinite(request.standoff) && request.standoff >= 0.0))
     throw InputError("PlanRequest.standoff: must be finite and >= 0, got " +
@@ -579,6 +582,8 @@ bool ranks_before(const PlannedGrasp& a, const PlannedGrasp& b) {
 
 PlanResult plan(const Scene& scene, const HandModel& hand, const PlanRequest& request) {
   validate(request);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    planner_detail::check_object_limits(scene.objects[i], i);
   const Clock::time_point start = Clock::now();
   const HandCollisionModel collision(hand);
   const ClosingChains chains(collision);  // configuration-free: once for every closing

@@ -154,7 +154,7 @@ TEST_F(ViewManifest, NonFinitePoseIsNamed) {
     perception::load_view_manifest(folder_ / "views.json");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("views.json: not valid JSON"));
+    EXPECT_THAT(e.what(), HasSubstr("views.json: malformed JSON"));
     EXPECT_THAT(e.what(), HasSubstr("1e999"));
   }
 }
@@ -205,7 +205,7 @@ TEST_F(ViewManifest, InvalidJsonIsNamed) {
     perception::load_view_manifest(folder_ / "views.json");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("views.json: not valid JSON"));
+    EXPECT_THAT(e.what(), HasSubstr("views.json: malformed JSON"));
   }
 }
 

@@ -1,0 +1,126 @@
+#include "pcd_header.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <primgrasp/objects/error.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace primgrasp::perception::detail {
+
+namespace {
+
+[[noreturn]] void refuse(const std::filesystem::path& file, const std::string& problem) {
+  throw InputError(file.string() + ": PCD header: " + problem);
+}
+
+/// The words after a header keyword, as whole non-negative numbers (or refused).
+std::vector<double> whole_numbers(const std::filesystem::path& file, const std::string& keyword,
+                                  const std::vector<std::string>& words) {
+  std::vector<double> out;
+  for (const std::string& word : words) {
+    char* end = nullptr;
+    const double v = std::strtod(word.c_str(), &end);
+    if (end == word.c_str() || *end != '\0' || !(v >= 0.0 && v <= 1e15) || v != std::floor(v))
+      refuse(file, keyword + " must be whole non-negative numbers, got '" + word + "'");
+    out.push_back(v);
+  }
+  return out;
+}
+
+/// The one number after WIDTH, HEIGHT or POINTS.
+double single_number(const std::filesystem::path& file, const std::string& keyword,
+                     const std::vector<std::string>& words) {
+  if (words.size() != 1) refuse(file, keyword + " needs one number");
+  return whole_numbers(file, keyword, words).front();
+}
+
+}  // namespace
+
+void check_pcd_header(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::map<std::string, std::vector<std::string>> entries;
+  std::string line, data;
+  for (int n = 0; n < 64 && data.empty() && std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string keyword;
+    if (!(words >> keyword) || keyword[0] == '#') continue;
+    std::vector<std::string> values;
+    for (std::string w; words >> w;) values.push_back(w);
+    if (keyword == "DATA") {
+      if (values.size() != 1) refuse(file, "DATA needs one of ascii, binary, binary_compressed");
+      data = values[0];
+    } else {
+      entries[keyword] = values;
+    }
+  }
+  if (data.empty()) refuse(file, "no DATA line in the first 64 lines");
+  if (data != "ascii" && data != "binary" && data != "binary_compressed")
+    refuse(file, "DATA must be ascii, binary or binary_compressed, got '" + data + "'");
+  for (const char* keyword : {"FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "POINTS"})
+    if (!entries.count(keyword)) refuse(file, std::string("no ") + keyword + " line");
+  const std::vector<std::string>& fields = entries["FIELDS"];
+  const std::vector<std::string>& types = entries["TYPE"];
+  const std::vector<double> sizes = whole_numbers(file, "SIZE", entries["SIZE"]);
+  const std::vector<double> counts = entries.count("COUNT")
+                                         ? whole_numbers(file, "COUNT", entries["COUNT"])
+                                         : std::vector<double>(fields.size(), 1.0);
+  if (fields.empty()) refuse(file, "FIELDS names no field");
+  if (sizes.size() != fields.size() || types.size() != fields.size() ||
+      counts.size() != fields.size())
+    refuse(file, "FIELDS, SIZE, TYPE and COUNT must have one entry per field (" +
+                     std::to_string(fields.size()) + " fields)");
+  double point_bytes = 0.0;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8)
+      refuse(file, "SIZE of field '" + fields[i] + "' must be 1, 2, 4 or 8");
+    if (types[i] != "I" && types[i] != "U" && types[i] != "F")
+      refuse(file, "TYPE of field '" + fields[i] + "' must be I, U or F, got '" + types[i] + "'");
+    if (types[i] == "F" && sizes[i] != 4 && sizes[i] != 8)
+      refuse(file, "field '" + fields[i] + "' of TYPE F must have SIZE 4 or 8");
+    if (!(counts[i] >= 1.0 && counts[i] <= 65536.0))
+      refuse(file, "COUNT of field '" + fields[i] + "' must be within [1, 65536]");
+    point_bytes += sizes[i] * counts[i];
+  }
+  const double width = single_number(file, "WIDTH", entries["WIDTH"]);
+  const double height = single_number(file, "HEIGHT", entries["HEIGHT"]);
+  const double points = single_number(file, "POINTS", entries["POINTS"]);
+  if (width * height != points) refuse(file, "POINTS must be WIDTH * HEIGHT");
+  if (points > kMaxCloudPoints) refuse(file, "POINTS above the limit of 50,000,000");
+  if (points == 0) refuse(file, "the cloud has no points");
+
+  in.clear();  // a DATA line ending the file without a newline leaves eof set
+  const std::streamoff start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const double remaining = static_cast<double>(in.tellg() - start);
+  if (data == "binary" && remaining < points * point_bytes)
+    refuse(file, "DATA binary needs " + std::to_string(static_cast<int64_t>(points * point_bytes)) +
+                     " bytes for " + std::to_string(static_cast<int64_t>(points)) +
+                     " points, the file has " + std::to_string(static_cast<int64_t>(remaining)));
+  if (data == "binary_compressed") {
+    uint32_t block[2] = {0, 0};  // compressed size, uncompressed size (little-endian)
+    in.seekg(start);
+    if (!in.read(reinterpret_cast<char*>(block), sizeof block))
+      refuse(file, "DATA binary_compressed without its block sizes");
+    if (block[0] == 0 || static_cast<double>(block[1]) != points * point_bytes ||
+        remaining < 8.0 + block[0])
+      refuse(file, "DATA binary_compressed block sizes do not match the points and the file");
+  }
+  if (data == "ascii") {
+    in.seekg(start);
+    double lines = 0;
+    for (std::string row; lines < points && std::getline(in, row);)
+      if (row.find_first_not_of(" \t\r") != std::string::npos) ++lines;
+    if (lines < points)
+      refuse(file, "DATA ascii has " + std::to_string(static_cast<int64_t>(lines)) + " lines for " +
+                       std::to_string(static_cast<int64_t>(points)) + " points");
+  }
+}
+
+}  // namespace primgrasp::perception::detail

@@ -1,0 +1,98 @@
+// Hand files built to break the loader's own code: deep JSON, deep XML, long link chains, a
+// joint listed twice in one DOF. Each loads or ends in one InputError naming the file, never a
+// crash (stack overflow, out-of-range read).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/objects/error.hpp>
+#include <string>
+
+#include "input_error_message.hpp"
+
+namespace primgrasp {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("primgrasp_hand_bounds_" + name);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string load_message(const fs::path& description) {
+  return testing::input_error_message([&] { HandModel::load(description); });
+}
+
+/// A URDF of `links` links in one chain (link_0 the root, revolute joints j_1 .. j_{n-1}).
+std::string chain_urdf(int links) {
+  std::string urdf = "<robot name=\"chain\">\n";
+  for (int i = 0; i < links; ++i)
+    urdf += "<link name=\"link_" + std::to_string(i) +
+            "\"><collision><geometry><box size=\"0.01 0.01 0.01\"/></geometry></collision>"
+            "</link>\n";
+  for (int i = 1; i < links; ++i)
+    urdf += "<joint name=\"j_" + std::to_string(i) + "\" type=\"revolute\"><parent link=\"link_" +
+            std::to_string(i - 1) + "\"/><child link=\"link_" + std::to_string(i) +
+            "\"/><origin xyz=\"0 0 0.02\"/><axis xyz=\"1 0 0\"/>"
+            "<limit lower=\"0\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n";
+  return urdf + "</robot>\n";
+}
+
+/// A description of the chain: one DOF driving `joints` (JSON array text).
+std::string chain_description(const std::string& joints) {
+  return R"({"name": "chain", "urdf": "chain.urdf", "palm_link": "link_0",
+             "dofs": [{"name": "d", "joints": )" +
+         joints + R"(, "closing": "positive"}],
+             "pregrasps": [{"name": "cylindrical", "dofs": {"d": 0}}]})";
+}
+
+TEST(HandInputBounds, AChainOf20000LinksLoadsInParentFirstOrder) {
+  const fs::path dir = scratch("chain");
+  std::ofstream(dir / "chain.urdf") << chain_urdf(20000);
+  std::ofstream(dir / "chain.hand.json") << chain_description(R"(["j_1"])");
+  const HandModel hand = HandModel::load(dir / "chain.hand.json");
+  ASSERT_EQ(hand.links().size(), 20000u);
+  ASSERT_EQ(hand.joints().size(), 19999u);
+  for (std::size_t k = 1; k < hand.links().size(); ++k) {
+    ASSERT_EQ(hand.links()[k].name, "link_" + std::to_string(k));
+    ASSERT_EQ(hand.joints()[k - 1].child_link, static_cast<int>(k));
+    ASSERT_EQ(hand.joints()[k - 1].parent_link, static_cast<int>(k - 1));
+  }
+}
+
+TEST(HandInputBounds, AJointListedTwiceInOneDofIsRefusedByName) {
+  const fs::path dir = scratch("twice");
+  std::ofstream(dir / "chain.urdf") << chain_urdf(4);
+  std::ofstream(dir / "chain.hand.json")
+      << chain_description(R"(["j_1", {"joint": "j_1", "multiplier": 1}])");
+  EXPECT_THAT(load_message(dir / "chain.hand.json"),
+              AllOf(HasSubstr("chain.hand.json"), HasSubstr("dofs[0].joints[1]"),
+                    HasSubstr("'j_1' is listed twice in DOF 'd'")));
+}
+
+TEST(HandInputBounds, ADescriptionNested100000DeepIsRefusedInOneLine) {
+  const fs::path dir = scratch("deep_json");
+  std::ofstream(dir / "deep.hand.json") << std::string(100000, '[') << std::string(100000, ']');
+  const std::string message = load_message(dir / "deep.hand.json");
+  EXPECT_THAT(message, AllOf(HasSubstr("deep.hand.json"), HasSubstr("nested deeper than 64")));
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+}
+
+TEST(HandInputBounds, AUrdfNested100000DeepIsRefusedBeforeTheXmlParser) {
+  const fs::path dir = scratch("deep_xml");
+  std::string urdf = "<robot name=\"deep\">";
+  for (int i = 0; i < 100000; ++i) urdf += "<a>";
+  for (int i = 0; i < 100000; ++i) urdf += "</a>";
+  std::ofstream(dir / "chain.urdf") << urdf + "</robot>";
+  std::ofstream(dir / "chain.hand.json") << chain_description(R"(["j_1"])");
+  EXPECT_THAT(load_message(dir / "chain.hand.json"),
+              AllOf(HasSubstr("chain.urdf"), HasSubstr("XML nested deeper than 256")));
+}
+
+}  // namespace
+}  // namespace primgrasp
