@@ -17,6 +17,7 @@ include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(PrimgraspDependencies)
 include(PrimgraspModule)
+include(PrimgraspSanitizers)
 
 # Where the shipped hand models live: the source tree for builds, share/ once installed.
 set(PRIMGRASP_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/primgrasp")
@@ -34,6 +35,9 @@ if(PRIMGRASP_BUILD_TESTS)
 endif()
 if(PRIMGRASP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(PRIMGRASP_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 include(CMakePackageConfigHelpers)
