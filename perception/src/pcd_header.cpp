@@ -1,10 +1,12 @@
 #include "pcd_header.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <primgrasp/objects/error.hpp>
 #include <sstream>
@@ -53,6 +55,12 @@ void check_pcd_header(const std::filesystem::path& file) {
     if (!(words >> keyword) || keyword[0] == '#') continue;
     std::vector<std::string> values;
     for (std::string w; words >> w;) values.push_back(w);
+    // PCL reads a file without VERSION, or with a keyword it does not know, as an older
+    // layout and crashes on the data: only PCD 0.7's keywords pass.
+    static const char* const kKeywords[] = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
+                                            "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    if (std::find(std::begin(kKeywords), std::end(kKeywords), keyword) == std::end(kKeywords))
+      refuse(file, "unknown keyword '" + keyword + "' on line " + std::to_string(n + 1));
     if (keyword == "DATA") {
       if (values.size() != 1) refuse(file, "DATA needs one of ascii, binary, binary_compressed");
       data = values[0];
@@ -61,6 +69,10 @@ void check_pcd_header(const std::filesystem::path& file) {
     }
   }
   if (data.empty()) refuse(file, "no DATA line in the first 64 lines");
+  const auto version = entries.find("VERSION");
+  if (version == entries.end() || version->second.size() != 1 ||
+      (version->second[0] != "0.7" && version->second[0] != ".7"))
+    refuse(file, "VERSION must be 0.7");
   if (data != "ascii" && data != "binary" && data != "binary_compressed")
     refuse(file, "DATA must be ascii, binary or binary_compressed, got '" + data + "'");
   for (const char* keyword : {"FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "POINTS"})

@@ -52,9 +52,9 @@ TEST(RenderInput, ZeroOrNegativeIntrinsicsAreRejected) {
   EXPECT_THAT(with([](CameraIntrinsics& k) { k.fy = -525; }),
               HasSubstr("intrinsics.fy: focal length must be positive (pixels), got -525"));
   EXPECT_THAT(with([](CameraIntrinsics& k) { k.width = 0; }),
-              HasSubstr("intrinsics.width: must be a positive number of pixels, got 0"));
+              HasSubstr("intrinsics.width: must be within [1, 16384] pixels, got 0"));
   EXPECT_THAT(with([](CameraIntrinsics& k) { k.height = -4; }),
-              HasSubstr("intrinsics.height: must be a positive number of pixels, got -4"));
+              HasSubstr("intrinsics.height: must be within [1, 16384] pixels, got -4"));
   EXPECT_THAT(with([](CameraIntrinsics& k) { k.cx = std::nan(""); }),
               HasSubstr("intrinsics.cx: must be finite"));
 }

@@ -88,7 +88,7 @@ TEST(CliRender, BadInputGivesExitTwoAndOneLine) {
       {" --camera 0,0,0.1 --look-at 1,0,0.1", "inside object"},
       {" --camera 1,1,1 --look-at 1,1,1", "equals the camera position"},
       {" --camera 1,1,1 --fx 0", "--fx: focal length must be positive"},
-      {" --camera 1,1,1 --width -3", "--width: must be a positive number"},
+      {" --camera 1,1,1 --width -3", "--width: must be within [1, 16384] pixels"},
       {" --camera 1,1", "--camera"},
       {"", "--camera: required"},
       {" --camera 1,1,1 --frame table", "--frame"},

@@ -141,7 +141,7 @@ TEST(BadInput, UnreadableFilesAreInputErrorsNamingTheFile) {
     load_cloud(garbage);
     FAIL() << "no InputError";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr(garbage + ": cannot read"));
+    EXPECT_THAT(e.what(), HasSubstr(garbage + ": PCD header: unknown keyword 'this' on line 1"));
   }
   const std::string text = temp_file("cloud.txt", "1 2 3\n");
   try {

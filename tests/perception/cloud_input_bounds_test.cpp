@@ -97,6 +97,8 @@ TEST(CloudInputBounds, HeadersThatLieAreRefusedNamingTheFileAndTheLine) {
       {"TYPE F F F", "TYPE F F Q", "TYPE of field 'z'"},
       {"WIDTH 4", "WIDTH", "WIDTH needs one number"},
       {"FIELDS x y z\n", "", "no FIELDS line"},
+      {"VERSION 0.7", "VERSIO\"N 0.7", "unknown keyword 'VERSIO\"N' on line 2"},
+      {"VERSION 0.7", "VERSION 0.5", "VERSION must be 0.7"},
   };
   for (const auto& [from, to, problem] : lies) {
     std::string text = good;
@@ -153,9 +155,7 @@ TEST(CloudInputBounds, AManifestNested100000DeepIsRefusedInOneLine) {
   }
 }
 
-// Disabled: some header mutations still segfault inside PCL's reader (open; see the report of
-// issue 25). Run with --gtest_also_run_disabled_tests to see them.
-TEST(CloudInputBounds, DISABLED_EveryMutationOfTheExampleCloudsLoadsOrFailsWithAnInputError) {
+TEST(CloudInputBounds, EveryMutationOfTheExampleCloudsLoadsOrFailsWithAnInputError) {
   const std::vector<fs::path> originals = {
       testing::source_dir() / "examples" / "clouds" / "bottle.pcd",
       testing::scratch_dir("cloud_bounds") / "ascii.pcd",

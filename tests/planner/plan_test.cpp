@@ -427,7 +427,7 @@ TEST(Plan, BadRequestsNameTheField) {
   EXPECT_THAT(message(r), HasSubstr("PlanRequest.density: must be 1, 2 or 3, got 4"));
   r = {};
   r.threads = -1;
-  EXPECT_THAT(message(r), HasSubstr("PlanRequest.threads: must be >= 0"));
+  EXPECT_THAT(message(r), HasSubstr("PlanRequest.threads: must be within [0, 256]"));
   r = {};
   r.view_direction = Eigen::Vector3d::Zero();
   EXPECT_THAT(message(r), HasSubstr("PlanRequest.view_direction"));
