@@ -27,6 +27,7 @@ add_subdirectory(io)
 add_subdirectory(cli)
 add_subdirectory(obstacles)
 add_subdirectory(python)
+add_subdirectory(concurrency)
 add_subdirectory(install)
 
 # The code follows the root .clang-format (scripts/check-format: clang-format --dry-run --Werror

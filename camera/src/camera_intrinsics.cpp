@@ -1,17 +1,20 @@
 #include <cmath>
 #include <primgrasp/camera/camera_intrinsics.hpp>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/objects/format_number.hpp>
+#include <primgrasp/objects/limits.hpp>
 
 namespace primgrasp {
 
 void validate(const CameraIntrinsics& intrinsics, const std::string& where) {
-  if (intrinsics.width <= 0)
-    throw InputError(where + ".width: must be a positive number of pixels, got " +
+  if (intrinsics.width <= 0 || intrinsics.width > kMaxImageSide)
+    throw InputError(where + ".width: must be within [1, 16384] pixels, got " +
                      std::to_string(intrinsics.width));
-  if (intrinsics.height <= 0)
-    throw InputError(where + ".height: must be a positive number of pixels, got " +
+  if (intrinsics.height <= 0 || intrinsics.height > kMaxImageSide)
+    throw InputError(where + ".height: must be within [1, 16384] pixels, got " +
                      std::to_string(intrinsics.height));
+  if (double(intrinsics.width) * intrinsics.height > kMaxImagePixels)
+    throw InputError(where + ": width x height must be at most 8192 x 8192 pixels, got " +
+                     std::to_string(intrinsics.width) + " x " + std::to_string(intrinsics.height));
   if (!(std::isfinite(intrinsics.fx) && intrinsics.fx > 0))
     throw InputError(where + ".fx: focal length must be positive (pixels), got " +
                      format_number(intrinsics.fx));

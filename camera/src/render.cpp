@@ -7,6 +7,7 @@
 #include <primgrasp/camera/render.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/format_number.hpp>
+#include <primgrasp/objects/limits.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <random>
 
@@ -39,8 +40,8 @@ void validate_request(const RenderRequest& request) {
       throw InputError(std::string(name) + ": must be positive (m), got " + format_number(value));
   if (table.center && !table.center->allFinite())
     throw InputError("table.center: must be finite, got " + format_vector(*table.center));
-  if (request.threads < 0)
-    throw InputError("threads: must be >= 0 (0: all cores), got " +
+  if (request.threads < 0 || request.threads > kMaxThreads)
+    throw InputError("threads: must be within [0, 256] (0: all cores), got " +
                      std::to_string(request.threads));
 }
 

@@ -14,6 +14,7 @@
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/json_input.hpp>
 #include <sstream>
 
 #include "derive_description.hpp"
@@ -51,7 +52,34 @@ class UrdfMessages : public console_bridge::OutputHandler {
   std::string first_error;
 };
 
+/// Deepest element nesting a URDF may have: TinyXML parses (and urdfdom walks) elements
+/// recursively, so 100,000 nested elements would overflow the stack. A URDF nests about 4 deep.
+constexpr int kMaxXmlDepth = 256;
+
+/// Whether the elements of `text` nest at most `limit` deep, counted by tags alone ("<a" opens,
+/// "</a" and "/>" close; comments, declarations and processing instructions are skipped): an
+/// over-count at worst, so a real URDF always passes.
+bool xml_nesting_within(const std::string& text, int limit) {
+  int depth = 0;
+  for (std::size_t i = 0; i + 1 < text.size(); ++i) {
+    if (text[i] == '<') {
+      const char next = text[i + 1];
+      if (next == '/') {
+        --depth;
+      } else if (next != '!' && next != '?') {
+        if (++depth > limit) return false;
+      }
+    } else if (text[i] == '/' && text[i + 1] == '>') {
+      --depth;
+    }
+  }
+  return true;
+}
+
 urdf::ModelInterfaceSharedPtr parse_urdf(const fs::path& file, const std::string& text) {
+  if (!xml_nesting_within(text, kMaxXmlDepth))
+    throw InputError(file.string() + ": XML nested deeper than " + std::to_string(kMaxXmlDepth) +
+                     " elements");
   // urdfdom reports bad XML without a position; TinyXML (which urdfdom uses) gives line/column.
   TiXmlDocument document;
   document.Parse(text.c_str());
@@ -503,10 +531,11 @@ void read_dofs(const Description& d, const fs::path& urdf_file, const urdf::Mode
     hand.rest_value[j] = std::clamp(0.0, hand.joints[j].lower, hand.joints[j].upper);
 }
 
-/// Which finger DOF moves each link: the nearest closing DOF on the way to the root.
+/// Which finger DOF moves each link: the nearest closing DOF on the way to the root. Links are
+/// parents first, so each takes its parent joint's DOF or its parent link's finger (linear in
+/// the links: a walk to the root from each would be quadratic in a long chain).
 void assign_fingers(HandModel::Impl& hand) {
-  for (std::size_t k = 0; k < hand.links.size(); ++k) {
-    HandLink& link = hand.links[k];
+  for (HandLink& link : hand.links) {
     link.finger = -1;
     for (int j = link.parent_joint; j >= 0;) {
       const HandJoint& joint = hand.joints[static_cast<std::size_t>(j)];

@@ -10,6 +10,7 @@
 #include <limits>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/format_number.hpp>
+#include <primgrasp/objects/limits.hpp>
 #include <primgrasp/planner/candidates.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/contact_world.hpp>
@@ -18,6 +19,8 @@
 
 #include "heuristic.hpp"
 #include "planner_failure.hpp"
+
+#include "scene_limits.hpp"
 
 namespace primgrasp {
 
@@ -671,8 +674,8 @@ void validate(const PlanRequest& request) {
   if (request.mu && !(std::isfinite(*request.mu) && *request.mu > 0.0))
     throw InputError("PlanRequest.mu: must be finite and positive, got " +
                      format_number(*request.mu));
-  if (request.threads < 0)
-    throw InputError("PlanRequest.threads: must be >= 0 (0 = all cores), got " +
+  if (request.threads < 0 || request.threads > kMaxThreads)
+    throw InputError("PlanRequest.threads: must be within [0, 256] (0 = all cores), got " +
                      std::to_string(request.threads));
   if (request.grasp.max_backoffs < 0)
     throw InputError("PlanRequest.grasp.max_backoffs: must be >= 0, got " +
@@ -719,6 +722,8 @@ bool ranks_before(const PlannedGrasp& a, const PlannedGrasp& b) {
 
 PlanResult plan(const Scene& scene, const HandModel& hand, const PlanRequest& request) {
   validate(request);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    planner_detail::check_object_limits(scene.objects[i], i);
   const Clock::time_point start = Clock::now();
   const HandCollisionModel collision(hand);
   const ClosingChains chains(collision);  // configuration-free: once for every closing
