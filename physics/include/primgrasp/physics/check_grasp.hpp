@@ -1,0 +1,131 @@
+#pragma once
+/// The lift-and-shake check (issue 16): a planned grasp executed in Bullet dynamics on the true
+/// object. The object settles on the table, the hand moves kinematically along the approach to
+/// the planned palm pose, its fingers close under torque-limited motors (the HandModel's DOFs,
+/// coupling, breakaway and limits) until they stall, then the hand lifts, holds and shakes.
+/// Everything is in the frame of the scene (the frame of the grasp's pose).
+// clang-format off
+// object.hpp uses TessellationRequest without including its header: include it first.
+#include <primgrasp/objects/tessellate.hpp>
+// clang-format on
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <optional>
+#include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/objects/scene.hpp>
+#include <primgrasp/planner/plan.hpp>
+#include <string>
+#include <vector>
+
+namespace primgrasp {
+
+/// Options of one check. Lengths in metres, angles in radians, times in seconds.
+struct LiftRequest {
+  /// Index in truth.objects of the grasped object, the one free rigid body. The scene's other
+  /// objects are static obstacles (the hand may hit them; they do not move).
+  std::size_t object = 0;
+  /// The hand starts this far back along -approach from grasp.pose (design.md: 80 mm, the
+  /// planner's standoff), > 0.
+  double approach_distance = 0.08;
+  double approach_speed = 0.1;  ///< m/s, > 0: cruise speed of the approach
+  /// m/s^2, > 0: acceleration and deceleration of every straight hand motion (approach, lift):
+  /// a trapezoidal velocity profile, so the object is not hit by a velocity step.
+  double hand_acceleration = 2.0;
+  double settle_time = 0.3;   ///< s, >= 0: the object settles on the table before the approach
+  double lift_height = 0.15;  ///< m, >= 0: along the table normal (+z without a table)
+  double lift_speed = 0.1;    ///< m/s, > 0
+  double hold_time = 1.0;     ///< s, >= 0: at the lifted pose
+  /// m, >= 0: the shake's peak displacement along each palm axis (x, y, z in turn), a 2 Hz
+  /// sinusoid under a sin^2 window over each axis's time, so it starts and ends at rest.
+  double shake_amplitude = 0.02;
+  double shake_frequency = 2.0;      ///< Hz, > 0
+  double shake_time_per_axis = 1.0;  ///< s, >= 0
+  /// s, > 0: Bullet's fixed step (one substep per step). 1 ms (1 kHz) is the coarsest at which
+  /// a 2 Hz shake of a 0.05 kg ball between fingers torqued at 2 N m stays stable with Bullet's
+  /// sequential-impulse solver; finer steps cost time linearly.
+  double time_step = 1e-3;
+  /// kg/m^3, > 0: when set, the object's mass is its volume x this density (overriding the
+  /// scene's mass); nullopt (default): the scene's mass.
+  std::optional<double> density;
+  /// kg/m^3, > 0: the density of an object whose mass is not positive (an Object built in code
+  /// without one; a scene file always gives one).
+  double default_density = 500.0;
+  /// Held: the object's pose relative to the palm stays within these of its pose at the end of
+  /// closing (its centre of mass moves less than held_distance, it turns less than held_angle).
+  double held_distance = 0.01;              ///< m, > 0
+  double held_angle = 0.17453292519943295;  ///< rad (10 deg), > 0
+  /// Friction of every hand-object contact, > 0; nullopt (default): the material table (the
+  /// link's material against the object's). The table is wood.
+  std::optional<double> mu;
+  /// N m, > 0: torque limit of the first (proximal) joint of each closing DOF (the Barrett
+  /// URDF's effort limit of its inner joints).
+  double proximal_torque = 2.0;
+  /// N m, > 0: torque limit of the other joints a closing DOF drives (the Barrett's outer
+  /// joints' effort limit).
+  double distal_torque = 1.0;
+  double closing_speed = 1.5;  ///< rad/s (m/s for a prismatic DOF), > 0: DOF command rate
+  /// rad (m), > 0: a joint is blocked when it lags its coupled target by more than this; a
+  /// blocked breakaway joint latches, a DOF whose joints are all blocked stalls.
+  double stall_lag = 0.05;
+  double max_closing_time = 2.5;  ///< s, > 0: closing ends here even if a DOF still moves
+  /// s, >= 0: after every DOF stalled, the grip builds for this long before the lift.
+  double grip_time = 0.1;
+  /// Stop the simulation at the first failure (then slip_m, slip_rad and final_contacts are
+  /// those of that moment); false: run every stage (failures are still reported at the first).
+  bool stop_at_failure = true;
+};
+
+/// Throws InputError naming the field ("LiftRequest.time_step: must be positive, got 0").
+void validate(const LiftRequest& request);
+
+/// Where the check failed; Held when it did not.
+enum class LiftStage {
+  Held,      ///< held through the end of the shake
+  Approach,  ///< the object moved (knocked over) while the hand approached
+  Table,     ///< a hand link touched the table during the approach or the closing
+  Closing,   ///< the fingers stalled (or the closing timed out) without touching the object
+  Lift,      ///< the object slipped or fell during the lift
+  Hold,      ///< ... during the hold
+  Shake,     ///< ... during the shake
+};
+
+/// "held", "approach", "table", "closing", "lift", "hold", "shake".
+std::string lift_stage_name(LiftStage stage);
+/// The stage of that name, or nullopt.
+std::optional<LiftStage> parse_lift_stage(const std::string& name);
+
+/// A contact of the hand on the object at the end of the check.
+struct LiftContact {
+  std::string link;                                    ///< the hand link's name
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< on the object surface, scene frame
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   ///< unit, out of the object, scene frame
+  double force = 0.0;                                  ///< N, the normal force of the last step
+};
+
+struct LiftResult {
+  bool held = false;  ///< stage == Held
+  LiftStage stage = LiftStage::Held;
+  /// m: the largest displacement of the object's centre of mass relative to the palm since the
+  /// end of closing (0 when the check ended before).
+  double slip_m = 0.0;
+  double slip_rad = 0.0;                    ///< rad: the same for its rotation
+  std::vector<LiftContact> final_contacts;  ///< when the check ended
+  double simulated_time = 0.0;              ///< s
+  /// The object's pose (its frame, as in the scene) when the check ended, scene frame.
+  Eigen::Isometry3d final_object_pose = Eigen::Isometry3d::Identity();
+};
+
+/// Executes `grasp` (planned for truth.objects[request.object] with `hand`) in a Bullet world of
+/// its own: deterministic (same input, same result), callable from several threads at once.
+/// Throws InputError for a bad request, an object index out of range, a grasp whose DOFs do
+/// not name the hand's, or an object without a body.
+LiftResult check_grasp(const Scene& truth, const HandModel& hand, const PlannedGrasp& grasp,
+                       const LiftRequest& request = {});
+
+/// Many checks in parallel (TBB, `threads` workers, 0 = all cores), each with its own world;
+/// the results in input order, identical to serial check_grasp() calls.
+std::vector<LiftResult> check_grasps(const Scene& truth, const HandModel& hand,
+                                     const std::vector<PlannedGrasp>& grasps,
+                                     const LiftRequest& request, int threads);
+
+}  // namespace primgrasp

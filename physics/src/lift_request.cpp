@@ -1,0 +1,53 @@
+#include <cmath>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/physics/check_grasp.hpp>
+#include <sstream>
+
+namespace primgrasp {
+
+namespace {
+
+void require(bool ok, const char* field, const char* rule, double value) {
+  if (ok) return;
+  std::ostringstream message;
+  message << "LiftRequest." << field << ": must be " << rule << ", got " << value;
+  throw InputError(message.str());
+}
+
+void require_positive(double value, const char* field) {
+  require(std::isfinite(value) && value > 0.0, field, "positive", value);
+}
+
+void require_non_negative(double value, const char* field) {
+  require(std::isfinite(value) && value >= 0.0, field, ">= 0", value);
+}
+
+}  // namespace
+
+void validate(const LiftRequest& r) {
+  require_positive(r.approach_distance, "approach_distance");
+  require_positive(r.approach_speed, "approach_speed");
+  require_positive(r.hand_acceleration, "hand_acceleration");
+  require_non_negative(r.settle_time, "settle_time");
+  require_non_negative(r.lift_height, "lift_height");
+  require_positive(r.lift_speed, "lift_speed");
+  require_non_negative(r.hold_time, "hold_time");
+  require_non_negative(r.shake_amplitude, "shake_amplitude");
+  require_positive(r.shake_frequency, "shake_frequency");
+  require_non_negative(r.shake_time_per_axis, "shake_time_per_axis");
+  require_positive(r.time_step, "time_step");
+  require(r.time_step <= 0.01, "time_step", "at most 0.01 s", r.time_step);
+  if (r.density) require_positive(*r.density, "density");
+  require_positive(r.default_density, "default_density");
+  require_positive(r.held_distance, "held_distance");
+  require_positive(r.held_angle, "held_angle");
+  if (r.mu) require_positive(*r.mu, "mu");
+  require_positive(r.proximal_torque, "proximal_torque");
+  require_positive(r.distal_torque, "distal_torque");
+  require_positive(r.closing_speed, "closing_speed");
+  require_positive(r.stall_lag, "stall_lag");
+  require_positive(r.max_closing_time, "max_closing_time");
+  require_non_negative(r.grip_time, "grip_time");
+}
+
+}  // namespace primgrasp
