@@ -27,6 +27,7 @@ add_subdirectory(camera)
 add_subdirectory(perception)
 add_subdirectory(planner)
 add_subdirectory(physics)
+add_subdirectory(trial)
 add_subdirectory(src)
 
 if(PRIMGRASP_BUILD_TESTS)

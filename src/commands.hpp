@@ -9,5 +9,6 @@ void add_hand_command(CLI::App& app);     // command_hand.cpp: a hand model
 void add_render_command(CLI::App& app);   // command_render.cpp: the virtual depth camera
 void add_extract_command(CLI::App& app);  // command_extract.cpp: perception
 void add_plan_commands(CLI::App& app);    // command_plan.cpp: plan and compare
+void add_trial_command(CLI::App& app);    // command_trial.cpp: the thesis's robot experiment
 
 }  // namespace primgrasp::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   primgrasp::cli::add_render_command(app);
   primgrasp::cli::add_extract_command(app);
   primgrasp::cli::add_plan_commands(app);
+  primgrasp::cli::add_trial_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,256 @@
+// primgrasp trial TRUTH.json: the thesis's robot experiment (Table 5.2) in simulation, per
+// object of a true scene: camera, perception, heuristic and planner, the robot's positioning
+// error, and the lift-and-shake check on the true object.
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/trial/run_trials.hpp>
+#include <primgrasp/trial/truth_scene.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "output.hpp"
+#include "plan_json.hpp"
+
+namespace primgrasp::cli {
+
+namespace {
+
+struct TrialOptions {
+  std::string truth;
+  int trials = 3;
+  std::string position_error = "5,2";  ///< MM,DEG
+  std::string hand;                    ///< description or URDF; empty = the Barrett hand
+  std::optional<double> mu;
+  unsigned long long seed = 1;
+  int threads = 1;
+  bool json = false;
+  std::string output;
+};
+
+std::string number(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
+/// "MM,DEG", both finite and >= 0.
+trial::PositioningError parse_position_error(const std::string& text) {
+  const std::string rule =
+      "--position-error: must be MM,DEG (two numbers >= 0), got '" + text + "'";
+  std::istringstream in(text);
+  double mm = 0, deg = 0;
+  char comma = 0;
+  if (!(in >> mm >> comma >> deg) || comma != ',' || !(in >> std::ws).eof() || !std::isfinite(mm) ||
+      !std::isfinite(deg) || mm < 0 || deg < 0)
+    throw InputError(rule);
+  return {mm * 1e-3, deg * M_PI / 180.0};
+}
+
+trial::TrialRequest trial_request(const TrialOptions& options) {
+  trial::TrialRequest request;
+  if (options.trials < 1)
+    throw InputError("--trials: must be >= 1, got " + std::to_string(options.trials));
+  request.trials = options.trials;
+  if (options.threads < 0)
+    throw InputError("--threads: must be >= 0 (0 = all cores), got " +
+                     std::to_string(options.threads));
+  request.threads = options.threads;
+  if (options.mu && !(std::isfinite(*options.mu) && *options.mu > 0.0))
+    throw InputError("--mu: must be a positive friction coefficient, got " + number(*options.mu));
+  request.plan.mu = options.mu;
+  request.seed = options.seed;
+  request.positioning_error = parse_position_error(options.position_error);
+  return request;
+}
+
+std::vector<double> to_vector(const Eigen::Vector3d& v) {
+  return {clean(v.x()), clean(v.y()), clean(v.z())};
+}
+
+nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
+  const Eigen::Quaterniond q(pose.linear());
+  return {{"position", to_vector(pose.translation())},
+          {"orientation", {clean(q.x()), clean(q.y()), clean(q.z()), clean(q.w())}}};
+}
+
+nlohmann::json lift_json(const LiftResult& lift) {
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const LiftContact& c : lift.final_contacts)
+    contacts.push_back({{"link", c.link},
+                        {"position", to_vector(c.position)},
+                        {"normal", to_vector(c.normal)},
+                        {"force", c.force}});
+  return {{"held", lift.held},
+          {"stage", lift_stage_name(lift.stage)},
+          {"slip_m", lift.slip_m},
+          {"slip_rad", lift.slip_rad},
+          {"simulated_time", lift.simulated_time},
+          {"final_contacts", contacts}};
+}
+
+nlohmann::json method_json(const trial::TrialGrasp& grasp) {
+  if (!grasp.planned) return {{"grasp", nullptr}, {"failure", grasp.failure}};
+  return {{"grasp", grasp_json(*grasp.planned, 1)},
+          {"executed_pose", pose_json(grasp.executed->pose)},
+          {"executed_approach", to_vector(grasp.executed->approach)},
+          {"lift", lift_json(*grasp.lift)}};
+}
+
+nlohmann::json run_json(const trial::TrialRun& run) {
+  nlohmann::json primitives = nlohmann::json::array();
+  for (std::size_t p = 0; p < run.primitives.size(); ++p) {
+    nlohmann::json primitive = primitive_to_json(run.primitives[p]);
+    primitive["inliers"] = run.inliers[p];
+    primitives.push_back(primitive);
+  }
+  nlohmann::json out = {{"trial", run.trial + 1},
+                        {"cloud_seed", run.cloud_seed},
+                        {"perception_seed", run.perception_seed},
+                        {"camera", pose_json(run.T_truth_camera)},
+                        {"cloud_points", run.cloud_points},
+                        {"primitives", primitives},
+                        {"heuristic", method_json(run.heuristic)},
+                        {"planner", method_json(run.planner)}};
+  if (!run.perception_failure.empty()) out["perception_failure"] = run.perception_failure;
+  return out;
+}
+
+/// The pre-grasps one method used over the trials, each once, in the order first used.
+std::vector<std::string> pregrasps_used(const trial::ObjectTrials& object, bool heuristic) {
+  std::vector<std::string> used;
+  for (const trial::TrialRun& run : object.runs) {
+    const trial::TrialGrasp& g = heuristic ? run.heuristic : run.planner;
+    if (!g.planned) continue;
+    const std::string name = pregrasp_name(g.planned->pregrasp);
+    if (std::find(used.begin(), used.end(), name) == used.end()) used.push_back(name);
+  }
+  return used;
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out.empty() ? "-" : out;
+}
+
+nlohmann::json trials_json(const trial::TrialResult& result, const trial::TrialRequest& request,
+                           const HandModel& hand) {
+  nlohmann::json objects = nlohmann::json::array();
+  for (const trial::ObjectTrials& object : result.objects) {
+    nlohmann::json runs = nlohmann::json::array();
+    for (const trial::TrialRun& run : object.runs) runs.push_back(run_json(run));
+    objects.push_back(
+        {{"name", object.name},
+         {"primitives_found", object.primitives_found},
+         {"trials", object.runs.size()},
+         {"held", {{"heuristic", object.held_heuristic}, {"planner", object.held_planner}}},
+         {"pregrasps",
+          {{"heuristic", pregrasps_used(object, true)},
+           {"planner", pregrasps_used(object, false)}}},
+         {"runs", runs}});
+  }
+  return {{"hand", hand.name()},
+          {"seed", request.seed},
+          {"units", "SI"},
+          {"trials", request.trials},
+          {"position_error",
+           {{"distance", request.positioning_error.distance},
+            {"angle", request.positioning_error.angle}}},
+          {"objects", objects}};
+}
+
+/// Why one method's trial failed: the physics stage, or why there was no grasp.
+std::string outcome(const trial::TrialGrasp& g) {
+  if (!g.planned) return g.failure;
+  if (g.held()) return "held";
+  return "dropped at " + lift_stage_name(g.lift->stage) + " (slip " + fixed(g.lift->slip_m, 3) +
+         " m)";
+}
+
+std::string trials_text(const trial::TrialResult& result, const trial::TrialRequest& request,
+                        const HandModel& hand) {
+  std::ostringstream out;
+  out << "hand " << hand.name() << "; " << request.trials << " trial(s) per object, positioning "
+      << "error " << number(request.positioning_error.distance * 1e3) << " mm and "
+      << number(request.positioning_error.angle * 180.0 / M_PI) << " deg, seed " << request.seed
+      << "\n\n";
+  Table table({"object", "found primitives", "trials", "held: heuristic", "held: planner",
+               "heuristic pre-grasp", "planner pre-grasp"});
+  int heuristic = 0, planner = 0, trials = 0;
+  for (const trial::ObjectTrials& object : result.objects) {
+    table.add_row({object.name, joined(object.primitives_found), std::to_string(object.runs.size()),
+                   std::to_string(object.held_heuristic), std::to_string(object.held_planner),
+                   joined(pregrasps_used(object, true)), joined(pregrasps_used(object, false))});
+    heuristic += object.held_heuristic;
+    planner += object.held_planner;
+    trials += static_cast<int>(object.runs.size());
+  }
+  table.add_row({"all", "", std::to_string(trials), std::to_string(heuristic),
+                 std::to_string(planner), "", ""});
+  out << table.str();
+  Table failures({"object", "trial", "method", "outcome"});
+  bool any = false;
+  for (const trial::ObjectTrials& object : result.objects)
+    for (const trial::TrialRun& run : object.runs)
+      for (const auto& [method, grasp] :
+           {std::pair<const char*, const trial::TrialGrasp*>{"heuristic", &run.heuristic},
+            {"planner", &run.planner}})
+        if (!grasp->held()) {
+          failures.add_row({object.name, std::to_string(run.trial + 1), method, outcome(*grasp)});
+          any = true;
+        }
+  if (any) out << "\nnot held:\n" << failures.str();
+  return out.str();
+}
+
+void run(const TrialOptions& options) {
+  const trial::TrialRequest request = trial_request(options);
+  const HandModel hand =
+      options.hand.empty() ? HandModel::barrett() : HandModel::load(options.hand);
+  const Scene truth = trial::load_truth_scene(options.truth);
+  if (!truth.table) throw InputError(options.truth + ": a truth scene needs a table");
+  if (truth.objects.empty()) throw InputError(options.truth + ": has no objects");
+  const trial::TrialResult result = trial::run_trials(truth, hand, request);
+  std::cerr << "primgrasp: " << options.truth << ": " << result.objects.size() << " object(s) x "
+            << request.trials << " trial(s) in " << fixed(result.wall_ms / 1e3, 1) << " s\n";
+  const std::string json = trials_json(result, request, hand).dump(2) + "\n";
+  if (!options.output.empty()) write_output(options.output, json);
+  write_output("-", options.json ? json : trials_text(result, request, hand));
+}
+
+}  // namespace
+
+void add_trial_command(CLI::App& app) {
+  auto options = std::make_shared<TrialOptions>();
+  CLI::App* command = app.add_subcommand(
+      "trial",
+      "The thesis's robot experiment in simulation: per object of a true scene, camera, "
+      "perception, heuristic and planner, positioning error, lift-and-shake on the true object");
+  command->add_option("truth", options->truth, "scene file (.json) with the true objects")
+      ->required();
+  command->add_option("--trials", options->trials, "trials per object (default 3)");
+  command->add_option("--position-error", options->position_error,
+                      "the robot's positioning error MM,DEG (default 5,2): a translation and a "
+                      "rotation of that size in random directions, per trial and method");
+  command->add_option("--hand", options->hand,
+                      "hand description (.hand.json) or URDF; default: the Barrett BH8-282");
+  command->add_option("--mu", options->mu,
+                      "friction of every contact, planning and physics (default: the material "
+                      "table)");
+  command->add_option("--seed", options->seed, "seed of every randomised step (default 1)");
+  command->add_option("--threads", options->threads,
+                      "worker threads over trials, 0 = all cores (default 1); the result is the "
+                      "same at any count");
+  command->add_flag("--json", options->json, "JSON on stdout instead of tables");
+  command->add_option("-o,--output", options->output, "also write the JSON to this file");
+  command->callback([options] { run(*options); });
+}
+
+}  // namespace primgrasp::cli

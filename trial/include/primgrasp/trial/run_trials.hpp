@@ -1,0 +1,142 @@
+#pragma once
+/// The thesis's robot experiment (its section 5.4, Table 5.2) in simulation: per object of a
+/// true scene and per trial, a noisy cloud from a hand-mounted camera, perception, the
+/// heuristic's and the planner's grasps with the robot's positioning error, each checked by
+/// the lift-and-shake physics on the TRUE object.
+///
+/// Each object is tried alone on the table, as on the thesis's robot: the cloud is rendered of
+/// a scene holding the table and that object only, and the physics world holds the same.
+/// Frames: everything reported is in the truth scene's frame (the table frame of a scene file);
+/// perception and planning run in the camera frame, and the camera pose (known to the robot
+/// from its kinematics) takes their results to the truth frame.
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <primgrasp/camera/camera_intrinsics.hpp>
+#include <primgrasp/camera/depth_noise.hpp>
+#include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/objects/scene.hpp>
+#include <primgrasp/perception/perception_request.hpp>
+#include <primgrasp/physics/check_grasp.hpp>
+#include <primgrasp/planner/plan.hpp>
+#include <string>
+#include <vector>
+
+namespace primgrasp::trial {
+
+/// Where the hand-mounted camera looks from: `height` above and `distance` in front of the
+/// object (horizontally, on the side `azimuth` names), looking at it, jittered per trial by
+/// uniform offsets within the +- bounds (seeded).
+struct ViewpointRequest {
+  double height = 0.6;    ///< m above the object's centre, > 0 (0.6 and 0.6: looking down 45 deg)
+  double distance = 0.6;  ///< m in front of it, horizontally, > 0
+  double azimuth = 0.0;   ///< rad about the table normal: 0 = on the +x side of the object
+  double height_jitter = 0.05;                 ///< m, >= 0, uniform +-
+  double distance_jitter = 0.05;               ///< m, >= 0, uniform +-
+  double azimuth_jitter = 0.2617993877991494;  ///< rad (15 deg), >= 0, uniform +-
+  double target_jitter = 0.02;                 ///< m, >= 0, uniform +- along the table's two axes
+};
+
+/// The robot's positioning error added to a planned grasp before it is executed: a
+/// translation of exactly `distance` along a uniformly random direction and a rotation by
+/// exactly `angle` about a uniformly random axis through the palm centre (seeded per trial and
+/// method): the error bound a robot of the thesis's accuracy reaches, in its worst direction
+/// somewhere among the trials.
+struct PositioningError {
+  double distance = 0.005;             ///< m, >= 0
+  double angle = 0.03490658503988659;  ///< rad (2 deg), >= 0
+};
+
+/// Options of run_trials(). Lengths in metres, angles in radians.
+struct TrialRequest {
+  int trials = 3;          ///< trials per object, >= 1 (the thesis ran 3)
+  std::uint64_t seed = 1;  ///< every trial's seeds (camera jitter, noise, perception,
+                           ///< positioning error) derive from this, the object and the trial
+  ViewpointRequest viewpoint;
+  CameraIntrinsics intrinsics;  ///< default: a Kinect at VGA (640 x 480)
+  DepthNoiseModel noise;        ///< default: the Kinect-like model of the camera module
+  /// Perception's options; its seed and threads are set per trial.
+  perception::PerceptionRequest perception;
+  /// The planner's options; method (both), seed and threads are set per trial. top_k 1: only
+  /// the best planner grasp is executed.
+  PlanRequest plan = [] {
+    PlanRequest r;
+    r.top_k = 1;
+    return r;
+  }();
+  /// The physics check's options; its object is set per trial, and its mu follows plan.mu
+  /// when that is set.
+  LiftRequest lift;
+  PositioningError positioning_error;
+  /// m, > 0: a perceived object is the true one when the horizontal distance between its
+  /// points' centroid and the true body's centre is below this (the nearest such).
+  double match_distance = 0.1;
+  int threads = 1;  ///< trials run in parallel on this many workers, >= 0 (0: all cores)
+};
+
+/// Throws InputError naming the field ("TrialRequest.trials: must be >= 1, got 0").
+void validate(const TrialRequest& request);
+
+/// One method's grasp in one trial.
+struct TrialGrasp {
+  /// The grasp as planned, in the truth frame; absent when the method found none.
+  std::optional<PlannedGrasp> planned;
+  /// The grasp executed: `planned` moved by the positioning error (pose and approach).
+  std::optional<PlannedGrasp> executed;
+  std::optional<LiftResult> lift;  ///< the physics outcome of `executed`
+  std::string failure;             ///< why there is no grasp (empty when there is)
+
+  bool held() const { return lift && lift->held; }
+};
+
+/// One trial of one object.
+struct TrialRun {
+  int trial = 0;                 ///< 0-based
+  std::uint64_t cloud_seed = 0;  ///< the render's noise seed
+  std::uint64_t perception_seed = 0;
+  Eigen::Isometry3d T_truth_camera = Eigen::Isometry3d::Identity();  ///< the camera pose
+  std::size_t cloud_points = 0;  ///< finite points of the rendered cloud
+  /// The perceived object's primitives (best first) in the truth frame, with their inliers.
+  std::vector<Primitive> primitives;
+  std::vector<int> inliers;
+  std::string perception_failure;  ///< why no perceived object matched (empty when one did)
+  TrialGrasp heuristic;
+  TrialGrasp planner;  ///< the planner's best grasp
+};
+
+/// The trials of one object.
+struct ObjectTrials {
+  std::string name;
+  std::size_t object = 0;  ///< index in the truth scene
+  /// Primitive type names found over the trials, each once, in the order first seen
+  /// ("cylinder", "sphere").
+  std::vector<std::string> primitives_found;
+  int held_heuristic = 0;
+  int held_planner = 0;
+  std::vector<TrialRun> runs;  ///< in trial order
+};
+
+struct TrialResult {
+  std::vector<ObjectTrials> objects;  ///< in the truth scene's order
+  double wall_ms = 0.0;               ///< wall-clock time of the whole run (never asserted)
+};
+
+/// Runs request.trials trials of every object of `truth` (a scene with a table). The result is
+/// the same at any thread count. Throws InputError for a bad request, a scene without a table
+/// or objects, or an object without a body.
+TrialResult run_trials(const Scene& truth, const HandModel& hand, const TrialRequest& request = {});
+
+/// One trial of truth.objects[object] (what run_trials runs per object and trial).
+TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const HandModel& hand,
+                   const TrialRequest& request = {});
+
+/// The planned grasp moved by a rigid transform T_new_old (pose, approach, contacts).
+PlannedGrasp transformed(const PlannedGrasp& grasp, const Eigen::Isometry3d& T_new_old);
+
+/// The grasp with `error` applied: the palm translated by error.distance along `direction`
+/// and rotated by error.angle about `axis` through the palm centre (both unit).
+PlannedGrasp with_positioning_error(const PlannedGrasp& grasp, const PositioningError& error,
+                                    const Eigen::Vector3d& direction, const Eigen::Vector3d& axis);
+
+}  // namespace primgrasp::trial

@@ -1,0 +1,321 @@
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <primgrasp/camera/look_at.hpp>
+#include <primgrasp/camera/render.hpp>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/perception/perception.hpp>
+#include <primgrasp/trial/run_trials.hpp>
+#include <random>
+#include <sstream>
+#include <utility>
+
+namespace primgrasp::trial {
+
+namespace {
+
+using Eigen::Vector3d;
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void require(bool ok, const std::string& field, const std::string& rule, double value) {
+  if (!ok)
+    throw InputError("TrialRequest." + field + ": must be " + rule + ", got " + number(value));
+}
+
+/// SplitMix64's finaliser: the seeds of one trial's steps, well apart for neighbouring inputs.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+/// The seed of one step (`purpose`) of one trial.
+std::uint64_t trial_seed(std::uint64_t seed, std::size_t object, int trial, std::uint64_t purpose) {
+  return mix(mix(mix(seed) ^ object) ^ static_cast<std::uint64_t>(trial)) ^ mix(purpose);
+}
+
+/// Uniform in [0, 1) from the generator's raw bits (the standard distributions' algorithms
+/// differ between libraries; this keeps the trials the same everywhere).
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double uniform_pm(std::mt19937_64& rng, double bound) {
+  return bound * (2.0 * uniform01(rng) - 1.0);
+}
+
+/// Uniform on the unit sphere (Archimedes: z uniform in [-1, 1]).
+Vector3d unit_vector(std::mt19937_64& rng) {
+  const double z = 2.0 * uniform01(rng) - 1.0, phi = 2.0 * M_PI * uniform01(rng);
+  const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+enum Purpose : std::uint64_t {
+  kCamera = 1,
+  kNoise,
+  kPerception,
+  kPlan,
+  kHeuristicError,
+  kPlannerError
+};
+
+/// The truth scene reduced to its table and one object: what the camera sees and the physics
+/// simulates in one trial.
+Scene alone(const Scene& truth, std::size_t object) {
+  Scene scene;
+  scene.frame = truth.frame;
+  scene.table = truth.table;
+  scene.objects = {truth.objects[object]};
+  return scene;
+}
+
+/// Two unit vectors spanning the table plane.
+std::pair<Vector3d, Vector3d> table_axes(const Vector3d& up) {
+  Vector3d x = Vector3d::UnitX() - Vector3d::UnitX().dot(up) * up;
+  if (x.norm() < 1e-6) x = Vector3d::UnitY() - Vector3d::UnitY().dot(up) * up;
+  x.normalize();
+  return {x, up.cross(x)};
+}
+
+Eigen::Isometry3d camera_pose(const Vector3d& center, const Vector3d& up,
+                              const ViewpointRequest& view, std::mt19937_64& rng) {
+  const auto [x, y] = table_axes(up);
+  const double azimuth = view.azimuth + uniform_pm(rng, view.azimuth_jitter);
+  const double distance = view.distance + uniform_pm(rng, view.distance_jitter);
+  const double height = view.height + uniform_pm(rng, view.height_jitter);
+  const Vector3d target =
+      center + uniform_pm(rng, view.target_jitter) * x + uniform_pm(rng, view.target_jitter) * y;
+  const Vector3d position =
+      target + distance * (std::cos(azimuth) * x + std::sin(azimuth) * y) + height * up;
+  return look_at(position, target, up);
+}
+
+/// The perceived object nearest (horizontally, in the truth frame) to the true body's centre,
+/// within request.match_distance; -1 when none is.
+int matching_object(const perception::PerceptionResult& perceived, const perception::Cloud& cloud,
+                    const Eigen::Isometry3d& T_truth_camera, const Vector3d& true_center,
+                    const Vector3d& up, double match_distance) {
+  int best = -1;
+  double best_distance = match_distance;
+  for (std::size_t i = 0; i < perceived.objects.size(); ++i) {
+    Vector3d centroid = Vector3d::Zero();
+    for (const int k : perceived.objects[i].indices)
+      centroid += cloud.points[static_cast<std::size_t>(k)].getVector3fMap().cast<double>();
+    centroid =
+        T_truth_camera * (centroid / static_cast<double>(perceived.objects[i].indices.size()));
+    Vector3d offset = centroid - true_center;
+    offset -= offset.dot(up) * up;
+    if (offset.norm() < best_distance && !perceived.objects[i].primitives.empty()) {
+      best_distance = offset.norm();
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+/// Executes one method's planned grasp (truth frame) with its positioning error in physics.
+TrialGrasp execute(std::optional<PlannedGrasp> planned, const std::string& failure,
+                   const Scene& world, const HandModel& hand, const TrialRequest& request,
+                   std::uint64_t error_seed) {
+  TrialGrasp out;
+  if (!planned) {
+    out.failure = failure;
+    return out;
+  }
+  std::mt19937_64 rng(error_seed);
+  const Vector3d direction = unit_vector(rng);
+  const Vector3d axis = unit_vector(rng);
+  out.executed = with_positioning_error(*planned, request.positioning_error, direction, axis);
+  out.planned = std::move(planned);
+  LiftRequest lift = request.lift;
+  lift.object = 0;
+  if (request.plan.mu) lift.mu = request.plan.mu;
+  out.lift = check_grasp(world, hand, *out.executed, lift);
+  return out;
+}
+
+std::vector<std::string> union_of_types(const std::vector<TrialRun>& runs) {
+  std::vector<std::string> types;
+  for (const TrialRun& run : runs)
+    for (const Primitive& p : run.primitives) {
+      const std::string type = type_name(p);
+      if (std::find(types.begin(), types.end(), type) == types.end()) types.push_back(type);
+    }
+  return types;
+}
+
+void check_truth(const Scene& truth) {
+  if (!truth.table)
+    throw InputError("truth scene: needs a table (the camera sees it, the object rests on it)");
+  if (truth.objects.empty()) throw InputError("truth scene: has no objects");
+  for (const Object& o : truth.objects)
+    if (o.primitives.empty() && !o.mesh)
+      throw InputError("truth scene: object '" + o.name + "' has neither primitives nor a mesh");
+}
+
+}  // namespace
+
+void validate(const TrialRequest& r) {
+  require(r.trials >= 1, "trials", ">= 1", r.trials);
+  require(r.threads >= 0, "threads", ">= 0 (0: all cores)", r.threads);
+  require(std::isfinite(r.match_distance) && r.match_distance > 0, "match_distance", "positive",
+          r.match_distance);
+  const ViewpointRequest& v = r.viewpoint;
+  require(std::isfinite(v.height) && v.height > 0, "viewpoint.height", "positive", v.height);
+  require(std::isfinite(v.distance) && v.distance > 0, "viewpoint.distance", "positive",
+          v.distance);
+  require(std::isfinite(v.azimuth), "viewpoint.azimuth", "finite", v.azimuth);
+  for (const auto& [name, value] :
+       {std::pair<const char*, double>{"viewpoint.height_jitter", v.height_jitter},
+        {"viewpoint.distance_jitter", v.distance_jitter},
+        {"viewpoint.azimuth_jitter", v.azimuth_jitter},
+        {"viewpoint.target_jitter", v.target_jitter},
+        {"positioning_error.distance", r.positioning_error.distance},
+        {"positioning_error.angle", r.positioning_error.angle}})
+    require(std::isfinite(value) && value >= 0, name, ">= 0", value);
+  validate(r.intrinsics, "TrialRequest.intrinsics");
+  validate(r.noise, "TrialRequest.noise");
+  validate(r.plan);
+  validate(r.lift);
+}
+
+PlannedGrasp transformed(const PlannedGrasp& grasp, const Eigen::Isometry3d& T) {
+  PlannedGrasp out = grasp;
+  out.pose = T * grasp.pose;
+  out.approach = T.linear() * grasp.approach;
+  for (Contact& c : out.contacts) {
+    c.position = T * c.position;
+    c.normal = T.linear() * c.normal;
+    c.tangent = T.linear() * c.tangent;
+  }
+  return out;
+}
+
+PlannedGrasp with_positioning_error(const PlannedGrasp& grasp, const PositioningError& error,
+                                    const Vector3d& direction, const Vector3d& axis) {
+  PlannedGrasp out = grasp;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(error.angle, axis.normalized()).toRotationMatrix();
+  out.pose.linear() = R * grasp.pose.linear();
+  out.pose.translation() = grasp.pose.translation() + error.distance * direction.normalized();
+  out.approach = R * grasp.approach;
+  return out;
+}
+
+TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const HandModel& hand,
+                   const TrialRequest& request) {
+  validate(request);
+  check_truth(truth);
+  if (object >= truth.objects.size())
+    throw InputError("run_trial: object " + std::to_string(object) + " is out of range (" +
+                     std::to_string(truth.objects.size()) + " objects)");
+  const Scene world = alone(truth, object);
+  const Vector3d up = truth.table->normal;
+  const Vector3d center = bounds(collision_mesh(truth.objects[object])).center();
+
+  TrialRun run;
+  run.trial = trial;
+  std::mt19937_64 camera_rng(trial_seed(request.seed, object, trial, kCamera));
+  run.T_truth_camera = camera_pose(center, up, request.viewpoint, camera_rng);
+
+  RenderRequest render_request;
+  render_request.intrinsics = request.intrinsics;
+  render_request.noise_model = request.noise;
+  render_request.T_scene_camera = run.T_truth_camera;
+  render_request.seed = run.cloud_seed = trial_seed(request.seed, object, trial, kNoise);
+  render_request.threads = 1;  // trials are the parallel unit
+  const RenderedCloud rendered = render(world, render_request);
+  for (const pcl::PointXYZ& p : rendered.cloud.points)
+    if (std::isfinite(p.z)) ++run.cloud_points;
+
+  perception::PerceptionRequest perception_request = request.perception;
+  perception_request.seed = run.perception_seed =
+      trial_seed(request.seed, object, trial, kPerception);
+  perception_request.threads = 1;
+  const perception::PerceptionResult perceived =
+      perception::extract(rendered.cloud, perception_request);
+  const int match = matching_object(perceived, rendered.cloud, run.T_truth_camera, center, up,
+                                    request.match_distance);
+  if (match < 0) {
+    run.perception_failure =
+        !perceived.reason.empty()
+            ? perceived.reason
+            : "no perceived object within " + number(request.match_distance) + " m of the true one";
+    run.heuristic.failure = run.planner.failure = "perception: " + run.perception_failure;
+    return run;
+  }
+  for (const perception::DetectedPrimitive& p :
+       perceived.objects[static_cast<std::size_t>(match)].primitives) {
+    run.primitives.push_back(primgrasp::transformed(p.primitive, run.T_truth_camera));
+    run.inliers.push_back(p.inliers);
+  }
+
+  Scene seen = perception::to_scene(perceived);
+  Object target = seen.objects[static_cast<std::size_t>(match)];
+  target.name = truth.objects[object].name;
+  seen.objects = {std::move(target)};
+  PlanRequest plan_request = request.plan;
+  plan_request.method = PlanMethod::Both;
+  plan_request.seed = trial_seed(request.seed, object, trial, kPlan);
+  plan_request.threads = 1;
+  const ObjectPlan planned = plan(seen, hand, plan_request).objects.front();
+
+  std::optional<PlannedGrasp> heuristic, planner;
+  if (planned.heuristic) heuristic = transformed(*planned.heuristic, run.T_truth_camera);
+  for (const PlannedGrasp& g : planned.grasps)
+    if (g.method == GraspMethod::Planner) {
+      planner = transformed(g, run.T_truth_camera);
+      break;
+    }
+  run.heuristic = execute(heuristic, "heuristic: " + planned.heuristic_failure, world, hand,
+                          request, trial_seed(request.seed, object, trial, kHeuristicError));
+  run.planner = execute(planner, "planner: no force-closure grasp", world, hand, request,
+                        trial_seed(request.seed, object, trial, kPlannerError));
+  return run;
+}
+
+TrialResult run_trials(const Scene& truth, const HandModel& hand, const TrialRequest& request) {
+  validate(request);
+  check_truth(truth);
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t n_objects = truth.objects.size();
+  const std::size_t n_trials = static_cast<std::size_t>(request.trials);
+  std::vector<TrialRun> runs(n_objects * n_trials);
+  tbb::task_arena arena(request.threads > 0 ? request.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size(), 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t j = range.begin(); j != range.end(); ++j)
+                          runs[j] = run_trial(truth, j / n_trials, static_cast<int>(j % n_trials),
+                                              hand, request);
+                      });
+  });
+  TrialResult result;
+  for (std::size_t i = 0; i < n_objects; ++i) {
+    ObjectTrials trials;
+    trials.name = truth.objects[i].name;
+    trials.object = i;
+    trials.runs.assign(
+        std::make_move_iterator(runs.begin() + static_cast<long>(i * n_trials)),
+        std::make_move_iterator(runs.begin() + static_cast<long>((i + 1) * n_trials)));
+    for (const TrialRun& run : trials.runs) {
+      trials.held_heuristic += run.heuristic.held() ? 1 : 0;
+      trials.held_planner += run.planner.held() ? 1 : 0;
+    }
+    trials.primitives_found = union_of_types(trials.runs);
+    result.objects.push_back(std::move(trials));
+  }
+  result.wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace primgrasp::trial
