@@ -1,0 +1,89 @@
+#include "convex_decomposition.hpp"
+
+#include <HACD/hacdHACD.h>
+
+#include <cstdint>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <primgrasp/objects/error.hpp>
+
+namespace primgrasp::physics_detail {
+
+namespace {
+
+/// FNV-1a over the mesh's bytes: the cache key (a collision only costs a wrong shape if the
+/// vertex and triangle counts also agree, which the key includes too).
+std::uint64_t content_hash(const TriangleMesh& mesh) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  for (const Eigen::Vector3d& v : mesh.vertices) mix(v.data(), 3 * sizeof(double));
+  for (const Eigen::Vector3i& t : mesh.triangles) mix(t.data(), 3 * sizeof(int));
+  return h;
+}
+
+using Key = std::tuple<std::uint64_t, std::size_t, std::size_t>;
+
+std::vector<TriangleMesh> decompose(const TriangleMesh& mesh) {
+  std::vector<HACD::Vec3<HACD::Real>> points;
+  points.reserve(mesh.vertices.size());
+  for (const Eigen::Vector3d& v : mesh.vertices) points.emplace_back(v.x(), v.y(), v.z());
+  std::vector<HACD::Vec3<long>> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) triangles.emplace_back(t.x(), t.y(), t.z());
+
+  HACD::HACD hacd;
+  hacd.SetPoints(points.data());
+  hacd.SetNPoints(points.size());
+  hacd.SetTriangles(triangles.data());
+  hacd.SetNTriangles(triangles.size());
+  // Bullet's own HACD demo settings, except the concavity: HACD measures it after scaling the
+  // mesh to its bounding-box diagonal, so 0.01 of the diagonal (about 1.5 mm on GraspIt!'s
+  // mug) keeps the handle's hole and the cup's inside open while merging a smooth side into
+  // one hull.
+  hacd.SetCompacityWeight(0.1);
+  hacd.SetVolumeWeight(0.0);
+  hacd.SetNClusters(2);
+  hacd.SetNVerticesPerCH(64);
+  hacd.SetConcavity(0.01);
+  hacd.SetAddExtraDistPoints(false);
+  hacd.SetAddNeighboursDistPoints(false);
+  hacd.SetAddFacesPoints(false);
+  hacd.Compute();
+
+  std::vector<TriangleMesh> hulls;
+  for (std::size_t c = 0; c < hacd.GetNClusters(); ++c) {
+    std::vector<HACD::Vec3<HACD::Real>> hull_points(hacd.GetNPointsCH(c));
+    std::vector<HACD::Vec3<long>> hull_triangles(hacd.GetNTrianglesCH(c));
+    if (hull_points.size() < 4 || !hacd.GetCH(c, hull_points.data(), hull_triangles.data()))
+      continue;
+    TriangleMesh hull;
+    for (const auto& p : hull_points) hull.vertices.emplace_back(p.X(), p.Y(), p.Z());
+    for (const auto& t : hull_triangles)
+      hull.triangles.emplace_back(int(t.X()), int(t.Y()), int(t.Z()));
+    hulls.push_back(std::move(hull));
+  }
+  return hulls;
+}
+
+}  // namespace
+
+std::shared_ptr<const std::vector<TriangleMesh>> convex_decomposition(const TriangleMesh& mesh) {
+  if (mesh.empty()) throw InputError("convex_decomposition: the mesh has no triangles");
+  static std::mutex mutex;
+  static std::map<Key, std::shared_ptr<const std::vector<TriangleMesh>>> cache;
+  const Key key{content_hash(mesh), mesh.vertices.size(), mesh.triangles.size()};
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (auto found = cache.find(key); found != cache.end()) return found->second;
+  auto hulls = std::make_shared<const std::vector<TriangleMesh>>(decompose(mesh));
+  if (hulls->empty())
+    throw InputError("convex_decomposition: HACD found no convex piece in a mesh of " +
+                     std::to_string(mesh.triangles.size()) + " triangles");
+  cache.emplace(key, hulls);
+  return hulls;
+}
+
+}  // namespace primgrasp::physics_detail

@@ -1,0 +1,240 @@
+#include "hand_rig.hpp"
+
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCapsuleShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
+
+#include <algorithm>
+#include <cmath>
+#include <primgrasp/objects/error.hpp>
+
+#include "bullet_math.hpp"
+#include "object_body.hpp"
+
+namespace primgrasp::physics_detail {
+
+namespace {
+
+/// Motor servo: the hinge's velocity target is this gain times its lag behind the coupled
+/// target (1/s), capped at kMaxJointSpeed. At 100/s a finger closing at 1.5 rad/s lags by
+/// 0.015 rad, well under the default stall lag (0.05 rad), so only a blocked joint stalls; a
+/// blocked one asks for the capped speed, so its motor pushes at its full torque limit.
+constexpr double kServoGain = 100.0;
+constexpr double kMaxJointSpeed = 4.0;  ///< rad/s
+/// A link without a mass in the URDF still needs one for Bullet (kg).
+constexpr double kMinBodyMass = 0.01;
+
+std::unique_ptr<btCollisionShape> link_shape(const LinkShape& s) {
+  std::unique_ptr<btCollisionShape> shape;
+  switch (s.type) {
+    case LinkShape::Type::Box:
+      shape = std::make_unique<btBoxShape>(to_bt(Eigen::Vector3d(s.box_size / 2)));
+      break;
+    case LinkShape::Type::Cylinder:
+      shape = std::make_unique<btCylinderShapeZ>(
+          btVector3(btScalar(s.radius), btScalar(s.radius), btScalar(s.length / 2)));
+      break;
+    case LinkShape::Type::Capsule:
+      shape = std::make_unique<btCapsuleShapeZ>(btScalar(s.radius), btScalar(s.length));
+      break;
+    case LinkShape::Type::Sphere:
+      shape = std::make_unique<btSphereShape>(btScalar(s.radius));
+      break;
+  }
+  if (s.type == LinkShape::Type::Box || s.type == LinkShape::Type::Cylinder)
+    shape->setMargin(btScalar(kShapeMargin));
+  return shape;
+}
+
+/// A rotation whose z is `axis` (the hinge axis of Bullet's frames).
+Eigen::Isometry3d z_along(const Eigen::Vector3d& axis) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized())
+                   .toRotationMatrix();
+  return T;
+}
+
+}  // namespace
+
+HandRig::HandRig(const HandModel& hand, const Eigen::VectorXd& dofs,
+                 const Eigen::Isometry3d& T_world_hand, const std::vector<double>& mu_of_link,
+                 const FingerDrive& drive)
+    : hand_(hand), drive_(drive), state_(hand, dofs), T_world_hand_(T_world_hand) {
+  for (std::size_t d = 0; d < hand.dofs().size(); ++d) {
+    dof_command_.push_back(state_.dofs()[Eigen::Index(d)]);
+    dof_stalled_.push_back(hand.dofs()[d].closes ? 0 : 1);
+  }
+  build_bodies(mu_of_link);
+  build_hinges();
+}
+
+HandRig::~HandRig() = default;
+
+void HandRig::build_bodies(const std::vector<double>& mu_of_link) {
+  const auto& links = hand_.links();
+  const auto& joints = hand_.joints();
+  const std::vector<Eigen::Isometry3d> T_hand_link = hand_.link_poses(state_.joints());
+  // A joint no closing DOF moves (fixed, undriven, or the held spread) joins its child to the
+  // parent's body: fewer bodies and constraints, and no drift where nothing should move.
+  auto rigid = [&](int j) {
+    const HandJoint& joint = joints[std::size_t(j)];
+    return joint.type == JointType::Fixed || joint.dof < 0 ||
+           !hand_.dofs()[std::size_t(joint.dof)].closes;
+  };
+  group_root_.assign(links.size(), -1);
+  body_of_link_root_.assign(links.size(), -1);
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    const int pj = links[k].parent_joint;
+    group_root_[k] = (pj >= 0 && rigid(pj))
+                         ? group_root_[std::size_t(joints[std::size_t(pj)].parent_link)]
+                         : int(k);
+    if (pj >= 0 && !rigid(pj) && joints[std::size_t(pj)].type != JointType::Revolute)
+      throw InputError("check_grasp: hand '" + hand_.name() + "': joint '" +
+                       joints[std::size_t(pj)].name +
+                       "': only revolute finger joints are simulated (prismatic is not yet)");
+  }
+  const int palm_root = group_root_[std::size_t(hand_.palm_link())];
+  bodies_.reserve(links.size());
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    if (group_root_[k] != int(k)) continue;
+    HandBody b;
+    b.root_link = int(k);
+    b.T_hand_root = T_hand_link[k];
+    b.shape = std::make_unique<btCompoundShape>(false);
+    double mass = 0.0;
+    const Eigen::Isometry3d T_root_hand = b.T_hand_root.inverse();
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      if (group_root_[l] != int(k)) continue;
+      mass += links[l].mass;
+      for (const LinkShape& s : links[l].shapes) {
+        b.children.push_back(link_shape(s));
+        b.shape->addChildShape(to_bt(T_root_hand * T_hand_link[l] * s.origin),
+                               b.children.back().get());
+        b.child_link.push_back(int(l));
+        b.child_mu.push_back(mu_of_link[l]);
+      }
+    }
+    const bool palm = int(k) == palm_root;
+    mass = palm ? 0.0 : std::max(mass, kMinBodyMass);
+    btVector3 inertia(0, 0, 0);
+    if (!palm && !b.children.empty()) b.shape->calculateLocalInertia(btScalar(mass), inertia);
+    if (!palm && b.children.empty()) inertia.setValue(1e-6f, 1e-6f, 1e-6f);
+    b.motion = std::make_unique<btDefaultMotionState>(to_bt(T_world_hand_ * b.T_hand_root));
+    btRigidBody::btRigidBodyConstructionInfo info(btScalar(mass), b.motion.get(), b.shape.get(),
+                                                  inertia);
+    info.m_friction = 1.0f;  // hand-object friction comes from the contact callback, per child
+    b.body = std::make_unique<btRigidBody>(info);
+    int flags = b.body->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK;
+    if (palm) flags |= btCollisionObject::CF_KINEMATIC_OBJECT;
+    if (b.children.empty()) flags |= btCollisionObject::CF_NO_CONTACT_RESPONSE;
+    b.body->setCollisionFlags(flags);
+    b.body->setActivationState(DISABLE_DEACTIVATION);
+    b.body->setUserIndex(kHandGroup);
+    if (palm) palm_body_ = bodies_.size();
+    body_of_link_root_[k] = int(bodies_.size());
+    bodies_.push_back(std::move(b));
+  }
+  for (HandBody& b : bodies_) b.body->setUserPointer(&b);
+}
+
+void HandRig::build_hinges() {
+  const auto& joints = hand_.joints();
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const HandJoint& joint = joints[j];
+    const int root_a = group_root_[std::size_t(joint.parent_link)];
+    if (joint.child_link < 0 || group_root_[std::size_t(joint.child_link)] != joint.child_link ||
+        root_a == joint.child_link)
+      continue;  // rigid: inside one body
+    HandBody& a = bodies_[std::size_t(body_of_link_root_[std::size_t(root_a)])];
+    HandBody& b = bodies_[std::size_t(body_of_link_root_[std::size_t(joint.child_link)])];
+    const std::vector<Eigen::Isometry3d> T_hand_link = hand_.link_poses(state_.joints());
+    // The joint frame, z along the axis, in A at the parent's side and in B at the child's
+    // (where the child link frame is the joint frame turned by the joint value).
+    const Eigen::Isometry3d frame_a = a.T_hand_root.inverse() *
+                                      T_hand_link[std::size_t(joint.parent_link)] * joint.origin *
+                                      z_along(joint.axis);
+    const Eigen::Isometry3d frame_b = z_along(joint.axis);
+    Hinge h;
+    h.joint = int(j);
+    h.dof = joint.dof;
+    const HandDof& dof = hand_.dofs()[std::size_t(joint.dof)];
+    h.direction = dof.closing_sign * (joint.multiplier < 0 ? -1.0 : 1.0);
+    h.max_torque = dof.joints.front() == int(j) ? drive_.proximal_torque : drive_.distal_torque;
+    // useReferenceFrameA: the hinge angle is B's turn relative to A about the axis, the joint
+    // value's sign.
+    h.constraint =
+        std::make_unique<btHingeConstraint>(*a.body, *b.body, to_bt(frame_a), to_bt(frame_b), true);
+    h.constraint->setLimit(btScalar(joint.lower), btScalar(joint.upper));
+    hinges_.push_back(std::move(h));
+  }
+}
+
+void HandRig::add_to(btDiscreteDynamicsWorld& world) {
+  for (HandBody& b : bodies_)
+    world.addRigidBody(b.body.get(), kHandGroup, kTableGroup | kObjectGroup);
+  for (Hinge& h : hinges_) world.addConstraint(h.constraint.get(), true);
+}
+
+void HandRig::remove_from(btDiscreteDynamicsWorld& world) {
+  for (Hinge& h : hinges_) world.removeConstraint(h.constraint.get());
+  for (HandBody& b : bodies_) world.removeRigidBody(b.body.get());
+}
+
+void HandRig::move_palm(const Eigen::Isometry3d& T_world_hand) {
+  T_world_hand_ = T_world_hand;
+  HandBody& palm = bodies_[palm_body_];
+  palm.motion->setWorldTransform(to_bt(T_world_hand_ * palm.T_hand_root));
+}
+
+void HandRig::drive_hinges(double dt) {
+  for (Hinge& h : hinges_) {
+    const double target = state_.joints()[h.joint];
+    const double angle = h.constraint->getHingeAngle();
+    const double velocity =
+        std::clamp(kServoGain * (target - angle), -kMaxJointSpeed, kMaxJointSpeed);
+    h.constraint->enableAngularMotor(true, btScalar(velocity), btScalar(h.max_torque * dt));
+  }
+}
+
+void HandRig::hold(double dt) { drive_hinges(dt); }
+
+void HandRig::close(double dt) {
+  const auto& joints = hand_.joints();
+  for (std::size_t d = 0; d < hand_.dofs().size(); ++d) {
+    if (dof_stalled_[d]) continue;
+    bool all_done = true;
+    for (const Hinge& h : hinges_) {
+      if (h.dof != int(d)) continue;
+      const HandJoint& joint = joints[std::size_t(h.joint)];
+      const double target = state_.joints()[h.joint];
+      const double lag = h.direction * (target - h.constraint->getHingeAngle());
+      const bool blocked = lag > drive_.stall_lag;
+      if (blocked && joint.breakaway && !state_.latched(h.joint)) state_.latch(hand_, h.joint);
+      const double closed_end = h.direction > 0 ? joint.upper : joint.lower;
+      all_done = all_done && (blocked || std::abs(target - closed_end) < 1e-12);
+    }
+    const HandDof& dof = hand_.dofs()[d];
+    if (all_done) {
+      dof_stalled_[d] = 1;
+      continue;
+    }
+    const double next = std::clamp(dof_command_[d] + dof.closing_sign * drive_.closing_speed * dt,
+                                   dof.lower, dof.upper);
+    if (next == dof_command_[d]) dof_stalled_[d] = 1;
+    dof_command_[d] = next;
+    state_.set_dof(hand_, int(d), next);
+  }
+  drive_hinges(dt);
+}
+
+bool HandRig::all_stalled() const {
+  return std::all_of(dof_stalled_.begin(), dof_stalled_.end(), [](char s) { return s != 0; });
+}
+
+const HandBody* HandRig::body_of(const btCollisionObject* object) const {
+  if (object == nullptr || object->getUserIndex() != kHandGroup) return nullptr;
+  return static_cast<const HandBody*>(object->getUserPointer());
+}
+
+}  // namespace primgrasp::physics_detail

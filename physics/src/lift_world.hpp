@@ -1,0 +1,71 @@
+#pragma once
+/// The Bullet world of one check: gravity, the table, the grasped object as a free rigid body,
+/// the scene's other objects as static obstacles, and (added by the caller) the hand. One per
+/// check and never shared, so checks on several threads do not meet.
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
+#include <BulletDynamics/ConstraintSolver/btSequentialImpulseConstraintSolver.h>
+#include <BulletDynamics/Dynamics/btDiscreteDynamicsWorld.h>
+
+#include <memory>
+#include <optional>
+#include <primgrasp/objects/scene.hpp>
+#include <primgrasp/physics/check_grasp.hpp>
+#include <vector>
+
+#include "hand_rig.hpp"
+#include "object_body.hpp"
+
+namespace primgrasp::physics_detail {
+
+class LiftWorld {
+ public:
+  /// The world of `truth` with truth.objects[grasped] free (mass `mass` kg) and the others
+  /// static. Gravity is -9.81 m/s^2 along the table normal (the scene's -z without a table).
+  LiftWorld(const Scene& truth, std::size_t grasped, double mass);
+  ~LiftWorld();
+  LiftWorld(const LiftWorld&) = delete;
+  LiftWorld& operator=(const LiftWorld&) = delete;
+
+  btDiscreteDynamicsWorld& world() { return *world_; }
+  /// One fixed step of dt seconds (exactly one Bullet substep).
+  void step(double dt);
+
+  /// The table's up direction (the scene's +z without a table).
+  const Eigen::Vector3d& up() const { return up_; }
+  bool has_table() const { return table_body_ != nullptr; }
+  /// Without a table the object is held in place (kinematic) until released.
+  void release_object();
+
+  /// The object's centre of mass in its own frame.
+  Eigen::Vector3d center_of_mass() const { return object_.T_object_body.translation(); }
+  /// The object's frame in the scene frame now.
+  Eigen::Isometry3d object_pose() const;
+  /// Any hand body touching the table (penetrating it by any amount).
+  bool hand_touches_table(const HandRig& hand);
+  /// The hand's contacts on the object (points closer than 1 mm), forces over the last step dt.
+  std::vector<LiftContact> hand_contacts(const HandRig& hand, double dt) const;
+
+ private:
+  std::unique_ptr<btRigidBody> make_static(btCollisionShape& shape, const btTransform& pose,
+                                           double friction);
+
+  btDefaultCollisionConfiguration configuration_;
+  btCollisionDispatcher dispatcher_{&configuration_};
+  btDbvtBroadphase broadphase_;
+  btSequentialImpulseConstraintSolver solver_;
+  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  Eigen::Vector3d up_ = Eigen::Vector3d::UnitZ();
+
+  std::unique_ptr<btStaticPlaneShape> table_shape_;
+  std::unique_ptr<btRigidBody> table_body_;
+  ObjectBody object_;
+  std::unique_ptr<btDefaultMotionState> object_motion_;
+  std::unique_ptr<btRigidBody> object_body_;
+  std::vector<ObjectBody> obstacles_;
+  std::vector<std::unique_ptr<btRigidBody>> obstacle_bodies_;
+};
+
+}  // namespace primgrasp::physics_detail

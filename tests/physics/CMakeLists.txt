@@ -1,0 +1,1 @@
+primgrasp_add_test_suite(physics primgrasp::physics primgrasp::planner)
