@@ -11,8 +11,10 @@ namespace {
 
 using Eigen::Vector3d;
 
-constexpr int kSegments = 48;         // around a solid of revolution: 0.2 % of the area lost
-constexpr int kStarSubdivisions = 4;  // 2562 vertices: about 4 deg between them
+// Coarse on purpose: the physics check decomposes a mesh body into convex pieces (HACD), whose
+// cost grows faster than the triangle count (minutes for 5000 triangles on this machine).
+constexpr int kSegments = 24;         // around a solid of revolution: 1.1 % of the area lost
+constexpr int kStarSubdivisions = 3;  // 642 vertices, 1280 triangles: about 8 deg apart
 
 /// The mesh moved to rest on z = 0, centred on the z axis (its bounding box's centre).
 TriangleMesh standing(const TriangleMesh& mesh) {
@@ -85,11 +87,14 @@ TriangleMesh cuddly_toy() {
   return standing(star_shaped_mesh(radius, s, kStarSubdivisions));
 }
 
-/// Massage ball: a sphere r 35 mm with 42 round bumps 3 mm high, 12 deg in angular radius,
-/// centred on the vertices of a once-subdivided icosahedron (about 32 deg apart: no overlap).
+/// Massage ball: a sphere r 35 mm with 32 round bumps 3 mm high, 16 deg in angular radius,
+/// centred on the vertices and face centres of an icosahedron (37 to 42 deg apart: no overlap).
 TriangleMesh massage_ball() {
-  const std::vector<Vector3d> bumps = icosphere(1).vertices;
-  const double cos_alpha = std::cos(12.0 * M_PI / 180.0);
+  const TriangleMesh ico = icosphere(0);
+  std::vector<Vector3d> bumps = ico.vertices;
+  for (const Eigen::Vector3i& t : ico.triangles)
+    bumps.push_back((ico.vertices[t[0]] + ico.vertices[t[1]] + ico.vertices[t[2]]).normalized());
+  const double cos_alpha = std::cos(16.0 * M_PI / 180.0);
   const RadialFunction radius = [&](const Vector3d& d) {
     double r = 0.035;
     for (const Vector3d& b : bumps) {
@@ -122,7 +127,7 @@ TriangleMesh wooden_pentagon() {
 TriangleMesh spectacle_case() {
   const double a = 0.03, b = 0.018, end = 0.025, half_middle = 0.08 - end;
   std::vector<EllipseStation> s;
-  constexpr int kEndStations = 12;
+  constexpr int kEndStations = 6;
   for (int k = 0; k <= kEndStations; ++k) {
     const double theta = M_PI / 2 * k / kEndStations;
     const double f = std::sin(theta);
@@ -162,7 +167,7 @@ TriangleMesh creme_tube() {
                                    {0.015, 0.012, 0.012, body},
                                    {0.015, 0.016, 0.016, body},
                                    {0.022, body, body, body}};
-  constexpr int kBodyStations = 16;
+  constexpr int kBodyStations = 8;
   for (int k = 1; k <= kBodyStations; ++k) {
     const double u = static_cast<double>(k) / kBodyStations;
     const double f = u * u * (3.0 - 2.0 * u);
