@@ -4,5 +4,5 @@ add_executable(primgrasp ${cli_sources})
 target_compile_options(primgrasp PRIVATE -Wall -Wextra)
 target_compile_definitions(primgrasp PRIVATE PRIMGRASP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(primgrasp PRIVATE primgrasp::objects primgrasp::hands primgrasp::camera
-  primgrasp::perception primgrasp::planner CLI11::CLI11)
+  primgrasp::perception primgrasp::planner primgrasp::physics CLI11::CLI11)
 install(TARGETS primgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -16,6 +16,7 @@
 #include "output.hpp"
 #include "plan_input.hpp"
 #include "plan_json.hpp"
+#include "plan_lift.hpp"
 
 namespace primgrasp::cli {
 
@@ -37,6 +38,8 @@ struct PlanOptions {
   bool all = false;
   bool no_volume = false;       ///< epsilon only: no hull volume (about a millisecond per grasp)
   std::optional<int> backoffs;  ///< re-closings without force closure; nullopt: GraspIt!'s 20
+  bool lift = false;            ///< check every returned grasp in physics (plan only)
+  std::string truth;            ///< the true scene or mesh for --lift (required for a cloud)
 };
 
 std::string number(double value) {
@@ -111,7 +114,8 @@ std::vector<double> to_vector(const Eigen::Vector3d& v) {
   return {clean(v.x()), clean(v.y()), clean(v.z())};
 }
 
-std::string plan_text(const PlanInput& input, const PlanResult& result, const HandModel& hand) {
+std::string plan_text(const PlanInput& input, const PlanResult& result, const HandModel& hand,
+                      const LiftResults* lifts) {
   std::ostringstream out;
   out << "hand " << hand.name() << "; poses of the palm in the " << input.scene.frame
       << " frame (m)\n";
@@ -126,13 +130,25 @@ std::string plan_text(const PlanInput& input, const PlanResult& result, const Ha
       out << "no grasp\n";
       continue;
     }
-    Table table({"rank", "method", "pregrasp", "epsilon", "volume", "approach", "position"});
+    std::vector<std::string> header{"rank",   "method",   "pregrasp", "epsilon",
+                                    "volume", "approach", "position"};
+    if (lifts) header.insert(header.end(), {"lift", "slip (m)"});
+    Table table(header);
+    const std::size_t o = std::size_t(&object - result.objects.data());
     for (std::size_t g = 0; g < object.grasps.size(); ++g) {
       const PlannedGrasp& grasp = object.grasps[g];
-      table.add_row({std::to_string(g + 1), grasp_method_name(grasp.method),
-                     pregrasp_name(grasp.pregrasp), fixed(grasp.quality.epsilon),
-                     fixed(grasp.quality.volume, 6), fixed(to_vector(grasp.approach), 3),
-                     fixed(to_vector(grasp.pose.translation()), 4)});
+      std::vector<std::string> row{std::to_string(g + 1),
+                                   grasp_method_name(grasp.method),
+                                   pregrasp_name(grasp.pregrasp),
+                                   fixed(grasp.quality.epsilon),
+                                   fixed(grasp.quality.volume, 6),
+                                   fixed(to_vector(grasp.approach), 3),
+                                   fixed(to_vector(grasp.pose.translation()), 4)};
+      if (lifts) {
+        const LiftResult& lift = (*lifts)[o][g];
+        row.insert(row.end(), {lift_stage_name(lift.stage), fixed(lift.slip_m, 4)});
+      }
+      table.add_row(row);
     }
     out << table.str();
   }
@@ -170,6 +186,7 @@ std::string compare_text(const PlanInput& input, const Comparison& comparison,
 
 void run(const PlanOptions& options, bool comparing) {
   const PlanRequest request = plan_request(options);
+  if (!options.truth.empty() && !options.lift) throw InputError("--truth: only with --lift");
   const HandModel hand = load_hand(options);
   const PlanInput input = read_input(options);
   std::string json, text;
@@ -178,9 +195,23 @@ void run(const PlanOptions& options, bool comparing) {
     json = compare_json(input, comparison, hand, options.seed).dump(2) + "\n";
     text = compare_text(input, comparison, hand);
   } else {
+    // The truth is read (and a missing one reported) before the plan's work.
+    const std::optional<Scene> truth =
+        options.lift ? std::optional<Scene>(lift_truth(input, options.truth, options.units == "mm"))
+                     : std::nullopt;
     const PlanResult result = plan(input.scene, hand, request);
-    json = plan_json(input, result, hand, options.seed).dump(2) + "\n";
-    text = plan_text(input, result, hand);
+    std::optional<LiftResults> lifts;
+    std::vector<std::vector<nlohmann::json>> lift_jsons;
+    if (truth) {
+      lifts = lift_checks(*truth, options.truth.empty(), input, result, hand, options.threads);
+      for (const auto& object : *lifts) {
+        lift_jsons.emplace_back();
+        for (const LiftResult& lift : object) lift_jsons.back().push_back(lift_json(lift));
+      }
+    }
+    json =
+        plan_json(input, result, hand, options.seed, lifts ? &lift_jsons : nullptr).dump(2) + "\n";
+    text = plan_text(input, result, hand, lifts ? &*lifts : nullptr);
   }
   if (!options.output.empty()) write_output(options.output, json);
   if (options.json)
@@ -189,7 +220,7 @@ void run(const PlanOptions& options, bool comparing) {
     write_output("-", text);
 }
 
-void add_options(CLI::App* command, PlanOptions& options) {
+void add_options(CLI::App* command, PlanOptions& options, bool planning) {
   command->add_option("input", options.input,
                       "a scene (.json), a mesh (.ply .obj .stl .dae .gltf .glb) or a cloud "
                       "(.pcd, or a .ply without faces)");
@@ -215,6 +246,13 @@ void add_options(CLI::App* command, PlanOptions& options) {
   command->add_option("--backoffs", options.backoffs,
                       "re-closings of a grasp without force closure, each 4 mm further back "
                       "(default 20, as GraspIt!); 0: close once, the cheapest plan");
+  if (!planning) return;
+  command->add_flag("--lift", options.lift,
+                    "check every returned grasp in physics (Bullet lift and shake on the true "
+                    "object): its outcome in the table and the JSON");
+  command->add_option("--truth", options.truth,
+                      "the true scene or mesh for --lift, in the input's frame (required when "
+                      "the input is a cloud; default: the input scene)");
 }
 
 }  // namespace
@@ -223,13 +261,13 @@ void add_plan_commands(CLI::App& app) {
   auto plan_options = std::make_shared<PlanOptions>();
   CLI::App* plan_command =
       app.add_subcommand("plan", "Ranked grasps per object of a scene, a mesh or a cloud");
-  add_options(plan_command, *plan_options);
+  add_options(plan_command, *plan_options, true);
   plan_command->callback([plan_options] { run(*plan_options, false); });
 
   auto compare_options = std::make_shared<PlanOptions>();
   CLI::App* compare_command = app.add_subcommand(
       "compare", "The thesis heuristic beside the planner's best grasp, per object");
-  add_options(compare_command, *compare_options);
+  add_options(compare_command, *compare_options, false);
   compare_command->callback([compare_options] { run(*compare_options, true); });
 }
 

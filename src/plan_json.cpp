@@ -59,7 +59,8 @@ nlohmann::json grasp_json(const PlannedGrasp& grasp, int rank) {
 }
 
 nlohmann::json plan_json(const PlanInput& input, const PlanResult& result, const HandModel& hand,
-                         std::uint64_t seed) {
+                         std::uint64_t seed,
+                         const std::vector<std::vector<nlohmann::json>>* lifts) {
   nlohmann::json out = header_json(input, hand, seed, result.planning_ms);
   out["objects"] = nlohmann::json::array();
   for (std::size_t o = 0; o < result.objects.size(); ++o) {
@@ -73,8 +74,10 @@ nlohmann::json plan_json(const PlanInput& input, const PlanResult& result, const
       primitives.push_back(primitive);
     }
     nlohmann::json grasps = nlohmann::json::array();
-    for (std::size_t g = 0; g < plan.grasps.size(); ++g)
+    for (std::size_t g = 0; g < plan.grasps.size(); ++g) {
       grasps.push_back(grasp_json(plan.grasps[g], static_cast<int>(g) + 1));
+      if (lifts) grasps.back()["lift"] = (*lifts)[o][g];
+    }
     out["objects"].push_back({{"name", plan.name}, {"primitives", primitives}, {"grasps", grasps}});
   }
   return out;

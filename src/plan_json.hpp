@@ -17,9 +17,11 @@ double clean(double value);
 nlohmann::json grasp_json(const PlannedGrasp& grasp, int rank);
 
 /// { hand, seed, units, timing_ms {perception, planning}, table, objects [{name, primitives
-/// (+ inliers for clouds), grasps}] }.
+/// (+ inliers for clouds), grasps}] }. With `lifts` (per object, per grasp), each grasp also
+/// carries "lift": lift_json() of its physics check.
 nlohmann::json plan_json(const PlanInput& input, const PlanResult& result, const HandModel& hand,
-                         std::uint64_t seed);
+                         std::uint64_t seed,
+                         const std::vector<std::vector<nlohmann::json>>* lifts = nullptr);
 
 /// { hand, seed, units, timing_ms, objects [{name, heuristic (a grasp or null),
 /// heuristic_failure, planner_best (a grasp or null), planner_grasps, beat_heuristic}] }.

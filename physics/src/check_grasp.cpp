@@ -6,6 +6,7 @@
 #include "hand_motion.hpp"
 #include "hand_rig.hpp"
 #include "lift_world.hpp"
+#include "object_symmetry.hpp"
 
 namespace primgrasp {
 
@@ -56,8 +57,13 @@ struct HandInWorld {
 /// failure and the slip.
 class LiftRun {
  public:
-  LiftRun(LiftWorld& world, HandRig& hand, const LiftRequest& request)
-      : world_(world), hand_(hand), request_(request), dt_(request.time_step) {}
+  LiftRun(LiftWorld& world, HandRig& hand, const LiftRequest& request,
+          const ObjectSymmetry& symmetry)
+      : world_(world),
+        hand_(hand),
+        request_(request),
+        dt_(request.time_step),
+        symmetry_(symmetry) {}
 
   void settle(const Eigen::Isometry3d& T_start) {
     for (int k = 0; k < steps_for(request_.settle_time); ++k)
@@ -96,7 +102,6 @@ class LiftRun {
     }
     world_.release_object();
     T_palm_object_ = T.inverse() * world_.object_pose();
-    closed_ = true;
     if (world_.hand_contacts(hand_, dt_).empty() && fail(LiftStage::Closing)) return false;
     return true;
   }
@@ -145,23 +150,23 @@ class LiftRun {
     return request_.stop_at_failure;
   }
 
-  /// How far the centre of mass moved and how far the object turned from pose a to pose b.
+  /// How far the centre of mass moved and how far the object turned from pose a to pose b, up
+  /// to the object's symmetry (see ObjectSymmetry).
   std::pair<double, double> deviation(const Eigen::Isometry3d& a,
                                       const Eigen::Isometry3d& b) const {
     const Eigen::Vector3d c = world_.center_of_mass();
     const double moved = (a * c - b * c).norm();
-    const double turned = Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
-    return {moved, turned};
+    return {moved, symmetry_.turn(a.linear(), b.linear())};
   }
 
   LiftWorld& world_;
   HandRig& hand_;
   const LiftRequest& request_;
   const double dt_;
+  const ObjectSymmetry symmetry_;
   double time_ = 0.0;
   Eigen::Isometry3d settled_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_palm_object_ = Eigen::Isometry3d::Identity();
-  bool closed_ = false;
   std::optional<LiftStage> failure_;
   double slip_m_ = 0.0, slip_rad_ = 0.0;
 };
@@ -187,7 +192,7 @@ LiftResult check_grasp(const Scene& truth, const HandModel& hand, const PlannedG
   HandRig rig(hand, start_dofs(hand, grasp), T_start, link_friction(hand, object, request), drive);
   const HandInWorld hand_in_world(rig, world);
 
-  LiftRun run(world, rig, request);
+  LiftRun run(world, rig, request, object_symmetry(object));
   run.settle(T_start);
   if (!run.approach(T_start, grasp.pose) || !run.close()) return run.result();
 

@@ -12,8 +12,8 @@ namespace {
 
 constexpr double kGravity = 9.81;          ///< m/s^2
 constexpr double kContactDistance = 1e-3;  ///< m: a hand point this close touches the object
-/// Solver iterations per step: Bullet's default (10) lets a 0.35 kg can held by three light
-/// fingers creep under the shake; 20 holds it, at about 1.6x the solver's time.
+/// Solver iterations per step: twice Bullet's default (10), for the stiff chains of a kinematic
+/// palm, light finger links and a heavier object.
 constexpr int kSolverIterations = 20;
 
 /// Bullet calls this for every new contact point involving a body flagged
@@ -56,6 +56,11 @@ LiftWorld::LiftWorld(const Scene& truth, std::size_t grasped, double mass) {
   world_ = std::make_unique<btDiscreteDynamicsWorld>(&dispatcher_, &broadphase_, &solver_,
                                                      &configuration_);
   world_->getSolverInfo().m_numIterations = kSolverIterations;
+  // Two friction directions per contact, cached between steps: with one, a can held in a
+  // wrap grasp creeps and spins under the lift (measured: 1 of 4 planner grasps of the can
+  // held with one, 4 of 4 with two).
+  world_->getSolverInfo().m_solverMode |=
+      SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
   const Object& object = truth.objects[grasped];
   if (truth.table) up_ = truth.table->normal.normalized();
   world_->setGravity(to_bt(Eigen::Vector3d(-kGravity * up_)));
