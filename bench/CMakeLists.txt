@@ -8,5 +8,5 @@ foreach(source ${bench_sources})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_compile_definitions(${name} PRIVATE PRIMGRASP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE primgrasp::objects primgrasp::hands primgrasp::camera
-    primgrasp::perception primgrasp::planner benchmark::benchmark)
+    primgrasp::perception primgrasp::planner primgrasp::physics benchmark::benchmark)
 endforeach()

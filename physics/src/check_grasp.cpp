@@ -100,10 +100,11 @@ class LiftRun {
       step(T, [this] { hand_.hold(dt_); });
       if (world_.hand_touches_table(hand_) && fail(LiftStage::Table)) return false;
     }
+    // Contacts before the release: re-adding the object to the world clears its manifolds.
+    const bool touching = !world_.hand_contacts(hand_, dt_).empty();
     world_.release_object();
     T_palm_object_ = T.inverse() * world_.object_pose();
-    if (world_.hand_contacts(hand_, dt_).empty() && fail(LiftStage::Closing)) return false;
-    return true;
+    return touching || !fail(LiftStage::Closing);
   }
 
   /// The palm along `path(t)` for `duration` s as stage `stage`; false when the run ends here.

@@ -40,14 +40,15 @@ std::vector<TriangleMesh> decompose(const TriangleMesh& mesh) {
   hacd.SetNPoints(points.size());
   hacd.SetTriangles(triangles.data());
   hacd.SetNTriangles(triangles.size());
-  // Bullet's own HACD demo settings, except the concavity: HACD measures it after scaling the
-  // mesh to its bounding-box diagonal, so 0.01 of the diagonal (about 1.5 mm on GraspIt!'s
-  // mug) keeps the handle's hole and the cup's inside open while merging a smooth side into
-  // one hull.
+  // Bullet's own HACD demo settings, except the concavity and the hull size. HACD's
+  // concavity is relative to the mesh's size; 0.01 keeps the pieces along a mug's walls (on
+  // GraspIt!'s mug: 255 pieces whose volumes add up to 1.09 times the solid's), where 0.1 to
+  // 100 already fill the cup (2.9 to 3 times the solid). 32 vertices per piece bound the cost
+  // of every contact query.
   hacd.SetCompacityWeight(0.1);
   hacd.SetVolumeWeight(0.0);
   hacd.SetNClusters(2);
-  hacd.SetNVerticesPerCH(64);
+  hacd.SetNVerticesPerCH(32);
   hacd.SetConcavity(0.01);
   hacd.SetAddExtraDistPoints(false);
   hacd.SetAddNeighboursDistPoints(false);
