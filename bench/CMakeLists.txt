@@ -9,4 +9,7 @@ foreach(source ${bench_sources})
   target_compile_definitions(${name} PRIVATE PRIMGRASP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE primgrasp::objects primgrasp::hands primgrasp::camera
     primgrasp::perception primgrasp::planner primgrasp::physics benchmark::benchmark)
+  if(name STREQUAL "trial_bench")
+    target_link_libraries(${name} PRIVATE primgrasp::trial)
+  endif()
 endforeach()

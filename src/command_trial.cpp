@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "output.hpp"
 #include "plan_json.hpp"
+#include "plan_lift.hpp"
 
 namespace primgrasp::cli {
 
@@ -78,21 +79,6 @@ nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
   const Eigen::Quaterniond q(pose.linear());
   return {{"position", to_vector(pose.translation())},
           {"orientation", {clean(q.x()), clean(q.y()), clean(q.z()), clean(q.w())}}};
-}
-
-nlohmann::json lift_json(const LiftResult& lift) {
-  nlohmann::json contacts = nlohmann::json::array();
-  for (const LiftContact& c : lift.final_contacts)
-    contacts.push_back({{"link", c.link},
-                        {"position", to_vector(c.position)},
-                        {"normal", to_vector(c.normal)},
-                        {"force", c.force}});
-  return {{"held", lift.held},
-          {"stage", lift_stage_name(lift.stage)},
-          {"slip_m", lift.slip_m},
-          {"slip_rad", lift.slip_rad},
-          {"simulated_time", lift.simulated_time},
-          {"final_contacts", contacts}};
 }
 
 nlohmann::json method_json(const trial::TrialGrasp& grasp) {
