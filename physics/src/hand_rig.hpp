@@ -7,8 +7,8 @@
 /// trajectory (the arm), which Bullet models exactly as a kinematic rigid body (its velocity
 /// taken from the motion, so contacts and the finger hinges see the arm's motion); a
 /// btMultiBody base is either fixed or free. The fingers are two-link chains of light links on
-/// that kinematic base, where the sequential-impulse solver keeps hinge drift far below a
-/// millimetre at a 1 ms step, and each hinge motor takes its torque limit directly as a maximum
+/// that kinematic base, where the sequential-impulse solver's hinge drift stays small at a 1 ms
+/// step, and each hinge motor takes its torque limit directly as a maximum
 /// impulse per step, which is the Barrett's motor-and-clutch behaviour we need (the coupling and
 /// breakaway come from the HandModel, commanded as per-joint targets).
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>

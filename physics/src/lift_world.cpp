@@ -57,8 +57,8 @@ LiftWorld::LiftWorld(const Scene& truth, std::size_t grasped, double mass) {
                                                      &configuration_);
   world_->getSolverInfo().m_numIterations = kSolverIterations;
   // Two friction directions per contact, cached between steps: with one, a can held in a
-  // wrap grasp creeps and spins under the lift (measured: 1 of 4 planner grasps of the can
-  // held with one, 4 of 4 with two).
+  // wrap grasp creeps and spins under the lift (measured on the can's top 4 planner grasps,
+  // with the full turn as the test: none held with one direction, 3 with two).
   world_->getSolverInfo().m_solverMode |=
       SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
   const Object& object = truth.objects[grasped];

@@ -168,48 +168,52 @@ TEST(CheckGrasp, ChecksInParallelEqualSerialChecksAtOneAndTwoThreads) {
   }
 }
 
+/// Runs `call`, which must throw InputError with exactly `message`.
+template <class Call>
+void expect_input_error(const Call& call, const std::string& message) {
+  try {
+    call();
+    ADD_FAILURE() << "no error, expected: " << message;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.what(), message);
+  }
+}
+
 TEST(CheckGrasp, BadRequestNamesTheField) {
   LiftRequest request;
   request.time_step = 0.0;
-  try {
-    check_grasp(can().scene, barrett(), centred_can_grasp(), request);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "LiftRequest.time_step: must be positive, got 0");
-  }
+  expect_input_error([&] { check_grasp(can().scene, barrett(), centred_can_grasp(), request); },
+                     "LiftRequest.time_step: must be positive, got 0");
 }
 
 TEST(CheckGrasp, ObjectIndexOutOfRangeIsAnInputError) {
   LiftRequest request;
   request.object = 3;
-  try {
-    check_grasp(can().scene, barrett(), centred_can_grasp(), request);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "LiftRequest.object: must be an index of the truth scene's 1 objects, got 3");
-  }
+  expect_input_error([&] { check_grasp(can().scene, barrett(), centred_can_grasp(), request); },
+                     "LiftRequest.object: must be an index of the truth scene's 1 objects, got 3");
 }
 
 TEST(CheckGrasp, GraspDofTheHandDoesNotHaveIsAnInputError) {
   PlannedGrasp g = centred_can_grasp();
   g.dofs.emplace_back("opening", 0.05);
-  try {
-    check_grasp(can().scene, barrett(), g);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "check_grasp: grasp.dofs: 'opening' is not a DOF of hand 'barrett_bh8_282'");
-  }
+  expect_input_error([&] { check_grasp(can().scene, barrett(), g); },
+                     "check_grasp: grasp.dofs: 'opening' is not a DOF of hand 'barrett_bh8_282'");
 }
 
 TEST(CheckGrasp, NegativeThreadCountIsAnInputError) {
-  try {
-    check_grasps(can().scene, barrett(), {}, {}, -1);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "check_grasps: threads: must be >= 0 (0 = all cores), got -1");
-  }
+  expect_input_error([&] { check_grasps(can().scene, barrett(), {}, {}, -1); },
+                     "check_grasps: threads: must be >= 0 (0 = all cores), got -1");
+}
+
+TEST(CheckGrasp, PrismaticFingerJointsAreRefusedWithTheirName) {
+  const HandModel gripper =
+      HandModel::load(testing::source_dir() / "hands" / "gripper" / "parallel_jaw.hand.json");
+  PlannedGrasp g = grasp_far_away();
+  g.pregrasp = Pregrasp::Pinch;
+  g.dofs = {{"opening", 0.085}};
+  expect_input_error([&] { check_grasp(can().scene, gripper, g); },
+                     "check_grasp: hand 'parallel_jaw': joint 'gripper_left_finger_joint': only "
+                     "revolute finger joints are simulated (prismatic is not yet)");
 }
 
 TEST(LiftStage, NamesRoundTrip) {

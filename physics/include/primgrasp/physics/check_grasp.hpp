@@ -40,9 +40,10 @@ struct LiftRequest {
   double shake_amplitude = 0.02;
   double shake_frequency = 2.0;      ///< Hz, > 0
   double shake_time_per_axis = 1.0;  ///< s, >= 0
-  /// s, > 0: Bullet's fixed step (one substep per step). 1 ms (1 kHz) is the coarsest at which
-  /// a 2 Hz shake of a 0.05 kg ball between fingers torqued at 2 N m stays stable with Bullet's
-  /// sequential-impulse solver; finer steps cost time linearly.
+  /// s, > 0 and <= 0.01: Bullet's fixed step (one substep per step). 1 ms (1 kHz) resolves
+  /// the finger servo's 10 ms time constant in 10 steps and the 2 Hz shake in 500 a period,
+  /// and keeps a fingertip closing at 1.5 rad/s (about 0.2 m/s) to 0.2 mm a step, below the
+  /// 0.5 mm shape margins, so it cannot tunnel into the object; finer steps cost time linearly.
   double time_step = 1e-3;
   /// kg/m^3, > 0: when set, the object's mass is its volume x this density (overriding the
   /// scene's mass); nullopt (default): the scene's mass.
