@@ -139,6 +139,22 @@ TEST(CheckGrasp, CanTwentyTimesHeavierSlipsOutOfTheCentredGrasp) {
       << lift_stage_name(r.stage);
 }
 
+TEST(CheckGrasp, FingersAllOnOneSideWithNothingOppositeDropTheCanInTheLift) {
+  // The centred grasp's palm pose with the hook pre-grasp (spread 180 deg): fingers 1 and 2
+  // turned beside the thumb, all on one side of the can and nothing opposite them; at the
+  // planned pose and 1 and 2 cm further back.
+  for (const double back : {0.0, 0.01, 0.02}) {
+    SCOPED_TRACE(back);
+    PlannedGrasp hook = centred_can_grasp();
+    hook.pregrasp = Pregrasp::Hook;
+    hook.pose.translation() -= back * hook.approach;
+    hook.dofs = {{"spread", M_PI}, {"f1", 0.0}, {"f2", 0.0}, {"f3", 0.0}};
+    const LiftResult r = check_grasp(can().scene, barrett(), hook);
+    EXPECT_FALSE(r.held);
+    EXPECT_EQ(r.stage, LiftStage::Lift) << lift_stage_name(r.stage);
+  }
+}
+
 TEST(CheckGrasp, GraspTwoCentimetresTooLowReportsTheTable) {
   PlannedGrasp low = centred_can_grasp();
   low.pose.translation().z() -= 0.02;
