@@ -139,6 +139,22 @@ TEST(CheckGrasp, CanTwentyTimesHeavierSlipsOutOfTheCentredGrasp) {
       << lift_stage_name(r.stage);
 }
 
+TEST(CheckGrasp, FingersAllOnOneSideWithNothingOppositeDropTheCanInTheLift) {
+  // The centred grasp's palm pose with the hook pre-grasp (spread 180 deg): fingers 1 and 2
+  // turned beside the thumb, all on one side of the can and nothing opposite them; at the
+  // planned pose and 1 and 2 cm further back.
+  for (const double back : {0.0, 0.01, 0.02}) {
+    SCOPED_TRACE(back);
+    PlannedGrasp hook = centred_can_grasp();
+    hook.pregrasp = Pregrasp::Hook;
+    hook.pose.translation() -= back * hook.approach;
+    hook.dofs = {{"spread", M_PI}, {"f1", 0.0}, {"f2", 0.0}, {"f3", 0.0}};
+    const LiftResult r = check_grasp(can().scene, barrett(), hook);
+    EXPECT_FALSE(r.held);
+    EXPECT_EQ(r.stage, LiftStage::Lift) << lift_stage_name(r.stage);
+  }
+}
+
 TEST(CheckGrasp, GraspTwoCentimetresTooLowReportsTheTable) {
   PlannedGrasp low = centred_can_grasp();
   low.pose.translation().z() -= 0.02;
@@ -168,48 +184,52 @@ TEST(CheckGrasp, ChecksInParallelEqualSerialChecksAtOneAndTwoThreads) {
   }
 }
 
+/// Runs `call`, which must throw InputError with exactly `message`.
+template <class Call>
+void expect_input_error(const Call& call, const std::string& message) {
+  try {
+    call();
+    ADD_FAILURE() << "no error, expected: " << message;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.what(), message);
+  }
+}
+
 TEST(CheckGrasp, BadRequestNamesTheField) {
   LiftRequest request;
   request.time_step = 0.0;
-  try {
-    check_grasp(can().scene, barrett(), centred_can_grasp(), request);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "LiftRequest.time_step: must be positive, got 0");
-  }
+  expect_input_error([&] { check_grasp(can().scene, barrett(), centred_can_grasp(), request); },
+                     "LiftRequest.time_step: must be positive, got 0");
 }
 
 TEST(CheckGrasp, ObjectIndexOutOfRangeIsAnInputError) {
   LiftRequest request;
   request.object = 3;
-  try {
-    check_grasp(can().scene, barrett(), centred_can_grasp(), request);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "LiftRequest.object: must be an index of the truth scene's 1 objects, got 3");
-  }
+  expect_input_error([&] { check_grasp(can().scene, barrett(), centred_can_grasp(), request); },
+                     "LiftRequest.object: must be an index of the truth scene's 1 objects, got 3");
 }
 
 TEST(CheckGrasp, GraspDofTheHandDoesNotHaveIsAnInputError) {
   PlannedGrasp g = centred_can_grasp();
   g.dofs.emplace_back("opening", 0.05);
-  try {
-    check_grasp(can().scene, barrett(), g);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "check_grasp: grasp.dofs: 'opening' is not a DOF of hand 'barrett_bh8_282'");
-  }
+  expect_input_error([&] { check_grasp(can().scene, barrett(), g); },
+                     "check_grasp: grasp.dofs: 'opening' is not a DOF of hand 'barrett_bh8_282'");
 }
 
 TEST(CheckGrasp, NegativeThreadCountIsAnInputError) {
-  try {
-    check_grasps(can().scene, barrett(), {}, {}, -1);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "check_grasps: threads: must be >= 0 (0 = all cores), got -1");
-  }
+  expect_input_error([&] { check_grasps(can().scene, barrett(), {}, {}, -1); },
+                     "check_grasps: threads: must be >= 0 (0 = all cores), got -1");
+}
+
+TEST(CheckGrasp, PrismaticFingerJointsAreRefusedWithTheirName) {
+  const HandModel gripper =
+      HandModel::load(testing::source_dir() / "hands" / "gripper" / "parallel_jaw.hand.json");
+  PlannedGrasp g = grasp_far_away();
+  g.pregrasp = Pregrasp::Pinch;
+  g.dofs = {{"opening", 0.085}};
+  expect_input_error([&] { check_grasp(can().scene, gripper, g); },
+                     "check_grasp: hand 'parallel_jaw': joint 'gripper_left_finger_joint': only "
+                     "revolute finger joints are simulated (prismatic is not yet)");
 }
 
 TEST(LiftStage, NamesRoundTrip) {
