@@ -11,7 +11,11 @@ foreach(source ${bench_sources})
     target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/${module}/src")
   endforeach()
   target_link_libraries(${name} PRIVATE primgrasp::objects primgrasp::hands primgrasp::camera
-    primgrasp::perception primgrasp::planner primgrasp::test_support benchmark::benchmark)
+    primgrasp::perception primgrasp::planner primgrasp::physics primgrasp::io
+    primgrasp::test_support benchmark::benchmark)
+  if(name STREQUAL "trial_bench")
+    target_link_libraries(${name} PRIVATE primgrasp::trial)
+  endif()
 endforeach()
 
 # The segmentation evaluation on labelled clouds (mOSD): a program, not a benchmark. It uses

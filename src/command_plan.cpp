@@ -20,6 +20,7 @@
 #include "grasp_text.hpp"
 #include "hand_option.hpp"
 #include "output.hpp"
+#include "plan_lift.hpp"
 
 namespace primgrasp::cli {
 
@@ -43,6 +44,8 @@ struct PlanOptions {
   bool no_volume = false;       ///< epsilon only: no hull volume (about a millisecond per grasp)
   std::optional<int> backoffs;  ///< re-closings without force closure; nullopt: GraspIt!'s 20
   bool no_cloud_obstacles = false;  ///< plan a cloud against its primitives and the table alone
+  bool lift = false;            ///< check every returned grasp in physics (plan only)
+  std::string truth;            ///< the true scene or mesh for --lift (required for a cloud)
 };
 
 /// The flag that sets each PlanRequest field: validate() names the field, the CLI the flag.
@@ -119,7 +122,8 @@ std::vector<double> to_vector(const Eigen::Vector3d& v) {
   return {json_number(v.x()), json_number(v.y()), json_number(v.z())};
 }
 
-std::string plan_text(const PlanInput& input, const PlanResult& result, const HandModel& hand) {
+std::string plan_text(const PlanInput& input, const PlanResult& result, const HandModel& hand,
+                      const LiftResults* lifts) {
   std::ostringstream out;
   out << "hand " << hand.name() << "; poses of the palm in the " << input.scene.frame
       << " frame (m)\n";
@@ -134,15 +138,26 @@ std::string plan_text(const PlanInput& input, const PlanResult& result, const Ha
       out << "no grasp: " << no_grasp_reason(object) << '\n';
       continue;
     }
-    Table table(
-        {"rank", "method", "pregrasp", "epsilon", "volume", "approach", "roll (deg)", "position"});
+    std::vector<std::string> header{"rank",   "method",     "pregrasp", "epsilon", "volume",
+                                    "approach", "roll (deg)", "position"};
+    if (lifts) header.insert(header.end(), {"lift", "slip (m)"});
+    Table table(header);
+    const std::size_t o = std::size_t(&object - result.objects.data());
     for (std::size_t g = 0; g < object.grasps.size(); ++g) {
       const PlannedGrasp& grasp = object.grasps[g];
-      table.add_row({std::to_string(g + 1), grasp_method_name(grasp.method),
-                     pregrasp_name(grasp.pregrasp), epsilon_text(grasp.quality.epsilon),
-                     volume_text(grasp.quality.volume), fixed(to_vector(grasp.approach), 3),
-                     roll_text(grasp.pose, input.scene.table),
-                     fixed(to_vector(grasp.pose.translation()), 4)});
+      std::vector<std::string> row{std::to_string(g + 1),
+                                   grasp_method_name(grasp.method),
+                                   pregrasp_name(grasp.pregrasp),
+                                   epsilon_text(grasp.quality.epsilon),
+                                   volume_text(grasp.quality.volume),
+                                   fixed(to_vector(grasp.approach), 3),
+                                   roll_text(grasp.pose, input.scene.table),
+                                   fixed(to_vector(grasp.pose.translation()), 4)};
+      if (lifts) {
+        const LiftResult& lift = (*lifts)[o][g];
+        row.insert(row.end(), {lift_stage_name(lift.stage), fixed(lift.slip_m, 4)});
+      }
+      table.add_row(row);
     }
     out << table.str();
   }
@@ -197,6 +212,7 @@ std::string output_format(const PlanOptions& options, bool comparing) {
 void run(const PlanOptions& options, bool comparing) {
   const std::string format = output_format(options, comparing);
   PlanRequest request = plan_request(options);
+  if (!options.truth.empty() && !options.lift) throw InputError("--truth: only with --lift");
   const HandModel hand = load_hand(options.hand);
   const PlanInput input = read_input(options);
   // A cloud's obstacle is what the camera saw; its neighbours' primitives are only a rough
@@ -211,21 +227,35 @@ void run(const PlanOptions& options, bool comparing) {
     json = compare_json(input, comparison, hand, options.seed).dump(2) + "\n";
     text = compare_text(input, comparison, hand);
   } else {
+    // The truth is read (and a missing one reported) before the plan's work.
+    const std::optional<Scene> truth =
+        options.lift ? std::optional<Scene>(lift_truth(input, options.truth, options.units == "mm"))
+                     : std::nullopt;
     const PlanResult result = plan(input.scene, hand, request);
+    std::optional<LiftResults> lifts;
+    std::vector<std::vector<nlohmann::json>> lift_jsons;
+    if (truth) {
+      lifts = lift_checks(*truth, options.truth.empty(), input, result, hand, options.threads);
+      for (const auto& object : *lifts) {
+        lift_jsons.emplace_back();
+        for (const LiftResult& lift : object) lift_jsons.back().push_back(lift_json(lift));
+      }
+    }
     if (format == "moveit") {
       MoveItGraspRequest moveit;
       moveit.approach_distance = request.standoff;
       json = moveit_grasps(result, input.scene, hand, moveit).dump(2) + "\n";
     } else {
-      json = plan_json(input, result, hand, options.seed).dump(2) + "\n";
+      json = plan_json(input, result, hand, options.seed, lifts ? &lift_jsons : nullptr).dump(2) +
+             "\n";
     }
-    text = plan_text(input, result, hand);
+    text = plan_text(input, result, hand, lifts ? &*lifts : nullptr);
   }
   if (!options.output.empty()) write_output(options.output, json);
   write_output("-", format == "text" ? text : json);
 }
 
-void add_options(CLI::App* command, PlanOptions& options) {
+void add_options(CLI::App* command, PlanOptions& options, bool planning) {
   command->add_option("input", options.input,
                       "a scene (.json), a mesh (.ply .obj .stl .dae .gltf .glb) or a cloud "
                       "(.pcd, or a .ply without faces)");
@@ -259,6 +289,13 @@ void add_options(CLI::App* command, PlanOptions& options) {
   command->add_option("--backoffs", options.backoffs,
                       "re-closings of a grasp without force closure, each 4 mm further back "
                       "(default 20, as GraspIt!); 0: close once, the cheapest plan");
+  if (!planning) return;
+  command->add_flag("--lift", options.lift,
+                    "check every returned grasp in physics (Bullet lift and shake on the true "
+                    "object): its outcome in the table and the JSON");
+  command->add_option("--truth", options.truth,
+                      "the true scene or mesh for --lift, in the input's frame (required when "
+                      "the input is a cloud; default: the input scene)");
 }
 
 }  // namespace
@@ -267,13 +304,13 @@ void add_plan_commands(CLI::App& app) {
   auto plan_options = std::make_shared<PlanOptions>();
   CLI::App* plan_command =
       app.add_subcommand("plan", "Ranked grasps per object of a scene, a mesh or a cloud");
-  add_options(plan_command, *plan_options);
+  add_options(plan_command, *plan_options, true);
   plan_command->callback([plan_options] { run(*plan_options, false); });
 
   auto compare_options = std::make_shared<PlanOptions>();
   CLI::App* compare_command = app.add_subcommand(
       "compare", "The thesis heuristic beside the planner's best grasp, per object");
-  add_options(compare_command, *compare_options);
+  add_options(compare_command, *compare_options, false);
   compare_command->callback([compare_options] { run(*compare_options, true); });
 }
 

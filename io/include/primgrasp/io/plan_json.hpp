@@ -5,6 +5,7 @@
 /// +y down, as the sensor and PCL).
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <vector>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/io/plan_input.hpp>
 #include <primgrasp/planner/plan.hpp>
@@ -31,9 +32,11 @@ nlohmann::json grasp_json(const PlannedGrasp& grasp, const std::string& object_n
                           const HandModel& hand);
 
 /// { hand, flange_link, seed, units, frame, timing_ms {perception, planning}, table, objects
-/// [{name, primitives (+ inliers for clouds), grasps, no_grasp_reason}] }.
+/// [{name, primitives (+ inliers for clouds), grasps, no_grasp_reason}] }. With `lifts` (per
+/// object, per grasp), each grasp also carries "lift": its physics check's outcome.
 nlohmann::json plan_json(const PlanInput& input, const PlanResult& result, const HandModel& hand,
-                         std::uint64_t seed);
+                         std::uint64_t seed,
+                         const std::vector<std::vector<nlohmann::json>>* lifts = nullptr);
 
 /// { hand, flange_link, seed, units, frame, timing_ms, objects [{name, heuristic (a grasp or null),
 /// heuristic_failure, planner_best (a grasp or null), planner_grasps, beat_heuristic}] }.
