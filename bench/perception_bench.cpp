@@ -3,9 +3,6 @@
 // plane and then a cylinder) on the same cloud, at 1 and 2 threads. The cloud is the real mug
 // scene when PRIMGRASP_DATA is set, else a rendered bottle, can and ball. Counters: radius of
 // the best cylinder found (m) and peak memory (VmHWM, MB).
-// clang-format off
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
 #include <benchmark/benchmark.h>
 #include <pcl/ModelCoefficients.h>
 #include <pcl/features/normal_3d.h>
@@ -22,13 +19,14 @@
 #include <fstream>
 #include <primgrasp/camera/look_at.hpp>
 #include <primgrasp/camera/render.hpp>
-#include <primgrasp/perception/clusters.hpp>
-#include <primgrasp/perception/normals.hpp>
-#include <primgrasp/perception/object_points.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <primgrasp/perception/shape_extraction.hpp>
-#include <primgrasp/perception/table_plane.hpp>
 #include <string>
+
+#include "clusters.hpp"
+#include "normals.hpp"
+#include "object_points.hpp"
+#include "table_plane.hpp"
 
 namespace pp = primgrasp::perception;
 

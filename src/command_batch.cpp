@@ -10,6 +10,8 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <primgrasp/io/plan_input.hpp>
+#include <primgrasp/io/plan_json.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/scene.hpp>
 #include <string>
@@ -19,8 +21,7 @@
 #include "commands.hpp"
 #include "grasp_database.hpp"
 #include "output.hpp"
-#include "plan_input.hpp"
-#include "plan_json.hpp"
+#include "plan_lift.hpp"
 #include "plan_options.hpp"
 #include "progress_bar.hpp"
 
@@ -34,6 +35,7 @@ struct BatchOptions : PlanOptions {
   std::string shard;  ///< "I/N": plan only the I-th of N slices
   bool quiet = false;
   bool strict = false;
+  bool lift = false;  ///< check every stored grasp in physics on the input itself
 };
 
 struct Shard {
@@ -74,9 +76,9 @@ ObjectRecord object_record(const Object& object) {
   return record;
 }
 
-/// Plans one input as `plan --json` would (on one thread: the batch runs inputs in parallel).
-/// Any error the input causes is recorded as its failure.
-InputRecord plan_one(const BatchInput& input, const PlanOptions& options,
+/// Plans one input as `plan --json` (with --lift: `plan --lift --json`) would, on one thread:
+/// the batch runs inputs in parallel. Any error the input causes is recorded as its failure.
+InputRecord plan_one(const BatchInput& input, const BatchOptions& options,
                      const PlanRequest& request, const HandModel& hand) {
   const auto start = std::chrono::steady_clock::now();
   InputRecord record;
@@ -94,8 +96,16 @@ InputRecord plan_one(const BatchInput& input, const PlanOptions& options,
     }
     if (input.material)
       for (Object& object : plan_input.scene.objects) object.material = *input.material;
-    const PlanResult result = plan(plan_input.scene, hand, request);
-    record.result = plan_json(plan_input, result, hand, options.seed);
+    PlanRequest input_request = request;
+    input_request.observed = plan_input.observed;  // a cloud's points are its obstacle
+    const PlanResult result = plan(plan_input.scene, hand, input_request);
+    std::vector<std::vector<nlohmann::json>> lifts;
+    if (options.lift)
+      for (const auto& object : lift_checks(plan_input.scene, true, plan_input, result, hand, 1)) {
+        lifts.emplace_back();
+        for (const LiftResult& lift : object) lifts.back().push_back(lift_json(lift));
+      }
+    record.result = plan_json(plan_input, result, hand, options.seed, options.lift ? &lifts : nullptr);
     record.timing = record.result.at("timing_ms");
     record.result.erase("timing_ms");
     for (const Object& object : plan_input.scene.objects)
@@ -126,9 +136,11 @@ int run_batch(const BatchOptions& options) {
   if (options.db.empty()) throw InputError("--db: give the grasp database file");
   const std::vector<BatchInput> all =
       batch_inputs(options.objects, options.units == "mm" ? 1e-3 : 1.0);
-  const HandModel hand = load_hand(options);
+  const HandModel hand = load_hand(options.hand);
   GraspDatabase db(options.db, true);
-  const std::int64_t settings = db.settings_id(planning_settings(options, hand));
+  nlohmann::json settings_json = planning_settings(options, hand);
+  settings_json["lift"] = options.lift;
+  const std::int64_t settings = db.settings_id(settings_json);
 
   std::vector<const BatchInput*> todo;
   std::size_t other_shards = 0, stored_before = 0;
@@ -275,6 +287,9 @@ void add_batch_commands(CLI::App& app) {
                     "I/N: plan only the I-th of N slices of OBJECTS (by content hash)");
   batch->add_flag("--quiet", options->quiet, "no progress bar");
   batch->add_flag("--strict", options->strict, "exit status 1 when an input failed");
+  batch->add_flag("--lift", options->lift,
+                  "check every stored grasp in physics (the lift-and-shake of plan --lift) on "
+                  "the input itself (not for clouds)");
   add_planning_options(batch, *options);
   batch->callback([options] {
     const int status = run_batch(*options);

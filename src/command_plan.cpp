@@ -5,29 +5,38 @@
 #include <memory>
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/io/moveit_grasp.hpp>
+#include <primgrasp/io/plan_input.hpp>
+#include <primgrasp/io/plan_json.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "command_views.hpp"
 #include "commands.hpp"
+#include "grasp_text.hpp"
+#include "hand_option.hpp"
 #include "output.hpp"
-#include "plan_input.hpp"
-#include "plan_json.hpp"
+#include "plan_lift.hpp"
 #include "plan_options.hpp"
 
 namespace primgrasp::cli {
 
 namespace {
 
-/// plan's and compare's flags: the planning ones, the input and the output.
+/// plan's and compare's flags: the planning ones, the input, the output, the checks.
 struct PlanCommandOptions : PlanOptions {
   std::string input;
   std::string views;  ///< a manifest of several clouds with camera poses (particle filter)
   bool json = false;
+  std::string format;  ///< text, json or moveit; empty: json with --json, else text
   std::string output;
+  bool no_cloud_obstacles = false;  ///< plan a cloud against its primitives and the table alone
+  bool lift = false;                ///< check every returned grasp in physics (plan only)
+  std::string truth;  ///< the true scene or mesh for --lift (required for a cloud)
 };
 
 PlanInput read_input(const PlanCommandOptions& options) {
@@ -56,10 +65,11 @@ PlanInput read_input(const PlanCommandOptions& options) {
 }
 
 std::vector<double> to_vector(const Eigen::Vector3d& v) {
-  return {clean(v.x()), clean(v.y()), clean(v.z())};
+  return {json_number(v.x()), json_number(v.y()), json_number(v.z())};
 }
 
-std::string plan_text(const PlanInput& input, const PlanResult& result, const HandModel& hand) {
+std::string plan_text(const PlanInput& input, const PlanResult& result, const HandModel& hand,
+                      const LiftResults* lifts) {
   std::ostringstream out;
   out << "hand " << hand.name() << "; poses of the palm in the " << input.scene.frame
       << " frame (m)\n";
@@ -71,16 +81,29 @@ std::string plan_text(const PlanInput& input, const PlanResult& result, const Ha
     if (!object.heuristic_failure.empty())
       out << "heuristic: no grasp: " << object.heuristic_failure << '\n';
     if (object.grasps.empty()) {
-      out << "no grasp\n";
+      out << "no grasp: " << no_grasp_reason(object) << '\n';
       continue;
     }
-    Table table({"rank", "method", "pregrasp", "epsilon", "volume", "approach", "position"});
+    std::vector<std::string> header{"rank",   "method",     "pregrasp", "epsilon", "volume",
+                                    "approach", "roll (deg)", "position"};
+    if (lifts) header.insert(header.end(), {"lift", "slip (m)"});
+    Table table(header);
+    const std::size_t o = std::size_t(&object - result.objects.data());
     for (std::size_t g = 0; g < object.grasps.size(); ++g) {
       const PlannedGrasp& grasp = object.grasps[g];
-      table.add_row({std::to_string(g + 1), grasp_method_name(grasp.method),
-                     pregrasp_name(grasp.pregrasp), fixed(grasp.quality.epsilon),
-                     fixed(grasp.quality.volume, 6), fixed(to_vector(grasp.approach), 3),
-                     fixed(to_vector(grasp.pose.translation()), 4)});
+      std::vector<std::string> row{std::to_string(g + 1),
+                                   grasp_method_name(grasp.method),
+                                   pregrasp_name(grasp.pregrasp),
+                                   epsilon_text(grasp.quality.epsilon),
+                                   volume_text(grasp.quality.volume),
+                                   fixed(to_vector(grasp.approach), 3),
+                                   roll_text(grasp.pose, input.scene.table),
+                                   fixed(to_vector(grasp.pose.translation()), 4)};
+      if (lifts) {
+        const LiftResult& lift = (*lifts)[o][g];
+        row.insert(row.end(), {lift_stage_name(lift.stage), fixed(lift.slip_m, 4)});
+      }
+      table.add_row(row);
     }
     out << table.str();
   }
@@ -93,51 +116,92 @@ std::string compare_text(const PlanInput& input, const Comparison& comparison,
   out << "hand " << hand.name() << "; heuristic and planner, poses in the " << input.scene.frame
       << " frame (m)\n\n";
   Table table({"object", "method", "pregrasp", "epsilon", "volume", "force closure", "approach",
-               "position", "planner grasps better"});
+               "roll (deg)", "position", "planner grasps better"});
   auto row = [&](const std::string& name, const char* method,
                  const std::optional<PlannedGrasp>& grasp, const std::string& why,
                  const std::string& better) {
     if (!grasp) {
-      table.add_row({name, method, "-", fixed(0.0), fixed(0.0, 6), "no", "-", why, better});
+      table.add_row({name, method, "-", "-", "-", "no", "-", "-", why, better});
       return;
     }
-    table.add_row({name, method, pregrasp_name(grasp->pregrasp), fixed(grasp->quality.epsilon),
-                   fixed(grasp->quality.volume, 6), grasp->quality.force_closure ? "yes" : "no",
-                   fixed(to_vector(grasp->approach), 3),
+    table.add_row({name, method, pregrasp_name(grasp->pregrasp),
+                   epsilon_text(grasp->quality.epsilon), volume_text(grasp->quality.volume),
+                   grasp->quality.force_closure ? "yes" : "no",
+                   fixed(to_vector(grasp->approach), 3), roll_text(grasp->pose, input.scene.table),
                    fixed(to_vector(grasp->pose.translation()), 4), better});
   };
   for (const ObjectComparison& object : comparison.objects) {
     row(object.name, "heuristic", object.heuristic,
         object.heuristic ? "" : "(" + object.heuristic_failure + ")",
         std::to_string(object.beat_heuristic) + " of " + std::to_string(object.planner_grasps));
-    row("", "planner", object.planner_best, "(no force-closure grasp)", "");
+    row("", "planner", object.planner_best,
+        "(" + (object.planner_failure.empty() ? "no force-closure grasp" : object.planner_failure) +
+            ")",
+        "");
   }
   out << table.str();
   return out.str();
 }
 
+/// The output format: --format, else json with --json, else text.
+std::string output_format(const PlanCommandOptions& options, bool comparing) {
+  const std::string format =
+      options.format.empty() ? (options.json ? "json" : "text") : options.format;
+  if (format != "text" && format != "json" && format != "moveit")
+    throw InputError("--format: must be text, json or moveit, got '" + format + "'");
+  if (options.json && format != "json") throw InputError("--json: contradicts --format " + format);
+  if (comparing && format == "moveit")
+    throw InputError("--format moveit: only plan writes MoveIt grasps, not compare");
+  return format;
+}
+
 void run(const PlanCommandOptions& options, bool comparing) {
-  const PlanRequest request = plan_request(options);
-  const HandModel hand = load_hand(options);
+  const std::string format = output_format(options, comparing);
+  PlanRequest request = plan_request(options);
+  if (!options.truth.empty() && !options.lift) throw InputError("--truth: only with --lift");
+  const HandModel hand = load_hand(options.hand);
   const PlanInput input = read_input(options);
+  // A cloud's obstacle is what the camera saw; its neighbours' primitives are only a rough
+  // model of the same points, so --no-cloud-obstacles leaves no obstacle at all.
+  if (input.kind == InputKind::Cloud && options.no_cloud_obstacles)
+    request.neighbours_as_obstacles = false;
+  else
+    request.observed = input.observed;
   std::string json, text;
   if (comparing) {
     const Comparison comparison = compare(input.scene, hand, request);
     json = compare_json(input, comparison, hand, options.seed).dump(2) + "\n";
     text = compare_text(input, comparison, hand);
   } else {
+    // The truth is read (and a missing one reported) before the plan's work.
+    const std::optional<Scene> truth =
+        options.lift ? std::optional<Scene>(lift_truth(input, options.truth, options.units == "mm"))
+                     : std::nullopt;
     const PlanResult result = plan(input.scene, hand, request);
-    json = plan_json(input, result, hand, options.seed).dump(2) + "\n";
-    text = plan_text(input, result, hand);
+    std::optional<LiftResults> lifts;
+    std::vector<std::vector<nlohmann::json>> lift_jsons;
+    if (truth) {
+      lifts = lift_checks(*truth, options.truth.empty(), input, result, hand, options.threads);
+      for (const auto& object : *lifts) {
+        lift_jsons.emplace_back();
+        for (const LiftResult& lift : object) lift_jsons.back().push_back(lift_json(lift));
+      }
+    }
+    if (format == "moveit") {
+      MoveItGraspRequest moveit;
+      moveit.approach_distance = request.standoff;
+      json = moveit_grasps(result, input.scene, hand, moveit).dump(2) + "\n";
+    } else {
+      json = plan_json(input, result, hand, options.seed, lifts ? &lift_jsons : nullptr).dump(2) +
+             "\n";
+    }
+    text = plan_text(input, result, hand, lifts ? &*lifts : nullptr);
   }
   if (!options.output.empty()) write_output(options.output, json);
-  if (options.json)
-    write_output("-", json);
-  else
-    write_output("-", text);
+  write_output("-", format == "text" ? text : json);
 }
 
-void add_options(CLI::App* command, PlanCommandOptions& options) {
+void add_options(CLI::App* command, PlanCommandOptions& options, bool planning) {
   command->add_option("input", options.input,
                       "a scene (.json), a mesh (.ply .obj .stl .dae .gltf .glb) or a cloud "
                       "(.pcd, or a .ply without faces)");
@@ -145,8 +209,21 @@ void add_options(CLI::App* command, PlanCommandOptions& options) {
                       "manifest (JSON) of several clouds with camera poses: track them with the "
                       "particle filter, then plan in the manifest's world frame");
   add_planning_options(command, options);
-  command->add_flag("--json", options.json, "JSON on stdout instead of tables");
+  command->add_flag("--json", options.json, "JSON on stdout instead of tables (--format json)");
+  command->add_option("--format", options.format,
+                      "text (default), json, or moveit (plan only: a JSON array of "
+                      "moveit_msgs/Grasp, docs/moveit.md); -o writes the JSON of the format");
   command->add_option("-o,--output", options.output, "also write the JSON to this file");
+  command->add_flag("--no-cloud-obstacles", options.no_cloud_obstacles,
+                    "a cloud: plan against the primitives and the table alone, not against the "
+                    "observed points they do not explain nor the other objects");
+  if (!planning) return;
+  command->add_flag("--lift", options.lift,
+                    "check every returned grasp in physics (Bullet lift and shake on the true "
+                    "object): its outcome in the table and the JSON");
+  command->add_option("--truth", options.truth,
+                      "the true scene or mesh for --lift, in the input's frame (required when "
+                      "the input is a cloud; default: the input scene)");
 }
 
 }  // namespace
@@ -155,13 +232,13 @@ void add_plan_commands(CLI::App& app) {
   auto plan_options = std::make_shared<PlanCommandOptions>();
   CLI::App* plan_command =
       app.add_subcommand("plan", "Ranked grasps per object of a scene, a mesh or a cloud");
-  add_options(plan_command, *plan_options);
+  add_options(plan_command, *plan_options, true);
   plan_command->callback([plan_options] { run(*plan_options, false); });
 
   auto compare_options = std::make_shared<PlanCommandOptions>();
   CLI::App* compare_command = app.add_subcommand(
       "compare", "The thesis heuristic beside the planner's best grasp, per object");
-  add_options(compare_command, *compare_options);
+  add_options(compare_command, *compare_options, false);
   compare_command->callback([compare_options] { run(*compare_options, true); });
 }
 

@@ -1,5 +1,7 @@
 #include "output.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -8,9 +10,9 @@
 #include <iostream>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/scene.hpp>
+#include <primgrasp/objects/temporary_file.hpp>
 #include <sstream>
 #include <system_error>
-#include <unistd.h>
 
 namespace primgrasp::cli {
 
@@ -22,8 +24,7 @@ void write_output(const std::string& file, const std::string& text) {
   }
   namespace fs = std::filesystem;
   const fs::path target(file);
-  const fs::path temp =
-      target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(getpid()));
+  const fs::path temp = temporary_beside(target);
   {
     std::ofstream out(temp, std::ios::binary);
     if (!out) throw InputError(file + ": cannot open for writing");
@@ -52,8 +53,8 @@ namespace {
 bool looks_numeric(const std::string& cell) {
   if (cell.empty()) return false;
   const char c = cell.front();
-  return std::isdigit(static_cast<unsigned char>(c)) || ((c == '-' || c == '+' || c == '.') &&
-                                                         cell.size() > 1);
+  return std::isdigit(static_cast<unsigned char>(c)) ||
+         ((c == '-' || c == '+' || c == '.') && cell.size() > 1);
 }
 }  // namespace
 

@@ -13,11 +13,13 @@
 #include <cstdint>
 #include <cstring>
 #include <primgrasp/objects/material.hpp>
-#include <primgrasp/planner/box_triangle_distance.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <type_traits>
 
+#include "box_triangle_distance.hpp"
 #include "grasp_object_impl.hpp"
+#include "obstacle_cloud_impl.hpp"
+#include "mesh_tree_cache.hpp"
 #include "piece_distance.hpp"
 #include "quad_box_gaps.hpp"
 
@@ -26,6 +28,10 @@ namespace {
 
 struct ShapeGeometry {
   std::shared_ptr<fcl::CollisionGeometryd> fcl;
+  /// A mesh shape's BVH for fcl::collide against a mesh object: FCL collides two BVH models
+  /// only when they share their bounding-volume type, and the object's is OBB (fcl, OBBRSS,
+  /// is what FCL's BVH distance needs). Null for primitives.
+  std::shared_ptr<fcl::CollisionGeometryd> fcl_obb;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in link frame
   LinkShape shape;  ///< for the analytic table distance (Primitives only)
   bool mesh = false;
@@ -335,16 +341,9 @@ HandCollisionModel::HandCollisionModel(const HandModel& hand, LinkGeometry geome
 
     const bool use_mesh = geometry == LinkGeometry::Meshes || link.shapes.empty();
     if (use_mesh && !link.mesh.empty()) {
-      auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      std::vector<fcl::Vector3d> vertices(link.mesh.vertices.begin(), link.mesh.vertices.end());
-      std::vector<fcl::Triangle> triangles;
-      for (const Eigen::Vector3i& t : link.mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
-      bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-      bvh->addSubModel(vertices, triangles);
-      bvh->endModel();
-      bvh->computeLocalAABB();
       ShapeGeometry g;
-      g.fcl = bvh;
+      g.fcl = make_bvh<fcl::OBBRSSd>(link.mesh);
+      g.fcl_obb = make_bvh<fcl::OBBd>(link.mesh);
       g.mesh = true;
       lc.shapes.push_back(std::move(g));
       continue;
@@ -384,8 +383,11 @@ bool HandCollisionModel::has_geometry(int link) const { return !impl_->links[lin
 double HandCollisionModel::reach(int link) const { return impl_->links[link].reach; }
 
 ContactWorld::ContactWorld(const GraspObject& object, const HandCollisionModel& hand,
-                           const std::optional<Table>& table)
-    : object_(&object), hand_(&hand), table_(table) {
+                           const std::optional<Table>& table, const ObstacleCloud* obstacles)
+    : object_(&object),
+      hand_(&hand),
+      table_(table),
+      obstacles_(obstacles && !obstacles->empty() ? obstacles : nullptr) {
   if (table_) {
     // Keep the plane's normal unit so distances are metres.
     const double norm = table_->normal.norm();
@@ -577,6 +579,47 @@ double ContactWorld::distance_to_table(int link) const {
   return d;
 }
 
+double ContactWorld::distance_to_obstacles(int link, double cutoff) const {
+  const LinkCollision& lc = hand_->impl().links[link];
+  if (!obstacles_ || lc.shapes.empty()) return std::numeric_limits<double>::infinity();
+  double d = cutoff;
+  for (const ShapeGeometry& g : lc.shapes) {
+    if (g.mesh) return std::min(cutoff, fcl_distance_to_obstacles(link));
+    d = obstacles_->impl().voxels.distance(g.shape, T_object_link_[link] * g.origin, d);
+  }
+  return d;
+}
+
+double ContactWorld::fcl_distance_to_obstacles(int link) const {
+  const LinkCollision& lc = hand_->impl().links[link];
+  if (!obstacles_ || lc.shapes.empty()) return std::numeric_limits<double>::infinity();
+  const fcl::OcTreed& tree = *obstacles_->impl().tree;
+  const fcl::Transform3d identity = fcl::Transform3d::Identity();
+  fcl::DistanceRequestd request;
+  request.gjk_solver_type = fcl::GST_INDEP;
+  double d = std::numeric_limits<double>::infinity();
+  for (const ShapeGeometry& g : lc.shapes) {
+    fcl::DistanceResultd result;
+    fcl::distance(&tree, identity, g.fcl.get(), T_object_link_[link] * g.origin, request, result);
+    d = std::min(d, std::max(0.0, result.min_distance));
+  }
+  return d;
+}
+
+double ContactWorld::obstacle_clearance() const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (!obstacles_) return kInf;
+  const int n = static_cast<int>(T_object_link_.size());
+  // Most hands end within a few centimetres of some point: a short query first.
+  constexpr double kNear = 0.02;
+  double d = kInf;
+  for (int l = 0; l < n; ++l) d = std::min(d, distance_to_obstacles(l, std::min(d, kNear)));
+  if (d < kNear) return d;
+  d = kInf;
+  for (int l = 0; l < n; ++l) d = std::min(d, distance_to_obstacles(l, d));
+  return d;
+}
+
 bool ContactWorld::collides_with_object(int link) const {
   const LinkCollision& lc = hand_->impl().links[link];
   if (lc.shapes.empty() || object_distance_lower_bound(link) > 0.0) return false;
@@ -588,7 +631,8 @@ bool ContactWorld::collides_with_object(int link) const {
     const fcl::Transform3d T = T_object_link_[link] * g.origin;
     fcl::CollisionResultd result;
     if (body.pieces.empty()) {
-      if (fcl::collide(body.bvh.get(), identity, g.fcl.get(), T, request, result) > 0) return true;
+      const fcl::CollisionGeometryd* shape = g.fcl_obb ? g.fcl_obb.get() : g.fcl.get();
+      if (fcl::collide(body.bvh.get(), identity, shape, T, request, result) > 0) return true;
     } else {
       for (const GraspObject::Impl::Piece& piece : body.pieces)
         if (fcl::collide(piece.geometry.get(), piece.pose, g.fcl.get(), T, request, result) > 0)

@@ -1,24 +1,20 @@
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/planner/approach_to_contact.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
 #include <sstream>
+
+#include "approach_to_contact.hpp"
 
 namespace primgrasp {
 
 namespace {
 
-std::string number(double value) {
-  std::ostringstream s;
-  s << value;
-  return s.str();
-}
-
 void check_positive(double value, const char* field) {
   if (!(std::isfinite(value) && value > 0.0))
     throw InputError(std::string("GraspRequest.") + field + ": must be finite and positive, got " +
-                     number(value));
+                     format_number(value));
 }
 
 void validate(const GraspRequest& request, const HandModel& hand) {
@@ -27,7 +23,7 @@ void validate(const GraspRequest& request, const HandModel& hand) {
   check_positive(request.backoff_step, "backoff_step");
   if (!(std::isfinite(request.merge_radius) && request.merge_radius >= 0.0))
     throw InputError("GraspRequest.merge_radius: must be finite and >= 0, got " +
-                     number(request.merge_radius));
+                     format_number(request.merge_radius));
   if (request.max_backoffs < 0)
     throw InputError("GraspRequest.max_backoffs: must be >= 0, got " +
                      std::to_string(request.max_backoffs));
@@ -90,7 +86,7 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
   outcome.final_state = open_state;
   outcome.palm_pose = request.start_pose;
 
-  ContactWorld world(object, collision, request.table);
+  ContactWorld world(object, collision, request.table, request.obstacles.get());
   ApproachRequest approach_request;
   approach_request.contact_band = request.contact_band;
   approach_request.max_travel = request.max_travel;
@@ -127,12 +123,17 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
         outcome.quality = quality;
         outcome.backoffs = backoff;
         outcome.touched_table = closed.touched_table;
+        outcome.touched_obstacle = closed.touched_obstacle;
       }
       if (quality.force_closure) break;
     }
   }
   outcome.dofs = outcome.final_state.dofs();
   outcome.joints = outcome.final_state.joints();
+  if (world.has_obstacles()) {
+    world.set_configuration(outcome.palm_pose, outcome.final_state);
+    outcome.clearance = world.obstacle_clearance();
+  }
   return outcome;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-/// Perception (design.md section 3): from a cloud to the table and the objects' primitives.
+/// Perception (docs/design.md section 3): from a cloud to the table and the objects' primitives.
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <optional>
 #include <primgrasp/objects/primitives.hpp>
 #include <primgrasp/objects/scene.hpp>
@@ -19,7 +20,7 @@ struct DetectedPrimitive {
 };
 
 struct DetectedObject {
-  std::vector<int> indices;                   ///< the cluster, cloud indices ascending
+  std::vector<int> indices;                   ///< its points, cloud indices ascending
   std::vector<DetectedPrimitive> primitives;  ///< most inliers first: [0] is the best
 };
 
@@ -29,6 +30,7 @@ struct StageTimes {
   double table_plane = 0.0;
   double object_points = 0.0;
   double clusters = 0.0;
+  double split = 0.0;  ///< cutting clusters into touching objects
   double object_normals = 0.0;
   double shapes = 0.0;
   double total = 0.0;
@@ -45,11 +47,21 @@ struct PerceptionResult {
   StageTimes times;
 };
 
-/// Runs design.md 3.1-3.6 (and 3.8, boxes) on `cloud`. Throws InputError when the request
+/// Runs docs/design.md 3.1-3.6 (and 3.8, boxes) on `cloud`. Throws InputError when the request
 /// breaks a rule; a cloud without a table or objects gives an empty result with its reason.
 PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request = {});
 
-/// The objects as a Scene in the camera frame ("object_0", "object_1", ...), with the table.
-Scene to_scene(const PerceptionResult& result);
+/// A perception result as a scene, and which detected object (cluster) each object came from.
+struct PerceivedScene {
+  /// Camera frame, with the table; an object per detected object with primitives, named
+  /// "object_<i>" after its index i in PerceptionResult::objects.
+  Scene scene;
+  /// Per object of `scene`, its index in PerceptionResult::objects (clusters without
+  /// primitives have no object, so the indices can skip).
+  std::vector<std::size_t> detected_object;
+};
+
+/// The detected objects with primitives as a Scene in the camera frame, with the table.
+PerceivedScene to_scene(const PerceptionResult& result);
 
 }  // namespace primgrasp::perception
