@@ -94,6 +94,9 @@ InputRecord plan_one(const BatchInput& input, const BatchOptions& options,
                          "not to clouds");
       plan_input.scene = scaled(plan_input.scene, input.scale);
     }
+    if (options.lift && plan_input.kind == InputKind::Cloud)
+      throw InputError(input.path.string() +
+                       ": --lift checks grasps on the true object, which a cloud does not give");
     if (input.material)
       for (Object& object : plan_input.scene.objects) object.material = *input.material;
     PlanRequest input_request = request;

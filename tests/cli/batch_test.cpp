@@ -18,8 +18,8 @@
 #include <string>
 #include <thread>
 
-#include "run_cli.hpp"
-#include "test_data.hpp"
+#include "support/run_cli.hpp"
+#include "support/test_data.hpp"
 
 namespace {
 
@@ -320,6 +320,18 @@ TEST(CliBatch, BadArgumentsGiveOneLineAndStatusTwo) {
     EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << args << ": " << run.err;
   }
   EXPECT_FALSE(fs::exists("/proc/primgrasp_unwritable.sqlite"));
+}
+
+TEST(CliBatch, LiftStoresEachGraspsPhysicsOutcome) {
+  const fs::path db = fresh("lift.sqlite");
+  const auto run = run_cli("batch " + quoted(example_meshes() / "box.obj") + " --db " +
+                           quoted(db) + " --lift --top-k 2");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(count_rows(db, "grasps"), 2);
+  const std::string content = database_content(db);
+  EXPECT_THAT(content, HasSubstr("\"held\":"));
+  EXPECT_THAT(content, HasSubstr("\"stage\":"));
+  EXPECT_THAT(content, HasSubstr("\"lift\":true"));  // a setting of its own
 }
 
 TEST(CliBatch, ListFileLineErrorsNameTheLine) {
