@@ -5,86 +5,43 @@
 #include <memory>
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/io/moveit_grasp.hpp>
+#include <primgrasp/io/plan_input.hpp>
+#include <primgrasp/io/plan_json.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "command_views.hpp"
 #include "commands.hpp"
+#include "grasp_text.hpp"
+#include "hand_option.hpp"
 #include "output.hpp"
-#include "plan_input.hpp"
-#include "plan_json.hpp"
+#include "plan_lift.hpp"
+#include "plan_options.hpp"
 #include "view_output.hpp"
 
 namespace primgrasp::cli {
 
 namespace {
 
-struct PlanOptions {
+/// plan's and compare's flags: the planning ones, the input, the output, the checks.
+struct PlanCommandOptions : PlanOptions {
   std::string input;
   std::string views;  ///< a manifest of several clouds with camera poses (particle filter)
-  std::string hand;   ///< description or URDF; empty = the Barrett hand
-  std::string method = "planner";
-  int top_k = 10;
-  int density = 2;
-  std::optional<double> mu;
-  unsigned long long seed = 1;
-  int threads = 1;
   bool json = false;
+  std::string format;  ///< text, json or moveit; empty: json with --json, else text
   std::string output;
-  std::string units = "m";
-  bool all = false;
-  bool no_volume = false;       ///< epsilon only: no hull volume (about a millisecond per grasp)
-  std::optional<int> backoffs;  ///< re-closings without force closure; nullopt: GraspIt!'s 20
-  ViewOptions view_output;      ///< --export, --html
+  bool no_cloud_obstacles = false;  ///< plan a cloud against its primitives and the table alone
+  bool lift = false;                ///< check every returned grasp in physics (plan only)
+  std::string truth;  ///< the true scene or mesh for --lift (required for a cloud)
+  ViewOptions view_output;  ///< --export, --html
 };
 
-std::string number(double value) {
-  std::ostringstream s;
-  s << value;
-  return s.str();
-}
-
-/// The flags as a PlanRequest; every bad value is reported with the flag's name.
-PlanRequest plan_request(const PlanOptions& options) {
-  PlanRequest request;
-  const std::optional<PlanMethod> method = parse_plan_method(options.method);
-  if (!method)
-    throw InputError("--method: must be planner, heuristic or both, got '" + options.method + "'");
-  request.method = *method;
-  if (options.top_k < 1)
-    throw InputError("--top-k: must be >= 1, got " + std::to_string(options.top_k));
-  request.top_k = options.top_k;
-  if (options.density < 1 || options.density > 3)
-    throw InputError("--density: must be 1, 2 or 3, got " + std::to_string(options.density));
-  request.density = options.density;
-  if (options.mu && !(std::isfinite(*options.mu) && *options.mu > 0.0))
-    throw InputError("--mu: must be a positive friction coefficient, got " + number(*options.mu));
-  request.mu = options.mu;
-  if (options.threads < 0)
-    throw InputError("--threads: must be >= 0 (0 = all cores), got " +
-                     std::to_string(options.threads));
-  request.threads = options.threads;
-  request.seed = options.seed;
-  request.include_without_force_closure = options.all;
-  request.grasp.compute_volume = !options.no_volume;
-  if (options.backoffs) {
-    if (*options.backoffs < 0)
-      throw InputError("--backoffs: must be >= 0, got " + std::to_string(*options.backoffs));
-    request.grasp.max_backoffs = *options.backoffs;
-  }
-  if (options.units != "m" && options.units != "mm")
-    throw InputError("--units: must be m or mm, got '" + options.units + "'");
-  return request;
-}
-
-HandModel load_hand(const PlanOptions& options) {
-  return options.hand.empty() ? HandModel::barrett() : HandModel::load(options.hand);
-}
-
-PlanInput read_input(const PlanOptions& options) {
+PlanInput read_input(const PlanCommandOptions& options) {
   if (!options.views.empty()) {
     perception::TrackerRequest request;
     request.seed = options.seed;
@@ -110,10 +67,11 @@ PlanInput read_input(const PlanOptions& options) {
 }
 
 std::vector<double> to_vector(const Eigen::Vector3d& v) {
-  return {clean(v.x()), clean(v.y()), clean(v.z())};
+  return {json_number(v.x()), json_number(v.y()), json_number(v.z())};
 }
 
-std::string plan_text(const PlanInput& input, const PlanResult& result, const HandModel& hand) {
+std::string plan_text(const PlanInput& input, const PlanResult& result, const HandModel& hand,
+                      const LiftResults* lifts) {
   std::ostringstream out;
   out << "hand " << hand.name() << "; poses of the palm in the " << input.scene.frame
       << " frame (m)\n";
@@ -125,16 +83,29 @@ std::string plan_text(const PlanInput& input, const PlanResult& result, const Ha
     if (!object.heuristic_failure.empty())
       out << "heuristic: no grasp: " << object.heuristic_failure << '\n';
     if (object.grasps.empty()) {
-      out << "no grasp\n";
+      out << "no grasp: " << no_grasp_reason(object) << '\n';
       continue;
     }
-    Table table({"rank", "method", "pregrasp", "epsilon", "volume", "approach", "position"});
+    std::vector<std::string> header{"rank",   "method",     "pregrasp", "epsilon", "volume",
+                                    "approach", "roll (deg)", "position"};
+    if (lifts) header.insert(header.end(), {"lift", "slip (m)"});
+    Table table(header);
+    const std::size_t o = std::size_t(&object - result.objects.data());
     for (std::size_t g = 0; g < object.grasps.size(); ++g) {
       const PlannedGrasp& grasp = object.grasps[g];
-      table.add_row({std::to_string(g + 1), grasp_method_name(grasp.method),
-                     pregrasp_name(grasp.pregrasp), fixed(grasp.quality.epsilon),
-                     fixed(grasp.quality.volume, 6), fixed(to_vector(grasp.approach), 3),
-                     fixed(to_vector(grasp.pose.translation()), 4)});
+      std::vector<std::string> row{std::to_string(g + 1),
+                                   grasp_method_name(grasp.method),
+                                   pregrasp_name(grasp.pregrasp),
+                                   epsilon_text(grasp.quality.epsilon),
+                                   volume_text(grasp.quality.volume),
+                                   fixed(to_vector(grasp.approach), 3),
+                                   roll_text(grasp.pose, input.scene.table),
+                                   fixed(to_vector(grasp.pose.translation()), 4)};
+      if (lifts) {
+        const LiftResult& lift = (*lifts)[o][g];
+        row.insert(row.end(), {lift_stage_name(lift.stage), fixed(lift.slip_m, 4)});
+      }
+      table.add_row(row);
     }
     out << table.str();
   }
@@ -147,97 +118,135 @@ std::string compare_text(const PlanInput& input, const Comparison& comparison,
   out << "hand " << hand.name() << "; heuristic and planner, poses in the " << input.scene.frame
       << " frame (m)\n\n";
   Table table({"object", "method", "pregrasp", "epsilon", "volume", "force closure", "approach",
-               "position", "planner grasps better"});
+               "roll (deg)", "position", "planner grasps better"});
   auto row = [&](const std::string& name, const char* method,
                  const std::optional<PlannedGrasp>& grasp, const std::string& why,
                  const std::string& better) {
     if (!grasp) {
-      table.add_row({name, method, "-", fixed(0.0), fixed(0.0, 6), "no", "-", why, better});
+      table.add_row({name, method, "-", "-", "-", "no", "-", "-", why, better});
       return;
     }
-    table.add_row({name, method, pregrasp_name(grasp->pregrasp), fixed(grasp->quality.epsilon),
-                   fixed(grasp->quality.volume, 6), grasp->quality.force_closure ? "yes" : "no",
-                   fixed(to_vector(grasp->approach), 3),
+    table.add_row({name, method, pregrasp_name(grasp->pregrasp),
+                   epsilon_text(grasp->quality.epsilon), volume_text(grasp->quality.volume),
+                   grasp->quality.force_closure ? "yes" : "no",
+                   fixed(to_vector(grasp->approach), 3), roll_text(grasp->pose, input.scene.table),
                    fixed(to_vector(grasp->pose.translation()), 4), better});
   };
   for (const ObjectComparison& object : comparison.objects) {
     row(object.name, "heuristic", object.heuristic,
         object.heuristic ? "" : "(" + object.heuristic_failure + ")",
         std::to_string(object.beat_heuristic) + " of " + std::to_string(object.planner_grasps));
-    row("", "planner", object.planner_best, "(no force-closure grasp)", "");
+    row("", "planner", object.planner_best,
+        "(" + (object.planner_failure.empty() ? "no force-closure grasp" : object.planner_failure) +
+            ")",
+        "");
   }
   out << table.str();
   return out.str();
 }
 
-void run(const PlanOptions& options, bool comparing) {
-  const PlanRequest request = plan_request(options);
-  const HandModel hand = load_hand(options);
+/// The output format: --format, else json with --json, else text.
+std::string output_format(const PlanCommandOptions& options, bool comparing) {
+  const std::string format =
+      options.format.empty() ? (options.json ? "json" : "text") : options.format;
+  if (format != "text" && format != "json" && format != "moveit")
+    throw InputError("--format: must be text, json or moveit, got '" + format + "'");
+  if (options.json && format != "json") throw InputError("--json: contradicts --format " + format);
+  if (comparing && format == "moveit")
+    throw InputError("--format moveit: only plan writes MoveIt grasps, not compare");
+  return format;
+}
+
+void run(const PlanCommandOptions& options, bool comparing) {
+  const std::string format = output_format(options, comparing);
+  PlanRequest request = plan_request(options);
+  if (!options.truth.empty() && !options.lift) throw InputError("--truth: only with --lift");
+  const HandModel hand = load_hand(options.hand);
   const PlanInput input = read_input(options);
-  nlohmann::json result_json;
-  std::string text;
+  // A cloud's obstacle is what the camera saw; its neighbours' primitives are only a rough
+  // model of the same points, so --no-cloud-obstacles leaves no obstacle at all.
+  if (input.kind == InputKind::Cloud && options.no_cloud_obstacles)
+    request.neighbours_as_obstacles = false;
+  else
+    request.observed = input.observed;
+  std::string json, text;
+  nlohmann::json result_json;  // plan's or compare's, drawn by --export and --html
   if (comparing) {
     const Comparison comparison = compare(input.scene, hand, request);
     result_json = compare_json(input, comparison, hand, options.seed);
+    json = result_json.dump(2) + "\n";
     text = compare_text(input, comparison, hand);
   } else {
+    // The truth is read (and a missing one reported) before the plan's work.
+    const std::optional<Scene> truth =
+        options.lift ? std::optional<Scene>(lift_truth(input, options.truth, options.units == "mm"))
+                     : std::nullopt;
     const PlanResult result = plan(input.scene, hand, request);
-    result_json = plan_json(input, result, hand, options.seed);
-    text = plan_text(input, result, hand);
+    std::optional<LiftResults> lifts;
+    std::vector<std::vector<nlohmann::json>> lift_jsons;
+    if (truth) {
+      lifts = lift_checks(*truth, options.truth.empty(), input, result, hand, options.threads);
+      for (const auto& object : *lifts) {
+        lift_jsons.emplace_back();
+        for (const LiftResult& lift : object) lift_jsons.back().push_back(lift_json(lift));
+      }
+    }
+    result_json = plan_json(input, result, hand, options.seed, lifts ? &lift_jsons : nullptr);
+    if (format == "moveit") {
+      MoveItGraspRequest moveit;
+      moveit.approach_distance = request.standoff;
+      json = moveit_grasps(result, input.scene, hand, moveit).dump(2) + "\n";
+    } else {
+      json = result_json.dump(2) + "\n";
+    }
+    text = plan_text(input, result, hand, lifts ? &*lifts : nullptr);
   }
-  const std::string json = result_json.dump(2) + "\n";
   ViewContent view{input.scene, std::nullopt, result_json};
-  if (input.kind == InputKind::Cloud) view.cloud_file = input.file;
+  if (input.kind == InputKind::Cloud && !input.file.empty()) view.cloud_file = input.file;
   write_views(options.view_output, view, hand);
   if (!options.output.empty()) write_output(options.output, json);
-  if (options.json)
-    write_output("-", json);
-  else
-    write_output("-", text);
+  write_output("-", format == "text" ? text : json);
 }
 
-void add_options(CLI::App* command, PlanOptions& options) {
+void add_options(CLI::App* command, PlanCommandOptions& options, bool planning) {
   command->add_option("input", options.input,
                       "a scene (.json), a mesh (.ply .obj .stl .dae .gltf .glb) or a cloud "
                       "(.pcd, or a .ply without faces)");
   command->add_option("--views", options.views,
                       "manifest (JSON) of several clouds with camera poses: track them with the "
                       "particle filter, then plan in the manifest's world frame");
-  command->add_option("--hand", options.hand,
-                      "hand description (.hand.json) or URDF; default: the Barrett BH8-282");
-  command->add_option("--method", options.method, "planner, heuristic or both (default planner)");
-  command->add_option("--top-k", options.top_k, "planner grasps per object (default 10)");
-  command->add_option("--density", options.density, "candidate density 1, 2 or 3 (default 2)");
-  command->add_option("--mu", options.mu,
-                      "friction of every contact (default: the material table)");
-  command->add_option("--seed", options.seed, "seed of every randomised step (default 1)");
-  command->add_option("--threads", options.threads, "worker threads, 0 = all cores (default 1)");
-  command->add_flag("--json", options.json, "JSON on stdout instead of tables");
+  add_planning_options(command, options);
+  command->add_flag("--json", options.json, "JSON on stdout instead of tables (--format json)");
+  command->add_option("--format", options.format,
+                      "text (default), json, or moveit (plan only: a JSON array of "
+                      "moveit_msgs/Grasp, docs/moveit.md); -o writes the JSON of the format");
   command->add_option("-o,--output", options.output, "also write the JSON to this file");
-  command->add_option("--units", options.units, "lengths of the input: m (default) or mm");
-  command->add_flag("--all", options.all, "keep grasps without force closure");
-  command->add_flag("--no-volume", options.no_volume,
-                    "rank by epsilon alone and skip the hull volume (reported as 0): the "
-                    "fast path for a robot loop");
-  command->add_option("--backoffs", options.backoffs,
-                      "re-closings of a grasp without force closure, each 4 mm further back "
-                      "(default 20, as GraspIt!); 0: close once, the cheapest plan");
+  command->add_flag("--no-cloud-obstacles", options.no_cloud_obstacles,
+                    "a cloud: plan against the primitives and the table alone, not against the "
+                    "observed points they do not explain nor the other objects");
   options.view_output.add_to(command);
+  if (!planning) return;
+  command->add_flag("--lift", options.lift,
+                    "check every returned grasp in physics (Bullet lift and shake on the true "
+                    "object): its outcome in the table and the JSON");
+  command->add_option("--truth", options.truth,
+                      "the true scene or mesh for --lift, in the input's frame (required when "
+                      "the input is a cloud; default: the input scene)");
 }
 
 }  // namespace
 
 void add_plan_commands(CLI::App& app) {
-  auto plan_options = std::make_shared<PlanOptions>();
+  auto plan_options = std::make_shared<PlanCommandOptions>();
   CLI::App* plan_command =
       app.add_subcommand("plan", "Ranked grasps per object of a scene, a mesh or a cloud");
-  add_options(plan_command, *plan_options);
+  add_options(plan_command, *plan_options, true);
   plan_command->callback([plan_options] { run(*plan_options, false); });
 
-  auto compare_options = std::make_shared<PlanOptions>();
+  auto compare_options = std::make_shared<PlanCommandOptions>();
   CLI::App* compare_command = app.add_subcommand(
       "compare", "The thesis heuristic beside the planner's best grasp, per object");
-  add_options(compare_command, *compare_options);
+  add_options(compare_command, *compare_options, false);
   compare_command->callback([compare_options] { run(*compare_options, true); });
 }
 

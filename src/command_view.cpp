@@ -7,7 +7,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "plan_input.hpp"
+#include <primgrasp/io/plan_input.hpp>
 #include "view_output.hpp"
 
 namespace primgrasp::cli {

@@ -1,5 +1,7 @@
 // The primgrasp program: subcommands in command_*.cpp. Every error a user can cause ends in
 // one line on stderr and exit status 2; a bug (anything else thrown) in exit status 1.
+#include <pcl/console/print.h>
+
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
@@ -8,6 +10,8 @@
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
+  // PCL's readers and filters print their own diagnostics; the user gets primgrasp's one line.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   CLI::App app{"primgrasp: from a tabletop point cloud to ranked grasps"};
   app.set_version_flag("--version", std::string("primgrasp ") + PRIMGRASP_VERSION);
   app.require_subcommand(1);
@@ -16,6 +20,8 @@ int main(int argc, char** argv) {
   primgrasp::cli::add_render_command(app);
   primgrasp::cli::add_extract_command(app);
   primgrasp::cli::add_plan_commands(app);
+  primgrasp::cli::add_trial_command(app);
+  primgrasp::cli::add_batch_commands(app);
   primgrasp::cli::add_view_command(app);
   try {
     app.parse(argc, argv);
@@ -25,6 +31,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's chosen status (batch --strict), already reported
   } catch (const CLI::ParseError& e) {
     std::cerr << "primgrasp: " << e.what() << '\n';
     return 2;

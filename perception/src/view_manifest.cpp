@@ -2,18 +2,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
+#include <primgrasp/objects/json_input.hpp>
 #include <primgrasp/perception/view_manifest.hpp>
 #include <sstream>
 
 namespace primgrasp::perception {
 
 namespace {
-
-std::string number_text(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
 
 // The numbers of a JSON array of exactly `size` finite numbers.
 std::vector<double> finite_numbers(const nlohmann::json& json, std::size_t size,
@@ -31,7 +27,7 @@ std::vector<double> finite_numbers(const nlohmann::json& json, std::size_t size,
     const double value = json[i].get<double>();
     if (!std::isfinite(value)) {
       throw InputError(where + "[" + std::to_string(i) + "]: must be finite, got " +
-                       number_text(value));
+                       format_number(value));
     }
     values.push_back(value);
   }
@@ -53,8 +49,8 @@ void validate_pose(const Eigen::Isometry3d& T, const std::string& where) {
   const double error = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (error > 1e-6 || R.determinant() < 0.0) {
     throw InputError(where + ": the rotation must be orthonormal with determinant +1 (within " +
-                     "1e-6), got deviation " + number_text(error) + " and determinant " +
-                     number_text(R.determinant()));
+                     "1e-6), got deviation " + format_number(error) + " and determinant " +
+                     format_number(R.determinant()));
   }
 }
 
@@ -65,12 +61,7 @@ ViewSequence load_view_sequence(const std::filesystem::path& manifest) {
     throw InputError(name + ": cannot read the view manifest: no such file");
   }
   std::ifstream in(manifest);
-  nlohmann::json json;
-  try {
-    in >> json;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(name + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json json = parse_json_input(in, name);
   ViewSequence sequence;
   const nlohmann::json* views = &json;
   std::string prefix = "views";
@@ -119,13 +110,13 @@ ViewSequence load_view_sequence(const std::filesystem::path& manifest) {
                                          where + ".pose.position", "a position [x, y, z]");
     const auto q = finite_numbers(member(pose, "orientation", where + ".pose"), 4,
                                   where + ".pose.orientation", "a quaternion [x, y, z, w]");
-    // [x, y, z, w] in files (design.md 2); Eigen's constructor takes w first.
+    // [x, y, z, w] in files (docs/design.md 2); Eigen's constructor takes w first.
     Eigen::Quaterniond orientation(q[3], q[0], q[1], q[2]);
     const double norm = orientation.norm();
     if (std::abs(norm - 1.0) > kUnitQuaternionTolerance) {
       throw InputError(where + ".pose.orientation: must be a unit quaternion [x, y, z, w] (norm " +
-                       "within " + number_text(kUnitQuaternionTolerance) + " of 1), got norm " +
-                       number_text(norm));
+                       "within " + format_number(kUnitQuaternionTolerance) + " of 1), got norm " +
+                       format_number(norm));
     }
     orientation.normalize();
     View view;

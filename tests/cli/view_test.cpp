@@ -17,8 +17,8 @@
 #include <regex>
 #include <string>
 
-#include "run_cli.hpp"
-#include "test_data.hpp"
+#include "support/run_cli.hpp"
+#include "support/test_data.hpp"
 
 namespace {
 

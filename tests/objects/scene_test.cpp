@@ -9,8 +9,8 @@
 #include <primgrasp/objects/scene.hpp>
 #include <primgrasp/objects/tessellate.hpp>
 
-#include "random_primitives.hpp"
-#include "../support/test_data.hpp"
+#include "support/random_primitives.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {
@@ -207,6 +207,34 @@ TEST(SceneErrors, ZeroAxis) {
 TEST(SceneErrors, UnknownPrimitiveType) {
   EXPECT_THAT(error_for([](json& j) { j["objects"][0]["primitives"][1]["type"] = "torus"; }),
               HasSubstr("objects[0].primitives[1].type: unknown primitive type \"torus\""));
+}
+
+TEST(SceneErrors, UnknownFrameNamesEveryFrameAScenePoseMayBeIn) {
+  EXPECT_THAT(error_for([](json& j) { j["frame"] = "moon"; }),
+              HasSubstr("frame: must be \"table\", \"camera\", \"object\" or \"world\", got "
+                        "\"moon\""));
+}
+
+TEST(Scene, EverySceneFrameRoundTrips) {
+  for (const std::string_view frame : kSceneFrames) {
+    Scene scene = load_scene(write_file("frame.json", kBottle));
+    scene.frame = std::string(frame);
+    const fs::path file = temp_dir() / "frame_round_trip.json";
+    save_scene(scene, file);
+    EXPECT_EQ(load_scene(file).frame, frame);
+  }
+}
+
+TEST(SceneErrors, SavingAnUnknownFrameWritesNothing) {
+  Scene scene = load_scene(write_file("frame.json", kBottle));
+  scene.frame = "lab";
+  const fs::path file = temp_dir() / "unknown_frame.json";
+  fs::remove(file);
+  EXPECT_THAT([&] { save_scene(scene, file); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("unknown_frame.json: Scene.frame: must be \"table\", \"camera\", "
+                            "\"object\" or \"world\", got \"lab\"")));
+  EXPECT_FALSE(fs::exists(file));
 }
 
 TEST(SceneErrors, UnknownMaterial) {

@@ -5,13 +5,9 @@
 
 #include <cmath>
 #include <filesystem>
-// clang-format off
-#include <primgrasp/objects/tessellate.hpp>  // before scene.hpp, which misses it
-// clang-format on
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/scene.hpp>
-#include <primgrasp/planner/approach_to_contact.hpp>
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
 #include <random>
@@ -19,8 +15,9 @@
 #include <string>
 #include <thread>
 
-#include "grasp_fixtures.hpp"
-#include "test_data.hpp"
+#include "approach_to_contact.hpp"
+#include "support/grasp_fixtures.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

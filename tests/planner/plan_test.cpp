@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "example_scenes.hpp"
-#include "grasp_fixtures.hpp"
-#include "planned_grasp_joints.hpp"
-#include "test_data.hpp"
+#include "support/example_scenes.hpp"
+#include "support/grasp_fixtures.hpp"
+#include "support/planned_grasp_joints.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {
@@ -427,7 +427,7 @@ TEST(Plan, BadRequestsNameTheField) {
   EXPECT_THAT(message(r), HasSubstr("PlanRequest.density: must be 1, 2 or 3, got 4"));
   r = {};
   r.threads = -1;
-  EXPECT_THAT(message(r), HasSubstr("PlanRequest.threads: must be >= 0"));
+  EXPECT_THAT(message(r), HasSubstr("PlanRequest.threads: must be within [0, 256]"));
   r = {};
   r.view_direction = Eigen::Vector3d::Zero();
   EXPECT_THAT(message(r), HasSubstr("PlanRequest.view_direction"));

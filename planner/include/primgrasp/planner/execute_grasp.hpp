@@ -2,11 +2,9 @@
 /// One grasp executed in the contact simulator, as GraspIt! does it: approach to contact,
 /// close the fingers with their coupling and breakaway, score the contacts; without force
 /// closure back off and close again.
-// clang-format off
-// object.hpp uses TessellationRequest without including its header: include it first.
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
 #include <Eigen/Geometry>
+#include <limits>
+#include <memory>
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/hands/hand_state.hpp>
@@ -17,6 +15,7 @@
 #include <primgrasp/planner/contact.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <primgrasp/planner/grasp_object.hpp>
+#include <primgrasp/planner/obstacle_cloud.hpp>
 #include <primgrasp/planner/wrench_space.hpp>
 #include <string>
 #include <vector>
@@ -37,7 +36,12 @@ struct GraspRequest {
   double merge_radius = 3e-3;  ///< contacts of one link closer than this merge (m), >= 0
   std::optional<double> mu;    ///< friction of every contact, > 0; nullopt: material table
   std::optional<Table> table;  ///< the table plane in the object frame; nullopt: none
-  int cone_edges = 8;          ///< edges of each linearised friction cone, >= 3
+  /// Observed points the hand must not enter (object frame); null (default): none. The
+  /// approach refuses a candidate whose hand meets them, as it does at the table; a closing
+  /// finger that meets them stops there (a breakaway joint latches). They are not the object:
+  /// no contact with them enters the wrench space.
+  std::shared_ptr<const ObstacleCloud> obstacles;
+  int cone_edges = 8;  ///< edges of each linearised friction cone, >= 3
   /// Also the hull volume (WrenchSpaceRequest::volume_method: the whole hull from the
   /// expanding polytope, qhull as its fallback); false: epsilon alone, by the faster search,
   /// volume 0 (WrenchSpaceRequest::compute_volume).
@@ -62,10 +66,14 @@ struct GraspOutcome {
   std::vector<Contact> contacts;                                ///< with the object, at the end
   std::vector<int> contact_links;                               ///< hand link index of each contact
   GraspQuality quality;                                         ///< of `contacts`
-  int closings = 0;            ///< finger closings carried out (1 + back-offs tried)
-  int backoffs = 0;            ///< back-off steps of the reported grasp
-  double travel = 0.0;         ///< approach distance (m) from start_pose to contact
-  bool touched_table = false;  ///< a link was stopped by the table while closing
+  int closings = 0;               ///< finger closings carried out (1 + back-offs tried)
+  int backoffs = 0;               ///< back-off steps of the reported grasp
+  double travel = 0.0;            ///< approach distance (m) from start_pose to contact
+  bool touched_table = false;     ///< a link was stopped by the table while closing
+  bool touched_obstacle = false;  ///< a link was stopped by the observed points while closing
+  /// m: the least distance of the hand's links, at the end, to the observed points' voxels
+  /// (GraspRequest::obstacles); +inf without them.
+  double clearance = std::numeric_limits<double>::infinity();
 };
 
 /// The closing's options of a grasp request: its contact band, merge radius and mu.
@@ -73,7 +81,7 @@ CloseRequest close_request_for(const GraspRequest& request);
 
 /// The quality options of a grasp request on `object`: its cone edges, compute_volume and
 /// compute_epsilon, torques about the object's centre of mass scaled by its max radius
-/// (design.md section 5).
+/// (docs/design.md section 5).
 WrenchSpaceRequest quality_request_for(const GraspObject& object, const GraspRequest& request);
 
 /// Back-offs are GraspIt!'s: every one re-opens the hand and closes it again from the open

@@ -1,19 +1,17 @@
 #pragma once
-/// The planning API (design.md section 6): per object of a scene, Miller candidates from all its
-/// primitives, each executed in the contact simulator against the whole object and the table,
+/// The planning API (docs/design.md section 6): per object of a scene, Miller candidates from all
+/// its primitives, each executed in the contact simulator against the whole object and the table,
 /// ranked by force-closure quality; the thesis heuristic beside it.
 ///
 /// Frames: the simulator works in the scene's own frame (the frame of the input: the table
 /// frame of a scene file, the camera frame of a cloud). Each object's body is taken as the
 /// scene gives it (its primitives, or its mesh, already posed in that frame), so every pose,
 /// approach, contact and normal of a PlanResult is in the input frame without a transform.
-// clang-format off
-// object.hpp uses TessellationRequest without including its header: include it first.
-#include <primgrasp/objects/tessellate.hpp>
-// clang-format on
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <memory>
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/hands/pregrasp.hpp>
@@ -22,6 +20,7 @@
 #include <primgrasp/planner/contact.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
 #include <primgrasp/planner/grasp_object.hpp>
+#include <primgrasp/planner/obstacle_cloud.hpp>
 #include <primgrasp/planner/wrench_space.hpp>
 #include <string>
 #include <utility>
@@ -46,14 +45,12 @@ struct PlanRequest {
   int density = 2;                          ///< GraspIt!'s candidate density mode, 1..3
   int top_k = 10;                           ///< planner grasps kept per object, >= 1
   /// Friction of every contact, > 0; nullopt (default): the material table (hand link
-  /// material against the object's material, design.md section 5).
+  /// material against the object's material, docs/design.md section 5).
   std::optional<double> mu;
   /// Keep planner grasps without force closure (ranked after all force-closure ones, by
   /// volume then candidate index); default false: drop them.
   bool include_without_force_closure = false;
-  int threads = 1;         ///< worker threads over candidates, >= 0; 0 = all cores
-  std::uint64_t seed = 1;  ///< seed of every randomised step (echoed in results; the
-                           ///< sampling and simulator are deterministic today)
+  int threads = 1;  ///< worker threads over candidates, >= 0; 0 = all cores
   /// The camera's viewing direction (input frame, any length > 0) for the heuristic; nullopt
   /// (default): from the input frame's origin to the object's centre of mass when the scene is
   /// in the camera frame ("camera"), else HeuristicRequest's default (-1, 0, -1) / sqrt 2: a
@@ -66,8 +63,20 @@ struct PlanRequest {
   /// fixed 0.18 m (GraspIt!'s limit, now compared with diameters) would leave a soccer ball
   /// (r 0.11 m) without a candidate although the Barrett hand closes around it.
   std::optional<double> max_span;
+  /// The points the camera saw (input frame, shared and immutable); null (default): none.
+  /// Each object's plan then avoids the points its own primitives do not explain and every
+  /// other observed point (unexplained_points()).
+  std::shared_ptr<const ObservedPoints> observed;
+  /// The other objects of the scene are obstacles of each object's plan (default true): by
+  /// their observed points when they own some, else by their bodies' surfaces (sampled at
+  /// half obstacle.resolution). A scene whose objects stand apart plans the same either way
+  /// (nothing to avoid).
+  bool neighbours_as_obstacles = true;
+  /// Resolution and noise margin of the obstacle (observed points or neighbours).
+  ObstacleRequest obstacle;
   /// Knobs of every execution (contact band, travel, back-offs, merge radius, cone edges).
-  /// Its pregrasp, pregrasp_dofs, start_pose, mu and table are set by plan() per candidate;
+  /// Its pregrasp, pregrasp_dofs, start_pose, mu, table and obstacles are set by plan() per
+  /// candidate;
   /// its compute_epsilon is ignored (plan() always reports epsilon, see plan()).
   GraspRequest grasp;
 };
@@ -85,14 +94,19 @@ struct PlannedGrasp {
   Pregrasp pregrasp = Pregrasp::Cylindrical;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< palm frame at the end
   Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();     ///< unit, the palm's +z
-  std::vector<std::pair<std::string, double>> dofs;        ///< final DOF values, hand order
-  std::vector<std::pair<std::string, double>> joints;      ///< final values by URDF joint name
-  GraspQuality quality;                                    ///< epsilon, volume, force closure
+  /// m, from the candidate's start pose to `pose` along `approach`: the way the hand came,
+  /// free of collision (negative when back-offs ended behind the start).
+  double approach_travel = 0.0;
+  std::vector<std::pair<std::string, double>> dofs;    ///< final DOF values, hand order
+  std::vector<std::pair<std::string, double>> joints;  ///< final values by URDF joint name
+  GraspQuality quality;                                ///< epsilon, volume, force closure
   std::vector<Contact> contacts;  ///< on the object surface, normals out of the object
   std::string label;              ///< the candidate's label ("cylinder side p1 s3 wrap")
   std::size_t candidate = 0;      ///< index in the object's candidate list (planner)
   int closings = 0;               ///< finger closings of this execution
   int backoffs = 0;               ///< back-off steps of the reported grasp
+  /// m: how near the hand came to the obstacle (GraspOutcome::clearance); +inf without one.
+  double clearance = std::numeric_limits<double>::infinity();
 };
 
 /// The order of ranking: force closure first, then epsilon, then volume (both larger first),
@@ -110,10 +124,16 @@ struct ObjectPlan {
   std::optional<PlannedGrasp> heuristic;
   /// Why there is no heuristic grasp although it was asked for (empty otherwise).
   std::string heuristic_failure;
-  std::size_t candidates = 0;     ///< planner candidates sampled
-  std::size_t executed = 0;       ///< of them, executed to a closing (not refused at the start
-                                  ///< or on the approach, and touching the object)
-  std::size_t closings = 0;       ///< finger closings over all candidates (with back-offs)
+  /// Why the planner kept no grasp although it was asked for, in words (empty otherwise): no
+  /// candidate fits the hand's span; every candidate collides at the start; the approaches
+  /// miss the object or hit the table; no closing reached force closure (with the best
+  /// epsilon of the closings that touched the table, when any did).
+  std::string planner_failure;
+  std::size_t candidates = 0;          ///< planner candidates sampled
+  std::size_t start_in_collision = 0;  ///< of them, refused at the start pose
+  std::size_t executed = 0;            ///< of them, executed to a closing (not refused at the start
+                                       ///< or on the approach, and touching the object)
+  std::size_t closings = 0;            ///< finger closings over all candidates (with back-offs)
   std::size_t force_closure = 0;  ///< executed grasps with force closure, not touching the table
   /// Planner grasps (all kept ones, before top_k) that rank before the heuristic grasp; 0
   /// without one.
@@ -192,6 +212,7 @@ struct ObjectComparison {
   std::string name;
   std::optional<PlannedGrasp> heuristic;     ///< the heuristic's grasp, when executed
   std::string heuristic_failure;             ///< why there is none
+  std::string planner_failure;               ///< why planner_best is empty (ObjectPlan's)
   std::optional<PlannedGrasp> planner_best;  ///< the planner's best grasp, when any
   std::size_t planner_grasps = 0;            ///< planner grasps kept (before top_k)
   std::size_t beat_heuristic = 0;            ///< of them, ranking before the heuristic's
