@@ -169,7 +169,7 @@ void check_ply_header(const fs::path& file) {
     throw InputError(file.string() + ": ASCII PLY data holds a byte that is not text");
   if (ascii ? lines < elements : data_bytes < min_bytes)
     throw InputError(file.string() + ": PLY data is shorter than its header's " +
-                     detail::format_number(elements) + " elements need (a cut-off file?)");
+                     format_number(elements) + " elements need (a cut-off file?)");
   if (ascii) return;
   if (data < head.size() && is_space_byte(static_cast<unsigned char>(head[data])))
     throw InputError(file.string() +

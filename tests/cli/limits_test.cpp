@@ -7,8 +7,8 @@
 #include <fstream>
 #include <string>
 
-#include "run_cli.hpp"
-#include "test_data.hpp"
+#include "support/run_cli.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

@@ -7,7 +7,7 @@
 #include <set>
 #include <string>
 
-#include "run_cli.hpp"
+#include "support/run_cli.hpp"
 
 namespace {
 

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "run_cli.hpp"
-#include "test_data.hpp"
+#include "support/run_cli.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "test_data.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

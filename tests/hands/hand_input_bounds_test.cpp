@@ -9,7 +9,7 @@
 #include <primgrasp/objects/error.hpp>
 #include <string>
 
-#include "input_error_message.hpp"
+#include "support/input_error_message.hpp"
 
 namespace primgrasp {
 namespace {

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "input_error_message.hpp"
-#include "mutations.hpp"
-#include "test_data.hpp"
+#include "support/input_error_message.hpp"
+#include "support/mutations.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

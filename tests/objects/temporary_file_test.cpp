@@ -11,7 +11,7 @@
 #include <primgrasp/objects/temporary_file.hpp>
 #include <string>
 
-#include "test_data.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

@@ -7,7 +7,7 @@
 #include <primgrasp/planner/plan.hpp>
 #include <set>
 
-#include "../planner/example_scenes.hpp"
+#include "support/example_scenes.hpp"
 
 namespace primgrasp {
 namespace {

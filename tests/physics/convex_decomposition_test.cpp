@@ -1,5 +1,5 @@
 // The convex decomposition of mesh bodies (physics/src/convex_decomposition): Bullet's HACD.
-#include "../../physics/src/convex_decomposition.hpp"
+#include "convex_decomposition.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/scene.hpp>
 
-#include "test_data.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {

@@ -9,7 +9,7 @@
 #include <primgrasp/trial/truth_scene.hpp>
 #include <random>
 
-#include "test_data.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp::trial {
 namespace {

@@ -8,7 +8,7 @@
 #include <primgrasp/trial/thesis_objects.hpp>
 #include <string>
 
-#include "test_data.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp::trial {
 namespace {
