@@ -1,6 +1,7 @@
 #include <cmath>
 #include <primgrasp/camera/camera_intrinsics.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/objects/limits.hpp>
 
 namespace primgrasp {

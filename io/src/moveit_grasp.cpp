@@ -86,7 +86,7 @@ std::vector<double> squeeze_efforts(const HandModel& hand, const std::vector<std
     double effort = 0.0;
     if (joint.dof >= 0) {
       const HandDof& dof = hand.dofs()[static_cast<std::size_t>(joint.dof)];
-      if (dof.closes)
+      if (dof.closes())
         effort = dof.closing_sign * (joint.multiplier < 0.0 ? -1.0 : 1.0) *
                  limits[static_cast<std::size_t>(*j)].second;
     }

@@ -75,6 +75,8 @@ PlanInput plan_input_from_cloud(const perception::Cloud& cloud, unsigned long lo
   return input;
 }
 
+namespace {
+
 PlanInput read_plan_input(const std::filesystem::path& file, bool millimetres,
                           unsigned long long seed, int threads) {
   std::error_code ec;

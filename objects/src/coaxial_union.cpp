@@ -1,4 +1,4 @@
-#include "coaxial_union.hpp"
+#include <primgrasp/objects/coaxial_union.hpp>
 
 #include <algorithm>
 #include <array>

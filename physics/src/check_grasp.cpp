@@ -31,7 +31,7 @@ Eigen::VectorXd start_dofs(const HandModel& hand, const PlannedGrasp& grasp) {
     if (!d)
       throw InputError("check_grasp: grasp.dofs: '" + name + "' is not a DOF of hand '" +
                        hand.name() + "'");
-    if (!hand.dofs()[std::size_t(*d)].closes) dofs[*d] = value;
+    if (!hand.dofs()[std::size_t(*d)].closes()) dofs[*d] = value;
   }
   return dofs;
 }

@@ -63,7 +63,7 @@ HandRig::HandRig(const HandModel& hand, const Eigen::VectorXd& dofs,
     : hand_(hand), drive_(drive), state_(hand, dofs), T_world_hand_(T_world_hand) {
   for (std::size_t d = 0; d < hand.dofs().size(); ++d) {
     dof_command_.push_back(state_.dofs()[Eigen::Index(d)]);
-    dof_stalled_.push_back(hand.dofs()[d].closes ? 0 : 1);
+    dof_stalled_.push_back(hand.dofs()[d].closes() ? 0 : 1);
   }
   build_bodies(mu_of_link);
   build_hinges();
@@ -80,7 +80,7 @@ void HandRig::build_bodies(const std::vector<double>& mu_of_link) {
   auto rigid = [&](int j) {
     const HandJoint& joint = joints[std::size_t(j)];
     return joint.type == JointType::Fixed || joint.dof < 0 ||
-           !hand_.dofs()[std::size_t(joint.dof)].closes;
+           !hand_.dofs()[std::size_t(joint.dof)].closes();
   };
   group_root_.assign(links.size(), -1);
   body_of_link_root_.assign(links.size(), -1);
