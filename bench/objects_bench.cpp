@@ -9,7 +9,7 @@
 #include <primgrasp/objects/object.hpp>
 #include <primgrasp/objects/tessellate.hpp>
 
-#include "coaxial_union.hpp"
+#include <primgrasp/objects/coaxial_union.hpp>
 
 namespace {
 

@@ -1,7 +1,7 @@
 // The exact moments of coaxial unions of solids of revolution: analytic cases, agreement with
 // the overlap integrator, invariance under rigid motion; and mass_properties(object)'s exact
 // shortcuts (contained primitives) against the integrator.
-#include "coaxial_union.hpp"
+#include <primgrasp/objects/coaxial_union.hpp>
 
 #include <gtest/gtest.h>
 

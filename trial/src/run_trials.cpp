@@ -258,13 +258,21 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
     run.inliers.push_back(p.inliers);
   }
 
-  Scene seen = perception::to_scene(perceived);
-  Object target = seen.objects[static_cast<std::size_t>(match)];
+  const perception::PerceivedScene seen_objects = perception::to_scene(perceived);
+  Scene seen = seen_objects.scene;
+  // to_scene leaves out detected objects without primitives: find the match's scene object.
+  const auto found = std::find(seen_objects.detected_object.begin(),
+                               seen_objects.detected_object.end(), static_cast<std::size_t>(match));
+  if (found == seen_objects.detected_object.end()) {
+    run.perception_failure = "the matched object has no primitive";
+    run.heuristic.failure = run.planner.failure = "perception: " + run.perception_failure;
+    return run;
+  }
+  Object target = seen.objects[static_cast<std::size_t>(found - seen_objects.detected_object.begin())];
   target.name = truth.objects[object].name;
   seen.objects = {std::move(target)};
   PlanRequest plan_request = request.plan;
   plan_request.method = PlanMethod::Both;
-  plan_request.seed = trial_seed(request.seed, object, trial, kPlan);
   plan_request.threads = 1;
   const ObjectPlan planned = plan(seen, hand, plan_request).objects.front();
 
