@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
-#include <primgrasp/planner/approach_to_contact.hpp>
+#include "approach_to_contact.hpp"
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
