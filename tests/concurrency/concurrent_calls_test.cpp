@@ -101,7 +101,7 @@ TEST(Concurrency, PlansFromSixThreadsEqualTheSerialPlansBitForBit) {
 }
 
 std::string fingerprint(const perception::PerceptionResult& result) {
-  return scene_to_json(perception::to_scene(result)).dump() + " " + result.reason;
+  return scene_to_json(perception::to_scene(result).scene).dump() + " " + result.reason;
 }
 
 TEST(Concurrency, ExtractFromSixThreadsEqualsTheSerialExtractBitForBit) {
