@@ -4,12 +4,11 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <primgrasp/objects/coaxial_union.hpp>
 #include <primgrasp/objects/mass_properties.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <primgrasp/objects/tessellate.hpp>
-
-#include <primgrasp/objects/coaxial_union.hpp>
 
 namespace {
 

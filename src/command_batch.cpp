@@ -108,7 +108,8 @@ InputRecord plan_one(const BatchInput& input, const BatchOptions& options,
         lifts.emplace_back();
         for (const LiftResult& lift : object) lifts.back().push_back(lift_json(lift));
       }
-    record.result = plan_json(plan_input, result, hand, options.seed, options.lift ? &lifts : nullptr);
+    record.result =
+        plan_json(plan_input, result, hand, options.seed, options.lift ? &lifts : nullptr);
     record.timing = record.result.at("timing_ms");
     record.result.erase("timing_ms");
     for (const Object& object : plan_input.scene.objects)

@@ -37,8 +37,8 @@ struct PlanCommandOptions : PlanOptions {
   std::string output;
   bool no_cloud_obstacles = false;  ///< plan a cloud against its primitives and the table alone
   bool lift = false;                ///< check every returned grasp in physics (plan only)
-  std::string truth;  ///< the true scene or mesh for --lift (required for a cloud)
-  ViewOptions view_output;  ///< --export, --html
+  std::string truth;                ///< the true scene or mesh for --lift (required for a cloud)
+  ViewOptions view_output;          ///< --export, --html
 };
 
 PlanInput read_input(const PlanCommandOptions& options) {
@@ -86,8 +86,8 @@ std::string plan_text(const PlanInput& input, const PlanResult& result, const Ha
       out << "no grasp: " << no_grasp_reason(object) << '\n';
       continue;
     }
-    std::vector<std::string> header{"rank",   "method",     "pregrasp", "epsilon", "volume",
-                                    "approach", "roll (deg)", "position"};
+    std::vector<std::string> header{"rank",   "method",   "pregrasp",   "epsilon",
+                                    "volume", "approach", "roll (deg)", "position"};
     if (lifts) header.insert(header.end(), {"lift", "slip (m)"});
     Table table(header);
     const std::size_t o = std::size_t(&object - result.objects.data());

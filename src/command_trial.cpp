@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/io/plan_json.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/trial/run_trials.hpp>
 #include <primgrasp/trial/truth_scene.hpp>
@@ -16,7 +17,6 @@
 
 #include "commands.hpp"
 #include "output.hpp"
-#include <primgrasp/io/plan_json.hpp>
 #include "plan_lift.hpp"
 
 namespace primgrasp::cli {
@@ -78,7 +78,8 @@ std::vector<double> to_vector(const Eigen::Vector3d& v) {
 nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
   const Eigen::Quaterniond q(pose.linear());
   return {{"position", to_vector(pose.translation())},
-          {"orientation", {json_number(q.x()), json_number(q.y()), json_number(q.z()), json_number(q.w())}}};
+          {"orientation",
+           {json_number(q.x()), json_number(q.y()), json_number(q.z()), json_number(q.w())}}};
 }
 
 nlohmann::json method_json(const trial::TrialGrasp& grasp, const std::string& object,

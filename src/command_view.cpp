@@ -2,12 +2,12 @@
 // `compare --json` or `extract --json` result.
 #include <fstream>
 #include <memory>
+#include <primgrasp/io/plan_input.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/scene.hpp>
 #include <string>
 
 #include "commands.hpp"
-#include <primgrasp/io/plan_input.hpp>
 #include "view_output.hpp"
 
 namespace primgrasp::cli {

@@ -1,9 +1,8 @@
 #include "plan_lift.hpp"
 
 #include <limits>
-#include <primgrasp/objects/error.hpp>
-
 #include <primgrasp/io/plan_json.hpp>
+#include <primgrasp/objects/error.hpp>
 
 namespace primgrasp::cli {
 

@@ -3,12 +3,11 @@
 /// primgrasp::physics) on the true scene, and its outcome as JSON.
 #include <nlohmann/json.hpp>
 #include <primgrasp/hands/hand_model.hpp>
+#include <primgrasp/io/plan_input.hpp>
 #include <primgrasp/physics/check_grasp.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <string>
 #include <vector>
-
-#include <primgrasp/io/plan_input.hpp>
 
 namespace primgrasp::cli {
 

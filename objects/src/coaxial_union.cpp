@@ -1,9 +1,8 @@
-#include <primgrasp/objects/coaxial_union.hpp>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <primgrasp/objects/coaxial_union.hpp>
 #include <primgrasp/objects/overloaded.hpp>
 
 namespace primgrasp {

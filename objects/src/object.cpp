@@ -2,11 +2,10 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <primgrasp/objects/coaxial_union.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <primgrasp/objects/tessellate.hpp>
-
-#include <primgrasp/objects/coaxial_union.hpp>
 
 namespace primgrasp {
 namespace {

@@ -13,12 +13,12 @@
 #include "box_from_planes.hpp"
 #include "clusters.hpp"
 #include "cylinder_caps.hpp"
+#include "floating_clusters.hpp"
 #include "normals.hpp"
 #include "object_points.hpp"
 #include "shape_sizes.hpp"
-#include "table_plane.hpp"
-#include "floating_clusters.hpp"
 #include "supported_shapes.hpp"
+#include "table_plane.hpp"
 #include "touching_objects.hpp"
 
 namespace primgrasp::perception {

@@ -18,8 +18,8 @@
 
 #include "box_triangle_distance.hpp"
 #include "grasp_object_impl.hpp"
-#include "obstacle_cloud_impl.hpp"
 #include "mesh_tree_cache.hpp"
+#include "obstacle_cloud_impl.hpp"
 #include "piece_distance.hpp"
 #include "quad_box_gaps.hpp"
 

@@ -19,7 +19,6 @@
 
 #include "heuristic.hpp"
 #include "planner_failure.hpp"
-
 #include "scene_limits.hpp"
 
 namespace primgrasp {
@@ -652,8 +651,12 @@ ObjectPlan plan_object(std::size_t index, const Scene& scene, const HandCollisio
   result.name = input_object.name;
   const Object object = planning_object(input_object);
   const GraspObject grasp_object(object);
-  const ObjectPlanning planning{object,  grasp_object, scene,
-                                collision, chains,     request,
+  const ObjectPlanning planning{object,
+                                grasp_object,
+                                scene,
+                                collision,
+                                chains,
+                                request,
                                 object_obstacles(scene, index, object, request)};
   if (request.method != PlanMethod::Planner) execute_heuristic(planning, result);
   std::vector<PlannedGrasp> kept;

@@ -324,8 +324,8 @@ TEST(CliBatch, BadArgumentsGiveOneLineAndStatusTwo) {
 
 TEST(CliBatch, LiftStoresEachGraspsPhysicsOutcome) {
   const fs::path db = fresh("lift.sqlite");
-  const auto run = run_cli("batch " + quoted(example_meshes() / "box.obj") + " --db " +
-                           quoted(db) + " --lift --top-k 2");
+  const auto run = run_cli("batch " + quoted(example_meshes() / "box.obj") + " --db " + quoted(db) +
+                           " --lift --top-k 2");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_EQ(count_rows(db, "grasps"), 2);
   const std::string content = database_content(db);

@@ -1,12 +1,11 @@
 // The exact moments of coaxial unions of solids of revolution: analytic cases, agreement with
 // the overlap integrator, invariance under rigid motion; and mass_properties(object)'s exact
 // shortcuts (contained primitives) against the integrator.
-#include <primgrasp/objects/coaxial_union.hpp>
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <filesystem>
+#include <primgrasp/objects/coaxial_union.hpp>
 #include <primgrasp/objects/object.hpp>
 #include <primgrasp/objects/scene.hpp>
 #include <random>

@@ -7,7 +7,6 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
-#include "approach_to_contact.hpp"
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
@@ -15,6 +14,7 @@
 #include <random>
 #include <vector>
 
+#include "approach_to_contact.hpp"
 #include "support/grasp_fixtures.hpp"
 
 namespace primgrasp {

@@ -268,7 +268,8 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
     run.heuristic.failure = run.planner.failure = "perception: " + run.perception_failure;
     return run;
   }
-  Object target = seen.objects[static_cast<std::size_t>(found - seen_objects.detected_object.begin())];
+  Object target =
+      seen.objects[static_cast<std::size_t>(found - seen_objects.detected_object.begin())];
   target.name = truth.objects[object].name;
   seen.objects = {std::move(target)};
   PlanRequest plan_request = request.plan;

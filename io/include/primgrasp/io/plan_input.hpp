@@ -6,8 +6,8 @@
 #include <memory>
 #include <optional>
 #include <primgrasp/objects/scene.hpp>
-#include <primgrasp/planner/obstacle_cloud.hpp>
 #include <primgrasp/perception/cloud.hpp>
+#include <primgrasp/planner/obstacle_cloud.hpp>
 #include <string>
 #include <vector>
 

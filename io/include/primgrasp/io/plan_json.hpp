@@ -5,11 +5,11 @@
 /// +y down, as the sensor and PCL).
 #include <cstdint>
 #include <nlohmann/json.hpp>
-#include <vector>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/io/plan_input.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <string>
+#include <vector>
 
 namespace primgrasp {
 
