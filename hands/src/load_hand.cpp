@@ -743,12 +743,8 @@ Description read_description(const fs::path& file, bool& derived) {
     }
     d.file = beside;
   }
-  const std::string text = read_text(d.file, "hand description");
-  try {
-    d.root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(d.file.string() + ": malformed JSON: " + e.what());
-  }
+  std::istringstream text(read_text(d.file, "hand description"));
+  d.root = parse_json_input(text, d.file.string());
   if (!d.root.is_object()) throw InputError(d.file.string() + ": must be a JSON object");
   check_fields(d, d.root, "",
                {"name", "urdf", "root_link", "palm_link", "palm_frame", "flange", "tcp", "dofs",

@@ -317,7 +317,7 @@ TEST(CliPlanErrors, CompareChecksItsFlagsToo) {
   expect_one_line_error("compare '" + kBottle + "' --density 4",
                         "--density: must be 1, 2 or 3, got 4");
   expect_one_line_error("compare '" + kBottle + "' --threads -2",
-                        "--threads: must be >= 0 (0 = all cores), got -2");
+                        "--threads: must be within [0, 256] (0 = all cores), got -2");
 }
 
 TEST(CliPlanErrors, UnknownInputType) {

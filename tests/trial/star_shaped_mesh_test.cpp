@@ -1,7 +1,8 @@
+#include "star_shaped_mesh.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <primgrasp/trial/star_shaped_mesh.hpp>
 #include <random>
 
 namespace primgrasp::trial {

@@ -1,8 +1,9 @@
+#include "swept_mesh.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <primgrasp/trial/swept_mesh.hpp>
 #include <random>
 #include <stdexcept>
 

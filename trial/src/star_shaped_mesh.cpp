@@ -1,6 +1,7 @@
+#include "star_shaped_mesh.hpp"
+
 #include <cmath>
 #include <map>
-#include <primgrasp/trial/star_shaped_mesh.hpp>
 #include <stdexcept>
 #include <string>
 #include <utility>

@@ -1,5 +1,6 @@
+#include "swept_mesh.hpp"
+
 #include <cmath>
-#include <primgrasp/trial/swept_mesh.hpp>
 #include <stdexcept>
 #include <string>
 

@@ -1,9 +1,10 @@
 #include <cmath>
 #include <primgrasp/objects/mesh_io.hpp>
-#include <primgrasp/trial/star_shaped_mesh.hpp>
-#include <primgrasp/trial/swept_mesh.hpp>
 #include <primgrasp/trial/thesis_objects.hpp>
 #include <utility>
+
+#include "star_shaped_mesh.hpp"
+#include "swept_mesh.hpp"
 
 namespace primgrasp::trial {
 
