@@ -20,9 +20,11 @@ BOTTLE_CLOUD = os.path.join(SOURCE, "examples", "clouds", "bottle.pcd")
 
 
 def without_timing(document):
-    """The result JSON without its wall-clock times (the only fields that differ by run)."""
+    """The result JSON without its wall-clock times (the only fields that differ by run) and
+    the input file it names (a plan from an array or a Scene has none)."""
     document = json.loads(document) if isinstance(document, str) else document
     document.pop("timing_ms", None)
+    document.pop("input", None)
     return document
 
 
