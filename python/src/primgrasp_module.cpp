@@ -142,9 +142,11 @@ PlanInput plan_input_of(const py::object& source, const PlanRequest& request, st
 
 Plan run_plan(const py::object& source, const std::shared_ptr<const HandModel>& hand,
               std::uint64_t seed, const py::kwargs& kwargs) {
-  const PlanRequest request = plan_request_from(kwargs);
+  PlanRequest request = plan_request_from(kwargs);
   Plan plan;
   plan.input = plan_input_of(source, request, seed);
+  // A cloud's observed points are its obstacle, as for `primgrasp plan` (null for a scene).
+  request.observed = plan.input.observed;
   plan.hand = hand ? hand : std::make_shared<const HandModel>(HandModel::barrett());
   plan.seed = seed;
   {
