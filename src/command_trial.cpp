@@ -18,6 +18,7 @@
 #include "commands.hpp"
 #include "output.hpp"
 #include "plan_lift.hpp"
+#include "view_output.hpp"
 
 namespace primgrasp::cli {
 
@@ -33,6 +34,7 @@ struct TrialOptions {
   int threads = 1;
   bool json = false;
   std::string output;
+  ViewOptions view_output;  ///< --export, --html: the executed grasps on the true scene
 };
 
 std::string number(double value) {
@@ -199,6 +201,29 @@ std::string trials_text(const trial::TrialResult& result, const trial::TrialRequ
   return out.str();
 }
 
+/// What --export and --html draw of a trial: the true scene and, per object, every trial's
+/// executed grasp of each method (rank 2k+1 the heuristic's, 2k+2 the planner's of trial k+1),
+/// with its physics outcome.
+nlohmann::json executed_grasps_json(const trial::TrialResult& result, const HandModel& hand) {
+  nlohmann::json objects = nlohmann::json::array();
+  for (const trial::ObjectTrials& object : result.objects) {
+    nlohmann::json grasps = nlohmann::json::array();
+    for (const trial::TrialRun& run : object.runs) {
+      int rank = 2 * run.trial + 1;
+      for (const trial::TrialGrasp* grasp : {&run.heuristic, &run.planner}) {
+        if (grasp->executed) {
+          nlohmann::json drawn = grasp_json(*grasp->executed, object.name, rank, hand);
+          if (grasp->lift) drawn["lift"] = lift_json(*grasp->lift);
+          grasps.push_back(drawn);
+        }
+        ++rank;
+      }
+    }
+    objects.push_back({{"name", object.name}, {"grasps", grasps}});
+  }
+  return {{"hand", hand.name()}, {"objects", objects}};
+}
+
 void run(const TrialOptions& options) {
   const trial::TrialRequest request = trial_request(options);
   const HandModel hand =
@@ -210,6 +235,7 @@ void run(const TrialOptions& options) {
   std::cerr << "primgrasp: " << options.truth << ": " << result.objects.size() << " object(s) x "
             << request.trials << " trial(s) in " << fixed(result.wall_ms / 1e3, 1) << " s\n";
   const std::string json = trials_json(result, request, hand).dump(2) + "\n";
+  write_views(options.view_output, {truth, std::nullopt, executed_grasps_json(result, hand)}, hand);
   if (!options.output.empty()) write_output(options.output, json);
   write_output("-", options.json ? json : trials_text(result, request, hand));
 }
@@ -239,6 +265,7 @@ void add_trial_command(CLI::App& app) {
                       "same at any count");
   command->add_flag("--json", options->json, "JSON on stdout instead of tables");
   command->add_option("-o,--output", options->output, "also write the JSON to this file");
+  options->view_output.add_to(command);
   command->callback([options] { run(*options); });
 }
 

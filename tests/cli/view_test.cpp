@@ -232,6 +232,34 @@ TEST(CliView, ViewOfASavedCloudPlanDrawsItsCloudAndGrasps) {
   EXPECT_TRUE(file.has("object_0/grasp_1"));
 }
 
+TEST(CliView, TrialExportDrawsEveryExecutedGraspOnTheTrueScene) {
+  const fs::path truth = scratch("trial_truth.json");
+  {
+    // One object of the thesis set, so the trial stays short.
+    std::ifstream in(kSource + "/examples/trials/thesis_objects.json");
+    nlohmann::json scene = nlohmann::json::parse(in);
+    nlohmann::json box;
+    for (const auto& object : scene.at("objects"))
+      if (object.at("name") == "box") box = object;
+    ASSERT_FALSE(box.is_null());
+    scene["objects"] = nlohmann::json::array({box});
+    std::ofstream(truth) << scene.dump();
+  }
+  const fs::path glb = scratch("trial.glb");
+  const auto run =
+      run_cli("trial '" + truth.string() + "' --trials 1 --json --export '" + glb.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Glb file(glb);
+  ASSERT_NE(file.scene, nullptr) << file.importer.GetErrorString();
+  EXPECT_TRUE(file.has("table"));
+  EXPECT_TRUE(file.has("box/body"));
+  // Trial 1: the heuristic's executed grasp is rank 1, the planner's rank 2.
+  const nlohmann::json result = nlohmann::json::parse(run.out);
+  const auto& trial = result.at("objects").at(0).at("runs").at(0);
+  EXPECT_EQ(file.has("box/grasp_1"), !trial.at("heuristic").at("grasp").is_null());
+  EXPECT_EQ(file.has("box/grasp_2"), !trial.at("planner").at("grasp").is_null());
+}
+
 TEST(CliView, BadInputGivesOneLineAndStatusTwo) {
   const fs::path not_result = scratch("not_result.json");
   std::ofstream(not_result) << "[1, 2, 3]";
