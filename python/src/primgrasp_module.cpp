@@ -189,20 +189,8 @@ py::object extraction_object(const perception::PerceptionResult& result) {
   return namespace_of(out);
 }
 
-}  // namespace
-
-}  // namespace primgrasp::python
-
-PYBIND11_MODULE(primgrasp, m) {
-  using namespace primgrasp;
-  using namespace primgrasp::python;
-  m.doc() =
-      "primgrasp: grasp planning on shape primitives (GraspIt!-style). Lengths in metres, "
-      "angles in radians; poses are 4x4 numpy arrays in the input's frame.";
-
-  // InputError derives from std::invalid_argument: pybind11 raises it as ValueError with the
-  // C++ message.
-
+/// Hand: the hand models.
+void bind_hand(py::module_& m) {
   py::class_<HandModel, std::shared_ptr<HandModel>>(m, "Hand",
                                                     "A hand model (immutable, shareable)")
       .def_static(
@@ -233,7 +221,10 @@ PYBIND11_MODULE(primgrasp, m) {
                              [](const HandModel& h) { return matrix(h.T_palm_flange()); })
       .def_property_readonly("T_palm_tcp",
                              [](const HandModel& h) { return matrix(h.T_palm_tcp()); });
+}
 
+/// Scene, Input and load_input(): what a plan reads.
+void bind_inputs(py::module_& m) {
   py::class_<Scene>(m, "Scene", "Objects (primitives, meshes) and a table, in one frame")
       .def_static(
           "load", [](const std::filesystem::path& file) { return load_scene(existing(file)); },
@@ -277,7 +268,10 @@ PYBIND11_MODULE(primgrasp, m) {
       py::arg("file"), py::kw_only(), py::arg("units") = "m", py::arg("seed") = 1,
       py::arg("threads") = 1,
       "A scene (.json), a mesh or a cloud (.pcd, .ply); a cloud goes through perception");
+}
 
+/// load_cloud() and extract(): clouds and perception.
+void bind_perception(py::module_& m) {
   m.def(
       "load_cloud",
       [](const std::filesystem::path& file) {
@@ -304,7 +298,10 @@ PYBIND11_MODULE(primgrasp, m) {
       py::arg("cloud"),
       "Table, clusters and primitives of a cloud (an (N,3)/(H,W,3) array or a file); keywords "
       "are PerceptionRequest's fields");
+}
 
+/// PlanResult and plan().
+void bind_planning(py::module_& m) {
   py::class_<Plan>(m, "PlanResult", "Ranked grasps per object")
       .def_property_readonly("objects", &plan_objects)
       .def_property_readonly("frame", [](const Plan& p) { return p.input.scene.frame; })
@@ -331,4 +328,24 @@ PYBIND11_MODULE(primgrasp, m) {
       "Plans every object of `input` (a file, a cloud array, a Scene or an Input) with `hand` "
       "(default: the Barrett hand); `seed` seeds perception's RANSAC for a cloud (the command's "
       "--seed); the other keywords are PlanRequest's fields");
+}
+
+}  // namespace
+
+}  // namespace primgrasp::python
+
+PYBIND11_MODULE(primgrasp, m) {
+  using namespace primgrasp;
+  using namespace primgrasp::python;
+  m.doc() =
+      "primgrasp: grasp planning on shape primitives (GraspIt!-style). Lengths in metres, "
+      "angles in radians; poses are 4x4 numpy arrays in the input's frame.";
+
+  // InputError derives from std::invalid_argument: pybind11 raises it as ValueError with the
+  // C++ message.
+
+  bind_hand(m);
+  bind_inputs(m);
+  bind_perception(m);
+  bind_planning(m);
 }
