@@ -10,8 +10,47 @@
 namespace primgrasp {
 
 namespace {
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Why the hand cannot start where the world is set ("start pose in collision: ..."): a link
+/// that intersects the object, is below the table or is within `contact_band` of the observed
+/// points; empty when it can.
+std::string start_pose_rejection(const ContactWorld& world, double contact_band) {
+  const HandCollisionModel& hand = world.hand();
+  const std::vector<HandLink>& links = hand.hand().links();
+  for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+    if (!hand.has_geometry(l)) continue;
+    if (world.collides_with_object(l))
+      return "start pose in collision: link '" + links[l].name + "' intersects the object";
+    if (world.distance_to_table(l) <= 0.0)
+      return "start pose in collision: link '" + links[l].name + "' is below the table";
+    if (world.distance_to_obstacles(l, contact_band) < contact_band)
+      return "start pose in collision: link '" + links[l].name + "' meets the observed points";
+  }
+  return {};
 }
+
+/// The link nearest the observed points at `travel` and its distance, into `nearest` and
+/// `link` (which hold the best so far). A link's last answer `known[l]` less the travel since
+/// `at[l]` bounds its distance (a translation by s moves every point by s); it is asked again,
+/// up to `limit`, only when that bound falls below `limit`.
+void nearest_observed_points(const ContactWorld& world, double limit, double travel,
+                             std::vector<double>& known, std::vector<double>& at, double& nearest,
+                             int& link) {
+  const HandCollisionModel& hand = world.hand();
+  for (int l = 0; l < static_cast<int>(known.size()); ++l) {
+    if (!hand.has_geometry(l)) continue;
+    double p = known[l] - (travel - at[l]);
+    if (p < limit) {
+      p = known[l] = world.distance_to_obstacles(l, limit);
+      at[l] = travel;
+    }
+    if (p < nearest) nearest = p, link = l;
+  }
+}
+
+}  // namespace
 
 ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
                                    const Eigen::Isometry3d& T_object_palm_start,
@@ -26,23 +65,8 @@ ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
   const std::vector<HandLink>& links = hand.hand().links();
   const int n = static_cast<int>(links.size());
 
-  for (int l = 0; l < n; ++l) {
-    if (!hand.has_geometry(l)) continue;
-    if (world.collides_with_object(l)) {
-      result.rejected =
-          "start pose in collision: link '" + links[l].name + "' intersects the object";
-      return result;
-    }
-    if (world.distance_to_table(l) <= 0.0) {
-      result.rejected = "start pose in collision: link '" + links[l].name + "' is below the table";
-      return result;
-    }
-    if (world.distance_to_obstacles(l, request.contact_band) < request.contact_band) {
-      result.rejected =
-          "start pose in collision: link '" + links[l].name + "' meets the observed points";
-      return result;
-    }
-  }
+  result.rejected = start_pose_rejection(world, request.contact_band);
+  if (!result.rejected.empty()) return result;
 
   const Eigen::Vector3d z = T_object_palm_start.linear().col(2);  // the approach, object frame
   // How fast the table distance shrinks per metre of travel (0 when moving away or no table).
@@ -103,15 +127,8 @@ ApproachResult approach_to_contact(ContactWorld& world, const HandState& state,
       double limit = d_object;
       if (table_rate > 0.0) limit = std::min(limit, (d_table - half_band) / table_rate + half_band);
       limit = std::max(limit, request.contact_band);
-      for (int l = 0; l < n; ++l) {
-        if (!hand.has_geometry(l)) continue;
-        double p = points_known[l] - (result.travel - points_at[l]);
-        if (p < limit) {
-          p = points_known[l] = world.distance_to_obstacles(l, limit);
-          points_at[l] = result.travel;
-        }
-        if (p < d_points) d_points = p, points_link = l;
-      }
+      nearest_observed_points(world, limit, result.travel, points_known, points_at, d_points,
+                              points_link);
     }
 
     if (d_table < request.contact_band) {
