@@ -15,6 +15,7 @@
 #include <memory>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/tessellate.hpp>
+#include <primgrasp/objects/triangle_mesh.hpp>
 #include <vector>
 
 namespace primgrasp::cli {
@@ -196,16 +197,10 @@ class GltfScene {
     return out;
   }
 
-  struct KeyLess {
-    bool operator()(const std::array<float, 4>& a, const std::array<float, 4>& b) const {
-      return a < b;
-    }
-  };
-
   std::unique_ptr<aiScene> scene_;
   std::vector<aiMesh*> meshes_;
   std::vector<aiMaterial*> materials_;
-  std::map<std::array<float, 4>, unsigned, KeyLess> material_index_;
+  std::map<std::array<float, 4>, unsigned> material_index_;
 };
 
 /// Rotation taking the input frame to glTF's (+y up): the table normal up; a camera frame
@@ -219,14 +214,13 @@ Eigen::Matrix3d R_gltf_input(const Scene& scene) {
       .toRotationMatrix();
 }
 
-/// A square of the table plane under the objects, 0.2 m beyond their extent each side.
-TriangleMesh table_patch(const Scene& scene) {
-  const Table& table = *scene.table;
+/// A square of the table plane under the objects' bodies, 0.2 m beyond their extent each side.
+TriangleMesh table_patch(const Table& table, const std::vector<TriangleMesh>& bodies) {
   const Eigen::Vector3d n = table.normal.normalized();
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> vertices;
-  for (const Object& object : scene.objects)
-    for (const Eigen::Vector3d& v : collision_mesh(object).vertices) vertices.push_back(v);
+  for (const TriangleMesh& body : bodies)
+    vertices.insert(vertices.end(), body.vertices.begin(), body.vertices.end());
   for (const auto& v : vertices) centre += v;
   if (!vertices.empty()) centre /= static_cast<double>(vertices.size());
   centre -= (n.dot(centre) + table.offset) * n;
@@ -296,12 +290,6 @@ void add_grasp(GltfScene& gltf, aiNode* parent, const std::string& node_name,
                        transformed(link.mesh, T_input_palm * T_palm_links[k]), kHand);
   }
   TriangleMesh contacts, cones;
-  auto append = [](TriangleMesh& to, const TriangleMesh& mesh) {
-    const int base = static_cast<int>(to.vertices.size());
-    to.vertices.insert(to.vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
-    for (const auto& t : mesh.triangles)
-      to.triangles.push_back(t + Eigen::Vector3i::Constant(base));
-  };
   for (const auto& contact : grasp.at("contacts")) {
     const Eigen::Vector3d p = vector3(contact.at("position"));
     const Eigen::Vector3d n = vector3(contact.at("normal")).normalized();
@@ -375,20 +363,17 @@ std::string gltf_binary(const ViewContent& content, const HandModel& hand) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) transform[r][c] = static_cast<float>(R(r, c));
   input_frame->mTransformation = transform;
+  std::vector<TriangleMesh> bodies;
+  for (const Object& object : scene.objects) bodies.push_back(collision_mesh(object));
   if (scene.table)
-    gltf.add_triangles(GltfScene::child(input_frame, "table"), "table", table_patch(scene), kTable);
-  for (const Object& object : scene.objects) {
+    gltf.add_triangles(GltfScene::child(input_frame, "table"), "table",
+                       table_patch(*scene.table, bodies), kTable);
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    const Object& object = scene.objects[o];
     gltf.add_triangles(GltfScene::child(input_frame, object.name + "/body"), object.name + "/body",
-                       collision_mesh(object), kBody);
+                       bodies[o], kBody);
     TriangleMesh primitives;
-    for (const Primitive& primitive : object.primitives) {
-      const TriangleMesh mesh = tessellate(primitive);
-      const int base = static_cast<int>(primitives.vertices.size());
-      primitives.vertices.insert(primitives.vertices.end(), mesh.vertices.begin(),
-                                 mesh.vertices.end());
-      for (const auto& t : mesh.triangles)
-        primitives.triangles.push_back(t + Eigen::Vector3i::Constant(base));
-    }
+    for (const Primitive& primitive : object.primitives) append(primitives, tessellate(primitive));
     gltf.add_triangles(GltfScene::child(input_frame, object.name + "/primitives"),
                        object.name + "/primitives", primitives, kPrimitive);
   }
