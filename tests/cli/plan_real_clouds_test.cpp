@@ -29,9 +29,9 @@ nlohmann::json planned_objects(const std::string& cloud, const std::string& flag
 
 TEST(CliPlanRealClouds, CanOnATinOfTheLearnSetIsPlannedAsTwoObjects) {
   PRIMGRASP_REQUIRE_DATA(data);
-  // Against its primitives and the table alone: with the observed points as obstacles, 26 of
-  // the can's 28 candidates start in collision with the points around it (issue 22's
-  // obstacle and issue 17's split meet here; left open).
+  // Against its primitives and the table alone, so that both bodies have a grasp: with the
+  // observed points as obstacles the tin has none, rightly (its only free approaches come down
+  // through the can; ObstacleAcceptance.EveryTinGraspWithoutTheObstacleGoesThroughTheCan...).
   const auto objects =
       planned_objects((data / "mosd_learn" / "learn42.pcd").string(), "--no-cloud-obstacles");
   ASSERT_EQ(objects.size(), 2u) << "the can and the tin it stands on, each planned alone";

@@ -111,6 +111,65 @@ TEST(ObstacleAcceptance, WithoutCloudObstaclesTheRealMugsBestGraspGoesThroughIts
     for (const auto& grasp : object["grasps"]) EXPECT_FALSE(grasp.contains("clearance_m"));
 }
 
+/// The mOSD learn cloud of a can (r 41 mm) standing on a wide tin (r 98 mm, 71 mm tall).
+std::string can_on_a_tin(const std::filesystem::path& data) {
+  return (data / "mosd_learn" / "learn42.pcd").string();
+}
+
+/// The object of `result` whose first primitive has the smaller (or larger) radius.
+const nlohmann::json& by_radius(const nlohmann::json& result, bool smaller) {
+  const auto& objects = result["objects"];
+  const auto radius = [](const nlohmann::json& o) {
+    return o["primitives"][0]["radius"].get<double>();
+  };
+  return (radius(objects[0]) < radius(objects[1])) == smaller ? objects[0] : objects[1];
+}
+
+TEST(ObstacleAcceptance, TheCanOnATinIsGraspedInForceClosureWithoutCloudPointsInsideTheHand) {
+  const auto data = primgrasp::testing::data_dir();
+  if (!data) GTEST_SKIP() << "PRIMGRASP_DATA is not set: the mOSD cloud is third-party data";
+  const std::string cloud = can_on_a_tin(*data);
+  const nlohmann::json result = plan_json("'" + cloud + "'");
+  ASSERT_EQ(result["objects"].size(), 2u) << "the can and the tin";
+  const auto& can = by_radius(result, true);
+  bool force_closure = false;
+  for (const auto& grasp : can["grasps"])
+    force_closure |= grasp["quality"]["force_closure"].get<bool>();
+  EXPECT_TRUE(force_closure) << "the can stays graspable with the tin's points as an obstacle";
+  const std::vector<int> inside =
+      inside_per_grasp(result, object_points(cloud, result, 0.01), kDepth);
+  std::cerr << "[ can, tin ] " << inside.size() << " grasps, at most " << most(inside)
+            << " points deeper than 5 mm in the hand\n";
+  EXPECT_LE(most(inside), kMostInside);
+}
+
+TEST(ObstacleAcceptance, EveryTinGraspWithoutTheObstacleGoesThroughTheCanStandingOnIt) {
+  // Why the tin has no grasp with the obstacle: its only free approaches are from above,
+  // where the can stands; its side candidates start with the palm below the table (the tin
+  // is 71 mm tall, the palm's centre at half that height). The obstacle refuses them rightly.
+  const auto data = primgrasp::testing::data_dir();
+  if (!data) GTEST_SKIP() << "PRIMGRASP_DATA is not set: the mOSD cloud is third-party data";
+  const std::string cloud = can_on_a_tin(*data);
+  const nlohmann::json without = plan_json("'" + cloud + "' --no-cloud-obstacles");
+  ASSERT_EQ(without["objects"].size(), 2u);
+  const auto& tin = by_radius(without, false);
+  ASSERT_FALSE(tin["grasps"].empty()) << "against its primitives alone the tin is grasped";
+  const std::vector<Eigen::Vector3d> points = object_points(cloud, without, 0.01);
+  const HandModel hand = HandModel::barrett();
+  for (const auto& grasp : tin["grasps"])
+    EXPECT_GT(
+        points_inside_hand(hand, grasp_pose(grasp), grasp_joints(grasp, hand), points, kDepth),
+        10 * kMostInside)
+        << "tin grasp " << grasp["rank"] << " should go through the can";
+
+  const nlohmann::json with = plan_json("'" + cloud + "'");
+  ASSERT_EQ(with["objects"].size(), 2u);
+  const auto& refused = by_radius(with, false);
+  EXPECT_TRUE(refused["grasps"].empty());
+  EXPECT_NE(refused.value("no_grasp_reason", "").find("colliding at the start"), std::string::npos)
+      << refused.value("no_grasp_reason", "");
+}
+
 /// Writes `text` to a file of the test's scratch folder and returns its path.
 std::string scratch_file(const std::string& name, const std::string& text) {
   const std::filesystem::path file = primgrasp::testing::scratch_dir("obstacles") / name;
