@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "observed_points.hpp"
+#include "scene_obstacles.hpp"
 
 namespace primgrasp {
 
@@ -86,6 +87,7 @@ PlanInput read_plan_input(const std::filesystem::path& file, bool millimetres,
   if (ext == ".json") {
     PlanInput input;
     input.scene = scaled(load_scene(file), scale);
+    input.observed = scene_obstacles(file, scale);
     return input;
   }
   const bool mesh = ext == ".obj" || ext == ".stl" || ext == ".dae" || ext == ".gltf" ||

@@ -9,6 +9,7 @@
 #include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/objects/json_input.hpp>
 #include <primgrasp/objects/mesh_io.hpp>
+#include <primgrasp/objects/object_json.hpp>
 #include <primgrasp/objects/overloaded.hpp>
 #include <primgrasp/objects/scene.hpp>
 #include <primgrasp/objects/temporary_file.hpp>
@@ -144,56 +145,6 @@ Eigen::Isometry3d read_pose(const json& j, const std::string& path) {
   return pose;
 }
 
-Object read_object(const json& j, const std::string& path, const fs::path& base_dir) {
-  require_object(j, path);
-  reject_unknown(j,
-                 {"name", "mass", "material", "center_of_mass", "primitives", "mesh", "pose",
-                  "scale", "grasps"},
-                 path);
-  Object object;
-  object.name = read_string(require(j, "name", path), child(path, "name"));
-  if (object.name.empty()) fail(child(path, "name"), "must not be empty");
-  if (const json* m = optional_field(j, "mass"))
-    object.mass = read_positive(*m, child(path, "mass"));
-  if (const json* m = optional_field(j, "material")) {
-    const std::string name = read_string(*m, child(path, "material"));
-    const auto material = parse_material(name);
-    if (!material)
-      fail(child(path, "material"),
-           "unknown material \"" + name + "\" (glass, metal, plastic, wood, rubber or stone)");
-    object.material = *material;
-  }
-  if (const json* c = optional_field(j, "center_of_mass"))
-    object.center_of_mass = read_array<3>(*c, child(path, "center_of_mass"));
-  if (const json* ps = optional_field(j, "primitives")) {
-    const std::string at = child(path, "primitives");
-    if (!ps->is_array()) fail(at, "must be an array, got " + describe(*ps));
-    for (size_t i = 0; i < ps->size(); ++i)
-      object.primitives.push_back(primitive_from_json((*ps)[i], element(at, i)));
-  }
-  const json* mesh = optional_field(j, "mesh");
-  if (mesh != nullptr) {
-    MeshBody body;
-    body.file = read_string(*mesh, child(path, "mesh"));
-    if (body.file.empty()) fail(child(path, "mesh"), "must name a file");
-    if (const json* p = optional_field(j, "pose")) body.pose = read_pose(*p, child(path, "pose"));
-    if (const json* s = optional_field(j, "scale"))
-      body.scale = read_positive(*s, child(path, "scale"));
-    const fs::path file = body.file.is_absolute() ? body.file : base_dir / body.file;
-    try {
-      body.mesh = transformed(load_mesh(file, body.scale), body.pose);
-    } catch (const InputError& e) {
-      fail(child(path, "mesh"), e.what());
-    }
-    object.mesh = std::move(body);
-  } else {
-    for (const char* key : {"pose", "scale"})
-      if (optional_field(j, key) != nullptr) fail(child(path, key), "given without a mesh");
-  }
-  if (object.primitives.empty() && !object.mesh) fail(path, "needs primitives or a mesh");
-  return object;
-}
-
 /// The rule of Scene::frame, for messages: must be "table", "camera", "object" or "world".
 std::string scene_frame_rule() {
   std::string rule = "must be ";
@@ -291,6 +242,56 @@ Primitive primitive_from_json(const json& j, const std::string& where) {
   return result;
 }
 
+Object object_from_json(const json& j, const std::string& path, const fs::path& base_dir) {
+  require_object(j, path);
+  reject_unknown(j,
+                 {"name", "mass", "material", "center_of_mass", "primitives", "mesh", "pose",
+                  "scale", "grasps"},
+                 path);
+  Object object;
+  object.name = read_string(require(j, "name", path), child(path, "name"));
+  if (object.name.empty()) fail(child(path, "name"), "must not be empty");
+  if (const json* m = optional_field(j, "mass"))
+    object.mass = read_positive(*m, child(path, "mass"));
+  if (const json* m = optional_field(j, "material")) {
+    const std::string name = read_string(*m, child(path, "material"));
+    const auto material = parse_material(name);
+    if (!material)
+      fail(child(path, "material"),
+           "unknown material \"" + name + "\" (glass, metal, plastic, wood, rubber or stone)");
+    object.material = *material;
+  }
+  if (const json* c = optional_field(j, "center_of_mass"))
+    object.center_of_mass = read_array<3>(*c, child(path, "center_of_mass"));
+  if (const json* ps = optional_field(j, "primitives")) {
+    const std::string at = child(path, "primitives");
+    if (!ps->is_array()) fail(at, "must be an array, got " + describe(*ps));
+    for (size_t i = 0; i < ps->size(); ++i)
+      object.primitives.push_back(primitive_from_json((*ps)[i], element(at, i)));
+  }
+  const json* mesh = optional_field(j, "mesh");
+  if (mesh != nullptr) {
+    MeshBody body;
+    body.file = read_string(*mesh, child(path, "mesh"));
+    if (body.file.empty()) fail(child(path, "mesh"), "must name a file");
+    if (const json* p = optional_field(j, "pose")) body.pose = read_pose(*p, child(path, "pose"));
+    if (const json* s = optional_field(j, "scale"))
+      body.scale = read_positive(*s, child(path, "scale"));
+    const fs::path file = body.file.is_absolute() ? body.file : base_dir / body.file;
+    try {
+      body.mesh = transformed(load_mesh(file, body.scale), body.pose);
+    } catch (const InputError& e) {
+      fail(child(path, "mesh"), e.what());
+    }
+    object.mesh = std::move(body);
+  } else {
+    for (const char* key : {"pose", "scale"})
+      if (optional_field(j, key) != nullptr) fail(child(path, key), "given without a mesh");
+  }
+  if (object.primitives.empty() && !object.mesh) fail(path, "needs primitives or a mesh");
+  return object;
+}
+
 bool is_scene_frame(std::string_view frame) {
   return std::find(kSceneFrames.begin(), kSceneFrames.end(), frame) != kSceneFrames.end();
 }
@@ -308,7 +309,7 @@ Scene scene_from_json(const json& j, const std::string& source, const fs::path& 
   const json& objects = require(j, "objects", root);
   if (!objects.is_array()) fail(root + "objects", "must be an array, got " + describe(objects));
   for (size_t i = 0; i < objects.size(); ++i)
-    scene.objects.push_back(read_object(objects[i], element(root + "objects", i), base_dir));
+    scene.objects.push_back(object_from_json(objects[i], element(root + "objects", i), base_dir));
   return scene;
 }
 

@@ -22,8 +22,9 @@ struct PlanInput {
   Scene scene;                 ///< in the input frame (the camera frame for a cloud), metres
   /// Clouds only: per scene object, the inliers of each of its primitives.
   std::vector<std::vector<int>> inliers;
-  /// Clouds only: every object cluster's points (input frame), owned by their scene object
-  /// (-1: a cluster without primitives); null for other inputs.
+  /// Clouds: every object cluster's points (input frame), owned by their scene object (-1: a
+  /// cluster without primitives). Scene files: the points of their "obstacles" entry, owned by
+  /// no object (-1). Null for a mesh and for a scene file without obstacles.
   std::shared_ptr<const ObservedPoints> observed;
   double perception_ms = 0.0;  ///< wall-clock time of perception (0 without a cloud)
   std::string reason;          ///< a cloud without objects: why perception found none
