@@ -8,6 +8,7 @@
 #include <primgrasp/io/moveit_grasp.hpp>
 #include <primgrasp/io/plan_input.hpp>
 #include <primgrasp/io/plan_json.hpp>
+#include <primgrasp/io/view_points.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <sstream>
@@ -48,7 +49,10 @@ PlanInput read_input(const PlanCommandOptions& options) {
     request.threads = options.threads;
     PlanInput input;
     input.kind = InputKind::Cloud;
-    input.scene = tracked_views_scene(options.views, request);
+    const perception::ViewSequence sequence = perception::load_view_sequence(options.views);
+    input.scene = tracked_views_scene(sequence, request);
+    // The views' points, as the filter weighed them, are what the camera saw: the obstacle.
+    input.observed = observed_points_of_views(sequence.views, input.scene);
     std::cerr << "primgrasp: " << options.views << ": tracking found " << input.scene.objects.size()
               << " object(s)\n";
     return input;

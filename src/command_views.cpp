@@ -71,9 +71,11 @@ nlohmann::json tracked_views_json(const std::string& manifest,
   return tracking_result_json(perception::track_views(manifest, request), request);
 }
 
-Scene tracked_views_scene(const std::string& manifest, const perception::TrackerRequest& request,
-                          double min_weight) {
-  return perception::to_scene(perception::track_views(manifest, request), min_weight);
+Scene tracked_views_scene(const perception::ViewSequence& sequence,
+                          const perception::TrackerRequest& request, double min_weight) {
+  perception::TrackingResult result = perception::track_views(sequence.views, request);
+  result.frame = sequence.frame;
+  return perception::to_scene(result, min_weight);
 }
 
 std::string tracking_result_table(const perception::TrackingResult& result) {

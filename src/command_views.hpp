@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <primgrasp/objects/scene.hpp>
 #include <primgrasp/perception/primitive_tracker.hpp>
+#include <primgrasp/perception/view_manifest.hpp>
 #include <string>
 
 namespace primgrasp::cli {
@@ -26,9 +27,10 @@ nlohmann::json tracked_views_json(const std::string& manifest,
 nlohmann::json tracking_result_json(const perception::TrackingResult& result,
                                     const perception::TrackerRequest& request);
 
-/// The tracked objects as a Scene in the manifest's world frame, for `plan --views`: each
-/// object with its hypotheses of weight >= min_weight (perception::to_scene).
-Scene tracked_views_scene(const std::string& manifest,
+/// The tracked objects of the views of a manifest (load_view_sequence) as a Scene in its world
+/// frame, for `plan --views`: each object with its hypotheses of weight >= min_weight
+/// (perception::to_scene).
+Scene tracked_views_scene(const perception::ViewSequence& sequence,
                           const perception::TrackerRequest& request = {}, double min_weight = 0.1);
 
 /// One human-readable line per tracked primitive (object, type, weight, support, centre,

@@ -238,6 +238,62 @@ TEST(ObstacleAcceptance, NoBottleGraspPenetratesTheBoxBesideIt) {
         << "grasp " << grasp["rank"];
 }
 
+/// The points of a views manifest's clouds in its world frame, registered here by the poses
+/// the manifest gives (T_world_camera), more than `above` over the plane of `result`'s table.
+std::vector<Eigen::Vector3d> view_points(const std::filesystem::path& manifest,
+                                         const nlohmann::json& result, double above) {
+  const nlohmann::json views = nlohmann::json::parse(std::ifstream(manifest))["views"];
+  const auto& t = result["table"];
+  const Eigen::Vector3d n(t["normal"][0].get<double>(), t["normal"][1].get<double>(),
+                          t["normal"][2].get<double>());
+  const double d = t["offset"].get<double>();
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& view : views) {
+    const auto& pose = view["pose"];
+    const auto& q = pose["orientation"];
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(),
+                                    q[2].get<double>())
+                     .normalized()
+                     .toRotationMatrix();
+    for (int i = 0; i < 3; ++i) T.translation()[i] = pose["position"][i].get<double>();
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    EXPECT_EQ(pcl::io::loadPCDFile(
+                  (manifest.parent_path() / view["file"].get<std::string>()).string(), cloud),
+              0);
+    for (const auto& p : cloud.points) {
+      const Eigen::Vector3d x = T * Eigen::Vector3d(p.x, p.y, p.z);
+      if (x.allFinite() && n.dot(x) + d > above) points.push_back(x);
+    }
+  }
+  return points;
+}
+
+TEST(ObstacleAcceptance, PlansFromViewsAvoidTheViewsPointsAndReportTheirClearance) {
+  const std::filesystem::path manifest = std::filesystem::path(PRIMGRASP_TEST_SOURCE_DIR) /
+                                         "examples" / "clouds" / "two_objects_views" / "views.json";
+  const nlohmann::json result = plan_json("--views '" + manifest.string() + "'");
+  ASSERT_EQ(result["objects"].size(), 2u) << "the can and the ball of the three views";
+  std::size_t grasps = 0;
+  for (const auto& object : result["objects"])
+    for (const auto& grasp : object["grasps"]) {
+      ++grasps;
+      ASSERT_TRUE(grasp.contains("clearance_m")) << "the views' points are an obstacle";
+      EXPECT_GE(grasp["clearance_m"].get<double>(), 0.0);
+    }
+  EXPECT_GT(grasps, 0u);
+  const std::vector<int> inside =
+      inside_per_grasp(result, view_points(manifest, result, 0.01), kDepth);
+  std::cerr << "[ views    ] " << inside.size() << " grasps, at most " << most(inside)
+            << " points deeper than 5 mm in the hand\n";
+  EXPECT_EQ(most(inside), 0) << "rendered views: millimetre noise";
+
+  const nlohmann::json without =
+      plan_json("--views '" + manifest.string() + "' --no-cloud-obstacles");
+  for (const auto& object : without["objects"])
+    for (const auto& grasp : object["grasps"]) EXPECT_FALSE(grasp.contains("clearance_m"));
+}
+
 TEST(ObstacleAcceptance, AnExampleSceneWithoutNeighboursReportsNoClearance) {
   const nlohmann::json result =
       plan_json("'" + std::string(PRIMGRASP_TEST_SOURCE_DIR) + "/examples/scenes/bottle.json'");
