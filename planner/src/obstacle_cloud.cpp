@@ -114,9 +114,11 @@ double point_shape_distance(const LinkShape& s, const Eigen::Vector3d& p) {
       return std::max(0.0, (p - Eigen::Vector3d(0, 0, z)).norm() - s.radius);
     }
     case LinkShape::Type::Cylinder: {
-      const double radial = std::max(0.0, std::hypot(p.x(), p.y()) - s.radius);
+      // sqrt, not std::hypot: hypot's care for overflow cost a fifth of the queries' time, and
+      // these are lengths of metres.
+      const double radial = std::max(0.0, std::sqrt(p.x() * p.x() + p.y() * p.y()) - s.radius);
       const double axial = std::max(0.0, std::abs(p.z()) - 0.5 * s.length);
-      return std::hypot(radial, axial);
+      return std::sqrt(radial * radial + axial * axial);
     }
   }
   return 0.0;
@@ -156,15 +158,27 @@ double VoxelCentres::distance(const LinkShape& shape, const Eigen::Isometry3d& T
                                  .matrix();
   if ((c0.array() > c1.array()).any()) return cutoff;
   const Eigen::Isometry3d T_shape_object = T_object_shape.inverse();
+  // A cell's centres lie within half its diagonal of its middle and the distance to the shape
+  // is 1-Lipschitz, so a cell whose middle is that much (and max_reach) farther than the best so
+  // far cannot improve it: one evaluation per cell instead of one per centre for most of the
+  // box, which the cutoff of a far link makes large. The minimum is the same.
+  const double cell_reach = 0.5 * std::sqrt(3.0) * cell + max_reach;
   double best = cutoff;
   for (int z = c0.z(); z <= c1.z(); ++z)
     for (int y = c0.y(); y <= c1.y(); ++y) {
       const int row = (z * dims.y() + y) * dims.x();
-      for (int i = start[static_cast<std::size_t>(row + c0.x())];
-           i < start[static_cast<std::size_t>(row + c1.x() + 1)]; ++i) {
-        const std::size_t k = static_cast<std::size_t>(i);
-        const double d = point_shape_distance(shape, T_shape_object * centres[k]) - reach[k];
-        best = std::min(best, std::max(0.0, d));
+      for (int x = c0.x(); x <= c1.x(); ++x) {
+        const int first = start[static_cast<std::size_t>(row + x)];
+        const int last = start[static_cast<std::size_t>(row + x + 1)];
+        if (first == last) continue;
+        const Eigen::Vector3d middle =
+            origin + cell * (Eigen::Vector3d(x, y, z).array() + 0.5).matrix();
+        if (point_shape_distance(shape, T_shape_object * middle) - cell_reach > best) continue;
+        for (int i = first; i < last; ++i) {
+          const std::size_t k = static_cast<std::size_t>(i);
+          const double d = point_shape_distance(shape, T_shape_object * centres[k]) - reach[k];
+          best = std::min(best, std::max(0.0, d));
+        }
       }
     }
   return best;

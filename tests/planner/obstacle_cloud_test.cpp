@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "approach_to_contact.hpp"
+#include "obstacle_cloud_impl.hpp"
 #include "support/grasp_fixtures.hpp"
 
 namespace primgrasp {
@@ -72,6 +73,40 @@ TEST(ObstacleCloud, LinkDistanceIsALowerBoundWithinAVoxelOfFclsOctreeDistance) {
     }
   }
   EXPECT_GT(near, 50) << "the samples must bring links near the points";
+}
+
+TEST(ObstacleCloud, TheGridsCulledQueryIsTheMinimumOverEveryVoxelCentreExactly) {
+  // The reference: the same centres in one cell, which the cell bound never skips.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> coord(-0.1, 0.1), unit(0.0, 1.0), angle(-1.0, 1.0);
+  int below_cutoff = 0;
+  for (int sample = 0; sample < 300; ++sample) {
+    std::vector<Eigen::Vector3d> points;
+    for (int i = 0; i < 20 + sample * 3; ++i)
+      points.emplace_back(coord(rng), coord(rng), coord(rng));
+    const ObstacleCloud obstacle(points, 0.005);
+    const VoxelCentres& grid = obstacle.impl().voxels;
+    VoxelCentres one_cell = grid;
+    one_cell.cell = 1e3;
+    one_cell.dims = Eigen::Vector3i::Ones();
+    one_cell.start = {0, static_cast<int>(grid.centres.size())};
+    LinkShape shape;
+    shape.type = static_cast<LinkShape::Type>(sample % 4);
+    shape.box_size = Eigen::Vector3d(0.01 + 0.05 * unit(rng), 0.01 + 0.05 * unit(rng), 0.02);
+    shape.radius = 0.005 + 0.02 * unit(rng);
+    shape.length = 0.01 + 0.06 * unit(rng);
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() =
+        Eigen::AngleAxisd(M_PI * angle(rng),
+                          Eigen::Vector3d(angle(rng), angle(rng), angle(rng)).normalized())
+            .toRotationMatrix();
+    pose.translation() = 1.5 * Eigen::Vector3d(coord(rng), coord(rng), coord(rng));
+    const double cutoff = sample % 3 == 0 ? 1e9 : 0.1 * unit(rng);
+    const double reference = one_cell.distance(shape, pose, cutoff);
+    EXPECT_EQ(grid.distance(shape, pose, cutoff), reference) << "sample " << sample;
+    below_cutoff += reference < cutoff ? 1 : 0;
+  }
+  EXPECT_GT(below_cutoff, 100) << "the samples must find centres below the cutoff";
 }
 
 TEST(ObstacleCloud, FclsOctreeDistanceIsWithinAVoxelDiagonalOfThePointsOwnDistance) {
