@@ -226,8 +226,8 @@ void add_options(CLI::App* command, PlanCommandOptions& options, bool planning) 
                       "moveit_msgs/Grasp, docs/moveit.md); -o writes the JSON of the format");
   command->add_option("-o,--output", options.output, "also write the JSON to this file");
   command->add_flag("--no-cloud-obstacles", options.no_cloud_obstacles,
-                    "a cloud: plan against the primitives and the table alone, not against the "
-                    "observed points they do not explain nor the other objects");
+                    "a cloud or --views: plan against the primitives and the table alone, not "
+                    "against the observed points they do not explain nor the other objects");
   options.view_output.add_to(command);
   if (!planning) return;
   command->add_flag("--lift", options.lift,
