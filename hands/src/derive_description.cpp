@@ -142,7 +142,10 @@ json derive_description(const std::filesystem::path& urdf_file, const urdf::Mode
   if (out["dofs"].empty())
     throw InputError(urdf_file.string() + ": no movable joint below '" + hand.links.front().name +
                      "' (a hand needs one)");
-  out["pregrasps"] = json::array({{{"name", closing_dofs == 1 ? "pinch" : "cylindrical"}}});
+  // The open posture the planner closes from, and the closed one (every DOF at its closing
+  // limit: read_pregrasps' default for "closed").
+  out["pregrasps"] =
+      json::array({{{"name", closing_dofs == 1 ? "pinch" : "cylindrical"}}, {{"name", "closed"}}});
   return out;
 }
 

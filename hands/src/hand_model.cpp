@@ -70,6 +70,12 @@ double HandDof::open_value() const {
   return std::clamp(0.0, lower, upper);
 }
 
+double HandDof::closed_value() const {
+  if (closing_sign > 0 && std::isfinite(upper)) return upper;
+  if (closing_sign < 0 && std::isfinite(lower)) return lower;
+  return open_value();
+}
+
 const std::string& HandModel::name() const { return impl_->name; }
 const std::vector<HandLink>& HandModel::links() const { return impl_->links; }
 const std::vector<HandJoint>& HandModel::joints() const { return impl_->joints; }

@@ -699,14 +699,16 @@ void read_pregrasps(const Description& d, HandModel::Impl& hand) {
     const auto kind = parse_pregrasp(name);
     if (!kind)
       d.fail(where + ".name",
-             "unknown pre-grasp '" + name + "' (cylindrical, spherical, pinch, hook)");
+             "unknown pre-grasp '" + name + "' (cylindrical, spherical, pinch, hook, closed)");
     for (const PregraspPosture& p : hand.pregrasps)
       if (p.kind == *kind) d.fail(where + ".name", "duplicate pre-grasp '" + name + "'");
     PregraspPosture posture;
     posture.kind = *kind;
     posture.dofs.resize(static_cast<Eigen::Index>(hand.dofs.size()));
+    // A DOF the entry does not name is open, or at its closing limit in the closed posture.
     for (std::size_t k = 0; k < hand.dofs.size(); ++k)
-      posture.dofs[static_cast<Eigen::Index>(k)] = hand.dofs[k].open_value();
+      posture.dofs[static_cast<Eigen::Index>(k)] =
+          *kind == Pregrasp::Closed ? hand.dofs[k].closed_value() : hand.dofs[k].open_value();
     const json& dofs = d.member(pregrasps[i], "dofs", where, json::value_t::object, false);
     if (!dofs.is_null()) {
       for (auto it = dofs.begin(); it != dofs.end(); ++it) {

@@ -12,12 +12,15 @@ std::string pregrasp_name(Pregrasp pregrasp) {
       return "pinch";
     case Pregrasp::Hook:
       return "hook";
+    case Pregrasp::Closed:
+      return "closed";
   }
   return "unknown";
 }
 
 std::optional<Pregrasp> parse_pregrasp(const std::string& name) {
-  for (Pregrasp p : {Pregrasp::Cylindrical, Pregrasp::Spherical, Pregrasp::Pinch, Pregrasp::Hook})
+  for (Pregrasp p : {Pregrasp::Cylindrical, Pregrasp::Spherical, Pregrasp::Pinch, Pregrasp::Hook,
+                     Pregrasp::Closed})
     if (pregrasp_name(p) == name) return p;
   return std::nullopt;
 }

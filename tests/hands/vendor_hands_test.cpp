@@ -81,8 +81,11 @@ TEST(VendorHands, PandaUrdfAloneDerivesOneClosingDofAndAPinch) {
   EXPECT_NEAR(dof.open_value(), 0.04, 1e-12);
   ASSERT_EQ(dof.joints.size(), 2u);  // joint2 follows by its <mimic>
   EXPECT_EQ(hand.links()[static_cast<std::size_t>(hand.palm_link())].name, "panda_hand");
-  ASSERT_EQ(hand.pregrasps().size(), 1u);
+  ASSERT_EQ(hand.pregrasps().size(), 2u);
   EXPECT_EQ(hand.pregrasps()[0].kind, Pregrasp::Pinch);
+  EXPECT_NEAR(hand.pregrasps()[0].dofs[0], 0.04, 1e-12);
+  EXPECT_EQ(hand.pregrasps()[1].kind, Pregrasp::Closed);  // the fingers together
+  EXPECT_NEAR(hand.pregrasp(Pregrasp::Closed).dofs[0], 0.0, 1e-12);
   EXPECT_EQ(hand.fingertips().size(), 2u);
 }
 

@@ -66,6 +66,10 @@ struct HandDof {
   /// closing_sign +1, upper for -1; 0 clamped to the range for a DOF that does not close or
   /// whose open end is unbounded).
   double open_value() const;
+  /// The DOF value of the closed hand: the end of its range towards closing (upper for
+  /// closing_sign +1, lower for -1); open_value() for a DOF that does not close or whose
+  /// closing end is unbounded.
+  double closed_value() const;
   /// A finger DOF that closing moves (closing_sign != 0).
   bool closes() const { return closing_sign != 0; }
 };
@@ -78,7 +82,7 @@ struct Fingertip {
 
 struct PregraspPosture {
   Pregrasp kind = Pregrasp::Cylindrical;
-  Eigen::VectorXd dofs;  ///< DOF values (fingers open)
+  Eigen::VectorXd dofs;  ///< DOF values (fingers open; at their closing limits for Closed)
 };
 
 class HandState;
