@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "pad_contacts.hpp"
+
 namespace primgrasp {
 
 namespace {
@@ -178,15 +180,22 @@ void collect_contacts_known(const ContactWorld& world, const CloseRequest& reque
         reuse ? k->nearest
               : world.distance_to_object(l, DistanceTolerance{0.99, request.contact_band});
     if (d.distance >= request.contact_band) continue;
-    Contact c = world.contact(l, d, request.mu);
-    bool merged = false;
-    for (size_t i = 0; i < contacts.size(); ++i)
-      if (contact_links[i] == l &&
-          (contacts[i].position - c.position).norm() < request.merge_radius)
-        merged = true;
-    if (!merged) {
-      contacts.push_back(std::move(c));
-      contact_links.push_back(l);
+    const Contact nearest = world.contact(l, d, request.mu);
+    PadPatchRequest patch_request;
+    patch_request.merge_radius = request.merge_radius;
+    const std::vector<Contact> found =
+        is_pad_link(hand.hand(), l) ? pad_patch_contacts(world, l, nearest, d.p_link, patch_request)
+                                    : std::vector<Contact>{nearest};
+    for (const Contact& c : found) {
+      bool merged = false;
+      for (size_t i = 0; i < contacts.size(); ++i)
+        if (contact_links[i] == l &&
+            (contacts[i].position - c.position).norm() < request.merge_radius)
+          merged = true;
+      if (!merged) {
+        contacts.push_back(c);
+        contact_links.push_back(l);
+      }
     }
   }
 }
