@@ -1,9 +1,10 @@
 // Planning with the hands as their makers publish them beside the Barrett: the example can
 // (examples/scenes/can.json) and GraspIt!'s mug ($PRIMGRASP_DATA/graspit_mug), each planned
-// with the Barrett, the Franka Panda hand (mesh palm, four boxes per finger) and the Allegro
-// hand (16 DOFs), one thread, default request. Also the load of each vendor hand (URDF parse,
-// package:// resolution, STL read through assimp). Skips the vendor hands without
-// PRIMGRASP_DATA.
+// with the Barrett, the bundled parallel-jaw gripper, the Franka Panda hand (mesh palm, four
+// boxes per finger; the gripper and the Panda are two-jaw: antipodal candidates and pad
+// patches) and the Allegro hand (16 DOFs), one thread, default request. Also the load of each
+// vendor hand (URDF parse, package:// resolution, STL read through assimp). Skips the vendor hands
+// without PRIMGRASP_DATA.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
   // Hands are immutable and shared: the registered benchmarks keep them alive here.
   static std::vector<std::pair<std::string, primgrasp::HandModel>> hands;
   hands.emplace_back("barrett", primgrasp::HandModel::barrett());
+  hands.emplace_back("gripper", primgrasp::HandModel::find("gripper"));  // two-jaw, bundled
   const char* data = std::getenv("PRIMGRASP_DATA");
   primgrasp::HandLoadOptions options;
   if (data != nullptr) {

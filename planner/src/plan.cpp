@@ -17,6 +17,7 @@
 #include <primgrasp/planner/grasp_object.hpp>
 #include <primgrasp/planner/plan.hpp>
 
+#include "antipodal_candidates.hpp"
 #include "heuristic.hpp"
 #include "planner_failure.hpp"
 #include "scene_limits.hpp"
@@ -273,7 +274,24 @@ Pregrasp pregrasp_of(const HandModel& hand, Pregrasp kind) {
   return own.empty() ? kind : own.front().kind;
 }
 
-/// The planner's candidates of a planning object (see plan_candidates()).
+/// The antipodal sampling of a two-jaw hand: the hand's widths, grip point and reach; the
+/// plan's density, standoff and table; mu the plan's, else the first fingertip link's
+/// material against the object's.
+AntipodalRequest two_jaw_request(const Object& object, const Scene& scene, const HandModel& hand,
+                                 const PlanRequest& request) {
+  AntipodalRequest base;
+  base.density = request.density;
+  base.standoff = request.standoff;
+  base.sampling_frame = sampling_frame_for(scene.table);
+  base.table = scene.table;
+  const Material pad =
+      hand.links()[static_cast<std::size_t>(hand.fingertips().front().link)].material;
+  base.mu = request.mu ? *request.mu : friction_coefficient(pad, object.material);
+  return antipodal_request_for(hand, base);
+}
+
+/// The planner's candidates of a planning object (see plan_candidates()): Miller's, and for a
+/// two-jaw hand the antipodal ones after them.
 std::vector<GraspCandidate> object_candidates(const Object& object, const Scene& scene,
                                               const HandModel& hand, const PlanRequest& request) {
   CandidateRequest candidate_request;
@@ -284,6 +302,11 @@ std::vector<GraspCandidate> object_candidates(const Object& object, const Scene&
   candidate_request.table = scene.table;    // raised variants of top grasps on low objects
   candidate_request.box_face_flips = true;  // the hand's roll matters on flat faces
   std::vector<GraspCandidate> candidates = sample_candidates(object, candidate_request);
+  if (is_two_jaw(hand)) {
+    const std::vector<GraspCandidate> antipodal =
+        antipodal_candidates(object, two_jaw_request(object, scene, hand, request));
+    candidates.insert(candidates.end(), antipodal.begin(), antipodal.end());
+  }
   for (GraspCandidate& candidate : candidates)
     candidate.pregrasp = pregrasp_of(hand, candidate.pregrasp);
   return candidates;
