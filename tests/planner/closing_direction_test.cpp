@@ -10,6 +10,8 @@
 #include <primgrasp/planner/close_fingers.hpp>
 #include <primgrasp/planner/contact_world.hpp>
 #include <primgrasp/planner/execute_grasp.hpp>
+#include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -27,6 +29,13 @@ Object box_between_the_jaws(double width, double offset) {
   return testing::object_of(Box{{0.0, offset, 0.03}, {0.03, width, 0.03}}, "box");
 }
 
+/// How many links the contacts are on.
+std::size_t touching_links(const std::vector<Contact>& contacts) {
+  std::set<std::string> links;
+  for (const Contact& c : contacts) links.insert(c.link);
+  return links.size();
+}
+
 CloseResult close_on(const Object& object, const Eigen::Isometry3d& palm) {
   const HandCollisionModel hand(gripper());
   const GraspObject body(object);
@@ -40,14 +49,16 @@ TEST(ClosingDirection, TheGripperClosesDownToTheBoxBetweenItsJaws) {
   const CloseRequest request;
   ASSERT_EQ(gripper().dofs()[0].closing_sign, -1);
   // A centred box: both jaws reach it together, the opening stops within the band of its width
-  // on each side, and each jaw has one contact with the normal out of the face it touches.
+  // on each side, and each jaw's flat pad touches the face in a patch: its extreme points
+  // (pad_contacts), each with the normal out of the face it touches.
   for (const double width : {0.02, 0.04, 0.06}) {
     const CloseResult closed =
         close_on(box_between_the_jaws(width, 0.0), Eigen::Isometry3d::Identity());
     const double opening = closed.state.dofs()[0];
     EXPECT_GT(opening, width) << width;
     EXPECT_LT(opening, width + 2.0 * request.contact_band) << width;
-    ASSERT_EQ(closed.contacts.size(), 2u) << width;
+    EXPECT_EQ(touching_links(closed.contacts), 2u) << width;
+    EXPECT_GE(closed.contacts.size(), 4u) << width;  // at least two points a pad
     for (const Contact& c : closed.contacts) {
       EXPECT_NEAR(std::abs(c.position.y()), 0.5 * width, 1e-6);
       EXPECT_NEAR(c.normal.y(), c.position.y() > 0 ? 1.0 : -1.0, 1e-6);
@@ -57,13 +68,15 @@ TEST(ClosingDirection, TheGripperClosesDownToTheBoxBetweenItsJaws) {
   // neither breaks away), 2 x 10 mm before the other would.
   const CloseResult off = close_on(box_between_the_jaws(0.04, 0.01), Eigen::Isometry3d::Identity());
   EXPECT_NEAR(off.state.dofs()[0], 0.06, 2.0 * request.contact_band);
-  ASSERT_EQ(off.contacts.size(), 1u);
-  EXPECT_NEAR(off.contacts[0].position.y(), 0.03, 1e-6);
+  ASSERT_FALSE(off.contacts.empty());
+  EXPECT_EQ(touching_links(off.contacts), 1u);
+  for (const Contact& c : off.contacts) EXPECT_NEAR(c.position.y(), 0.03, 1e-6);
 }
 
 TEST(ClosingDirection, SameStopOnTheBoxAsAMeshAndUnderARigidMotion) {
   // The same box as a triangle mesh (the descent of its OBB tree instead of the closed forms),
-  // and the whole scene moved rigidly: the opening stops at the same width.
+  // and the whole scene moved rigidly: the opening stops at the same width, both jaws touching
+  // (a pad on a mesh body keeps one point contact: pad_contacts.hpp).
   const CloseRequest request;
   const Object exact = box_between_the_jaws(0.04, 0.0);
   Object meshed = exact;
@@ -81,7 +94,7 @@ TEST(ClosingDirection, SameStopOnTheBoxAsAMeshAndUnderARigidMotion) {
     const CloseResult closed = close_on(object, palm);
     EXPECT_GT(closed.state.dofs()[0], 0.04);
     EXPECT_LT(closed.state.dofs()[0], 0.04 + 2.0 * request.contact_band);
-    EXPECT_EQ(closed.contacts.size(), 2u);
+    EXPECT_EQ(touching_links(closed.contacts), 2u);
   }
 }
 
@@ -100,10 +113,11 @@ TEST(ClosingDirection, ExecuteGraspClosesTheGripperAfterItsApproach) {
   ASSERT_TRUE(outcome.made_contact);
   EXPECT_GT(outcome.dofs[0], 0.04);
   EXPECT_LT(outcome.dofs[0], 0.04 + 2.0 * close.contact_band);
-  int on_sides = 0;
+  std::set<std::string> jaws_on_sides;
   for (const Contact& c : outcome.contacts)
-    on_sides += std::abs(std::abs(c.position.y()) - 0.02) < 1e-6 && std::abs(c.normal.y()) > 0.999;
-  EXPECT_EQ(on_sides, 2);
+    if (std::abs(std::abs(c.position.y()) - 0.02) < 1e-6 && std::abs(c.normal.y()) > 0.999)
+      jaws_on_sides.insert(c.link);
+  EXPECT_EQ(jaws_on_sides.size(), 2u);
   EXPECT_TRUE(outcome.quality.force_closure);
   EXPECT_EQ(outcome.closings, 1);
 }
