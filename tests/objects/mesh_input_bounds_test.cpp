@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <primgrasp/objects/error.hpp>
@@ -106,30 +108,134 @@ TEST(MeshInputBounds, EveryCutOffBinaryPlyLoadsOrFailsWithAnInputError) {
   }
 }
 
-// PLY only: mutated OBJ and STL files still reach assimp 5.2's triangulation assertion (open).
-TEST(MeshInputBounds, EveryMutationOfAPlyLoadsOrFailsWithAnInputErrorNamingTheFile) {
+TEST(MeshInputBounds, FacesWithoutVertexIndicesAreRefusedBeforeTriangulation) {
+  // Found by fuzz_mesh: faces of no index pass assimp 5.2's validation, the mesh is marked as
+  // holding polygons, and its triangulation then aborted the process (an ai_assert).
+  std::string ascii_body = kBody;
+  ascii_body.replace(ascii_body.find("3 0 2 1\n"), std::string::npos, "0\n0\n0\n0\n");
+  EXPECT_THAT(load_message(write("empty_faces.ply", kHeader + ascii_body)),
+              HasSubstr("empty_faces.ply: mesh 0, face 0: no vertex indices"));
+
+  std::string header = kHeader;
+  header.replace(header.find("ascii"), 5, "binary_little_endian");
+  const float vertices[12] = {0, 0, 0, 0.05f, 0, 0, 0, 0.05f, 0, 0, 0, 0.05f};
+  std::string binary_body(reinterpret_cast<const char*>(vertices), sizeof vertices);
+  binary_body += std::string(4, '\0');  // four faces, each a count of 0
+  binary_body[0] = '\x01';  // a first data byte that is not whitespace (check_ply_header)
+  EXPECT_THAT(load_message(write("empty_faces_binary.ply", header + binary_body)),
+              HasSubstr("empty_faces_binary.ply: mesh 0, face 0: no vertex indices"));
+}
+
+TEST(MeshInputBounds, AFileTakenForPlyMustStartWithThePlyLine) {
+  // assimp takes "Ply" for PLY too, and read past the end of a header it could not parse.
+  std::string text = kHeader + kBody;
+  text[0] = 'P';
+  EXPECT_THAT(load_message(write("capital.ply", text)),
+              HasSubstr("capital.ply: a PLY file must start with the line \"ply\""));
+  EXPECT_THAT(load_message(write("capital_magic.stl", text)),
+              HasSubstr("capital_magic.stl: a PLY file must start with the line \"ply\""));
+}
+
+TEST(MeshInputBounds, EndHeaderCountsOnlyAsALineOfItsOwn) {
+  // Found by fuzz_mesh: "vend_header" ended the header for the check, not for assimp.
+  const std::string text =
+      "ply\nformat binary_little_endian property list uchar int vend_header\n" +
+      std::string(64, '\x01');
+  EXPECT_THAT(load_message(write("vend.ply", text)),
+              AllOf(HasSubstr("vend.ply"), HasSubstr("without end_header")));
+  std::string extra_words = kHeader;
+  extra_words.replace(extra_words.find("ascii 1.0"), 9, "ascii 1.0 property");
+  EXPECT_THAT(load_message(write("format_words.ply", extra_words + kBody)),
+              HasSubstr("format_words.ply: PLY header line 2: format must be"));
+}
+
+// Every example format, mutated 300 times with seeds 0-299: each loads or fails with an
+// InputError naming the file (an abort or a crash fails the whole test binary).
+void expect_every_mutation_loads_or_names_the_file(const std::string& format,
+                                                   const std::string& name) {
   const TriangleMesh tetrahedron = load_mesh(write("tetrahedron.ply", kHeader + kBody));
-  for (const auto& [format, name] : {std::pair{"ply", "m.ply"}, std::pair{"plyb", "mb.ply"}}) {
-    const fs::path original = testing::scratch_dir("mesh_bounds") / (std::string("orig_") + name);
-    save_mesh(tetrahedron, original, format);
-    std::ifstream in(original, std::ios::binary);
-    std::stringstream whole;
-    whole << in.rdbuf();
-    for (std::uint32_t seed = 0; seed < 300; ++seed) {
-      // Binary PLY: the header mutated, not the data. Mutated binary face data still makes
-      // assimp 5.2's triangulation abort (an ai_assert) in ways no header check can see.
-      const std::string text = whole.str();
-      const std::size_t split =
-          std::string(format) == "plyb" ? text.find("end_header") + 11 : text.size();
-      const fs::path file =
-          write(name, testing::mutated(text.substr(0, split), seed) + text.substr(split));
-      try {
-        load_mesh(file);
-      } catch (const InputError& e) {
-        ASSERT_THAT(e.what(), HasSubstr(file.string())) << format << " seed " << seed;
-      }
+  const fs::path original = testing::scratch_dir("mesh_bounds") / ("orig_" + name);
+  save_mesh(tetrahedron, original, format);
+  std::ifstream in(original, std::ios::binary);
+  std::stringstream whole;
+  whole << in.rdbuf();
+  for (std::uint32_t seed = 0; seed < 300; ++seed) {
+    const fs::path file = write(name, testing::mutated(whole.str(), seed));
+    try {
+      load_mesh(file);
+    } catch (const InputError& e) {
+      ASSERT_THAT(e.what(), HasSubstr(file.string())) << format << " seed " << seed;
     }
   }
+}
+
+TEST(MeshInputBounds, EveryMutationOfAnAsciiPlyLoadsOrFailsWithAnInputErrorNamingTheFile) {
+  expect_every_mutation_loads_or_names_the_file("ply", "m.ply");
+}
+
+TEST(MeshInputBounds, EveryMutationOfABinaryPlyLoadsOrFailsWithAnInputErrorNamingTheFile) {
+  expect_every_mutation_loads_or_names_the_file("plyb", "mb.ply");
+}
+
+TEST(MeshInputBounds, EveryMutationOfAnObjLoadsOrFailsWithAnInputErrorNamingTheFile) {
+  expect_every_mutation_loads_or_names_the_file("obj", "m.obj");
+}
+
+TEST(MeshInputBounds, EveryMutationOfAnAsciiStlLoadsOrFailsWithAnInputErrorNamingTheFile) {
+  expect_every_mutation_loads_or_names_the_file("stl", "m.stl");
+}
+
+TEST(MeshInputBounds, EveryMutationOfABinaryStlLoadsOrFailsWithAnInputErrorNamingTheFile) {
+  expect_every_mutation_loads_or_names_the_file("stlb", "mb.stl");
+}
+
+// A glTF whose nodes form a chain `depth` long (node i's child is node i + 1), each moved by
+// 1 mm along x, the last holding one triangle; `cycle` makes the last node's child the first.
+std::string gltf_chain(int depth, bool cycle = false) {
+  std::string nodes;
+  for (int i = 0; i < depth; ++i) {
+    nodes += i == 0 ? "{" : ",{";
+    nodes += "\"translation\":[0.001,0,0]";
+    if (i + 1 < depth) nodes += ",\"children\":[" + std::to_string(i + 1) + "]";
+    if (i + 1 == depth) nodes += cycle ? ",\"children\":[0]" : ",\"mesh\":0";
+    nodes += "}";
+  }
+  return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[)" + nodes +
+         R"(],"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],)"
+         R"("buffers":[{"byteLength":44,"uri":"data:application/octet-stream;base64,)"
+         R"(AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAIAAAA="}],)"
+         R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},)"
+         R"({"buffer":0,"byteOffset":36,"byteLength":6}],)"
+         R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3",)"
+         R"("min":[0,0,0],"max":[1,1,0]},{"bufferView":1,"componentType":5123,"count":3,)"
+         R"("type":"SCALAR"}]})";
+}
+
+// The same JSON as a binary glTF: a 12-byte header, then one JSON chunk padded to 4 bytes.
+std::string glb(std::string json) {
+  json.resize((json.size() + 3) / 4 * 4, ' ');
+  const auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<char*>(&v), 4); };
+  return "glTF" + u32(2) + u32(static_cast<std::uint32_t>(12 + 8 + json.size())) +
+         u32(static_cast<std::uint32_t>(json.size())) + "JSON" + json;
+}
+
+TEST(MeshInputBounds, ANodeChainAtTheDepthLimitLoadsWithEveryTransformApplied) {
+  // The node walk keeps its own stack; every node's 1 mm adds up along the chain.
+  const TriangleMesh mesh = load_mesh(write("deep.gltf", gltf_chain(1000)));
+  ASSERT_EQ(mesh.vertices.size(), 3u);
+  double min_x = mesh.vertices[0].x();
+  for (const Eigen::Vector3d& v : mesh.vertices) min_x = std::min(min_x, v.x());
+  EXPECT_NEAR(min_x, 1000 * 0.001, 1e-4);  // float translations: 1000 roundings of 1e-3
+}
+
+TEST(MeshInputBounds, ANodeTreeDeeperThanTheLimitIsRefusedBeforeAssimpOverflowsItsStack) {
+  // assimp 5.2 itself overflows its stack at about 20,000 levels (a segfault).
+  EXPECT_THAT(load_message(write("deeper.gltf", gltf_chain(1001))),
+              HasSubstr("deeper.gltf: glTF node tree deeper than 1000 levels"));
+  EXPECT_THAT(load_message(write("deepest.glb", glb(gltf_chain(50000)))),
+              HasSubstr("deepest.glb: glTF node tree deeper than 1000 levels"));
+  EXPECT_THAT(load_message(write("cycle.gltf", gltf_chain(3, true))),
+              HasSubstr("cycle.gltf: glTF node 0 is its own ancestor"));
 }
 
 }  // namespace

@@ -63,10 +63,16 @@ TEST(LoadMesh, MissingFileNamesIt) {
 }
 
 TEST(LoadMesh, UnreadableFileNamesIt) {
-  const fs::path file = temp_dir() / "garbage.ply";
+  const fs::path file = temp_dir() / "garbage.stl";
   std::ofstream(file) << "this is not a mesh\n";
   EXPECT_THAT([&] { load_mesh(file); },
               ThrowsMessage<InputError>(HasSubstr(file.string() + ": cannot read the mesh")));
+  // A .ply is checked before assimp sees it.
+  const fs::path ply = temp_dir() / "garbage.ply";
+  std::ofstream(ply) << "this is not a mesh\n";
+  EXPECT_THAT([&] { load_mesh(ply); },
+              ThrowsMessage<InputError>(
+                  HasSubstr(ply.string() + ": a PLY file must start with the line \"ply\"")));
 }
 
 TEST(LoadMesh, BadScaleIsRejected) {

@@ -1,0 +1,234 @@
+#include "mesh_file_checks.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
+#include <primgrasp/objects/json_input.hpp>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+namespace primgrasp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+/// The bytes of a PLY scalar type in binary data; 0 for a name that is not one.
+int ply_type_size(const std::string& type) {
+  static const std::map<std::string, int> sizes = {
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  const auto it = sizes.find(type);
+  return it == sizes.end() ? 0 : it->second;
+}
+
+/// Non-blank lines from `offset` to the end of the file; -1 when a byte there is not text (a
+/// NUL or another control byte in ASCII data makes assimp misread the numbers around it).
+double ascii_data_lines(const fs::path& file, std::size_t offset) {
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(offset));
+  double lines = 0;
+  for (std::string line; std::getline(in, line);) {
+    for (const char c : line)
+      if (c != '\t' && c != '\r' && !(c >= 0x20 && c < 0x7f)) return -1;
+    if (line.find_first_not_of(" \t\r") != std::string::npos) ++lines;
+  }
+  return lines;
+}
+
+// The JSON of a glTF file: the whole .gltf, or the first chunk of a .glb (a 12-byte header,
+// then chunk length and type "JSON"). Empty when there is none to read.
+std::string gltf_json(const fs::path& file, const std::string& extension) {
+  std::ifstream in(file, std::ios::binary);
+  if (extension == ".gltf") {
+    std::stringstream whole;
+    whole << in.rdbuf();
+    return whole.str();
+  }
+  unsigned char header[20];
+  if (!in.read(reinterpret_cast<char*>(header), sizeof header)) return {};
+  if (std::memcmp(header, "glTF", 4) != 0 || std::memcmp(header + 16, "JSON", 4) != 0) return {};
+  std::uint32_t length = 0;
+  std::memcpy(&length, header + 12, sizeof length);  // glTF is little-endian, as this machine
+  std::error_code ec;
+  if (length > fs::file_size(file, ec) || ec) return {};
+  std::string json(length, '\0');
+  in.read(json.data(), static_cast<std::streamsize>(length));
+  return in ? json : std::string();
+}
+
+}  // namespace
+
+bool is_space_byte(unsigned char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+}
+
+// A PLY's header, checked before assimp reads the file: assimp 5.2 loops forever on a header
+// without "end_header", trusts element counts (a cut-off file then crashes its
+// post-processing) and skips whitespace after "end_header", so a binary PLY whose first data
+// byte happens to be a whitespace byte is misread and trips an assertion that aborts; a header
+// line it does not understand makes it misread the data, and its triangulation asserts on the
+// faces that come out. Each is refused with a message instead.
+void check_ply_header(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string head(65536, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  // assimp takes a file for PLY by its extension or by a "ply" magic in any case, and then
+  // reads past the end of a header it cannot parse: whatever it would read as PLY must start
+  // with the magic line of the format, lowercase.
+  if (lowercase(head.substr(0, 3)) != "ply" && lowercase(file.extension().string()) != ".ply")
+    return;
+  if (head.rfind("ply\n", 0) != 0 && head.rfind("ply\r\n", 0) != 0)
+    throw InputError(file.string() + ": a PLY file must start with the line \"ply\"");
+  // The end_header line, not the word anywhere ("vend_header" in a property line).
+  const size_t end_line = head.find("\nend_header");
+  const size_t end = end_line == std::string::npos ? end_line : end_line + 1;
+  if (end == std::string::npos)
+    throw InputError(file.string() + ": PLY header without end_header in its first 64 KiB");
+  // Each element is a line of ASCII data, or at least its scalar properties' bytes (and its
+  // lists' counts) of binary data: a cut-off file is refused here, not misread by assimp.
+  std::error_code ec;
+  const auto file_size = static_cast<double>(fs::file_size(file, ec));
+  std::istringstream header(head.substr(0, end));
+  double elements = 0.0, min_bytes = 0.0, element_count = 0.0;
+  bool ascii = false, has_format = false;
+  int number = 0;
+  for (std::string line; std::getline(header, line);) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto refuse = [&](const std::string& problem) {
+      throw InputError(file.string() + ": PLY header line " + std::to_string(number) + ": " +
+                       problem);
+    };
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (number == 1 || keyword == "comment" || keyword == "obj_info") continue;
+    if (!std::all_of(line.begin(), line.end(),
+                     [](char c) { return c == '\t' || (c >= 0x20 && c < 0x7f); }))
+      refuse("not text");
+    if (keyword.empty()) continue;
+    if (keyword == "format") {
+      std::string format, version;
+      if (!(words >> format >> version) || !(words >> std::ws).eof() || version != "1.0" ||
+          (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian"))
+        refuse("format must be ascii, binary_little_endian or binary_big_endian, version 1.0");
+      ascii = format == "ascii";
+      has_format = true;
+    } else if (keyword == "element") {
+      if (!has_format) refuse("element before the format line");
+      std::string name;
+      if (!(words >> name >> element_count) || !(words >> std::ws).eof() ||
+          !(element_count >= 0.0) || element_count != std::floor(element_count))
+        refuse("malformed element '" + line + "'");
+      elements += element_count;
+    } else if (keyword == "property") {
+      std::string type, name;
+      if (!(words >> type)) refuse("property without a type");
+      int bytes = 0;
+      if (type == "list") {
+        std::string count_type;
+        if (!(words >> count_type >> type) || ply_type_size(count_type) == 0)
+          refuse("malformed list property '" + line + "'");
+        bytes = ply_type_size(count_type);
+      } else {
+        bytes = ply_type_size(type);
+      }
+      if (ply_type_size(type) == 0 || !(words >> name) || !(words >> std::ws).eof())
+        refuse("malformed property '" + line + "'");
+      min_bytes += element_count * bytes;
+    } else {
+      refuse("unknown keyword '" + keyword + "'");
+    }
+  }
+  if (!has_format) throw InputError(file.string() + ": PLY header without a format line");
+  size_t data = end + 10;
+  if (data < head.size() && head[data] == '\r') ++data;
+  if (data >= head.size() || head[data] != '\n')
+    throw InputError(file.string() + ": PLY header: end_header must end its line");
+  ++data;
+  const double data_bytes = file_size - static_cast<double>(data);
+  const double lines = ascii ? ascii_data_lines(file, data) : 0.0;
+  if (ascii && lines < 0)
+    throw InputError(file.string() + ": ASCII PLY data holds a byte that is not text");
+  if (ascii ? lines < elements : data_bytes < min_bytes)
+    throw InputError(file.string() + ": PLY data is shorter than its header's " +
+                     format_number(elements) + " elements need (a cut-off file?)");
+  if (ascii) return;
+  if (data < head.size() && is_space_byte(static_cast<unsigned char>(head[data])))
+    throw InputError(file.string() +
+                     ": binary PLY whose data starts with a whitespace byte, which assimp 5.2 "
+                     "misreads; convert it to ASCII PLY or another format");
+}
+
+void check_gltf_node_depth(const fs::path& file) {
+  const std::string extension = lowercase(file.extension().string());
+  if (extension != ".gltf" && extension != ".glb") return;
+  std::istringstream text(gltf_json(file, extension));
+  nlohmann::json gltf;
+  try {
+    gltf = parse_json_input(text, file.string());
+  } catch (const InputError&) {
+    return;  // assimp reports malformed JSON itself
+  }
+  const auto nodes = gltf.find("nodes");
+  if (!gltf.is_object() || nodes == gltf.end() || !nodes->is_array()) return;
+  // Longest chain of children from each node, by an explicit stack (the tree to check is the
+  // one too deep for recursion). depth 0: not reached yet; -1: on the current path.
+  const std::size_t count = nodes->size();
+  std::vector<int> depth(count, 0);
+  const auto children = [&](std::size_t n) {
+    std::vector<std::size_t> out;
+    const nlohmann::json& node = (*nodes)[n];
+    const auto list = node.is_object() ? node.find("children") : node.end();
+    if (list == node.end() || !list->is_array()) return out;
+    for (const nlohmann::json& child : *list)
+      if (child.is_number_unsigned() && child.get<std::size_t>() < count)
+        out.push_back(child.get<std::size_t>());
+    return out;
+  };
+  for (std::size_t root = 0; root < count; ++root) {
+    if (depth[root] != 0) continue;
+    std::vector<std::pair<std::size_t, std::vector<std::size_t>>> path;
+    path.emplace_back(root, children(root));
+    depth[root] = -1;
+    while (!path.empty()) {
+      auto& [node, pending] = path.back();
+      if (pending.empty()) {
+        int deepest = 0;
+        for (const std::size_t child : children(node)) deepest = std::max(deepest, depth[child]);
+        depth[node] = deepest + 1;
+        if (depth[node] > kMaxMeshNodeDepth)
+          throw InputError(file.string() + ": glTF node tree deeper than " +
+                           std::to_string(kMaxMeshNodeDepth) + " levels");
+        path.pop_back();
+        continue;
+      }
+      const std::size_t child = pending.back();
+      pending.pop_back();
+      if (depth[child] == -1)
+        throw InputError(file.string() + ": glTF node " + std::to_string(child) +
+                         " is its own ancestor");
+      if (depth[child] != 0) continue;
+      depth[child] = -1;
+      path.emplace_back(child, children(child));
+    }
+  }
+}
+
+}  // namespace primgrasp
