@@ -15,6 +15,7 @@ endif()
 
 option(PRIMGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PRIMGRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(PRIMGRASP_BUILD_PYTHON "Build the Python module (when Python 3 and pybind11 are found)" ON)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
@@ -34,7 +35,9 @@ add_subdirectory(physics)
 add_subdirectory(io)
 add_subdirectory(trial)
 add_subdirectory(src)
-add_subdirectory(python)
+if(PRIMGRASP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(PRIMGRASP_BUILD_TESTS OR PRIMGRASP_BUILD_BENCHMARKS)
   add_subdirectory(tests/support)  # the fixtures tests and benches share

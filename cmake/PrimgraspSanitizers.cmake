@@ -1,8 +1,9 @@
 # Sanitizer and fuzzing builds (scripts/test-sanitizers). Applied to every target of the tree,
 # third-party libraries stay as Debian built them.
 #   PRIMGRASP_SANITIZE = "address,undefined" or "thread" (empty: none)
-#   PRIMGRASP_BUILD_FUZZERS: the libFuzzer targets of fuzz/ (clang only); the libraries then get
-#   coverage instrumentation (-fsanitize=fuzzer-no-link) so libFuzzer sees their branches.
+#   PRIMGRASP_BUILD_FUZZERS: the libFuzzer targets of fuzz/ (clang only); the libraries the
+#   readers live in then get coverage instrumentation (-fsanitize=fuzzer-no-link, fuzz/) so
+#   libFuzzer sees their branches; the other modules do not need it (it costs ~10% compile time).
 set(PRIMGRASP_SANITIZE "" CACHE STRING "Sanitizers for the whole tree: address,undefined or thread")
 option(PRIMGRASP_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (needs clang)" OFF)
 
@@ -26,5 +27,4 @@ if(PRIMGRASP_BUILD_FUZZERS)
     message(FATAL_ERROR "PRIMGRASP_BUILD_FUZZERS needs clang (libFuzzer): "
                         "configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()

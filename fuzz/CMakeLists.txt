@@ -1,7 +1,13 @@
 # libFuzzer targets, one per reader (PRIMGRASP_BUILD_FUZZERS, clang). Each is registered as a
 # CTest test that fuzzes for PRIMGRASP_FUZZ_SECONDS from the seed corpus of the project's own
 # examples (the example scenes, clouds and hands; fuzz/corpus/ adds small meshes and clouds); scripts/fuzz runs them longer by hand.
-set(PRIMGRASP_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs under CTest")
+set(PRIMGRASP_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz target runs under CTest")
+
+# Coverage for libFuzzer in the libraries the readers are in (objects: scene JSON and meshes;
+# perception: PCD and view manifests; hands: URDF and hand descriptions).
+foreach(library primgrasp_objects primgrasp_perception primgrasp_hands)
+  target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link)
+endforeach()
 
 # primgrasp_add_fuzzer(NAME LIBRARY SEED_DIRS...)
 function(primgrasp_add_fuzzer name library)

@@ -3,4 +3,6 @@
 add_test(NAME InstalledPackage.BuildsAndRunsExamples
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_installed_package.sh"
           "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/scratch")
-set_tests_properties(InstalledPackage.BuildsAndRunsExamples PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+# "packaging": not run on the sanitizer trees (scripts/test-sanitizers says why).
+set_tests_properties(InstalledPackage.BuildsAndRunsExamples PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
+                     LABELS packaging)
