@@ -123,6 +123,7 @@ GraspObject::GraspObject(const Object& object, const GraspObjectRequest& request
     if (impl->mesh().empty())
       throw InputError("GraspObject: object '" + object.name +
                        "': collision mesh has no triangles");
+    check_fcl_fittable(impl->mesh(), "GraspObject: object '" + object.name + "'");
     impl->bounds = primgrasp::bounds(impl->mesh());
     // Only a body without exact pieces collides as the mesh: fitting the hierarchy costs
     // milliseconds on a tessellated object, a good part of a whole plan.

@@ -1,8 +1,11 @@
 #include "mesh_tree_cache.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <list>
 #include <mutex>
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 
 namespace primgrasp {
 namespace {
@@ -21,6 +24,16 @@ struct Cached {
 };
 
 }  // namespace
+
+void check_fcl_fittable(const TriangleMesh& mesh, const std::string& what) {
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d& p = mesh.vertices[i];
+    if (p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxFclCoordinate) continue;
+    throw InputError(what + ": vertex " + std::to_string(i) + " is " + format_vector(p) +
+                     ": collision meshes need finite coordinates within " +
+                     format_number(kMaxFclCoordinate) + " m");
+  }
+}
 
 MeshTrees mesh_trees(const TriangleMesh& mesh) {
   static std::mutex mutex;

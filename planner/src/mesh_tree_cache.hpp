@@ -4,14 +4,30 @@
 
 #include <memory>
 #include <primgrasp/objects/triangle_mesh.hpp>
+#include <string>
 
 #include "mesh_hierarchy.hpp"
 
 namespace primgrasp {
 
-/// FCL's bounding volume hierarchy of `mesh` (identity pose = the mesh's frame).
+/// Largest |coordinate| (m) of a mesh FCL fits boxes to. FCL's box fitting takes the
+/// eigenvectors of the vertices' covariance by Jacobi sweeps; a non-finite covariance (a vertex
+/// not finite, or beyond about 1e150 m, where the squares' sums overflow) never converges, and
+/// FCL then prints "eigen: too many iterations in Jacobi transform." to std::cerr once per box
+/// (32,767 lines for one scaled mesh). Refusing that input is what keeps FCL quiet: std::cerr
+/// is process-wide, so redirecting it around FCL calls would race with, and swallow, what
+/// other threads of the caller print.
+inline constexpr double kMaxFclCoordinate = 1e100;
+
+/// Throws InputError "<what>: vertex <i> is <p>: ..." when a vertex of `mesh` is not finite or
+/// beyond kMaxFclCoordinate.
+void check_fcl_fittable(const TriangleMesh& mesh, const std::string& what);
+
+/// FCL's bounding volume hierarchy of `mesh` (identity pose = the mesh's frame). Throws
+/// InputError for a mesh FCL cannot fit (check_fcl_fittable).
 template <typename BV>
 std::shared_ptr<fcl::BVHModel<BV>> make_bvh(const TriangleMesh& mesh) {
+  check_fcl_fittable(mesh, "collision mesh");
   auto bvh = std::make_shared<fcl::BVHModel<BV>>();
   std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
   std::vector<fcl::Triangle> triangles;
