@@ -15,6 +15,7 @@
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/json_input.hpp>
+#include <primgrasp/objects/xml_nesting.hpp>
 #include <sstream>
 
 #include "derive_description.hpp"
@@ -55,26 +56,6 @@ class UrdfMessages : public console_bridge::OutputHandler {
 /// Deepest element nesting a URDF may have: TinyXML parses (and urdfdom walks) elements
 /// recursively, so 100,000 nested elements would overflow the stack. A URDF nests about 4 deep.
 constexpr int kMaxXmlDepth = 256;
-
-/// Whether the elements of `text` nest at most `limit` deep, counted by tags alone ("<a" opens,
-/// "</a" and "/>" close; comments, declarations and processing instructions are skipped): an
-/// over-count at worst, so a real URDF always passes.
-bool xml_nesting_within(const std::string& text, int limit) {
-  int depth = 0;
-  for (std::size_t i = 0; i + 1 < text.size(); ++i) {
-    if (text[i] == '<') {
-      const char next = text[i + 1];
-      if (next == '/') {
-        --depth;
-      } else if (next != '!' && next != '?') {
-        if (++depth > limit) return false;
-      }
-    } else if (text[i] == '/' && text[i + 1] == '>') {
-      --depth;
-    }
-  }
-  return true;
-}
 
 urdf::ModelInterfaceSharedPtr parse_urdf(const fs::path& file, const std::string& text) {
   if (!xml_nesting_within(text, kMaxXmlDepth))

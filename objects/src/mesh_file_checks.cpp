@@ -10,6 +10,7 @@
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/objects/json_input.hpp>
+#include <primgrasp/objects/xml_nesting.hpp>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -229,6 +230,16 @@ void check_gltf_node_depth(const fs::path& file) {
       path.emplace_back(child, children(child));
     }
   }
+}
+
+void check_collada_nesting(const fs::path& file) {
+  if (lowercase(file.extension().string()) != ".dae") return;
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!xml_nesting_within(text.str(), kMaxMeshNodeDepth))
+    throw InputError(file.string() + ": COLLADA XML nested deeper than " +
+                     std::to_string(kMaxMeshNodeDepth) + " elements");
 }
 
 }  // namespace primgrasp

@@ -5,9 +5,9 @@
 
 namespace primgrasp {
 
-/// Deepest node tree a glTF file may have (nodes in a chain from a scene's root). assimp
-/// builds and validates the tree recursively and overflows its stack at about 20,000 levels;
-/// real files nest a few dozen.
+/// Deepest node tree a glTF or COLLADA file may have (nodes in a chain from a scene's root; for
+/// COLLADA, XML elements of any kind). assimp builds and validates the tree recursively and
+/// overflows its stack at about 20,000 levels; real files nest a few dozen.
 inline constexpr int kMaxMeshNodeDepth = 1000;
 
 /// Whether assimp 5.2 would skip `c` after end_header (a whitespace byte).
@@ -21,5 +21,9 @@ void check_ply_header(const std::filesystem::path& file);
 /// its own ancestor. Throws InputError "<file>: <problem>"; other files, and glTF files too
 /// malformed to follow, pass untouched (assimp refuses those itself).
 void check_gltf_node_depth(const std::filesystem::path& file);
+
+/// A .dae (COLLADA) file: its XML elements nested no deeper than kMaxMeshNodeDepth. Throws
+/// InputError "<file>: <problem>"; other files pass untouched.
+void check_collada_nesting(const std::filesystem::path& file);
 
 }  // namespace primgrasp

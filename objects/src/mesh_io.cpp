@@ -143,6 +143,7 @@ TriangleMesh load_mesh(const fs::path& file, double scale) {
   if (!fs::is_regular_file(file, ec)) throw InputError(name + ": not a regular file");
   check_ply_header(file);
   check_gltf_node_depth(file);
+  check_collada_nesting(file);
   Assimp::Importer importer;
   // Read and validate first, check what validation lets through, then post-process: the steps
   // would otherwise read through a corrupt structure (face indices out of range, empty meshes).

@@ -4,12 +4,19 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "support/input_error_message.hpp"
+#include "support/mutations.hpp"
+#include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {
@@ -92,6 +99,34 @@ TEST(HandInputBounds, AUrdfNested100000DeepIsRefusedBeforeTheXmlParser) {
   std::ofstream(dir / "chain.hand.json") << chain_description(R"(["j_1"])");
   EXPECT_THAT(load_message(dir / "chain.hand.json"),
               AllOf(HasSubstr("chain.urdf"), HasSubstr("XML nested deeper than 256")));
+}
+
+// The shipped hands (description and URDF), each file mutated 300 times with seeds 0-299 beside
+// the other one intact: each loads or fails with an InputError naming a file of the hand's
+// folder (an abort or a crash fails the whole test binary).
+TEST(HandInputBounds, EveryMutationOfTheShippedHandsLoadsOrFailsWithAnInputErrorNamingAFile) {
+  const std::vector<std::pair<std::string, std::string>> hands = {{"barrett", "bh8_282"},
+                                                                  {"gripper", "parallel_jaw"}};
+  for (const auto& [folder, stem] : hands) {
+    const fs::path source = testing::source_dir() / "hands" / folder;
+    for (const std::string mutated_file : {stem + ".hand.json", stem + ".urdf"}) {
+      const fs::path dir = scratch("mutated_" + stem);
+      for (const auto& entry : fs::directory_iterator(source))
+        fs::copy_file(entry.path(), dir / entry.path().filename(),
+                      fs::copy_options::overwrite_existing);
+      std::ifstream in(source / mutated_file, std::ios::binary);
+      std::stringstream whole;
+      whole << in.rdbuf();
+      for (std::uint32_t seed = 0; seed < 300; ++seed) {
+        std::ofstream(dir / mutated_file, std::ios::binary | std::ios::trunc)
+            << testing::mutated(whole.str(), seed);
+        const std::string message = load_message(dir / (stem + ".hand.json"));
+        if (message == "(no error)") continue;
+        ASSERT_THAT(message, HasSubstr(dir.string())) << mutated_file << " seed " << seed;
+        ASSERT_EQ(message.find('\n'), std::string::npos) << mutated_file << " seed " << seed;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -238,5 +238,32 @@ TEST(MeshInputBounds, ANodeTreeDeeperThanTheLimitIsRefusedBeforeAssimpOverflowsI
               HasSubstr("cycle.gltf: glTF node 0 is its own ancestor"));
 }
 
+// A COLLADA file whose nodes nest `depth` deep, the innermost holding one triangle.
+std::string collada_chain(int depth) {
+  std::string nodes, ends;
+  for (int i = 0; i < depth; ++i) nodes += "<node id=\"n" + std::to_string(i) + "\">";
+  for (int i = 0; i < depth; ++i) ends += "</node>";
+  return R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+<library_geometries><geometry id="g"><mesh>
+<source id="p"><float_array id="pa" count="9">0 0 0 1 0 0 0 1 0</float_array>
+<technique_common><accessor source="#pa" count="3" stride="3"><param name="X" type="float"/>
+<param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common>
+</source><vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+<triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
+</mesh></geometry></library_geometries><library_visual_scenes><visual_scene id="s">)" +
+         nodes + R"(<instance_geometry url="#g"/>)" + ends +
+         R"(</visual_scene></library_visual_scenes>
+<scene><instance_visual_scene url="#s"/></scene></COLLADA>
+)";
+}
+
+TEST(MeshInputBounds, ColladaNodesNestedBeyondTheLimitAreRefusedBeforeAssimpOverflowsItsStack) {
+  // assimp 5.2 segfaults on 50,000 nested nodes; 900 load (the triangle, once).
+  EXPECT_EQ(load_mesh(write("nested.dae", collada_chain(900))).triangles.size(), 1u);
+  EXPECT_THAT(load_message(write("deeper.dae", collada_chain(50000))),
+              HasSubstr("deeper.dae: COLLADA XML nested deeper than 1000 elements"));
+}
+
 }  // namespace
 }  // namespace primgrasp

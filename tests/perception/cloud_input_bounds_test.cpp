@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -177,6 +178,26 @@ TEST(CloudInputBounds, EveryMutationOfTheExampleCloudsLoadsOrFailsWithAnInputErr
       } catch (const InputError& e) {
         ASSERT_THAT(e.what(), HasSubstr("mutated.pcd")) << original << " seed " << seed;
       }
+    }
+  }
+}
+
+TEST(CloudInputBounds, EveryMutationOfTheExampleManifestLoadsOrFailsWithAnInputError) {
+  // The example's manifest mutated 300 times with seeds 0-299, beside its three clouds.
+  const fs::path source = testing::source_dir() / "examples" / "clouds" / "two_objects_views";
+  const fs::path dir = testing::scratch_dir("manifest_bounds");
+  for (const char* view : {"view_000.pcd", "view_001.pcd", "view_002.pcd"})
+    fs::copy_file(source / view, dir / view, fs::copy_options::overwrite_existing);
+  std::ifstream in(source / "views.json", std::ios::binary);
+  std::stringstream whole;
+  whole << in.rdbuf();
+  for (std::uint32_t seed = 0; seed < 300; ++seed) {
+    const fs::path file = dir / "views.json";
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << testing::mutated(whole.str(), seed);
+    try {
+      load_view_sequence(file);
+    } catch (const InputError& e) {
+      ASSERT_THAT(e.what(), HasSubstr(dir.string())) << "seed " << seed;
     }
   }
 }
