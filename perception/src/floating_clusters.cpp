@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "line_of_sight.hpp"
+
 namespace primgrasp::perception {
 
 namespace {
@@ -28,20 +30,6 @@ Eigen::Vector3d foot(const Cloud& cloud, const Table& table, const std::vector<i
   for (std::size_t k = 0; k < lowest; ++k) mean += at(cloud, by_height[k].second);
   mean /= static_cast<double>(lowest);
   return mean - height(table, mean) * table.normal;
-}
-
-bool hidden_by(const Cloud& cloud, const std::vector<int>& other, const Eigen::Vector3d& viewpoint,
-               const Eigen::Vector3d& target) {
-  const Eigen::Vector3d ray = target - viewpoint;
-  const double range = ray.norm();
-  const Eigen::Vector3d direction = ray / range;
-  const double cos_limit = std::cos(1.5 * M_PI / 180.0);
-  for (int i : other) {
-    const Eigen::Vector3d q = at(cloud, i) - viewpoint;
-    const double distance = q.norm();
-    if (distance < range && direction.dot(q) > cos_limit * distance) return true;
-  }
-  return false;
 }
 
 }  // namespace

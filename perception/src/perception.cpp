@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <primgrasp/perception/perception.hpp>
 #include <primgrasp/perception/shape_extraction.hpp>
@@ -16,6 +17,7 @@
 #include "floating_clusters.hpp"
 #include "normals.hpp"
 #include "object_points.hpp"
+#include "occluded_parts.hpp"
 #include "shape_sizes.hpp"
 #include "supported_shapes.hpp"
 #include "table_plane.hpp"
@@ -261,6 +263,27 @@ void fit_objects(const Cloud& cloud, const std::vector<std::vector<int>>& object
   for (auto& thread : pool) thread.join();
 }
 
+// Parts of one object that a nearer object cuts in two (occluded_parts) become one object
+// again, its primitives fitted on all its points; objects stay largest first.
+void join_occluded_parts(const Cloud& cloud, const ObjectNormals& normals,
+                         const PerceptionRequest& request, const SizeOptions& sizes,
+                         std::vector<DetectedObject>& objects) {
+  for (auto parts = occluded_parts(cloud, objects, *sizes.table, sizes.viewpoint); parts;
+       parts = occluded_parts(cloud, objects, *sizes.table, sizes.viewpoint)) {
+    const auto [a, b] = *parts;
+    std::vector<int> both;
+    std::merge(objects[a].indices.begin(), objects[a].indices.end(), objects[b].indices.begin(),
+               objects[b].indices.end(), std::back_inserter(both));
+    objects[a].primitives = object_primitives(oriented_points(cloud, both, normals), both, request,
+                                              sizes, cluster_seed(request.seed, a));
+    objects[a].indices = std::move(both);
+    objects.erase(objects.begin() + static_cast<long>(b));
+  }
+  std::stable_sort(objects.begin(), objects.end(), [](const auto& x, const auto& y) {
+    return x.indices.size() > y.indices.size();
+  });
+}
+
 }  // namespace
 
 PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
@@ -331,7 +354,10 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
   sizes.max_table_gap =
       request.extend_to_table ? request.prism_min_height + 2.0 * request.inlier_distance : 0.0;
   fit_objects(cloud, objects, normals, request, sizes, effective.threads, result.objects);
-  if (request.split_touching) split_side_by_side_cylinders(cloud, result.objects);
+  if (request.split_touching) {
+    split_side_by_side_cylinders(cloud, result.objects);
+    join_occluded_parts(cloud, normals, request, sizes, result.objects);
+  }
   result.times.shapes = elapsed_ms(stage);
   result.times.total = elapsed_ms(start);
   return result;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <utility>
 
 #include "convex_segments.hpp"
 
@@ -27,9 +28,27 @@ double height(const Table& table, const Cloud& cloud, int index) {
          table.offset;
 }
 
+// The fraction of `points` within `threshold` m of the best model of PCL's type `model` (a
+// circle or a sphere of radius `radii`) that 200 RANSAC iterations find; 0 for fewer than 50.
+double consensus_fraction(const pcl::PointCloud<pcl::PointXYZ>::Ptr& points, pcl::SacModel model,
+                          double threshold, std::pair<double, double> radii) {
+  if (points->size() < 50) return 0.0;
+  pcl::SACSegmentation<pcl::PointXYZ> ransac;
+  ransac.setModelType(model);
+  ransac.setMethodType(pcl::SAC_RANSAC);
+  ransac.setDistanceThreshold(threshold);
+  ransac.setRadiusLimits(radii.first, radii.second);
+  ransac.setMaxIterations(200);
+  ransac.setInputCloud(points);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  ransac.segment(inliers, coefficients);
+  return static_cast<double>(inliers.indices.size()) / static_cast<double>(points->size());
+}
+
 // The fraction of the side points of `indices` (heights 10-90 % of their top, so lids stay
-// out) that lie within 4 mm of one upright circle found by RANSAC (PCL's 2-D circle model on
-// the points in the table plane); 0 when there are too few.
+// out) that lie within 4 mm of one upright circle (PCL's 2-D circle model on the points in the
+// table plane, radius 1.5-15 cm).
 double upright_circle_fraction(const Cloud& cloud, const Table& table,
                                const std::vector<int>& indices) {
   double top = 0.0;
@@ -42,35 +61,95 @@ double upright_circle_fraction(const Cloud& cloud, const Table& table,
     const Eigen::Vector3d p = cloud[static_cast<std::size_t>(i)].getVector3fMap().cast<double>();
     flat->push_back(pcl::PointXYZ(static_cast<float>(x.dot(p)), static_cast<float>(y.dot(p)), 0));
   }
-  if (flat->size() < 50) return 0.0;
-  pcl::SACSegmentation<pcl::PointXYZ> ransac;
-  ransac.setModelType(pcl::SACMODEL_CIRCLE2D);
-  ransac.setMethodType(pcl::SAC_RANSAC);
-  ransac.setDistanceThreshold(0.004);
-  ransac.setRadiusLimits(0.015, 0.15);
-  ransac.setMaxIterations(200);
-  ransac.setInputCloud(flat);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients circle;
-  ransac.segment(inliers, circle);
-  return static_cast<double>(inliers.indices.size()) / static_cast<double>(flat->size());
+  return consensus_fraction(flat, pcl::SACMODEL_CIRCLE2D, 0.004, {0.015, 0.15});
 }
 
-// Joins pieces of one cluster whose union lies on one upright circle as well as each piece
-// does on its own (a can cut by noise in its surface); two cans side by side do not.
-void join_pieces_of_one_cylinder(const Cloud& cloud, const Table& table,
-                                 std::vector<std::vector<int>>& pieces) {
-  constexpr double kOnCircle = 0.8;  // fraction of side points; Kinect noise leaves ~10 % off
-  for (bool joined = true; joined && pieces.size() > 1;) {
+// The fraction of the points `indices` within 5 mm of one sphere (PCL's sphere model, radius
+// 2-15 cm): a bowl's outside and its inside lie on nearly concentric spheres.
+double sphere_fraction(const Cloud& cloud, const std::vector<int>& indices) {
+  auto points = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (int i : indices) {
+    const auto& p = cloud[static_cast<std::size_t>(i)];
+    points->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+  }
+  return consensus_fraction(points, pcl::SACMODEL_SPHERE, 0.005, {0.02, 0.15});
+}
+
+// Whether `indices` are the surface of one round body: most of their side points on one
+// upright circle (a can, a pot) or most points on one sphere (a bowl).
+bool one_round_body(const Cloud& cloud, const Table& table, const std::vector<int>& indices) {
+  constexpr double kOnSurface = 0.8;  // fraction; Kinect noise leaves ~10 % off
+  const double circle = upright_circle_fraction(cloud, table, indices);
+  const double sphere = circle >= kOnSurface ? 0.0 : sphere_fraction(cloud, indices);
+  return circle >= kOnSurface || sphere >= kOnSurface;
+}
+
+// Where an object stands: its centre and reach in the table plane and its height range.
+struct Footprint {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double reach = 0.0;              ///< m, largest distance of a point from `centre` in the plane
+  double bottom = 0.0, top = 0.0;  ///< m above the table
+};
+
+Footprint footprint(const Cloud& cloud, const Table& table, const std::vector<int>& indices) {
+  const Eigen::Vector3d x = table.normal.unitOrthogonal(), y = table.normal.cross(x);
+  const auto in_plane = [&](int i) {
+    const Eigen::Vector3d p = cloud[static_cast<std::size_t>(i)].getVector3fMap().cast<double>();
+    return Eigen::Vector2d(x.dot(p), y.dot(p));
+  };
+  Footprint f;
+  f.bottom = std::numeric_limits<double>::infinity();
+  f.top = -f.bottom;
+  for (int i : indices) {
+    f.centre += in_plane(i);
+    f.bottom = std::min(f.bottom, height(table, cloud, i));
+    f.top = std::max(f.top, height(table, cloud, i));
+  }
+  f.centre /= static_cast<double>(std::max<std::size_t>(1, indices.size()));
+  for (int i : indices) f.reach = std::max(f.reach, (in_plane(i) - f.centre).norm());
+  return f;
+}
+
+// Two parts that may be one body: their footprints meet and they share most of the lower
+// one's height range (a can on a can shares none of it, the inside and the outside of a pot
+// share all of it).
+bool side_by_side_in_height(const Footprint& a, const Footprint& b) {
+  const double shared = std::min(a.top, b.top) - std::max(a.bottom, b.bottom);
+  const double lower = std::min(a.top - a.bottom, b.top - b.bottom);
+  return (a.centre - b.centre).norm() < a.reach + b.reach + 0.01 && shared > 0.5 * lower;
+}
+
+// Which parts may be joined into one round body.
+enum class JoinScope {
+  kPiecesOfOneCluster,  ///< any two: they touch already
+  kAcrossClusters,      ///< only where side_by_side_in_height
+};
+
+// Joins parts that are the surface of one round body: LCCP pieces of one cluster (a can cut by
+// noise in its surface, a bowl cut where its inside curves away), or across clusters the inside
+// and the outside of a pot or a bowl, which the depth edge at the rim leaves apart. Two cans
+// side by side are not one round body; across clusters, parts that share no height range
+// (stacked cans) or whose footprints are apart stay apart.
+void join_parts_of_round_bodies(const Cloud& cloud, const Table& table,
+                                std::vector<std::vector<int>>& parts, JoinScope scope) {
+  std::vector<Footprint> feet;
+  for (const auto& part : parts) feet.push_back(footprint(cloud, table, part));
+  const auto may_join = [&](std::size_t a, std::size_t b) {
+    return scope == JoinScope::kPiecesOfOneCluster || side_by_side_in_height(feet[a], feet[b]);
+  };
+  for (bool joined = true; joined && parts.size() > 1;) {
     joined = false;
-    for (std::size_t a = 0; a < pieces.size() && !joined; ++a) {
-      for (std::size_t b = a + 1; b < pieces.size() && !joined; ++b) {
-        std::vector<int> both = pieces[a];
-        both.insert(both.end(), pieces[b].begin(), pieces[b].end());
-        if (upright_circle_fraction(cloud, table, both) < kOnCircle) continue;
+    for (std::size_t a = 0; a < parts.size() && !joined; ++a) {
+      for (std::size_t b = a + 1; b < parts.size() && !joined; ++b) {
+        if (!may_join(a, b)) continue;
+        std::vector<int> both = parts[a];
+        both.insert(both.end(), parts[b].begin(), parts[b].end());
+        if (!one_round_body(cloud, table, both)) continue;
         std::sort(both.begin(), both.end());
-        pieces[a] = std::move(both);
-        pieces.erase(pieces.begin() + static_cast<long>(b));
+        parts[a] = std::move(both);
+        feet[a] = footprint(cloud, table, parts[a]);
+        parts.erase(parts.begin() + static_cast<long>(b));
+        feet.erase(feet.begin() + static_cast<long>(b));
         joined = true;
       }
     }
@@ -165,12 +244,13 @@ std::vector<std::vector<int>> split_touching_objects(const Cloud& cloud, const T
   std::vector<std::vector<int>> objects;
   for (const auto& cluster : clusters) {
     auto pieces = objects_of_cluster(cloud, cluster, options, request);
-    join_pieces_of_one_cylinder(cloud, table, pieces);
+    join_parts_of_round_bodies(cloud, table, pieces, JoinScope::kPiecesOfOneCluster);
     const double min_size =
         std::max<double>(request.min_cluster_size, request.split_min_fraction * cluster.size());
     cut_stacked_objects(cloud, table, min_size, pieces);
     for (auto& object : pieces) objects.push_back(std::move(object));
   }
+  join_parts_of_round_bodies(cloud, table, objects, JoinScope::kAcrossClusters);
   std::stable_sort(objects.begin(), objects.end(),
                    [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return objects;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <primgrasp/perception/perception.hpp>
 
@@ -106,30 +107,65 @@ TEST(RealSegmentation, MosdTest36HasNoPrimitiveLargerThanItsPoints) {
   EXPECT_NEAR(radii[2], 0.100, 0.005);
 }
 
-// learn42: a can standing on a round tin; the thesis's clusters made them one object.
-TEST(RealSegmentation, MosdLearnCanStandingOnATinIsTwoObjectsMatchingTheLabels) {
-  PRIMGRASP_REQUIRE_DATA(data);
-  const auto file = data / "mosd_learn" / "learn42.pcd";
+// Per labelled object of a mOSD learn cloud (label / 10), the best intersection-over-union of
+// its points with one of the objects perception reports; `reported` gets their number.
+std::map<std::uint32_t, double> best_iou_per_label(const std::filesystem::path& file,
+                                                   std::size_t& reported) {
   pcl::PointCloud<pcl::PointXYZRGBL> labelled;
-  ASSERT_EQ(pcl::io::loadPCDFile(file.string(), labelled), 0);
+  EXPECT_EQ(pcl::io::loadPCDFile(file.string(), labelled), 0) << file;
   std::map<std::uint32_t, std::vector<int>> truth;
   for (std::size_t i = 0; i < labelled.size(); ++i) {
     if (labelled[i].label >= 20) truth[labelled[i].label / 10].push_back(static_cast<int>(i));
   }
-  ASSERT_EQ(truth.size(), 2u);
   const auto result = extract(load_cloud(file), two_threads());
-  ASSERT_EQ(result.objects.size(), 2u);
+  reported = result.objects.size();
+  std::map<std::uint32_t, double> best;
   for (const auto& [id, points] : truth) {
-    double best = 0.0;
+    best[id] = 0.0;
     for (const auto& object : result.objects) {
       std::vector<int> common;
       std::set_intersection(points.begin(), points.end(), object.indices.begin(),
                             object.indices.end(), std::back_inserter(common));
-      best = std::max(best, double(common.size()) /
-                                double(points.size() + object.indices.size() - common.size()));
+      best[id] =
+          std::max(best[id], double(common.size()) /
+                                 double(points.size() + object.indices.size() - common.size()));
     }
-    EXPECT_GE(best, 0.5) << "labelled object " << id << ": best intersection-over-union";
   }
+  return best;
+}
+
+// Expects perception to report `objects` objects on the mOSD learn cloud `scene`, each labelled
+// object found by one of them (intersection-over-union >= 0.5).
+void expect_every_labelled_object_found(const std::filesystem::path& data, const char* scene,
+                                        std::size_t objects) {
+  std::size_t reported = 0;
+  const auto best = best_iou_per_label(data / "mosd_learn" / scene, reported);
+  EXPECT_EQ(best.size(), objects) << scene << ": labelled objects";
+  EXPECT_EQ(reported, objects) << scene << ": reported objects";
+  for (const auto& [id, iou] : best)
+    EXPECT_GE(iou, 0.5) << scene << ": labelled object " << id << ": best intersection-over-union";
+}
+
+// learn42: a can standing on a round tin; the thesis's clusters made them one object.
+TEST(RealSegmentation, MosdLearnCanStandingOnATinIsTwoObjectsMatchingTheLabels) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  expect_every_labelled_object_found(data, "learn42.pcd", 2);
+}
+
+// learn37: a large pot with handles beside a lying can and a bowl. The pot's rim leaves its
+// inside and its outside as two Euclidean clusters; they lie on one upright circle and are one
+// object.
+TEST(RealSegmentation, MosdLearnPotInsideAndOutsideAreOneObject) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  expect_every_labelled_object_found(data, "learn37.pcd", 3);
+}
+
+// learn31: a box behind an upright can, seen left and right of it (two Euclidean clusters);
+// learn30: a lying can behind a box, likewise. Each is one object.
+TEST(RealSegmentation, MosdLearnObjectsSeenInTwoPartsBehindAnotherAreOneObject) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  expect_every_labelled_object_found(data, "learn30.pcd", 2);
+  expect_every_labelled_object_found(data, "learn31.pcd", 2);
 }
 
 }  // namespace

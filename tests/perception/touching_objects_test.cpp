@@ -1,5 +1,6 @@
-// Objects that touch or stand closer than the clustering distance, stacked objects, and
-// objects on their side, on clouds the virtual camera renders (Kinect-like noise).
+// Objects that touch or stand closer than the clustering distance, stacked objects, objects
+// on their side, and objects seen in parts behind a nearer one, on clouds the virtual camera
+// renders (Kinect-like noise).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@ namespace {
 
 using primgrasp::testing::object_with;
 using primgrasp::testing::render_view;
+using primgrasp::testing::SyntheticView;
 
 Cylinder upright_can(double x, double y, double radius = 0.033, double height = 0.12,
                      double base = 0.0) {
@@ -112,6 +114,55 @@ TEST(TouchingObjects, OneCanStaysOneObjectOverSeeds) {
     const auto result = extract(view.cloud, two_threads());
     EXPECT_EQ(result.objects.size(), 1u) << "render seed " << seed << ": " << count_text(result);
   }
+}
+
+// Points of `object` left and right of the scene's x = 0 plane.
+std::pair<int, int> left_right(const SyntheticView& view, const DetectedObject& object) {
+  int left = 0, right = 0;
+  for (int i : object.indices) {
+    const Eigen::Vector3d p =
+        view.T_camera_scene.inverse() *
+        view.cloud[static_cast<std::size_t>(i)].getVector3fMap().cast<double>();
+    (p.x() < 0.0 ? left : right)++;
+  }
+  return {left, right};
+}
+
+Box box_at(double x, double y, const Eigen::Vector3d& size) {
+  return Box{Eigen::Vector3d(x, y, 0.5 * size.z()), size, Eigen::Quaterniond::Identity()};
+}
+
+// The camera looks along +y; the tall can in front hides the middle of the wide box behind it.
+TEST(OccludedParts, BoxSeenLeftAndRightOfACanInFrontIsOneObject) {
+  const Cylinder can{Eigen::Vector3d(0, -0.05, 0.11), Eigen::Vector3d::UnitZ(), 0.04, 0.22};
+  const auto view = render_view(
+      {object_with("box", {box_at(0, 0.08, {0.30, 0.06, 0.10})}), object_with("can", {can})});
+  const auto result = extract(view.cloud, two_threads());
+  ASSERT_EQ(result.objects.size(), 2u) << count_text(result);
+  int boxes = 0;
+  for (const auto& object : result.objects) {
+    ASSERT_FALSE(object.primitives.empty());
+    const auto* box = std::get_if<Box>(&object.primitives[0].primitive);
+    if (!box) continue;
+    ++boxes;
+    const auto [left, right] = left_right(view, object);
+    EXPECT_GT(std::min(left, right), 0.3 * (left + right))
+        << "the box holds both of its parts: " << left << " left, " << right << " right";
+    EXPECT_NEAR(box->size.maxCoeff(), 0.30, 0.02) << "the box spans the hidden middle";
+  }
+  EXPECT_EQ(boxes, 1);
+}
+
+// Nothing hides the gap between two boxes of one height with their fronts in one plane: they
+// are two objects, however alike their boxes are.
+TEST(OccludedParts, AlignedBoxesWithTheGapInSightStayTwoObjects) {
+  const Eigen::Vector3d size(0.10, 0.06, 0.10);
+  const auto view = render_view(
+      {object_with("a", {box_at(-0.08, 0.05, size)}), object_with("b", {box_at(0.08, 0.05, size)}),
+       object_with("can", {Cylinder{Eigen::Vector3d(0, -0.12, 0.06), Eigen::Vector3d::UnitZ(), 0.03,
+                                    0.12}})});
+  const auto result = extract(view.cloud, two_threads());
+  ASSERT_EQ(result.objects.size(), 3u) << count_text(result);
 }
 
 }  // namespace
