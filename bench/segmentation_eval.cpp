@@ -323,7 +323,7 @@ int main(int argc, char** argv) {
                 "best primitive of found objects");
     SceneScore total;
     std::vector<double> times;
-    double split_ms = 0.0, perception_ms = 0.0;
+    pp::StageTimes sums;
     for (const auto& file : options.clouds) {
       pcl::PointCloud<pcl::PointXYZRGBL> labelled_cloud;
       if (pcl::io::loadPCDFile(file.string(), labelled_cloud) != 0)
@@ -339,8 +339,13 @@ int main(int argc, char** argv) {
       const auto reported = options.method == "lccp"
                                 ? run_lccp(cloud)
                                 : run_primgrasp(cloud, options, table.head<3>(), stages);
-      split_ms += stages.split;
-      perception_ms += stages.total;
+      sums.table_plane += stages.table_normals + stages.table_plane;
+      sums.object_points += stages.object_points;
+      sums.clusters += stages.clusters;
+      sums.split += stages.split;
+      sums.object_normals += stages.object_normals;
+      sums.shapes += stages.shapes;
+      sums.total += stages.total;
       SceneScore s = score(objects, reported, options.verbose);
       s.milliseconds =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -359,12 +364,17 @@ int main(int argc, char** argv) {
         100.0 * total.merges / std::max(1, total.reported), total.splits,
         100.0 * total.radius_within_5mm / std::max(1, total.upright), total.radius_within_5mm,
         total.upright);
-    if (perception_ms > 0.0) {
+    if (sums.total > 0.0) {
+      const double n = double(times.size());
       std::printf(
           "perception: mean %.1f ms per cloud, of which the split of touching objects "
           "%.1f ms (%.0f %%)\n",
-          perception_ms / double(times.size()), split_ms / double(times.size()),
-          100.0 * split_ms / perception_ms);
+          sums.total / n, sums.split / n, 100.0 * sums.split / sums.total);
+      std::printf(
+          "stages, mean ms: table %.1f, points above it %.1f, clusters %.1f, split %.1f, "
+          "normals %.1f, shapes %.1f\n",
+          sums.table_plane / n, sums.object_points / n, sums.clusters / n, sums.split / n,
+          sums.object_normals / n, sums.shapes / n);
     }
     return 0;
   } catch (const std::invalid_argument& error) {

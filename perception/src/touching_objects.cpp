@@ -30,9 +30,18 @@ double height(const Table& table, const Cloud& cloud, int index) {
 
 // The fraction of `points` within `threshold` m of the best model of PCL's type `model` (a
 // circle or a sphere of radius `radii`) that 200 RANSAC iterations find; 0 for fewer than 50.
-double consensus_fraction(const pcl::PointCloud<pcl::PointXYZ>::Ptr& points, pcl::SacModel model,
+// At most kConsensusPoints evenly spread points are scored: a fraction is wanted, not a fit,
+// and a pot's 11,000 points would take seven times as long for the same answer.
+double consensus_fraction(const pcl::PointCloud<pcl::PointXYZ>::Ptr& all, pcl::SacModel model,
                           double threshold, std::pair<double, double> radii) {
-  if (points->size() < 50) return 0.0;
+  constexpr std::size_t kConsensusPoints = 1500;
+  if (all->size() < 50) return 0.0;
+  auto points = all;
+  if (all->size() > kConsensusPoints) {
+    points = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    const std::size_t stride = (all->size() + kConsensusPoints - 1) / kConsensusPoints;
+    for (std::size_t i = 0; i < all->size(); i += stride) points->push_back((*all)[i]);
+  }
   pcl::SACSegmentation<pcl::PointXYZ> ransac;
   ransac.setModelType(model);
   ransac.setMethodType(pcl::SAC_RANSAC);
