@@ -89,7 +89,8 @@ Eigen::Vector4d labelled_table(const pp::Cloud& cloud, const std::vector<std::ui
 }
 
 // Radius of the upright circle through the side points (heights 10-90 % of the object, so
-// lids and the table edge stay out) when it fits within 3 mm rms; else 0.
+// lids and the table edge stay out) when it fits within 3 mm rms with a radius of at most
+// 15 cm (a flat box face fits a circle of 25 cm as well: learn7); else 0.
 double upright_radius(const pp::Cloud& cloud, const std::vector<int>& indices,
                       const Eigen::Vector4d& table) {
   const Eigen::Vector3d n = table.head<3>();
@@ -118,7 +119,7 @@ double upright_radius(const pp::Cloud& cloud, const std::vector<int>& indices,
   double squares = 0.0;
   for (double d : distances) squares += d * d;
   const double rms = std::sqrt(squares / double(distances.size()));
-  return rms < 0.003 && fitted[2] > 0.0f && fitted[2] < 0.3f ? double(fitted[2]) : 0.0;
+  return rms < 0.003 && fitted[2] > 0.0f && fitted[2] <= 0.15f ? double(fitted[2]) : 0.0;
 }
 
 std::vector<LabelledObject> labelled_objects(const pp::Cloud& cloud,
@@ -230,9 +231,11 @@ SceneScore score(const std::vector<LabelledObject>& labelled, const std::vector<
                   object.indices.size(), object.radius, object.lowest, object.highest);
       for (std::size_t r = 0; r < reported.size(); ++r) {
         if (20 * common[l][r] < object.indices.size()) continue;
-        std::printf(" [%zu: %zu pts, %.0f %% of it, %s]", r, reported[r].indices.size(),
+        std::printf(" [%zu: %zu pts, %.0f %% of it, %s", r, reported[r].indices.size(),
                     100.0 * double(common[l][r]) / double(object.indices.size()),
                     reported[r].type.c_str());
+        if (reported[r].vertical_radius > 0.0) std::printf(" r %.4f", reported[r].vertical_radius);
+        std::printf("]");
       }
       std::printf("\n");
     }
