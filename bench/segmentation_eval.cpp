@@ -89,7 +89,8 @@ Eigen::Vector4d labelled_table(const pp::Cloud& cloud, const std::vector<std::ui
 }
 
 // Radius of the upright circle through the side points (heights 10-90 % of the object, so
-// lids and the table edge stay out) when it fits within 3 mm rms; else 0.
+// lids and the table edge stay out) when it fits within 3 mm rms with a radius of at most
+// 15 cm (a flat box face fits a circle of 25 cm as well: learn7); else 0.
 double upright_radius(const pp::Cloud& cloud, const std::vector<int>& indices,
                       const Eigen::Vector4d& table) {
   const Eigen::Vector3d n = table.head<3>();
@@ -118,7 +119,7 @@ double upright_radius(const pp::Cloud& cloud, const std::vector<int>& indices,
   double squares = 0.0;
   for (double d : distances) squares += d * d;
   const double rms = std::sqrt(squares / double(distances.size()));
-  return rms < 0.003 && fitted[2] > 0.0f && fitted[2] < 0.3f ? double(fitted[2]) : 0.0;
+  return rms < 0.003 && fitted[2] > 0.0f && fitted[2] <= 0.15f ? double(fitted[2]) : 0.0;
 }
 
 std::vector<LabelledObject> labelled_objects(const pp::Cloud& cloud,
@@ -230,9 +231,11 @@ SceneScore score(const std::vector<LabelledObject>& labelled, const std::vector<
                   object.indices.size(), object.radius, object.lowest, object.highest);
       for (std::size_t r = 0; r < reported.size(); ++r) {
         if (20 * common[l][r] < object.indices.size()) continue;
-        std::printf(" [%zu: %zu pts, %.0f %% of it, %s]", r, reported[r].indices.size(),
+        std::printf(" [%zu: %zu pts, %.0f %% of it, %s", r, reported[r].indices.size(),
                     100.0 * double(common[l][r]) / double(object.indices.size()),
                     reported[r].type.c_str());
+        if (reported[r].vertical_radius > 0.0) std::printf(" r %.4f", reported[r].vertical_radius);
+        std::printf("]");
       }
       std::printf("\n");
     }
@@ -323,7 +326,7 @@ int main(int argc, char** argv) {
                 "best primitive of found objects");
     SceneScore total;
     std::vector<double> times;
-    double split_ms = 0.0, perception_ms = 0.0;
+    pp::StageTimes sums;
     for (const auto& file : options.clouds) {
       pcl::PointCloud<pcl::PointXYZRGBL> labelled_cloud;
       if (pcl::io::loadPCDFile(file.string(), labelled_cloud) != 0)
@@ -339,8 +342,13 @@ int main(int argc, char** argv) {
       const auto reported = options.method == "lccp"
                                 ? run_lccp(cloud)
                                 : run_primgrasp(cloud, options, table.head<3>(), stages);
-      split_ms += stages.split;
-      perception_ms += stages.total;
+      sums.table_plane += stages.table_normals + stages.table_plane;
+      sums.object_points += stages.object_points;
+      sums.clusters += stages.clusters;
+      sums.split += stages.split;
+      sums.object_normals += stages.object_normals;
+      sums.shapes += stages.shapes;
+      sums.total += stages.total;
       SceneScore s = score(objects, reported, options.verbose);
       s.milliseconds =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -359,12 +367,17 @@ int main(int argc, char** argv) {
         100.0 * total.merges / std::max(1, total.reported), total.splits,
         100.0 * total.radius_within_5mm / std::max(1, total.upright), total.radius_within_5mm,
         total.upright);
-    if (perception_ms > 0.0) {
+    if (sums.total > 0.0) {
+      const double n = double(times.size());
       std::printf(
           "perception: mean %.1f ms per cloud, of which the split of touching objects "
           "%.1f ms (%.0f %%)\n",
-          perception_ms / double(times.size()), split_ms / double(times.size()),
-          100.0 * split_ms / perception_ms);
+          sums.total / n, sums.split / n, 100.0 * sums.split / sums.total);
+      std::printf(
+          "stages, mean ms: table %.1f, points above it %.1f, clusters %.1f, split %.1f, "
+          "normals %.1f, shapes %.1f\n",
+          sums.table_plane / n, sums.object_points / n, sums.clusters / n, sums.split / n,
+          sums.object_normals / n, sums.shapes / n);
     }
     return 0;
   } catch (const std::invalid_argument& error) {
