@@ -106,6 +106,7 @@ nlohmann::json run_json(const trial::TrialRun& run, const std::string& object,
                         {"perception_seed", run.perception_seed},
                         {"camera", pose_json(run.T_truth_camera)},
                         {"cloud_points", run.cloud_points},
+                        {"perceived_parts", run.perceived_parts},
                         {"primitives", primitives},
                         {"heuristic", method_json(run.heuristic, object, hand)},
                         {"planner", method_json(run.planner, object, hand)}};

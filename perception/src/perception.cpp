@@ -1,5 +1,6 @@
 #include <pcl/common/point_tests.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -98,50 +99,90 @@ void merge_cylinder_caps(std::vector<DetectedPrimitive>& primitives,
                    primitives.end());
 }
 
+// The positions of a detected primitive's points (cloud indices) in `object`, whose points are
+// those of the ascending `cloud_indices`.
+std::vector<Eigen::Vector3d> points_of(const DetectedPrimitive& detected,
+                                       const OrientedPoints& object,
+                                       const std::vector<int>& cloud_indices) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(detected.indices.size());
+  for (int index : detected.indices) {
+    const auto position =
+        std::lower_bound(cloud_indices.begin(), cloud_indices.end(), index) - cloud_indices.begin();
+    points.push_back(object.points[static_cast<std::size_t>(position)]);
+  }
+  return points;
+}
+
+// The primitives at `members` replaced by one box primitive holding all their points.
+void replace_by_box(std::vector<DetectedPrimitive>& primitives,
+                    const std::vector<std::size_t>& members, const Box& box) {
+  DetectedPrimitive detected;
+  detected.primitive = box;
+  std::vector<DetectedPrimitive> kept;
+  for (std::size_t k = 0; k < primitives.size(); ++k) {
+    if (std::find(members.begin(), members.end(), k) == members.end()) {
+      kept.push_back(std::move(primitives[k]));
+    } else {
+      detected.indices.insert(detected.indices.end(), primitives[k].indices.begin(),
+                              primitives[k].indices.end());
+    }
+  }
+  std::sort(detected.indices.begin(), detected.indices.end());
+  detected.inliers = static_cast<int>(detected.indices.size());
+  kept.push_back(std::move(detected));
+  primitives = std::move(kept);
+}
+
+// True when the plane's centre lies inside `box` grown by `margin` m.
+bool touches_box(const PlanePatch& face, const Box& box, double margin) {
+  const Eigen::Vector3d local = box.orientation.conjugate() * (face.center - box.center);
+  return (local.cwiseAbs() - 0.5 * box.size).maxCoeff() <= margin;
+}
+
 // Two or three perpendicular planes -> one box: the first plane and those parallel or
-// perpendicular to it are its faces.
+// perpendicular to it are its faces. The other planes that touch that box (the slanted sides
+// of a prism, a bevelled edge) are part of the same body: their points widen the box rather
+// than stand beside it as slabs.
 void replace_planes_by_box(std::vector<DetectedPrimitive>& primitives, const OrientedPoints& object,
                            const std::vector<int>& cloud_indices, const PerceptionRequest& request,
                            const SizeOptions& sizes) {
+  constexpr double kTouchMargin = 0.02;  // m: the gap a slanted face leaves to the box's corner
   const std::vector<std::size_t> planes = plane_positions(primitives);
   if (!request.fit_boxes || planes.size() < 2) return;
   const Eigen::Vector3d n0 = std::get<PlanePatch>(primitives[planes[0]].primitive).normal;
-  std::vector<std::size_t> members;
+  std::vector<std::size_t> members, others;
   std::vector<PlanePatch> member_faces;
+  std::vector<Eigen::Vector3d> points;
   for (std::size_t k : planes) {
     const auto& face = std::get<PlanePatch>(primitives[k].primitive);
     const double c = std::abs(face.normal.dot(n0));
     if (c < std::sin(request.box_angle) || c > std::cos(request.box_angle)) {
       members.push_back(k);
       member_faces.push_back(face);
-    }
-  }
-  // The member faces' points (cloud index -> position in the sorted object).
-  std::vector<int> indices;
-  std::vector<Eigen::Vector3d> points;
-  for (std::size_t k : members) {
-    for (int index : primitives[k].indices) {
-      indices.push_back(index);
-      const auto position = std::lower_bound(cloud_indices.begin(), cloud_indices.end(), index) -
-                            cloud_indices.begin();
-      points.push_back(object.points[static_cast<std::size_t>(position)]);
+      const auto face_points = points_of(primitives[k], object, cloud_indices);
+      points.insert(points.end(), face_points.begin(), face_points.end());
+    } else {
+      others.push_back(k);
     }
   }
   auto box =
       box_from_planes(member_faces, points, request.box_angle, sizes.table, sizes.max_table_gap);
   if (!box) return;
-  DetectedPrimitive detected;
-  detected.primitive = *box;
-  std::sort(indices.begin(), indices.end());
-  detected.indices = std::move(indices);
-  detected.inliers = static_cast<int>(detected.indices.size());
-  std::vector<DetectedPrimitive> kept;
-  for (std::size_t k = 0; k < primitives.size(); ++k) {
-    if (std::find(members.begin(), members.end(), k) == members.end())
-      kept.push_back(std::move(primitives[k]));
+  bool widened = false;
+  for (std::size_t k : others) {
+    if (!touches_box(std::get<PlanePatch>(primitives[k].primitive), *box, kTouchMargin)) continue;
+    members.push_back(k);
+    const auto face_points = points_of(primitives[k], object, cloud_indices);
+    points.insert(points.end(), face_points.begin(), face_points.end());
+    widened = true;
   }
-  kept.push_back(std::move(detected));
-  primitives = std::move(kept);
+  if (widened) {
+    box =
+        box_from_planes(member_faces, points, request.box_angle, sizes.table, sizes.max_table_gap);
+    if (!box) return;
+  }
+  replace_by_box(primitives, members, *box);
 }
 
 // A primitive larger than the object's points allow is a phantom (a sphere through a can's
@@ -155,31 +196,76 @@ void drop_phantoms(std::vector<DetectedPrimitive>& primitives, const OrientedPoi
                    primitives.end());
 }
 
-// An object seen by faces alone (no two perpendicular) is the box of its largest face, sized
-// by its points: never a slab of a face. Its other faces' points join the box.
+// An object seen by faces alone (no two perpendicular), or by one face whose other primitives
+// lie over it (the rounded edges of a sponge fitted as a cone), is the box of its largest face,
+// sized by its points: never a slab of a face. Its other primitives' points join the box.
 void box_of_faces(std::vector<DetectedPrimitive>& primitives, const OrientedPoints& object,
-                  const SizeOptions& sizes) {
+                  const std::vector<int>& cloud_indices, const SizeOptions& sizes) {
+  constexpr double kEdgeMargin = 0.01;   // m: a rounded edge bulges this far past the face
+  constexpr double kOverFraction = 0.9;  // of a primitive's points over the face
   if (!sizes.table || primitives.empty()) return;
   std::size_t largest = 0;
-  for (std::size_t k = 0; k < primitives.size(); ++k) {
-    if (!std::holds_alternative<PlanePatch>(primitives[k].primitive)) return;
+  for (std::size_t k = 0; k < primitives.size(); ++k)
     if (primitives[k].inliers > primitives[largest].inliers) largest = k;
+  const auto* face = std::get_if<PlanePatch>(&primitives[largest].primitive);
+  if (!face) return;
+  for (const auto& d : primitives) {
+    if (std::holds_alternative<PlanePatch>(d.primitive)) continue;
+    if (std::holds_alternative<Box>(d.primitive)) return;
+    // A cylinder as wide as the face is the body under its lid, not a rounded edge.
+    const auto* cylinder = std::get_if<Cylinder>(&d.primitive);
+    if (cylinder && 2.0 * cylinder->radius > 0.7 * std::min(face->width, face->height)) return;
+    if (!within_footprint(*face, points_of(d, object, cloud_indices), kEdgeMargin, kOverFraction))
+      return;
   }
-  const auto box = box_of_face(std::get<PlanePatch>(primitives[largest].primitive), object.points,
-                               *sizes.table, sizes.standing_angle, sizes.max_table_gap);
+  const auto box =
+      box_of_face(*face, object.points, *sizes.table, sizes.standing_angle, sizes.max_table_gap);
   if (!box) return;
-  DetectedPrimitive detected;
-  detected.primitive = *box;
-  for (const auto& d : primitives)
-    detected.indices.insert(detected.indices.end(), d.indices.begin(), d.indices.end());
-  std::sort(detected.indices.begin(), detected.indices.end());
-  detected.inliers = static_cast<int>(detected.indices.size());
-  primitives = {std::move(detected)};
+  std::vector<std::size_t> all(primitives.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+  replace_by_box(primitives, all, *box);
+}
+
+// The points' main direction across the table normal `up` (the long side of a lying case).
+Eigen::Vector3d horizontal_direction(const std::vector<Eigen::Vector3d>& points,
+                                     const Eigen::Vector3d& up) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(std::max<std::size_t>(1, points.size()));
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) {
+    const Eigen::Vector3d q = (p - mean) - (p - mean).dot(up) * up;
+    covariance += q * q.transpose();
+  }
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvectors().col(2);
+}
+
+// A primitive that reaches under the table by more than sizes.max_table_gap does not describe
+// its object, which rests on the table: the cylinder fitted to the flat top of a spectacle case
+// (its axis below the table, thesis 5.4), a cone tilted into the table along a flattened tube.
+// It becomes the box of its points standing on the table, long side along its axis.
+void replace_sunken_primitives(std::vector<DetectedPrimitive>& primitives,
+                               const OrientedPoints& object, const std::vector<int>& cloud_indices,
+                               const SizeOptions& sizes) {
+  if (!sizes.table || sizes.max_table_gap <= 0.0) return;
+  const Eigen::Vector3d up = sizes.table->normal.normalized();
+  for (auto& detected : primitives) {
+    if (std::holds_alternative<Box>(detected.primitive) ||
+        depth_below_table(detected.primitive, *sizes.table) <= sizes.max_table_gap)
+      continue;
+    const auto points = points_of(detected, object, cloud_indices);
+    Eigen::Vector3d across = horizontal_direction(points, up);
+    if (const auto* c = std::get_if<Cylinder>(&detected.primitive)) across = c->axis;
+    if (const auto* c = std::get_if<Cone>(&detected.primitive)) across = c->axis;
+    const auto box = standing_box(points, *sizes.table, across, std::nullopt, false,
+                                  std::numeric_limits<double>::infinity());
+    if (box) detected.primitive = *box;
+  }
 }
 
 // The primitives of one object: shapes (Algorithm 4.1), their sizes, phantoms dropped, caps
 // merged into their cylinders, a box in place of two or three perpendicular planes or of the
-// faces alone; most inliers first.
+// faces alone, a box in place of a shape sunk into the table; most inliers first.
 std::vector<DetectedPrimitive> object_primitives(const OrientedPoints& object,
                                                  const std::vector<int>& cloud_indices,
                                                  const PerceptionRequest& request,
@@ -190,7 +276,8 @@ std::vector<DetectedPrimitive> object_primitives(const OrientedPoints& object,
   drop_phantoms(primitives, object, 2.0 * request.inlier_distance);
   merge_cylinder_caps(primitives, request);
   replace_planes_by_box(primitives, object, cloud_indices, request, sizes);
-  box_of_faces(primitives, object, sizes);
+  box_of_faces(primitives, object, cloud_indices, sizes);
+  replace_sunken_primitives(primitives, object, cloud_indices, sizes);
   std::stable_sort(
       primitives.begin(), primitives.end(),
       [](const DetectedPrimitive& a, const DetectedPrimitive& b) { return a.inliers > b.inliers; });

@@ -71,34 +71,92 @@ std::optional<Box> box_of_face(const PlanePatch& face,
   const double c = std::abs(face.normal.normalized().dot(up));
   const bool top = c > std::cos(standing_angle);
   if (!top && c > std::sin(standing_angle)) return std::nullopt;
+  const Eigen::Vector3d across = top ? face.x_axis : face.normal;
+  // The seen face bounds the box on its side (its top, or its front).
+  const Eigen::Vector3d toward = top ? up : (across - across.dot(up) * up).normalized();
+  return standing_box(object_points, table, across, toward.dot(face.center), top, max_table_gap);
+}
+
+std::optional<Box> standing_box(const std::vector<Eigen::Vector3d>& points, const Table& table,
+                                const Eigen::Vector3d& across, std::optional<double> bound,
+                                bool bound_is_top, double max_table_gap) {
+  if (points.empty()) return std::nullopt;
+  const Eigen::Vector3d up = table.normal.normalized();
   Eigen::Matrix3d axes;  // columns: across, along (horizontal), up
-  if (top) {
-    axes.col(0) = (face.x_axis - face.x_axis.dot(up) * up).normalized();
-  } else {
-    axes.col(0) = (face.normal - face.normal.dot(up) * up).normalized();
-  }
+  axes.col(0) = across - across.dot(up) * up;
+  if (axes.col(0).norm() < 1e-9) axes.col(0) = up.unitOrthogonal();
+  axes.col(0).normalize();
   axes.col(2) = up;
   axes.col(1) = up.cross(axes.col(0));
   Eigen::Vector3d low, high;
-  std::vector<double> along(object_points.size());
+  std::vector<double> along(points.size());
   for (int k = 0; k < 3; ++k) {
-    for (std::size_t i = 0; i < along.size(); ++i) along[i] = axes.col(k).dot(object_points[i]);
+    for (std::size_t i = 0; i < along.size(); ++i) along[i] = axes.col(k).dot(points[i]);
     std::sort(along.begin(), along.end());
     const double n = static_cast<double>(along.size() - 1);
     low(k) = along[static_cast<std::size_t>(0.005 * n)];
     high(k) = along[static_cast<std::size_t>(0.995 * n)];
   }
-  // The seen face bounds the box on its side; the table (where the object reaches it) below.
-  const double face_position = axes.col(top ? 2 : 0).dot(face.center);
-  (top ? high(2) : high(0)) = face_position;
+  if (bound) (bound_is_top ? high(2) : high(0)) = *bound;
   const double table_position = -table.offset;  // up . x on the table
-  if (top || low(2) - table_position < max_table_gap) low(2) = table_position;
+  if (bound_is_top || low(2) - table_position < max_table_gap) low(2) = table_position;
   if ((high - low).minCoeff() <= 0.0) return std::nullopt;
   Box box;
   box.center = axes * (0.5 * (low + high));
   box.size = high - low;
   box.orientation = Eigen::Quaterniond(axes).normalized();
   return box;
+}
+
+double depth_below_table(const Primitive& primitive, const Table& table) {
+  const Eigen::Vector3d up = table.normal.normalized();
+  const auto height = [&](const Eigen::Vector3d& p) { return up.dot(p) + table.offset; };
+  // The lowest point of a disc of radius r about `centre` across `axis`.
+  const auto disc_low = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& axis, double r) {
+    const double tilt = axis.normalized().dot(up);
+    return height(centre) - r * std::sqrt(std::max(0.0, 1.0 - tilt * tilt));
+  };
+  double lowest = std::numeric_limits<double>::infinity();
+  if (const auto* s = std::get_if<Sphere>(&primitive)) {
+    lowest = height(s->center) - s->radius;
+  } else if (const auto* c = std::get_if<Cylinder>(&primitive)) {
+    for (const double side : {-0.5, 0.5})
+      lowest =
+          std::min(lowest, disc_low(c->center + side * c->height * c->axis, c->axis, c->radius));
+  } else if (const auto* c = std::get_if<Cone>(&primitive)) {
+    for (const double d : {c->offset, c->offset + c->height})
+      lowest =
+          std::min(lowest, disc_low(c->apex + d * c->axis, c->axis, d * std::tan(c->half_angle)));
+  } else if (const auto* b = std::get_if<Box>(&primitive)) {
+    const Eigen::Matrix3d R = b->orientation.toRotationMatrix();
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d sign((corner & 1) ? 0.5 : -0.5, (corner & 2) ? 0.5 : -0.5,
+                                 (corner & 4) ? 0.5 : -0.5);
+      lowest = std::min(lowest, height(b->center + R * sign.cwiseProduct(b->size)));
+    }
+  } else {
+    const auto& p = std::get<PlanePatch>(primitive);
+    const Eigen::Vector3d y_axis = p.normal.cross(p.x_axis);
+    for (const double sx : {-0.5, 0.5})
+      for (const double sy : {-0.5, 0.5})
+        lowest =
+            std::min(lowest, height(p.center + sx * p.width * p.x_axis + sy * p.height * y_axis));
+  }
+  return -lowest;
+}
+
+bool within_footprint(const PlanePatch& face, const std::vector<Eigen::Vector3d>& points,
+                      double margin, double fraction) {
+  if (points.empty()) return true;
+  const Eigen::Vector3d y_axis = face.normal.cross(face.x_axis);
+  std::size_t inside = 0;
+  for (const auto& p : points) {
+    const Eigen::Vector3d q = p - face.center;
+    if (std::abs(q.dot(face.x_axis)) <= 0.5 * face.width + margin &&
+        std::abs(q.dot(y_axis)) <= 0.5 * face.height + margin && q.dot(face.normal) <= margin)
+      ++inside;
+  }
+  return static_cast<double>(inside) >= fraction * static_cast<double>(points.size());
 }
 
 }  // namespace primgrasp::perception

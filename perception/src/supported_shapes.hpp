@@ -27,4 +27,25 @@ std::optional<Box> box_of_face(const PlanePatch& face,
                                const std::vector<Eigen::Vector3d>& object_points,
                                const Table& table, double standing_angle, double max_table_gap);
 
+/// The box of `points` standing on `table`, its first axis `across` made horizontal, its
+/// vertical axis the table normal; its extents are the points' robust 0.5-99.5 % percentiles,
+/// except that `bound` (when given) is its top (bound_is_top) or its far side along `across`
+/// (up . x or across . x, m), and that it reaches down to the table when the points' lowest is
+/// within `max_table_gap` m of it or its top is bounded. nullopt when it is empty.
+std::optional<Box> standing_box(const std::vector<Eigen::Vector3d>& points, const Table& table,
+                                const Eigen::Vector3d& across, std::optional<double> bound,
+                                bool bound_is_top, double max_table_gap);
+
+/// How far (m) the primitive reaches below the table's surface: its lowest point's depth
+/// under it, negative when it stays above. An object rests on the table, so a primitive that
+/// reaches well below it (the cylinder of a flat case whose axis lies under the table, a cone
+/// tilted into it) does not describe its object.
+double depth_below_table(const Primitive& primitive, const Table& table);
+
+/// True when at least `fraction` of `points` lie over the face's rectangle grown by `margin`
+/// m and not beyond the face outward by more than `margin`: the rounded edges and slanted
+/// sides of the body the face is the front or the top of.
+bool within_footprint(const PlanePatch& face, const std::vector<Eigen::Vector3d>& points,
+                      double margin, double fraction);
+
 }  // namespace primgrasp::perception

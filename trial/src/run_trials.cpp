@@ -6,10 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <primgrasp/camera/look_at.hpp>
 #include <primgrasp/camera/render.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/perception/perception.hpp>
+#include <primgrasp/planner/obstacle_cloud.hpp>
 #include <primgrasp/trial/run_trials.hpp>
 #include <random>
 #include <sstream>
@@ -99,14 +101,17 @@ Eigen::Isometry3d camera_pose(const Vector3d& center, const Vector3d& up,
   return look_at(position, target, up);
 }
 
-/// The perceived object nearest (horizontally, in the truth frame) to the true body's centre,
-/// within request.match_distance; -1 when none is.
-int matching_object(const perception::PerceptionResult& perceived, const perception::Cloud& cloud,
-                    const Eigen::Isometry3d& T_truth_camera, const Vector3d& true_center,
-                    const Vector3d& up, double match_distance) {
-  int best = -1;
-  double best_distance = match_distance;
+/// The perceived objects whose points' centroid lies within request.match_distance of the
+/// true body's centre, horizontally in the truth frame: the pieces perception made of the true
+/// object (the trial renders it alone on the table).
+std::vector<int> matching_objects(const perception::PerceptionResult& perceived,
+                                  const perception::Cloud& cloud,
+                                  const Eigen::Isometry3d& T_truth_camera,
+                                  const Vector3d& true_center, const Vector3d& up,
+                                  double match_distance) {
+  std::vector<int> matches;
   for (std::size_t i = 0; i < perceived.objects.size(); ++i) {
+    if (perceived.objects[i].indices.empty()) continue;
     Vector3d centroid = Vector3d::Zero();
     for (const int k : perceived.objects[i].indices)
       centroid += cloud.points[static_cast<std::size_t>(k)].getVector3fMap().cast<double>();
@@ -114,12 +119,45 @@ int matching_object(const perception::PerceptionResult& perceived, const percept
         T_truth_camera * (centroid / static_cast<double>(perceived.objects[i].indices.size()));
     Vector3d offset = centroid - true_center;
     offset -= offset.dot(up) * up;
-    if (offset.norm() < best_distance && !perceived.objects[i].primitives.empty()) {
-      best_distance = offset.norm();
-      best = static_cast<int>(i);
+    if (offset.norm() < match_distance) matches.push_back(static_cast<int>(i));
+  }
+  return matches;
+}
+
+/// Of the matching pieces with primitives, the one with the most points: the robot grasps the
+/// body of the object, not a bottle's neck that segmentation cut off at the shoulder. -1 when
+/// none has primitives.
+int largest_object(const perception::PerceptionResult& perceived, const std::vector<int>& matches) {
+  int best = -1;
+  std::size_t most = 0;
+  for (const int i : matches) {
+    const perception::DetectedObject& piece = perceived.objects[static_cast<std::size_t>(i)];
+    if (!piece.primitives.empty() && (best < 0 || piece.indices.size() > most)) {
+      best = i;
+      most = piece.indices.size();
     }
   }
   return best;
+}
+
+/// Every point perception put in an object (camera frame), owned by the planned target (0)
+/// when its piece is one of the true object's `parts`, else by no planned object (-1): the
+/// planner avoids the parts' points the target's primitives do not explain (a bottle's neck
+/// beside its body's cylinder) and everything else seen, as `primgrasp plan CLOUD` does with
+/// the cloud it perceives.
+std::shared_ptr<const ObservedPoints> observed_points(const perception::PerceptionResult& perceived,
+                                                      const perception::Cloud& cloud,
+                                                      const std::vector<int>& parts) {
+  auto observed = std::make_shared<ObservedPoints>();
+  for (std::size_t c = 0; c < perceived.objects.size(); ++c) {
+    const bool part = std::find(parts.begin(), parts.end(), static_cast<int>(c)) != parts.end();
+    for (const int i : perceived.objects[c].indices) {
+      const pcl::PointXYZ& p = cloud.points[static_cast<std::size_t>(i)];
+      observed->points.emplace_back(p.x, p.y, p.z);
+      observed->owner.push_back(part ? 0 : -1);
+    }
+  }
+  return observed;
 }
 
 /// Executes one method's planned grasp (truth frame) with its positioning error in physics.
@@ -242,8 +280,10 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
   perception_request.threads = 1;
   const perception::PerceptionResult perceived =
       perception::extract(rendered.cloud, perception_request);
-  const int match = matching_object(perceived, rendered.cloud, run.T_truth_camera, center, up,
-                                    request.match_distance);
+  const std::vector<int> matches = matching_objects(perceived, rendered.cloud, run.T_truth_camera,
+                                                    center, up, request.match_distance);
+  run.perceived_parts = static_cast<int>(matches.size());
+  const int match = largest_object(perceived, matches);
   if (match < 0) {
     run.perception_failure =
         !perceived.reason.empty()
@@ -275,6 +315,8 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
   PlanRequest plan_request = request.plan;
   plan_request.method = PlanMethod::Both;
   plan_request.threads = 1;
+  if (request.observed_obstacles)
+    plan_request.observed = observed_points(perceived, rendered.cloud, matches);
   const ObjectPlan planned = plan(seen, hand, plan_request).objects.front();
 
   std::optional<PlannedGrasp> heuristic, planner;

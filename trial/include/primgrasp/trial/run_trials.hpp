@@ -69,9 +69,14 @@ struct TrialRequest {
   /// when that is set.
   LiftRequest lift;
   PositioningError positioning_error;
-  /// m, > 0: a perceived object is the true one when the horizontal distance between its
-  /// points' centroid and the true body's centre is below this (the nearest such).
+  /// m, > 0: a perceived object is (a piece of) the true one when the horizontal distance
+  /// between its points' centroid and the true body's centre is below this; the piece with
+  /// the most points is planned.
   double match_distance = 0.1;
+  /// The planner avoids the observed points the target's primitives do not explain and the
+  /// other perceived pieces (PlanRequest::observed), as `primgrasp plan CLOUD` does; false: it
+  /// plans on the target's primitives alone.
+  bool observed_obstacles = true;
   int threads = 1;  ///< trials run in parallel on this many workers, >= 0 (0: all cores)
 };
 
@@ -101,6 +106,10 @@ struct TrialRun {
   std::vector<Primitive> primitives;
   std::vector<int> inliers;
   std::string perception_failure;  ///< why no perceived object matched (empty when one did)
+  /// Perceived objects within match_distance of the true one: 1 when perception saw it as one
+  /// object; more when segmentation cut it into pieces (the largest is planned, the others are
+  /// obstacles).
+  int perceived_parts = 0;
   TrialGrasp heuristic;
   TrialGrasp planner;  ///< the planner's best grasp
 };

@@ -1,0 +1,157 @@
+// Perception's primitives of the true thesis objects, seen from the trial's hand-mounted
+// viewpoint (0.6 m above and 0.6 m in front, jittered in azimuth): primitives that describe the
+// object the planner will grasp (issue 17's rule: an object rests on the table, no slab of a face).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <optional>
+#include <primgrasp/camera/look_at.hpp>
+#include <primgrasp/camera/render.hpp>
+#include <primgrasp/objects/object.hpp>
+#include <primgrasp/perception/perception.hpp>
+#include <primgrasp/trial/run_trials.hpp>
+#include <primgrasp/trial/truth_scene.hpp>
+#include <string>
+#include <vector>
+
+#include "support/test_data.hpp"
+
+namespace primgrasp::trial {
+namespace {
+
+const Scene& thesis_scene() {
+  static const Scene scene =
+      load_truth_scene(testing::source_dir() / "examples/trials/thesis_objects.json");
+  return scene;
+}
+
+std::size_t object_index(const std::string& name) {
+  const Scene& scene = thesis_scene();
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    if (scene.objects[i].name == name) return i;
+  ADD_FAILURE() << "no object " << name;
+  return 0;
+}
+
+struct SeenObject {
+  std::vector<Primitive> primitives;  ///< of the perceived object with the most points, table frame
+};
+
+// The object alone on the table, seen from azimuth `azimuth` (rad about z, from +x), rendered
+// with noise `seed`; the largest perceived object's primitives in the table frame.
+SeenObject seen(const std::string& name, double azimuth, std::uint64_t seed) {
+  const Scene& truth = thesis_scene();
+  Scene alone;
+  alone.frame = truth.frame;
+  alone.table = truth.table;
+  alone.objects = {truth.objects[object_index(name)]};
+  const Eigen::Vector3d center = bounds(collision_mesh(alone.objects[0])).center();
+  RenderRequest request;
+  request.T_scene_camera =
+      look_at(center + Eigen::Vector3d(0.6 * std::cos(azimuth), 0.6 * std::sin(azimuth), 0.6),
+              center, Eigen::Vector3d::UnitZ());
+  request.seed = seed;
+  request.threads = 1;
+  const RenderedCloud cloud = render(alone, request);
+  perception::PerceptionRequest perception;
+  perception.threads = 1;
+  const perception::PerceptionResult result = perception::extract(cloud.cloud, perception);
+  SeenObject out;
+  const perception::DetectedObject* largest = nullptr;
+  for (const auto& object : result.objects) {
+    if (object.primitives.empty()) continue;
+    if (!largest || object.indices.size() > largest->indices.size()) largest = &object;
+  }
+  if (largest)
+    for (const auto& detected : largest->primitives)
+      out.primitives.push_back(primgrasp::transformed(detected.primitive, request.T_scene_camera));
+  return out;
+}
+
+// Lowest point of the primitive's body (m, table frame: the table is z = 0).
+double lowest(const Primitive& primitive) {
+  Object body;
+  body.primitives = {primitive};
+  return bounds(collision_mesh(body)).min().z();
+}
+
+std::string describe(const std::vector<Primitive>& primitives) {
+  std::string out;
+  for (const auto& p : primitives) out += type_name(p) + " ";
+  return out;
+}
+
+const double kViews[] = {-0.25, 0.0, 0.25};  // rad: the trial's +-15 deg of azimuth jitter
+
+// The one box perception makes of the object in view `view` (noise seed `seed`); nullopt, with
+// a failure naming what it made instead, otherwise.
+std::optional<Box> one_box(const std::string& name, int view, std::uint64_t seed) {
+  const SeenObject object = seen(name, kViews[view], seed);
+  const Box* box =
+      object.primitives.size() == 1 ? std::get_if<Box>(&object.primitives[0]) : nullptr;
+  if (!box) {
+    ADD_FAILURE() << name << " view " << view << ": " << describe(object.primitives);
+    return std::nullopt;
+  }
+  return *box;
+}
+
+TEST(PerceivedThesisObjects, NoPrimitiveReachesUnderTheTableInAnyView) {
+  for (const char* name : {"bottle", "box", "wooden_pentagon", "spectacle_case", "sponge",
+                           "creme_tube", "massage_ball"}) {
+    for (int view = 0; view < 3; ++view) {
+      const SeenObject object = seen(name, kViews[view], 10 + view);
+      ASSERT_FALSE(object.primitives.empty()) << name << " view " << view;
+      for (const auto& p : object.primitives)
+        EXPECT_GT(lowest(p), -0.018) << name << " view " << view << ": " << type_name(p);
+    }
+  }
+}
+
+TEST(PerceivedThesisObjects, SpectacleCaseIsABoxRestingOnTheTableNotACylinderUnderIt) {
+  for (int view = 0; view < 3; ++view) {
+    const auto box = one_box("spectacle_case", view, 20 + view);
+    if (!box) continue;
+    EXPECT_NEAR(lowest(*box), 0.0, 0.003);
+    // The case is 0.036 high and 0.06 across; the far side is hidden, so across is a bound.
+    const Eigen::Vector3d size = box->size;
+    EXPECT_NEAR(size.maxCoeff(), 0.14, 0.02) << size.transpose();
+    EXPECT_NEAR(size.minCoeff(), 0.037, 0.004) << size.transpose();
+  }
+}
+
+TEST(PerceivedThesisObjects, WoodenPentagonIsOneBoxWithoutAStrayPlane) {
+  for (int view = 0; view < 3; ++view) {
+    const auto box = one_box("wooden_pentagon", view, 30 + view);
+    if (!box) continue;
+    // The prism: 0.15 high, 0.0761 x 0.0724 across (circumradius 0.04).
+    EXPECT_NEAR(box->size.maxCoeff(), 0.15, 0.005) << box->size.transpose();
+    EXPECT_GT(box->size.minCoeff(), 0.06) << box->size.transpose();
+    EXPECT_LT(box->size.minCoeff(), 0.08) << box->size.transpose();
+  }
+}
+
+TEST(PerceivedThesisObjects, SpongeIsOneBoxInEveryView) {
+  for (int view = 0; view < 3; ++view) {
+    const auto box = one_box("sponge", view, 40 + view);
+    if (!box) continue;
+    EXPECT_NEAR(lowest(*box), 0.0, 0.003);
+    EXPECT_NEAR(box->size.maxCoeff(), 0.09, 0.01) << box->size.transpose();
+  }
+}
+
+// Segmentation may cut the bottle at its shoulder; the trial plans the piece with the most
+// points (the body), and the neck is an obstacle.
+TEST(RunTrials, BottleIsPlannedOnItsBodyCylinder) {
+  TrialRequest request;
+  const HandModel hand = HandModel::barrett();
+  const TrialRun run = run_trial(thesis_scene(), object_index("bottle"), 0, hand, request);
+  ASSERT_FALSE(run.primitives.empty()) << run.perception_failure;
+  const auto* body = std::get_if<Cylinder>(&run.primitives[0]);
+  ASSERT_NE(body, nullptr) << describe(run.primitives);
+  EXPECT_NEAR(body->radius, 0.035, 0.003);
+  EXPECT_GE(run.perceived_parts, 1);
+}
+
+}  // namespace
+}  // namespace primgrasp::trial
