@@ -39,6 +39,39 @@ Eigen::Vector3d principal_extents(const std::vector<Eigen::Vector3d>& points,
   return extents;
 }
 
+// The points' extents along each column of `axes`: robust 0.5-99.5 % percentiles (noise would
+// widen min/max).
+void robust_extents(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& axes,
+                    Eigen::Vector3d& low, Eigen::Vector3d& high) {
+  std::vector<double> along(points.size());
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < along.size(); ++i) along[i] = axes.col(k).dot(points[i]);
+    std::sort(along.begin(), along.end());
+    const double n = static_cast<double>(along.size() - 1);
+    low(k) = along[static_cast<std::size_t>(0.005 * n)];
+    high(k) = along[static_cast<std::size_t>(0.995 * n)];
+  }
+}
+
+// The box behind a face seen at a slant (a box leaning on another): the face's own frame, the
+// face its front, the points' extents elsewhere. nullopt when it is empty.
+std::optional<Box> box_behind_face(const PlanePatch& face,
+                                   const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Matrix3d axes;
+  axes.col(0) = face.x_axis.normalized();
+  axes.col(2) = face.normal.normalized();
+  axes.col(1) = axes.col(2).cross(axes.col(0));
+  Eigen::Vector3d low, high;
+  robust_extents(points, axes, low, high);
+  high(2) = axes.col(2).dot(face.center);
+  if ((high - low).minCoeff() <= 0.0) return std::nullopt;
+  Box box;
+  box.center = axes * (0.5 * (low + high));
+  box.size = high - low;
+  box.orientation = Eigen::Quaterniond(axes).normalized();
+  return box;
+}
+
 }  // namespace
 
 bool is_phantom(const Primitive& primitive, const std::vector<Eigen::Vector3d>& object_points,
@@ -70,7 +103,7 @@ std::optional<Box> box_of_face(const PlanePatch& face,
   const Eigen::Vector3d up = table.normal.normalized();
   const double c = std::abs(face.normal.normalized().dot(up));
   const bool top = c > std::cos(standing_angle);
-  if (!top && c > std::sin(standing_angle)) return std::nullopt;
+  if (!top && c > std::sin(standing_angle)) return box_behind_face(face, object_points);
   const Eigen::Vector3d across = top ? face.x_axis : face.normal;
   // The seen face bounds the box on its side (its top, or its front).
   const Eigen::Vector3d toward = top ? up : (across - across.dot(up) * up).normalized();
@@ -89,14 +122,7 @@ std::optional<Box> standing_box(const std::vector<Eigen::Vector3d>& points, cons
   axes.col(2) = up;
   axes.col(1) = up.cross(axes.col(0));
   Eigen::Vector3d low, high;
-  std::vector<double> along(points.size());
-  for (int k = 0; k < 3; ++k) {
-    for (std::size_t i = 0; i < along.size(); ++i) along[i] = axes.col(k).dot(points[i]);
-    std::sort(along.begin(), along.end());
-    const double n = static_cast<double>(along.size() - 1);
-    low(k) = along[static_cast<std::size_t>(0.005 * n)];
-    high(k) = along[static_cast<std::size_t>(0.995 * n)];
-  }
+  robust_extents(points, axes, low, high);
   if (bound) (bound_is_top ? high(2) : high(0)) = *bound;
   const double table_position = -table.offset;  // up . x on the table
   if (bound_is_top || low(2) - table_position < max_table_gap) low(2) = table_position;

@@ -22,7 +22,7 @@ bool is_phantom(const Primitive& primitive, const std::vector<Eigen::Vector3d>& 
 /// within it of horizontal) its front; its other extents are those of `object_points` (robust
 /// 0.5-99.5 % percentiles); it reaches down to the table when its points' lowest is within
 /// `max_table_gap` m of it (a top face always does: seen from above, the object stands).
-/// nullopt for a slanted face.
+/// A slanted face (neither) is the front of the box behind it, in the face's own frame.
 std::optional<Box> box_of_face(const PlanePatch& face,
                                const std::vector<Eigen::Vector3d>& object_points,
                                const Table& table, double standing_angle, double max_table_gap);
