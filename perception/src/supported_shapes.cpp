@@ -53,6 +53,17 @@ void robust_extents(const std::vector<Eigen::Vector3d>& points, const Eigen::Mat
   }
 }
 
+// The box spanning [low, high] along the columns of the rotation `axes`; nullopt when empty.
+std::optional<Box> box_spanning(const Eigen::Matrix3d& axes, const Eigen::Vector3d& low,
+                                const Eigen::Vector3d& high) {
+  if ((high - low).minCoeff() <= 0.0) return std::nullopt;
+  Box box;
+  box.center = axes * (0.5 * (low + high));
+  box.size = high - low;
+  box.orientation = Eigen::Quaterniond(axes).normalized();
+  return box;
+}
+
 // The box behind a face seen at a slant (a box leaning on another): the face's own frame, the
 // face its front, the points' extents elsewhere. nullopt when it is empty.
 std::optional<Box> box_behind_face(const PlanePatch& face,
@@ -64,12 +75,7 @@ std::optional<Box> box_behind_face(const PlanePatch& face,
   Eigen::Vector3d low, high;
   robust_extents(points, axes, low, high);
   high(2) = axes.col(2).dot(face.center);
-  if ((high - low).minCoeff() <= 0.0) return std::nullopt;
-  Box box;
-  box.center = axes * (0.5 * (low + high));
-  box.size = high - low;
-  box.orientation = Eigen::Quaterniond(axes).normalized();
-  return box;
+  return box_spanning(axes, low, high);
 }
 
 }  // namespace
@@ -126,12 +132,7 @@ std::optional<Box> standing_box(const std::vector<Eigen::Vector3d>& points, cons
   if (bound) (bound_is_top ? high(2) : high(0)) = *bound;
   const double table_position = -table.offset;  // up . x on the table
   if (bound_is_top || low(2) - table_position < max_table_gap) low(2) = table_position;
-  if ((high - low).minCoeff() <= 0.0) return std::nullopt;
-  Box box;
-  box.center = axes * (0.5 * (low + high));
-  box.size = high - low;
-  box.orientation = Eigen::Quaterniond(axes).normalized();
-  return box;
+  return box_spanning(axes, low, high);
 }
 
 double depth_below_table(const Primitive& primitive, const Table& table) {
