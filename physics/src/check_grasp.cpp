@@ -66,8 +66,16 @@ class LiftRun {
         symmetry_(symmetry) {}
 
   void settle(const Eigen::Isometry3d& T_start) {
-    for (int k = 0; k < steps_for(request_.settle_time); ++k)
+    // At rest for 50 ms on end: a rocking body is still for an instant at each turn.
+    constexpr double kRestSpeed = 2e-3, kRestAngularSpeed = 0.02;  // m/s, rad/s
+    const int rest_steps = steps_for(0.05);
+    const int min_steps = steps_for(request_.settle_time);
+    const int max_steps = steps_for(request_.max_settle_time);
+    int still = 0;
+    for (int k = 0; k < max_steps && (k < min_steps || still < rest_steps); ++k) {
       step(T_start, [this] { hand_.hold(dt_); });
+      still = world_.object_at_rest(kRestSpeed, kRestAngularSpeed) ? still + 1 : 0;
+    }
     settled_ = world_.object_pose();
   }
 

@@ -29,6 +29,8 @@ void validate(const LiftRequest& r) {
   require_positive(r.approach_speed, "approach_speed");
   require_positive(r.hand_acceleration, "hand_acceleration");
   require_non_negative(r.settle_time, "settle_time");
+  require(std::isfinite(r.max_settle_time) && r.max_settle_time >= r.settle_time, "max_settle_time",
+          ">= settle_time", r.max_settle_time);
   require_non_negative(r.lift_height, "lift_height");
   require_positive(r.lift_speed, "lift_speed");
   require_non_negative(r.hold_time, "hold_time");

@@ -61,6 +61,13 @@ LiftWorld::LiftWorld(const Scene& truth, std::size_t grasped, double mass) {
   // with the full turn as the test: none held with one direction, 3 with two).
   world_->getSolverInfo().m_solverMode |=
       SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
+  // Penetration is corrected by split impulse (pseudo-velocities that move the bodies apart
+  // without momentum) at every depth, not only below Bullet's default 4 cm: with the default,
+  // a 1 mm overlap of the kinematic palm and a bottle is resolved by a velocity of
+  // erp * depth / dt = 0.2 m/s, which tipped the bottle over from a touch of 2.5 N (measured:
+  // 5 of 6 bottle approaches of the trial failed so; the knock is gone with split impulse).
+  world_->getSolverInfo().m_splitImpulse = 1;
+  world_->getSolverInfo().m_splitImpulsePenetrationThreshold = 0.0f;
   const Object& object = truth.objects[grasped];
   if (truth.table) up_ = truth.table->normal.normalized();
   world_->setGravity(to_bt(Eigen::Vector3d(-kGravity * up_)));
@@ -137,6 +144,11 @@ void LiftWorld::release_object() {
 
 Eigen::Isometry3d LiftWorld::object_pose() const {
   return to_eigen(object_body_->getWorldTransform()) * object_.T_object_body.inverse();
+}
+
+bool LiftWorld::object_at_rest(double speed, double angular_speed) const {
+  return object_body_->getLinearVelocity().length() < btScalar(speed) &&
+         object_body_->getAngularVelocity().length() < btScalar(angular_speed);
 }
 
 bool LiftWorld::hand_touches_table(const HandRig& hand) {

@@ -43,6 +43,9 @@ class LiftWorld {
   Eigen::Vector3d center_of_mass() const { return object_.T_object_body.translation(); }
   /// The object's frame in the scene frame now.
   Eigen::Isometry3d object_pose() const;
+  /// The object's centre moves slower than `speed` (m/s) and it turns slower than
+  /// `angular_speed` (rad/s).
+  bool object_at_rest(double speed, double angular_speed) const;
   /// Any hand body touching the table (penetrating it by any amount).
   bool hand_touches_table(const HandRig& hand);
   /// The hand's contacts on the object (points closer than 1 mm), forces over the last step dt.

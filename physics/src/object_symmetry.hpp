@@ -17,9 +17,11 @@ struct ObjectSymmetry {
   double turn(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) const;
 };
 
-/// The symmetry of the object's primitives (objects/'s common_axis()): a union of coaxial
-/// spheres, cylinders and cones has its axis, spheres of one centre the point; an object with
-/// a mesh body, a box or a plane patch has none.
+/// The symmetry of the object's body. A mesh: a revolved profile (every vertex on a ring of at
+/// least 8 about a principal axis of the vertices) has its axis, a sphere (every vertex one
+/// distance from their mean) the point, any other mesh none. Primitives (objects/'s
+/// common_axis()): a union of coaxial spheres, cylinders and cones has its axis, spheres of
+/// one centre the point; a box or a plane patch none.
 ObjectSymmetry object_symmetry(const Object& object);
 
 }  // namespace primgrasp::physics_detail

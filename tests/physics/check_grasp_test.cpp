@@ -119,24 +119,51 @@ bool slipped(LiftStage stage) {
   return stage == LiftStage::Lift || stage == LiftStage::Hold || stage == LiftStage::Shake;
 }
 
-TEST(CheckGrasp, CentredGraspWithMuFiveHundredthsSlips) {
-  LiftRequest request;
-  request.mu = 0.05;
-  const LiftResult r = check_grasp(can().scene, barrett(), centred_can_grasp(), request);
+/// The planner's best grasp of the can from the top: the spherical pre-grasp's three
+/// fingertips on the rim of its top face (the palm about 14 mm above it).
+PlannedGrasp rim_grasp() {
+  PlanRequest request;
+  request.top_k = 60;
+  const PlanResult result = plan(can().scene, barrett(), request);
+  for (const PlannedGrasp& g : result.objects.at(0).grasps) {
+    if (g.approach.z() > -0.99) continue;
+    EXPECT_EQ(g.pregrasp, Pregrasp::Spherical);
+    EXPECT_NEAR(g.pose.translation().z(), 0.101 + 0.014, 0.005) << "just above the top face";
+    return g;
+  }
+  ADD_FAILURE() << "no grasp of the can from the top";
+  return PlannedGrasp{};
+}
+
+double can_volume() { return M_PI * 0.033 * 0.033 * 0.101; }
+
+/// The rim grasp under `request` is not held, fails in the lift, hold or shake, and reports a
+/// slip beyond a bound.
+void expect_rim_grasp_slips(const LiftRequest& request) {
+  const LiftResult r = check_grasp(can().scene, barrett(), rim_grasp(), request);
   EXPECT_FALSE(r.held);
   EXPECT_TRUE(slipped(r.stage)) << lift_stage_name(r.stage);
   EXPECT_GT(std::max(r.slip_m / request.held_distance, r.slip_rad / request.held_angle), 1.0);
 }
 
+TEST(CheckGrasp, FingertipsOnTheRimWithMuFiveHundredthsSlipAndAreReportedSlipped) {
+  LiftRequest request;
+  request.mu = 0.05;
+  expect_rim_grasp_slips(request);
+}
+
+TEST(CheckGrasp, FingertipsOnTheRimOfACanTwentyTimesHeavierSlipAndAreReportedSlipped) {
+  LiftRequest request;
+  request.density = 20.0 * can().scene.objects[0].mass / can_volume();
+  expect_rim_grasp_slips(request);
+}
+
 TEST(CheckGrasp, CanTwentyTimesHeavierSlipsOutOfTheCentredGrasp) {
   LiftRequest request;
-  const double volume = M_PI * 0.033 * 0.033 * 0.101;
-  request.density = 20.0 * can().scene.objects[0].mass / volume;
+  request.density = 20.0 * can().scene.objects[0].mass / can_volume();
   const LiftResult r = check_grasp(can().scene, barrett(), centred_can_grasp(), request);
   EXPECT_FALSE(r.held);
-  EXPECT_TRUE(r.stage == LiftStage::Lift || r.stage == LiftStage::Hold ||
-              r.stage == LiftStage::Shake)
-      << lift_stage_name(r.stage);
+  EXPECT_TRUE(slipped(r.stage)) << lift_stage_name(r.stage);
 }
 
 TEST(CheckGrasp, FingersAllOnOneSideWithNothingOppositeDropTheCanInTheLift) {

@@ -31,7 +31,13 @@ struct LiftRequest {
   /// m/s^2, > 0: acceleration and deceleration of every straight hand motion (approach, lift):
   /// a trapezoidal velocity profile, so the object is not hit by a velocity step.
   double hand_acceleration = 2.0;
-  double settle_time = 0.3;   ///< s, >= 0: the object settles on the table before the approach
+  /// s, >= 0: the object settles on the table for at least this long before the approach ...
+  double settle_time = 0.3;
+  /// s, >= settle_time: ... and on until it is at rest (its centre slower than 2 mm/s and its
+  /// turn slower than 0.02 rad/s), at most this long. A true scene need not give an object in
+  /// a pose it rests in: a rounded body rocks for a while before it lies still, and the
+  /// approach must not count that as the hand knocking it over.
+  double max_settle_time = 2.0;
   double lift_height = 0.15;  ///< m, >= 0: along the table normal (+z without a table)
   double lift_speed = 0.1;    ///< m/s, > 0
   double hold_time = 1.0;     ///< s, >= 0: at the lifted pose
