@@ -196,8 +196,10 @@ LiftResult check_grasp(const Scene& truth, const HandModel& hand, const PlannedG
   T_start.translation() -= request.approach_distance * approach;
 
   LiftWorld world(truth, request.object, object_mass(object, request));
-  const FingerDrive drive{request.proximal_torque, request.distal_torque, request.closing_speed,
-                          request.stall_lag};
+  const FingerDrive drive{request.proximal_torque, request.distal_torque,
+                          request.closing_speed,   request.stall_lag,
+                          request.finger_force,    request.linear_closing_speed,
+                          request.linear_stall_lag};
   HandRig rig(hand, start_dofs(hand, grasp), T_start, link_friction(hand, object, request), drive);
   const HandInWorld hand_in_world(rig, world);
 

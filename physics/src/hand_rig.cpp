@@ -16,12 +16,14 @@ namespace primgrasp::physics_detail {
 
 namespace {
 
-/// Motor servo: the hinge's velocity target is this gain times its lag behind the coupled
-/// target (1/s), capped at kMaxJointSpeed. At 100/s a finger closing at 1.5 rad/s lags by
-/// 0.015 rad, well under the default stall lag (0.05 rad), so only a blocked joint stalls; a
-/// blocked one asks for the capped speed, so its motor pushes at its full torque limit.
+/// Motor servo: the joint's velocity target is this gain times its lag behind the coupled
+/// target (1/s), capped at the joint's maximum speed. At 100/s a finger closing at 1.5 rad/s
+/// lags by 0.015 rad, well under the default stall lag (0.05 rad), and a jaw closing at
+/// 0.05 m/s by 0.5 mm (stall lag 2 mm), so only a blocked joint stalls; a blocked one asks for
+/// the capped speed, so its motor pushes at its full effort limit.
 constexpr double kServoGain = 100.0;
-constexpr double kMaxJointSpeed = 4.0;  ///< rad/s
+constexpr double kMaxJointSpeed = 4.0;   ///< rad/s
+constexpr double kMaxSliderSpeed = 0.2;  ///< m/s
 /// A link without a mass in the URDF still needs one for Bullet (kg).
 constexpr double kMinBodyMass = 0.01;
 
@@ -47,11 +49,10 @@ std::unique_ptr<btCollisionShape> link_shape(const LinkShape& s) {
   return shape;
 }
 
-/// A rotation whose z is `axis` (the hinge axis of Bullet's frames).
-Eigen::Isometry3d z_along(const Eigen::Vector3d& axis) {
+/// A rotation whose `frame_axis` (z: Bullet's hinge axis, x: its slider axis) is `axis`.
+Eigen::Isometry3d frame_along(const Eigen::Vector3d& frame_axis, const Eigen::Vector3d& axis) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized())
-                   .toRotationMatrix();
+  T.linear() = Eigen::Quaterniond::FromTwoVectors(frame_axis, axis.normalized()).toRotationMatrix();
   return T;
 }
 
@@ -89,10 +90,6 @@ void HandRig::build_bodies(const std::vector<double>& mu_of_link) {
     group_root_[k] = (pj >= 0 && rigid(pj))
                          ? group_root_[std::size_t(joints[std::size_t(pj)].parent_link)]
                          : int(k);
-    if (pj >= 0 && !rigid(pj) && joints[std::size_t(pj)].type != JointType::Revolute)
-      throw InputError("check_grasp: hand '" + hand_.name() + "': joint '" +
-                       joints[std::size_t(pj)].name +
-                       "': only revolute finger joints are simulated (prismatic is not yet)");
   }
   const int palm_root = group_root_[std::size_t(hand_.palm_link())];
   bodies_.reserve(links.size());
@@ -149,23 +146,46 @@ void HandRig::build_hinges() {
     HandBody& a = bodies_[std::size_t(body_of_link_root_[std::size_t(root_a)])];
     HandBody& b = bodies_[std::size_t(body_of_link_root_[std::size_t(joint.child_link)])];
     const std::vector<Eigen::Isometry3d> T_hand_link = hand_.link_poses(state_.joints());
-    // The joint frame, z along the axis, in A at the parent's side and in B at the child's
-    // (where the child link frame is the joint frame turned by the joint value).
+    // The joint frame with Bullet's axis along the joint's, in A at the parent's side and in B
+    // at the child's (where the child link frame is the joint frame moved by the joint value).
+    const bool prismatic = joint.type == JointType::Prismatic;
+    const Eigen::Vector3d frame_axis =
+        prismatic ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
     const Eigen::Isometry3d frame_a = a.T_hand_root.inverse() *
                                       T_hand_link[std::size_t(joint.parent_link)] * joint.origin *
-                                      z_along(joint.axis);
-    const Eigen::Isometry3d frame_b = z_along(joint.axis);
-    Hinge h;
+                                      frame_along(frame_axis, joint.axis);
+    const Eigen::Isometry3d frame_b = frame_along(frame_axis, joint.axis);
+    FingerJoint h;
     h.joint = int(j);
     h.dof = joint.dof;
     const HandDof& dof = hand_.dofs()[std::size_t(joint.dof)];
     h.direction = dof.closing_sign * (joint.multiplier < 0 ? -1.0 : 1.0);
-    h.max_torque = dof.joints.front() == int(j) ? drive_.proximal_torque : drive_.distal_torque;
-    // useReferenceFrameA: the hinge angle is B's turn relative to A about the axis, the joint
-    // value's sign.
-    h.constraint =
-        std::make_unique<btHingeConstraint>(*a.body, *b.body, to_bt(frame_a), to_bt(frame_b), true);
-    h.constraint->setLimit(btScalar(joint.lower), btScalar(joint.upper));
+    if (prismatic) {
+      h.max_effort = drive_.finger_force;
+      h.stall_lag = drive_.linear_stall_lag;
+      h.max_speed = kMaxSliderSpeed;
+      // useLinearReferenceFrameA: the position is B's offset from A along the axis, the
+      // joint value. The jaw turns about nothing: the angular range is closed.
+      auto slider = std::make_unique<btSliderConstraint>(*a.body, *b.body, to_bt(frame_a),
+                                                         to_bt(frame_b), true);
+      slider->setLowerLinLimit(btScalar(joint.lower));
+      slider->setUpperLinLimit(btScalar(joint.upper));
+      slider->setLowerAngLimit(0.0f);
+      slider->setUpperAngLimit(0.0f);
+      h.slider = slider.get();
+      h.constraint = std::move(slider);
+    } else {
+      h.max_effort = dof.joints.front() == int(j) ? drive_.proximal_torque : drive_.distal_torque;
+      h.stall_lag = drive_.stall_lag;
+      h.max_speed = kMaxJointSpeed;
+      // useReferenceFrameA: the hinge angle is B's turn relative to A about the axis, the
+      // joint value's sign.
+      auto hinge = std::make_unique<btHingeConstraint>(*a.body, *b.body, to_bt(frame_a),
+                                                       to_bt(frame_b), true);
+      hinge->setLimit(btScalar(joint.lower), btScalar(joint.upper));
+      h.hinge = hinge.get();
+      h.constraint = std::move(hinge);
+    }
     hinges_.push_back(std::move(h));
   }
 }
@@ -173,11 +193,11 @@ void HandRig::build_hinges() {
 void HandRig::add_to(btDiscreteDynamicsWorld& world) {
   for (HandBody& b : bodies_)
     world.addRigidBody(b.body.get(), kHandGroup, kTableGroup | kObjectGroup);
-  for (Hinge& h : hinges_) world.addConstraint(h.constraint.get(), true);
+  for (FingerJoint& h : hinges_) world.addConstraint(h.constraint.get(), true);
 }
 
 void HandRig::remove_from(btDiscreteDynamicsWorld& world) {
-  for (Hinge& h : hinges_) world.removeConstraint(h.constraint.get());
+  for (FingerJoint& h : hinges_) world.removeConstraint(h.constraint.get());
   for (HandBody& b : bodies_) world.removeRigidBody(b.body.get());
 }
 
@@ -187,13 +207,26 @@ void HandRig::move_palm(const Eigen::Isometry3d& T_world_hand) {
   palm.motion->setWorldTransform(to_bt(T_world_hand_ * palm.T_hand_root));
 }
 
+double HandRig::FingerJoint::value() const {
+  return hinge ? double(hinge->getHingeAngle()) : double(slider->getLinearPos());
+}
+
+void HandRig::FingerJoint::drive(double velocity, double dt) {
+  if (hinge) {
+    // Bullet caps a hinge motor's impulse per step.
+    hinge->enableAngularMotor(true, btScalar(velocity), btScalar(max_effort * dt));
+  } else {
+    // ... and a slider motor's force.
+    slider->setPoweredLinMotor(true);
+    slider->setTargetLinMotorVelocity(btScalar(velocity));
+    slider->setMaxLinMotorForce(btScalar(max_effort));
+  }
+}
+
 void HandRig::drive_hinges(double dt) {
-  for (Hinge& h : hinges_) {
+  for (FingerJoint& h : hinges_) {
     const double target = state_.joints()[h.joint];
-    const double angle = h.constraint->getHingeAngle();
-    const double velocity =
-        std::clamp(kServoGain * (target - angle), -kMaxJointSpeed, kMaxJointSpeed);
-    h.constraint->enableAngularMotor(true, btScalar(velocity), btScalar(h.max_torque * dt));
+    h.drive(std::clamp(kServoGain * (target - h.value()), -h.max_speed, h.max_speed), dt);
   }
 }
 
@@ -204,12 +237,14 @@ void HandRig::close(double dt) {
   for (std::size_t d = 0; d < hand_.dofs().size(); ++d) {
     if (dof_stalled_[d]) continue;
     bool all_done = true;
-    for (const Hinge& h : hinges_) {
+    bool prismatic = false;
+    for (const FingerJoint& h : hinges_) {
       if (h.dof != int(d)) continue;
       const HandJoint& joint = joints[std::size_t(h.joint)];
+      prismatic = prismatic || h.slider != nullptr;
       const double target = state_.joints()[h.joint];
-      const double lag = h.direction * (target - h.constraint->getHingeAngle());
-      const bool blocked = lag > drive_.stall_lag;
+      const double lag = h.direction * (target - h.value());
+      const bool blocked = lag > h.stall_lag;
       if (blocked && joint.breakaway && !state_.latched(h.joint)) state_.latch(hand_, h.joint);
       const double closed_end = h.direction > 0 ? joint.upper : joint.lower;
       all_done = all_done && (blocked || std::abs(target - closed_end) < 1e-12);
@@ -219,8 +254,9 @@ void HandRig::close(double dt) {
       dof_stalled_[d] = 1;
       continue;
     }
-    const double next = std::clamp(dof_command_[d] + dof.closing_sign * drive_.closing_speed * dt,
-                                   dof.lower, dof.upper);
+    const double speed = prismatic ? drive_.linear_closing_speed : drive_.closing_speed;
+    const double next =
+        std::clamp(dof_command_[d] + dof.closing_sign * speed * dt, dof.lower, dof.upper);
     if (next == dof_command_[d]) dof_stalled_[d] = 1;
     dof_command_[d] = next;
     state_.set_dof(hand_, int(d), next);

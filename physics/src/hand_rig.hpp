@@ -1,7 +1,8 @@
 #pragma once
 /// The hand in Bullet: one rigid body per group of links that no closing DOF moves apart (the
 /// palm with the Barrett's knuckles, whose spread is held, and finger 3's fixed base), hinge
-/// constraints with torque-limited motors at the joints of the closing DOFs.
+/// constraints with torque-limited motors at the revolute joints of the closing DOFs and
+/// slider constraints with force-limited motors at the prismatic ones (a gripper's jaws).
 ///
 /// Why rigid bodies and constraints rather than btMultiBody: the palm follows a prescribed
 /// trajectory (the arm), which Bullet models exactly as a kinematic rigid body (its velocity
@@ -13,6 +14,7 @@
 /// breakaway come from the HandModel, commanded as per-joint targets).
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletDynamics/ConstraintSolver/btHingeConstraint.h>
+#include <BulletDynamics/ConstraintSolver/btSliderConstraint.h>
 #include <BulletDynamics/Dynamics/btDiscreteDynamicsWorld.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <LinearMath/btDefaultMotionState.h>
@@ -35,10 +37,13 @@ enum CollisionGroup : int {
 
 /// Motor limits and closing knobs (LiftRequest's, in one place).
 struct FingerDrive {
-  double proximal_torque = 2.0;  ///< N m
-  double distal_torque = 1.0;    ///< N m
-  double closing_speed = 1.5;    ///< rad/s of the DOF command
-  double stall_lag = 0.05;       ///< rad
+  double proximal_torque = 2.0;        ///< N m
+  double distal_torque = 1.0;          ///< N m
+  double closing_speed = 1.5;          ///< rad/s of the DOF command
+  double stall_lag = 0.05;             ///< rad
+  double finger_force = 40.0;          ///< N, a prismatic joint's motor
+  double linear_closing_speed = 0.05;  ///< m/s of a prismatic DOF's command
+  double linear_stall_lag = 2e-3;      ///< m
 };
 
 /// One hand body: its shape and, per compound child, the link it belongs to and that link's
@@ -86,12 +91,21 @@ class HandRig {
   const std::string& link_name(int link) const { return hand_.links()[std::size_t(link)].name; }
 
  private:
-  struct Hinge {
+  /// A driven joint: a hinge (revolute) or a slider (prismatic) with its motor.
+  struct FingerJoint {
     int joint = -1;
     int dof = -1;
-    double direction = 1.0;  ///< +1 when the joint's value grows as its DOF closes
-    double max_torque = 0.0;
-    std::unique_ptr<btHingeConstraint> constraint;
+    double direction = 1.0;   ///< +1 when the joint's value grows as its DOF closes
+    double max_effort = 0.0;  ///< N m (hinge) or N (slider)
+    double stall_lag = 0.0;   ///< rad or m
+    double max_speed = 0.0;   ///< rad/s or m/s
+    std::unique_ptr<btTypedConstraint> constraint;
+    btHingeConstraint* hinge = nullptr;    ///< the constraint, when revolute
+    btSliderConstraint* slider = nullptr;  ///< the constraint, when prismatic
+    /// The joint value (rad or m).
+    double value() const;
+    /// The motor towards `velocity` (rad/s or m/s) at most at its effort limit.
+    void drive(double velocity, double dt);
   };
   void build_bodies(const std::vector<double>& mu_of_link);
   void build_hinges();
@@ -105,7 +119,7 @@ class HandRig {
   std::vector<int> body_of_link_root_;
   std::vector<HandBody> bodies_;
   std::size_t palm_body_ = 0;
-  std::vector<Hinge> hinges_;
+  std::vector<FingerJoint> hinges_;
   std::vector<double> dof_command_;
   std::vector<char> dof_stalled_;
 };

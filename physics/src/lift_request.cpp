@@ -48,6 +48,9 @@ void validate(const LiftRequest& r) {
   require_positive(r.distal_torque, "distal_torque");
   require_positive(r.closing_speed, "closing_speed");
   require_positive(r.stall_lag, "stall_lag");
+  require_positive(r.finger_force, "finger_force");
+  require_positive(r.linear_closing_speed, "linear_closing_speed");
+  require_positive(r.linear_stall_lag, "linear_stall_lag");
   require_positive(r.max_closing_time, "max_closing_time");
   require_non_negative(r.grip_time, "grip_time");
 }

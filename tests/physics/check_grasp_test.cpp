@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/physics/check_grasp.hpp>
 #include <primgrasp/planner/plan.hpp>
@@ -248,15 +249,37 @@ TEST(CheckGrasp, NegativeThreadCountIsAnInputError) {
                      "check_grasps: threads: must be >= 0 (0 = all cores), got -1");
 }
 
-TEST(CheckGrasp, PrismaticFingerJointsAreRefusedWithTheirName) {
-  const HandModel gripper =
+const HandModel& gripper() {
+  static const HandModel hand =
       HandModel::load(testing::source_dir() / "hands" / "gripper" / "parallel_jaw.hand.json");
+  return hand;
+}
+
+TEST(CheckGrasp, ParallelJawGrippersSideGraspOnTheBoxHolds) {
+  const Scene box = testing::example_scene("box.json");
+  const std::vector<PlannedGrasp> grasps = plan(box, gripper()).objects.at(0).grasps;
+  const auto side = std::find_if(grasps.begin(), grasps.end(), [](const PlannedGrasp& g) {
+    return std::abs(g.approach.z()) < 1e-6;
+  });
+  ASSERT_NE(side, grasps.end()) << "the planner has a side grasp of the box";
+  const LiftResult r = check_grasp(box, gripper(), *side);
+  EXPECT_TRUE(r.held) << lift_stage_name(r.stage) << " slip " << r.slip_m << " m";
+  EXPECT_NEAR(r.final_object_pose.translation().z(), 0.15, 0.02) << "lifted with the hand";
+  std::set<std::string> links;
+  for (const LiftContact& c : r.final_contacts) links.insert(c.link);
+  EXPECT_TRUE(links.count("gripper_left_finger_link")) << "the left jaw";
+  EXPECT_TRUE(links.count("gripper_right_finger_link")) << "the right jaw";
+}
+
+TEST(CheckGrasp, ParallelJawGrippersJawsClosingOnNothingReportTheClosing) {
+  // The far-away grasp: nothing between the jaws, which close and report that nothing was
+  // touched.
   PlannedGrasp g = grasp_far_away();
   g.pregrasp = Pregrasp::Pinch;
   g.dofs = {{"opening", 0.085}};
-  expect_input_error([&] { check_grasp(can().scene, gripper, g); },
-                     "check_grasp: hand 'parallel_jaw': joint 'gripper_left_finger_joint': only "
-                     "revolute finger joints are simulated (prismatic is not yet)");
+  const LiftResult r = check_grasp(testing::example_scene("box.json"), gripper(), g);
+  EXPECT_EQ(r.stage, LiftStage::Closing);
+  EXPECT_TRUE(r.final_contacts.empty());
 }
 
 TEST(LiftStage, NamesRoundTrip) {

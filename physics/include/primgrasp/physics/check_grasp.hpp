@@ -70,11 +70,17 @@ struct LiftRequest {
   /// N m, > 0: torque limit of the other joints a closing DOF drives (the Barrett's outer
   /// joints' effort limit).
   double distal_torque = 1.0;
-  double closing_speed = 1.5;  ///< rad/s (m/s for a prismatic DOF), > 0: DOF command rate
-  /// rad (m), > 0: a joint is blocked when it lags its coupled target by more than this; a
+  double closing_speed = 1.5;  ///< rad/s, > 0: a revolute DOF's command rate
+  /// rad, > 0: a joint is blocked when it lags its coupled target by more than this; a
   /// blocked breakaway joint latches, a DOF whose joints are all blocked stalls.
   double stall_lag = 0.05;
-  double max_closing_time = 2.5;  ///< s, > 0: closing ends here even if a DOF still moves
+  /// N, > 0: force limit of a prismatic finger joint's motor (a gripper's jaw; the bundled
+  /// parallel-jaw gripper's URDF effort limit; the Panda hand's continuous force is 70 N).
+  double finger_force = 40.0;
+  /// m/s, > 0: a prismatic DOF's command rate (the Panda hand's jaws: 0.05 m/s each).
+  double linear_closing_speed = 0.05;
+  double linear_stall_lag = 0.002;  ///< m, > 0: stall_lag of a prismatic joint
+  double max_closing_time = 2.5;    ///< s, > 0: closing ends here even if a DOF still moves
   /// s, >= 0: after every DOF stalled, the grip builds for this long before the lift.
   double grip_time = 0.1;
   /// Stop the simulation at the first failure (then slip_m, slip_rad and final_contacts are
