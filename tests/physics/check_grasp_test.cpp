@@ -79,6 +79,22 @@ TEST(CheckGrasp, BoxRestingOnTheTableMovesLessThanAMillimetreInTwoSeconds) {
   EXPECT_LT(angle_of(r.final_object_pose), 1e-2);
 }
 
+TEST(CheckGrasp, BoxPlacedOnAnEdgeTopplesDuringTheSettleNotTheApproach) {
+  // The box turned 38 deg about x onto one edge: it falls back onto its face (in about 0.6 s)
+  // and lies still. The settle waits for that, so the hand passing far away knocks nothing
+  // over (with a fixed 0.3 s settle the fall is reported as the approach knocking it over).
+  Scene scene = testing::example_scene("box.json");
+  Box& box = std::get<Box>(scene.objects[0].primitives[0]);
+  const double tilt = 0.66;  // rad: 1.6 deg short of balancing on the edge
+  box.orientation = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX());
+  box.center.z() = 0.04 * std::sin(tilt) + 0.05 * std::cos(tilt);
+  const LiftResult r = check_grasp(scene, barrett(), grasp_far_away());
+  EXPECT_EQ(r.stage, LiftStage::Closing) << lift_stage_name(r.stage);
+  const Eigen::Matrix3d box_in_world =
+      r.final_object_pose.linear() * box.orientation.toRotationMatrix();
+  EXPECT_LT(Eigen::AngleAxisd(box_in_world).angle(), 0.05) << "back on its face";
+}
+
 TEST(CheckGrasp, ObjectWithoutAGraspIsNotHeldAndStaysOnTheTable) {
   const Scene scene = testing::example_scene("can.json");
   LiftRequest request;
