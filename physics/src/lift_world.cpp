@@ -64,8 +64,9 @@ LiftWorld::LiftWorld(const Scene& truth, std::size_t grasped, double mass) {
   // Penetration is corrected by split impulse (pseudo-velocities that move the bodies apart
   // without momentum) at every depth, not only below Bullet's default 4 cm: with the default,
   // a 1 mm overlap of the kinematic palm and a bottle is resolved by a velocity of
-  // erp * depth / dt = 0.2 m/s, which tipped the bottle over from a touch of 2.5 N (measured:
-  // 5 of 6 bottle approaches of the trial failed so; the knock is gone with split impulse).
+  // erp * depth / dt = 0.2 m/s, which tipped the trial's bottle over from a touch of 2.5 N
+  // (traced). Of the trial's 14 approach failures 2 were such a knock (13 with split impulse,
+  // one new); the others are the hand sweeping into the true object.
   world_->getSolverInfo().m_splitImpulse = 1;
   world_->getSolverInfo().m_splitImpulsePenetrationThreshold = 0.0f;
   const Object& object = truth.objects[grasped];
