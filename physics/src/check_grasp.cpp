@@ -66,8 +66,16 @@ class LiftRun {
         symmetry_(symmetry) {}
 
   void settle(const Eigen::Isometry3d& T_start) {
-    for (int k = 0; k < steps_for(request_.settle_time); ++k)
+    // At rest for 50 ms on end: a rocking body is still for an instant at each turn.
+    constexpr double kRestSpeed = 2e-3, kRestAngularSpeed = 0.02;  // m/s, rad/s
+    const int rest_steps = steps_for(0.05);
+    const int min_steps = steps_for(request_.settle_time);
+    const int max_steps = steps_for(request_.max_settle_time);
+    int still = 0;
+    for (int k = 0; k < max_steps && (k < min_steps || still < rest_steps); ++k) {
       step(T_start, [this] { hand_.hold(dt_); });
+      still = world_.object_at_rest(kRestSpeed, kRestAngularSpeed) ? still + 1 : 0;
+    }
     settled_ = world_.object_pose();
   }
 
@@ -188,8 +196,10 @@ LiftResult check_grasp(const Scene& truth, const HandModel& hand, const PlannedG
   T_start.translation() -= request.approach_distance * approach;
 
   LiftWorld world(truth, request.object, object_mass(object, request));
-  const FingerDrive drive{request.proximal_torque, request.distal_torque, request.closing_speed,
-                          request.stall_lag};
+  const FingerDrive drive{request.proximal_torque, request.distal_torque,
+                          request.closing_speed,   request.stall_lag,
+                          request.finger_force,    request.linear_closing_speed,
+                          request.linear_stall_lag};
   HandRig rig(hand, start_dofs(hand, grasp), T_start, link_friction(hand, object, request), drive);
   const HandInWorld hand_in_world(rig, world);
 

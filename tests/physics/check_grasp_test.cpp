@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/physics/check_grasp.hpp>
 #include <primgrasp/planner/plan.hpp>
@@ -78,6 +79,22 @@ TEST(CheckGrasp, BoxRestingOnTheTableMovesLessThanAMillimetreInTwoSeconds) {
   EXPECT_LT(angle_of(r.final_object_pose), 1e-2);
 }
 
+TEST(CheckGrasp, BoxPlacedOnAnEdgeTopplesDuringTheSettleNotTheApproach) {
+  // The box turned 38 deg about x onto one edge: it falls back onto its face (in about 0.6 s)
+  // and lies still. The settle waits for that, so the hand passing far away knocks nothing
+  // over (with a fixed 0.3 s settle the fall is reported as the approach knocking it over).
+  Scene scene = testing::example_scene("box.json");
+  Box& box = std::get<Box>(scene.objects[0].primitives[0]);
+  const double tilt = 0.66;  // rad: 1.6 deg short of balancing on the edge
+  box.orientation = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX());
+  box.center.z() = 0.04 * std::sin(tilt) + 0.05 * std::cos(tilt);
+  const LiftResult r = check_grasp(scene, barrett(), grasp_far_away());
+  EXPECT_EQ(r.stage, LiftStage::Closing) << lift_stage_name(r.stage);
+  const Eigen::Matrix3d box_in_world =
+      r.final_object_pose.linear() * box.orientation.toRotationMatrix();
+  EXPECT_LT(Eigen::AngleAxisd(box_in_world).angle(), 0.05) << "back on its face";
+}
+
 TEST(CheckGrasp, ObjectWithoutAGraspIsNotHeldAndStaysOnTheTable) {
   const Scene scene = testing::example_scene("can.json");
   LiftRequest request;
@@ -119,24 +136,51 @@ bool slipped(LiftStage stage) {
   return stage == LiftStage::Lift || stage == LiftStage::Hold || stage == LiftStage::Shake;
 }
 
-TEST(CheckGrasp, CentredGraspWithMuFiveHundredthsSlips) {
-  LiftRequest request;
-  request.mu = 0.05;
-  const LiftResult r = check_grasp(can().scene, barrett(), centred_can_grasp(), request);
+/// The planner's best grasp of the can from the top: the spherical pre-grasp's three
+/// fingertips on the rim of its top face (the palm about 14 mm above it).
+PlannedGrasp rim_grasp() {
+  PlanRequest request;
+  request.top_k = 60;
+  const PlanResult result = plan(can().scene, barrett(), request);
+  for (const PlannedGrasp& g : result.objects.at(0).grasps) {
+    if (g.approach.z() > -0.99) continue;
+    EXPECT_EQ(g.pregrasp, Pregrasp::Spherical);
+    EXPECT_NEAR(g.pose.translation().z(), 0.101 + 0.014, 0.005) << "just above the top face";
+    return g;
+  }
+  ADD_FAILURE() << "no grasp of the can from the top";
+  return PlannedGrasp{};
+}
+
+double can_volume() { return M_PI * 0.033 * 0.033 * 0.101; }
+
+/// The rim grasp under `request` is not held, fails in the lift, hold or shake, and reports a
+/// slip beyond a bound.
+void expect_rim_grasp_slips(const LiftRequest& request) {
+  const LiftResult r = check_grasp(can().scene, barrett(), rim_grasp(), request);
   EXPECT_FALSE(r.held);
   EXPECT_TRUE(slipped(r.stage)) << lift_stage_name(r.stage);
   EXPECT_GT(std::max(r.slip_m / request.held_distance, r.slip_rad / request.held_angle), 1.0);
 }
 
+TEST(CheckGrasp, FingertipsOnTheRimWithMuFiveHundredthsSlipAndAreReportedSlipped) {
+  LiftRequest request;
+  request.mu = 0.05;
+  expect_rim_grasp_slips(request);
+}
+
+TEST(CheckGrasp, FingertipsOnTheRimOfACanTwentyTimesHeavierSlipAndAreReportedSlipped) {
+  LiftRequest request;
+  request.density = 20.0 * can().scene.objects[0].mass / can_volume();
+  expect_rim_grasp_slips(request);
+}
+
 TEST(CheckGrasp, CanTwentyTimesHeavierSlipsOutOfTheCentredGrasp) {
   LiftRequest request;
-  const double volume = M_PI * 0.033 * 0.033 * 0.101;
-  request.density = 20.0 * can().scene.objects[0].mass / volume;
+  request.density = 20.0 * can().scene.objects[0].mass / can_volume();
   const LiftResult r = check_grasp(can().scene, barrett(), centred_can_grasp(), request);
   EXPECT_FALSE(r.held);
-  EXPECT_TRUE(r.stage == LiftStage::Lift || r.stage == LiftStage::Hold ||
-              r.stage == LiftStage::Shake)
-      << lift_stage_name(r.stage);
+  EXPECT_TRUE(slipped(r.stage)) << lift_stage_name(r.stage);
 }
 
 TEST(CheckGrasp, FingersAllOnOneSideWithNothingOppositeDropTheCanInTheLift) {
@@ -221,15 +265,37 @@ TEST(CheckGrasp, NegativeThreadCountIsAnInputError) {
                      "check_grasps: threads: must be >= 0 (0 = all cores), got -1");
 }
 
-TEST(CheckGrasp, PrismaticFingerJointsAreRefusedWithTheirName) {
-  const HandModel gripper =
+const HandModel& gripper() {
+  static const HandModel hand =
       HandModel::load(testing::source_dir() / "hands" / "gripper" / "parallel_jaw.hand.json");
+  return hand;
+}
+
+TEST(CheckGrasp, ParallelJawGrippersSideGraspOnTheBoxHolds) {
+  const Scene box = testing::example_scene("box.json");
+  const std::vector<PlannedGrasp> grasps = plan(box, gripper()).objects.at(0).grasps;
+  const auto side = std::find_if(grasps.begin(), grasps.end(), [](const PlannedGrasp& g) {
+    return std::abs(g.approach.z()) < 1e-6;
+  });
+  ASSERT_NE(side, grasps.end()) << "the planner has a side grasp of the box";
+  const LiftResult r = check_grasp(box, gripper(), *side);
+  EXPECT_TRUE(r.held) << lift_stage_name(r.stage) << " slip " << r.slip_m << " m";
+  EXPECT_NEAR(r.final_object_pose.translation().z(), 0.15, 0.02) << "lifted with the hand";
+  std::set<std::string> links;
+  for (const LiftContact& c : r.final_contacts) links.insert(c.link);
+  EXPECT_TRUE(links.count("gripper_left_finger_link")) << "the left jaw";
+  EXPECT_TRUE(links.count("gripper_right_finger_link")) << "the right jaw";
+}
+
+TEST(CheckGrasp, ParallelJawGrippersJawsClosingOnNothingReportTheClosing) {
+  // The far-away grasp: nothing between the jaws, which close and report that nothing was
+  // touched.
   PlannedGrasp g = grasp_far_away();
   g.pregrasp = Pregrasp::Pinch;
   g.dofs = {{"opening", 0.085}};
-  expect_input_error([&] { check_grasp(can().scene, gripper, g); },
-                     "check_grasp: hand 'parallel_jaw': joint 'gripper_left_finger_joint': only "
-                     "revolute finger joints are simulated (prismatic is not yet)");
+  const LiftResult r = check_grasp(testing::example_scene("box.json"), gripper(), g);
+  EXPECT_EQ(r.stage, LiftStage::Closing);
+  EXPECT_TRUE(r.final_contacts.empty());
 }
 
 TEST(LiftStage, NamesRoundTrip) {

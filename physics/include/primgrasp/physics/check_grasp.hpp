@@ -31,7 +31,13 @@ struct LiftRequest {
   /// m/s^2, > 0: acceleration and deceleration of every straight hand motion (approach, lift):
   /// a trapezoidal velocity profile, so the object is not hit by a velocity step.
   double hand_acceleration = 2.0;
-  double settle_time = 0.3;   ///< s, >= 0: the object settles on the table before the approach
+  /// s, >= 0: the object settles on the table for at least this long before the approach ...
+  double settle_time = 0.3;
+  /// s, >= settle_time: ... and on until it is at rest (its centre slower than 2 mm/s and its
+  /// turn slower than 0.02 rad/s), at most this long. A true scene need not give an object in
+  /// a pose it rests in: a rounded body rocks for a while before it lies still, and the
+  /// approach must not count that as the hand knocking it over.
+  double max_settle_time = 2.0;
   double lift_height = 0.15;  ///< m, >= 0: along the table normal (+z without a table)
   double lift_speed = 0.1;    ///< m/s, > 0
   double hold_time = 1.0;     ///< s, >= 0: at the lifted pose
@@ -64,11 +70,17 @@ struct LiftRequest {
   /// N m, > 0: torque limit of the other joints a closing DOF drives (the Barrett's outer
   /// joints' effort limit).
   double distal_torque = 1.0;
-  double closing_speed = 1.5;  ///< rad/s (m/s for a prismatic DOF), > 0: DOF command rate
-  /// rad (m), > 0: a joint is blocked when it lags its coupled target by more than this; a
+  double closing_speed = 1.5;  ///< rad/s, > 0: a revolute DOF's command rate
+  /// rad, > 0: a joint is blocked when it lags its coupled target by more than this; a
   /// blocked breakaway joint latches, a DOF whose joints are all blocked stalls.
   double stall_lag = 0.05;
-  double max_closing_time = 2.5;  ///< s, > 0: closing ends here even if a DOF still moves
+  /// N, > 0: force limit of a prismatic finger joint's motor (a gripper's jaw; the bundled
+  /// parallel-jaw gripper's URDF effort limit; the Panda hand's continuous force is 70 N).
+  double finger_force = 40.0;
+  /// m/s, > 0: a prismatic DOF's command rate (the Panda hand's jaws: 0.05 m/s each).
+  double linear_closing_speed = 0.05;
+  double linear_stall_lag = 0.002;  ///< m, > 0: stall_lag of a prismatic joint
+  double max_closing_time = 2.5;    ///< s, > 0: closing ends here even if a DOF still moves
   /// s, >= 0: after every DOF stalled, the grip builds for this long before the lift.
   double grip_time = 0.1;
   /// Stop the simulation at the first failure (then slip_m, slip_rad and final_contacts are
