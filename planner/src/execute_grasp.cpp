@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/format_number.hpp>
@@ -50,7 +52,42 @@ void validate(const GraspRequest& request, const HandModel& hand) {
   }
 }
 
+/// GraspIt!'s Barrett test in grasp_tester.cpp: the hand's name starts with "Barrett" (any
+/// case here: the shipped description is "barrett_bh8_282").
+bool is_barrett(const HandModel& hand) {
+  const std::string prefix = "barrett";
+  const std::string& name = hand.name();
+  if (name.size() < prefix.size()) return false;
+  for (std::size_t i = 0; i < prefix.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(name[i])) != prefix[i]) return false;
+  return true;
+}
+
+/// How many closing DOFs ended at their closed end (the upper limit for closing_sign +1, the
+/// lower for -1): fingers that closed all the way without meeting anything.
+int dofs_at_closed_limit(const HandModel& hand, const HandState& state) {
+  const Eigen::VectorXd dofs = state.dofs();
+  int closed = 0;
+  for (std::size_t d = 0; d < hand.dofs().size(); ++d) {
+    const HandDof& dof = hand.dofs()[d];
+    if (!dof.closes()) continue;
+    const double value = dofs[static_cast<Eigen::Index>(d)];
+    const double end = dof.closing_sign > 0 ? dof.upper : dof.lower;
+    if (std::abs(value - end) <= 1e-9) ++closed;
+  }
+  return closed;
+}
+
 }  // namespace
+
+bool backoff_exhausted(const HandModel& hand, const CloseResult& closed) {
+  if (!closed.contacts.empty()) return false;
+  // The Barrett: only when at least 2 of its 3 fingers closed to their limit; a closing that
+  // touches nothing with fingers stopped short (by the table or the observed points) may still
+  // reach the object from further back.
+  if (is_barrett(hand)) return dofs_at_closed_limit(hand, closed.state) >= 2;
+  return true;
+}
 
 CloseRequest close_request_for(const GraspRequest& request) {
   CloseRequest close;
@@ -126,6 +163,11 @@ GraspOutcome execute_grasp(const GraspObject& object, const HandCollisionModel& 
         outcome.touched_obstacle = closed.touched_obstacle;
       }
       if (quality.force_closure) break;
+      // GraspIt!'s stop rule (grasp_tester.cpp iteration()): further back the fingers only
+      // close on air. Its other stop, the hand colliding after a back-off, cannot happen
+      // here: every back-off pose lies on the approach path that conservative advancement
+      // proved free for the same open hand.
+      if (backoff > 0 && backoff_exhausted(hand, closed)) break;
     }
   }
   outcome.dofs = outcome.final_state.dofs();

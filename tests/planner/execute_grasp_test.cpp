@@ -17,6 +17,7 @@
 
 #include "approach_to_contact.hpp"
 #include "support/grasp_fixtures.hpp"
+#include "support/gripper.hpp"
 #include "support/test_data.hpp"
 
 namespace primgrasp {
@@ -341,6 +342,76 @@ TEST(ExecuteGrasp, BackOffWithoutForceClosureClosesAgain) {
   EXPECT_EQ(outcome.closings, 4);
   EXPECT_EQ(outcome.backoffs, 0);  // without force closure the first closing is reported
   for (const Contact& c : outcome.contacts) EXPECT_EQ(c.mu, 1e-3);
+}
+
+/// The back-off closings of `request` replayed by hand (the approach to contact, then each
+/// back-off pose closed from the open hand): whether GraspIt!'s stop rule holds after each,
+/// back-off 1 first; `travel`: the approach's.
+std::vector<bool> exhausted_per_backoff(const GraspObject& model, const HandModel& hand,
+                                        const GraspRequest& request, int backoffs, double& travel) {
+  const HandCollisionModel collision(hand);
+  ContactWorld world(model, collision, request.table);
+  const HandState open = hand.state_at(hand.pregrasp(request.pregrasp).dofs);
+  const ApproachResult approach = approach_to_contact(world, open, request.start_pose);
+  travel = approach.travel;
+  std::vector<bool> exhausted;
+  for (int b = 1; b <= backoffs; ++b) {
+    Eigen::Isometry3d pose = approach.palm_pose;
+    pose.translation() -= b * request.backoff_step * pose.linear().col(2);
+    world.set_configuration(pose, open);
+    exhausted.push_back(
+        backoff_exhausted(hand, close_fingers(world, open, close_request_for(request))));
+  }
+  return exhausted;
+}
+
+TEST(ExecuteGrasp, BackingOffStopsAtTheFirstBackOffClosingThatTouchesNothing) {
+  // GraspIt!'s stop rule (grasp_tester.cpp iteration()). The hook on a ball from the top with
+  // mu tiny never reaches force closure, so the hand backs off until its fingers close on air
+  // above the ball: there it stops, before its back-offs or its way back run out, and every
+  // earlier back-off closing touched the ball.
+  GraspRequest request = ball_top_request();
+  request.start_pose.translation().z() = 0.08 + 0.19;  // room to back off
+  request.pregrasp = Pregrasp::Hook;
+  request.mu = 1e-3;
+  request.max_backoffs = 40;
+  const GraspObject model(ball());
+  const GraspOutcome outcome = execute_grasp(model, barrett(), request);
+  ASSERT_TRUE(outcome.made_contact);
+  ASSERT_FALSE(outcome.quality.force_closure);
+  const int last = outcome.closings - 1;  // the last back-off tried
+  EXPECT_GE(last, 1);
+  EXPECT_LT(last, request.max_backoffs);
+  double travel = 0.0;
+  const std::vector<bool> exhausted =
+      exhausted_per_backoff(model, barrett(), request, last, travel);
+  EXPECT_LE((last + 1) * request.backoff_step, travel);  // not stopped by the way back
+  for (int b = 1; b <= last; ++b) EXPECT_EQ(exhausted[b - 1], b == last) << b;
+}
+
+TEST(ExecuteGrasp, BarrettGivesUpBackingOffOnlyWithTwoFingersClosedToTheirLimit) {
+  // A closing that touched nothing with its fingers stopped short (by the table or the
+  // observed points) is not the end for the Barrett: only 2 or 3 fingers at their limit are.
+  // Any other hand gives up on any closing that touched nothing; a contact never gives up.
+  const HandModel& hand = barrett();
+  Eigen::VectorXd dofs = hand.pregrasp(Pregrasp::Cylindrical).dofs;
+  std::vector<int> fingers;
+  for (std::size_t d = 0; d < hand.dofs().size(); ++d)
+    if (hand.dofs()[d].closes()) fingers.push_back(static_cast<int>(d));
+  ASSERT_EQ(fingers.size(), 3u);
+  for (int d : fingers) dofs[d] = 0.5 * (hand.dofs()[d].lower + hand.dofs()[d].upper);
+  for (int at_limit = 0; at_limit <= 3; ++at_limit) {
+    Eigen::VectorXd closed_dofs = dofs;
+    for (int f = 0; f < at_limit; ++f) closed_dofs[fingers[f]] = hand.dofs()[fingers[f]].upper;
+    CloseResult closed;
+    closed.state = hand.state_at(closed_dofs);
+    EXPECT_EQ(backoff_exhausted(hand, closed), at_limit >= 2) << at_limit;
+    closed.contacts.push_back(Contact{});
+    EXPECT_FALSE(backoff_exhausted(hand, closed)) << at_limit;
+  }
+  CloseResult gripper_closed;
+  gripper_closed.state = testing::gripper().state_at(testing::gripper().pregrasps().front().dofs);
+  EXPECT_TRUE(backoff_exhausted(testing::gripper(), gripper_closed));
 }
 
 TEST(ExecuteGrasp, BadRequestThrowsNamingTheField) {

@@ -76,6 +76,12 @@ struct GraspOutcome {
   double clearance = std::numeric_limits<double>::infinity();
 };
 
+/// GraspIt!'s rule for giving up backing off (grasp_tester.cpp iteration()), after a back-off
+/// closing without force closure: the closing touched nothing, and on the Barrett (a hand
+/// whose name starts with "barrett", any case) at least 2 of its closing DOFs reached their
+/// closed limit; any other hand gives up as soon as a closing touches nothing.
+bool backoff_exhausted(const HandModel& hand, const CloseResult& closed);
+
 /// The closing's options of a grasp request: its contact band, merge radius and mu.
 CloseRequest close_request_for(const GraspRequest& request);
 
@@ -84,7 +90,8 @@ CloseRequest close_request_for(const GraspRequest& request);
 /// (docs/design.md section 5).
 WrenchSpaceRequest quality_request_for(const GraspObject& object, const GraspRequest& request);
 
-/// Back-offs are GraspIt!'s: every one re-opens the hand and closes it again from the open
+/// Back-offs are GraspIt!'s: at most max_backoffs, stopping early when backoff_exhausted(),
+/// and every one re-opens the hand and closes it again from the open
 /// posture, and is counted in `closings`; no closing is skipped or copied from an earlier one
 /// (a back-off pose whose previous closing touched nothing need not touch nothing again: the
 /// fingers sweep a different region of the object). What is reused is configuration-free:
