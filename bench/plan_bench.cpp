@@ -7,7 +7,8 @@
 // BM_PlanEpsilonOnly does). BM_PlanWithoutBackoffs shows what GraspIt!'s back-offs (docs/design.md
 // section 5: up to 20 re-closings of a grasp without force closure) cost: BM_PlanEpsilonOnly's
 // plan with every candidate closed once; BM_PlanWithVolumeWithoutBackoffs the same with the
-// volume, as BM_Plan.
+// volume, as BM_Plan. BM_PlanRobust16 is BM_Plan with robust ranking on 16 perturbed models
+// (--robust 16: 5 mm, 2 deg; PlanRequest::robustness): target at most 3x BM_Plan's time.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -28,8 +29,10 @@ const primgrasp::HandModel& barrett() {
 }
 
 void BM_Plan(benchmark::State& state, const primgrasp::Scene& scene, int threads, bool volume,
-             int max_backoffs) {
+             int max_backoffs, int robust_samples = 0) {
   primgrasp::PlanRequest request;
+  request.robustness.enabled = robust_samples > 0;
+  if (robust_samples > 0) request.robustness.samples = robust_samples;
   request.threads = threads;
   request.grasp.compute_volume = volume;  // false: epsilon alone (no qhull hull volume)
   request.grasp.max_backoffs = max_backoffs;
@@ -46,6 +49,10 @@ void BM_Plan(benchmark::State& state, const primgrasp::Scene& scene, int threads
       object.grasps.empty() ? 0.0 : object.grasps.front().quality.epsilon;
   state.counters["executions_per_s"] = benchmark::Counter(
       static_cast<double>(object.candidates), benchmark::Counter::kIsIterationInvariantRate);
+  if (!object.grasps.empty() && object.grasps.front().robustness) {
+    state.counters["best_p_force_closure"] = object.grasps.front().robustness->p_force_closure;
+    state.counters["best_epsilon_q25"] = object.grasps.front().robustness->epsilon_q25;
+  }
 }
 
 /// Each object of a scene as a scene of its own (the same frame and table).
@@ -82,24 +89,30 @@ int main(int argc, char** argv) {
     std::cerr << "PRIMGRASP_DATA is not set: GraspIt!'s mug is not benchmarked\n";
   }
   for (const auto& [name, scene] : scenes) {
-    for (int threads : {1, 2})
+    for (int threads : {1, 2}) {
       benchmark::RegisterBenchmark(
           ("BM_Plan/" + name + "/threads:" + std::to_string(threads)).c_str(), BM_Plan, scene,
-          threads, true, kBackoffs)
+          threads, true, kBackoffs, 0)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
+      benchmark::RegisterBenchmark(
+          ("BM_PlanRobust16/" + name + "/threads:" + std::to_string(threads)).c_str(), BM_Plan,
+          scene, threads, true, kBackoffs, 16)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
     benchmark::RegisterBenchmark(("BM_PlanEpsilonOnly/" + name + "/threads:1").c_str(), BM_Plan,
-                                 scene, 1, false, kBackoffs)
+                                 scene, 1, false, kBackoffs, 0)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     // What GraspIt!'s back-offs cost: the same without any (each candidate closes once).
     benchmark::RegisterBenchmark(("BM_PlanWithoutBackoffs/" + name + "/threads:1").c_str(), BM_Plan,
-                                 scene, 1, false, 0)
+                                 scene, 1, false, 0, 0)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     benchmark::RegisterBenchmark(
         ("BM_PlanWithVolumeWithoutBackoffs/" + name + "/threads:1").c_str(), BM_Plan, scene, 1,
-        true, 0)
+        true, 0, 0)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }

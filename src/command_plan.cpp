@@ -70,6 +70,12 @@ std::vector<double> to_vector(const Eigen::Vector3d& v) {
   return {json_number(v.x()), json_number(v.y()), json_number(v.z())};
 }
 
+/// The p_force_closure and epsilon_q25 cells of a grasp ("-" for one not re-executed).
+std::vector<std::string> robustness_cells(const std::optional<GraspRobustness>& robustness) {
+  if (!robustness) return {"-", "-"};
+  return {fixed(robustness->p_force_closure, 3), epsilon_text(robustness->epsilon_q25)};
+}
+
 std::string plan_text(const PlanInput& input, const PlanResult& result, const HandModel& hand,
                       const LiftResults* lifts) {
   std::ostringstream out;
@@ -88,6 +94,8 @@ std::string plan_text(const PlanInput& input, const PlanResult& result, const Ha
     }
     std::vector<std::string> header{"rank",   "method",   "pregrasp",   "epsilon",
                                     "volume", "approach", "roll (deg)", "position"};
+    const bool robust = object.grasps.front().robustness.has_value();
+    if (robust) header.insert(header.begin() + 5, {"p_force_closure", "epsilon_q25"});
     if (lifts) header.insert(header.end(), {"lift", "slip (m)"});
     Table table(header);
     const std::size_t o = std::size_t(&object - result.objects.data());
@@ -101,6 +109,10 @@ std::string plan_text(const PlanInput& input, const PlanResult& result, const Ha
                                    fixed(to_vector(grasp.approach), 3),
                                    roll_text(grasp.pose, input.scene.table),
                                    fixed(to_vector(grasp.pose.translation()), 4)};
+      if (robust) {
+        const std::vector<std::string> cells = robustness_cells(grasp.robustness);
+        row.insert(row.begin() + 5, cells.begin(), cells.end());
+      }
       if (lifts) {
         const LiftResult& lift = (*lifts)[o][g];
         row.insert(row.end(), {lift_stage_name(lift.stage), fixed(lift.slip_m, 4)});
@@ -113,24 +125,41 @@ std::string plan_text(const PlanInput& input, const PlanResult& result, const Ha
 }
 
 std::string compare_text(const PlanInput& input, const Comparison& comparison,
-                         const HandModel& hand) {
+                         const HandModel& hand, bool robust) {
   std::ostringstream out;
   out << "hand " << hand.name() << "; heuristic and planner, poses in the " << input.scene.frame
       << " frame (m)\n\n";
-  Table table({"object", "method", "pregrasp", "epsilon", "volume", "force closure", "approach",
-               "roll (deg)", "position", "planner grasps better"});
+  std::vector<std::string> header{
+      "object",        "method",   "pregrasp",   "epsilon",  "volume",
+      "force closure", "approach", "roll (deg)", "position", "planner grasps better"};
+  // With --robust the robust scores follow force closure.
+  const auto robust_at = header.begin() + 6;
+  if (robust) header.insert(robust_at, {"p_force_closure", "epsilon_q25"});
+  Table table(header);
   auto row = [&](const std::string& name, const char* method,
                  const std::optional<PlannedGrasp>& grasp, const std::string& why,
                  const std::string& better) {
+    std::vector<std::string> cells;
     if (!grasp) {
-      table.add_row({name, method, "-", "-", "-", "no", "-", "-", why, better});
-      return;
+      cells = {name, method, "-", "-", "-", "no", "-", "-", why, better};
+    } else {
+      cells = {name,
+               method,
+               pregrasp_name(grasp->pregrasp),
+               epsilon_text(grasp->quality.epsilon),
+               volume_text(grasp->quality.volume),
+               grasp->quality.force_closure ? "yes" : "no",
+               fixed(to_vector(grasp->approach), 3),
+               roll_text(grasp->pose, input.scene.table),
+               fixed(to_vector(grasp->pose.translation()), 4),
+               better};
     }
-    table.add_row({name, method, pregrasp_name(grasp->pregrasp),
-                   epsilon_text(grasp->quality.epsilon), volume_text(grasp->quality.volume),
-                   grasp->quality.force_closure ? "yes" : "no",
-                   fixed(to_vector(grasp->approach), 3), roll_text(grasp->pose, input.scene.table),
-                   fixed(to_vector(grasp->pose.translation()), 4), better});
+    if (robust) {
+      const std::vector<std::string> scores =
+          robustness_cells(grasp ? grasp->robustness : std::nullopt);
+      cells.insert(cells.begin() + 6, scores.begin(), scores.end());
+    }
+    table.add_row(cells);
   };
   for (const ObjectComparison& object : comparison.objects) {
     row(object.name, "heuristic", object.heuristic,
@@ -175,7 +204,7 @@ void run(const PlanCommandOptions& options, bool comparing) {
     const Comparison comparison = compare(input.scene, hand, request);
     result_json = compare_json(input, comparison, hand, options.seed);
     json = result_json.dump(2) + "\n";
-    text = compare_text(input, comparison, hand);
+    text = compare_text(input, comparison, hand, request.robustness.enabled);
   } else {
     // The truth is read (and a missing one reported) before the plan's work.
     const std::optional<Scene> truth =

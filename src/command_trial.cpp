@@ -32,6 +32,7 @@ struct TrialOptions {
   std::optional<double> mu;
   unsigned long long seed = 1;
   int threads = 1;
+  std::optional<int> robust;  ///< --robust [N]: the planner ranks robustly on N models
   bool json = false;
   std::string output;
   ViewOptions view_output;  ///< --export, --html: the executed grasps on the true scene
@@ -70,6 +71,20 @@ trial::TrialRequest trial_request(const TrialOptions& options) {
   request.plan.mu = options.mu;
   request.seed = options.seed;
   request.positioning_error = parse_position_error(options.position_error);
+  if (options.robust) {
+    if (*options.robust < 1)
+      throw InputError("--robust: must be >= 1, got " + std::to_string(*options.robust));
+    // The planner's spread is the trial's own positioning error: per axis a third of its
+    // square, so the error's RMS length and angle are the trial's.
+    RobustnessRequest& robust = request.plan.robustness;
+    robust.enabled = true;
+    robust.samples = *options.robust;
+    robust.seed = options.seed;
+    robust.position_sigma =
+        Eigen::Vector3d::Constant(request.positioning_error.distance / std::sqrt(3.0));
+    robust.angle_sigma = request.positioning_error.angle / std::sqrt(3.0);
+    robust.spread_from_fit = false;
+  }
   return request;
 }
 
@@ -263,6 +278,12 @@ void add_trial_command(CLI::App& app) {
   command->add_option("--threads", options->threads,
                       "worker threads over trials, 0 = all cores (default 1); the result is the "
                       "same at any count");
+  command
+      ->add_option("--robust", options->robust,
+                   "the planner ranks by robustness on N perturbed models (default N 16) "
+                   "spread like --position-error")
+      ->expected(0, 1)
+      ->default_str("16");
   command->add_flag("--json", options->json, "JSON on stdout instead of tables");
   command->add_option("-o,--output", options->output, "also write the JSON to this file");
   options->view_output.add_to(command);

@@ -1,6 +1,9 @@
 #include "plan_options.hpp"
 
+#include <cmath>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
+#include <sstream>
 #include <utility>
 
 #include "content_hash.hpp"
@@ -16,7 +19,48 @@ const std::pair<const char*, const char*> kFlagOfField[] = {
     {"PlanRequest.mu", "--mu"},
     {"PlanRequest.threads", "--threads"},
     {"PlanRequest.grasp.max_backoffs", "--backoffs"},
+    {"PlanRequest.robustness.samples", "--robust"},
 };
+
+/// "MM,DEG" as metres and radians: two finite numbers >= 0.
+std::pair<double, double> parse_pose_sigma(const std::string& text) {
+  const std::string usage =
+      "--pose-sigma: must be MM,DEG (two numbers >= 0, e.g. 5,2), got '" + text + "'";
+  const std::size_t comma = text.find(',');
+  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
+    throw InputError(usage);
+  double values[2];
+  const std::string parts[2] = {text.substr(0, comma), text.substr(comma + 1)};
+  for (int i = 0; i < 2; ++i) {
+    std::size_t used = 0;
+    try {
+      values[i] = std::stod(parts[i], &used);
+    } catch (const std::exception&) {
+      throw InputError(usage);
+    }
+    if (used != parts[i].size() || parts[i].empty()) throw InputError(usage);
+    if (!(std::isfinite(values[i]) && values[i] >= 0.0))
+      throw InputError(std::string("--pose-sigma: ") + (i == 0 ? "MM" : "DEG") +
+                       " must be finite and >= 0, got " + format_number(values[i]));
+  }
+  return {values[0] * 1e-3, values[1] * M_PI / 180.0};
+}
+
+/// --robust and --pose-sigma into request.robustness (its seed: --seed).
+void set_robustness(const PlanOptions& options, PlanRequest& request) {
+  if (!options.pose_sigma.empty() && !options.robust)
+    throw InputError("--pose-sigma: needs --robust (the spread of the robust ranking)");
+  if (!options.robust) return;
+  RobustnessRequest& robust = request.robustness;
+  robust.enabled = true;
+  robust.samples = *options.robust;
+  robust.seed = options.seed;
+  if (options.pose_sigma.empty()) return;
+  const auto [position, angle] = parse_pose_sigma(options.pose_sigma);
+  robust.spread_from_fit = false;  // set by hand: also for a cloud
+  robust.position_sigma = Eigen::Vector3d::Constant(position);
+  robust.angle_sigma = angle;
+}
 
 /// The API's validate(), its messages naming the flag instead of the field.
 void validate_flags(const PlanRequest& request) {
@@ -48,6 +92,7 @@ PlanRequest plan_request(const PlanOptions& options) {
   request.include_without_force_closure = options.all;
   request.grasp.compute_volume = !options.no_volume;
   if (options.backoffs) request.grasp.max_backoffs = *options.backoffs;
+  set_robustness(options, request);
   if (options.units != "m" && options.units != "mm")
     throw InputError("--units: must be m or mm, got '" + options.units + "'");
   validate_flags(request);
@@ -75,6 +120,16 @@ void add_planning_options(CLI::App* command, PlanOptions& options) {
   command->add_option("--backoffs", options.backoffs,
                       "re-closings of a grasp without force closure, each 4 mm further back "
                       "(default 20, as GraspIt!); 0: close once, the cheapest plan");
+  command
+      ->add_option("--robust", options.robust,
+                   "rank by robustness: re-execute the grasps that can reach the top k on N "
+                   "perturbed models (default N 16) and report p_force_closure and epsilon_q25")
+      ->expected(0, 1)
+      ->default_str("16");
+  command->add_option("--pose-sigma", options.pose_sigma,
+                      "with --robust: the perturbations' spread MM,DEG, standard deviation per "
+                      "axis of position and of rotation (default: a cloud's fit residuals, "
+                      "else 5,2: a robot's positioning error)");
 }
 
 nlohmann::json planning_settings(const PlanOptions& options, const HandModel& hand) {
@@ -98,6 +153,15 @@ nlohmann::json planning_settings(const PlanOptions& options, const HandModel& ha
   settings["all"] = request.include_without_force_closure;
   settings["volume"] = request.grasp.compute_volume;
   settings["backoffs"] = request.grasp.max_backoffs;
+  // Only with --robust: a nominal plan's settings (and database keys) stay as they were.
+  if (request.robustness.enabled) {
+    const RobustnessRequest& robust = request.robustness;
+    settings["robust"] = {{"samples", robust.samples},
+                          {"position_sigma_m", robust.position_sigma.x()},
+                          {"angle_sigma_rad", robust.angle_sigma},
+                          {"quantile", robust.quantile},
+                          {"pool", robust.pool}};
+  }
   return settings;
 }
 

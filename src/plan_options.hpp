@@ -24,10 +24,15 @@ struct PlanOptions {
   bool all = false;
   bool no_volume = false;       ///< epsilon only: no hull volume (about a millisecond per grasp)
   std::optional<int> backoffs;  ///< re-closings without force closure; nullopt: GraspIt!'s 20
+  /// --robust [N]: robust ranking on N perturbed models (16 without a number); nullopt: off.
+  std::optional<int> robust;
+  /// --pose-sigma MM,DEG: the perturbations' spread (with --robust); empty: 5 mm, 2 deg.
+  std::string pose_sigma;
 };
 
 /// Adds --hand (with --package-path, --root-link), --method, --top-k, --density, --mu,
-/// --seed, --threads, --units, --all, --no-volume and --backoffs to `command`.
+/// --seed, --threads, --units, --all, --no-volume, --backoffs, --robust and --pose-sigma to
+/// `command`.
 void add_planning_options(CLI::App* command, PlanOptions& options);
 
 /// The flags as a PlanRequest, checked by the API's validate(); every bad value is reported

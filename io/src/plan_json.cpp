@@ -85,6 +85,13 @@ nlohmann::json grasp_json(const PlannedGrasp& grasp, const std::string& object_n
   out["contacts"] = contacts;
   // Only with an obstacle: a plan with nothing to avoid keeps its JSON.
   if (std::isfinite(grasp.clearance)) out["clearance_m"] = json_number(grasp.clearance);
+  // Only with robust ranking (PlanRequest::robustness): a nominal plan keeps its JSON.
+  if (grasp.robustness) {
+    out["p_force_closure"] = grasp.robustness->p_force_closure;
+    out["epsilon_q25"] = grasp.robustness->epsilon_q25;
+    out["robust_samples"] = grasp.robustness->samples;
+    out["robust_failed"] = grasp.robustness->failed;
+  }
   return out;
 }
 

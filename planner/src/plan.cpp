@@ -1,7 +1,3 @@
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
@@ -17,8 +13,10 @@
 #include <primgrasp/planner/grasp_object.hpp>
 #include <primgrasp/planner/plan.hpp>
 
+#include "for_each_index.hpp"
 #include "heuristic.hpp"
 #include "planner_failure.hpp"
+#include "robust_scoring.hpp"
 #include "scene_limits.hpp"
 
 namespace primgrasp {
@@ -48,6 +46,7 @@ std::string grasp_method_name(GraspMethod method) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using planner_detail::for_each_index;
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -244,23 +243,6 @@ double open_hand_span(const HandModel& hand) {
   return span > 0.0 ? span : CandidateRequest{}.max_span;
 }
 
-/// Calls body(i) for i in [0, n) on `threads` workers (0: all cores). Each i writes only its
-/// own slot, so the result does not depend on the thread count.
-template <typename Body>
-void for_each_index(std::size_t n, int threads, const Body& body) {
-  if (threads == 1 || n < 2) {
-    for (std::size_t i = 0; i < n; ++i) body(i);
-    return;
-  }
-  tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t i = range.begin(); i != range.end(); ++i) body(i);
-                      });
-  });
-}
-
 /// The hand's pre-grasp for a candidate of pre-grasp `kind`: `kind` when the hand has it, else
 /// the hand's first (the parallel-jaw gripper has pinch alone). Candidates name the Barrett's
 /// four (docs/design.md section 6) with a palm pose each (palm y = -thumb direction, across the
@@ -338,6 +320,13 @@ std::vector<std::size_t> needing_volume(const std::vector<std::size_t>& keep,
   for (std::size_t k = 0; k < keep.size(); ++k)
     if (needed[k]) out.push_back(keep[k]);
   return out;
+}
+
+/// How many of the nominal ranking's first grasps must be in their right order: the top k,
+/// or with robust ranking the pool it re-executes (RobustnessRequest::pool).
+std::size_t ranked_count(const PlanRequest& request) {
+  const int pool = request.robustness.enabled ? request.robustness.pool : 0;
+  return static_cast<std::size_t>(std::max(request.top_k, pool));
 }
 
 /// Grasps (indices into outcomes) whose wrench sets are congruent (see wrench_congruence_key())
@@ -564,7 +553,7 @@ void score_volume_per_class(const std::vector<std::size_t>& keep, const Executed
   if (heuristic)
     heuristic_key = RankKey{heuristic->quality.force_closure, heuristic->quality.epsilon};
   const std::vector<std::size_t> rescore =
-      needing_volume(keep, outcomes, static_cast<std::size_t>(request.top_k), heuristic_key);
+      needing_volume(keep, outcomes, ranked_count(request), heuristic_key);
   std::vector<CongruenceClass> classes =
       congruence_classes(rescore, pass_1.keys, [&](std::size_t a, std::size_t b) {
         return scored_alike(outcomes[a].backoffs, outcomes[b].backoffs);
@@ -627,17 +616,49 @@ std::vector<PlannedGrasp> ranked_planner_grasps(const ObjectPlanning& p, ObjectP
   return kept;
 }
 
+/// Robust ranking (PlanRequest::robustness): the nominal ranking's first max(pool, top_k)
+/// kept grasps and the heuristic grasp executed on the object's perturbed models, `kept`
+/// re-sorted by ranks_robustly_before() and result.beat_heuristic counted again in that order.
+void rank_robustly(std::vector<PlannedGrasp>& kept, const ObjectPlanning& p, std::size_t index,
+                   ObjectPlan& result) {
+  const RobustnessRequest& robust = p.request.robustness;
+  const std::size_t pool = std::min(kept.size(), ranked_count(p.request));
+  std::vector<PlannedGrasp*> rescored;
+  for (std::size_t i = 0; i < pool; ++i) rescored.push_back(&kept[i]);
+  if (result.heuristic) rescored.push_back(&*result.heuristic);
+  GraspRequest grasp = scoring_request(p.request);  // as the candidates were executed
+  grasp.mu = p.request.mu;
+  grasp.table = p.scene.table;
+  grasp.obstacles = p.obstacles;
+  const planner_detail::RobustScene scene{p.grasp_object, p.collision, p.chains, grasp};
+  const MassProperties& mass = p.grasp_object.mass_properties();
+  const RobustnessRequest spread =
+      planner_detail::object_spread(robust, p.object, index, p.request.observed.get(),
+                                    p.request.obstacle.noise_margin, mass.max_radius);
+  const std::vector<Eigen::Isometry3d> errors =
+      planner_detail::hand_errors(spread, index, mass.center_of_mass);
+  planner_detail::score_robustness(rescored, scene, errors, robust.quantile, p.request.threads);
+  std::stable_sort(kept.begin(), kept.end(), ranks_robustly_before);
+  if (!result.heuristic) return;
+  result.beat_heuristic = 0;
+  for (const PlannedGrasp& g : kept)
+    if (ranks_robustly_before(g, *result.heuristic)) ++result.beat_heuristic;
+}
+
 /// The planner's top_k and the heuristic grasp ranked among them, into
-/// result.grasps.
-void rank_top_k_with_heuristic(std::vector<PlannedGrasp> kept, const PlanRequest& request,
-                               ObjectPlan& result) {
+/// result.grasps (by the robust order when PlanRequest::robustness is on).
+void rank_top_k_with_heuristic(std::vector<PlannedGrasp> kept, const ObjectPlanning& p,
+                               std::size_t index, ObjectPlan& result) {
+  const PlanRequest& request = p.request;
   result.planner_kept = kept.size();
+  if (request.robustness.enabled) rank_robustly(kept, p, index, result);
   if (kept.size() > static_cast<std::size_t>(request.top_k))
     kept.resize(static_cast<std::size_t>(request.top_k));
   result.grasps = std::move(kept);
   if (result.heuristic) {
     result.grasps.push_back(*result.heuristic);
-    std::stable_sort(result.grasps.begin(), result.grasps.end(), ranks_before);
+    std::stable_sort(result.grasps.begin(), result.grasps.end(),
+                     request.robustness.enabled ? ranks_robustly_before : ranks_before);
   }
 }
 
@@ -661,9 +682,31 @@ ObjectPlan plan_object(std::size_t index, const Scene& scene, const HandCollisio
   if (request.method != PlanMethod::Planner) execute_heuristic(planning, result);
   std::vector<PlannedGrasp> kept;
   if (request.method != PlanMethod::Heuristic) kept = ranked_planner_grasps(planning, result);
-  rank_top_k_with_heuristic(std::move(kept), request, result);
+  rank_top_k_with_heuristic(std::move(kept), planning, index, result);
   result.planning_ms = ms_since(start);
   return result;
+}
+
+/// More perturbed models than a plan can afford (each is one execution per re-scored grasp).
+constexpr int kMaxRobustSamples = 4096;
+
+void validate_robustness(const RobustnessRequest& robust) {
+  if (robust.samples < 1 || robust.samples > kMaxRobustSamples)
+    throw InputError("PlanRequest.robustness.samples: must be within [1, " +
+                     std::to_string(kMaxRobustSamples) + "], got " +
+                     std::to_string(robust.samples));
+  if (!(robust.position_sigma.allFinite() && robust.position_sigma.minCoeff() >= 0.0))
+    throw InputError("PlanRequest.robustness.position_sigma: must be finite and >= 0, got " +
+                     format_number(robust.position_sigma.minCoeff()));
+  if (!(std::isfinite(robust.angle_sigma) && robust.angle_sigma >= 0.0))
+    throw InputError("PlanRequest.robustness.angle_sigma: must be finite and >= 0, got " +
+                     format_number(robust.angle_sigma));
+  if (!(robust.quantile >= 0.0 && robust.quantile <= 1.0))
+    throw InputError("PlanRequest.robustness.quantile: must be within [0, 1], got " +
+                     format_number(robust.quantile));
+  if (robust.pool < 1)
+    throw InputError("PlanRequest.robustness.pool: must be >= 1, got " +
+                     std::to_string(robust.pool));
 }
 
 }  // namespace
@@ -693,6 +736,7 @@ void validate(const PlanRequest& request) {
       !(request.view_direction->allFinite() && request.view_direction->norm() > 1e-12))
     throw InputError("PlanRequest.view_direction: must be finite and non-zero");
   validate(request.obstacle);
+  validate_robustness(request.robustness);
   if (request.observed && request.observed->owner.size() != request.observed->points.size())
     throw InputError("PlanRequest.observed: owner must have one entry per point (" +
                      std::to_string(request.observed->points.size()) + "), got " +
@@ -713,6 +757,17 @@ GraspRequest candidate_grasp_request(const GraspCandidate& candidate, const Scen
 GraspOutcome execute_candidate(const GraspObject& object, const HandCollisionModel& hand,
                                const GraspCandidate& candidate, const GraspRequest& request) {
   return execute_raised(object, hand, ClosingChains(hand), candidate, request);
+}
+
+bool ranks_robustly_before(const PlannedGrasp& a, const PlannedGrasp& b) {
+  if (a.robustness.has_value() != b.robustness.has_value()) return a.robustness.has_value();
+  if (a.robustness) {
+    const GraspRobustness& ra = *a.robustness;
+    const GraspRobustness& rb = *b.robustness;
+    if (ra.p_force_closure != rb.p_force_closure) return ra.p_force_closure > rb.p_force_closure;
+    if (ra.epsilon_q25 != rb.epsilon_q25) return ra.epsilon_q25 > rb.epsilon_q25;
+  }
+  return ranks_before(a, b);
 }
 
 bool ranks_before(const PlannedGrasp& a, const PlannedGrasp& b) {

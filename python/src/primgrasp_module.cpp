@@ -83,6 +83,11 @@ py::object grasp_object(const PlannedGrasp& grasp, const std::string& object, in
   g["epsilon"] = grasp.quality.epsilon;
   g["volume"] = grasp.quality.volume;
   g["force_closure"] = grasp.quality.force_closure;
+  // None unless planned with robustness=... (and re-executed on the perturbed models).
+  g["p_force_closure"] =
+      grasp.robustness ? py::object(py::float_(grasp.robustness->p_force_closure)) : py::none();
+  g["epsilon_q25"] =
+      grasp.robustness ? py::object(py::float_(grasp.robustness->epsilon_q25)) : py::none();
   py::list contacts;
   for (const Contact& c : grasp.contacts) {
     py::dict contact;
@@ -143,6 +148,9 @@ PlanInput plan_input_of(const py::object& source, const PlanRequest& request, st
 Plan run_plan(const py::object& source, const std::shared_ptr<const HandModel>& hand,
               std::uint64_t seed, const py::kwargs& kwargs) {
   PlanRequest request = plan_request_from(kwargs);
+  // The perturbations follow plan()'s seed unless robustness={"seed": ...} sets their own.
+  if (!(kwargs.contains("robustness") && kwargs["robustness"].cast<py::dict>().contains("seed")))
+    request.robustness.seed = seed;
   Plan plan;
   plan.input = plan_input_of(source, request, seed);
   // A cloud's observed points are its obstacle, as for `primgrasp plan` (null for a scene).

@@ -62,6 +62,25 @@ Setters<GraspRequest> grasp_setters() {
   };
 }
 
+Setters<RobustnessRequest> robustness_setters() {
+  return {
+      {"enabled", [](RobustnessRequest& r, const py::handle& v) { r.enabled = v.cast<bool>(); }},
+      {"samples", [](RobustnessRequest& r, const py::handle& v) { r.samples = v.cast<int>(); }},
+      {"position_sigma",
+       [](RobustnessRequest& r, const py::handle& v) {
+         r.position_sigma = vector3("PlanRequest.robustness.position_sigma", v);
+       }},
+      {"angle_sigma",
+       [](RobustnessRequest& r, const py::handle& v) { r.angle_sigma = v.cast<double>(); }},
+      {"spread_from_fit",
+       [](RobustnessRequest& r, const py::handle& v) { r.spread_from_fit = v.cast<bool>(); }},
+      {"quantile",
+       [](RobustnessRequest& r, const py::handle& v) { r.quantile = v.cast<double>(); }},
+      {"pool", [](RobustnessRequest& r, const py::handle& v) { r.pool = v.cast<int>(); }},
+      {"seed", [](RobustnessRequest& r, const py::handle& v) { r.seed = v.cast<std::uint64_t>(); }},
+  };
+}
+
 Setters<PlanRequest> plan_setters() {
   return {
       {"method",
@@ -99,6 +118,11 @@ Setters<PlanRequest> plan_setters() {
       {"grasp",
        [](PlanRequest& r, const py::handle& v) {
          apply(r.grasp, v.cast<py::dict>(), grasp_setters(), "plan(grasp=...)");
+       }},
+      {"robustness",
+       [](PlanRequest& r, const py::handle& v) {
+         r.robustness.enabled = true;  // asking for it turns it on unless enabled=False
+         apply(r.robustness, v.cast<py::dict>(), robustness_setters(), "plan(robustness=...)");
        }},
   };
 }

@@ -170,10 +170,12 @@ TEST(CliPlan, FewerBackoffsFindFewerForceClosureGrasps) {
 
 TEST(CliPlan, OneAndTwoThreadsGiveTheSameJson) {
   // The bottle with every grasp; the cracker box (flipped box thumbs, many equal epsilons) and
-  // the spectacle case (raised variants) with their top 10.
+  // the spectacle case (raised variants) with their top 10; bottle and spectacle case ranked
+  // robustly (their perturbed executions spread over the threads).
+  const std::string spectacle = "'" + kSource + "/examples/scenes/spectacle_case.json'";
   for (const std::string& args :
-       {"'" + kBottle + "' --all", "'" + kSource + "/examples/scenes/cracker_box.json'",
-        "'" + kSource + "/examples/scenes/spectacle_case.json'"}) {
+       {"'" + kBottle + "' --all", "'" + kSource + "/examples/scenes/cracker_box.json'", spectacle,
+        "'" + kBottle + "' --robust 8 --top-k 5", spectacle + " --robust 8"}) {
     const auto one = run_cli("plan " + args + " --json --method both --threads 1");
     const auto two = run_cli("plan " + args + " --json --method both --threads 2");
     ASSERT_EQ(one.status, 0) << one.err;

@@ -134,3 +134,19 @@ def test_scene_and_input_objects_plan_like_their_files():
     from_scene = primgrasp.plan(scene, top_k=2)
     from_input = primgrasp.plan(primgrasp.load_input(BOTTLE_SCENE), top_k=2)
     assert without_timing(from_scene.to_json()) == without_timing(from_input.to_json())
+
+
+def test_robustness_keyword_adds_the_robust_scores_to_every_grasp():
+    nominal = primgrasp.plan(BOTTLE_SCENE, top_k=3)
+    assert all(g.p_force_closure is None for g in nominal.objects[0].grasps)
+    robust = primgrasp.plan(BOTTLE_SCENE, top_k=3,
+                            robustness={"samples": 4, "position_sigma": [0.002] * 3})
+    grasps = robust.objects[0].grasps
+    assert grasps
+    for g in grasps:
+        assert 0.0 <= g.p_force_closure <= 1.0
+        assert 0.0 <= g.epsilon_q25
+    ranked = [(g.p_force_closure, g.epsilon_q25) for g in grasps]
+    assert [p for p, _ in ranked] == sorted((p for p, _ in ranked), reverse=True)
+    with pytest.raises(ValueError, match="PlanRequest.robustness.samples: must be within"):
+        primgrasp.plan(BOTTLE_SCENE, robustness={"samples": 0})

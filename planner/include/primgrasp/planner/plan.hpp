@@ -39,6 +39,52 @@ enum class PlanMethod {
 std::string plan_method_name(PlanMethod method);
 std::optional<PlanMethod> parse_plan_method(const std::string& name);
 
+/// Robust ranking: each grasp that can reach the top k is executed again against N perturbed
+/// models of the scene and scored by how often it still has force closure and by a low
+/// quantile of its epsilon. A perturbed model is the object and the table displaced together
+/// relative to the hand by a random rigid error (a robot's positioning error, or perception's
+/// pose error of the object): position per axis of the input frame and a rotation about the
+/// object's centre of mass, each component normal with the sigma below. The same grasp is
+/// executed in every model, as a robot that does not know the error would: the hand moves
+/// along the planned approach to the planned palm pose, stopping early where it touches the
+/// displaced object, and closes once (no back-off search: that was planning). A sample fails
+/// (no force closure, epsilon 0) when the hand starts in collision, touches the table on the
+/// approach or while closing, or closes on nothing.
+struct RobustnessRequest {
+  bool enabled = false;  ///< off (default): the nominal ranking alone, no robust fields
+  int samples = 16;      ///< perturbed models per object, >= 1; every re-executed grasp meets
+                         ///< the same N (common random numbers: their scores compare fairly)
+  /// m, >= 0 and finite: standard deviation of the error along each axis of the input frame
+  /// (a scene file's table frame: z up). Default 5 mm on every axis.
+  Eigen::Vector3d position_sigma = Eigen::Vector3d::Constant(0.005);
+  /// rad, >= 0 and finite: standard deviation of each component of the error's rotation
+  /// vector (about the object's centre of mass). Default 2 deg.
+  double angle_sigma = 2.0 * 3.14159265358979323846 / 180.0;
+  /// With observed points (PlanRequest::observed: a cloud), each object's spread comes from
+  /// its fit instead (default true): position sigma per axis the RMS distance of the object's
+  /// own explained points (within ObstacleRequest::noise_margin) to its body, angle sigma that
+  /// over the object's max radius (the turn that moves its surface as far). An object without
+  /// such points, false, or no observed points: position_sigma and angle_sigma.
+  bool spread_from_fit = true;
+  double quantile = 0.25;  ///< in [0, 1]: the epsilon quantile reported and ranked by
+  /// The nominal ranking's first max(pool, top_k) kept planner grasps are re-executed (and the
+  /// heuristic grasp, when there is one); the others cannot reach the top k. >= 1.
+  int pool = 20;
+  /// Seeds the perturbations (the CLI's --seed): sample s of object o draws its error from
+  /// its own generator seeded by (seed, o, s), so the result is the same at any thread count.
+  std::uint64_t seed = 1;
+};
+
+/// How a grasp survived the perturbed models (RobustnessRequest).
+struct GraspRobustness {
+  int samples = 0;  ///< perturbed executions
+  int failed = 0;   ///< of them, hand in collision at the start, on the table, or touching nothing
+  double p_force_closure = 0.0;  ///< share of the samples with force closure, in [0, 1]
+  /// The request's quantile (default 25th percentile) of the samples' epsilon (0 where a
+  /// sample has no force closure), linear between order statistics (numpy's default).
+  double epsilon_q25 = 0.0;
+};
+
 /// Options of plan(). Lengths in metres, angles in radians, in the input (scene) frame.
 struct PlanRequest {
   PlanMethod method = PlanMethod::Planner;  ///< which grasps to make
@@ -79,6 +125,8 @@ struct PlanRequest {
   /// candidate;
   /// its compute_epsilon is ignored (plan() always reports epsilon, see plan()).
   GraspRequest grasp;
+  /// Robust ranking (off by default): see RobustnessRequest.
+  RobustnessRequest robustness;
 };
 
 /// Throws InputError naming the field ("PlanRequest.top_k: must be >= 1, got 0").
@@ -107,12 +155,19 @@ struct PlannedGrasp {
   int backoffs = 0;               ///< back-off steps of the reported grasp
   /// m: how near the hand came to the obstacle (GraspOutcome::clearance); +inf without one.
   double clearance = std::numeric_limits<double>::infinity();
+  /// With PlanRequest::robustness on, for the grasps re-executed on the perturbed models;
+  /// nullopt otherwise.
+  std::optional<GraspRobustness> robustness;
 };
 
 /// The order of ranking: force closure first, then epsilon, then volume (both larger first),
 /// then the heuristic before the planner, then the lower candidate index. A total order, so
 /// the ranking is the same at any thread count.
 bool ranks_before(const PlannedGrasp& a, const PlannedGrasp& b);
+
+/// The robust order: grasps with a robustness score first, by p_force_closure, then
+/// epsilon_q25 (both larger first), then ranks_before(). Total, like ranks_before().
+bool ranks_robustly_before(const PlannedGrasp& a, const PlannedGrasp& b);
 
 /// The plan of one object.
 struct ObjectPlan {

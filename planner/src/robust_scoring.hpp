@@ -1,0 +1,61 @@
+#pragma once
+/// Robust scoring (PlanRequest::robustness): a planned grasp executed again against perturbed
+/// models of its scene, scored by its probability of force closure and a low quantile of
+/// epsilon.
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <optional>
+#include <primgrasp/planner/close_fingers.hpp>
+#include <primgrasp/planner/execute_grasp.hpp>
+#include <primgrasp/planner/grasp_object.hpp>
+#include <primgrasp/planner/plan.hpp>
+#include <vector>
+
+namespace primgrasp::planner_detail {
+
+/// What re-executing a grasp of one object needs, as plan() executed it: the object's model,
+/// the hand, and the execution knobs with the scene's table, the obstacles and mu.
+struct RobustScene {
+  const GraspObject& object;
+  const HandCollisionModel& collision;
+  const ClosingChains& chains;
+  const GraspRequest& grasp;  ///< contact band, merge radius, mu, cone edges, table, obstacles
+};
+
+/// The hand's displacement relative to the object and table in each of request.samples
+/// perturbed models of object `object_index` (see RobustnessRequest): the error's rotation is
+/// about `centre` (the object's centre of mass). Exactly the identity when every sigma is 0.
+std::vector<Eigen::Isometry3d> hand_errors(const RobustnessRequest& request,
+                                           std::size_t object_index, const Eigen::Vector3d& centre);
+
+/// The spread of object `object_index`'s perturbations (RobustnessRequest::spread_from_fit):
+/// `request` with its sigmas from the residuals of the object's own points of `observed` within
+/// `noise_margin` of `body`, when the request asks for it and there are such points; else
+/// `request` as it is. `max_radius`: the object's (GraspObject's mass properties), > 0.
+RobustnessRequest object_spread(const RobustnessRequest& request, const Object& body,
+                                std::size_t object_index, const ObservedPoints* observed,
+                                double noise_margin, double max_radius);
+
+/// The outcome of one perturbed execution.
+struct SampleScore {
+  bool failed = false;         ///< start in collision, on the table, or touching nothing
+  bool force_closure = false;  ///< of the closing's contacts
+  double epsilon = 0.0;        ///< 0 without force closure
+};
+
+/// `grasp` executed once with the hand displaced by `error` (RobustnessRequest's model of an
+/// execution). Contacts bit for bit equal to the grasp's own take its reported quality (the
+/// same contacts have the same score; it keeps a zero spread exactly nominal).
+SampleScore execute_perturbed(const RobustScene& scene, const PlannedGrasp& grasp,
+                              const Eigen::Isometry3d& error);
+
+/// The robustness of scores of one grasp: the share with force closure and the `quantile` of
+/// their epsilons (linear between order statistics, numpy's default).
+GraspRobustness summarise(const std::vector<SampleScore>& scores, double quantile);
+
+/// Sets grasp->robustness of every grasp from its executions under every error, on `threads`
+/// workers (0: all cores); the same at any thread count.
+void score_robustness(const std::vector<PlannedGrasp*>& grasps, const RobustScene& scene,
+                      const std::vector<Eigen::Isometry3d>& errors, double quantile, int threads);
+
+}  // namespace primgrasp::planner_detail

@@ -1,0 +1,85 @@
+// primgrasp plan --robust and --pose-sigma (issue 18): the robust fields in the JSON and the
+// tables, and one line with exit status 2 on bad input (the same JSON at one and two threads:
+// CliPlan.OneAndTwoThreadsGiveTheSameJson).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support/run_cli.hpp"
+
+namespace {
+
+using primgrasp::testing::run_cli;
+using ::testing::HasSubstr;
+
+const std::string kSource = PRIMGRASP_TEST_SOURCE_DIR;
+const std::string kBottle = "'" + kSource + "/examples/scenes/bottle.json'";
+
+int lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(CliPlanRobust, JsonGainsTheRobustScoresOfEveryGrasp) {
+  const auto run = run_cli("plan " + kBottle + " --json --top-k 3 --robust 4");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  const auto& grasps = json["objects"][0]["grasps"];
+  ASSERT_FALSE(grasps.empty());
+  for (const auto& g : grasps) {
+    ASSERT_TRUE(g.contains("p_force_closure")) << g.dump();
+    EXPECT_GE(g["p_force_closure"].get<double>(), 0.0);
+    EXPECT_LE(g["p_force_closure"].get<double>(), 1.0);
+    EXPECT_GE(g["epsilon_q25"].get<double>(), 0.0);
+    EXPECT_EQ(g["robust_samples"].get<int>(), 4);
+  }
+  // A nominal plan has none of them (its JSON is as before).
+  const auto nominal = run_cli("plan " + kBottle + " --json --top-k 3");
+  ASSERT_EQ(nominal.status, 0) << nominal.err;
+  EXPECT_FALSE(
+      nlohmann::json::parse(nominal.out)["objects"][0]["grasps"][0].contains("p_force_closure"));
+}
+
+TEST(CliPlanRobust, RobustWithoutANumberTakesSixteenSamples) {
+  const auto run = run_cli("plan " + kBottle + " --json --top-k 1 --robust --pose-sigma 2,1");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  EXPECT_EQ(json["objects"][0]["grasps"][0]["robust_samples"].get<int>(), 16);
+}
+
+TEST(CliPlanRobust, TablesShowTheRobustColumns) {
+  const auto plan = run_cli("plan " + kBottle + " --top-k 2 --robust 4");
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  EXPECT_THAT(plan.out, HasSubstr("p_force_closure"));
+  EXPECT_THAT(plan.out, HasSubstr("epsilon_q25"));
+  const auto compare = run_cli("compare " + kBottle + " --robust 4");
+  ASSERT_EQ(compare.status, 0) << compare.err;
+  EXPECT_THAT(compare.out, HasSubstr("p_force_closure"));
+  const auto nominal = run_cli("plan " + kBottle + " --top-k 2");
+  EXPECT_THAT(nominal.out, ::testing::Not(HasSubstr("p_force_closure")));
+}
+
+void expect_one_line_error(const std::string& args, const std::string& message) {
+  const auto run = run_cli(args);
+  EXPECT_EQ(run.status, 2) << args;
+  EXPECT_EQ(lines(run.err), 1) << run.err;
+  EXPECT_EQ(run.err, "primgrasp: " + message + "\n") << args;
+  EXPECT_EQ(run.out, "");
+}
+
+TEST(CliPlanRobustErrors, BadRobustOrPoseSigmaIsOneLineWithExitStatus2) {
+  expect_one_line_error("plan " + kBottle + " --robust 0",
+                        "--robust: must be within [1, 4096], got 0");
+  expect_one_line_error("plan " + kBottle + " --robust --pose-sigma -1,2",
+                        "--pose-sigma: MM must be finite and >= 0, got -1");
+  expect_one_line_error("plan " + kBottle + " --robust --pose-sigma 5",
+                        "--pose-sigma: must be MM,DEG (two numbers >= 0, e.g. 5,2), got '5'");
+  expect_one_line_error("compare " + kBottle + " --robust 4 --pose-sigma 5,x",
+                        "--pose-sigma: must be MM,DEG (two numbers >= 0, e.g. 5,2), got '5,x'");
+  expect_one_line_error("plan " + kBottle + " --pose-sigma 5,2",
+                        "--pose-sigma: needs --robust (the spread of the robust ranking)");
+}
+
+}  // namespace
