@@ -637,7 +637,7 @@ void rank_robustly(std::vector<PlannedGrasp>& kept, const ObjectPlanning& p, std
                                     p.request.obstacle.noise_margin, mass.max_radius);
   const std::vector<Eigen::Isometry3d> errors =
       planner_detail::hand_errors(spread, index, mass.center_of_mass);
-  planner_detail::score_robustness(rescored, scene, errors, robust.quantile, p.request.threads);
+  planner_detail::score_robustness(rescored, scene, errors, spread, p.request.threads);
   std::stable_sort(kept.begin(), kept.end(), ranks_robustly_before);
   if (!result.heuristic) return;
   result.beat_heuristic = 0;

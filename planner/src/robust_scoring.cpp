@@ -45,26 +45,51 @@ bool same_contacts(const std::vector<Contact>& a, const std::vector<Contact>& b)
   return true;
 }
 
-/// The palm pose the hand starts from and the one it closes at (`planned`), both displaced by
-/// `error`: the planned approach, the way the hand came (from its candidate's start).
+/// How far past its planned pose (m) the hand may go on looking for the object: the object
+/// may lie that much further than planned along the approach.
+constexpr double kReachBeyond = 0.02;
+
+/// The planned approach of a grasp: from its start (the way the hand came, approach_travel
+/// back along its +z) to `reach` along +z, past the planned pose by its back-offs and
+/// kReachBeyond.
 struct ApproachPath {
   Eigen::Isometry3d start;
   Eigen::Isometry3d planned;
-  double travel = 0.0;  ///< m along the palm's +z, >= 0
+  double reach = 0.0;  ///< m along the palm's +z from `start`, > 0
 };
 
-ApproachPath displaced_path(const PlannedGrasp& grasp, const Eigen::Isometry3d& error,
-                            bool identity) {
+ApproachPath planned_path(const PlannedGrasp& grasp, const GraspRequest& knobs) {
   ApproachPath path;
-  path.travel = std::max(grasp.approach_travel, 0.0);
+  const double travel = std::max(grasp.approach_travel, 0.0);
   path.planned = grasp.pose;
   path.start = grasp.pose;
-  path.start.translation() -= path.travel * grasp.pose.linear().col(2);
-  if (!identity) {  // skipped for the identity: the nominal pose's bits stay exact
-    path.planned = error * path.planned;
-    path.start = error * path.start;
-  }
+  path.start.translation() -= travel * grasp.pose.linear().col(2);
+  path.reach = travel + grasp.backoffs * knobs.backoff_step + kReachBeyond;
   return path;
+}
+
+/// The travel of the guarded move along `path` (displaced by `error` unless `identity`): to
+/// the first contact with the object, `reach` without one; nullopt when the hand starts in
+/// collision or meets the table. `world` is left posed at its end.
+std::optional<double> guarded_travel(ContactWorld& world, const HandState& open,
+                                     const ApproachPath& path, const Eigen::Isometry3d& error,
+                                     bool identity, double contact_band) {
+  ApproachRequest request;
+  request.contact_band = contact_band;
+  request.max_travel = path.reach;
+  const Eigen::Isometry3d start = identity ? path.start : error * path.start;
+  const ApproachResult approach = approach_to_contact(world, open, start, request);
+  if (!approach.rejected.empty()) return std::nullopt;
+  return approach.made_contact ? approach.travel : path.reach;
+}
+
+/// The table plane (n.x + offset = 0) moved by `error`: (R n).x + offset - (R n).t = 0.
+std::optional<Table> displaced(const std::optional<Table>& table, const Eigen::Isometry3d& error) {
+  if (!table) return table;
+  Table moved = *table;
+  moved.normal = error.linear() * table->normal;
+  moved.offset = table->offset - moved.normal.dot(error.translation());
+  return moved;
 }
 
 }  // namespace
@@ -109,30 +134,43 @@ RobustnessRequest object_spread(const RobustnessRequest& request, const Object& 
   const double rms = std::sqrt(sum_squares / static_cast<double>(explained));
   spread.position_sigma = Eigen::Vector3d::Constant(rms);
   spread.angle_sigma = max_radius > 0.0 ? rms / max_radius : 0.0;
+  spread.object_error = true;  // the fit's error is the object's
   return spread;
 }
 
-SampleScore execute_perturbed(const RobustScene& scene, const PlannedGrasp& grasp,
-                              const Eigen::Isometry3d& error) {
+std::optional<double> reference_travel(const RobustScene& scene, const PlannedGrasp& grasp) {
   const HandModel& hand = scene.collision.hand();
-  const bool identity = error.matrix() == Eigen::Matrix4d::Identity();
-  const ApproachPath path = displaced_path(grasp, error, identity);
   const HandState open = hand.state_at(hand.pregrasp(grasp.pregrasp).dofs);
   ContactWorld world(scene.object, scene.collision, scene.grasp.table, scene.grasp.obstacles.get());
-  ApproachRequest approach_request;
-  approach_request.contact_band = scene.grasp.contact_band;
-  approach_request.max_travel = std::max(path.travel, 1e-6);
-  const ApproachResult approach = approach_to_contact(world, open, path.start, approach_request);
+  return guarded_travel(world, open, planned_path(grasp, scene.grasp),
+                        Eigen::Isometry3d::Identity(), true, scene.grasp.contact_band);
+}
+
+SampleScore execute_perturbed(const RobustScene& scene, const PlannedGrasp& grasp,
+                              const Eigen::Isometry3d& error,
+                              const std::optional<double>& reference, bool object_error) {
+  const HandModel& hand = scene.collision.hand();
+  const bool identity = error.matrix() == Eigen::Matrix4d::Identity();
+  const ApproachPath path = planned_path(grasp, scene.grasp);
+  const HandState open = hand.state_at(hand.pregrasp(grasp.pregrasp).dofs);
+  const std::optional<Table> table =
+      object_error && !identity ? displaced(scene.grasp.table, error) : scene.grasp.table;
+  ContactWorld world(scene.object, scene.collision, table, scene.grasp.obstacles.get());
+  const std::optional<double> travel =
+      guarded_travel(world, open, path, error, identity, scene.grasp.contact_band);
   SampleScore score;
-  if (!approach.rejected.empty()) {
+  if (!travel || !reference) {
     score.failed = true;
     return score;
   }
-  // A guarded move: the hand stops where it meets the displaced object before the planned
-  // pose (within the band it is at the planned pose).
-  const bool stopped_early =
-      approach.made_contact && approach.travel < path.travel - scene.grasp.contact_band;
-  world.set_configuration(stopped_early ? approach.palm_pose : path.planned, open);
+  // The planned pose, displaced, moved along the approach by how much sooner or later the
+  // hand met the object than in the nominal model: it keeps its planned relation to the
+  // object along the approach (a guarded move, or the closing fingers drawing the object to
+  // the palm), while the error across it stays. With no error it is the planned pose, bit
+  // for bit.
+  Eigen::Isometry3d pose = identity ? path.planned : error * path.planned;
+  pose.translation() += (*travel - *reference) * pose.linear().col(2);
+  world.set_configuration(pose, open);
   const CloseResult closed =
       close_fingers(world, open, close_request_for(scene.grasp), scene.chains);
   if (closed.touched_table || closed.contacts.empty()) {
@@ -175,17 +213,22 @@ GraspRobustness summarise(const std::vector<SampleScore>& scores, double quantil
 }
 
 void score_robustness(const std::vector<PlannedGrasp*>& grasps, const RobustScene& scene,
-                      const std::vector<Eigen::Isometry3d>& errors, double quantile, int threads) {
+                      const std::vector<Eigen::Isometry3d>& errors,
+                      const RobustnessRequest& request, int threads) {
   const std::size_t n = errors.size();
+  std::vector<std::optional<double>> references(grasps.size());
+  for_each_index(grasps.size(), threads,
+                 [&](std::size_t g) { references[g] = reference_travel(scene, *grasps[g]); });
   std::vector<SampleScore> scores(grasps.size() * n);
   for_each_index(scores.size(), threads, [&](std::size_t i) {
-    scores[i] = execute_perturbed(scene, *grasps[i / n], errors[i % n]);
+    scores[i] = execute_perturbed(scene, *grasps[i / n], errors[i % n], references[i / n],
+                                  request.object_error);
   });
   for (std::size_t g = 0; g < grasps.size(); ++g)
     grasps[g]->robustness = summarise(
         std::vector<SampleScore>(scores.begin() + static_cast<std::ptrdiff_t>(g * n),
                                  scores.begin() + static_cast<std::ptrdiff_t>((g + 1) * n)),
-        quantile);
+        request.quantile);
 }
 
 }  // namespace primgrasp::planner_detail

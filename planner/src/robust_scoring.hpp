@@ -43,19 +43,30 @@ struct SampleScore {
   double epsilon = 0.0;        ///< 0 without force closure
 };
 
+/// The travel of `grasp`'s guarded move in the nominal model: from the start of its planned
+/// approach to its first contact with the object (at most 2 cm past its planned pose and its
+/// back-offs); nullopt when the hand starts in collision or meets the table.
+std::optional<double> reference_travel(const RobustScene& scene, const PlannedGrasp& grasp);
+
 /// `grasp` executed once with the hand displaced by `error` (RobustnessRequest's model of an
-/// execution). Contacts bit for bit equal to the grasp's own take its reported quality (the
-/// same contacts have the same score; it keeps a zero spread exactly nominal).
+/// execution): the guarded move along its displaced approach, the planned pose shifted along
+/// the approach by the difference of its travel to `reference` (reference_travel()), one
+/// closing there; with `object_error` the table is displaced with the hand (the object moved
+/// relative to both). Contacts bit for bit equal to the grasp's own take its reported quality
+/// (the same contacts have the same score; it keeps a zero spread exactly nominal).
 SampleScore execute_perturbed(const RobustScene& scene, const PlannedGrasp& grasp,
-                              const Eigen::Isometry3d& error);
+                              const Eigen::Isometry3d& error,
+                              const std::optional<double>& reference, bool object_error);
 
 /// The robustness of scores of one grasp: the share with force closure and the `quantile` of
 /// their epsilons (linear between order statistics, numpy's default).
 GraspRobustness summarise(const std::vector<SampleScore>& scores, double quantile);
 
-/// Sets grasp->robustness of every grasp from its executions under every error, on `threads`
+/// Sets grasp->robustness of every grasp from its executions under every error (displacing
+/// the table too with request.object_error; request.quantile reported), on `threads`
 /// workers (0: all cores); the same at any thread count.
 void score_robustness(const std::vector<PlannedGrasp*>& grasps, const RobustScene& scene,
-                      const std::vector<Eigen::Isometry3d>& errors, double quantile, int threads);
+                      const std::vector<Eigen::Isometry3d>& errors,
+                      const RobustnessRequest& request, int threads);
 
 }  // namespace primgrasp::planner_detail

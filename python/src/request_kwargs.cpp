@@ -74,6 +74,8 @@ Setters<RobustnessRequest> robustness_setters() {
        [](RobustnessRequest& r, const py::handle& v) { r.angle_sigma = v.cast<double>(); }},
       {"spread_from_fit",
        [](RobustnessRequest& r, const py::handle& v) { r.spread_from_fit = v.cast<bool>(); }},
+      {"object_error",
+       [](RobustnessRequest& r, const py::handle& v) { r.object_error = v.cast<bool>(); }},
       {"quantile",
        [](RobustnessRequest& r, const py::handle& v) { r.quantile = v.cast<double>(); }},
       {"pool", [](RobustnessRequest& r, const py::handle& v) { r.pool = v.cast<int>(); }},

@@ -46,10 +46,12 @@ std::optional<PlanMethod> parse_plan_method(const std::string& name);
 /// pose error of the object): position per axis of the input frame and a rotation about the
 /// object's centre of mass, each component normal with the sigma below. The same grasp is
 /// executed in every model, as a robot that does not know the error would: the hand moves
-/// along the planned approach to the planned palm pose, stopping early where it touches the
-/// displaced object, and closes once (no back-off search: that was planning). A sample fails
-/// (no force closure, epsilon 0) when the hand starts in collision, touches the table on the
-/// approach or while closing, or closes on nothing.
+/// along its planned approach (displaced) until it touches the object, and closes once (no
+/// back-off search: that was planning) where the planned pose lies relative to that contact
+/// (its back-offs behind it): the error along the approach is taken up by the guarded move
+/// (or by the closing fingers drawing the object to the palm), the error across it is not. A
+/// sample fails (no force closure, epsilon 0) when the hand starts in collision, touches the
+/// table on the approach or while closing, or closes on nothing.
 struct RobustnessRequest {
   bool enabled = false;  ///< off (default): the nominal ranking alone, no robust fields
   int samples = 16;      ///< perturbed models per object, >= 1; every re-executed grasp meets
@@ -66,6 +68,12 @@ struct RobustnessRequest {
   /// over the object's max radius (the turn that moves its surface as far). An object without
   /// such points, false, or no observed points: position_sigma and angle_sigma.
   bool spread_from_fit = true;
+  /// What the error displaces: false (default), the hand relative to the object and the table
+  /// (a robot's positioning error); true, the object relative to the hand and the table (a
+  /// pose error of perception's model: the table then moves with the hand relative to the
+  /// object, so a hand that follows a lower object down meets the table). The fit's spread
+  /// (spread_from_fit) is always of the object.
+  bool object_error = false;
   double quantile = 0.25;  ///< in [0, 1]: the epsilon quantile reported and ranked by
   /// The nominal ranking's first max(pool, top_k) kept planner grasps are re-executed (and the
   /// heuristic grasp, when there is one); the others cannot reach the top k. >= 1.
