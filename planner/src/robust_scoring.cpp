@@ -1,0 +1,234 @@
+#include "robust_scoring.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+#include "approach_to_contact.hpp"
+#include "for_each_index.hpp"
+
+namespace primgrasp::planner_detail {
+
+namespace {
+
+/// SplitMix64's finaliser: well-separated seeds for neighbouring (seed, object, sample).
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+/// A standard normal variate by Box-Muller from the generator's raw bits: the standard
+/// library's normal_distribution differs between implementations, and the perturbations must
+/// be the same everywhere for the same seed.
+double standard_normal(std::mt19937_64& rng) {
+  const double u1 = (static_cast<double>(rng() >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
+  const double u2 = static_cast<double>(rng() >> 11) * 0x1.0p-53;          // [0, 1)
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+Eigen::Vector3d normal_vector(std::mt19937_64& rng, const Eigen::Vector3d& sigma) {
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) v[i] = sigma[i] * standard_normal(rng);
+  return v;
+}
+
+/// Whether two contact sets are the same bit for bit.
+bool same_contacts(const std::vector<Contact>& a, const std::vector<Contact>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].link != b[i].link || a[i].position != b[i].position || a[i].normal != b[i].normal ||
+        a[i].mu != b[i].mu || a[i].tangent != b[i].tangent)
+      return false;
+  return true;
+}
+
+/// How far past its planned pose (m) the hand may go on looking for the object: the object
+/// may lie that much further than planned along the approach.
+constexpr double kReachBeyond = 0.02;
+
+/// The planned approach of a grasp: from its start (the way the hand came, approach_travel
+/// back along its +z) to `reach` along +z, past the planned pose by its back-offs and
+/// kReachBeyond.
+struct ApproachPath {
+  Eigen::Isometry3d start;
+  Eigen::Isometry3d planned;
+  double reach = 0.0;  ///< m along the palm's +z from `start`, > 0
+};
+
+ApproachPath planned_path(const PlannedGrasp& grasp, const GraspRequest& knobs) {
+  ApproachPath path;
+  const double travel = std::max(grasp.approach_travel, 0.0);
+  path.planned = grasp.pose;
+  path.start = grasp.pose;
+  path.start.translation() -= travel * grasp.pose.linear().col(2);
+  path.reach = travel + grasp.backoffs * knobs.backoff_step + kReachBeyond;
+  return path;
+}
+
+/// The travel of the guarded move along `path` (displaced by `error` unless `identity`): to
+/// the first contact with the object, `reach` without one; nullopt when the hand starts in
+/// collision or meets the table. `world` is left posed at its end.
+std::optional<double> guarded_travel(ContactWorld& world, const HandState& open,
+                                     const ApproachPath& path, const Eigen::Isometry3d& error,
+                                     bool identity, double contact_band) {
+  ApproachRequest request;
+  request.contact_band = contact_band;
+  request.max_travel = path.reach;
+  const Eigen::Isometry3d start = identity ? path.start : error * path.start;
+  const ApproachResult approach = approach_to_contact(world, open, start, request);
+  if (!approach.rejected.empty()) return std::nullopt;
+  return approach.made_contact ? approach.travel : path.reach;
+}
+
+/// The table plane (n.x + offset = 0) moved by `error`: (R n).x + offset - (R n).t = 0.
+std::optional<Table> displaced(const std::optional<Table>& table, const Eigen::Isometry3d& error) {
+  if (!table) return table;
+  Table moved = *table;
+  moved.normal = error.linear() * table->normal;
+  moved.offset = table->offset - moved.normal.dot(error.translation());
+  return moved;
+}
+
+}  // namespace
+
+std::vector<Eigen::Isometry3d> hand_errors(const RobustnessRequest& request,
+                                           std::size_t object_index,
+                                           const Eigen::Vector3d& centre) {
+  std::vector<Eigen::Isometry3d> errors(static_cast<std::size_t>(std::max(request.samples, 0)),
+                                        Eigen::Isometry3d::Identity());
+  const Eigen::Vector3d angle_sigma = Eigen::Vector3d::Constant(request.angle_sigma);
+  if (request.position_sigma.isZero(0.0) && request.angle_sigma == 0.0) return errors;
+  for (std::size_t s = 0; s < errors.size(); ++s) {
+    std::mt19937_64 rng(mix(mix(mix(request.seed) ^ object_index) ^ s));
+    const Eigen::Vector3d rotation = normal_vector(rng, angle_sigma);
+    const Eigen::Vector3d shift = normal_vector(rng, request.position_sigma);
+    const double angle = rotation.norm();
+    const Eigen::Matrix3d R = angle > 0.0
+                                  ? Eigen::AngleAxisd(angle, rotation / angle).toRotationMatrix()
+                                  : Eigen::Matrix3d::Identity();
+    // p -> centre + R (p - centre) + shift: the hand turned about the object's centre.
+    errors[s].linear() = R;
+    errors[s].translation() = centre - R * centre + shift;
+  }
+  return errors;
+}
+
+RobustnessRequest object_spread(const RobustnessRequest& request, const Object& body,
+                                std::size_t object_index, const ObservedPoints* observed,
+                                double noise_margin, double max_radius) {
+  if (!request.spread_from_fit || !observed) return request;
+  double sum_squares = 0.0;
+  std::size_t explained = 0;
+  for (std::size_t i = 0; i < observed->points.size(); ++i) {
+    if (observed->owner[i] != static_cast<int>(object_index)) continue;
+    const double d = signed_distance(body, observed->points[i]);
+    if (std::abs(d) > noise_margin) continue;  // an obstacle, not the fit's residual
+    sum_squares += d * d;
+    ++explained;
+  }
+  if (explained == 0) return request;
+  RobustnessRequest spread = request;
+  const double rms = std::sqrt(sum_squares / static_cast<double>(explained));
+  spread.position_sigma = Eigen::Vector3d::Constant(rms);
+  spread.angle_sigma = max_radius > 0.0 ? rms / max_radius : 0.0;
+  spread.object_error = true;  // the fit's error is the object's
+  return spread;
+}
+
+std::optional<double> reference_travel(const RobustScene& scene, const PlannedGrasp& grasp) {
+  const HandModel& hand = scene.collision.hand();
+  const HandState open = hand.state_at(hand.pregrasp(grasp.pregrasp).dofs);
+  ContactWorld world(scene.object, scene.collision, scene.grasp.table, scene.grasp.obstacles.get());
+  return guarded_travel(world, open, planned_path(grasp, scene.grasp),
+                        Eigen::Isometry3d::Identity(), true, scene.grasp.contact_band);
+}
+
+SampleScore execute_perturbed(const RobustScene& scene, const PlannedGrasp& grasp,
+                              const Eigen::Isometry3d& error,
+                              const std::optional<double>& reference, bool object_error) {
+  const HandModel& hand = scene.collision.hand();
+  const bool identity = error.matrix() == Eigen::Matrix4d::Identity();
+  const ApproachPath path = planned_path(grasp, scene.grasp);
+  const HandState open = hand.state_at(hand.pregrasp(grasp.pregrasp).dofs);
+  const std::optional<Table> table =
+      object_error && !identity ? displaced(scene.grasp.table, error) : scene.grasp.table;
+  ContactWorld world(scene.object, scene.collision, table, scene.grasp.obstacles.get());
+  const std::optional<double> travel =
+      guarded_travel(world, open, path, error, identity, scene.grasp.contact_band);
+  SampleScore score;
+  if (!travel || !reference) {
+    score.failed = true;
+    return score;
+  }
+  // The planned pose, displaced, moved along the approach by how much sooner or later the
+  // hand met the object than in the nominal model: it keeps its planned relation to the
+  // object along the approach (a guarded move, or the closing fingers drawing the object to
+  // the palm), while the error across it stays. With no error it is the planned pose, bit
+  // for bit.
+  Eigen::Isometry3d pose = identity ? path.planned : error * path.planned;
+  pose.translation() += (*travel - *reference) * pose.linear().col(2);
+  world.set_configuration(pose, open);
+  const CloseResult closed =
+      close_fingers(world, open, close_request_for(scene.grasp), scene.chains);
+  if (closed.touched_table || closed.contacts.empty()) {
+    score.failed = true;
+    return score;
+  }
+  if (same_contacts(closed.contacts, grasp.contacts)) {
+    score.force_closure = grasp.quality.force_closure;
+    score.epsilon = grasp.quality.force_closure ? grasp.quality.epsilon : 0.0;
+    return score;
+  }
+  GraspRequest quality = scene.grasp;
+  quality.compute_volume = false;  // epsilon alone: the volume is not a robust key
+  quality.compute_epsilon = true;
+  const GraspQuality q = grasp_quality(closed.contacts, quality_request_for(scene.object, quality));
+  score.force_closure = q.force_closure;
+  score.epsilon = q.force_closure ? q.epsilon : 0.0;
+  return score;
+}
+
+GraspRobustness summarise(const std::vector<SampleScore>& scores, double quantile) {
+  GraspRobustness robustness;
+  robustness.samples = static_cast<int>(scores.size());
+  if (scores.empty()) return robustness;
+  std::vector<double> epsilons;
+  int closures = 0;
+  for (const SampleScore& s : scores) {
+    robustness.failed += s.failed ? 1 : 0;
+    closures += s.force_closure ? 1 : 0;
+    epsilons.push_back(s.epsilon);
+  }
+  robustness.p_force_closure = static_cast<double>(closures) / static_cast<double>(scores.size());
+  std::sort(epsilons.begin(), epsilons.end());
+  const double h = quantile * static_cast<double>(epsilons.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, epsilons.size() - 1);
+  robustness.epsilon_q25 =
+      epsilons[lo] + (h - static_cast<double>(lo)) * (epsilons[hi] - epsilons[lo]);
+  return robustness;
+}
+
+void score_robustness(const std::vector<PlannedGrasp*>& grasps, const RobustScene& scene,
+                      const std::vector<Eigen::Isometry3d>& errors,
+                      const RobustnessRequest& request, int threads) {
+  const std::size_t n = errors.size();
+  std::vector<std::optional<double>> references(grasps.size());
+  for_each_index(grasps.size(), threads,
+                 [&](std::size_t g) { references[g] = reference_travel(scene, *grasps[g]); });
+  std::vector<SampleScore> scores(grasps.size() * n);
+  for_each_index(scores.size(), threads, [&](std::size_t i) {
+    scores[i] = execute_perturbed(scene, *grasps[i / n], errors[i % n], references[i / n],
+                                  request.object_error);
+  });
+  for (std::size_t g = 0; g < grasps.size(); ++g)
+    grasps[g]->robustness = summarise(
+        std::vector<SampleScore>(scores.begin() + static_cast<std::ptrdiff_t>(g * n),
+                                 scores.begin() + static_cast<std::ptrdiff_t>((g + 1) * n)),
+        request.quantile);
+}
+
+}  // namespace primgrasp::planner_detail
