@@ -109,7 +109,7 @@ TEST(HandInputBounds, EveryMutationOfTheShippedHandsLoadsOrFailsWithAnInputError
                                                                   {"gripper", "parallel_jaw"}};
   for (const auto& [folder, stem] : hands) {
     const fs::path source = testing::source_dir() / "hands" / folder;
-    for (const std::string mutated_file : {stem + ".hand.json", stem + ".urdf"}) {
+    for (const std::string& mutated_file : {stem + ".hand.json", stem + ".urdf"}) {
       const fs::path dir = scratch("mutated_" + stem);
       for (const auto& entry : fs::directory_iterator(source))
         fs::copy_file(entry.path(), dir / entry.path().filename(),

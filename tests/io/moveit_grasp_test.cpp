@@ -113,10 +113,12 @@ void check_type(const json& value, const std::string& type, const std::string& p
       else
         check_type(value[name], field_type, path + "." + name, errors);
     }
-    for (const auto& [key, unused] : value.items())
+    for (const auto& item : value.items()) {
+      const std::string key = item.key();
       if (std::none_of(fields.begin(), fields.end(),
                        [&](const auto& f) { return f.second == key; }))
         errors.push_back(path + "." + key + ": not a field of " + type);
+    }
   }
 }
 
