@@ -102,8 +102,10 @@ TEST(ViewPoints, OverlappingViewsOfOneSurfaceAddNoMorePointsThanOneView) {
   std::vector<perception::View> views;
   for (int v = 0; v < 4; ++v) views.push_back(view_of(patch, random_pose(rng)));
   const auto four = observed_points_of_views(views, scene);
-  // 41 x 41 cells of 2.5 mm hold the 101 x 101 points.
-  EXPECT_LE(once->points.size(), 41u * 41u + 41u) << "thinned to 2.5 mm cells";
+  // 41 x 41 cells of 2.5 mm hold the 101 x 101 points; a point on a cell boundary (every 5 mm
+  // of the grid) falls into either neighbour after the registration's roundoff, so the 101 mm
+  // may span 42 cells a side.
+  EXPECT_LE(once->points.size(), 42u * 42u) << "thinned to 2.5 mm cells";
   // Registration roundoff moves a point on a cell boundary across it: at most a row of new
   // cells along each of the patch's four edges, never a second copy of the surface.
   EXPECT_LE(four->points.size(), once->points.size() + 4u * 42u);
