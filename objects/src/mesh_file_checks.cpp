@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/objects/json_input.hpp>
@@ -25,6 +26,24 @@ namespace fs = std::filesystem;
 std::string lowercase(std::string text) {
   for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return text;
+}
+
+/// How much of a mesh file the header checks read: headers must end within it.
+constexpr std::size_t kHeaderBytes = 65536;
+
+std::string header_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string head(kHeaderBytes, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  return head;
+}
+
+/// Whether assimp takes the file for `format` (lowercase, 3 letters: "ply", "off"): by the
+/// extension, or by the format's name as the file's first bytes in any case.
+bool taken_for(const fs::path& file, const std::string& head, const std::string& format) {
+  return lowercase(head.substr(0, 3)) == format ||
+         lowercase(file.extension().string()) == "." + format;
 }
 
 /// The bytes of a PLY scalar type in binary data; 0 for a name that is not one.
@@ -85,15 +104,11 @@ bool is_space_byte(unsigned char c) {
 // line it does not understand makes it misread the data, and its triangulation asserts on the
 // faces that come out. Each is refused with a message instead.
 void check_ply_header(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::string head(65536, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<size_t>(in.gcount()));
+  const std::string head = header_bytes(file);
   // assimp takes a file for PLY by its extension or by a "ply" magic in any case, and then
   // reads past the end of a header it cannot parse: whatever it would read as PLY must start
   // with the magic line of the format, lowercase.
-  if (lowercase(head.substr(0, 3)) != "ply" && lowercase(file.extension().string()) != ".ply")
-    return;
+  if (!taken_for(file, head, "ply")) return;
   if (head.rfind("ply\n", 0) != 0 && head.rfind("ply\r\n", 0) != 0)
     throw InputError(file.string() + ": a PLY file must start with the line \"ply\"");
   // The end_header line, not the word anywhere ("vend_header" in a property line).
@@ -175,6 +190,98 @@ void check_ply_header(const fs::path& file) {
     throw InputError(file.string() +
                      ": binary PLY whose data starts with a whitespace byte, which assimp 5.2 "
                      "misreads; convert it to ASCII PLY or another format");
+}
+
+// The OFF header as assimp 5.2's reader walks it (OFFLoader.cpp): tokens separated by spaces,
+// tabs and line ends, '#' comments to the end of a line, optional ST/C/N/4/n prefix letters,
+// "OFF", then the vertex, face and edge counts, each read as an unsigned 32-bit number that
+// wraps around (strtoul10): the wrapped value is what it allocates.
+namespace {
+
+struct OffCounts {
+  double vertices = 0.0, faces = 0.0;  // as written
+  std::size_t end = 0;                 // offset after the header
+};
+
+std::size_t next_off_token(const std::string& text, std::size_t at) {
+  const auto skip_blank = [&] {
+    while (at < text.size() &&
+           (text[at] == ' ' || text[at] == '\t' || text[at] == '\r' || text[at] == '\n'))
+      ++at;
+  };
+  skip_blank();
+  while (at < text.size() && text[at] == '#') {
+    while (at < text.size() && text[at] != '\n' && text[at] != '\r' && text[at] != '\0') ++at;
+    skip_blank();
+  }
+  return at;
+}
+
+// A count as written (assimp's own reading wraps around 2^32 instead).
+double off_number(const std::string& text, std::size_t& at) {
+  double value = 0.0;
+  for (; at < text.size() && text[at] >= '0' && text[at] <= '9'; ++at)
+    value = value * 10.0 + (text[at] - '0');
+  return value;
+}
+
+std::optional<OffCounts> off_counts(const std::string& text) {
+  std::size_t at = next_off_token(text, 0);
+  const auto skip = [&](const char* prefix) {
+    const std::size_t n = std::strlen(prefix);
+    if (text.compare(at, n, prefix) == 0) {
+      at += n;
+      return true;
+    }
+    return false;
+  };
+  skip("ST");
+  skip("C");
+  skip("N");
+  skip("4");
+  const bool has_dimension = skip("n");
+  if (!skip("OFF")) {
+    at = next_off_token(text, at);
+    if (at >= text.size() || text[at] < '0' || text[at] > '9') return std::nullopt;
+  }
+  at = next_off_token(text, at);
+  if (has_dimension) {
+    off_number(text, at);
+    at = next_off_token(text, at);
+  }
+  OffCounts counts;
+  counts.vertices = off_number(text, at);
+  at = next_off_token(text, at);
+  counts.faces = off_number(text, at);
+  at = next_off_token(text, at);
+  off_number(text, at);  // the edge count, unused
+  counts.end = next_off_token(text, at);
+  return counts;
+}
+
+}  // namespace
+
+// assimp sizes its vertex and face arrays by the header's counts before it reads a line, and a
+// count that wrapped around 2^32 is as large as any: a 23-digit face count became 3.4e9 faces,
+// a 55 GB allocation (a fuzz find). Each vertex and each face takes a line of at least one
+// byte, so counts within the bytes after the header bound the allocation by the file's size.
+void check_off_header(const fs::path& file) {
+  const std::string head = header_bytes(file);
+  if (!taken_for(file, head, "off")) return;
+  const std::optional<OffCounts> counts = off_counts(head);
+  if (!counts || counts->vertices == 0 || counts->faces == 0) return;  // assimp refuses these
+  if (counts->end >= head.size() && head.size() == kHeaderBytes)
+    throw InputError(file.string() + ": OFF header does not end in its first 64 KiB");
+  std::error_code ec;
+  const std::uint64_t file_size = fs::file_size(file, ec);
+  const double data_bytes =
+      file_size > counts->end ? static_cast<double>(file_size - counts->end) : 0.0;
+  // Compared as written: a count that wraps around 2^32 is beyond any file under 4 GB.
+  if (counts->vertices + counts->faces > data_bytes)
+    throw InputError(file.string() + ": OFF header counts " + format_number(counts->vertices) +
+                     " vertices and " + format_number(counts->faces) +
+                     " faces, more lines than the " + format_number(data_bytes) +
+                     " bytes after it hold (a corrupt file?)");
 }
 
 void check_gltf_node_depth(const fs::path& file) {

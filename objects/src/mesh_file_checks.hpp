@@ -17,6 +17,13 @@ bool is_space_byte(unsigned char c);
 /// data length. Throws InputError "<file>: <problem>"; other files pass untouched.
 void check_ply_header(const std::filesystem::path& file);
 
+/// A file assimp takes for OFF (by the extension or an "off" magic in any case): its vertex and
+/// face counts, as assimp 5.2 reads them, no more than the bytes after them (a vertex or a face
+/// is a line of at least one byte). assimp allocates both arrays from the counts before it reads
+/// a line, so a count the file cannot hold is an allocation of up to 68 GB. Throws InputError
+/// "<file>: <problem>"; other files, and headers assimp refuses itself, pass untouched.
+void check_off_header(const std::filesystem::path& file);
+
 /// A .gltf or .glb file: its node tree no deeper than kMaxMeshNodeDepth, and no node that is
 /// its own ancestor. Throws InputError "<file>: <problem>"; other files, and glTF files too
 /// malformed to follow, pass untouched (assimp refuses those itself).

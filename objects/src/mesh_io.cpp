@@ -142,6 +142,7 @@ TriangleMesh load_mesh(const fs::path& file, double scale) {
   if (fs::is_directory(file, ec)) throw InputError(name + ": is a directory, not a mesh file");
   if (!fs::is_regular_file(file, ec)) throw InputError(name + ": not a regular file");
   check_ply_header(file);
+  check_off_header(file);
   check_gltf_node_depth(file);
   check_collada_nesting(file);
   Assimp::Importer importer;

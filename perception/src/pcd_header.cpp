@@ -1,6 +1,7 @@
 #include "pcd_header.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -40,6 +41,26 @@ double single_number(const std::filesystem::path& file, const std::string& keywo
                      const std::vector<std::string>& words) {
   if (words.size() != 1) refuse(file, keyword + " needs one number");
   return whole_numbers(file, keyword, words).front();
+}
+
+/// PCL's header reader does not stop at DATA: it goes on while a line is empty, a comment or
+/// starts with one of its keywords (as a prefix, after leading whitespace), and takes each as
+/// header. The data's first line must end that: binary data starting "COLUMNS" redefined the
+/// fields from binary bytes, and PCL then built a 106 TB string (a fuzz find).
+void refuse_header_lines_after_data(const std::filesystem::path& file, std::istream& in) {
+  static const char* const kPclPrefixes[] = {"#",      "VERSION",   "FIELDS", "COLUMNS",
+                                             "SIZE",   "TYPE",      "COUNT",  "WIDTH",
+                                             "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;  // PCL skips it and reads the next line as header too
+    std::size_t first = 0;
+    while (first < line.size() && std::isspace(static_cast<unsigned char>(line[first]))) ++first;
+    for (const char* prefix : kPclPrefixes)
+      if (line.compare(first, std::strlen(prefix), prefix) == 0)
+        refuse(file, std::string("the data after DATA starts with '") + prefix +
+                         "', which PCL would read as one more header line");
+    return;
+  }
 }
 
 }  // namespace
@@ -109,6 +130,9 @@ void check_pcd_header(const std::filesystem::path& file) {
 
   in.clear();  // a DATA line ending the file without a newline leaves eof set
   const std::streamoff start = in.tellg();
+  refuse_header_lines_after_data(file, in);
+  in.clear();
+  in.seekg(start);
   in.seekg(0, std::ios::end);
   const double remaining = static_cast<double>(in.tellg() - start);
   if (data == "binary" && remaining < points * point_bytes)

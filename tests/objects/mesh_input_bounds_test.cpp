@@ -149,6 +149,57 @@ TEST(MeshInputBounds, EndHeaderCountsOnlyAsALineOfItsOwn) {
               HasSubstr("format_words.ply: PLY header line 2: format must be"));
 }
 
+const std::string kOff =
+    "OFF\n4 4 0\n0 0 0\n0.05 0 0\n0 0.05 0\n0 0 0.05\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+
+TEST(MeshInputBounds, TheOffTetrahedronLoadsWithAndWithoutComments) {
+  EXPECT_EQ(load_mesh(write("tetrahedron.off", kOff)).triangles.size(), 4u);
+  EXPECT_EQ(load_mesh(write("comments.off", "# made by hand\nOFF\n# counts\n" + kOff.substr(4)))
+                .triangles.size(),
+            4u);
+}
+
+// assimp allocates an OFF's vertex and face arrays from the header's counts (read modulo 2^32)
+// before it reads a line: the fuzz find was a 23-digit face count, a 55 GB allocation.
+TEST(MeshInputBounds, OffCountsBeyondTheFileSizeAreRefusedBeforeAssimpAllocates) {
+  const std::vector<std::string> lies = {
+      "OFF\n4 66666666666666666666664 0\n",  // wraps around 2^32 to 3.4e9 faces
+      "OFF\n4000000000 4 0\n",               // 48 GB of vertices
+      "OFF\n4 4294967300 0\n",               // wraps to 4 faces, as written 4.3e9
+      "3000000 4 0\n",                       // no magic line
+      "OFF 4 3000000 0\n",                   // counts on the magic line
+      "COFF\n# a comment\n4 3000000 0\n",    // prefix letters and a comment
+      "OFF\n4 62 0\n"};                      // 1 more line than the 65 bytes could hold
+  for (const std::string& header : lies) {
+    const std::string text = header + kOff.substr(kOff.find("0 0 0"));
+    EXPECT_THAT(load_message(write("lying.off", text)),
+                AllOf(HasSubstr("lying.off: OFF header counts "), HasSubstr("more lines than the")))
+        << header;
+  }
+  // At the bound the counts pass to assimp, which reads the 4 faces there are and leaves the
+  // others empty: refused after reading (faces without indices), not by the header check.
+  const std::string at_bound =
+      load_message(write("at_bound.off", "OFF\n4 61 0\n" + kOff.substr(kOff.find("0 0 0"))));
+  EXPECT_THAT(at_bound, HasSubstr("at_bound.off: "));
+  EXPECT_THAT(at_bound, ::testing::Not(HasSubstr("OFF header counts")));
+}
+
+TEST(MeshInputBounds, AFileStartingWithTheOffMagicIsCheckedWhateverItsExtension) {
+  EXPECT_THAT(load_message(write("lying.mesh", "OFF\n4 66666666666666666666664 0\n")),
+              HasSubstr("lying.mesh: OFF header counts 4 vertices"));
+}
+
+TEST(MeshInputBounds, EveryMutationOfAnOffLoadsOrFailsWithAnInputErrorNamingTheFile) {
+  for (std::uint32_t seed = 0; seed < 300; ++seed) {
+    const fs::path file = write("m.off", testing::mutated(kOff, seed));
+    try {
+      load_mesh(file);
+    } catch (const InputError& e) {
+      ASSERT_THAT(e.what(), HasSubstr(file.string())) << "seed " << seed;
+    }
+  }
+}
+
 // Every example format, mutated 300 times with seeds 0-299: each loads or fails with an
 // InputError naming the file (an abort or a crash fails the whole test binary).
 void expect_every_mutation_loads_or_names_the_file(const std::string& format,

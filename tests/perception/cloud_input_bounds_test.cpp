@@ -125,6 +125,37 @@ TEST(CloudInputBounds, DataShorterThanTheHeaderSaysIsRefused) {
               HasSubstr("binary_compressed block sizes do not match"));
 }
 
+// PCL's header reader goes on past DATA while lines are empty, comments or start with one of
+// its keywords: a binary cloud whose data started "COLUMNS" (a fuzz find) had its fields
+// redefined from the data's bytes, and PCL then crashed building a 106 TB string.
+TEST(CloudInputBounds, DataStartingWithAHeaderKeywordIsRefusedBeforePclReadsItAsHeader) {
+  const std::string good = pcd(kPoints, 4);
+  const std::size_t data = good.find("DATA binary\n") + 12;
+  for (const std::string start :
+       {"COLUMNS", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS",
+        "DATA", "VERSION", "#", " \tCOLUMNS", "\n\nFIELDS", "COUNTS"}) {
+    std::string text = good;
+    text.replace(data, start.size(), start);
+    const std::string message = load_message(write("keyword.pcd", text));
+    EXPECT_THAT(message, AllOf(HasSubstr("keyword.pcd: PCD header: the data after DATA starts"),
+                               HasSubstr("which PCL would read as one more header line")))
+        << start;
+  }
+}
+
+TEST(CloudInputBounds, BinaryDataStartingWithALineEndStillLoads) {
+  // x = 0.0999999 has 0x0a ('\n') as its first byte: PCL reads an empty line there and the
+  // next one as a header line, which must not be a keyword for the cloud to load.
+  std::vector<std::array<double, 3>> points = kPoints;
+  const std::uint32_t bits = 0x3dcccc0au;
+  float x;
+  std::memcpy(&x, &bits, sizeof x);
+  points[0][0] = x;
+  const Cloud cloud = load_cloud(write("line_end.pcd", pcd(points, 4)));
+  ASSERT_EQ(cloud.size(), points.size());
+  EXPECT_EQ(cloud[0].x, x);
+}
+
 TEST(CloudInputBounds, CoordinatesBeyondTheLimitAreRefusedAndWithinItRead) {
   for (const double absurd : {1.5e5, -1e18, 2.5e38}) {
     std::vector<std::array<double, 3>> points = kPoints;
