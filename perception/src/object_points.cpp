@@ -5,7 +5,53 @@
 #include <pcl/segmentation/extract_polygonal_prism_data.h>
 #include <pcl/surface/convex_hull.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace primgrasp::perception {
+
+namespace {
+
+/// Whether pcl::ConvexHull can take the hull of points on the plane of normal `n`: whether they
+/// span an area in the two coordinates it keeps. It keeps x, y unless the normal is within 10
+/// degrees of the x or y axis (PCL 1.13, performReconstruction2D), so a plane whose normal is
+/// at right angles to z (x = y) projects as a line; and it hands qhull the process's stderr for
+/// errors, so samples on one line print qhull's 50-line precision report past any PCL
+/// verbosity. Such samples give no hull either way (qhull fails), and are not given to it. The
+/// width must exceed 1e-6 of the samples' extent and distance from the origin, far above qhull's
+/// roundoff (about 1e-16 of either).
+bool hull_input_spans_an_area(const Cloud& points, const Eigen::Vector3d& n) {
+  const double kProjectionThreshold = std::cos(0.174532925);  // pcl::ConvexHull's 10 degrees
+  const bool x_steep = std::abs(n.x()) > kProjectionThreshold;
+  const bool y_steep = std::abs(n.y()) > kProjectionThreshold;
+  // The two coordinates kept: x, y; y, z for a normal near x; x, z for one near y (a unit
+  // normal is near one axis at most).
+  const int a = x_steep ? 1 : 0;
+  const int b = x_steep || y_steep ? 2 : 1;
+  const auto kept = [&](const CloudPoint& p) {
+    const Eigen::Vector3d q = p.getVector3fMap().cast<double>();
+    return Eigen::Vector2d(q[a], q[b]);
+  };
+  const Eigen::Vector2d first = kept(points[0]);
+  Eigen::Vector2d farthest = first;
+  double scale = first.cwiseAbs().maxCoeff();
+  for (const CloudPoint& p : points) {
+    const Eigen::Vector2d q = kept(p);
+    if ((q - first).squaredNorm() > (farthest - first).squaredNorm()) farthest = q;
+    scale = std::max(scale, q.cwiseAbs().maxCoeff());
+  }
+  const Eigen::Vector2d along = farthest - first;
+  const double length = along.norm();
+  if (!(length > 1e-9 * scale)) return false;
+  double width = 0.0;
+  for (const CloudPoint& p : points) {
+    const Eigen::Vector2d r = kept(p) - first;
+    width = std::max(width, std::abs(along.x() * r.y() - along.y() * r.x()) / length);
+  }
+  return width > 1e-6 * std::max(length, scale);
+}
+
+}  // namespace
 
 std::vector<int> points_above_table(const Cloud& cloud, const std::vector<int>& valid,
                                     const TableDetection& table, double min_height,
@@ -24,6 +70,7 @@ std::vector<int> points_above_table(const Cloud& cloud, const std::vector<int>& 
     projected->push_back(CloudPoint(static_cast<float>(q.x()), static_cast<float>(q.y()),
                                     static_cast<float>(q.z())));
   }
+  if (!hull_input_spans_an_area(*projected, n)) return above;
   auto hull = std::make_shared<Cloud>();
   pcl::ConvexHull<CloudPoint> convex_hull;
   convex_hull.setInputCloud(projected);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <numeric>
 #include <primgrasp/objects/error.hpp>
 #include <sstream>
 #include <string>
@@ -41,6 +42,18 @@ double single_number(const std::filesystem::path& file, const std::string& keywo
                      const std::vector<std::string>& words) {
   if (words.size() != 1) refuse(file, keyword + " needs one number");
   return whole_numbers(file, keyword, words).front();
+}
+
+/// The values of an ASCII data line, split as PCL splits it (spaces, tabs, carriage returns).
+double ascii_values(const std::string& row) {
+  double values = 0;
+  bool in_value = false;
+  for (const char c : row) {
+    const bool separator = c == ' ' || c == '\t' || c == '\r';
+    if (!separator && !in_value) ++values;
+    in_value = !separator;
+  }
+  return values;
 }
 
 /// PCL's header reader does not stop at DATA: it goes on while a line is empty, a comment or
@@ -149,10 +162,21 @@ void check_pcd_header(const std::filesystem::path& file) {
       refuse(file, "DATA binary_compressed block sizes do not match the points and the file");
   }
   if (data == "ascii") {
+    // PCL skips a line of the wrong number of values with a warning of its own and leaves
+    // that point at (0, 0, 0): refused here, with its line.
+    const double values_per_point = std::accumulate(counts.begin(), counts.end(), 0.0);
     in.seekg(start);
     double lines = 0;
-    for (std::string row; lines < points && std::getline(in, row);)
-      if (row.find_first_not_of(" \t\r") != std::string::npos) ++lines;
+    for (std::string row; lines < points && std::getline(in, row);) {
+      if (row.find_first_not_of(" \t\r") == std::string::npos) continue;
+      ++lines;
+      const double values = ascii_values(row);
+      if (values != values_per_point)
+        refuse(file, "DATA ascii point " + std::to_string(static_cast<int64_t>(lines)) + " has " +
+                         std::to_string(static_cast<int64_t>(values)) +
+                         " values, the fields need " +
+                         std::to_string(static_cast<int64_t>(values_per_point)));
+    }
     if (lines < points)
       refuse(file, "DATA ascii has " + std::to_string(static_cast<int64_t>(lines)) + " lines for " +
                        std::to_string(static_cast<int64_t>(points)) + " points");

@@ -13,7 +13,7 @@ inline constexpr double kMaxCloudPoints = 50e6;
 /// consistent (FIELDS, SIZE, TYPE and COUNT of one length, sizes 1/2/4/8, types I/U/F, counts
 /// and WIDTH/HEIGHT positive, POINTS = WIDTH * HEIGHT within kMaxCloudPoints) and the data after
 /// it is as long as the points need (binary: POINTS * point size; binary_compressed: the
-/// block sizes it states; ascii: a line per point).
+/// block sizes it states; ascii: a line per point, of as many values as the fields count).
 void check_pcd_header(const std::filesystem::path& file);
 
 }  // namespace primgrasp::perception::detail

@@ -117,6 +117,13 @@ TEST(CloudInputBounds, DataShorterThanTheHeaderSaysIsRefused) {
   const std::string ascii = pcd(kPoints, 4, "ascii");
   EXPECT_THAT(load_message(write("short_ascii.pcd", ascii.substr(0, ascii.rfind("-0.25")))),
               HasSubstr("DATA ascii has 3 lines for 4 points"));
+  std::string few = ascii;
+  replace(few, "0.10000000000000001 0.10000000000000001 0.59999999999999998",
+          "0.10000000000000001 0.59999999999999998");
+  EXPECT_THAT(load_message(write("few_values.pcd", few)),
+              HasSubstr("few_values.pcd: PCD header: DATA ascii point 3 has 2 values, the fields "
+                        "need 3"))
+      << "PCL would skip the line with a warning and leave the point at (0, 0, 0)";
   std::string compressed = pcd({}, 4, "binary_compressed");
   replace(compressed, "WIDTH 0", "WIDTH 4");
   replace(compressed, "POINTS 0", "POINTS 4");
