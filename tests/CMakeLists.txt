@@ -1,21 +1,33 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# primgrasp_add_test_suite(NAME LIBS...): one test program NAME_tests from tests/NAME/*_test.cpp.
+# primgrasp_add_test_suite(NAME [NO_PROGRAM] LIBS...): one test program NAME_tests from
+# tests/NAME/*_test.cpp. NO_PROGRAM: the suite never runs the primgrasp program and is built
+# without it (primgrasp::test_data instead of primgrasp::test_support, and no PRIMGRASP_CLI in
+# the tests' environment: a genex naming the program in the discovery step depends on it too).
 function(primgrasp_add_test_suite name)
+  cmake_parse_arguments(PARSE_ARGV 1 suite "NO_PROGRAM" "" "")
+  set(support primgrasp::test_support)
+  if(suite_NO_PROGRAM)
+    set(support primgrasp::test_data)
+  endif()
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
   if(NOT sources)
     return()
   endif()
   add_executable(${name}_tests ${sources})
-  target_link_libraries(${name}_tests PRIVATE ${ARGN} primgrasp::test_support GTest::gmock
+  target_link_libraries(${name}_tests PRIVATE ${suite_UNPARSED_ARGUMENTS} ${support} GTest::gmock
                         GTest::gtest_main)
   # White-box tests reach the module's private headers (NAME/src/*.hpp) by name.
   if(IS_DIRECTORY "${PROJECT_SOURCE_DIR}/${name}/src")
     target_include_directories(${name}_tests PRIVATE "${PROJECT_SOURCE_DIR}/${name}/src")
   endif()
-  gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "PRIMGRASP_CLI=$<TARGET_FILE:primgrasp>")
+  if(suite_NO_PROGRAM)
+    gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60
+      PROPERTIES ENVIRONMENT "PRIMGRASP_CLI=$<TARGET_FILE:primgrasp>")
+  endif()
 endfunction()
 
 add_subdirectory(objects)
