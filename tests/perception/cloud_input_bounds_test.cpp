@@ -117,12 +117,50 @@ TEST(CloudInputBounds, DataShorterThanTheHeaderSaysIsRefused) {
   const std::string ascii = pcd(kPoints, 4, "ascii");
   EXPECT_THAT(load_message(write("short_ascii.pcd", ascii.substr(0, ascii.rfind("-0.25")))),
               HasSubstr("DATA ascii has 3 lines for 4 points"));
+  std::string few = ascii;
+  replace(few, "0.10000000000000001 0.10000000000000001 0.59999999999999998",
+          "0.10000000000000001 0.59999999999999998");
+  EXPECT_THAT(load_message(write("few_values.pcd", few)),
+              HasSubstr("few_values.pcd: PCD header: DATA ascii point 3 has 2 values, the fields "
+                        "need 3"))
+      << "PCL would skip the line with a warning and leave the point at (0, 0, 0)";
   std::string compressed = pcd({}, 4, "binary_compressed");
   replace(compressed, "WIDTH 0", "WIDTH 4");
   replace(compressed, "POINTS 0", "POINTS 4");
   compressed += std::string(8, '\0');  // block sizes 0 and 0
   EXPECT_THAT(load_message(write("zero_block.pcd", compressed)),
               HasSubstr("binary_compressed block sizes do not match"));
+}
+
+// PCL's header reader goes on past DATA while lines are empty, comments or start with one of
+// its keywords: a binary cloud whose data started "COLUMNS" (a fuzz find) had its fields
+// redefined from the data's bytes, and PCL then crashed building a 106 TB string.
+TEST(CloudInputBounds, DataStartingWithAHeaderKeywordIsRefusedBeforePclReadsItAsHeader) {
+  const std::string good = pcd(kPoints, 4);
+  const std::size_t data = good.find("DATA binary\n") + 12;
+  for (const std::string start :
+       {"COLUMNS", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS",
+        "DATA", "VERSION", "#", " \tCOLUMNS", "\n\nFIELDS", "COUNTS"}) {
+    std::string text = good;
+    text.replace(data, start.size(), start);
+    const std::string message = load_message(write("keyword.pcd", text));
+    EXPECT_THAT(message, AllOf(HasSubstr("keyword.pcd: PCD header: the data after DATA starts"),
+                               HasSubstr("which PCL would read as one more header line")))
+        << start;
+  }
+}
+
+TEST(CloudInputBounds, BinaryDataStartingWithALineEndStillLoads) {
+  // x = 0.0999999 has 0x0a ('\n') as its first byte: PCL reads an empty line there and the
+  // next one as a header line, which must not be a keyword for the cloud to load.
+  std::vector<std::array<double, 3>> points = kPoints;
+  const std::uint32_t bits = 0x3dcccc0au;
+  float x;
+  std::memcpy(&x, &bits, sizeof x);
+  points[0][0] = x;
+  const Cloud cloud = load_cloud(write("line_end.pcd", pcd(points, 4)));
+  ASSERT_EQ(cloud.size(), points.size());
+  EXPECT_EQ(cloud[0].x, x);
 }
 
 TEST(CloudInputBounds, CoordinatesBeyondTheLimitAreRefusedAndWithinItRead) {
