@@ -3,7 +3,8 @@
 // labelled objects found (a reported object with intersection-over-union >= 0.5), merges (a
 // reported object holding most of two labelled ones), splits (a labelled object of which two
 // reported objects each hold a fifth or more), the best primitive of each found object, and for
-// labelled objects whose side points fit an upright circle within 3 mm rms, the error of the
+// labelled objects whose outer wall fits an upright circle (80 % of its points within 3 mm),
+// the error of the
 // found object's radius. Methods: `primgrasp` (perception::extract) and `lccp` (PCL's
 // supervoxels + LCCP on the whole cloud with the defaults of PCL's LCCP example, every segment
 // of at least 50 points a reported object).
@@ -13,6 +14,7 @@
 #include <pcl/common/point_tests.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
+#include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_circle.h>
 
 #include <Eigen/Eigenvalues>
@@ -88,11 +90,17 @@ Eigen::Vector4d labelled_table(const pp::Cloud& cloud, const std::vector<std::ui
   return {n.x(), n.y(), n.z(), -n.dot(c)};
 }
 
-// Radius of the upright circle through the side points (heights 10-90 % of the object, so
-// lids and the table edge stay out) when it fits within 3 mm rms with a radius of at most
-// 15 cm (a flat box face fits a circle of 25 cm as well: learn7); else 0.
+// Radius of the upright circle through the outer wall: RANSAC on the side points (heights
+// 20-80 % of the object), then least squares on the inliers. Not a least-squares fit to all side
+// points: near the table the labels hold a tin's bottom bead and, at the silhouette, mixed
+// pixels spread 1-2 cm outwards (learn39's big tin: r 0.093 m from 1.5 cm up, 0.100 m with the
+// lowest 1.5 cm), and near the top a lid's skirt or an open container's rim; the fingers touch
+// the wall. A labelled object counts when at least 80 % of its side points lie within 3 mm of
+// the circle and the radius is at most 15 cm (a flat box face fits a circle of 25 cm as well:
+// learn7); else 0.
 double upright_radius(const pp::Cloud& cloud, const std::vector<int>& indices,
                       const Eigen::Vector4d& table) {
+  constexpr double kWallTolerance = 0.003;  // m
   const Eigen::Vector3d n = table.head<3>();
   double top = 0.0;
   for (int i : indices) top = std::max(top, n.dot(position(cloud, i)) + table[3]);
@@ -101,25 +109,24 @@ double upright_radius(const pp::Cloud& cloud, const std::vector<int>& indices,
   for (int i : indices) {
     const Eigen::Vector3d p = position(cloud, i);
     const double h = n.dot(p) + table[3];
-    if (h < 0.1 * top || h > 0.9 * top) continue;
+    if (h < 0.2 * top || h > 0.8 * top) continue;
     flat->push_back(pcl::PointXYZ(float(x.dot(p)), float(y.dot(p)), 0.0f));
   }
   if (flat->size() < 30) return 0.0;
-  pcl::SampleConsensusModelCircle2D<pcl::PointXYZ> model(flat);
-  pcl::Indices all(flat->size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = int(i);
-  Eigen::Vector4f mean;
-  pcl::compute3DCentroid(*flat, mean);
-  // Start at the far side's centre: the seen points are the near half of the circle.
-  Eigen::VectorXf start(3), fitted;
-  start << mean.x(), mean.y(), 0.05f;
-  model.optimizeModelCoefficients(all, start, fitted);
-  std::vector<double> distances;
-  model.getDistancesToModel(fitted, distances);
-  double squares = 0.0;
-  for (double d : distances) squares += d * d;
-  const double rms = std::sqrt(squares / double(distances.size()));
-  return rms < 0.003 && fitted[2] > 0.0f && fitted[2] <= 0.15f ? double(fitted[2]) : 0.0;
+  // PCL's model seeds its sampler with a fixed seed: the reference is the same on every run.
+  auto model = std::make_shared<pcl::SampleConsensusModelCircle2D<pcl::PointXYZ>>(flat);
+  model->setRadiusLimits(0.005, 0.15);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, kWallTolerance);
+  ransac.setMaxIterations(500);
+  if (!ransac.computeModel()) return 0.0;
+  pcl::Indices inliers;
+  ransac.getInliers(inliers);
+  Eigen::VectorXf coarse, fitted;
+  ransac.getModelCoefficients(coarse);
+  model->optimizeModelCoefficients(inliers, coarse, fitted);
+  model->selectWithinDistance(fitted, kWallTolerance, inliers);
+  const bool wall = 5 * inliers.size() >= 4 * flat->size();
+  return wall && fitted[2] > 0.0f && fitted[2] <= 0.15f ? double(fitted[2]) : 0.0;
 }
 
 std::vector<LabelledObject> labelled_objects(const pp::Cloud& cloud,
