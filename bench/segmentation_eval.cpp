@@ -4,10 +4,9 @@
 // reported object holding most of two labelled ones), splits (a labelled object of which two
 // reported objects each hold a fifth or more), the best primitive of each found object, and for
 // labelled objects whose outer wall fits an upright circle (80 % of its points within 3 mm),
-// the error of the
-// found object's radius. Methods: `primgrasp` (perception::extract) and `lccp` (PCL's
-// supervoxels + LCCP on the whole cloud with the defaults of PCL's LCCP example, every segment
-// of at least 50 points a reported object).
+// the error of the found object's radius. Methods: `primgrasp` (perception::extract) and `lccp`
+// (PCL's supervoxels + LCCP on the whole cloud with the defaults of PCL's LCCP example, every
+// segment of at least 50 points a reported object).
 //
 //   segmentation_eval [--method primgrasp|lccp] [--threads N] [--param name=value]... CLOUD|DIR...
 #include <pcl/common/centroid.h>

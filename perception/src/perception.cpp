@@ -71,9 +71,25 @@ std::vector<std::size_t> plane_positions(const std::vector<DetectedPrimitive>& p
   return planes;
 }
 
-// A plane at the end of a cylinder is its cap: one cylinder (a can with its lid).
-void merge_cylinder_caps(std::vector<DetectedPrimitive>& primitives,
-                         const PerceptionRequest& request) {
+// The positions of a detected primitive's points (cloud indices) in `object`, whose points are
+// those of the ascending `cloud_indices`.
+std::vector<Eigen::Vector3d> points_of(const DetectedPrimitive& detected,
+                                       const OrientedPoints& object,
+                                       const std::vector<int>& cloud_indices) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(detected.indices.size());
+  for (int index : detected.indices) {
+    const auto position =
+        std::lower_bound(cloud_indices.begin(), cloud_indices.end(), index) - cloud_indices.begin();
+    points.push_back(object.points[static_cast<std::size_t>(position)]);
+  }
+  return points;
+}
+
+// A plane at the end of a cylinder is its cap: one cylinder (a can with its lid, also when an
+// object standing on the lid hides most of it).
+void merge_cylinder_caps(std::vector<DetectedPrimitive>& primitives, const OrientedPoints& object,
+                         const std::vector<int>& cloud_indices, const PerceptionRequest& request) {
   std::vector<std::size_t> planes = plane_positions(primitives);
   for (auto& cylinder_entry : primitives) {
     auto* cylinder = std::get_if<Cylinder>(&cylinder_entry.primitive);
@@ -81,8 +97,11 @@ void merge_cylinder_caps(std::vector<DetectedPrimitive>& primitives,
     for (auto it = planes.begin(); it != planes.end();) {
       auto& plane_entry = primitives[*it];
       const auto& patch = std::get<PlanePatch>(plane_entry.primitive);
+      const double gap = 2.0 * request.inlier_distance + 0.005;
       if (plane_entry.inliers > 0 &&
-          is_cylinder_cap(*cylinder, patch, request.alpha, 2.0 * request.inlier_distance + 0.005)) {
+          (is_cylinder_cap(*cylinder, patch, request.alpha, gap) ||
+           is_hidden_cylinder_cap(*cylinder, patch, points_of(plane_entry, object, cloud_indices),
+                                  request.alpha, gap))) {
         *cylinder = with_cap(*cylinder, patch);
         cylinder_entry.indices.insert(cylinder_entry.indices.end(), plane_entry.indices.begin(),
                                       plane_entry.indices.end());
@@ -99,21 +118,6 @@ void merge_cylinder_caps(std::vector<DetectedPrimitive>& primitives,
   primitives.erase(std::remove_if(primitives.begin(), primitives.end(),
                                   [](const DetectedPrimitive& d) { return d.inliers == 0; }),
                    primitives.end());
-}
-
-// The positions of a detected primitive's points (cloud indices) in `object`, whose points are
-// those of the ascending `cloud_indices`.
-std::vector<Eigen::Vector3d> points_of(const DetectedPrimitive& detected,
-                                       const OrientedPoints& object,
-                                       const std::vector<int>& cloud_indices) {
-  std::vector<Eigen::Vector3d> points;
-  points.reserve(detected.indices.size());
-  for (int index : detected.indices) {
-    const auto position =
-        std::lower_bound(cloud_indices.begin(), cloud_indices.end(), index) - cloud_indices.begin();
-    points.push_back(object.points[static_cast<std::size_t>(position)]);
-  }
-  return points;
 }
 
 // The primitives at `members` replaced by one box primitive holding all their points.
@@ -276,7 +280,7 @@ std::vector<DetectedPrimitive> object_primitives(const OrientedPoints& object,
   auto primitives =
       sized_primitives(extract_shapes(object, request, rng), object, cloud_indices, sizes);
   drop_phantoms(primitives, object, 2.0 * request.inlier_distance);
-  merge_cylinder_caps(primitives, request);
+  merge_cylinder_caps(primitives, object, cloud_indices, request);
   replace_planes_by_box(primitives, object, cloud_indices, request, sizes);
   box_of_faces(primitives, object, cloud_indices, sizes);
   replace_sunken_primitives(primitives, object, cloud_indices, sizes);

@@ -168,5 +168,38 @@ TEST(RealSegmentation, MosdLearnObjectsSeenInTwoPartsBehindAnotherAreOneObject) 
   expect_every_labelled_object_found(data, "learn31.pcd", 2);
 }
 
+// learn41: a tin stacked on a wider tin. The upper tin hides most of the lower tin's lid; the
+// seen crescent is the lower tin's cap, not a plane of its own (a plane there was planned as a
+// separate slab, and with the observed points as obstacles the tin got no grasp).
+TEST(RealSegmentation, MosdLearnLidHalfHiddenByAStackedTinIsTheLowerTinsCap) {
+  PRIMGRASP_REQUIRE_DATA(data);
+  const auto file = data / "mosd_learn" / "learn41.pcd";
+  pcl::PointCloud<pcl::PointXYZRGBL> labelled;
+  ASSERT_EQ(pcl::io::loadPCDFile(file.string(), labelled), 0) << file;
+  const auto result = extract(load_cloud(file), two_threads());
+  ASSERT_TRUE(result.table);
+  // The object holding most of the lower tin's points (label 2x).
+  const DetectedObject* lower = nullptr;
+  std::size_t most = 0;
+  for (const auto& object : result.objects) {
+    std::size_t held = 0;
+    for (int i : object.indices) held += labelled[static_cast<std::size_t>(i)].label / 10 == 2;
+    if (held > most) {
+      most = held;
+      lower = &object;
+    }
+  }
+  ASSERT_NE(lower, nullptr);
+  ASSERT_EQ(lower->primitives.size(), 1u) << "the lid stayed a separate primitive";
+  const auto* can = std::get_if<Cylinder>(&lower->primitives[0].primitive);
+  ASSERT_NE(can, nullptr);
+  EXPECT_GT(std::abs(can->axis.dot(result.table->normal)), std::cos(0.1));
+  // The cylinder reaches the lid (0.069 m up in the labels) and the table.
+  const double top =
+      std::abs(result.table->normal.dot(can->center) + result.table->offset) + 0.5 * can->height;
+  EXPECT_NEAR(top, 0.069, 0.005);
+  EXPECT_NEAR(can->height, 0.069, 0.008);
+}
+
 }  // namespace
 }  // namespace primgrasp::perception
