@@ -84,10 +84,12 @@ double sphere_fraction(const Cloud& cloud, const std::vector<int>& indices) {
   return consensus_fraction(points, pcl::SACMODEL_SPHERE, 0.005, {0.02, 0.15});
 }
 
+// Fraction of the points on one surface for it to be one body; Kinect noise leaves ~10 % off.
+constexpr double kOnSurface = 0.8;
+
 // Whether `indices` are the surface of one round body: most of their side points on one
 // upright circle (a can, a pot) or most points on one sphere (a bowl).
 bool one_round_body(const Cloud& cloud, const Table& table, const std::vector<int>& indices) {
-  constexpr double kOnSurface = 0.8;  // fraction; Kinect noise leaves ~10 % off
   const double circle = upright_circle_fraction(cloud, table, indices);
   const double sphere = circle >= kOnSurface ? 0.0 : sphere_fraction(cloud, indices);
   return circle >= kOnSurface || sphere >= kOnSurface;
@@ -191,12 +193,14 @@ double stacking_face_height(const Cloud& cloud, const Table& table, const std::v
 }
 
 // An object standing on another's top face is cut off at that face (LCCP sees no concave edge
-// where two boxes stand flush).
+// where two boxes stand flush). A ball or a round head is not cut: seen from above, its dome
+// crowds the points of a few heights like a face (the thesis's cuddly toy's head came out as
+// four stacked slabs).
 void cut_stacked_objects(const Cloud& cloud, const Table& table, double min_size,
                          std::vector<std::vector<int>>& objects) {
   for (std::size_t k = 0; k < objects.size(); ++k) {
     const double face = stacking_face_height(cloud, table, objects[k], min_size);
-    if (face < 0.0) continue;
+    if (face < 0.0 || sphere_fraction(cloud, objects[k]) >= kOnSurface) continue;
     std::vector<int> lower, upper;
     for (int i : objects[k]) (height(table, cloud, i) > face + 0.01 ? upper : lower).push_back(i);
     if (static_cast<double>(lower.size()) < min_size) continue;
