@@ -3,15 +3,12 @@
 // seen from the trial's viewpoint, had its head cut into four slabs, each a sphere of its own).
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <primgrasp/camera/look_at.hpp>
-#include <primgrasp/camera/render.hpp>
-#include <primgrasp/objects/object.hpp>
 #include <primgrasp/objects/scene.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <string>
 #include <vector>
 
+#include "support/hand_view.hpp"
 #include "support/test_data.hpp"
 
 namespace primgrasp::perception {
@@ -21,22 +18,14 @@ namespace {
 // `azimuth` (rad about z) as the trial's hand-mounted camera sees it, with noise `seed`.
 PerceptionResult seen_alone(const std::string& name, double azimuth, std::uint64_t seed) {
   const Scene truth = load_scene(testing::source_dir() / "examples/trials/thesis_objects.json");
-  Scene alone;
-  alone.frame = truth.frame;
-  alone.table = truth.table;
-  for (const auto& object : truth.objects)
-    if (object.name == name) alone.objects.push_back(object);
-  EXPECT_EQ(alone.objects.size(), 1u) << name;
-  const Eigen::Vector3d center = bounds(collision_mesh(alone.objects.at(0))).center();
-  RenderRequest request;
-  request.T_scene_camera =
-      look_at(center + Eigen::Vector3d(0.6 * std::cos(azimuth), 0.6 * std::sin(azimuth), 0.6),
-              center, Eigen::Vector3d::UnitZ());
-  request.seed = seed;
-  request.threads = 1;
-  PerceptionRequest perception;
-  perception.threads = 1;
-  return extract(render(alone, request).cloud, perception);
+  for (const auto& object : truth.objects) {
+    if (object.name != name) continue;
+    PerceptionRequest perception;
+    perception.threads = 1;
+    return extract(testing::hand_view_alone(truth, object, azimuth, seed).cloud.cloud, perception);
+  }
+  ADD_FAILURE() << "no object " << name;
+  return {};
 }
 
 TEST(RoundBodies, CuddlyToysHeadIsOneSphereNotStackedSlabs) {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "support/hand_view.hpp"
 #include "support/test_data.hpp"
 
 namespace primgrasp::trial {
@@ -40,22 +41,11 @@ struct SeenObject {
 // The object alone on the table, seen from azimuth `azimuth` (rad about z, from +x), rendered
 // with noise `seed`; the largest perceived object's primitives in the table frame.
 SeenObject seen(const std::string& name, double azimuth, std::uint64_t seed) {
-  const Scene& truth = thesis_scene();
-  Scene alone;
-  alone.frame = truth.frame;
-  alone.table = truth.table;
-  alone.objects = {truth.objects[object_index(name)]};
-  const Eigen::Vector3d center = bounds(collision_mesh(alone.objects[0])).center();
-  RenderRequest request;
-  request.T_scene_camera =
-      look_at(center + Eigen::Vector3d(0.6 * std::cos(azimuth), 0.6 * std::sin(azimuth), 0.6),
-              center, Eigen::Vector3d::UnitZ());
-  request.seed = seed;
-  request.threads = 1;
-  const RenderedCloud cloud = render(alone, request);
+  const testing::HandView view = testing::hand_view_alone(
+      thesis_scene(), thesis_scene().objects[object_index(name)], azimuth, seed);
   perception::PerceptionRequest perception;
   perception.threads = 1;
-  const perception::PerceptionResult result = perception::extract(cloud.cloud, perception);
+  const perception::PerceptionResult result = perception::extract(view.cloud.cloud, perception);
   SeenObject out;
   const perception::DetectedObject* largest = nullptr;
   for (const auto& object : result.objects) {
@@ -64,7 +54,7 @@ SeenObject seen(const std::string& name, double azimuth, std::uint64_t seed) {
   }
   if (largest)
     for (const auto& detected : largest->primitives)
-      out.primitives.push_back(primgrasp::transformed(detected.primitive, request.T_scene_camera));
+      out.primitives.push_back(primgrasp::transformed(detected.primitive, view.T_scene_camera));
   return out;
 }
 
