@@ -16,9 +16,9 @@ namespace primgrasp::perception {
 /// large piece is kept as it is. Two pieces whose side points lie on one upright circle (a can
 /// that sensor noise creased) or whose points lie on one sphere (a bowl) are one object again.
 /// Then an object on top of another (its points above a horizontal face of the lower one, seen
-/// from above) is cut from it at the face, unless the whole is one sphere (a ball's dome). Last, objects of different clusters that stand in
-/// one place over one height range and are one such round body (the inside and the outside of
-/// a pot) are joined. Objects ascending, largest first.
+/// from above) is cut from it at the face, unless the whole is one sphere (a ball's dome). Last,
+/// objects of different clusters that stand in one place over one height range and are one such
+/// round body (the inside and the outside of a pot) are joined. Objects ascending, largest first.
 std::vector<std::vector<int>> split_touching_objects(const Cloud& cloud, const Table& table,
                                                      std::vector<std::vector<int>> clusters,
                                                      const PerceptionRequest& request);
