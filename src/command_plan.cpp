@@ -23,6 +23,7 @@
 #include "output.hpp"
 #include "plan_lift.hpp"
 #include "plan_options.hpp"
+#include "plan_verify.hpp"
 #include "view_output.hpp"
 
 namespace primgrasp::cli {
@@ -39,7 +40,9 @@ struct PlanCommandOptions : PlanOptions {
   bool no_cloud_obstacles = false;  ///< plan a cloud against its primitives and the table alone
   bool lift = false;                ///< check every returned grasp in physics (plan only)
   std::string truth;                ///< the true scene or mesh for --lift (required for a cloud)
-  ViewOptions view_output;          ///< --export, --html
+  std::optional<int> verify;        ///< --verify [K]: verified selection among the top K (plan)
+  int verify_samples = VerifyRequest{}.samples;
+  ViewOptions view_output;  ///< --export, --html
 };
 
 PlanInput read_input(const PlanCommandOptions& options) {
@@ -194,6 +197,11 @@ void run(const PlanCommandOptions& options, bool comparing) {
   const std::string format = output_format(options, comparing);
   PlanRequest request = plan_request(options);
   if (!options.truth.empty() && !options.lift) throw InputError("--truth: only with --lift");
+  // Checked before the plan's work, like the truth.
+  const std::optional<VerifyRequest> verify =
+      options.verify ? std::optional<VerifyRequest>(verify_request(
+                           *options.verify, options.verify_samples, options.seed, options.threads))
+                     : std::nullopt;
   const HandModel hand = load_hand(options.hand);
   const PlanInput input = read_input(options);
   // A cloud's obstacle is what the camera saw; its neighbours' primitives are only a rough
@@ -225,6 +233,12 @@ void run(const PlanCommandOptions& options, bool comparing) {
       }
     }
     result_json = plan_json(input, result, hand, options.seed, lifts ? &lift_jsons : nullptr);
+    std::vector<VerifiedSelection> verified;
+    if (verify) {
+      verified = verify_plans(input.scene, result, hand, *verify);
+      for (std::size_t o = 0; o < verified.size(); ++o)
+        result_json["objects"][o]["verified"] = verified_json(verified[o], *verify);
+    }
     if (format == "moveit") {
       MoveItGraspRequest moveit;
       moveit.approach_distance = request.standoff;
@@ -233,6 +247,11 @@ void run(const PlanCommandOptions& options, bool comparing) {
       json = result_json.dump(2) + "\n";
     }
     text = plan_text(input, result, hand, lifts ? &*lifts : nullptr);
+    if (verify) {
+      text += '\n';
+      for (std::size_t o = 0; o < verified.size(); ++o)
+        text += result.objects[o].name + ": " + verified_text(verified[o], *verify) + '\n';
+    }
   }
   ViewContent view{input.scene, std::nullopt, result_json};
   if (input.kind == InputKind::Cloud && !input.file.empty()) view.cloud_file = input.file;
@@ -265,6 +284,16 @@ void add_options(CLI::App* command, PlanCommandOptions& options, bool planning) 
   command->add_option("--truth", options.truth,
                       "the true scene or mesh for --lift, in the input's frame (required when "
                       "the input is a cloud; default: the input scene)");
+  command
+      ->add_option("--verify", options.verify,
+                   "simulation-verified selection: check the top K grasps (default K 5) in "
+                   "physics on the planned scene (a cloud: the perceived primitives) under "
+                   "sampled 5 mm / 2 deg positioning errors, and name the one held most often "
+                   "(ties: the rank); the ranking itself is unchanged")
+      ->expected(0, 1)
+      ->default_str("5");
+  command->add_option("--verify-samples", options.verify_samples,
+                      "positioning errors sampled per grasp by --verify (default 3)");
 }
 
 }  // namespace

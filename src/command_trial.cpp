@@ -9,6 +9,7 @@
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/io/plan_json.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/physics/verified_selection.hpp>
 #include <primgrasp/trial/run_trials.hpp>
 #include <primgrasp/trial/truth_scene.hpp>
 #include <sstream>
@@ -18,6 +19,7 @@
 #include "commands.hpp"
 #include "output.hpp"
 #include "plan_lift.hpp"
+#include "plan_verify.hpp"
 #include "view_output.hpp"
 
 namespace primgrasp::cli {
@@ -33,6 +35,8 @@ struct TrialOptions {
   unsigned long long seed = 1;
   int threads = 1;
   std::optional<int> robust;  ///< --robust [N]: the planner ranks robustly on N models
+  std::optional<int> verify;  ///< --verify [K]: verified selection among the planner's top K
+  int verify_samples = VerifyRequest{}.samples;
   bool json = false;
   std::string output;
   ViewOptions view_output;  ///< --export, --html: the executed grasps on the true scene
@@ -71,6 +75,11 @@ trial::TrialRequest trial_request(const TrialOptions& options) {
   request.plan.mu = options.mu;
   request.seed = options.seed;
   request.positioning_error = parse_position_error(options.position_error);
+  if (options.verify) {
+    // The robot assumes its own error is the trial's; the seed is set per trial.
+    request.verify = verify_request(*options.verify, options.verify_samples, options.seed, 1);
+    request.verify->positioning_error = request.positioning_error;
+  }
   if (options.robust) {
     if (*options.robust < 1)
       throw InputError("--robust: must be >= 1, got " + std::to_string(*options.robust));
@@ -109,7 +118,7 @@ nlohmann::json method_json(const trial::TrialGrasp& grasp, const std::string& ob
 }
 
 nlohmann::json run_json(const trial::TrialRun& run, const std::string& object,
-                        const HandModel& hand) {
+                        const HandModel& hand, bool verify) {
   nlohmann::json primitives = nlohmann::json::array();
   for (std::size_t p = 0; p < run.primitives.size(); ++p) {
     nlohmann::json primitive = primitive_to_json(run.primitives[p]);
@@ -126,14 +135,28 @@ nlohmann::json run_json(const trial::TrialRun& run, const std::string& object,
                         {"heuristic", method_json(run.heuristic, object, hand)},
                         {"planner", method_json(run.planner, object, hand)}};
   if (!run.perception_failure.empty()) out["perception_failure"] = run.perception_failure;
+  if (verify) {
+    out["planner_verify"] = method_json(run.verified, object, hand);
+    out["planner_verify"]["rank"] = run.verified_rank + 1;
+    out["planner_verify"]["candidates_held"] = run.verified_held;
+  }
   return out;
 }
 
+/// The trial's methods, in the table's order.
+enum class Method { Heuristic, Planner, Verified };
+
+const trial::TrialGrasp& method_grasp(const trial::TrialRun& run, Method method) {
+  return method == Method::Heuristic ? run.heuristic
+         : method == Method::Planner ? run.planner
+                                     : run.verified;
+}
+
 /// The pre-grasps one method used over the trials, each once, in the order first used.
-std::vector<std::string> pregrasps_used(const trial::ObjectTrials& object, bool heuristic) {
+std::vector<std::string> pregrasps_used(const trial::ObjectTrials& object, Method method) {
   std::vector<std::string> used;
   for (const trial::TrialRun& run : object.runs) {
-    const trial::TrialGrasp& g = heuristic ? run.heuristic : run.planner;
+    const trial::TrialGrasp& g = method_grasp(run, method);
     if (!g.planned) continue;
     const std::string name = pregrasp_name(g.planned->pregrasp);
     if (std::find(used.begin(), used.end(), name) == used.end()) used.push_back(name);
@@ -149,28 +172,38 @@ std::string joined(const std::vector<std::string>& words) {
 
 nlohmann::json trials_json(const trial::TrialResult& result, const trial::TrialRequest& request,
                            const HandModel& hand) {
+  const bool verify = request.verify.has_value();
   nlohmann::json objects = nlohmann::json::array();
   for (const trial::ObjectTrials& object : result.objects) {
     nlohmann::json runs = nlohmann::json::array();
-    for (const trial::TrialRun& run : object.runs) runs.push_back(run_json(run, object.name, hand));
-    objects.push_back(
-        {{"name", object.name},
-         {"primitives_found", object.primitives_found},
-         {"trials", object.runs.size()},
-         {"held", {{"heuristic", object.held_heuristic}, {"planner", object.held_planner}}},
-         {"pregrasps",
-          {{"heuristic", pregrasps_used(object, true)},
-           {"planner", pregrasps_used(object, false)}}},
-         {"runs", runs}});
+    for (const trial::TrialRun& run : object.runs)
+      runs.push_back(run_json(run, object.name, hand, verify));
+    nlohmann::json held = {{"heuristic", object.held_heuristic}, {"planner", object.held_planner}};
+    nlohmann::json pregrasps = {{"heuristic", pregrasps_used(object, Method::Heuristic)},
+                                {"planner", pregrasps_used(object, Method::Planner)}};
+    if (verify) {
+      held["planner_verify"] = object.held_verified;
+      pregrasps["planner_verify"] = pregrasps_used(object, Method::Verified);
+    }
+    objects.push_back({{"name", object.name},
+                       {"primitives_found", object.primitives_found},
+                       {"trials", object.runs.size()},
+                       {"held", held},
+                       {"pregrasps", pregrasps},
+                       {"runs", runs}});
   }
-  return {{"hand", hand.name()},
-          {"seed", request.seed},
-          {"units", "SI"},
-          {"trials", request.trials},
-          {"position_error",
-           {{"distance", request.positioning_error.distance},
-            {"angle", request.positioning_error.angle}}},
-          {"objects", objects}};
+  nlohmann::json out = {{"hand", hand.name()},
+                        {"seed", request.seed},
+                        {"units", "SI"},
+                        {"trials", request.trials},
+                        {"position_error",
+                         {{"distance", request.positioning_error.distance},
+                          {"angle", request.positioning_error.angle}}},
+                        {"objects", objects}};
+  if (verify)
+    out["verify"] = {{"candidates", request.verify->candidates},
+                     {"samples", request.verify->samples}};
+  return out;
 }
 
 /// Why one method's trial failed: the physics stage, or why there was no grasp.
@@ -188,31 +221,52 @@ std::string trials_text(const trial::TrialResult& result, const trial::TrialRequ
       << "error " << number(request.positioning_error.distance * 1e3) << " mm and "
       << number(request.positioning_error.angle * 180.0 / M_PI) << " deg, seed " << request.seed
       << "\n\n";
-  Table table({"object", "found primitives", "trials", "held: heuristic", "held: planner",
-               "heuristic pre-grasp", "planner pre-grasp"});
-  int heuristic = 0, planner = 0, trials = 0;
+  // The planner+verify columns only with --verify: without it the table is what it was.
+  const bool verify = request.verify.has_value();
+  std::vector<std::string> header = {"object", "found primitives", "trials", "held: heuristic",
+                                     "held: planner"};
+  if (verify) header.push_back("held: planner+verify");
+  header.insert(header.end(), {"heuristic pre-grasp", "planner pre-grasp"});
+  if (verify) header.push_back("planner+verify pre-grasp");
+  Table table(header);
+  int heuristic = 0, planner = 0, verified = 0, trials = 0;
   for (const trial::ObjectTrials& object : result.objects) {
-    table.add_row({object.name, joined(object.primitives_found), std::to_string(object.runs.size()),
-                   std::to_string(object.held_heuristic), std::to_string(object.held_planner),
-                   joined(pregrasps_used(object, true)), joined(pregrasps_used(object, false))});
+    std::vector<std::string> row = {
+        object.name, joined(object.primitives_found), std::to_string(object.runs.size()),
+        std::to_string(object.held_heuristic), std::to_string(object.held_planner)};
+    if (verify) row.push_back(std::to_string(object.held_verified));
+    row.insert(row.end(), {joined(pregrasps_used(object, Method::Heuristic)),
+                           joined(pregrasps_used(object, Method::Planner))});
+    if (verify) row.push_back(joined(pregrasps_used(object, Method::Verified)));
+    table.add_row(row);
     heuristic += object.held_heuristic;
     planner += object.held_planner;
+    verified += object.held_verified;
     trials += static_cast<int>(object.runs.size());
   }
-  table.add_row({"all", "", std::to_string(trials), std::to_string(heuristic),
-                 std::to_string(planner), "", ""});
+  std::vector<std::string> total = {"all", "", std::to_string(trials), std::to_string(heuristic),
+                                    std::to_string(planner)};
+  if (verify) total.push_back(std::to_string(verified));
+  total.resize(header.size());
+  table.add_row(total);
   out << table.str();
   Table failures({"object", "trial", "method", "outcome"});
   bool any = false;
+  std::vector<std::pair<const char*, Method>> methods = {{"heuristic", Method::Heuristic},
+                                                         {"planner", Method::Planner}};
+  if (verify) methods.emplace_back("planner+verify", Method::Verified);
   for (const trial::ObjectTrials& object : result.objects)
     for (const trial::TrialRun& run : object.runs)
-      for (const auto& [method, grasp] :
-           {std::pair<const char*, const trial::TrialGrasp*>{"heuristic", &run.heuristic},
-            {"planner", &run.planner}})
-        if (!grasp->held()) {
-          failures.add_row({object.name, std::to_string(run.trial + 1), method, outcome(*grasp)});
+      for (const auto& [name, method] : methods) {
+        const trial::TrialGrasp& grasp = method_grasp(run, method);
+        if (!grasp.held()) {
+          std::string text = outcome(grasp);
+          if (method == Method::Verified && grasp.planned)
+            text += "; rank " + std::to_string(run.verified_rank + 1);
+          failures.add_row({object.name, std::to_string(run.trial + 1), name, text});
           any = true;
         }
+      }
   if (any) out << "\nnot held:\n" << failures.str();
   return out.str();
 }
@@ -285,6 +339,16 @@ void add_trial_command(CLI::App& app) {
                    "spread like --position-error")
       ->expected(0, 1)
       ->default_str("16");
+  command
+      ->add_option("--verify", options->verify,
+                   "simulation-verified selection, a third column: the planner's top K grasps "
+                   "(default K 5) are checked in physics on the PERCEIVED scene under sampled "
+                   "positioning errors of --position-error, and the one held most often is "
+                   "executed (ties: the planner's rank)")
+      ->expected(0, 1)
+      ->default_str("5");
+  command->add_option("--verify-samples", options->verify_samples,
+                      "positioning errors sampled per candidate by --verify (default 3)");
   command->add_flag("--json", options->json, "JSON on stdout instead of tables");
   command->add_option("-o,--output", options->output, "also write the JSON to this file");
   options->view_output.add_to(command);

@@ -153,5 +153,41 @@ TEST(RunTrials, BottleIsPlannedOnItsBodyCylinder) {
   EXPECT_GE(run.perceived_parts, 1);
 }
 
+// Verified selection adds a third grasp; the planner needs more of its ranking for it (top_k),
+// which must not change its best grasp nor the heuristic's.
+TEST(RunTrials, VerificationChoosesTheFirstMostHeldCandidateAndLeavesTheOtherColumnsAlone) {
+  const HandModel hand = HandModel::barrett();
+  TrialRequest request;
+  const TrialRun plain = run_trial(thesis_scene(), object_index("sponge"), 0, hand, request);
+  request.verify = VerifyRequest{};
+  request.verify->candidates = 3;
+  request.verify->samples = 1;
+  const TrialRun run = run_trial(thesis_scene(), object_index("sponge"), 0, hand, request);
+  ASSERT_TRUE(run.planner.planned && plain.planner.planned) << run.planner.failure;
+  EXPECT_TRUE(run.planner.planned->pose.isApprox(plain.planner.planned->pose, 1e-12));
+  EXPECT_EQ(run.planner.held(), plain.planner.held());
+  EXPECT_EQ(run.heuristic.held(), plain.heuristic.held());
+
+  ASSERT_GE(run.verified_held.size(), 1u);
+  ASSERT_LE(run.verified_held.size(), 3u);
+  ASSERT_LT(run.verified_rank, run.verified_held.size());
+  for (std::size_t k = 0; k < run.verified_held.size(); ++k) {
+    if (k < run.verified_rank) {
+      EXPECT_LT(run.verified_held[k], run.verified_held[run.verified_rank]);
+    }
+    EXPECT_LE(run.verified_held[k], run.verified_held[run.verified_rank]);
+  }
+  ASSERT_TRUE(run.verified.planned && run.verified.executed);
+  EXPECT_NEAR(
+      (run.verified.executed->pose.translation() - run.verified.planned->pose.translation()).norm(),
+      request.positioning_error.distance, 1e-9);
+  if (run.verified_rank == 0) {
+    EXPECT_TRUE(run.verified.planned->pose.isApprox(run.planner.planned->pose, 1e-12));
+    EXPECT_EQ(run.verified.held(), run.planner.held());
+  } else {
+    EXPECT_FALSE(run.verified.planned->pose.isApprox(run.planner.planned->pose, 1e-9));
+  }
+}
+
 }  // namespace
 }  // namespace primgrasp::trial

@@ -80,6 +80,11 @@ TEST(TrialRequest, BadFieldsAreNamed) {
   r.viewpoint.height = 0;
   EXPECT_THAT([&] { validate(r); }, ::testing::ThrowsMessage<InputError>(HasSubstr(
                                         "TrialRequest.viewpoint.height: must be positive")));
+  r = TrialRequest{};
+  r.verify = VerifyRequest{};
+  r.verify->samples = 0;
+  EXPECT_THAT([&] { validate(r); }, ::testing::ThrowsMessage<InputError>(
+                                        HasSubstr("VerifyRequest.samples: must be >= 1, got 0")));
 }
 
 TEST(RunTrials, ASceneWithoutATableIsRefused) {

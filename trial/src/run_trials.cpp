@@ -54,20 +54,14 @@ double uniform_pm(std::mt19937_64& rng, double bound) {
   return bound * (2.0 * uniform01(rng) - 1.0);
 }
 
-/// Uniform on the unit sphere (Archimedes: z uniform in [-1, 1]).
-Vector3d unit_vector(std::mt19937_64& rng) {
-  const double z = 2.0 * uniform01(rng) - 1.0, phi = 2.0 * M_PI * uniform01(rng);
-  const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
-
 enum Purpose : std::uint64_t {
   kCamera = 1,
   kNoise,
   kPerception,
   kPlan,
   kHeuristicError,
-  kPlannerError
+  kPlannerError,
+  kVerify
 };
 
 /// The truth scene reduced to its table and one object: what the camera sees and the physics
@@ -160,6 +154,13 @@ std::shared_ptr<const ObservedPoints> observed_points(const perception::Percepti
   return observed;
 }
 
+LiftRequest trial_lift(const TrialRequest& request) {
+  LiftRequest lift = request.lift;
+  lift.object = 0;
+  if (request.plan.mu) lift.mu = request.plan.mu;
+  return lift;
+}
+
 /// Executes one method's planned grasp (truth frame) with its positioning error in physics.
 TrialGrasp execute(std::optional<PlannedGrasp> planned, const std::string& failure,
                    const Scene& world, const HandModel& hand, const TrialRequest& request,
@@ -169,16 +170,28 @@ TrialGrasp execute(std::optional<PlannedGrasp> planned, const std::string& failu
     out.failure = failure;
     return out;
   }
-  std::mt19937_64 rng(error_seed);
-  const Vector3d direction = unit_vector(rng);
-  const Vector3d axis = unit_vector(rng);
-  out.executed = with_positioning_error(*planned, request.positioning_error, direction, axis);
+  out.executed = with_sampled_positioning_error(*planned, request.positioning_error, error_seed);
   out.planned = std::move(planned);
-  LiftRequest lift = request.lift;
-  lift.object = 0;
-  if (request.plan.mu) lift.mu = request.plan.mu;
-  out.lift = check_grasp(world, hand, *out.executed, lift);
+  out.lift = check_grasp(world, hand, *out.executed, trial_lift(request));
   return out;
+}
+
+/// Verified selection on the perceived scene `seen` (camera frame, the target alone with the
+/// table): the robot checks the planner's grasps on what it believes, never on the truth.
+/// Returns the chosen grasp (camera frame) and fills the run's verification fields.
+std::optional<PlannedGrasp> verified_choice(const Scene& seen,
+                                            const std::vector<PlannedGrasp>& ranked,
+                                            const HandModel& hand, const TrialRequest& request,
+                                            std::size_t object, TrialRun& run) {
+  if (ranked.empty()) return std::nullopt;
+  VerifyRequest verify = *request.verify;
+  verify.seed = trial_seed(request.seed, object, run.trial, kVerify);
+  verify.lift = trial_lift(request);
+  verify.threads = 1;  // trials are the parallel unit
+  const VerifiedSelection selection = select_verified(seen, hand, ranked, verify);
+  for (const VerifiedCandidate& c : selection.candidates) run.verified_held.push_back(c.held);
+  run.verified_rank = selection.chosen;
+  return ranked[selection.chosen];
 }
 
 std::vector<std::string> union_of_types(const std::vector<TrialRun>& runs) {
@@ -224,6 +237,7 @@ void validate(const TrialRequest& r) {
   validate(r.noise, "TrialRequest.noise");
   validate(r.plan);
   validate(r.lift);
+  if (r.verify) validate(*r.verify);
 }
 
 PlannedGrasp transformed(const PlannedGrasp& grasp, const Eigen::Isometry3d& T) {
@@ -235,16 +249,6 @@ PlannedGrasp transformed(const PlannedGrasp& grasp, const Eigen::Isometry3d& T) 
     c.normal = T.linear() * c.normal;
     c.tangent = T.linear() * c.tangent;
   }
-  return out;
-}
-
-PlannedGrasp with_positioning_error(const PlannedGrasp& grasp, const PositioningError& error,
-                                    const Vector3d& direction, const Vector3d& axis) {
-  PlannedGrasp out = grasp;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(error.angle, axis.normalized()).toRotationMatrix();
-  out.pose.linear() = R * grasp.pose.linear();
-  out.pose.translation() = grasp.pose.translation() + error.distance * direction.normalized();
-  out.approach = R * grasp.approach;
   return out;
 }
 
@@ -313,6 +317,7 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
   target.name = truth.objects[object].name;
   seen.objects = {std::move(target)};
   PlanRequest plan_request = request.plan;
+  if (request.verify) plan_request.top_k = std::max(plan_request.top_k, request.verify->candidates);
   plan_request.method = PlanMethod::Both;
   plan_request.threads = 1;
   if (request.observed_obstacles)
@@ -321,15 +326,27 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
 
   std::optional<PlannedGrasp> heuristic, planner;
   if (planned.heuristic) heuristic = transformed(*planned.heuristic, run.T_truth_camera);
+  std::vector<PlannedGrasp> ranked;  // the planner's grasps, best first, camera frame
   for (const PlannedGrasp& g : planned.grasps)
-    if (g.method == GraspMethod::Planner) {
-      planner = transformed(g, run.T_truth_camera);
-      break;
-    }
+    if (g.method == GraspMethod::Planner) ranked.push_back(g);
+  if (!ranked.empty()) planner = transformed(ranked.front(), run.T_truth_camera);
   run.heuristic = execute(heuristic, "heuristic: " + planned.heuristic_failure, world, hand,
                           request, trial_seed(request.seed, object, trial, kHeuristicError));
   run.planner = execute(planner, "planner: no force-closure grasp", world, hand, request,
                         trial_seed(request.seed, object, trial, kPlannerError));
+  if (request.verify) {
+    std::optional<PlannedGrasp> chosen = verified_choice(seen, ranked, hand, request, object, run);
+    // The planner's error seed: the two columns differ only by the choice, and where the
+    // choice is the planner's best the outcome is the planner's (check_grasp is deterministic).
+    if (chosen && run.verified_rank == 0)
+      run.verified = run.planner;
+    else
+      run.verified =
+          execute(chosen ? std::optional<PlannedGrasp>(transformed(*chosen, run.T_truth_camera))
+                         : std::nullopt,
+                  "planner: no force-closure grasp", world, hand, request,
+                  trial_seed(request.seed, object, trial, kPlannerError));
+  }
   return run;
 }
 
@@ -360,6 +377,7 @@ TrialResult run_trials(const Scene& truth, const HandModel& hand, const TrialReq
     for (const TrialRun& run : trials.runs) {
       trials.held_heuristic += run.heuristic.held() ? 1 : 0;
       trials.held_planner += run.planner.held() ? 1 : 0;
+      trials.held_verified += run.verified.held() ? 1 : 0;
     }
     trials.primitives_found = union_of_types(trials.runs);
     result.objects.push_back(std::move(trials));

@@ -19,6 +19,8 @@
 #include <primgrasp/objects/scene.hpp>
 #include <primgrasp/perception/perception_request.hpp>
 #include <primgrasp/physics/check_grasp.hpp>
+#include <primgrasp/physics/positioning_error.hpp>
+#include <primgrasp/physics/verified_selection.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <string>
 #include <vector>
@@ -38,15 +40,10 @@ struct ViewpointRequest {
   double target_jitter = 0.02;                 ///< m, >= 0, uniform +- along the table's two axes
 };
 
-/// The robot's positioning error added to a planned grasp before it is executed: a
-/// translation of exactly `distance` along a uniformly random direction and a rotation by
-/// exactly `angle` about a uniformly random axis through the palm centre (seeded per trial and
-/// method): the error bound a robot of the thesis's accuracy reaches, in its worst direction
-/// somewhere among the trials.
-struct PositioningError {
-  double distance = 0.005;             ///< m, >= 0
-  double angle = 0.03490658503988659;  ///< rad (2 deg), >= 0
-};
+/// The robot's positioning error (physics/positioning_error.hpp): the trial adds it to each
+/// method's grasp, seeded per trial and method.
+using primgrasp::PositioningError;
+using primgrasp::with_positioning_error;
 
 /// Options of run_trials(). Lengths in metres, angles in radians.
 struct TrialRequest {
@@ -69,6 +66,13 @@ struct TrialRequest {
   /// when that is set.
   LiftRequest lift;
   PositioningError positioning_error;
+  /// Simulation-verified selection (a third method, "planner+verify"): the planner's top
+  /// `candidates` grasps are checked in physics on the PERCEIVED scene (the target's
+  /// primitives and the table) under `samples` sampled errors of `positioning_error`, and the
+  /// one held most often is executed with the planner's positioning error of the trial (so it
+  /// differs from the planner's column only when it picks another grasp). Its seed, lift
+  /// (object, mu) and threads are set per trial; nullopt (default): not run.
+  std::optional<VerifyRequest> verify;
   /// m, > 0: a perceived object is (a piece of) the true one when the horizontal distance
   /// between its points' centroid and the true body's centre is below this; the piece with
   /// the most points is planned.
@@ -112,6 +116,12 @@ struct TrialRun {
   int perceived_parts = 0;
   TrialGrasp heuristic;
   TrialGrasp planner;  ///< the planner's best grasp
+  /// The grasp verified selection chose (TrialRequest::verify; empty when it is not set).
+  TrialGrasp verified;
+  /// Verified selection's candidates in the planner's rank order: the samples each held in
+  /// the perceived scene; verified.planned is candidate verified_rank.
+  std::vector<int> verified_held;
+  std::size_t verified_rank = 0;
 };
 
 /// The trials of one object.
@@ -123,6 +133,7 @@ struct ObjectTrials {
   std::vector<std::string> primitives_found;
   int held_heuristic = 0;
   int held_planner = 0;
+  int held_verified = 0;       ///< planner+verify (0 when TrialRequest::verify is not set)
   std::vector<TrialRun> runs;  ///< in trial order
 };
 
@@ -142,10 +153,5 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
 
 /// The planned grasp moved by a rigid transform T_new_old (pose, approach, contacts).
 PlannedGrasp transformed(const PlannedGrasp& grasp, const Eigen::Isometry3d& T_new_old);
-
-/// The grasp with `error` applied: the palm translated by error.distance along `direction`
-/// and rotated by error.angle about `axis` through the palm centre (both unit).
-PlannedGrasp with_positioning_error(const PlannedGrasp& grasp, const PositioningError& error,
-                                    const Eigen::Vector3d& direction, const Eigen::Vector3d& axis);
 
 }  // namespace primgrasp::trial
