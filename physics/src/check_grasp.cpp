@@ -14,14 +14,6 @@ using namespace physics_detail;
 
 namespace {
 
-/// kg: volume x density when the request gives a density (or the object has no mass), else
-/// the scene's mass.
-double object_mass(const Object& object, const LiftRequest& request) {
-  if (request.density) return body_volume(object) * *request.density;
-  if (object.mass > 0.0) return object.mass;
-  return body_volume(object) * request.default_density;
-}
-
 /// The DOFs the hand starts with: every closing DOF open (the pre-grasp's value), every other
 /// DOF (the Barrett's spread) at the grasp's final value, which the planner held while closing.
 Eigen::VectorXd start_dofs(const HandModel& hand, const PlannedGrasp& grasp) {
@@ -67,15 +59,13 @@ class LiftRun {
 
   void settle(const Eigen::Isometry3d& T_start) {
     // At rest for 50 ms on end: a rocking body is still for an instant at each turn.
-    constexpr double kRestSpeed = 2e-3, kRestAngularSpeed = 0.02;  // m/s, rad/s
-    const int rest_steps = steps_for(0.05);
-    const int min_steps = steps_for(request_.settle_time);
-    const int max_steps = steps_for(request_.max_settle_time);
-    int still = 0;
-    for (int k = 0; k < max_steps && (k < min_steps || still < rest_steps); ++k) {
-      step(T_start, [this] { hand_.hold(dt_); });
-      still = world_.object_at_rest(kRestSpeed, kRestAngularSpeed) ? still + 1 : 0;
-    }
+    const LiftWorld::RestCriterion rest{2e-3, 0.02, steps_for(0.05)};
+    world_.settle(dt_, steps_for(request_.settle_time), steps_for(request_.max_settle_time), rest,
+                  [&] {
+                    hand_.move_palm(T_start);
+                    hand_.hold(dt_);
+                    time_ += dt_;
+                  });
     settled_ = world_.object_pose();
   }
 
@@ -195,7 +185,8 @@ LiftResult check_grasp(const Scene& truth, const HandModel& hand, const PlannedG
   Eigen::Isometry3d T_start = grasp.pose;
   T_start.translation() -= request.approach_distance * approach;
 
-  LiftWorld world(truth, request.object, object_mass(object, request));
+  LiftWorld world(truth, request.object,
+                  object_mass(object, request.density, request.default_density));
   const FingerDrive drive{request.proximal_torque, request.distal_torque,
                           request.closing_speed,   request.stall_lag,
                           request.finger_force,    request.linear_closing_speed,

@@ -1,25 +1,22 @@
 #include <cmath>
-#include <primgrasp/objects/error.hpp>
 #include <primgrasp/physics/check_grasp.hpp>
-#include <sstream>
+
+#include "request_checks.hpp"
 
 namespace primgrasp {
 
 namespace {
 
+constexpr const char* kRequest = "LiftRequest";
+
 void require(bool ok, const char* field, const char* rule, double value) {
-  if (ok) return;
-  std::ostringstream message;
-  message << "LiftRequest." << field << ": must be " << rule << ", got " << value;
-  throw InputError(message.str());
+  physics_detail::require(ok, kRequest, field, rule, value);
 }
-
 void require_positive(double value, const char* field) {
-  require(std::isfinite(value) && value > 0.0, field, "positive", value);
+  physics_detail::require_positive(value, kRequest, field);
 }
-
 void require_non_negative(double value, const char* field) {
-  require(std::isfinite(value) && value >= 0.0, field, ">= 0", value);
+  physics_detail::require_non_negative(value, kRequest, field);
 }
 
 }  // namespace

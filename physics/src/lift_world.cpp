@@ -152,6 +152,21 @@ bool LiftWorld::object_at_rest(double speed, double angular_speed) const {
          object_body_->getAngularVelocity().length() < btScalar(angular_speed);
 }
 
+LiftWorld::SettleOutcome LiftWorld::settle(double dt, int min_steps, int max_steps,
+                                           const RestCriterion& rest,
+                                           const std::function<void()>& before_step) {
+  SettleOutcome outcome;
+  int still = 0;
+  while (outcome.steps < max_steps && (outcome.steps < min_steps || still < rest.steps)) {
+    before_step();
+    step(dt);
+    ++outcome.steps;
+    still = object_at_rest(rest.speed, rest.angular_speed) ? still + 1 : 0;
+  }
+  outcome.at_rest = still >= rest.steps;
+  return outcome;
+}
+
 bool LiftWorld::hand_touches_table(const HandRig& hand) {
   if (!table_body_) return false;
   // The kinematic palm and the static table make no manifold: ask for their closest points.

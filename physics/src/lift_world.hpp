@@ -9,6 +9,7 @@
 #include <BulletDynamics/ConstraintSolver/btSequentialImpulseConstraintSolver.h>
 #include <BulletDynamics/Dynamics/btDiscreteDynamicsWorld.h>
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <primgrasp/objects/scene.hpp>
@@ -46,6 +47,23 @@ class LiftWorld {
   /// The object's centre moves slower than `speed` (m/s) and it turns slower than
   /// `angular_speed` (rad/s).
   bool object_at_rest(double speed, double angular_speed) const;
+
+  /// When the object counts as at rest: slower than `speed` (m/s) and `angular_speed` (rad/s)
+  /// for `steps` consecutive steps.
+  struct RestCriterion {
+    double speed = 2e-3;
+    double angular_speed = 0.02;
+    int steps = 50;
+  };
+  struct SettleOutcome {
+    int steps = 0;         ///< steps taken
+    bool at_rest = false;  ///< the criterion held at the end
+  };
+  /// Steps the world (dt s a step, `before_step` called before each: the check holds its hand
+  /// there) for at least `min_steps` and on until the object is at rest, at most `max_steps`.
+  /// check_grasp()'s settle stage and settle_scene() both settle with this.
+  SettleOutcome settle(double dt, int min_steps, int max_steps, const RestCriterion& rest,
+                       const std::function<void()>& before_step);
   /// Any hand body touching the table (penetrating it by any amount).
   bool hand_touches_table(const HandRig& hand);
   /// The hand's contacts on the object (points closer than 1 mm), forces over the last step dt.

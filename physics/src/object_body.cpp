@@ -144,6 +144,12 @@ Eigen::Matrix3d inertia_about(const std::vector<Piece>& pieces, const std::vecto
 
 double body_volume(const Object& object) { return mass_properties(object).volume; }
 
+double object_mass(const Object& object, std::optional<double> density, double default_density) {
+  if (density) return body_volume(object) * *density;
+  if (object.mass > 0.0) return object.mass;
+  return body_volume(object) * default_density;
+}
+
 ObjectBody make_object_body(const Object& object, double mass) {
   std::vector<Piece> pieces;
   if (object.mesh && !object.mesh->mesh.empty()) {

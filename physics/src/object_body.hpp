@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <primgrasp/objects/object.hpp>
 #include <vector>
 
@@ -35,5 +36,9 @@ ObjectBody make_object_body(const Object& object, double mass);
 
 /// The volume of `object`'s body (objects/'s mass_properties()).
 double body_volume(const Object& object);
+
+/// kg: volume x `density` when given (or when the object has no positive mass: then x
+/// `default_density`), else the object's mass.
+double object_mass(const Object& object, std::optional<double> density, double default_density);
 
 }  // namespace primgrasp::physics_detail
