@@ -125,15 +125,17 @@ nlohmann::json run_json(const trial::TrialRun& run, const std::string& object,
     primitive["inliers"] = run.inliers[p];
     primitives.push_back(primitive);
   }
-  nlohmann::json out = {{"trial", run.trial + 1},
-                        {"cloud_seed", run.cloud_seed},
-                        {"perception_seed", run.perception_seed},
-                        {"camera", pose_json(run.T_truth_camera)},
-                        {"cloud_points", run.cloud_points},
-                        {"perceived_parts", run.perceived_parts},
-                        {"primitives", primitives},
-                        {"heuristic", method_json(run.heuristic, object, hand)},
-                        {"planner", method_json(run.planner, object, hand)}};
+  nlohmann::json out = {
+      {"trial", run.trial + 1},
+      {"cloud_seed", run.cloud_seed},
+      {"perception_seed", run.perception_seed},
+      {"camera", pose_json(run.T_truth_camera)},
+      {"cloud_points", run.cloud_points},
+      {"settled", {{"moved_m", run.settle_moved}, {"turned_rad", run.settle_turned}}},
+      {"perceived_parts", run.perceived_parts},
+      {"primitives", primitives},
+      {"heuristic", method_json(run.heuristic, object, hand)},
+      {"planner", method_json(run.planner, object, hand)}};
   if (!run.perception_failure.empty()) out["perception_failure"] = run.perception_failure;
   if (verify) {
     out["planner_verify"] = method_json(run.verified, object, hand);

@@ -153,6 +153,23 @@ TEST(RunTrials, BottleIsPlannedOnItsBodyCylinder) {
   EXPECT_GE(run.perceived_parts, 1);
 }
 
+// The camera sees each true object where physics has it: the cuddly toy of the scene file is
+// not in a pose it rests in (it rolled 2.7 cm in the check's settle, after the camera had seen
+// it), the box is.
+TEST(RunTrials, TheTrueObjectComesToRestBeforeTheCameraSeesIt) {
+  const HandModel hand = HandModel::barrett();
+  TrialRequest request;
+  request.plan.top_k = 1;
+  const TrialRun toy = run_trial(thesis_scene(), object_index("cuddly_toy"), 0, hand, request);
+  EXPECT_GT(toy.settle_moved, 0.005);
+  const TrialRun box = run_trial(thesis_scene(), object_index("box"), 0, hand, request);
+  EXPECT_LT(box.settle_moved, 0.001);
+  EXPECT_LT(box.settle_turned, 0.01);
+  request.settle = false;
+  const TrialRun as_given = run_trial(thesis_scene(), object_index("cuddly_toy"), 0, hand, request);
+  EXPECT_EQ(as_given.settle_moved, 0.0);
+}
+
 // Verified selection adds a third grasp; the planner needs more of its ranking for it (top_k),
 // which must not change its best grasp nor the heuristic's.
 TEST(RunTrials, VerificationChoosesTheFirstMostHeldCandidateAndLeavesTheOtherColumnsAlone) {

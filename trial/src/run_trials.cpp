@@ -11,6 +11,7 @@
 #include <primgrasp/camera/render.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/perception/perception.hpp>
+#include <primgrasp/physics/settle_scene.hpp>
 #include <primgrasp/planner/obstacle_cloud.hpp>
 #include <primgrasp/trial/run_trials.hpp>
 #include <random>
@@ -238,6 +239,7 @@ void validate(const TrialRequest& r) {
   validate(r.plan);
   validate(r.lift);
   if (r.verify) validate(*r.verify);
+  validate(r.settling);
 }
 
 PlannedGrasp transformed(const PlannedGrasp& grasp, const Eigen::Isometry3d& T) {
@@ -259,12 +261,20 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
   if (object >= truth.objects.size())
     throw InputError("run_trial: object " + std::to_string(object) + " is out of range (" +
                      std::to_string(truth.objects.size()) + " objects)");
-  const Scene world = alone(truth, object);
   const Vector3d up = truth.table->normal;
-  const Vector3d center = bounds(collision_mesh(truth.objects[object])).center();
 
   TrialRun run;
   run.trial = trial;
+  // The camera must see the object where physics has it: a true scene need not give it in a
+  // pose it rests in (the cuddly toy rocks), so it first comes to rest on the table alone.
+  Scene world = alone(truth, object);
+  if (request.settle) {
+    const SettleResult settled = settle_scene(world, request.settling);
+    world = settled.scene;
+    run.settle_moved = settled.objects.front().moved;
+    run.settle_turned = settled.objects.front().turned;
+  }
+  const Vector3d center = bounds(collision_mesh(world.objects.front())).center();
   std::mt19937_64 camera_rng(trial_seed(request.seed, object, trial, kCamera));
   run.T_truth_camera = camera_pose(center, up, request.viewpoint, camera_rng);
 

@@ -20,6 +20,7 @@
 #include <primgrasp/perception/perception_request.hpp>
 #include <primgrasp/physics/check_grasp.hpp>
 #include <primgrasp/physics/positioning_error.hpp>
+#include <primgrasp/physics/settle_scene.hpp>
 #include <primgrasp/physics/verified_selection.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <string>
@@ -65,6 +66,12 @@ struct TrialRequest {
   /// The physics check's options; its object is set per trial, and its mu follows plan.mu
   /// when that is set.
   LiftRequest lift;
+  /// Each trial's object first comes to rest on the table alone (settle_scene() with
+  /// `settling`), and the camera and the physics see it in that pose: a true scene need not
+  /// give an object in a pose it rests in. false: as given (the check still settles it, but
+  /// after the camera saw it elsewhere).
+  bool settle = true;
+  SettleRequest settling;
   PositioningError positioning_error;
   /// Simulation-verified selection (a third method, "planner+verify"): the planner's top
   /// `candidates` grasps are checked in physics on the PERCEIVED scene (the target's
@@ -104,6 +111,10 @@ struct TrialRun {
   int trial = 0;                 ///< 0-based
   std::uint64_t cloud_seed = 0;  ///< the render's noise seed
   std::uint64_t perception_seed = 0;
+  /// How far the true object moved (m) and turned (rad) coming to rest before the camera saw
+  /// it (TrialRequest::settle; 0 without).
+  double settle_moved = 0.0;
+  double settle_turned = 0.0;
   Eigen::Isometry3d T_truth_camera = Eigen::Isometry3d::Identity();  ///< the camera pose
   std::size_t cloud_points = 0;  ///< finite points of the rendered cloud
   /// The perceived object's primitives (best first) in the truth frame, with their inliers.
