@@ -368,12 +368,30 @@ TrialResult run_trials(const Scene& truth, const HandModel& hand, const TrialReq
   const std::size_t n_trials = static_cast<std::size_t>(request.trials);
   std::vector<TrialRun> runs(n_objects * n_trials);
   tbb::task_arena arena(request.threads > 0 ? request.threads : tbb::task_arena::automatic);
+  // Each object comes to rest once, not once per trial (run_trial's settle, the same result:
+  // settle_scene is deterministic), then the trials run on the settled truth.
+  Scene settled = truth;
+  std::vector<SettledObject> motions(n_objects);
+  TrialRequest trial_request = request;
+  if (request.settle) {
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, n_objects, [&](std::size_t i) {
+        const SettleResult rest = settle_scene(alone(truth, i), request.settling);
+        settled.objects[i] = rest.scene.objects.front();
+        motions[i] = rest.objects.front();
+      });
+    });
+    trial_request.settle = false;
+  }
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size(), 1),
                       [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t j = range.begin(); j != range.end(); ++j)
-                          runs[j] = run_trial(truth, j / n_trials, static_cast<int>(j % n_trials),
-                                              hand, request);
+                        for (std::size_t j = range.begin(); j != range.end(); ++j) {
+                          runs[j] = run_trial(settled, j / n_trials, static_cast<int>(j % n_trials),
+                                              hand, trial_request);
+                          runs[j].settle_moved = motions[j / n_trials].moved;
+                          runs[j].settle_turned = motions[j / n_trials].turned;
+                        }
                       });
   });
   TrialResult result;
