@@ -11,6 +11,7 @@
 #include <primgrasp/camera/render.hpp>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/perception/perception.hpp>
+#include <primgrasp/physics/settle_scene.hpp>
 #include <primgrasp/planner/obstacle_cloud.hpp>
 #include <primgrasp/trial/run_trials.hpp>
 #include <random>
@@ -54,20 +55,14 @@ double uniform_pm(std::mt19937_64& rng, double bound) {
   return bound * (2.0 * uniform01(rng) - 1.0);
 }
 
-/// Uniform on the unit sphere (Archimedes: z uniform in [-1, 1]).
-Vector3d unit_vector(std::mt19937_64& rng) {
-  const double z = 2.0 * uniform01(rng) - 1.0, phi = 2.0 * M_PI * uniform01(rng);
-  const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
-
 enum Purpose : std::uint64_t {
   kCamera = 1,
   kNoise,
   kPerception,
   kPlan,
   kHeuristicError,
-  kPlannerError
+  kPlannerError,
+  kVerify
 };
 
 /// The truth scene reduced to its table and one object: what the camera sees and the physics
@@ -160,6 +155,13 @@ std::shared_ptr<const ObservedPoints> observed_points(const perception::Percepti
   return observed;
 }
 
+LiftRequest trial_lift(const TrialRequest& request) {
+  LiftRequest lift = request.lift;
+  lift.object = 0;
+  if (request.plan.mu) lift.mu = request.plan.mu;
+  return lift;
+}
+
 /// Executes one method's planned grasp (truth frame) with its positioning error in physics.
 TrialGrasp execute(std::optional<PlannedGrasp> planned, const std::string& failure,
                    const Scene& world, const HandModel& hand, const TrialRequest& request,
@@ -169,16 +171,28 @@ TrialGrasp execute(std::optional<PlannedGrasp> planned, const std::string& failu
     out.failure = failure;
     return out;
   }
-  std::mt19937_64 rng(error_seed);
-  const Vector3d direction = unit_vector(rng);
-  const Vector3d axis = unit_vector(rng);
-  out.executed = with_positioning_error(*planned, request.positioning_error, direction, axis);
+  out.executed = with_sampled_positioning_error(*planned, request.positioning_error, error_seed);
   out.planned = std::move(planned);
-  LiftRequest lift = request.lift;
-  lift.object = 0;
-  if (request.plan.mu) lift.mu = request.plan.mu;
-  out.lift = check_grasp(world, hand, *out.executed, lift);
+  out.lift = check_grasp(world, hand, *out.executed, trial_lift(request));
   return out;
+}
+
+/// Verified selection on the perceived scene `seen` (camera frame, the target alone with the
+/// table): the robot checks the planner's grasps on what it believes, never on the truth.
+/// Returns the chosen grasp (camera frame) and fills the run's verification fields.
+std::optional<PlannedGrasp> verified_choice(const Scene& seen,
+                                            const std::vector<PlannedGrasp>& ranked,
+                                            const HandModel& hand, const TrialRequest& request,
+                                            std::size_t object, TrialRun& run) {
+  if (ranked.empty()) return std::nullopt;
+  VerifyRequest verify = *request.verify;
+  verify.seed = trial_seed(request.seed, object, run.trial, kVerify);
+  verify.lift = trial_lift(request);
+  verify.threads = 1;  // trials are the parallel unit
+  const VerifiedSelection selection = select_verified(seen, hand, ranked, verify);
+  for (const VerifiedCandidate& c : selection.candidates) run.verified_held.push_back(c.held);
+  run.verified_rank = selection.chosen;
+  return ranked[selection.chosen];
 }
 
 std::vector<std::string> union_of_types(const std::vector<TrialRun>& runs) {
@@ -224,6 +238,8 @@ void validate(const TrialRequest& r) {
   validate(r.noise, "TrialRequest.noise");
   validate(r.plan);
   validate(r.lift);
+  if (r.verify) validate(*r.verify);
+  validate(r.settling);
 }
 
 PlannedGrasp transformed(const PlannedGrasp& grasp, const Eigen::Isometry3d& T) {
@@ -238,16 +254,6 @@ PlannedGrasp transformed(const PlannedGrasp& grasp, const Eigen::Isometry3d& T) 
   return out;
 }
 
-PlannedGrasp with_positioning_error(const PlannedGrasp& grasp, const PositioningError& error,
-                                    const Vector3d& direction, const Vector3d& axis) {
-  PlannedGrasp out = grasp;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(error.angle, axis.normalized()).toRotationMatrix();
-  out.pose.linear() = R * grasp.pose.linear();
-  out.pose.translation() = grasp.pose.translation() + error.distance * direction.normalized();
-  out.approach = R * grasp.approach;
-  return out;
-}
-
 TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const HandModel& hand,
                    const TrialRequest& request) {
   validate(request);
@@ -255,12 +261,20 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
   if (object >= truth.objects.size())
     throw InputError("run_trial: object " + std::to_string(object) + " is out of range (" +
                      std::to_string(truth.objects.size()) + " objects)");
-  const Scene world = alone(truth, object);
   const Vector3d up = truth.table->normal;
-  const Vector3d center = bounds(collision_mesh(truth.objects[object])).center();
 
   TrialRun run;
   run.trial = trial;
+  // The camera must see the object where physics has it: a true scene need not give it in a
+  // pose it rests in (the cuddly toy rocks), so it first comes to rest on the table alone.
+  Scene world = alone(truth, object);
+  if (request.settle) {
+    const SettleResult settled = settle_scene(world, request.settling);
+    world = settled.scene;
+    run.settle_moved = settled.objects.front().moved;
+    run.settle_turned = settled.objects.front().turned;
+  }
+  const Vector3d center = bounds(collision_mesh(world.objects.front())).center();
   std::mt19937_64 camera_rng(trial_seed(request.seed, object, trial, kCamera));
   run.T_truth_camera = camera_pose(center, up, request.viewpoint, camera_rng);
 
@@ -313,6 +327,7 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
   target.name = truth.objects[object].name;
   seen.objects = {std::move(target)};
   PlanRequest plan_request = request.plan;
+  if (request.verify) plan_request.top_k = std::max(plan_request.top_k, request.verify->candidates);
   plan_request.method = PlanMethod::Both;
   plan_request.threads = 1;
   if (request.observed_obstacles)
@@ -321,15 +336,27 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
 
   std::optional<PlannedGrasp> heuristic, planner;
   if (planned.heuristic) heuristic = transformed(*planned.heuristic, run.T_truth_camera);
+  std::vector<PlannedGrasp> ranked;  // the planner's grasps, best first, camera frame
   for (const PlannedGrasp& g : planned.grasps)
-    if (g.method == GraspMethod::Planner) {
-      planner = transformed(g, run.T_truth_camera);
-      break;
-    }
+    if (g.method == GraspMethod::Planner) ranked.push_back(g);
+  if (!ranked.empty()) planner = transformed(ranked.front(), run.T_truth_camera);
   run.heuristic = execute(heuristic, "heuristic: " + planned.heuristic_failure, world, hand,
                           request, trial_seed(request.seed, object, trial, kHeuristicError));
   run.planner = execute(planner, "planner: no force-closure grasp", world, hand, request,
                         trial_seed(request.seed, object, trial, kPlannerError));
+  if (request.verify) {
+    std::optional<PlannedGrasp> chosen = verified_choice(seen, ranked, hand, request, object, run);
+    // The planner's error seed: the two columns differ only by the choice, and where the
+    // choice is the planner's best the outcome is the planner's (check_grasp is deterministic).
+    if (chosen && run.verified_rank == 0)
+      run.verified = run.planner;
+    else
+      run.verified =
+          execute(chosen ? std::optional<PlannedGrasp>(transformed(*chosen, run.T_truth_camera))
+                         : std::nullopt,
+                  "planner: no force-closure grasp", world, hand, request,
+                  trial_seed(request.seed, object, trial, kPlannerError));
+  }
   return run;
 }
 
@@ -341,12 +368,30 @@ TrialResult run_trials(const Scene& truth, const HandModel& hand, const TrialReq
   const std::size_t n_trials = static_cast<std::size_t>(request.trials);
   std::vector<TrialRun> runs(n_objects * n_trials);
   tbb::task_arena arena(request.threads > 0 ? request.threads : tbb::task_arena::automatic);
+  // Each object comes to rest once, not once per trial (run_trial's settle, the same result:
+  // settle_scene is deterministic), then the trials run on the settled truth.
+  Scene settled = truth;
+  std::vector<SettledObject> motions(n_objects);
+  TrialRequest trial_request = request;
+  if (request.settle) {
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, n_objects, [&](std::size_t i) {
+        const SettleResult rest = settle_scene(alone(truth, i), request.settling);
+        settled.objects[i] = rest.scene.objects.front();
+        motions[i] = rest.objects.front();
+      });
+    });
+    trial_request.settle = false;
+  }
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size(), 1),
                       [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t j = range.begin(); j != range.end(); ++j)
-                          runs[j] = run_trial(truth, j / n_trials, static_cast<int>(j % n_trials),
-                                              hand, request);
+                        for (std::size_t j = range.begin(); j != range.end(); ++j) {
+                          runs[j] = run_trial(settled, j / n_trials, static_cast<int>(j % n_trials),
+                                              hand, trial_request);
+                          runs[j].settle_moved = motions[j / n_trials].moved;
+                          runs[j].settle_turned = motions[j / n_trials].turned;
+                        }
                       });
   });
   TrialResult result;
@@ -360,6 +405,7 @@ TrialResult run_trials(const Scene& truth, const HandModel& hand, const TrialReq
     for (const TrialRun& run : trials.runs) {
       trials.held_heuristic += run.heuristic.held() ? 1 : 0;
       trials.held_planner += run.planner.held() ? 1 : 0;
+      trials.held_verified += run.verified.held() ? 1 : 0;
     }
     trials.primitives_found = union_of_types(trials.runs);
     result.objects.push_back(std::move(trials));
