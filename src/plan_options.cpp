@@ -160,7 +160,10 @@ nlohmann::json planning_settings(const PlanOptions& options, const HandModel& ha
                           {"position_sigma_m", robust.position_sigma.x()},
                           {"angle_sigma_rad", robust.angle_sigma},
                           {"quantile", robust.quantile},
-                          {"pool", robust.pool}};
+                          {"pool", robust.pool},
+                          {"max_failed", robust.max_failed},
+                          {"min_p_force_closure", robust.min_p_force_closure},
+                          {"table_margin_m", robust.table_margin}};
   }
   return settings;
 }

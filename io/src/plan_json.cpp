@@ -91,6 +91,7 @@ nlohmann::json grasp_json(const PlannedGrasp& grasp, const std::string& object_n
     out["epsilon_q25"] = grasp.robustness->epsilon_q25;
     out["robust_samples"] = grasp.robustness->samples;
     out["robust_failed"] = grasp.robustness->failed;
+    out["robust_shortlisted"] = grasp.robustness->shortlisted;
   }
   return out;
 }

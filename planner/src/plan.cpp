@@ -639,19 +639,22 @@ std::vector<PlannedGrasp> ranked_planner_grasps(const ObjectPlanning& p, ObjectP
   return kept;
 }
 
-/// Robust ranking (PlanRequest::robustness): the nominal ranking's first max(pool, top_k)
-/// kept grasps and the heuristic grasp executed on the object's perturbed models, `kept`
-/// re-sorted by ranks_robustly_before() and result.beat_heuristic counted again in that order.
+/// Robust ranking (PlanRequest::robustness): of the nominal ranking's first max(pool, top_k)
+/// kept grasps and the heuristic grasp, those that can reach the top k executed on the
+/// object's perturbed models (score_robustness()), `kept` re-sorted by ranks_robustly_before()
+/// and result.beat_heuristic counted again in that order.
 void rank_robustly(std::vector<PlannedGrasp>& kept, const ObjectPlanning& p, std::size_t index,
                    ObjectPlan& result) {
   const RobustnessRequest& robust = p.request.robustness;
   const std::size_t pool = std::min(kept.size(), ranked_count(p.request));
   std::vector<PlannedGrasp*> rescored;
   for (std::size_t i = 0; i < pool; ++i) rescored.push_back(&kept[i]);
-  if (result.heuristic) rescored.push_back(&*result.heuristic);
+  PlannedGrasp* heuristic = result.heuristic ? &*result.heuristic : nullptr;
   GraspRequest grasp = scoring_request(p.request);  // as the candidates were executed
   grasp.mu = p.request.mu;
   grasp.table = p.scene.table;
+  // Raised by the margin: a hand link nearer the table than that touches it.
+  if (grasp.table) grasp.table->offset -= robust.table_margin;
   grasp.obstacles = p.obstacles;
   const planner_detail::RobustScene scene{p.grasp_object, p.collision, p.chains, grasp};
   const MassProperties& mass = p.grasp_object.mass_properties();
@@ -660,7 +663,8 @@ void rank_robustly(std::vector<PlannedGrasp>& kept, const ObjectPlanning& p, std
                                     p.request.obstacle.noise_margin, mass.max_radius);
   const std::vector<Eigen::Isometry3d> errors =
       planner_detail::hand_errors(spread, index, mass.center_of_mass);
-  planner_detail::score_robustness(rescored, scene, errors, spread, p.request.threads);
+  planner_detail::score_robustness(rescored, heuristic, static_cast<std::size_t>(p.request.top_k),
+                                   scene, errors, spread, p.request.threads);
   std::stable_sort(kept.begin(), kept.end(), ranks_robustly_before);
   if (!result.heuristic) return;
   result.beat_heuristic = 0;
@@ -730,6 +734,15 @@ void validate_robustness(const RobustnessRequest& robust) {
   if (robust.pool < 1)
     throw InputError("PlanRequest.robustness.pool: must be >= 1, got " +
                      std::to_string(robust.pool));
+  if (!(robust.max_failed >= 0.0 && robust.max_failed <= 1.0))
+    throw InputError("PlanRequest.robustness.max_failed: must be within [0, 1], got " +
+                     format_number(robust.max_failed));
+  if (!(std::isfinite(robust.table_margin) && robust.table_margin >= 0.0))
+    throw InputError("PlanRequest.robustness.table_margin: must be finite and >= 0, got " +
+                     format_number(robust.table_margin));
+  if (!(robust.min_p_force_closure >= 0.0 && robust.min_p_force_closure <= 1.0))
+    throw InputError("PlanRequest.robustness.min_p_force_closure: must be within [0, 1], got " +
+                     format_number(robust.min_p_force_closure));
 }
 
 }  // namespace
@@ -787,8 +800,7 @@ bool ranks_robustly_before(const PlannedGrasp& a, const PlannedGrasp& b) {
   if (a.robustness) {
     const GraspRobustness& ra = *a.robustness;
     const GraspRobustness& rb = *b.robustness;
-    if (ra.p_force_closure != rb.p_force_closure) return ra.p_force_closure > rb.p_force_closure;
-    if (ra.epsilon_q25 != rb.epsilon_q25) return ra.epsilon_q25 > rb.epsilon_q25;
+    if (ra.shortlisted != rb.shortlisted) return ra.shortlisted;
   }
   return ranks_before(a, b);
 }

@@ -212,23 +212,123 @@ GraspRobustness summarise(const std::vector<SampleScore>& scores, double quantil
   return robustness;
 }
 
-void score_robustness(const std::vector<PlannedGrasp*>& grasps, const RobustScene& scene,
+namespace {
+
+/// The shortlist's bar in counts of `samples` (RobustnessRequest::min_p_force_closure and
+/// max_failed): at least `closures` samples with force closure, at most `failures` failed.
+struct Bar {
+  int closures = 0;
+  int failures = 0;
+};
+
+Bar bar_of(const RobustnessRequest& request, std::size_t samples) {
+  const double n = static_cast<double>(samples);
+  // The 1e-9 keeps a bar that is an exact share of n (0.75 of 16) from rounding past it.
+  return {static_cast<int>(std::ceil(request.min_p_force_closure * n - 1e-9)),
+          static_cast<int>(std::floor(request.max_failed * n + 1e-9))};
+}
+
+/// One grasp's sequential test: its samples executed in order until the rest can no longer
+/// change whether it clears a Bar.
+class SequentialTest {
+ public:
+  SequentialTest(const RobustScene& scene, const PlannedGrasp& grasp,
+                 const std::vector<Eigen::Isometry3d>& errors, bool object_error)
+      : scene_(scene), grasp_(grasp), errors_(errors), object_error_(object_error) {}
+
+  /// Executes samples until clears(bar) is certain; without a bar, all of them.
+  void run(const std::optional<Bar>& bar) {
+    if (scores_.empty() && !errors_.empty()) reference_ = reference_travel(scene_, grasp_);
+    while (scores_.size() < errors_.size() && !(bar && decided(*bar))) {
+      const SampleScore s =
+          execute_perturbed(scene_, grasp_, errors_[scores_.size()], reference_, object_error_);
+      closures_ += s.force_closure ? 1 : 0;
+      failures_ += s.failed ? 1 : 0;
+      scores_.push_back(s);
+    }
+  }
+  bool clears(const Bar& bar) const {
+    return closures_ >= bar.closures && failures_ <= bar.failures;
+  }
+  int closures() const { return closures_; }
+  int failures() const { return failures_; }
+  const std::vector<SampleScore>& scores() const { return scores_; }
+
+ private:
+  /// Whether the remaining samples can no longer change clears(bar); never before the first
+  /// sample, so that every executed grasp reports a probability.
+  bool decided(const Bar& bar) const {
+    if (scores_.empty()) return false;
+    const int remaining = static_cast<int>(errors_.size() - scores_.size());
+    const bool certain_in = closures_ >= bar.closures && failures_ + remaining <= bar.failures;
+    const bool certain_out = closures_ + remaining < bar.closures || failures_ > bar.failures;
+    return certain_in || certain_out;
+  }
+
+  const RobustScene& scene_;
+  const PlannedGrasp& grasp_;
+  const std::vector<Eigen::Isometry3d>& errors_;
+  bool object_error_;
+  std::optional<double> reference_;
+  std::vector<SampleScore> scores_;
+  int closures_ = 0;
+  int failures_ = 0;
+};
+
+/// When no grasp clears the bar: those of the first `n` tests (all samples run) with the
+/// fewest failed samples, and of them the most closures, if any has a closure.
+std::vector<bool> best_of(const std::vector<SequentialTest>& tests, std::size_t n) {
+  auto better = [](const SequentialTest& a, const SequentialTest& b) {
+    if (a.failures() != b.failures()) return a.failures() < b.failures();
+    return a.closures() > b.closures();
+  };
+  std::vector<bool> best(n, false);
+  if (n == 0) return best;
+  const auto end = tests.begin() + static_cast<std::ptrdiff_t>(n);
+  const SequentialTest& top = *std::min_element(tests.begin(), end, better);
+  for (std::size_t i = 0; i < n; ++i) best[i] = top.closures() > 0 && !better(top, tests[i]);
+  return best;
+}
+
+}  // namespace
+
+void score_robustness(const std::vector<PlannedGrasp*>& grasps, PlannedGrasp* heuristic,
+                      std::size_t top_k, const RobustScene& scene,
                       const std::vector<Eigen::Isometry3d>& errors,
                       const RobustnessRequest& request, int threads) {
-  const std::size_t n = errors.size();
-  std::vector<std::optional<double>> references(grasps.size());
-  for_each_index(grasps.size(), threads,
-                 [&](std::size_t g) { references[g] = reference_travel(scene, *grasps[g]); });
-  std::vector<SampleScore> scores(grasps.size() * n);
-  for_each_index(scores.size(), threads, [&](std::size_t i) {
-    scores[i] = execute_perturbed(scene, *grasps[i / n], errors[i % n], references[i / n],
-                                  request.object_error);
-  });
-  for (std::size_t g = 0; g < grasps.size(); ++g)
-    grasps[g]->robustness = summarise(
-        std::vector<SampleScore>(scores.begin() + static_cast<std::ptrdiff_t>(g * n),
-                                 scores.begin() + static_cast<std::ptrdiff_t>((g + 1) * n)),
-        request.quantile);
+  std::vector<PlannedGrasp*> order = grasps;
+  if (heuristic) order.insert(order.begin(), heuristic);  // always scored: in the first wave
+  std::vector<SequentialTest> tests;
+  tests.reserve(order.size());
+  for (PlannedGrasp* g : order) tests.emplace_back(scene, *g, errors, request.object_error);
+  const Bar bar = bar_of(request, errors.size());
+
+  // Waves in the nominal order, each as many grasps as the top k still lacks: a grasp after
+  // the k-th shortlisted one cannot reach the top k. The waves depend on results alone, not
+  // on the threads, and a test's samples run in order inside one task.
+  std::size_t next = 0, listed = 0, planner_listed = 0;
+  while (next < order.size() && planner_listed < top_k) {
+    std::size_t wave = top_k - planner_listed + (next == 0 && heuristic ? 1 : 0);
+    wave = std::min(wave, order.size() - next);
+    for_each_index(wave, threads, [&](std::size_t i) { tests[next + i].run(bar); });
+    for (std::size_t i = next; i < next + wave; ++i)
+      if (tests[i].clears(bar)) {
+        ++listed;
+        if (order[i] != heuristic) ++planner_listed;
+      }
+    next += wave;
+  }
+  std::vector<bool> on_list(next, false);
+  if (listed == 0) {
+    for_each_index(next, threads, [&](std::size_t i) { tests[i].run(std::nullopt); });
+    on_list = best_of(tests, next);
+  } else {
+    for (std::size_t i = 0; i < next; ++i) on_list[i] = tests[i].clears(bar);
+  }
+  for (std::size_t i = 0; i < next; ++i) {
+    order[i]->robustness = summarise(tests[i].scores(), request.quantile);
+    order[i]->robustness->shortlisted = on_list[i];
+  }
 }
 
 }  // namespace primgrasp::planner_detail

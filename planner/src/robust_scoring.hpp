@@ -62,10 +62,24 @@ SampleScore execute_perturbed(const RobustScene& scene, const PlannedGrasp& gras
 /// their epsilons (linear between order statistics, numpy's default).
 GraspRobustness summarise(const std::vector<SampleScore>& scores, double quantile);
 
-/// Sets grasp->robustness of every grasp from its executions under every error (displacing
-/// the table too with request.object_error; request.quantile reported), on `threads`
-/// workers (0: all cores); the same at any thread count.
-void score_robustness(const std::vector<PlannedGrasp*>& grasps, const RobustScene& scene,
+/// Sets the robustness of the grasps that can reach the top k (RobustnessRequest): `grasps`
+/// (the planner's pool, in the nominal order) and `heuristic` (null: none) are executed under
+/// `errors` (displacing the table too with request.object_error) and shortlisted at
+/// request.min_p_force_closure.
+///
+/// Only what the ranking needs is executed:
+/// - the pool in waves in the nominal order, each as many grasps as the top k still lacks
+///   shortlisted ones (the heuristic in the first): a grasp after the k-th shortlisted one
+///   cannot reach the top k, so it is not executed (no robustness);
+/// - each grasp's samples in order until the rest cannot change whether it reaches the bar
+///   (a sequential test that is exact: the shortlist is the one all the samples give);
+///   its p_force_closure and quantile are of the samples executed (GraspRobustness::samples);
+/// - when no grasp reaches the bar, every executed one completes its samples and those with
+///   the best p_force_closure (above 0) are shortlisted.
+/// On `threads` workers (0: all cores); the same at any thread count (the waves depend on the
+/// results alone, a grasp's samples run in order in one task).
+void score_robustness(const std::vector<PlannedGrasp*>& grasps, PlannedGrasp* heuristic,
+                      std::size_t top_k, const RobustScene& scene,
                       const std::vector<Eigen::Isometry3d>& errors,
                       const RobustnessRequest& request, int threads);
 

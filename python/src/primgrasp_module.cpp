@@ -88,6 +88,8 @@ py::object grasp_object(const PlannedGrasp& grasp, const std::string& object, in
       grasp.robustness ? py::object(py::float_(grasp.robustness->p_force_closure)) : py::none();
   g["epsilon_q25"] =
       grasp.robustness ? py::object(py::float_(grasp.robustness->epsilon_q25)) : py::none();
+  g["robust_shortlisted"] =
+      grasp.robustness ? py::object(py::bool_(grasp.robustness->shortlisted)) : py::none();
   py::list contacts;
   for (const Contact& c : grasp.contacts) {
     py::dict contact;

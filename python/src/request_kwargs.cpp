@@ -79,6 +79,12 @@ Setters<RobustnessRequest> robustness_setters() {
       {"quantile",
        [](RobustnessRequest& r, const py::handle& v) { r.quantile = v.cast<double>(); }},
       {"pool", [](RobustnessRequest& r, const py::handle& v) { r.pool = v.cast<int>(); }},
+      {"max_failed",
+       [](RobustnessRequest& r, const py::handle& v) { r.max_failed = v.cast<double>(); }},
+      {"table_margin",
+       [](RobustnessRequest& r, const py::handle& v) { r.table_margin = v.cast<double>(); }},
+      {"min_p_force_closure",
+       [](RobustnessRequest& r, const py::handle& v) { r.min_p_force_closure = v.cast<double>(); }},
       {"seed", [](RobustnessRequest& r, const py::handle& v) { r.seed = v.cast<std::uint64_t>(); }},
   };
 }

@@ -33,7 +33,10 @@ TEST(CliPlanRobust, JsonGainsTheRobustScoresOfEveryGrasp) {
     EXPECT_GE(g["p_force_closure"].get<double>(), 0.0);
     EXPECT_LE(g["p_force_closure"].get<double>(), 1.0);
     EXPECT_GE(g["epsilon_q25"].get<double>(), 0.0);
-    EXPECT_EQ(g["robust_samples"].get<int>(), 4);
+    // The sequential test stops once the shortlist's bar is certain: 3 of 4 samples at least.
+    EXPECT_GE(g["robust_samples"].get<int>(), 3);
+    EXPECT_LE(g["robust_samples"].get<int>(), 4);
+    EXPECT_TRUE(g["robust_shortlisted"].is_boolean());
   }
   // A nominal plan has none of them (its JSON is as before).
   const auto nominal = run_cli("plan " + kBottle + " --json --top-k 3");
@@ -46,7 +49,9 @@ TEST(CliPlanRobust, RobustWithoutANumberTakesSixteenSamples) {
   const auto run = run_cli("plan " + kBottle + " --json --top-k 1 --robust --pose-sigma 2,1");
   ASSERT_EQ(run.status, 0) << run.err;
   const auto json = nlohmann::json::parse(run.out);
-  EXPECT_EQ(json["objects"][0]["grasps"][0]["robust_samples"].get<int>(), 16);
+  // 16 models: the sequential test needs 12 of them without a failure to shortlist a grasp.
+  EXPECT_GE(json["objects"][0]["grasps"][0]["robust_samples"].get<int>(), 12);
+  EXPECT_LE(json["objects"][0]["grasps"][0]["robust_samples"].get<int>(), 16);
 }
 
 TEST(CliPlanRobust, TablesShowTheRobustColumns) {

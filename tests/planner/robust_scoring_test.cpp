@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/plan.hpp>
 
@@ -38,13 +40,18 @@ TEST(RobustScoring, SamplesOfZeroSpreadEqualTheNominalScoreExactly) {
     PlanRequest nominal_request;
     nominal_request.top_k = 5;
     const ObjectPlan nominal = plan(scene, barrett(), nominal_request).objects.front();
-    const ObjectPlan robust = plan(scene, barrett(), robust_request(0.0, 0.0, 4)).objects.front();
+    PlanRequest request = robust_request(0.0, 0.0, 4);
+    request.robustness.table_margin = 0.0;  // the nominal model's own table
+    const ObjectPlan robust = plan(scene, barrett(), request).objects.front();
     ASSERT_FALSE(nominal.grasps.empty()) << file;
     ASSERT_EQ(robust.grasps.size(), nominal.grasps.size()) << file;
     for (std::size_t g = 0; g < robust.grasps.size(); ++g) {
       const PlannedGrasp& r = robust.grasps[g];
       ASSERT_TRUE(r.robustness) << file << g;
-      EXPECT_EQ(r.robustness->samples, 4);
+      // The sequential test stops once the bar is certain: 3 samples of 4 without a failure
+      // keep the failed share within 0.25.
+      EXPECT_EQ(r.robustness->samples, 3);
+      EXPECT_TRUE(r.robustness->shortlisted) << file << g;
       EXPECT_EQ(r.robustness->failed, 0) << file << g;
       EXPECT_EQ(r.robustness->p_force_closure, 1.0) << file << g;
       EXPECT_EQ(r.robustness->epsilon_q25, r.quality.epsilon) << file << g;
@@ -73,20 +80,43 @@ PlannedGrasp side_grasp(const GraspObject& model, const HandCollisionModel& hand
   return grasp;
 }
 
-/// p_force_closure of `grasp` on 32 models of a position spread `sigma` per axis.
-double p_force_closure(const planner_detail::RobustScene& scene, const PlannedGrasp& grasp,
-                       double sigma) {
-  RobustnessRequest request;
-  request.samples = 32;
-  request.position_sigma = Eigen::Vector3d::Constant(sigma);
-  request.angle_sigma = 0.0;
-  const std::vector<Eigen::Isometry3d> errors =
-      planner_detail::hand_errors(request, 0, scene.object.mass_properties().center_of_mass);
+/// The upright cylinder (r 35 mm, 150 mm tall) alone, no table, as a RobustScene.
+struct CylinderScene {
+  Object cylinder = testing::upright_cylinder();
+  GraspObject model{cylinder};
+  HandCollisionModel hand{barrett()};
+  ClosingChains chains{hand};
+  GraspRequest knobs;
+  planner_detail::RobustScene scene{model, hand, chains, knobs};
+};
+
+/// Every one of `errors` executed on `grasp` (no sequential test).
+std::vector<planner_detail::SampleScore> all_samples(const planner_detail::RobustScene& scene,
+                                                     const PlannedGrasp& grasp,
+                                                     const std::vector<Eigen::Isometry3d>& errors) {
   const std::optional<double> reference = planner_detail::reference_travel(scene, grasp);
   std::vector<planner_detail::SampleScore> scores;
   for (const Eigen::Isometry3d& error : errors)
     scores.push_back(planner_detail::execute_perturbed(scene, grasp, error, reference, false));
-  return planner_detail::summarise(scores, 0.25).p_force_closure;
+  return scores;
+}
+
+/// `samples` errors of a position spread `sigma` per axis (no rotation).
+std::vector<Eigen::Isometry3d> position_errors(const planner_detail::RobustScene& scene,
+                                               double sigma, int samples) {
+  RobustnessRequest request;
+  request.samples = samples;
+  request.position_sigma = Eigen::Vector3d::Constant(sigma);
+  request.angle_sigma = 0.0;
+  return planner_detail::hand_errors(request, 0, scene.object.mass_properties().center_of_mass);
+}
+
+/// p_force_closure of `grasp` on 32 models of a position spread `sigma` per axis.
+double p_force_closure(const planner_detail::RobustScene& scene, const PlannedGrasp& grasp,
+                       double sigma) {
+  return planner_detail::summarise(all_samples(scene, grasp, position_errors(scene, sigma, 32)),
+                                   0.25)
+      .p_force_closure;
 }
 
 TEST(RobustScoring, ForceClosureProbabilityFallsAsTheSpreadGrowsNearAnEdge) {
@@ -94,19 +124,14 @@ TEST(RobustScoring, ForceClosureProbabilityFallsAsTheSpreadGrowsNearAnEdge) {
   // larger the positioning error, the more often the grasp fails (measured: 1, 0.94, 0.69,
   // 0.47 at 0, 5, 10, 20 mm), and at 10 mm more often than the same grasp at mid-height,
   // where the fingers have the whole side to meet (1 at 10 mm).
-  const Object cylinder = testing::upright_cylinder();
-  const GraspObject model(cylinder);
-  const HandCollisionModel hand(barrett());
-  const ClosingChains chains(hand);
-  const GraspRequest knobs;
-  const planner_detail::RobustScene scene{model, hand, chains, knobs};
+  const CylinderScene cylinder;
+  const GraspObject& model = cylinder.model;
+  const HandCollisionModel& hand = cylinder.hand;
+  const planner_detail::RobustScene& scene = cylinder.scene;
   const PlannedGrasp edge = side_grasp(model, hand, 0.02);
   const PlannedGrasp middle = side_grasp(model, hand, 0.075);
   ASSERT_TRUE(edge.quality.force_closure);
   ASSERT_TRUE(middle.quality.force_closure);
-  for (double sg : {0.0, 0.002, 0.005, 0.01, 0.015, 0.02})
-    std::cerr << sg << " edge " << p_force_closure(scene, edge, sg) << " mid "
-              << p_force_closure(scene, middle, sg) << "\n";
   double previous = p_force_closure(scene, edge, 0.0);
   EXPECT_EQ(previous, 1.0);
   for (double sigma : {0.005, 0.01, 0.02}) {
@@ -146,12 +171,39 @@ TEST(RobustScoring, LyingSpectacleCaseWithVerticalSpreadIsNotGraspedBelowItsLowe
   // Those that reach that low lose force closure (or meet the table) in more models.
   int low = 0;
   for (const PlannedGrasp& g : robust.grasps) {
-    if (lowest_fingertip(g, barrett()) >= 0.25 * 0.05) continue;
+    if (!g.robustness || lowest_fingertip(g, barrett()) >= 0.25 * 0.05) continue;
     ++low;
     EXPECT_LT(g.robustness->p_force_closure, best.robustness->p_force_closure);
   }
   EXPECT_GE(low, 1);  // the case has such grasps: the ranking had them to avoid
   EXPECT_GT(best.robustness->p_force_closure, 0.5);
+}
+
+TEST(RobustScoring, AHandWithinTheTableMarginFailsAndWiderMarginsFailMoreGrasps) {
+  // At zero spread every sample is the nominal model: a grasp fails in all or none. Raising
+  // the margin (the table raised by it) can only add failures, and on the lying spectacle
+  // case (a cylinder of r 25 mm lying) a margin up to 40 mm fails some grasp that 0 mm does not.
+  const Scene scene = example_scene("spectacle_case.json");
+  std::map<std::size_t, bool> failed_before;
+  int newly_failed = 0;
+  for (double margin : {0.0, 0.01, 0.02, 0.03, 0.04}) {
+    PlanRequest request = robust_request(0.0, 0.0, 4);
+    request.robustness.table_margin = margin;
+    request.robustness.max_failed = 0.0;  // a failed sample decides: all in the first wave
+    const ObjectPlan robust = plan(scene, barrett(), request).objects.front();
+    for (const PlannedGrasp& g : robust.grasps) {
+      ASSERT_TRUE(g.robustness) << margin;
+      const bool failed = g.robustness->failed > 0;
+      EXPECT_TRUE(!failed || g.robustness->failed == g.robustness->samples) << margin;
+      const auto before = failed_before.find(g.candidate);
+      if (before != failed_before.end()) {
+        EXPECT_TRUE(!before->second || failed) << margin << " " << g.candidate;
+        newly_failed += failed && !before->second ? 1 : 0;
+      }
+      failed_before[g.candidate] = failed;
+    }
+  }
+  EXPECT_GT(newly_failed, 0);
 }
 
 TEST(RobustScoring, ResultIsTheSameAtAnyThreadCount) {
@@ -170,17 +222,106 @@ TEST(RobustScoring, ResultIsTheSameAtAnyThreadCount) {
   }
 }
 
-TEST(RobustScoring, RobustRankingOrdersByProbabilityThenQuantile) {
-  const Scene scene = example_scene("box.json");
-  const ObjectPlan robust = plan(scene, barrett(), robust_request(0.005, 0.035, 8)).objects.front();
-  ASSERT_GE(robust.grasps.size(), 2u);
-  for (std::size_t g = 1; g < robust.grasps.size(); ++g) {
-    const GraspRobustness& a = *robust.grasps[g - 1].robustness;
-    const GraspRobustness& b = *robust.grasps[g].robustness;
-    EXPECT_TRUE(a.p_force_closure > b.p_force_closure ||
-                (a.p_force_closure == b.p_force_closure && a.epsilon_q25 >= b.epsilon_q25))
-        << g;
+TEST(RobustScoring, RobustRankingPutsTheShortlistFirstThenEachPartInTheNominalOrder) {
+  for (const char* file : {"box.json", "spectacle_case.json", "bottle.json"}) {
+    const Scene scene = example_scene(file);
+    const ObjectPlan robust =
+        plan(scene, barrett(), robust_request(0.005, 0.035, 16)).objects.front();
+    ASSERT_GE(robust.grasps.size(), 2u) << file;
+    ASSERT_TRUE(robust.grasps.front().robustness) << file;
+    EXPECT_TRUE(robust.grasps.front().robustness->shortlisted) << file;
+    for (std::size_t g = 1; g < robust.grasps.size(); ++g) {
+      const PlannedGrasp& a = robust.grasps[g - 1];
+      const PlannedGrasp& b = robust.grasps[g];
+      const bool a_listed = a.robustness && a.robustness->shortlisted;
+      const bool b_listed = b.robustness && b.robustness->shortlisted;
+      EXPECT_TRUE(a_listed || !b_listed) << file << g;
+      if (a_listed == b_listed && a.robustness.has_value() == b.robustness.has_value()) {
+        EXPECT_TRUE(ranks_before(a, b)) << file << g;
+      }
+    }
   }
+}
+
+/// Side grasps of the upright cylinder from its rim (often lost under a 5 mm error) down to
+/// its middle (never), in that order: a pool whose early grasps miss the bar.
+std::vector<PlannedGrasp> rim_to_middle_grasps(const CylinderScene& cylinder) {
+  std::vector<PlannedGrasp> grasps;
+  for (double below_top : {0.004, 0.008, 0.012, 0.02, 0.05, 0.075})
+    grasps.push_back(side_grasp(cylinder.model, cylinder.hand, below_top));
+  return grasps;
+}
+
+TEST(RobustScoring, SequentialTestShortlistsExactlyTheGraspsAllSamplesWould) {
+  // The sequential test stops a grasp's samples once the rest cannot change whether it clears
+  // the bar: its shortlist is the one of all 16 samples, at every bar.
+  const CylinderScene cylinder;
+  const planner_detail::RobustScene& scene = cylinder.scene;
+  const std::vector<Eigen::Isometry3d> errors = position_errors(scene, 0.008, 16);
+  std::vector<PlannedGrasp> grasps = rim_to_middle_grasps(cylinder);
+  std::vector<int> closures, failures;
+  for (const PlannedGrasp& g : grasps) {
+    const std::vector<planner_detail::SampleScore> all = all_samples(scene, g, errors);
+    closures.push_back(static_cast<int>(
+        std::count_if(all.begin(), all.end(), [](const auto& s) { return s.force_closure; })));
+    failures.push_back(static_cast<int>(
+        std::count_if(all.begin(), all.end(), [](const auto& s) { return s.failed; })));
+  }
+  ASSERT_LT(*std::min_element(closures.begin(), closures.end()), 12);  // some miss 0.75
+  ASSERT_EQ(*std::max_element(closures.begin(), closures.end()), 16);
+  int early_stops = 0;
+  for (double min_p : {0.0, 0.5, 0.75, 1.0})
+    for (double max_failed : {0.0, 0.25, 1.0}) {
+      RobustnessRequest request;
+      request.min_p_force_closure = min_p;
+      request.max_failed = max_failed;
+      std::vector<PlannedGrasp*> pool;
+      for (PlannedGrasp& g : grasps) {
+        g.robustness.reset();
+        pool.push_back(&g);
+      }
+      planner_detail::score_robustness(pool, nullptr, pool.size(), scene, errors, request, 2);
+      bool any = false;
+      for (std::size_t g = 0; g < grasps.size(); ++g)
+        any = any || (closures[g] >= std::ceil(min_p * 16 - 1e-9) &&
+                      failures[g] <= std::floor(max_failed * 16 + 1e-9));
+      if (!any) continue;  // the fallback runs every sample: not the sequential test
+      for (std::size_t g = 0; g < grasps.size(); ++g) {
+        ASSERT_TRUE(grasps[g].robustness) << min_p << " " << max_failed << " " << g;
+        const bool clears = closures[g] >= std::ceil(min_p * 16 - 1e-9) &&
+                            failures[g] <= std::floor(max_failed * 16 + 1e-9);
+        EXPECT_EQ(grasps[g].robustness->shortlisted, clears)
+            << min_p << " " << max_failed << " " << g;
+        EXPECT_LE(grasps[g].robustness->samples, 16);
+        early_stops += grasps[g].robustness->samples < 16 ? 1 : 0;
+      }
+    }
+  EXPECT_GT(early_stops, 0);  // the test saves samples
+}
+
+TEST(RobustScoring, GraspsAfterTheTopKShortlistedOnesAreNotExecuted) {
+  // Top 1 of a pool: the waves stop at the first grasp that reaches the bar; those after it
+  // cannot reach the top 1 and keep no robustness.
+  const CylinderScene cylinder;
+  const planner_detail::RobustScene& scene = cylinder.scene;
+  const std::vector<Eigen::Isometry3d> errors = position_errors(scene, 0.008, 16);
+  std::vector<PlannedGrasp> grasps = rim_to_middle_grasps(cylinder);
+  std::vector<PlannedGrasp*> pool;
+  for (PlannedGrasp& g : grasps) pool.push_back(&g);
+  RobustnessRequest request;
+  request.min_p_force_closure = 0.75;  // the rim grasps lose force closure, never the middle's
+  request.max_failed = 1.0;
+  planner_detail::score_robustness(pool, nullptr, 1, scene, errors, request, 1);
+  std::size_t first = grasps.size();
+  for (std::size_t g = 0; g < grasps.size(); ++g)
+    if (grasps[g].robustness && grasps[g].robustness->shortlisted) {
+      first = g;
+      break;
+    }
+  ASSERT_LT(first, grasps.size());
+  ASSERT_GT(first, 0u);  // the rim grasps before it were executed and missed the bar
+  for (std::size_t g = 0; g < first; ++g) EXPECT_TRUE(grasps[g].robustness) << g;
+  for (std::size_t g = first + 1; g < grasps.size(); ++g) EXPECT_FALSE(grasps[g].robustness) << g;
 }
 
 TEST(RobustScoring, QuantileIsLinearBetweenOrderStatistics) {
@@ -213,6 +354,17 @@ TEST(RobustScoring, BadRobustnessRequestIsRefusedNamingTheField) {
   request = robust_request(0.005, 0.035);
   request.robustness.quantile = 1.5;
   EXPECT_EQ(message(request), "PlanRequest.robustness.quantile: must be within [0, 1], got 1.5");
+  request = robust_request(0.005, 0.035);
+  request.robustness.max_failed = 2.0;
+  EXPECT_EQ(message(request), "PlanRequest.robustness.max_failed: must be within [0, 1], got 2");
+  request = robust_request(0.005, 0.035);
+  request.robustness.table_margin = -0.01;
+  EXPECT_EQ(message(request),
+            "PlanRequest.robustness.table_margin: must be finite and >= 0, got -0.01");
+  request = robust_request(0.005, 0.035);
+  request.robustness.min_p_force_closure = -0.5;
+  EXPECT_EQ(message(request),
+            "PlanRequest.robustness.min_p_force_closure: must be within [0, 1], got -0.5");
 }
 
 }  // namespace

@@ -146,7 +146,9 @@ def test_robustness_keyword_adds_the_robust_scores_to_every_grasp():
     for g in grasps:
         assert 0.0 <= g.p_force_closure <= 1.0
         assert 0.0 <= g.epsilon_q25
-    ranked = [(g.p_force_closure, g.epsilon_q25) for g in grasps]
-    assert [p for p, _ in ranked] == sorted((p for p, _ in ranked), reverse=True)
+    # The shortlist ranks first (RobustnessRequest::max_failed), each part in the nominal order.
+    listed = [g.robust_shortlisted for g in grasps]
+    assert listed == sorted(listed, reverse=True)
+    assert listed[0]
     with pytest.raises(ValueError, match="PlanRequest.robustness.samples: must be within"):
         primgrasp.plan(BOTTLE_SCENE, robustness={"samples": 0})

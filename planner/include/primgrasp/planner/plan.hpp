@@ -78,6 +78,18 @@ struct RobustnessRequest {
   /// The nominal ranking's first max(pool, top_k) kept planner grasps are re-executed (and the
   /// heuristic grasp, when there is one); the others cannot reach the top k. >= 1.
   int pool = 20;
+  /// The shortlist (ranks_robustly_before()): a re-executed grasp is shortlisted when at most
+  /// max_failed of its samples failed (default 0.25, in [0, 1]) and at least
+  /// min_p_force_closure of them have force closure (default 0, in [0, 1]); when no grasp of
+  /// the object clears both, those with the fewest failed samples (then the most closures).
+  /// The shortlist ranks first, in the nominal order: static force closure under the error
+  /// proved a poor judge of what physics holds (a top grasp of a box keeps it in every model
+  /// and drops it when lifted), a failed sample (the hand on the table) is a failure there too.
+  double max_failed = 0.25;
+  double min_p_force_closure = 0.0;
+  /// m, >= 0 and finite: in the perturbed models a hand link nearer the table than this
+  /// counts as on it (default 10 mm): the table is raised by it.
+  double table_margin = 0.01;
   /// Seeds the perturbations (the CLI's --seed): sample s of object o draws its error from
   /// its own generator seeded by (seed, o, s), so the result is the same at any thread count.
   std::uint64_t seed = 1;
@@ -91,6 +103,8 @@ struct GraspRobustness {
   /// The request's quantile (default 25th percentile) of the samples' epsilon (0 where a
   /// sample has no force closure), linear between order statistics (numpy's default).
   double epsilon_q25 = 0.0;
+  /// Whether the grasp is on its object's shortlist (RobustnessRequest::min_p_force_closure).
+  bool shortlisted = false;
 };
 
 /// Options of plan(). Lengths in metres, angles in radians, in the input (scene) frame.
@@ -173,8 +187,9 @@ struct PlannedGrasp {
 /// the ranking is the same at any thread count.
 bool ranks_before(const PlannedGrasp& a, const PlannedGrasp& b);
 
-/// The robust order: grasps with a robustness score first, by p_force_closure, then
-/// epsilon_q25 (both larger first), then ranks_before(). Total, like ranks_before().
+/// The robust order: shortlisted grasps first (GraspRobustness::shortlisted), then the other
+/// re-executed grasps, then those without a robustness score; within each, ranks_before().
+/// Total, like ranks_before().
 bool ranks_robustly_before(const PlannedGrasp& a, const PlannedGrasp& b);
 
 /// The plan of one object.
