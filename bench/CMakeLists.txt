@@ -13,6 +13,9 @@ foreach(source ${bench_sources})
   target_link_libraries(${name} PRIVATE primgrasp::objects primgrasp::hands primgrasp::camera
     primgrasp::perception primgrasp::planner primgrasp::physics primgrasp::io
     primgrasp::test_support benchmark::benchmark)
+  if(name STREQUAL "physics_convergence_bench")
+    target_link_libraries(${name} PRIVATE TBB::tbb)
+  endif()
   if(name STREQUAL "trial_bench")
     target_link_libraries(${name} PRIVATE primgrasp::trial)
   endif()

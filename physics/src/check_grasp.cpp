@@ -77,7 +77,8 @@ class LiftRun {
       Eigen::Isometry3d T = T_grasp;
       T.translation() = move.at((k + 1) * dt_);
       step(T, [this] { hand_.hold(dt_); });
-      if (world_.hand_touches_table(hand_) && fail(LiftStage::Table)) return false;
+      if (world_.hand_touches_table(hand_, request_.table_penetration) && fail(LiftStage::Table))
+        return false;
       const auto [moved, turned] = deviation(settled_, world_.object_pose());
       if ((moved > request_.held_distance || turned > request_.held_angle) &&
           fail(LiftStage::Approach))
@@ -92,11 +93,13 @@ class LiftRun {
     const int max_steps = steps_for(request_.max_closing_time);
     for (int k = 0; k < max_steps && !hand_.all_stalled(); ++k) {
       step(T, [this] { hand_.close(dt_); });
-      if (world_.hand_touches_table(hand_) && fail(LiftStage::Table)) return false;
+      if (world_.hand_touches_table(hand_, request_.table_penetration) && fail(LiftStage::Table))
+        return false;
     }
     for (int k = 0; k < steps_for(request_.grip_time); ++k) {
       step(T, [this] { hand_.hold(dt_); });
-      if (world_.hand_touches_table(hand_) && fail(LiftStage::Table)) return false;
+      if (world_.hand_touches_table(hand_, request_.table_penetration) && fail(LiftStage::Table))
+        return false;
     }
     // Contacts before the release: re-adding the object to the world clears its manifolds.
     const bool touching = !world_.hand_contacts(hand_, dt_).empty();
@@ -186,7 +189,8 @@ LiftResult check_grasp(const Scene& truth, const HandModel& hand, const PlannedG
   T_start.translation() -= request.approach_distance * approach;
 
   LiftWorld world(truth, request.object,
-                  object_mass(object, request.density, request.default_density));
+                  object_mass(object, request.density, request.default_density),
+                  SolverSettings{request.solver_iterations, request.solver_residual});
   const FingerDrive drive{request.proximal_torque, request.distal_torque,
                           request.closing_speed,   request.stall_lag,
                           request.finger_force,    request.linear_closing_speed,

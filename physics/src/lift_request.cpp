@@ -36,10 +36,13 @@ void validate(const LiftRequest& r) {
   require_non_negative(r.shake_time_per_axis, "shake_time_per_axis");
   require_positive(r.time_step, "time_step");
   require(r.time_step <= 0.01, "time_step", "at most 0.01 s", r.time_step);
+  require(r.solver_iterations >= 1, "solver_iterations", ">= 1", r.solver_iterations);
+  require_non_negative(r.solver_residual, "solver_residual");
   if (r.density) require_positive(*r.density, "density");
   require_positive(r.default_density, "default_density");
   require_positive(r.held_distance, "held_distance");
   require_positive(r.held_angle, "held_angle");
+  require_non_negative(r.table_penetration, "table_penetration");
   if (r.mu) require_positive(*r.mu, "mu");
   require_positive(r.proximal_torque, "proximal_torque");
   require_positive(r.distal_torque, "distal_torque");

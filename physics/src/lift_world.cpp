@@ -12,9 +12,6 @@ namespace {
 
 constexpr double kGravity = 9.81;          ///< m/s^2
 constexpr double kContactDistance = 1e-3;  ///< m: a hand point this close touches the object
-/// Solver iterations per step: twice Bullet's default (10), for the stiff chains of a kinematic
-/// palm, light finger links and a heavier object.
-constexpr int kSolverIterations = 20;
 
 /// Bullet calls this for every new contact point involving a body flagged
 /// CF_CUSTOM_MATERIAL_CALLBACK (every hand body): a hand-object point takes the friction of the
@@ -51,11 +48,15 @@ const HandBody* hand_body(const HandRig& hand, const btCollisionObject* object) 
 
 }  // namespace
 
-LiftWorld::LiftWorld(const Scene& truth, std::size_t grasped, double mass) {
+LiftWorld::LiftWorld(const Scene& truth, std::size_t grasped, double mass,
+                     const SolverSettings& solver) {
   install_friction_callback();
   world_ = std::make_unique<btDiscreteDynamicsWorld>(&dispatcher_, &broadphase_, &solver_,
                                                      &configuration_);
-  world_->getSolverInfo().m_numIterations = kSolverIterations;
+  world_->getSolverInfo().m_numIterations = solver.iterations;
+  // The solver stops a step's iterations early once the squared impulse change of an
+  // iteration falls below this (0: always all of them).
+  world_->getSolverInfo().m_leastSquaresResidualThreshold = btScalar(solver.residual);
   // Two friction directions per contact, cached between steps: with one, a can held in a
   // wrap grasp creeps and spins under the lift (measured on the can's top 4 planner grasps,
   // with the full turn as the test: none held with one direction, 3 with two).
@@ -167,17 +168,20 @@ LiftWorld::SettleOutcome LiftWorld::settle(double dt, int min_steps, int max_ste
   return outcome;
 }
 
-bool LiftWorld::hand_touches_table(const HandRig& hand) {
+bool LiftWorld::hand_touches_table(const HandRig& hand, double penetration) {
   if (!table_body_) return false;
   // The kinematic palm and the static table make no manifold: ask for their closest points.
+  const btScalar depth = btScalar(-penetration);
   struct Touch : btCollisionWorld::ContactResultCallback {
+    explicit Touch(btScalar d) : depth(d) {}
+    btScalar depth;
     bool touched = false;
     btScalar addSingleResult(btManifoldPoint& p, const btCollisionObjectWrapper*, int, int,
                              const btCollisionObjectWrapper*, int, int) override {
-      if (p.getDistance() < 0) touched = true;
+      if (p.getDistance() < depth) touched = true;
       return 0;
     }
-  } touch;
+  } touch(depth);
   world_->contactPairTest(const_cast<btRigidBody*>(&hand.palm_body()), table_body_.get(), touch);
   if (touch.touched) return true;
   for (int m = 0; m < dispatcher_.getNumManifolds(); ++m) {
@@ -188,7 +192,7 @@ bool LiftWorld::hand_touches_table(const HandRig& hand) {
                       (b == table_body_.get() && hand_body(hand, a));
     if (!pair) continue;
     for (int i = 0; i < manifold->getNumContacts(); ++i)
-      if (manifold->getContactPoint(i).getDistance() < 0) return true;
+      if (manifold->getContactPoint(i).getDistance() < depth) return true;
   }
   return false;
 }

@@ -21,11 +21,18 @@
 
 namespace primgrasp::physics_detail {
 
+/// The sequential-impulse solver's effort per step (LiftRequest's solver fields).
+struct SolverSettings {
+  int iterations = 20;
+  double residual = 0.0;  ///< (N s)^2: stop a step's iterations early below this; 0: never
+};
+
 class LiftWorld {
  public:
   /// The world of `truth` with truth.objects[grasped] free (mass `mass` kg) and the others
-  /// static. Gravity is -9.81 m/s^2 along the table normal (the scene's -z without a table).
-  LiftWorld(const Scene& truth, std::size_t grasped, double mass);
+  /// static, solved with `solver`. Gravity is -9.81 m/s^2 along the table normal (the scene's
+  /// -z without a table).
+  LiftWorld(const Scene& truth, std::size_t grasped, double mass, const SolverSettings& solver);
   ~LiftWorld();
   LiftWorld(const LiftWorld&) = delete;
   LiftWorld& operator=(const LiftWorld&) = delete;
@@ -64,8 +71,8 @@ class LiftWorld {
   /// check_grasp()'s settle stage and settle_scene() both settle with this.
   SettleOutcome settle(double dt, int min_steps, int max_steps, const RestCriterion& rest,
                        const std::function<void()>& before_step);
-  /// Any hand body touching the table (penetrating it by any amount).
-  bool hand_touches_table(const HandRig& hand);
+  /// Any hand body penetrating the table deeper than `penetration` (m).
+  bool hand_touches_table(const HandRig& hand, double penetration);
   /// The hand's contacts on the object (points closer than 1 mm), forces over the last step dt.
   std::vector<LiftContact> hand_contacts(const HandRig& hand, double dt) const;
 

@@ -30,7 +30,8 @@ int steps_for(double duration, double dt) { return int(std::ceil(duration / dt -
 /// Object `index` of `scene` settled in the check's world, the others static.
 SettledObject settle_object(const Scene& scene, std::size_t index, const SettleRequest& request) {
   const Object& object = scene.objects[index];
-  LiftWorld world(scene, index, object_mass(object, request.density, request.default_density));
+  LiftWorld world(scene, index, object_mass(object, request.density, request.default_density),
+                  SolverSettings{request.solver_iterations, request.solver_residual});
   const double dt = request.time_step;
   const LiftWorld::RestCriterion rest{request.rest_speed, request.rest_angular_speed,
                                       std::max(1, steps_for(request.rest_time, dt))};
@@ -52,6 +53,8 @@ void validate(const SettleRequest& r) {
   constexpr const char* kRequest = "SettleRequest";
   require_positive(r.time_step, kRequest, "time_step");
   require(r.time_step <= 0.01, kRequest, "time_step", "at most 0.01 s", r.time_step);
+  require(r.solver_iterations >= 1, kRequest, "solver_iterations", ">= 1", r.solver_iterations);
+  require_non_negative(r.solver_residual, kRequest, "solver_residual");
   require_non_negative(r.min_time, kRequest, "min_time");
   require(std::isfinite(r.max_time) && r.max_time >= r.min_time, kRequest, "max_time",
           ">= min_time", r.max_time);

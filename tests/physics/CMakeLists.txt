@@ -1,1 +1,1 @@
-primgrasp_add_test_suite(physics primgrasp::physics primgrasp::planner)
+primgrasp_add_test_suite(physics primgrasp::physics primgrasp::planner TBB::tbb)

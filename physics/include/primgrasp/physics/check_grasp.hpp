@@ -51,6 +51,13 @@ struct LiftRequest {
   /// and keeps a fingertip closing at 1.5 rad/s (about 0.2 m/s) to 0.2 mm a step, below the
   /// 0.5 mm shape margins, so it cannot tunnel into the object; finer steps cost time linearly.
   double time_step = 1e-3;
+  /// >= 1: iterations of Bullet's sequential-impulse solver per step (physics/README.md,
+  /// "Convergence", for how the outcome depends on it).
+  int solver_iterations = 20;
+  /// (N s)^2, >= 0: a step's solver iterations stop early once one changes the impulses by
+  /// less than this (the sum of squares over every constraint row); 0: always all
+  /// solver_iterations.
+  double solver_residual = 0.0;
   /// kg/m^3, > 0: when set, the object's mass is its volume x this density (overriding the
   /// scene's mass); nullopt (default): the scene's mass.
   std::optional<double> density;
@@ -61,6 +68,12 @@ struct LiftRequest {
   /// closing (its centre of mass moves less than held_distance, it turns less than held_angle).
   double held_distance = 0.01;              ///< m, > 0
   double held_angle = 0.17453292519943295;  ///< rad (10 deg), > 0
+  /// m, >= 0: a hand link hits the table when it sinks deeper than this into it (0: any
+  /// touch). A fingertip that closes onto the table is stopped by it and sinks less than the
+  /// 0.5 mm contact margins; the kinematic palm driven into it sinks without bound. 1 mm
+  /// removes the table from the outcomes that change with the solver's accuracy but not their
+  /// number (physics/README.md, "Convergence"), so the default stays 0.
+  double table_penetration = 0.0;
   /// Friction of every hand-object contact, > 0; nullopt (default): the material table (the
   /// link's material against the object's). The table is wood.
   std::optional<double> mu;

@@ -1,0 +1,62 @@
+// The physics check's outcome must not hang on its solver's accuracy: the trial's executed
+// grasps (tests/physics/data/trial_grasps.json) replayed at the default settings and at twice
+// the solver iterations with half the time step should keep their outcome (held or not).
+#include <gtest/gtest.h>
+
+#include <primgrasp/objects/error.hpp>
+#include <primgrasp/physics/check_grasp.hpp>
+
+#include "support/trial_grasps.hpp"
+
+namespace primgrasp {
+namespace {
+
+const HandModel& barrett() {
+  static const HandModel hand = HandModel::barrett();
+  return hand;
+}
+
+// The goal is that almost no outcome changes (<= 2 of 51); at the default 20 iterations and
+// 1 ms, 7 do (physics/README.md, "Convergence"). The claim holds that line: more changes mean
+// the check got less converged.
+TEST(PhysicsConvergence, DoublingSolverAccuracyChangesAtMostEightOfTheTrialsFiftyOneHeldOutcomes) {
+  const std::vector<testing::TrialGrasp> grasps = testing::trial_grasps();
+  ASSERT_EQ(grasps.size(), 51u);
+  const LiftRequest standard;
+  LiftRequest finer = standard;
+  finer.solver_iterations *= 2;
+  finer.time_step /= 2;
+  const std::vector<LiftResult> a = testing::replay_trial_grasps(grasps, barrett(), standard, 2);
+  const std::vector<LiftResult> b = testing::replay_trial_grasps(grasps, barrett(), finer, 2);
+  int changed = 0;
+  std::string which;
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    if (a[i].held == b[i].held) continue;
+    ++changed;
+    which += " " + grasps[i].label + " (" + lift_stage_name(a[i].stage) + " -> " +
+             lift_stage_name(b[i].stage) + ")";
+  }
+  EXPECT_LE(changed, 8) << "changed:" << which;
+}
+
+TEST(PhysicsConvergence, SolverFieldsOutOfRangeAreNamedInTheError) {
+  LiftRequest request;
+  request.solver_iterations = 0;
+  try {
+    validate(request);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "LiftRequest.solver_iterations: must be >= 1, got 0");
+  }
+  request = {};
+  request.solver_residual = -1;
+  try {
+    validate(request);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "LiftRequest.solver_residual: must be >= 0, got -1");
+  }
+}
+
+}  // namespace
+}  // namespace primgrasp
