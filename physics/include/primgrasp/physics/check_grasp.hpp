@@ -14,6 +14,9 @@
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/objects/scene.hpp>
 #include <primgrasp/planner/plan.hpp>
+// A true scene is checked as given; settle_scene() first brings its objects to the rest poses
+// the check's settle stage would reach, and comes with this header.
+#include <primgrasp/physics/settle_scene.hpp>
 #include <string>
 #include <vector>
 
