@@ -8,6 +8,8 @@
 #include <type_traits>
 #include <variant>
 
+#include "miller_sampling.hpp"
+
 namespace primgrasp {
 namespace {
 
@@ -19,28 +21,6 @@ std::vector<double> inner_positions(int density, double length) {
   std::vector<double> positions;
   for (int k = 1; k <= n; ++k) positions.push_back(-0.5 * length + k * length / (n + 1));
   return positions;
-}
-
-/// Miller's azimuth count S of a solid of revolution (CandidateRequest's table).
-int azimuth_steps(int density, double radius) {
-  const int per_100mm = static_cast<int>(std::floor(radius * 10.0 + 1e-9));
-  switch (density) {
-    case 1:
-      return 4 * per_100mm + 4;
-    case 2:
-      return 8 * per_100mm + 8;
-    default:
-      return 16 * static_cast<int>(std::floor(radius * 20.0 + 1e-9)) + 16;
-  }
-}
-
-/// The sampling frame's x (else y) made perpendicular to the unit axis.
-Vector3d azimuth_zero(const Eigen::Matrix3d& frame, const Vector3d& axis) {
-  for (int column = 0; column < 2; ++column) {
-    const Vector3d t = frame.col(column) - frame.col(column).dot(axis) * axis;
-    if (t.norm() > 0.42) return t.normalized();  // sin 25 deg, as the Miller sampling
-  }
-  return axis.unitOrthogonal();
 }
 
 /// Collects the pairs of one primitive that pass the width gate and the cone test.

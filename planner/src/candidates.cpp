@@ -6,16 +6,12 @@
 #include <type_traits>
 #include <variant>
 
+#include "miller_sampling.hpp"
+
 namespace primgrasp {
 namespace {
 
 using Eigen::Vector3d;
-
-/// floor(length in mm / unit_mm), GraspIt!'s (int)(x / unit) on millimetres. The 1e-9 keeps a
-/// length such as 0.1 m from flooring to 0 through roundoff.
-int floor_mm(double length_m, double unit_mm) {
-  return static_cast<int>(std::floor(length_m * 1000.0 / unit_mm + 1e-9));
-}
 
 /// P, S, R and the flips of one density mode (see the header's table).
 struct Density {
@@ -28,11 +24,11 @@ struct Density {
 Density revolution_density(int mode, double radius, double length) {
   switch (mode) {
     case 1:
-      return {1, 4 * floor_mm(radius, 100.0) + 4, 2, false};
+      return {1, azimuth_steps(mode, radius), 2, false};
     case 2:
-      return {2 * floor_mm(length, 100.0) + 1, 8 * floor_mm(radius, 100.0) + 8, 4, false};
+      return {2 * floor_mm(length, 100.0) + 1, azimuth_steps(mode, radius), 4, false};
     default:
-      return {2 * floor_mm(length, 80.0) + 3, 16 * floor_mm(radius, 50.0) + 16, 4, true};
+      return {2 * floor_mm(length, 80.0) + 3, azimuth_steps(mode, radius), 4, true};
   }
 }
 
@@ -89,17 +85,6 @@ class CandidateSink {
   std::vector<GraspCandidate> candidates_;
 };
 
-/// The sampling frame's x projected perpendicular to the unit axis (its y when x is within
-/// about 25 deg of the axis): the azimuth-0 direction of solids of revolution.
-Vector3d reference_perpendicular(const Eigen::Matrix3d& frame, const Vector3d& axis) {
-  for (int column = 0; column < 2; ++column) {
-    const Vector3d v = frame.col(column);
-    const Vector3d t = v - v.dot(axis) * axis;
-    if (t.norm() > 0.42) return t.normalized();  // sin 25 deg
-  }
-  return axis.unitOrthogonal();  // unreachable for an orthonormal frame
-}
-
 void sample(const Sphere& sphere, const Density& d, CandidateSink& sink) {
   const CandidateRequest& request = sink.request();
   if (2.0 * sphere.radius > request.max_span) return;
@@ -146,7 +131,7 @@ void add_side_pair(CandidateSink& sink, const Vector3d& surface_point, const Vec
 void sample(const Cylinder& cylinder, const Density& d, CandidateSink& sink) {
   const CandidateRequest& request = sink.request();
   const Vector3d& axis = cylinder.axis;
-  const Vector3d e0 = reference_perpendicular(request.sampling_frame, axis);
+  const Vector3d e0 = azimuth_zero(request.sampling_frame, axis);
   const Vector3d e1 = axis.cross(e0);
   const double diameter = 2.0 * cylinder.radius;
   const Vector3d top = cylinder.center + 0.5 * cylinder.height * axis;
@@ -176,7 +161,7 @@ void sample(const Cylinder& cylinder, const Density& d, CandidateSink& sink) {
 void sample(const Cone& cone, const Density& d, CandidateSink& sink) {
   const CandidateRequest& request = sink.request();
   const Vector3d& axis = cone.axis;  // apex -> base
-  const Vector3d e0 = reference_perpendicular(request.sampling_frame, axis);
+  const Vector3d e0 = azimuth_zero(request.sampling_frame, axis);
   const Vector3d e1 = axis.cross(e0);
   const double tan_a = std::tan(cone.half_angle);
   const double far = cone.offset + cone.height;  // apex -> base cap
