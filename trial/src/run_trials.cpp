@@ -254,6 +254,80 @@ PlannedGrasp transformed(const PlannedGrasp& grasp, const Eigen::Isometry3d& T) 
   return out;
 }
 
+namespace {
+
+/// The hand-mounted camera's noisy view of `world` for one trial: the camera pose and cloud
+/// seed into `run`, with the count of points it returned.
+RenderedCloud render_trial_view(const Scene& world, const Vector3d& center, const Vector3d& up,
+                                std::size_t object, int trial, const TrialRequest& request,
+                                TrialRun& run) {
+  std::mt19937_64 camera_rng(trial_seed(request.seed, object, trial, kCamera));
+  run.T_truth_camera = camera_pose(center, up, request.viewpoint, camera_rng);
+  RenderRequest render_request;
+  render_request.intrinsics = request.intrinsics;
+  render_request.noise_model = request.noise;
+  render_request.T_scene_camera = run.T_truth_camera;
+  render_request.seed = run.cloud_seed = trial_seed(request.seed, object, trial, kNoise);
+  render_request.threads = 1;  // trials are the parallel unit
+  RenderedCloud rendered = render(world, render_request);
+  for (const pcl::PointXYZ& p : rendered.cloud.points)
+    if (std::isfinite(p.z)) ++run.cloud_points;
+  return rendered;
+}
+
+/// Records that perception gave nothing to plan for, and why, as both methods' failure.
+void fail_perception(const std::string& why, TrialRun& run) {
+  run.perception_failure = why;
+  run.heuristic.failure = run.planner.failure = "perception: " + why;
+}
+
+/// What the robot believes: the scene of the perceived object `match` alone (with the table),
+/// named as the true object; nullopt when to_scene left it out (it has no primitive).
+std::optional<Scene> believed_scene(const perception::PerceptionResult& perceived, int match,
+                                    const std::string& name) {
+  const perception::PerceivedScene seen_objects = perception::to_scene(perceived);
+  Scene seen = seen_objects.scene;
+  const auto found = std::find(seen_objects.detected_object.begin(),
+                               seen_objects.detected_object.end(), static_cast<std::size_t>(match));
+  if (found == seen_objects.detected_object.end()) return std::nullopt;
+  Object target =
+      seen.objects[static_cast<std::size_t>(found - seen_objects.detected_object.begin())];
+  target.name = name;
+  seen.objects = {std::move(target)};
+  return seen;
+}
+
+/// Each method's best grasp (and the verified choice) executed with the robot's positioning
+/// error on the true `world`, into `run`.
+void execute_methods(const Scene& seen, const ObjectPlan& planned, const Scene& world,
+                     std::size_t object, int trial, const HandModel& hand,
+                     const TrialRequest& request, TrialRun& run) {
+  std::optional<PlannedGrasp> heuristic, planner;
+  if (planned.heuristic) heuristic = transformed(*planned.heuristic, run.T_truth_camera);
+  std::vector<PlannedGrasp> ranked;  // the planner's grasps, best first, camera frame
+  for (const PlannedGrasp& g : planned.grasps)
+    if (g.method == GraspMethod::Planner) ranked.push_back(g);
+  if (!ranked.empty()) planner = transformed(ranked.front(), run.T_truth_camera);
+  run.heuristic = execute(heuristic, "heuristic: " + planned.heuristic_failure, world, hand,
+                          request, trial_seed(request.seed, object, trial, kHeuristicError));
+  run.planner = execute(planner, "planner: no force-closure grasp", world, hand, request,
+                        trial_seed(request.seed, object, trial, kPlannerError));
+  if (!request.verify) return;
+  std::optional<PlannedGrasp> chosen = verified_choice(seen, ranked, hand, request, object, run);
+  // The planner's error seed: the two columns differ only by the choice, and where the
+  // choice is the planner's best the outcome is the planner's (check_grasp is deterministic).
+  if (chosen && run.verified_rank == 0)
+    run.verified = run.planner;
+  else
+    run.verified =
+        execute(chosen ? std::optional<PlannedGrasp>(transformed(*chosen, run.T_truth_camera))
+                       : std::nullopt,
+                "planner: no force-closure grasp", world, hand, request,
+                trial_seed(request.seed, object, trial, kPlannerError));
+}
+
+}  // namespace
+
 TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const HandModel& hand,
                    const TrialRequest& request) {
   validate(request);
@@ -275,18 +349,7 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
     run.settle_turned = settled.objects.front().turned;
   }
   const Vector3d center = bounds(collision_mesh(world.objects.front())).center();
-  std::mt19937_64 camera_rng(trial_seed(request.seed, object, trial, kCamera));
-  run.T_truth_camera = camera_pose(center, up, request.viewpoint, camera_rng);
-
-  RenderRequest render_request;
-  render_request.intrinsics = request.intrinsics;
-  render_request.noise_model = request.noise;
-  render_request.T_scene_camera = run.T_truth_camera;
-  render_request.seed = run.cloud_seed = trial_seed(request.seed, object, trial, kNoise);
-  render_request.threads = 1;  // trials are the parallel unit
-  const RenderedCloud rendered = render(world, render_request);
-  for (const pcl::PointXYZ& p : rendered.cloud.points)
-    if (std::isfinite(p.z)) ++run.cloud_points;
+  const RenderedCloud rendered = render_trial_view(world, center, up, object, trial, request, run);
 
   perception::PerceptionRequest perception_request = request.perception;
   perception_request.seed = run.perception_seed =
@@ -299,11 +362,11 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
   run.perceived_parts = static_cast<int>(matches.size());
   const int match = largest_object(perceived, matches);
   if (match < 0) {
-    run.perception_failure =
+    fail_perception(
         !perceived.reason.empty()
             ? perceived.reason
-            : "no perceived object within " + number(request.match_distance) + " m of the true one";
-    run.heuristic.failure = run.planner.failure = "perception: " + run.perception_failure;
+            : "no perceived object within " + number(request.match_distance) + " m of the true one",
+        run);
     return run;
   }
   for (const perception::DetectedPrimitive& p :
@@ -311,52 +374,20 @@ TrialRun run_trial(const Scene& truth, std::size_t object, int trial, const Hand
     run.primitives.push_back(primgrasp::transformed(p.primitive, run.T_truth_camera));
     run.inliers.push_back(p.inliers);
   }
-
-  const perception::PerceivedScene seen_objects = perception::to_scene(perceived);
-  Scene seen = seen_objects.scene;
-  // to_scene leaves out detected objects without primitives: find the match's scene object.
-  const auto found = std::find(seen_objects.detected_object.begin(),
-                               seen_objects.detected_object.end(), static_cast<std::size_t>(match));
-  if (found == seen_objects.detected_object.end()) {
-    run.perception_failure = "the matched object has no primitive";
-    run.heuristic.failure = run.planner.failure = "perception: " + run.perception_failure;
+  const std::optional<Scene> seen = believed_scene(perceived, match, truth.objects[object].name);
+  if (!seen) {
+    fail_perception("the matched object has no primitive", run);
     return run;
   }
-  Object target =
-      seen.objects[static_cast<std::size_t>(found - seen_objects.detected_object.begin())];
-  target.name = truth.objects[object].name;
-  seen.objects = {std::move(target)};
+
   PlanRequest plan_request = request.plan;
   if (request.verify) plan_request.top_k = std::max(plan_request.top_k, request.verify->candidates);
   plan_request.method = PlanMethod::Both;
   plan_request.threads = 1;
   if (request.observed_obstacles)
     plan_request.observed = observed_points(perceived, rendered.cloud, matches);
-  const ObjectPlan planned = plan(seen, hand, plan_request).objects.front();
-
-  std::optional<PlannedGrasp> heuristic, planner;
-  if (planned.heuristic) heuristic = transformed(*planned.heuristic, run.T_truth_camera);
-  std::vector<PlannedGrasp> ranked;  // the planner's grasps, best first, camera frame
-  for (const PlannedGrasp& g : planned.grasps)
-    if (g.method == GraspMethod::Planner) ranked.push_back(g);
-  if (!ranked.empty()) planner = transformed(ranked.front(), run.T_truth_camera);
-  run.heuristic = execute(heuristic, "heuristic: " + planned.heuristic_failure, world, hand,
-                          request, trial_seed(request.seed, object, trial, kHeuristicError));
-  run.planner = execute(planner, "planner: no force-closure grasp", world, hand, request,
-                        trial_seed(request.seed, object, trial, kPlannerError));
-  if (request.verify) {
-    std::optional<PlannedGrasp> chosen = verified_choice(seen, ranked, hand, request, object, run);
-    // The planner's error seed: the two columns differ only by the choice, and where the
-    // choice is the planner's best the outcome is the planner's (check_grasp is deterministic).
-    if (chosen && run.verified_rank == 0)
-      run.verified = run.planner;
-    else
-      run.verified =
-          execute(chosen ? std::optional<PlannedGrasp>(transformed(*chosen, run.T_truth_camera))
-                         : std::nullopt,
-                  "planner: no force-closure grasp", world, hand, request,
-                  trial_seed(request.seed, object, trial, kPlannerError));
-  }
+  const ObjectPlan planned = plan(*seen, hand, plan_request).objects.front();
+  execute_methods(*seen, planned, world, object, trial, hand, request, run);
   return run;
 }
 
