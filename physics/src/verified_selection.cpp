@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/seed_mix.hpp>
 #include <primgrasp/physics/verified_selection.hpp>
 #include <sstream>
 #include <string>
@@ -17,14 +18,6 @@ void require(bool ok, const std::string& field, const std::string& rule, double 
   }
 }
 
-/// SplitMix64's finaliser: well-separated seeds for neighbouring sample indices.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 /// Every candidate under every sample's error, candidate-major: the check list of
 /// check_grasps().
 std::vector<PlannedGrasp> perturbed_candidates(const std::vector<PlannedGrasp>& ranked,
@@ -34,9 +27,9 @@ std::vector<PlannedGrasp> perturbed_candidates(const std::vector<PlannedGrasp>& 
   checks.reserve(candidates * static_cast<std::size_t>(request.samples));
   for (std::size_t k = 0; k < candidates; ++k)
     for (int s = 0; s < request.samples; ++s)
-      checks.push_back(
-          with_sampled_positioning_error(ranked[k], request.positioning_error,
-                                         mix(mix(request.seed) ^ static_cast<std::uint64_t>(s))));
+      checks.push_back(with_sampled_positioning_error(
+          ranked[k], request.positioning_error,
+          mix_seed(mix_seed(request.seed) ^ static_cast<std::uint64_t>(s))));
   return checks;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <primgrasp/objects/seed_mix.hpp>
 #include <random>
 
 #include "approach_to_contact.hpp"
@@ -11,14 +12,6 @@
 namespace primgrasp::planner_detail {
 
 namespace {
-
-/// SplitMix64's finaliser: well-separated seeds for neighbouring (seed, object, sample).
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 /// A standard normal variate by Box-Muller from the generator's raw bits: the standard
 /// library's normal_distribution differs between implementations, and the perturbations must
@@ -102,7 +95,7 @@ std::vector<Eigen::Isometry3d> hand_errors(const RobustnessRequest& request,
   const Eigen::Vector3d angle_sigma = Eigen::Vector3d::Constant(request.angle_sigma);
   if (request.position_sigma.isZero(0.0) && request.angle_sigma == 0.0) return errors;
   for (std::size_t s = 0; s < errors.size(); ++s) {
-    std::mt19937_64 rng(mix(mix(mix(request.seed) ^ object_index) ^ s));
+    std::mt19937_64 rng(mix_seed(mix_seed(mix_seed(request.seed) ^ object_index) ^ s));
     const Eigen::Vector3d rotation = normal_vector(rng, angle_sigma);
     const Eigen::Vector3d shift = normal_vector(rng, request.position_sigma);
     const double angle = rotation.norm();

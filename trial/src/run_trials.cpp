@@ -10,6 +10,7 @@
 #include <primgrasp/camera/look_at.hpp>
 #include <primgrasp/camera/render.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/seed_mix.hpp>
 #include <primgrasp/perception/perception.hpp>
 #include <primgrasp/physics/settle_scene.hpp>
 #include <primgrasp/planner/obstacle_cloud.hpp>
@@ -35,17 +36,10 @@ void require(bool ok, const std::string& field, const std::string& rule, double 
     throw InputError("TrialRequest." + field + ": must be " + rule + ", got " + number(value));
 }
 
-/// SplitMix64's finaliser: the seeds of one trial's steps, well apart for neighbouring inputs.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 /// The seed of one step (`purpose`) of one trial.
 std::uint64_t trial_seed(std::uint64_t seed, std::size_t object, int trial, std::uint64_t purpose) {
-  return mix(mix(mix(seed) ^ object) ^ static_cast<std::uint64_t>(trial)) ^ mix(purpose);
+  return mix_seed(mix_seed(mix_seed(seed) ^ object) ^ static_cast<std::uint64_t>(trial)) ^
+         mix_seed(purpose);
 }
 
 /// Uniform in [0, 1) from the generator's raw bits (the standard distributions' algorithms
