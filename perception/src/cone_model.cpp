@@ -2,6 +2,8 @@
 #include <cmath>
 #include <primgrasp/perception/cone_model.hpp>
 
+#include "cone_surface.hpp"
+
 namespace primgrasp::perception {
 
 std::optional<ConeModel> cone_from_pairs(const Eigen::Vector3d& p0, const Eigen::Vector3d& n0,
@@ -38,43 +40,12 @@ std::optional<ConeModel> cone_from_pairs(const Eigen::Vector3d& p0, const Eigen:
   return cone;
 }
 
-namespace {
-
-// The point in the cone's meridian coordinates: t along the axis, rho from it, and the radial
-// unit vector.
-struct Meridian {
-  double t;
-  double rho;
-  Eigen::Vector3d radial;
-};
-
-Meridian meridian(const ConeModel& cone, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d v = p - cone.apex;
-  Meridian m;
-  m.t = v.dot(cone.axis);
-  const Eigen::Vector3d r = v - m.t * cone.axis;
-  m.rho = r.norm();
-  m.radial = m.rho > 0.0 ? Eigen::Vector3d(r / m.rho) : cone.axis.unitOrthogonal();
-  return m;
-}
-
-}  // namespace
-
 double signed_distance(const ConeModel& cone, const Eigen::Vector3d& p) {
-  const Meridian m = meridian(cone, p);
-  const double c = std::cos(cone.half_angle), s = std::sin(cone.half_angle);
-  // Along the generator (c, s) in (t, rho): behind the apex the nearest surface point is it.
-  if (m.t * c + m.rho * s >= 0.0) return m.rho * c - m.t * s;
-  return std::hypot(m.t, m.rho);
+  return ConeSurface(cone).signed_distance(p);
 }
 
 Eigen::Vector3d surface_normal(const ConeModel& cone, const Eigen::Vector3d& p) {
-  const Meridian m = meridian(cone, p);
-  const double c = std::cos(cone.half_angle), s = std::sin(cone.half_angle);
-  if (m.t * c + m.rho * s >= 0.0) return c * m.radial - s * cone.axis;
-  const Eigen::Vector3d v = p - cone.apex;
-  const double norm = v.norm();
-  return norm > 0.0 ? Eigen::Vector3d(v / norm) : Eigen::Vector3d(-cone.axis);
+  return ConeSurface(cone).surface_normal(p);
 }
 
 }  // namespace primgrasp::perception

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <primgrasp/perception/shape_extraction.hpp>
 
+#include "cone_surface.hpp"
 #include "shape_refinement.hpp"
 
 namespace primgrasp::perception {
@@ -86,9 +87,10 @@ int support_count(const ShapeModel& shape, const OrientedPoints& cloud,
                   const std::vector<int>& points, const Limits& limits, int max_misses) {
   return std::visit(
       [&](const auto& m) {
+        const auto& surface = surface_of(m);
         int hits = 0, misses = 0;
         for (int i : points) {
-          if (supports(m, cloud.points[i], cloud.normals[i], limits.inlier_distance,
+          if (supports(surface, cloud.points[i], cloud.normals[i], limits.inlier_distance,
                        limits.cos_alpha)) {
             ++hits;
           } else if (++misses > max_misses) {
@@ -158,10 +160,11 @@ double fit_quality(const ShapeModel& model, const OrientedPoints& cloud,
                    const std::vector<int>& inliers, const Limits& limits) {
   return std::visit(
       [&](const auto& m) {
+        const auto& surface = surface_of(m);
         double sum = 0.0;
         for (int i : inliers) {
-          const double d = signed_distance(m, cloud.points[i]) / limits.inlier_distance;
-          const double c = std::abs(surface_normal(m, cloud.points[i]).dot(cloud.normals[i]));
+          const double d = signed_distance(surface, cloud.points[i]) / limits.inlier_distance;
+          const double c = std::abs(surface_normal(surface, cloud.points[i]).dot(cloud.normals[i]));
           sum += std::max(0.0, 1.0 - d * d) *
                  std::max(0.0, 1.0 - (1.0 - c) / (1.0 - limits.cos_alpha));
         }
@@ -191,8 +194,9 @@ std::vector<int> inliers_of(const ShapeModel& model, const OrientedPoints& cloud
   std::vector<int> inliers;
   std::visit(
       [&](const auto& m) {
+        const auto& surface = surface_of(m);
         for (int i : pool) {
-          if (supports(m, cloud.points[i], cloud.normals[i], limits.inlier_distance,
+          if (supports(surface, cloud.points[i], cloud.normals[i], limits.inlier_distance,
                        limits.cos_alpha)) {
             inliers.push_back(i);
           }
@@ -244,8 +248,9 @@ std::vector<int> supporting_points(const ShapeModel& model, const OrientedPoints
   std::vector<int> inliers;
   std::visit(
       [&](const auto& m) {
+        const auto& surface = surface_of(m);
         for (int i : candidates) {
-          if (supports(m, cloud.points[i], cloud.normals[i], inlier_distance, cos_alpha)) {
+          if (supports(surface, cloud.points[i], cloud.normals[i], inlier_distance, cos_alpha)) {
             inliers.push_back(i);
           }
         }

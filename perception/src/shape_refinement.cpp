@@ -4,6 +4,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "cone_surface.hpp"
+
 namespace primgrasp::perception {
 
 namespace {
@@ -50,8 +52,9 @@ constexpr int parameters(const ConeModel&) { return 6; }
 template <typename Model>
 Eigen::VectorXd residuals(const Model& model, const std::vector<Eigen::Vector3d>& points) {
   Eigen::VectorXd r(static_cast<Eigen::Index>(points.size()));
+  const auto& surface = surface_of(model);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    r(static_cast<Eigen::Index>(i)) = signed_distance(model, points[i]);
+    r(static_cast<Eigen::Index>(i)) = signed_distance(surface, points[i]);
   }
   return r;
 }

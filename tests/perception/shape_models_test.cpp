@@ -8,6 +8,7 @@
 #include <primgrasp/perception/shape_model.hpp>
 #include <random>
 
+#include "cone_surface.hpp"
 #include "shape_refinement.hpp"
 
 namespace primgrasp::perception {
@@ -165,6 +166,34 @@ TEST(ConeModel, SignedDistanceIsExactAlongTheNormalAndToTheApex) {
   // Behind the apex the nearest surface point is the apex.
   const Eigen::Vector3d behind(0.01, 0.0, -0.1);
   EXPECT_NEAR(signed_distance(cone, behind), behind.norm(), 1e-12);
+}
+
+TEST(ConeSurface, SupportIsTheDistanceAndNormalTestOfTheCone) {
+  // The shape search's per-point form of a cone must decide support exactly as the cone's
+  // own distance and normal do, at the inlier band's edges and behind the apex.
+  std::mt19937_64 rng(18);
+  std::uniform_real_distribution<double> u(-0.3, 0.3), angle(0.1, 1.3);
+  const double inlier_distance = 0.01, cos_alpha = std::cos(0.3);
+  int supported = 0, refused = 0;
+  for (int k = 0; k < 20 * kSamples; ++k) {
+    const ConeModel cone{Eigen::Vector3d(u(rng), u(rng), u(rng)), random_unit(rng), angle(rng)};
+    const ConeSurface surface(cone);
+    const Eigen::Vector3d p = cone.apex + Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d n = random_unit(rng);
+    const bool expected = std::abs(signed_distance(cone, p)) < inlier_distance &&
+                          std::abs(surface_normal(cone, p).dot(n)) >= cos_alpha;
+    EXPECT_EQ(surface.supports(p, n, inlier_distance, cos_alpha), expected);
+    EXPECT_EQ(surface.signed_distance(p), signed_distance(cone, p));
+    // A point on the surface, its normal the surface's: supported.
+    const Eigen::Vector3d on = p - signed_distance(cone, p) * surface_normal(cone, p);
+    if (surface.supports(on, surface_normal(cone, on), inlier_distance, cos_alpha)) {
+      ++supported;
+    } else {
+      ++refused;
+    }
+  }
+  EXPECT_GT(supported, 10 * kSamples);  // all but points projected onto the apex region
+  EXPECT_LT(refused, supported);
 }
 
 TEST(ShapeModel, DistancesAreInvariantUnderRigidMotion) {
