@@ -19,5 +19,6 @@ primgrasp_find(octomap)  # the observed-points obstacle: fcl::OcTree over an oct
 primgrasp_find(Qhull)
 primgrasp_find(Bullet MODULE)  # CMake's FindBullet: absolute paths (Debian's BulletConfig has relative ones)
 primgrasp_find(TBB)
+primgrasp_find(nanoflann)  # perception's k-nearest-neighbour normals
 primgrasp_find(PCL 1.10 COMPONENTS common io kdtree search features filters sample_consensus octree
                segmentation surface)

@@ -1,7 +1,8 @@
 #include "normals.hpp"
 
 #include <pcl/features/normal_3d_omp.h>
-#include <pcl/search/kdtree.h>
+
+#include "nanoflann_search.hpp"
 
 namespace primgrasp::perception {
 
@@ -11,7 +12,7 @@ pcl::PointCloud<pcl::Normal> estimate_normals(const Cloud& points, int neighbour
   if (points.empty()) return normals;
   auto input = std::make_shared<Cloud>(points);
   input->is_dense = true;  // callers pass finite points only: no per-point NaN checks
-  auto tree = std::make_shared<pcl::search::KdTree<CloudPoint>>(false);  // unsorted: faster
+  auto tree = std::make_shared<NanoflannSearch>();
   pcl::NormalEstimationOMP<CloudPoint, pcl::Normal> estimation(static_cast<unsigned>(threads));
   estimation.setInputCloud(input);
   estimation.setSearchMethod(tree);
