@@ -45,7 +45,9 @@ struct PlanCommandOptions : PlanOptions {
   ViewOptions view_output;  ///< --export, --html
 };
 
-PlanInput read_input(const PlanCommandOptions& options) {
+/// The input of plan or compare. With --views and --robust (without --pose-sigma, which sets
+/// the spread by hand), the filter's particles become request's perturbed models.
+PlanInput read_input(const PlanCommandOptions& options, PlanRequest& request_out) {
   if (!options.views.empty()) {
     perception::TrackerRequest request;
     request.seed = options.seed;
@@ -53,7 +55,10 @@ PlanInput read_input(const PlanCommandOptions& options) {
     PlanInput input;
     input.kind = InputKind::Cloud;
     const perception::ViewSequence sequence = perception::load_view_sequence(options.views);
-    input.scene = tracked_views_scene(sequence, request);
+    TrackedScene tracked = tracked_views_scene(sequence, request);
+    input.scene = std::move(tracked.scene);
+    if (request_out.robustness.enabled && options.pose_sigma.empty())
+      request_out.robustness.particles = std::move(tracked.particles);
     // The views' points, as the filter weighed them, are what the camera saw: the obstacle.
     input.observed = observed_points_of_views(sequence.views, input.scene);
     std::cerr << "primgrasp: " << options.views << ": tracking found " << input.scene.objects.size()
@@ -203,7 +208,7 @@ void run(const PlanCommandOptions& options, bool comparing) {
                            *options.verify, options.verify_samples, options.seed, options.threads))
                      : std::nullopt;
   const HandModel hand = load_hand(options.hand);
-  const PlanInput input = read_input(options);
+  const PlanInput input = read_input(options, request);
   // A cloud's obstacle is what the camera saw; its neighbours' primitives are only a rough
   // model of the same points, so --no-cloud-obstacles leaves no obstacle at all.
   if (input.kind == InputKind::Cloud && options.no_cloud_obstacles)

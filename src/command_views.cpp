@@ -1,6 +1,7 @@
 #include "command_views.hpp"
 
 #include <primgrasp/objects/scene.hpp>
+#include <primgrasp/perception/particle_displacements.hpp>
 
 #include "output.hpp"
 
@@ -71,11 +72,13 @@ nlohmann::json tracked_views_json(const std::string& manifest,
   return tracking_result_json(perception::track_views(manifest, request), request);
 }
 
-Scene tracked_views_scene(const perception::ViewSequence& sequence,
-                          const perception::TrackerRequest& request, double min_weight) {
-  perception::TrackingResult result = perception::track_views(sequence.views, request);
+TrackedScene tracked_views_scene(const perception::ViewSequence& sequence,
+                                 const perception::TrackerRequest& request, double min_weight) {
+  perception::PrimitiveTracker tracker(request);
+  perception::TrackingResult result = perception::track_views(sequence.views, tracker);
   result.frame = sequence.frame;
-  return perception::to_scene(result, min_weight);
+  return {perception::to_scene(result, min_weight),
+          perception::estimate_particle_displacements(result, tracker)};
 }
 
 std::string tracking_result_table(const perception::TrackingResult& result) {

@@ -7,6 +7,7 @@
 #include <primgrasp/perception/primitive_tracker.hpp>
 #include <primgrasp/perception/view_manifest.hpp>
 #include <string>
+#include <vector>
 
 namespace primgrasp::cli {
 
@@ -27,11 +28,20 @@ nlohmann::json tracked_views_json(const std::string& manifest,
 nlohmann::json tracking_result_json(const perception::TrackingResult& result,
                                     const perception::TrackerRequest& request);
 
-/// The tracked objects of the views of a manifest (load_view_sequence) as a Scene in its world
-/// frame, for `plan --views`: each object with its hypotheses of weight >= min_weight
-/// (perception::to_scene).
-Scene tracked_views_scene(const perception::ViewSequence& sequence,
-                          const perception::TrackerRequest& request = {}, double min_weight = 0.1);
+/// The tracked objects of a manifest's views, for `plan --views`.
+struct TrackedScene {
+  /// In the manifest's world frame: each object with its hypotheses of weight >= min_weight
+  /// (perception::to_scene).
+  Scene scene;
+  /// Per scene object, its estimate's particles as displacements of the estimate
+  /// (perception::estimate_particle_displacements): the robust scoring's perturbed models.
+  std::vector<std::vector<Eigen::Isometry3d>> particles;
+};
+
+/// Tracks the views of a manifest (load_view_sequence) into a TrackedScene.
+TrackedScene tracked_views_scene(const perception::ViewSequence& sequence,
+                                 const perception::TrackerRequest& request = {},
+                                 double min_weight = 0.1);
 
 /// One human-readable line per tracked primitive (object, type, weight, support, centre,
 /// radius) for the aligned-table output of `extract --views` without --json.

@@ -128,8 +128,9 @@ void add_planning_options(CLI::App* command, PlanOptions& options) {
       ->default_str("16");
   command->add_option("--pose-sigma", options.pose_sigma,
                       "with --robust: the perturbations' spread MM,DEG, standard deviation per "
-                      "axis of position and of rotation (default: a cloud's fit residuals, "
-                      "else 5,2: a robot's positioning error)");
+                      "axis of position and of rotation (default: with --views the particle "
+                      "filter's particles, a cloud's fit residuals, else 5,2: a robot's "
+                      "positioning error)");
 }
 
 nlohmann::json planning_settings(const PlanOptions& options, const HandModel& hand) {
@@ -163,6 +164,7 @@ nlohmann::json planning_settings(const PlanOptions& options, const HandModel& ha
                           {"pool", robust.pool},
                           {"max_failed", robust.max_failed},
                           {"min_p_force_closure", robust.min_p_force_closure},
+                          {"stop_error", robust.stop_error},
                           {"table_margin_m", robust.table_margin}};
   }
   return settings;

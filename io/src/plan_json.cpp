@@ -120,6 +120,9 @@ nlohmann::json plan_json(const PlanInput& input, const PlanResult& result, const
                               {"primitives", primitives},
                               {"grasps", grasps},
                               {"no_grasp_reason", no_grasp_reason(plan)}});
+    // Only with robust ranking: where its perturbed models came from.
+    if (!plan.robustness_source.empty())
+      out["objects"].back()["robust_source"] = plan.robustness_source;
   }
   return out;
 }

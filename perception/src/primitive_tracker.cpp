@@ -635,6 +635,10 @@ std::vector<Primitive> PrimitiveTracker::State::particles(int group_id) const {
 
 TrackingResult track_views(const std::vector<View>& views, const TrackerRequest& request) {
   PrimitiveTracker tracker(request);
+  return track_views(views, tracker);
+}
+
+TrackingResult track_views(const std::vector<View>& views, PrimitiveTracker& tracker) {
   TrackingResult result;
   for (std::size_t i = 0; i < views.size(); ++i) {
     try {

@@ -658,13 +658,11 @@ void rank_robustly(std::vector<PlannedGrasp>& kept, const ObjectPlanning& p, std
   grasp.obstacles = p.obstacles;
   const planner_detail::RobustScene scene{p.grasp_object, p.collision, p.chains, grasp};
   const MassProperties& mass = p.grasp_object.mass_properties();
-  const RobustnessRequest spread =
-      planner_detail::object_spread(robust, p.object, index, p.request.observed.get(),
-                                    p.request.obstacle.noise_margin, mass.max_radius);
-  const std::vector<Eigen::Isometry3d> errors =
-      planner_detail::hand_errors(spread, index, mass.center_of_mass);
+  const planner_detail::Perturbations models = planner_detail::object_perturbations(
+      robust, p.object, index, p.request.observed.get(), p.request.obstacle.noise_margin, mass);
+  result.robustness_source = models.source;
   planner_detail::score_robustness(rescored, heuristic, static_cast<std::size_t>(p.request.top_k),
-                                   scene, errors, spread, p.request.threads);
+                                   scene, models.errors, models.request, p.request.threads);
   std::stable_sort(kept.begin(), kept.end(), ranks_robustly_before);
   if (!result.heuristic) return;
   result.beat_heuristic = 0;
@@ -717,6 +715,15 @@ ObjectPlan plan_object(std::size_t index, const Scene& scene, const HandCollisio
 /// More perturbed models than a plan can afford (each is one execution per re-scored grasp).
 constexpr int kMaxRobustSamples = 4096;
 
+/// Whether `T` is finite with a rotation part orthonormal and proper within 1e-6 (and an
+/// affine last row): a displacement of a rigid body.
+bool is_rigid(const Eigen::Isometry3d& T) {
+  if (!T.matrix().allFinite()) return false;
+  const Eigen::Matrix3d R = T.linear();
+  return (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
+         R.determinant() > 0.0 && T.matrix().row(3) == Eigen::RowVector4d(0, 0, 0, 1);
+}
+
 void validate_robustness(const RobustnessRequest& robust) {
   if (robust.samples < 1 || robust.samples > kMaxRobustSamples)
     throw InputError("PlanRequest.robustness.samples: must be within [1, " +
@@ -740,6 +747,14 @@ void validate_robustness(const RobustnessRequest& robust) {
   if (!(std::isfinite(robust.table_margin) && robust.table_margin >= 0.0))
     throw InputError("PlanRequest.robustness.table_margin: must be finite and >= 0, got " +
                      format_number(robust.table_margin));
+  if (!(robust.stop_error >= 0.0 && robust.stop_error < 0.5))
+    throw InputError("PlanRequest.robustness.stop_error: must be within [0, 0.5), got " +
+                     format_number(robust.stop_error));
+  for (std::size_t o = 0; o < robust.particles.size(); ++o)
+    for (std::size_t k = 0; k < robust.particles[o].size(); ++k)
+      if (!is_rigid(robust.particles[o][k]))
+        throw InputError("PlanRequest.robustness.particles[" + std::to_string(o) + "][" +
+                         std::to_string(k) + "]: must be a finite rigid transform");
   if (!(robust.min_p_force_closure >= 0.0 && robust.min_p_force_closure <= 1.0))
     throw InputError("PlanRequest.robustness.min_p_force_closure: must be within [0, 1], got " +
                      format_number(robust.min_p_force_closure));
@@ -817,6 +832,10 @@ PlanResult plan(const Scene& scene, const HandModel& hand, const PlanRequest& re
   validate(request);
   for (std::size_t i = 0; i < scene.objects.size(); ++i)
     planner_detail::check_object_limits(scene.objects[i], i);
+  if (request.robustness.particles.size() > scene.objects.size())
+    throw InputError(
+        "PlanRequest.robustness.particles: " + std::to_string(request.robustness.particles.size()) +
+        " lists for a scene of " + std::to_string(scene.objects.size()) + " object(s)");
   const Clock::time_point start = Clock::now();
   const HandCollisionModel collision(hand);
   const ClosingChains chains(collision);  // configuration-free: once for every closing

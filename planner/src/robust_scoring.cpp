@@ -109,10 +109,11 @@ std::vector<Eigen::Isometry3d> hand_errors(const RobustnessRequest& request,
   return errors;
 }
 
-RobustnessRequest object_spread(const RobustnessRequest& request, const Object& body,
-                                std::size_t object_index, const ObservedPoints* observed,
-                                double noise_margin, double max_radius) {
-  if (!request.spread_from_fit || !observed) return request;
+std::optional<RobustnessRequest> object_spread(const RobustnessRequest& request, const Object& body,
+                                               std::size_t object_index,
+                                               const ObservedPoints* observed, double noise_margin,
+                                               double max_radius) {
+  if (!request.spread_from_fit || !observed) return std::nullopt;
   double sum_squares = 0.0;
   std::size_t explained = 0;
   for (std::size_t i = 0; i < observed->points.size(); ++i) {
@@ -122,13 +123,51 @@ RobustnessRequest object_spread(const RobustnessRequest& request, const Object& 
     sum_squares += d * d;
     ++explained;
   }
-  if (explained == 0) return request;
+  if (explained == 0) return std::nullopt;
   RobustnessRequest spread = request;
   const double rms = std::sqrt(sum_squares / static_cast<double>(explained));
   spread.position_sigma = Eigen::Vector3d::Constant(rms);
   spread.angle_sigma = max_radius > 0.0 ? rms / max_radius : 0.0;
   spread.object_error = true;  // the fit's error is the object's
   return spread;
+}
+
+namespace {
+
+/// `samples` of an object's particles, evenly spaced over them (repeated when there are
+/// fewer), as the hand's displacements. An identity particle stays the identity exactly (the
+/// nominal model), which inverse() would keep too, but the exactness is asserted by a test.
+std::vector<Eigen::Isometry3d> particle_errors(const std::vector<Eigen::Isometry3d>& particles,
+                                               int samples) {
+  std::vector<Eigen::Isometry3d> errors;
+  const std::size_t n = particles.size();
+  for (std::size_t s = 0; s < static_cast<std::size_t>(std::max(samples, 0)); ++s) {
+    const Eigen::Isometry3d& particle = particles[s * n / static_cast<std::size_t>(samples)];
+    errors.push_back(particle.matrix() == Eigen::Matrix4d::Identity() ? particle
+                                                                      : particle.inverse());
+  }
+  return errors;
+}
+
+}  // namespace
+
+Perturbations object_perturbations(const RobustnessRequest& request, const Object& body,
+                                   std::size_t object_index, const ObservedPoints* observed,
+                                   double noise_margin, const MassProperties& mass) {
+  Perturbations result;
+  if (object_index < request.particles.size() && !request.particles[object_index].empty()) {
+    result.request = request;
+    result.request.object_error = true;
+    result.errors = particle_errors(request.particles[object_index], request.samples);
+    result.source = "particles";
+    return result;
+  }
+  const std::optional<RobustnessRequest> fit =
+      object_spread(request, body, object_index, observed, noise_margin, mass.max_radius);
+  result.request = fit ? *fit : request;
+  result.source = fit ? "fit" : "pose_sigma";
+  result.errors = hand_errors(result.request, object_index, mass.center_of_mass);
+  return result;
 }
 
 std::optional<double> reference_travel(const RobustScene& scene, const PlannedGrasp& grasp) {
@@ -221,13 +260,33 @@ Bar bar_of(const RobustnessRequest& request, std::size_t samples) {
           static_cast<int>(std::floor(request.max_failed * n + 1e-9))};
 }
 
+/// Wald's sequential probability ratio test of a grasp's failed share
+/// (RobustnessRequest::stop_error): each sample adds its log likelihood ratio of a bad share
+/// (1.6 max_failed) to a good one (max_failed / 2.5); the test stops good at `accept`, bad at
+/// `reject`. Inexact by design: it trades the error rate for samples, as a robot's trials would.
+struct WaldTest {
+  double pass = 0.0;    ///< a sample that did not fail: log((1 - p1) / (1 - p0)) < 0
+  double fail = 0.0;    ///< a failed sample: log(p1 / p0) > 0
+  double accept = 0.0;  ///< log(error / (1 - error))
+  double reject = 0.0;  ///< log((1 - error) / error)
+};
+
+std::optional<WaldTest> wald_test(const RobustnessRequest& request) {
+  const double p0 = request.max_failed / 2.5, p1 = 1.6 * request.max_failed;
+  const double error = request.stop_error;
+  if (error <= 0.0 || p0 <= 0.0 || p1 >= 1.0) return std::nullopt;
+  return WaldTest{std::log((1.0 - p1) / (1.0 - p0)), std::log(p1 / p0),
+                  std::log(error / (1.0 - error)), std::log((1.0 - error) / error)};
+}
+
 /// One grasp's sequential test: its samples executed in order until the rest can no longer
-/// change whether it clears a Bar.
+/// change whether it clears a Bar, or (with a WaldTest) until Wald's test decides it.
 class SequentialTest {
  public:
   SequentialTest(const RobustScene& scene, const PlannedGrasp& grasp,
-                 const std::vector<Eigen::Isometry3d>& errors, bool object_error)
-      : scene_(scene), grasp_(grasp), errors_(errors), object_error_(object_error) {}
+                 const std::vector<Eigen::Isometry3d>& errors, bool object_error,
+                 const std::optional<WaldTest>& wald)
+      : scene_(scene), grasp_(grasp), errors_(errors), object_error_(object_error), wald_(wald) {}
 
   /// Executes samples until clears(bar) is certain; without a bar, all of them.
   void run(const std::optional<Bar>& bar) {
@@ -241,6 +300,7 @@ class SequentialTest {
     }
   }
   bool clears(const Bar& bar) const {
+    if (verdict_) return *verdict_;
     return closures_ >= bar.closures && failures_ <= bar.failures;
   }
   int closures() const { return closures_; }
@@ -248,20 +308,30 @@ class SequentialTest {
   const std::vector<SampleScore>& scores() const { return scores_; }
 
  private:
-  /// Whether the remaining samples can no longer change clears(bar); never before the first
-  /// sample, so that every executed grasp reports a probability.
-  bool decided(const Bar& bar) const {
+  /// Whether the remaining samples can no longer change clears(bar), or Wald's test has
+  /// decided it (then its verdict is clears()); never before the first sample, so that every
+  /// executed grasp reports a probability.
+  bool decided(const Bar& bar) {
     if (scores_.empty()) return false;
     const int remaining = static_cast<int>(errors_.size() - scores_.size());
     const bool certain_in = closures_ >= bar.closures && failures_ + remaining <= bar.failures;
     const bool certain_out = closures_ + remaining < bar.closures || failures_ > bar.failures;
-    return certain_in || certain_out;
+    if (certain_in || certain_out) return true;
+    if (!wald_) return false;
+    const int passed = static_cast<int>(scores_.size()) - failures_;
+    const double ratio = failures_ * wald_->fail + passed * wald_->pass;
+    if (ratio >= wald_->reject) verdict_ = false;
+    // Good on the failed share: shortlisted once the closures' bar is met too.
+    if (ratio <= wald_->accept && closures_ >= bar.closures) verdict_ = true;
+    return verdict_.has_value();
   }
 
   const RobustScene& scene_;
   const PlannedGrasp& grasp_;
   const std::vector<Eigen::Isometry3d>& errors_;
   bool object_error_;
+  std::optional<WaldTest> wald_;
+  std::optional<bool> verdict_;  ///< Wald's test's decision, once it made one
   std::optional<double> reference_;
   std::vector<SampleScore> scores_;
   int closures_ = 0;
@@ -293,7 +363,8 @@ void score_robustness(const std::vector<PlannedGrasp*>& grasps, PlannedGrasp* he
   if (heuristic) order.insert(order.begin(), heuristic);  // always scored: in the first wave
   std::vector<SequentialTest> tests;
   tests.reserve(order.size());
-  for (PlannedGrasp* g : order) tests.emplace_back(scene, *g, errors, request.object_error);
+  const std::optional<WaldTest> wald = wald_test(request);
+  for (PlannedGrasp* g : order) tests.emplace_back(scene, *g, errors, request.object_error, wald);
   const Bar bar = bar_of(request, errors.size());
 
   // Waves in the nominal order, each as many grasps as the top k still lacks: a grasp after

@@ -9,6 +9,7 @@
 #include <primgrasp/planner/execute_grasp.hpp>
 #include <primgrasp/planner/grasp_object.hpp>
 #include <primgrasp/planner/plan.hpp>
+#include <string>
 #include <vector>
 
 namespace primgrasp::planner_detail {
@@ -31,10 +32,27 @@ std::vector<Eigen::Isometry3d> hand_errors(const RobustnessRequest& request,
 /// The spread of object `object_index`'s perturbations (RobustnessRequest::spread_from_fit):
 /// `request` with its sigmas from the residuals of the object's own points of `observed` within
 /// `noise_margin` of `body`, when the request asks for it and there are such points; else
-/// `request` as it is. `max_radius`: the object's (GraspObject's mass properties), > 0.
-RobustnessRequest object_spread(const RobustnessRequest& request, const Object& body,
-                                std::size_t object_index, const ObservedPoints* observed,
-                                double noise_margin, double max_radius);
+/// nullopt. `max_radius`: the object's (GraspObject's mass properties), > 0.
+std::optional<RobustnessRequest> object_spread(const RobustnessRequest& request, const Object& body,
+                                               std::size_t object_index,
+                                               const ObservedPoints* observed, double noise_margin,
+                                               double max_radius);
+
+/// The perturbed models of one object (RobustnessRequest) as the hand's displacements, with
+/// the request they are executed under and where they came from.
+struct Perturbations {
+  std::vector<Eigen::Isometry3d> errors;  ///< request.samples of them
+  RobustnessRequest request;  ///< with the object's spread (object_spread()) and object_error
+  std::string source;         ///< ObjectPlan::robustness_source: particles, fit or pose_sigma
+};
+
+/// Object `object_index`'s perturbations: its particles when the request has some for it
+/// (each object displacement T turned into the hand's, T^-1, with object_error set: moving the
+/// object relative to hand and table is moving both by the inverse), else the spread of
+/// object_spread() drawn by hand_errors() about `mass`'s centre. Arguments as object_spread().
+Perturbations object_perturbations(const RobustnessRequest& request, const Object& body,
+                                   std::size_t object_index, const ObservedPoints* observed,
+                                   double noise_margin, const MassProperties& mass);
 
 /// The outcome of one perturbed execution.
 struct SampleScore {

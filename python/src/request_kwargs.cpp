@@ -85,6 +85,8 @@ Setters<RobustnessRequest> robustness_setters() {
        [](RobustnessRequest& r, const py::handle& v) { r.table_margin = v.cast<double>(); }},
       {"min_p_force_closure",
        [](RobustnessRequest& r, const py::handle& v) { r.min_p_force_closure = v.cast<double>(); }},
+      {"stop_error",
+       [](RobustnessRequest& r, const py::handle& v) { r.stop_error = v.cast<double>(); }},
       {"seed", [](RobustnessRequest& r, const py::handle& v) { r.seed = v.cast<std::uint64_t>(); }},
   };
 }

@@ -38,19 +38,23 @@ TEST(CliPlanRobust, JsonGainsTheRobustScoresOfEveryGrasp) {
     EXPECT_LE(g["robust_samples"].get<int>(), 4);
     EXPECT_TRUE(g["robust_shortlisted"].is_boolean());
   }
+  // A scene file's perturbed models come from the pose sigma.
+  EXPECT_EQ(json["objects"][0]["robust_source"], "pose_sigma");
   // A nominal plan has none of them (its JSON is as before).
   const auto nominal = run_cli("plan " + kBottle + " --json --top-k 3");
   ASSERT_EQ(nominal.status, 0) << nominal.err;
-  EXPECT_FALSE(
-      nlohmann::json::parse(nominal.out)["objects"][0]["grasps"][0].contains("p_force_closure"));
+  const auto nominal_json = nlohmann::json::parse(nominal.out);
+  EXPECT_FALSE(nominal_json["objects"][0]["grasps"][0].contains("p_force_closure"));
+  EXPECT_FALSE(nominal_json["objects"][0].contains("robust_source"));
 }
 
 TEST(CliPlanRobust, RobustWithoutANumberTakesSixteenSamples) {
   const auto run = run_cli("plan " + kBottle + " --json --top-k 1 --robust --pose-sigma 2,1");
   ASSERT_EQ(run.status, 0) << run.err;
   const auto json = nlohmann::json::parse(run.out);
-  // 16 models: the sequential test needs 12 of them without a failure to shortlist a grasp.
-  EXPECT_GE(json["objects"][0]["grasps"][0]["robust_samples"].get<int>(), 12);
+  // 16 models: Wald's stop needs 6 of them without a failure to shortlist a grasp (more
+  // than 4 models would allow).
+  EXPECT_GE(json["objects"][0]["grasps"][0]["robust_samples"].get<int>(), 6);
   EXPECT_LE(json["objects"][0]["grasps"][0]["robust_samples"].get<int>(), 16);
 }
 

@@ -41,6 +41,23 @@ TEST(CliViews, PlanGivesForceClosureGraspsForTrackedObjects) {
   }
 }
 
+TEST(CliViews, RobustPlanScoresTheGraspsOnTheFiltersParticles) {
+  // With --views the perturbed models are the particle filter's particles; --pose-sigma sets
+  // the spread by hand instead. Either way every returned grasp has its robust scores.
+  for (const std::string& extra : {std::string(), std::string(" --pose-sigma 5,2")}) {
+    const CliRun run =
+        run_cli("plan --views " + manifest() + " --json --top-k 2 --robust 4" + extra);
+    ASSERT_EQ(run.status, 0) << run.err;
+    const auto json = nlohmann::json::parse(run.out);
+    ASSERT_FALSE(json["objects"].empty());
+    for (const auto& object : json["objects"]) {
+      EXPECT_EQ(object["robust_source"], extra.empty() ? "particles" : "pose_sigma") << extra;
+      ASSERT_FALSE(object["grasps"].empty()) << object["name"];
+      EXPECT_TRUE(object["grasps"][0].contains("p_force_closure")) << object["name"];
+    }
+  }
+}
+
 TEST(CliViews, MissingManifestIsOneLineAndStatusTwo) {
   const CliRun run = run_cli("extract --views /nonexistent/views.json");
   EXPECT_EQ(run.status, 2);

@@ -10,6 +10,7 @@
 #include <map>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/planner/plan.hpp>
+#include <random>
 
 #include "support/example_scenes.hpp"
 #include "support/grasp_fixtures.hpp"
@@ -252,9 +253,9 @@ std::vector<PlannedGrasp> rim_to_middle_grasps(const CylinderScene& cylinder) {
   return grasps;
 }
 
-TEST(RobustScoring, SequentialTestShortlistsExactlyTheGraspsAllSamplesWould) {
-  // The sequential test stops a grasp's samples once the rest cannot change whether it clears
-  // the bar: its shortlist is the one of all 16 samples, at every bar.
+TEST(RobustScoring, ExactSequentialTestShortlistsExactlyTheGraspsAllSamplesWould) {
+  // With stop_error 0 the sequential test stops a grasp's samples once the rest cannot change
+  // whether it clears the bar: its shortlist is the one of all 16 samples, at every bar.
   const CylinderScene cylinder;
   const planner_detail::RobustScene& scene = cylinder.scene;
   const std::vector<Eigen::Isometry3d> errors = position_errors(scene, 0.008, 16);
@@ -275,6 +276,7 @@ TEST(RobustScoring, SequentialTestShortlistsExactlyTheGraspsAllSamplesWould) {
       RobustnessRequest request;
       request.min_p_force_closure = min_p;
       request.max_failed = max_failed;
+      request.stop_error = 0.0;
       std::vector<PlannedGrasp*> pool;
       for (PlannedGrasp& g : grasps) {
         g.robustness.reset();
@@ -297,6 +299,39 @@ TEST(RobustScoring, SequentialTestShortlistsExactlyTheGraspsAllSamplesWould) {
       }
     }
   EXPECT_GT(early_stops, 0);  // the test saves samples
+}
+
+TEST(RobustScoring, WaldsStopShortlistsACleanGraspAfterSixSamplesAndRefusesTwoFailures) {
+  // The default stop (Wald's test at 0.1 between failed shares of 0.1 and 0.4): a grasp with
+  // no failure is shortlisted after 6 samples of 16, where the exact test needs 12. With the
+  // first two samples 5 cm higher, the grasp under the rim closes above the cylinder in both:
+  // refused after those two, where the exact test, seeing 14 passes after them, shortlists
+  // it; the grasp at mid-height holds in all 16.
+  const CylinderScene cylinder;
+  const planner_detail::RobustScene& scene = cylinder.scene;
+  const PlannedGrasp rim = side_grasp(cylinder.model, cylinder.hand, 0.004);
+  const PlannedGrasp middle = side_grasp(cylinder.model, cylinder.hand, 0.075);
+  std::vector<Eigen::Isometry3d> clean(16, Eigen::Isometry3d::Identity());
+  std::vector<Eigen::Isometry3d> two_high = clean;
+  two_high[0].translation().z() = two_high[1].translation().z() = 0.05;
+  auto scored = [&](const std::vector<Eigen::Isometry3d>& errors, double stop_error) {
+    std::vector<PlannedGrasp> grasps = {rim, middle};
+    RobustnessRequest request;
+    request.stop_error = stop_error;
+    planner_detail::score_robustness({&grasps[0], &grasps[1]}, nullptr, 2, scene, errors, request,
+                                     1);
+    return std::vector<GraspRobustness>{*grasps[0].robustness, *grasps[1].robustness};
+  };
+  EXPECT_EQ(scored(clean, 0.1)[1].samples, 6);
+  EXPECT_TRUE(scored(clean, 0.1)[1].shortlisted);
+  EXPECT_EQ(scored(clean, 0.0)[1].samples, 12);
+  const std::vector<GraspRobustness> wald = scored(two_high, 0.1);
+  EXPECT_EQ(wald[0].samples, 2);
+  EXPECT_EQ(wald[0].failed, 2);
+  EXPECT_FALSE(wald[0].shortlisted);
+  EXPECT_TRUE(wald[1].shortlisted);
+  EXPECT_EQ(wald[1].failed, 0);
+  EXPECT_TRUE(scored(two_high, 0.0)[0].shortlisted);
 }
 
 TEST(RobustScoring, GraspsAfterTheTopKShortlistedOnesAreNotExecuted) {
@@ -335,6 +370,102 @@ TEST(RobustScoring, QuantileIsLinearBetweenOrderStatistics) {
   EXPECT_DOUBLE_EQ(planner_detail::summarise(scores, 0.3).epsilon_q25, 0.12);
 }
 
+/// The object displaced 0.5 m up: a hand that follows its plan closes on nothing.
+Eigen::Isometry3d far_above() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation().z() = 0.5;
+  return T;
+}
+
+TEST(RobustScoring, ParticlesEqualToTheNominalModelGiveExactlyTheNominalScore) {
+  // The particles replace the spread (here 5 mm, 2 deg, which alone would move some scores):
+  // particles that are all the estimate itself give the nominal score bit for bit. Samples
+  // are evenly spaced over the list: of 32 particles with every odd one far off, 16 samples
+  // meet only the even ones.
+  const Scene scene = example_scene("bottle.json");
+  PlanRequest request = robust_request(0.005, 0.035, 16);
+  request.robustness.table_margin = 0.0;
+  std::vector<Eigen::Isometry3d> particles;
+  for (int i = 0; i < 32; ++i)
+    particles.push_back(i % 2 == 0 ? Eigen::Isometry3d::Identity() : far_above());
+  request.robustness.particles = {particles};
+  const ObjectPlan robust = plan(scene, barrett(), request).objects.front();
+  EXPECT_EQ(robust.robustness_source, "particles");
+  ASSERT_FALSE(robust.grasps.empty());
+  for (const PlannedGrasp& g : robust.grasps) {
+    ASSERT_TRUE(g.robustness);
+    EXPECT_EQ(g.robustness->failed, 0);
+    EXPECT_EQ(g.robustness->p_force_closure, 1.0);
+    EXPECT_EQ(g.robustness->epsilon_q25, g.quality.epsilon);
+  }
+}
+
+TEST(RobustScoring, ParticlesFarFromThePlannedObjectFailEverySample) {
+  // The same grasps against particles that put the bottle 0.5 m higher: each closes on
+  // nothing, so every sample of every re-executed grasp fails; the source is reported.
+  const Scene scene = example_scene("bottle.json");
+  PlanRequest request = robust_request(0.005, 0.035, 8);
+  request.robustness.particles = {std::vector<Eigen::Isometry3d>(3, far_above())};
+  const ObjectPlan robust = plan(scene, barrett(), request).objects.front();
+  EXPECT_EQ(robust.robustness_source, "particles");
+  ASSERT_FALSE(robust.grasps.empty());
+  for (const PlannedGrasp& g : robust.grasps) {
+    ASSERT_TRUE(g.robustness);
+    EXPECT_EQ(g.robustness->samples, 8);
+    EXPECT_EQ(g.robustness->failed, 8);
+    EXPECT_EQ(g.robustness->p_force_closure, 0.0);
+  }
+  // Without particles a scene file's models come from the pose sigma.
+  request.robustness.particles.clear();
+  EXPECT_EQ(plan(scene, barrett(), request).objects.front().robustness_source, "pose_sigma");
+}
+
+/// `count` points on the upright cylinder's side, each moved along its normal by a normal
+/// variate of `sigma`, owned by object 0.
+ObservedPoints noisy_side_points(double sigma, int count, unsigned seed) {
+  const Object cylinder = testing::upright_cylinder();
+  const Cylinder& c = std::get<Cylinder>(cylinder.primitives.front());
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> turn(0.0, 2.0 * M_PI), along(-0.5, 0.5);
+  std::normal_distribution<double> noise(0.0, sigma);
+  ObservedPoints observed;
+  for (int i = 0; i < count; ++i) {
+    const double a = turn(rng);
+    const Eigen::Vector3d radial(std::cos(a), std::sin(a), 0.0);
+    observed.points.push_back(c.center + along(rng) * c.height * c.axis +
+                              (c.radius + noise(rng)) * radial);
+    observed.owner.push_back(0);
+  }
+  return observed;
+}
+
+TEST(RobustScoring, TheFitsSpreadGrowsWithTheNoiseOfTheObjectsPoints) {
+  // From one cloud the spread is the RMS residual of the object's own points: a noisier cloud
+  // gives a larger position and angle sigma, each near the noise it was made with (400 points),
+  // and the error is the object's. A hand-set spread (spread_from_fit false) is kept.
+  const Object cylinder = testing::upright_cylinder();
+  RobustnessRequest request;
+  request.enabled = true;
+  double previous = 0.0;
+  for (double sigma : {0.0005, 0.001, 0.002, 0.004}) {
+    const ObservedPoints observed = noisy_side_points(sigma, 400, 3);
+    const std::optional<RobustnessRequest> fit =
+        planner_detail::object_spread(request, cylinder, 0, &observed, 0.02, 0.08);
+    ASSERT_TRUE(fit) << sigma;
+    EXPECT_GT(fit->position_sigma.x(), previous) << sigma;
+    EXPECT_NEAR(fit->position_sigma.x(), sigma, 0.15 * sigma) << sigma;
+    EXPECT_DOUBLE_EQ(fit->angle_sigma, fit->position_sigma.x() / 0.08);
+    EXPECT_TRUE(fit->object_error);
+    previous = fit->position_sigma.x();
+  }
+  const ObservedPoints observed = noisy_side_points(0.002, 400, 3);
+  request.spread_from_fit = false;
+  EXPECT_FALSE(planner_detail::object_spread(request, cylinder, 0, &observed, 0.02, 0.08));
+  // Points of another object are not this one's residuals.
+  request.spread_from_fit = true;
+  EXPECT_FALSE(planner_detail::object_spread(request, cylinder, 1, &observed, 0.02, 0.08));
+}
+
 TEST(RobustScoring, BadRobustnessRequestIsRefusedNamingTheField) {
   const Scene scene = example_scene("bottle.json");
   auto message = [&](const PlanRequest& request) {
@@ -361,6 +492,19 @@ TEST(RobustScoring, BadRobustnessRequestIsRefusedNamingTheField) {
   request.robustness.table_margin = -0.01;
   EXPECT_EQ(message(request),
             "PlanRequest.robustness.table_margin: must be finite and >= 0, got -0.01");
+  request = robust_request(0.005, 0.035);
+  request.robustness.stop_error = 0.5;
+  EXPECT_EQ(message(request),
+            "PlanRequest.robustness.stop_error: must be within [0, 0.5), got 0.5");
+  request = robust_request(0.005, 0.035);
+  Eigen::Isometry3d sheared = Eigen::Isometry3d::Identity();
+  sheared.linear()(0, 1) = 0.5;
+  request.robustness.particles = {{Eigen::Isometry3d::Identity(), sheared}};
+  EXPECT_EQ(message(request),
+            "PlanRequest.robustness.particles[0][1]: must be a finite rigid transform");
+  request.robustness.particles = {{}, {}};
+  EXPECT_EQ(message(request),
+            "PlanRequest.robustness.particles: 2 lists for a scene of 1 object(s)");
   request = robust_request(0.005, 0.035);
   request.robustness.min_p_force_closure = -0.5;
   EXPECT_EQ(message(request),

@@ -152,3 +152,5 @@ def test_robustness_keyword_adds_the_robust_scores_to_every_grasp():
     assert listed[0]
     with pytest.raises(ValueError, match="PlanRequest.robustness.samples: must be within"):
         primgrasp.plan(BOTTLE_SCENE, robustness={"samples": 0})
+    with pytest.raises(ValueError, match="PlanRequest.robustness.stop_error: must be within"):
+        primgrasp.plan(BOTTLE_SCENE, robustness={"stop_error": 0.5})

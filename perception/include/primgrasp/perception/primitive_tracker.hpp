@@ -177,6 +177,10 @@ struct TrackingResult {
 /// Feeds the views in order to one PrimitiveTracker.
 TrackingResult track_views(const std::vector<View>& views, const TrackerRequest& request = {});
 
+/// The same with the caller's tracker, left after the last view so that its particles()
+/// can be read (plan --views: the robust scoring's perturbed models).
+TrackingResult track_views(const std::vector<View>& views, PrimitiveTracker& tracker);
+
 /// load_view_sequence() then track_views(); the result carries the manifest's frame name.
 TrackingResult track_views(const std::filesystem::path& manifest,
                            const TrackerRequest& request = {});

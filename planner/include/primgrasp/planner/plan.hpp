@@ -87,9 +87,26 @@ struct RobustnessRequest {
   /// and drops it when lifted), a failed sample (the hand on the table) is a failure there too.
   double max_failed = 0.25;
   double min_p_force_closure = 0.0;
+  /// The error rate of each grasp's sequential test of the failed share, in [0, 0.5). 0: its
+  /// samples run until the rest cannot change whether it clears max_failed (exact: the
+  /// shortlist all the samples give; a grasp without failures needs 3/4 of them). Above 0
+  /// (default 0.1): Wald's sequential probability ratio test of a failed share of
+  /// max_failed / 2.5 against 1.6 max_failed, both errors at this rate (a grasp without
+  /// failures is shortlisted after 6 samples, one failing twice at once is not), ending at
+  /// the exact rule when the samples run out; exact when max_failed is 0 or >= 0.625.
+  double stop_error = 0.1;
   /// m, >= 0 and finite: in the perturbed models a hand link nearer the table than this
   /// counts as on it (default 10 mm): the table is raised by it.
   double table_margin = 0.01;
+  /// Per object (in the scene's order), its perturbed models given as samples of the belief,
+  /// used instead of the spreads above (default empty: none). Each is the rigid displacement
+  /// of the object in the input frame (a model p -> T p), e.g. with `plan --views` each
+  /// particle of the particle filter's estimate relative to the estimate; they are taken as
+  /// equally weighted (the filter's particles after resampling). An object with a non-empty
+  /// list meets `samples` of them evenly spaced over the list (repeated when it has fewer),
+  /// displacing the object relative to the hand and the table (as object_error); an object
+  /// without one, or beyond the list: the spread above. Each must be finite and rigid.
+  std::vector<std::vector<Eigen::Isometry3d>> particles;
   /// Seeds the perturbations (the CLI's --seed): sample s of object o draws its error from
   /// its own generator seeded by (seed, o, s), so the result is the same at any thread count.
   std::uint64_t seed = 1;
@@ -217,7 +234,11 @@ struct ObjectPlan {
   /// without one.
   std::size_t beat_heuristic = 0;
   std::size_t planner_kept = 0;  ///< planner grasps kept before top_k
-  double planning_ms = 0.0;      ///< wall-clock time of this object (never asserted)
+  /// With PlanRequest::robustness on, where the perturbed models came from: "particles"
+  /// (RobustnessRequest::particles), "fit" (spread_from_fit: the fit's residuals) or
+  /// "pose_sigma" (position_sigma and angle_sigma); empty when off.
+  std::string robustness_source;
+  double planning_ms = 0.0;  ///< wall-clock time of this object (never asserted)
 };
 
 struct PlanResult {
