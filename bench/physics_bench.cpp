@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <primgrasp/physics/check_grasp.hpp>
+#include <primgrasp/physics/settle_scene.hpp>
 #include <primgrasp/planner/plan.hpp>
 
 namespace {
@@ -66,6 +67,29 @@ void BM_CheckGraspGraspItMug(benchmark::State& state) {
   run_check(state, c);
 }
 BENCHMARK(BM_CheckGraspGraspItMug)->Unit(benchmark::kMillisecond);
+
+/// The trial's settle (run_trials: each true object alone on the table), one object of
+/// examples/trials/thesis_objects.json per argument, single thread. A mesh body's first settle
+/// decomposes its mesh (HACD, cached for the process): the first iteration pays it.
+void BM_SettleThesisObject(benchmark::State& state) {
+  static const primgrasp::Scene truth =
+      primgrasp::load_scene(std::filesystem::path(PRIMGRASP_BENCH_SOURCE_DIR) / "examples" /
+                            "trials" / "thesis_objects.json");
+  const std::size_t index = std::size_t(state.range(0));
+  primgrasp::Scene alone;
+  alone.frame = truth.frame;
+  alone.table = truth.table;
+  alone.objects = {truth.objects.at(index)};
+  primgrasp::SettleResult result;
+  for (auto _ : state) {
+    result = primgrasp::settle_scene(alone);
+    benchmark::DoNotOptimize(result);
+  }
+  state.SetLabel(truth.objects[index].name);
+  state.counters["settle_s"] = result.objects.front().settle_time;
+  state.counters["at_rest"] = result.objects.front().at_rest ? 1 : 0;
+}
+BENCHMARK(BM_SettleThesisObject)->DenseRange(0, 8)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

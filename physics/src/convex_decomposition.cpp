@@ -2,6 +2,7 @@
 
 #include <HACD/hacdHACD.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -74,16 +75,45 @@ std::vector<TriangleMesh> decompose(const TriangleMesh& mesh) {
 
 std::shared_ptr<const std::vector<TriangleMesh>> convex_decomposition(const TriangleMesh& mesh) {
   if (mesh.empty()) throw InputError("convex_decomposition: the mesh has no triangles");
+  // One entry per mesh, made under the lock; its HACD runs outside it, once, so that meshes
+  // decompose in parallel (the trial settles its objects on several threads: one lock around
+  // HACD made the other threads wait for the slowest mesh, about 2 s for the sponge).
+  struct Entry {
+    std::once_flag once;
+    std::shared_ptr<const std::vector<TriangleMesh>> hulls;
+  };
   static std::mutex mutex;
-  static std::map<Key, std::shared_ptr<const std::vector<TriangleMesh>>> cache;
+  static std::map<Key, std::shared_ptr<Entry>> cache;
   const Key key{content_hash(mesh), mesh.vertices.size(), mesh.triangles.size()};
-  const std::lock_guard<std::mutex> lock(mutex);
-  if (auto found = cache.find(key); found != cache.end()) return found->second;
-  auto hulls = std::make_shared<const std::vector<TriangleMesh>>(decompose(mesh));
-  if (hulls->empty())
+  std::shared_ptr<Entry> entry;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    std::shared_ptr<Entry>& slot = cache[key];
+    if (!slot) slot = std::make_shared<Entry>();
+    entry = slot;
+  }
+  std::call_once(entry->once, [&] {
+    entry->hulls = std::make_shared<const std::vector<TriangleMesh>>(decompose(mesh));
+  });
+  if (entry->hulls->empty())
     throw InputError("convex_decomposition: HACD found no convex piece in a mesh of " +
                      std::to_string(mesh.triangles.size()) + " triangles");
-  cache.emplace(key, hulls);
+  return entry->hulls;
+}
+
+TriangleMesh mesh_in_own_frame(const MeshBody& body) {
+  constexpr double kGrid = 1e-9;  // m
+  TriangleMesh local = transformed(body.mesh, body.pose.inverse());
+  // + 0.0 makes a -0 (a coordinate of 0 that roundoff took below it) the same bytes as 0.
+  for (Eigen::Vector3d& v : local.vertices)
+    for (int i = 0; i < 3; ++i) v[i] = std::round(v[i] / kGrid) * kGrid + 0.0;
+  return local;
+}
+
+std::vector<TriangleMesh> body_decomposition(const MeshBody& body) {
+  std::vector<TriangleMesh> hulls;
+  for (const TriangleMesh& hull : *convex_decomposition(mesh_in_own_frame(body)))
+    hulls.push_back(transformed(hull, body.pose));
   return hulls;
 }
 
