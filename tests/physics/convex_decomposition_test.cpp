@@ -18,17 +18,19 @@ TEST(ConvexDecomposition, MugSplitsIntoClosedHullsThatCoverItsVolume) {
   PRIMGRASP_REQUIRE_DATA(data);
   const Scene mug = load_scene(data / "graspit_mug" / "mug_scene.json");
   const TriangleMesh& mesh = mug.objects.at(0).mesh->mesh;
-  const auto hulls = physics_detail::convex_decomposition(mesh);
+  // What the check uses: the body's mesh decomposed in its own frame, posed.
+  const std::vector<TriangleMesh> hulls =
+      physics_detail::body_decomposition(*mug.objects.at(0).mesh);
   double volume = 0.0;
   std::size_t vertices = 0;
-  for (const TriangleMesh& hull : *hulls) {
+  for (const TriangleMesh& hull : hulls) {
     volume += std::abs(signed_volume(hull));
     vertices += hull.vertices.size();
   }
-  std::cout << hulls->size() << " hulls, " << vertices << " vertices, volume " << volume * 1e6
+  std::cout << hulls.size() << " hulls, " << vertices << " vertices, volume " << volume * 1e6
             << " cm3 (mesh " << signed_volume(mesh) * 1e6 << " cm3)\n";
   // A mug is not convex: its handle and its cup need several pieces.
-  EXPECT_GE(hulls->size(), 3u);
+  EXPECT_GE(hulls.size(), 3u);
   // The pieces cover the solid (their union is at least its volume) without filling the cup
   // (its convex hull is about 3 times the solid's volume).
   EXPECT_GT(volume, 0.9 * signed_volume(mesh));
@@ -38,7 +40,7 @@ TEST(ConvexDecomposition, MugSplitsIntoClosedHullsThatCoverItsVolume) {
 TEST(ConvexDecomposition, SameMeshSharesOneCachedDecomposition) {
   PRIMGRASP_REQUIRE_DATA(data);
   const Scene mug = load_scene(data / "graspit_mug" / "mug_scene.json");
-  const TriangleMesh& mesh = mug.objects.at(0).mesh->mesh;
+  const TriangleMesh mesh = physics_detail::mesh_in_own_frame(*mug.objects.at(0).mesh);
   EXPECT_EQ(physics_detail::convex_decomposition(mesh).get(),
             physics_detail::convex_decomposition(TriangleMesh(mesh)).get());
 }
