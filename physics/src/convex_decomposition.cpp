@@ -2,7 +2,6 @@
 
 #include <HACD/hacdHACD.h>
 
-#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -99,22 +98,6 @@ std::shared_ptr<const std::vector<TriangleMesh>> convex_decomposition(const Tria
     throw InputError("convex_decomposition: HACD found no convex piece in a mesh of " +
                      std::to_string(mesh.triangles.size()) + " triangles");
   return entry->hulls;
-}
-
-TriangleMesh mesh_in_own_frame(const MeshBody& body) {
-  constexpr double kGrid = 1e-9;  // m
-  TriangleMesh local = transformed(body.mesh, body.pose.inverse());
-  // + 0.0 makes a -0 (a coordinate of 0 that roundoff took below it) the same bytes as 0.
-  for (Eigen::Vector3d& v : local.vertices)
-    for (int i = 0; i < 3; ++i) v[i] = std::round(v[i] / kGrid) * kGrid + 0.0;
-  return local;
-}
-
-std::vector<TriangleMesh> body_decomposition(const MeshBody& body) {
-  std::vector<TriangleMesh> hulls;
-  for (const TriangleMesh& hull : *convex_decomposition(mesh_in_own_frame(body)))
-    hulls.push_back(transformed(hull, body.pose));
-  return hulls;
 }
 
 }  // namespace primgrasp::physics_detail

@@ -117,9 +117,9 @@ Piece primitive_piece(const Primitive& primitive) {
       primitive);
 }
 
-std::vector<Piece> mesh_pieces(const MeshBody& body) {
+std::vector<Piece> mesh_pieces(const TriangleMesh& mesh) {
   std::vector<Piece> pieces;
-  for (const TriangleMesh& hull : body_decomposition(body))
+  for (const TriangleMesh& hull : *convex_decomposition(mesh))
     pieces.push_back(hull_piece(hull.vertices, std::abs(signed_volume(hull))));
   return pieces;
 }
@@ -153,7 +153,7 @@ double object_mass(const Object& object, std::optional<double> density, double d
 ObjectBody make_object_body(const Object& object, double mass) {
   std::vector<Piece> pieces;
   if (object.mesh && !object.mesh->mesh.empty()) {
-    pieces = mesh_pieces(*object.mesh);
+    pieces = mesh_pieces(object.mesh->mesh);
   } else {
     for (const Primitive& primitive : object.primitives)
       pieces.push_back(primitive_piece(primitive));

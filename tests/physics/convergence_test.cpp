@@ -17,11 +17,9 @@ const HandModel& barrett() {
 }
 
 // The goal is that almost no outcome changes (<= 2 of 51); at the default 20 iterations and
-// 1 ms, 9 do (physics/README.md, "Convergence"). The claim holds that line: more changes mean
-// the check got less converged. The count itself moves with details that leave the physics
-// as it was: with HACD run on the meshes as posed in the scene it was 7, with HACD on the same
-// meshes in their own frame (an equally valid decomposition, shared by a settled copy) it is 9.
-TEST(PhysicsConvergence, DoublingSolverAccuracyChangesAtMostNineOfTheTrialsFiftyOneHeldOutcomes) {
+// 1 ms, 7 do (physics/README.md, "Convergence"). The claim holds that line: more changes mean
+// the check got less converged.
+TEST(PhysicsConvergence, DoublingSolverAccuracyChangesAtMostEightOfTheTrialsFiftyOneHeldOutcomes) {
   const std::vector<testing::TrialGrasp> grasps = testing::trial_grasps();
   ASSERT_EQ(grasps.size(), 51u);
   const LiftRequest standard;
@@ -38,7 +36,7 @@ TEST(PhysicsConvergence, DoublingSolverAccuracyChangesAtMostNineOfTheTrialsFifty
     which += " " + grasps[i].label + " (" + lift_stage_name(a[i].stage) + " -> " +
              lift_stage_name(b[i].stage) + ")";
   }
-  EXPECT_LE(changed, 9) << "changed:" << which;
+  EXPECT_LE(changed, 8) << "changed:" << which;
 }
 
 TEST(PhysicsConvergence, SolverFieldsOutOfRangeAreNamedInTheError) {
