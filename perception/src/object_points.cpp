@@ -2,11 +2,13 @@
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/filters/project_inliers.h>
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/segmentation/extract_polygonal_prism_data.h>
 #include <pcl/surface/convex_hull.h>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace primgrasp::perception {
 
@@ -103,6 +105,96 @@ std::vector<int> points_above_table(const Cloud& cloud, const std::vector<int>& 
   above.assign(inside.indices.begin(), inside.indices.end());
   std::sort(above.begin(), above.end());
   return above;
+}
+
+double table_height_spread(const Cloud& cloud, const TableDetection& table) {
+  std::vector<double> heights;
+  heights.reserve(table.hull_samples.size());
+  for (int index : table.hull_samples) {
+    const Eigen::Vector3d p =
+        cloud[static_cast<std::size_t>(index)].getVector3fMap().cast<double>();
+    heights.push_back(std::abs(table.plane.normal.dot(p) + table.plane.offset));
+  }
+  if (heights.empty()) return 0.0;
+  const auto middle = heights.begin() + static_cast<long>(heights.size() / 2);
+  std::nth_element(heights.begin(), middle, heights.end());
+  return 1.4826 * *middle;  // median absolute deviation -> sigma of a Gaussian
+}
+
+namespace {
+
+double height_above(const Table& table, const CloudPoint& p) {
+  return table.normal.dot(p.getVector3fMap().cast<double>()) + table.offset;
+}
+
+// The cloud's points at `indices` as a cloud of their own, with a kd-tree over it.
+struct IndexedPoints {
+  std::vector<int> indices;
+  std::shared_ptr<Cloud> points = std::make_shared<Cloud>();
+  pcl::KdTreeFLANN<CloudPoint> tree;
+  void build(const Cloud& cloud) {
+    points->reserve(indices.size());
+    for (int index : indices) points->push_back(cloud[static_cast<std::size_t>(index)]);
+    if (!points->empty()) tree.setInputCloud(points);
+  }
+};
+
+}  // namespace
+
+std::vector<std::vector<int>> low_points_of_objects(const Cloud& cloud,
+                                                    const std::vector<int>& valid,
+                                                    const Table& table,
+                                                    const std::vector<std::vector<int>>& objects,
+                                                    double floor, double ceiling, double step) {
+  std::vector<std::vector<int>> low(objects.size());
+  IndexedPoints band;  // the candidates: every valid point in the band
+  for (int index : valid) {
+    const double h = height_above(table, cloud[static_cast<std::size_t>(index)]);
+    if (h >= floor && h < ceiling) band.indices.push_back(index);
+  }
+  IndexedPoints seeds;  // the objects' own points near the band, and whose they are
+  std::vector<int> seed_object;
+  for (std::size_t o = 0; o < objects.size(); ++o) {
+    for (int index : objects[o]) {
+      if (height_above(table, cloud[static_cast<std::size_t>(index)]) >= ceiling + step) continue;
+      seeds.indices.push_back(index);
+      seed_object.push_back(static_cast<int>(o));
+    }
+  }
+  if (band.indices.empty() || seeds.indices.empty()) return low;
+  band.build(cloud);
+  seeds.build(cloud);
+  // First step: each candidate within `step` of an object's points goes to the nearest one.
+  std::vector<int> owner(band.indices.size(), -1);
+  std::vector<std::size_t> frontier;
+  pcl::Indices found(1);
+  std::vector<float> squared(1);
+  for (std::size_t i = 0; i < band.indices.size(); ++i) {
+    if (seeds.tree.nearestKSearch((*band.points)[i], 1, found, squared) < 1) continue;
+    if (squared[0] > step * step) continue;
+    owner[i] = seed_object[static_cast<std::size_t>(found[0])];
+    frontier.push_back(i);
+  }
+  // Then breadth first through the band, one step per round, in index order (deterministic).
+  pcl::Indices near;
+  std::vector<float> near_squared;
+  while (!frontier.empty()) {
+    std::vector<std::size_t> next;
+    for (std::size_t i : frontier) {
+      band.tree.radiusSearch((*band.points)[i], step, near, near_squared);
+      for (const auto j : near) {
+        const auto k = static_cast<std::size_t>(j);
+        if (owner[k] >= 0) continue;
+        owner[k] = owner[i];
+        next.push_back(k);
+      }
+    }
+    std::sort(next.begin(), next.end());
+    frontier = std::move(next);
+  }
+  for (std::size_t i = 0; i < band.indices.size(); ++i)
+    if (owner[i] >= 0) low[static_cast<std::size_t>(owner[i])].push_back(band.indices[i]);
+  return low;
 }
 
 }  // namespace primgrasp::perception

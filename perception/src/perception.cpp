@@ -246,26 +246,56 @@ Eigen::Vector3d horizontal_direction(const std::vector<Eigen::Vector3d>& points,
   return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvectors().col(2);
 }
 
+// The positions in `cloud_indices` of the points of an object that no primitive but
+// primitives[k] holds: its own inliers and the points every primitive left over (the rounded
+// ends of a case beside the cylinder fitted to its top).
+std::vector<std::size_t> positions_not_held_by_others(
+    const std::vector<DetectedPrimitive>& primitives, std::size_t k,
+    const std::vector<int>& cloud_indices) {
+  std::vector<char> held(cloud_indices.size(), 0);
+  for (std::size_t j = 0; j < primitives.size(); ++j) {
+    if (j == k) continue;
+    for (int index : primitives[j].indices) {
+      const auto position = std::lower_bound(cloud_indices.begin(), cloud_indices.end(), index) -
+                            cloud_indices.begin();
+      held[static_cast<std::size_t>(position)] = 1;
+    }
+  }
+  std::vector<std::size_t> positions;
+  for (std::size_t i = 0; i < cloud_indices.size(); ++i)
+    if (!held[i]) positions.push_back(i);
+  return positions;
+}
+
 // A primitive that reaches under the table by more than sizes.max_table_gap does not describe
 // its object, which rests on the table: the cylinder fitted to the flat top of a spectacle case
 // (its axis below the table, thesis 5.4), a cone tilted into the table along a flattened tube.
-// It becomes the box of its points standing on the table, long side along its axis.
+// It becomes the box standing on the table, long side along its axis, of the points no other
+// primitive holds: its inliers alone cover only the part the shape fits (the case's middle,
+// not its rounded ends, 30 mm of 160 short).
 void replace_sunken_primitives(std::vector<DetectedPrimitive>& primitives,
                                const OrientedPoints& object, const std::vector<int>& cloud_indices,
                                const SizeOptions& sizes) {
   if (!sizes.table || sizes.max_table_gap <= 0.0) return;
   const Eigen::Vector3d up = sizes.table->normal.normalized();
-  for (auto& detected : primitives) {
+  for (std::size_t k = 0; k < primitives.size(); ++k) {
+    auto& detected = primitives[k];
     if (std::holds_alternative<Box>(detected.primitive) ||
         depth_below_table(detected.primitive, *sizes.table) <= sizes.max_table_gap)
       continue;
-    const auto points = points_of(detected, object, cloud_indices);
+    const auto positions = positions_not_held_by_others(primitives, k, cloud_indices);
+    std::vector<Eigen::Vector3d> points;
+    for (std::size_t i : positions) points.push_back(object.points[i]);
     Eigen::Vector3d across = horizontal_direction(points, up);
     if (const auto* c = std::get_if<Cylinder>(&detected.primitive)) across = c->axis;
     if (const auto* c = std::get_if<Cone>(&detected.primitive)) across = c->axis;
     const auto box = standing_box(points, *sizes.table, across, std::nullopt, false,
                                   std::numeric_limits<double>::infinity());
-    if (box) detected.primitive = *box;
+    if (!box) continue;
+    detected.primitive = *box;
+    detected.indices.clear();
+    for (std::size_t i : positions) detected.indices.push_back(cloud_indices[i]);
+    detected.inliers = static_cast<int>(detected.indices.size());
   }
 }
 
@@ -375,6 +405,36 @@ void join_occluded_parts(const Cloud& cloud, const ObjectNormals& normals,
   });
 }
 
+// An object's parts below the object points' floor (request.prism_min_height) that stand out
+// of the table's noise, as a lying tube's flat crimped end 3-4 mm high (70 mm of its 160), widen
+// its box standing on the table. They join no object's points: too few and too flat for a
+// shape, and the segmentation is the clusters'.
+void widen_boxes_over_low_points(const Cloud& cloud, const std::vector<int>& valid,
+                                 const TableDetection& table, const PerceptionRequest& request,
+                                 const SizeOptions& sizes, std::vector<DetectedObject>& objects) {
+  // A table point's height exceeds 3.5 sigma once in 4000 (one-sided Gaussian): stray ones do
+  // not chain out from an object at steps of half the cluster tolerance.
+  constexpr double kNoiseSpreads = 3.5;
+  constexpr double kLowestFloor = 0.002;  // m: below, even a noiseless table's roughness
+  const double floor = std::max(kLowestFloor, kNoiseSpreads * table_height_spread(cloud, table));
+  if (floor >= request.prism_min_height || sizes.max_table_gap <= 0.0 || objects.empty()) return;
+  std::vector<std::vector<int>> object_indices;
+  for (const auto& object : objects) object_indices.push_back(object.indices);
+  const auto low = low_points_of_objects(cloud, valid, table.plane, object_indices, floor,
+                                         request.prism_min_height, 0.5 * request.cluster_tolerance);
+  for (std::size_t o = 0; o < objects.size(); ++o) {
+    if (low[o].empty()) continue;
+    std::vector<Eigen::Vector3d> points;
+    for (int index : low[o])
+      points.push_back(cloud[static_cast<std::size_t>(index)].getVector3fMap().cast<double>());
+    for (auto& detected : objects[o].primitives) {
+      if (const auto* box = std::get_if<Box>(&detected.primitive))
+        detected.primitive = widened_over_low_points(*box, points, table.plane,
+                                                     sizes.standing_angle, sizes.max_table_gap);
+    }
+  }
+}
+
 }  // namespace
 
 PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
@@ -449,6 +509,7 @@ PerceptionResult extract(const Cloud& cloud, const PerceptionRequest& request) {
     split_side_by_side_cylinders(cloud, result.objects);
     join_occluded_parts(cloud, normals, request, sizes, result.objects);
   }
+  widen_boxes_over_low_points(cloud, valid, table, request, sizes, result.objects);
   result.times.shapes = elapsed_ms(stage);
   result.times.total = elapsed_ms(start);
   return result;

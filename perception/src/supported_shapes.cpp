@@ -135,6 +135,31 @@ std::optional<Box> standing_box(const std::vector<Eigen::Vector3d>& points, cons
   return box_spanning(axes, low, high);
 }
 
+Box widened_over_low_points(const Box& box, const std::vector<Eigen::Vector3d>& low_points,
+                            const Table& table, double standing_angle, double max_table_gap) {
+  if (low_points.empty()) return box;
+  const Eigen::Vector3d up = table.normal.normalized();
+  Eigen::Matrix3d axes = box.orientation.normalized().toRotationMatrix();
+  Eigen::Index vertical = 0;
+  const double tilt = (axes.transpose() * up).cwiseAbs().maxCoeff(&vertical);
+  if (tilt < std::cos(standing_angle)) return box;
+  const Eigen::Vector3d center = axes.transpose() * box.center;
+  Eigen::Vector3d low = center - 0.5 * box.size, high = center + 0.5 * box.size;
+  const double bottom_height = up.dot(box.center) + table.offset - 0.5 * box.size(vertical) * tilt;
+  if (std::abs(bottom_height) > max_table_gap) return box;
+  Eigen::Vector3d points_low, points_high;
+  robust_extents(low_points, axes, points_low, points_high);
+  // The low points of a box's own sides spread a millimetre or two past its faces with the
+  // noise: only a side they overhang by more is moved.
+  constexpr double kMinOverhang = 0.003;  // m
+  for (int k = 0; k < 3; ++k) {
+    if (k == vertical) continue;
+    if (points_low(k) < low(k) - kMinOverhang) low(k) = points_low(k);
+    if (points_high(k) > high(k) + kMinOverhang) high(k) = points_high(k);
+  }
+  return box_spanning(axes, low, high).value_or(box);
+}
+
 double depth_below_table(const Primitive& primitive, const Table& table) {
   const Eigen::Vector3d up = table.normal.normalized();
   const auto height = [&](const Eigen::Vector3d& p) { return up.dot(p) + table.offset; };

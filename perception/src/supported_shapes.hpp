@@ -27,6 +27,14 @@ std::optional<Box> box_of_face(const PlanePatch& face,
                                const std::vector<Eigen::Vector3d>& object_points,
                                const Table& table, double standing_angle, double max_table_gap);
 
+/// `box` widened across the table, never narrowed, to the robust 0.5-99.5 % extent of
+/// `low_points` (the object's points below the object points' floor, as a lying tube's flat
+/// end) on each side they overhang by more than 3 mm (less is the noise of its own sides), when
+/// it stands on `table` (an axis within `standing_angle` rad of the table normal, its
+/// bottom within `max_table_gap` m of the table); its height is kept. Otherwise `box` itself.
+Box widened_over_low_points(const Box& box, const std::vector<Eigen::Vector3d>& low_points,
+                            const Table& table, double standing_angle, double max_table_gap);
+
 /// The box of `points` standing on `table`, its first axis `across` made horizontal, its
 /// vertical axis the table normal; its extents are the points' robust 0.5-99.5 % percentiles,
 /// except that `bound` (when given) is its top (bound_is_top) or its far side along `across`

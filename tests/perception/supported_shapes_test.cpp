@@ -129,5 +129,87 @@ TEST(SupportedShapes, ASlantedFaceIsTheFrontOfTheBoxBehindIt) {
   EXPECT_GT(std::abs((box->orientation * Vector3d::UnitZ()).dot(R.col(2))), 1.0 - 1e-9);
 }
 
+// A box standing on a tilted table (any yaw), and low points scattered around and inside it:
+// the widened box holds the box and the points' extent across the table, keeps its height and
+// bottom, and is the box itself when the points lie within it.
+TEST(SupportedShapes, WidenedOverLowPointsHoldsTheBoxAndThePointsAndKeepsItsHeight) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int sample = 0; sample < 200; ++sample) {
+    Table table;
+    table.normal = (Vector3d::UnitZ() + 0.3 * random_unit(rng)).normalized();
+    table.offset = 0.2 * u(rng) - 0.1;
+    const Eigen::Quaterniond yaw(Eigen::AngleAxisd(6.28 * u(rng), table.normal));
+    const Eigen::Quaterniond up_to_normal =
+        Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), table.normal);
+    Box box;
+    box.orientation = yaw * up_to_normal;
+    box.size = Vector3d(0.02 + 0.1 * u(rng), 0.02 + 0.1 * u(rng), 0.01 + 0.1 * u(rng));
+    const Vector3d on_table = -table.offset * table.normal;
+    box.center = on_table + box.orientation * Vector3d(0.2 * u(rng) - 0.1, 0.2 * u(rng) - 0.1,
+                                                       0.5 * box.size.z());
+    const bool inside = sample % 4 == 0;
+    const double reach = inside ? 0.5 : 0.5 + 0.5 * u(rng);
+    std::vector<Vector3d> low;
+    for (int k = 0; k < 50; ++k) {
+      const Vector3d local((2.0 * u(rng) - 1.0) * reach * box.size.x(),
+                           (2.0 * u(rng) - 1.0) * reach * box.size.y(), 0.004 * u(rng));
+      low.push_back(box.center + box.orientation * (local - Vector3d(0, 0, 0.5 * box.size.z())));
+    }
+    const Box widened = widened_over_low_points(box, low, table, 0.26, 0.02);
+    const Eigen::Matrix3d R = box.orientation.toRotationMatrix();
+    const Vector3d center = R.transpose() * widened.center, old_center = R.transpose() * box.center;
+    EXPECT_NEAR(widened.size.z(), box.size.z(), 1e-9) << sample;
+    EXPECT_NEAR(center.z() - 0.5 * widened.size.z(), old_center.z() - 0.5 * box.size.z(), 1e-9);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_LE(center(k) - 0.5 * widened.size(k), old_center(k) - 0.5 * box.size(k) + 1e-9);
+      EXPECT_GE(center(k) + 0.5 * widened.size(k), old_center(k) + 0.5 * box.size(k) - 1e-9);
+    }
+    if (inside) {
+      EXPECT_TRUE(widened.center.isApprox(box.center, 1e-9)) << sample;
+      EXPECT_TRUE(widened.size.isApprox(box.size, 1e-9)) << sample;
+      continue;
+    }
+    // All points lie inside, or within the 3 mm a side must be overhung to move, but the
+    // robust extent's trimmed 0.5 % per side: the 99.5 % percentile of 50 points is the
+    // second largest, so at most one point per side is out.
+    for (int k = 0; k < 2; ++k) {
+      int below = 0, beyond = 0;
+      for (const Vector3d& p : low) {
+        const double q = (widened.orientation.conjugate() * (p - widened.center))(k);
+        below += q < -0.5 * widened.size(k) - 0.003 - 1e-9;
+        beyond += q > 0.5 * widened.size(k) + 0.003 + 1e-9;
+      }
+      EXPECT_LE(below, 1) << sample;
+      EXPECT_LE(beyond, 1) << sample;
+    }
+  }
+}
+
+// A box lying on its side above the table (its bottom 3 cm up) or tilted off the table normal
+// is not widened: low points are the base of an object standing on the table.
+TEST(SupportedShapes, ABoxAboveTheTableOrTiltedIsNotWidenedOverLowPoints) {
+  Table table;
+  table.normal = Vector3d::UnitZ();
+  table.offset = 0.0;
+  Box box;
+  box.size = Vector3d(0.05, 0.04, 0.03);
+  box.center = Vector3d(0, 0, 0.045);
+  std::vector<Vector3d> low;  // ten at each end, so the robust extent trims none of either
+  for (int k = 0; k < 10; ++k) {
+    low.push_back(Vector3d(0.2, 0, 0.003));
+    low.push_back(Vector3d(-0.2, 0, 0.003));
+  }
+  const Box above = widened_over_low_points(box, low, table, 0.26, 0.02);
+  EXPECT_TRUE(above.size.isApprox(box.size));
+  box.center.z() = 0.015;
+  box.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.6, Vector3d::UnitX()));
+  const Box tilted = widened_over_low_points(box, low, table, 0.26, 0.02);
+  EXPECT_TRUE(tilted.size.isApprox(box.size));
+  box.orientation = Eigen::Quaterniond::Identity();
+  const Box standing = widened_over_low_points(box, low, table, 0.26, 0.02);
+  EXPECT_NEAR(standing.size.x(), 0.4, 1e-9);
+}
+
 }  // namespace
 }  // namespace primgrasp::perception

@@ -3,6 +3,7 @@
 // object the planner will grasp (issue 17's rule: an object rests on the table, no slab of a face).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <primgrasp/camera/look_at.hpp>
@@ -103,10 +104,31 @@ TEST(PerceivedThesisObjects, SpectacleCaseIsABoxRestingOnTheTableNotACylinderUnd
     const auto box = one_box("spectacle_case", view, 20 + view);
     if (!box) continue;
     EXPECT_NEAR(lowest(*box), 0.0, 0.003);
-    // The case is 0.036 high and 0.06 across; the far side is hidden, so across is a bound.
+    // The case is 0.16 long, 0.036 high and 0.06 across; the far side is hidden, so across is
+    // a bound. Its length includes the rounded ends, which the cylinder fitted to its top does
+    // not hold (0.13 from that cylinder's points alone); the far end's tip is hidden behind
+    // the case's top, and the robust extent trims a few mm of the near tip.
     const Eigen::Vector3d size = box->size;
-    EXPECT_NEAR(size.maxCoeff(), 0.14, 0.02) << size.transpose();
+    EXPECT_NEAR(size.maxCoeff(), 0.16, 0.015) << size.transpose();
     EXPECT_NEAR(size.minCoeff(), 0.037, 0.004) << size.transpose();
+  }
+}
+
+// The tube's flat end (4 mm high, the crimp seam 3 mm) lies below the object points' floor
+// (1 cm); its points above the table's noise still bound the box: 0.16 long and 0.056 wide,
+// not the 0.094 x 0.047 of the points above 1 cm.
+TEST(PerceivedThesisObjects, CremeTubesBoxHoldsItsFlatEndBelowTheObjectPointsFloor) {
+  for (int view = 0; view < 3; ++view) {
+    const auto box = one_box("creme_tube", view, 50 + view);
+    if (!box) continue;
+    EXPECT_NEAR(lowest(*box), 0.0, 0.003);
+    Eigen::Vector3d size = box->size;
+    std::sort(size.data(), size.data() + 3);
+    EXPECT_NEAR(size(2), 0.16, 0.01) << box->size.transpose();
+    // Across, the far edge of the flat end is the least seen: 8 mm (the points above 1 cm
+    // alone give 0.046-0.047, the round body's width).
+    EXPECT_NEAR(size(1), 0.056, 0.008) << box->size.transpose();
+    EXPECT_NEAR(size(0), 0.04, 0.004) << box->size.transpose();
   }
 }
 
