@@ -152,11 +152,20 @@ Box widened_over_low_points(const Box& box, const std::vector<Eigen::Vector3d>& 
   // The low points of a box's own sides spread a millimetre or two past its faces with the
   // noise: only a side they overhang by more is moved.
   constexpr double kMinOverhang = 0.003;  // m
+  bool moved = false;
   for (int k = 0; k < 3; ++k) {
     if (k == vertical) continue;
-    if (points_low(k) < low(k) - kMinOverhang) low(k) = points_low(k);
-    if (points_high(k) > high(k) + kMinOverhang) high(k) = points_high(k);
+    if (points_low(k) < low(k) - kMinOverhang) {
+      low(k) = points_low(k);
+      moved = true;
+    }
+    if (points_high(k) > high(k) + kMinOverhang) {
+      high(k) = points_high(k);
+      moved = true;
+    }
   }
+  // Unmoved, the box itself: rebuilt from its axes it would differ in the last bits.
+  if (!moved) return box;
   return box_spanning(axes, low, high).value_or(box);
 }
 

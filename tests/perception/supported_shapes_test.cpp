@@ -165,9 +165,10 @@ TEST(SupportedShapes, WidenedOverLowPointsHoldsTheBoxAndThePointsAndKeepsItsHeig
       EXPECT_LE(center(k) - 0.5 * widened.size(k), old_center(k) - 0.5 * box.size(k) + 1e-9);
       EXPECT_GE(center(k) + 0.5 * widened.size(k), old_center(k) + 0.5 * box.size(k) - 1e-9);
     }
-    if (inside) {
-      EXPECT_TRUE(widened.center.isApprox(box.center, 1e-9)) << sample;
-      EXPECT_TRUE(widened.size.isApprox(box.size, 1e-9)) << sample;
+    if (inside) {  // the box itself, bit for bit (the trial's other boxes do not change)
+      EXPECT_EQ(widened.center, box.center) << sample;
+      EXPECT_EQ(widened.size, box.size) << sample;
+      EXPECT_EQ(widened.orientation.coeffs(), box.orientation.coeffs()) << sample;
       continue;
     }
     // All points lie inside, or within the 3 mm a side must be overhung to move, but the
