@@ -16,10 +16,21 @@ trap 'rm -rf "$work"' EXIT
 
 browser() {
   # The flags keep Chromium off the network (closed here) and give it WebGL without a GPU.
-  timeout 120 chromium --headless=new --no-sandbox --no-first-run --disable-background-networking \
+  # A run is bounded (a hang fails the test, with the reason on stderr: stdout is the page).
+  local status=0
+  timeout 180 chromium --headless=new --no-sandbox --no-first-run --disable-background-networking \
     --disable-component-update --disable-sync --disable-quic --disable-extensions \
     --user-data-dir="$work/profile" --use-angle=swiftshader --enable-unsafe-swiftshader \
-    --window-size=1000,700 --virtual-time-budget=30000 "$@" 2>>"$work/chromium.log"
+    --window-size=1000,700 --virtual-time-budget=30000 "$@" 2>>"$work/chromium.log" || status=$?
+  if [ "$status" -ne 0 ]; then
+    if [ "$status" -eq 124 ]; then
+      echo "FAILED: chromium did not finish within 180 s: $*" >&2
+    else
+      echo "FAILED: chromium exited with status $status: $*" >&2
+    fi
+    tail -n 5 "$work/chromium.log" >&2
+    exit 1
+  fi
 }
 
 check_page() {
