@@ -14,6 +14,11 @@ namespace primgrasp::perception {
 
 namespace {
 
+/// Signed height of a cloud point above the table plane (m).
+double height_above(const Table& table, const CloudPoint& p) {
+  return table.normal.dot(p.getVector3fMap().cast<double>()) + table.offset;
+}
+
 /// Whether pcl::ConvexHull can take the hull of points on the plane of normal `n`: whether they
 /// span an area in the two coordinates it keeps. It keeps x, y unless the normal is within 10
 /// degrees of the x or y axis (PCL 1.13, performReconstruction2D), so a plane whose normal is
@@ -84,8 +89,7 @@ std::vector<int> points_above_table(const Cloud& cloud, const std::vector<int>& 
   // distance, so the polygon test runs on few points).
   auto candidates = std::make_shared<pcl::Indices>();
   for (int index : valid) {
-    const double height =
-        n.dot(cloud[static_cast<std::size_t>(index)].getVector3fMap().cast<double>()) + d;
+    const double height = height_above(table.plane, cloud[static_cast<std::size_t>(index)]);
     if (height >= min_height && height <= max_height) candidates->push_back(index);
   }
   if (candidates->empty()) return above;
@@ -110,11 +114,8 @@ std::vector<int> points_above_table(const Cloud& cloud, const std::vector<int>& 
 double table_height_spread(const Cloud& cloud, const TableDetection& table) {
   std::vector<double> heights;
   heights.reserve(table.hull_samples.size());
-  for (int index : table.hull_samples) {
-    const Eigen::Vector3d p =
-        cloud[static_cast<std::size_t>(index)].getVector3fMap().cast<double>();
-    heights.push_back(std::abs(table.plane.normal.dot(p) + table.plane.offset));
-  }
+  for (int index : table.hull_samples)
+    heights.push_back(std::abs(height_above(table.plane, cloud[static_cast<std::size_t>(index)])));
   if (heights.empty()) return 0.0;
   const auto middle = heights.begin() + static_cast<long>(heights.size() / 2);
   std::nth_element(heights.begin(), middle, heights.end());
@@ -122,10 +123,6 @@ double table_height_spread(const Cloud& cloud, const TableDetection& table) {
 }
 
 namespace {
-
-double height_above(const Table& table, const CloudPoint& p) {
-  return table.normal.dot(p.getVector3fMap().cast<double>()) + table.offset;
-}
 
 // The cloud's points at `indices` as a cloud of their own, with a kd-tree over it.
 struct IndexedPoints {
