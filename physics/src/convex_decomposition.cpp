@@ -6,7 +6,10 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <primgrasp/objects/error.hpp>
+
+#include "convex_hull.hpp"
 
 namespace primgrasp::physics_detail {
 
@@ -27,7 +30,8 @@ std::uint64_t content_hash(const TriangleMesh& mesh) {
 
 using Key = std::tuple<std::uint64_t, std::size_t, std::size_t>;
 
-std::vector<TriangleMesh> decompose(const TriangleMesh& mesh) {
+/// HACD's convex pieces of `mesh`.
+std::vector<TriangleMesh> hacd_pieces(const TriangleMesh& mesh) {
   std::vector<HACD::Vec3<HACD::Real>> points;
   points.reserve(mesh.vertices.size());
   for (const Eigen::Vector3d& v : mesh.vertices) points.emplace_back(v.x(), v.y(), v.z());
@@ -70,27 +74,52 @@ std::vector<TriangleMesh> decompose(const TriangleMesh& mesh) {
   return hulls;
 }
 
+/// A closed mesh whose volume is within this fraction of its hull's is its hull: one piece.
+/// A convex surface tessellated by a triangulation not made for it (the sponge, a rounded box
+/// meshed from a subdivided sphere) has valleys along some edges: the sponge's hull holds
+/// 0.51 % more (at most 0.9 mm above the mesh), where HACD's 7 pieces hold 17 % more (its
+/// pieces overfill every trial mesh: GraspIt!'s mug by 6 %, the creme tube by 6 %). So the hull
+/// is the closer body there, and a thousand times cheaper. Real concavities start 5 times
+/// higher: the bottle's neck leaves 5.4 % of its hull empty, the massage ball's bumps 7.5 %, the
+/// creme tube's flat end 20 %, the cuddly toy 28 %, the mug 63 %: they go to HACD.
+constexpr double kConvexVolumeTolerance = 0.01;
+
+/// The convex pieces of `mesh`: its hull when the mesh is closed and fills it (within
+/// kConvexVolumeTolerance), else HACD's pieces. An open mesh (a scan) has no volume to compare.
+std::vector<TriangleMesh> decompose(const TriangleMesh& mesh) {
+  if (is_closed(mesh)) {
+    std::optional<TriangleMesh> hull = convex_hull(mesh);
+    if (hull && signed_volume(mesh) >= (1.0 - kConvexVolumeTolerance) * signed_volume(*hull))
+      return {std::move(*hull)};
+  }
+  return hacd_pieces(mesh);
+}
+
+/// One cache entry per mesh content, filled once by decompose().
+struct Entry {
+  std::once_flag once;
+  std::shared_ptr<const std::vector<TriangleMesh>> hulls;
+};
+
+/// The entry of `mesh`, made on the first call for its content.
+std::shared_ptr<Entry> entry_of(const TriangleMesh& mesh) {
+  static std::mutex mutex;
+  static std::map<Key, std::shared_ptr<Entry>> cache;
+  const Key key{content_hash(mesh), mesh.vertices.size(), mesh.triangles.size()};
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::shared_ptr<Entry>& slot = cache[key];
+  if (!slot) slot = std::make_shared<Entry>();
+  return slot;
+}
+
 }  // namespace
 
 std::shared_ptr<const std::vector<TriangleMesh>> convex_decomposition(const TriangleMesh& mesh) {
   if (mesh.empty()) throw InputError("convex_decomposition: the mesh has no triangles");
-  // One entry per mesh, made under the lock; its HACD runs outside it, once, so that meshes
+  // The entry is made under the cache's lock; its HACD runs outside it, once, so that meshes
   // decompose in parallel (the trial settles its objects on several threads: one lock around
   // HACD made the other threads wait for the slowest mesh, about 2 s for the sponge).
-  struct Entry {
-    std::once_flag once;
-    std::shared_ptr<const std::vector<TriangleMesh>> hulls;
-  };
-  static std::mutex mutex;
-  static std::map<Key, std::shared_ptr<Entry>> cache;
-  const Key key{content_hash(mesh), mesh.vertices.size(), mesh.triangles.size()};
-  std::shared_ptr<Entry> entry;
-  {
-    const std::lock_guard<std::mutex> lock(mutex);
-    std::shared_ptr<Entry>& slot = cache[key];
-    if (!slot) slot = std::make_shared<Entry>();
-    entry = slot;
-  }
+  const std::shared_ptr<Entry> entry = entry_of(mesh);
   std::call_once(entry->once, [&] {
     entry->hulls = std::make_shared<const std::vector<TriangleMesh>>(decompose(mesh));
   });

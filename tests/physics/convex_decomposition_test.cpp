@@ -1,17 +1,81 @@
-// The convex decomposition of mesh bodies (physics/src/convex_decomposition): Bullet's HACD.
+// The convex decomposition of mesh bodies (physics/src/convex_decomposition): a convex mesh's
+// hull, else Bullet's HACD.
 #include "convex_decomposition.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/scene.hpp>
+#include <random>
 
+#include "convex_hull.hpp"
 #include "support/test_data.hpp"
 
 namespace primgrasp {
 namespace {
+
+Object trial_object(const std::string& name) {
+  const Scene trial =
+      load_scene(testing::source_dir() / "examples" / "trials" / "thesis_objects.json");
+  const auto it = std::find_if(trial.objects.begin(), trial.objects.end(),
+                               [&](const Object& o) { return o.name == name; });
+  if (it == trial.objects.end()) throw std::runtime_error("no trial object " + name);
+  return *it;
+}
+
+Eigen::Isometry3d random_motion(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+  T.translation() = 0.5 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  return T;
+}
+
+TEST(ConvexDecomposition, ConvexMeshIsOnePieceWithItsOwnVolumeOnSeededRandomHulls) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int sample = 0; sample < 100; ++sample) {
+    // A closed convex mesh: the hull of random points in a box of a few centimetres, moved.
+    TriangleMesh points;
+    const Eigen::Vector3d half(0.01 + 0.005 * (sample % 8), 0.03, 0.02 + 0.01 * (sample % 3));
+    for (int i = 0; i < 8 + sample % 40; ++i)
+      points.vertices.emplace_back(u(rng) * half.x(), u(rng) * half.y(), u(rng) * half.z());
+    const TriangleMesh mesh = transformed(*physics_detail::convex_hull(points), random_motion(rng));
+    ASSERT_TRUE(is_closed(mesh));
+    const auto pieces = physics_detail::convex_decomposition(mesh);
+    ASSERT_EQ(pieces->size(), 1u) << "sample " << sample;
+    EXPECT_NEAR(signed_volume(pieces->front()), signed_volume(mesh), 1e-12 * signed_volume(mesh))
+        << "sample " << sample;
+  }
+}
+
+TEST(ConvexDecomposition, TrialsConvexMeshesAreOnePieceTheirHulls) {
+  // The sponge (a rounded box, 0.5 % short of its hull), the spectacle case (an elliptic
+  // capsule) and the pentagonal prism.
+  for (const char* name : {"sponge", "spectacle_case", "wooden_pentagon"}) {
+    const TriangleMesh mesh = trial_object(name).mesh->mesh;
+    const auto pieces = physics_detail::convex_decomposition(mesh);
+    ASSERT_EQ(pieces->size(), 1u) << name;
+    const double hull = signed_volume(*physics_detail::convex_hull(mesh));
+    EXPECT_NEAR(signed_volume(pieces->front()), hull, 1e-12 * hull) << name;
+    EXPECT_LE(signed_volume(mesh), hull * (1 + 1e-12)) << name;
+    EXPECT_GT(signed_volume(mesh), 0.99 * hull) << name;
+  }
+}
+
+TEST(ConvexDecomposition, TrialsConcaveMeshesGoThroughHACD) {
+  // The bottle's neck (5.4 % of its hull empty, the nearest to the 1 % tolerance), the massage
+  // ball's bumps (7.5 %), the creme tube's flat end (20 %).
+  for (const char* name : {"bottle", "massage_ball", "creme_tube"}) {
+    const TriangleMesh mesh = trial_object(name).mesh->mesh;
+    EXPECT_LT(signed_volume(mesh), 0.99 * signed_volume(*physics_detail::convex_hull(mesh)))
+        << name;
+    EXPECT_GE(physics_detail::convex_decomposition(mesh)->size(), 3u) << name;
+  }
+}
 
 TEST(ConvexDecomposition, MugSplitsIntoClosedHullsThatCoverItsVolume) {
   PRIMGRASP_REQUIRE_DATA(data);
