@@ -95,7 +95,8 @@ std::vector<TriangleMesh> decompose(const TriangleMesh& mesh) {
   return hacd_pieces(mesh);
 }
 
-/// One cache entry per mesh content, filled once by decompose().
+/// One cache entry per mesh content: filled once, by decompose() or by a registered
+/// rigid motion of another mesh's pieces (share_moved_decomposition()).
 struct Entry {
   std::once_flag once;
   std::shared_ptr<const std::vector<TriangleMesh>> hulls;
@@ -127,6 +128,19 @@ std::shared_ptr<const std::vector<TriangleMesh>> convex_decomposition(const Tria
     throw InputError("convex_decomposition: HACD found no convex piece in a mesh of " +
                      std::to_string(mesh.triangles.size()) + " triangles");
   return entry->hulls;
+}
+
+void share_moved_decomposition(const TriangleMesh& given, const Eigen::Isometry3d& T_moved_given,
+                               const TriangleMesh& moved) {
+  const std::shared_ptr<const std::vector<TriangleMesh>> pieces = convex_decomposition(given);
+  const std::shared_ptr<Entry> entry = entry_of(moved);
+  std::call_once(entry->once, [&] {
+    std::vector<TriangleMesh> moved_pieces;
+    moved_pieces.reserve(pieces->size());
+    for (const TriangleMesh& piece : *pieces)
+      moved_pieces.push_back(transformed(piece, T_moved_given));
+    entry->hulls = std::make_shared<const std::vector<TriangleMesh>>(std::move(moved_pieces));
+  });
 }
 
 }  // namespace primgrasp::physics_detail

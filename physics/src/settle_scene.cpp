@@ -3,6 +3,7 @@
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/physics/settle_scene.hpp>
 
+#include "convex_decomposition.hpp"
 #include "lift_world.hpp"
 #include "request_checks.hpp"
 
@@ -13,13 +14,17 @@ using namespace physics_detail;
 namespace {
 
 /// `object` moved rigidly by T_new_old: its primitives, its mesh (and the mesh's pose in the
-/// object frame), its centre-of-mass override.
+/// object frame, and its convex decomposition), its centre-of-mass override.
 Object moved(const Object& object, const Eigen::Isometry3d& T_new_old) {
   Object out = object;
   for (Primitive& p : out.primitives) p = transformed(p, T_new_old);
   if (out.mesh) {
     out.mesh->pose = T_new_old * out.mesh->pose;
-    out.mesh->mesh = transformed(out.mesh->mesh, T_new_old);
+    out.mesh->mesh = transformed(object.mesh->mesh, T_new_old);
+    // The check of the settled object then finds the given mesh's pieces moved with it, not a
+    // second HACD run on the moved vertices (seconds per mesh, and a different decomposition).
+    if (!out.mesh->mesh.empty())
+      share_moved_decomposition(object.mesh->mesh, T_new_old, out.mesh->mesh);
   }
   if (out.center_of_mass) out.center_of_mass = T_new_old * *out.center_of_mass;
   return out;

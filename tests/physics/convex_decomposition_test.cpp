@@ -1,5 +1,5 @@
 // The convex decomposition of mesh bodies (physics/src/convex_decomposition): a convex mesh's
-// hull, else Bullet's HACD.
+// hull, else Bullet's HACD; a settled mesh's pieces are the given mesh's moved with it.
 #include "convex_decomposition.hpp"
 
 #include <gtest/gtest.h>
@@ -9,7 +9,9 @@
 #include <iostream>
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/objects/scene.hpp>
+#include <primgrasp/physics/settle_scene.hpp>
 #include <random>
+#include <thread>
 
 #include "convex_hull.hpp"
 #include "support/test_data.hpp"
@@ -26,12 +28,22 @@ Object trial_object(const std::string& name) {
   return *it;
 }
 
+double total_volume(const std::vector<TriangleMesh>& pieces) {
+  double volume = 0.0;
+  for (const TriangleMesh& piece : pieces) volume += std::abs(signed_volume(piece));
+  return volume;
+}
+
 Eigen::Isometry3d random_motion(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
   T.translation() = 0.5 * Eigen::Vector3d(u(rng), u(rng), u(rng));
   return T;
+}
+
+bool same_bits(const TriangleMesh& a, const TriangleMesh& b) {
+  return a.vertices == b.vertices && a.triangles == b.triangles;
 }
 
 TEST(ConvexDecomposition, ConvexMeshIsOnePieceWithItsOwnVolumeOnSeededRandomHulls) {
@@ -104,6 +116,43 @@ TEST(ConvexDecomposition, SameMeshSharesOneCachedDecomposition) {
   const TriangleMesh& mesh = mug.objects.at(0).mesh->mesh;
   EXPECT_EQ(physics_detail::convex_decomposition(mesh).get(),
             physics_detail::convex_decomposition(TriangleMesh(mesh)).get());
+}
+
+TEST(ConvexDecomposition, MovedMeshSharesTheGivenPiecesMovedBitForBit) {
+  // The creme tube: 11 HACD pieces, which HACD would not find again on moved vertices.
+  const TriangleMesh given = trial_object("creme_tube").mesh->mesh;
+  const auto given_pieces = physics_detail::convex_decomposition(given);
+  std::mt19937 rng(3);
+  for (int sample = 0; sample < 5; ++sample) {
+    const Eigen::Isometry3d T = random_motion(rng);
+    const TriangleMesh moved = transformed(given, T);
+    // Registered from two threads at once: the same pieces whichever comes first.
+    std::thread other([&] { physics_detail::share_moved_decomposition(given, T, moved); });
+    physics_detail::share_moved_decomposition(given, T, moved);
+    other.join();
+    const auto pieces = physics_detail::convex_decomposition(moved);
+    ASSERT_EQ(pieces->size(), given_pieces->size()) << "sample " << sample;
+    for (std::size_t i = 0; i < pieces->size(); ++i)
+      EXPECT_TRUE(same_bits((*pieces)[i], transformed((*given_pieces)[i], T)))
+          << "sample " << sample << ", piece " << i;
+    EXPECT_NEAR(total_volume(*pieces), total_volume(*given_pieces),
+                1e-12 * total_volume(*given_pieces));
+  }
+}
+
+TEST(ConvexDecomposition, SettledMeshIsDecomposedAsTheGivenPiecesMovedToTheRestPose) {
+  // The cuddly toy rolls centimetres before it rests (HACD: 61 pieces).
+  Scene scene;
+  scene.table = Table{};
+  scene.objects = {trial_object("cuddly_toy")};
+  const SettleResult settled = settle_scene(scene);
+  ASSERT_GT(settled.objects[0].moved, 5e-3) << "the given pose is not a rest pose";
+  const Eigen::Isometry3d& T = settled.objects[0].T_rest_given;
+  const auto given_pieces = physics_detail::convex_decomposition(scene.objects[0].mesh->mesh);
+  const auto pieces = physics_detail::convex_decomposition(settled.scene.objects[0].mesh->mesh);
+  ASSERT_EQ(pieces->size(), given_pieces->size());
+  for (std::size_t i = 0; i < pieces->size(); ++i)
+    EXPECT_TRUE(same_bits((*pieces)[i], transformed((*given_pieces)[i], T))) << "piece " << i;
 }
 
 TEST(ConvexDecomposition, EmptyMeshIsAnInputError) {
