@@ -79,6 +79,12 @@ void validate_flags(const PlanRequest& request) {
 
 }  // namespace
 
+double table_clearance_from_mm(double mm) {
+  if (!(std::isfinite(mm) && mm >= 0.0))
+    throw InputError("--table-clearance: must be a length in mm >= 0, got " + format_number(mm));
+  return mm * 1e-3;
+}
+
 PlanRequest plan_request(const PlanOptions& options) {
   PlanRequest request;
   const std::optional<PlanMethod> method = parse_plan_method(options.method);
@@ -93,6 +99,8 @@ PlanRequest plan_request(const PlanOptions& options) {
   request.grasp.compute_volume = !options.no_volume;
   if (options.backoffs) request.grasp.max_backoffs = *options.backoffs;
   set_robustness(options, request);
+  if (options.table_clearance_mm)
+    request.table_clearance = table_clearance_from_mm(*options.table_clearance_mm);
   if (options.units != "m" && options.units != "mm")
     throw InputError("--units: must be m or mm, got '" + options.units + "'");
   validate_flags(request);
@@ -131,6 +139,10 @@ void add_planning_options(CLI::App* command, PlanOptions& options) {
                       "axis of position and of rotation (default: with --views the particle "
                       "filter's particles, a cloud's fit residuals, else 5,2: a robot's "
                       "positioning error)");
+  command->add_option("--table-clearance", options.table_clearance_mm,
+                      "MM: the clearance from the table the planner's grasps keep, approach and "
+                      "closing, so a robot's positioning error does not put the hand on it "
+                      "(default 0: the table itself, as GraspIt!)");
 }
 
 nlohmann::json planning_settings(const PlanOptions& options, const HandModel& hand) {
@@ -154,6 +166,8 @@ nlohmann::json planning_settings(const PlanOptions& options, const HandModel& ha
   settings["all"] = request.include_without_force_closure;
   settings["volume"] = request.grasp.compute_volume;
   settings["backoffs"] = request.grasp.max_backoffs;
+  // Only when set: the settings (and database keys) of a plan without it stay as they were.
+  if (request.table_clearance > 0.0) settings["table_clearance_m"] = request.table_clearance;
   // Only with --robust: a nominal plan's settings (and database keys) stay as they were.
   if (request.robustness.enabled) {
     const RobustnessRequest& robust = request.robustness;

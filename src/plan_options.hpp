@@ -28,12 +28,18 @@ struct PlanOptions {
   std::optional<int> robust;
   /// --pose-sigma MM,DEG: the perturbations' spread (with --robust); empty: 5 mm, 2 deg.
   std::string pose_sigma;
+  /// --table-clearance MM: PlanRequest::table_clearance in mm; nullopt: its default (0).
+  std::optional<double> table_clearance_mm;
 };
 
 /// Adds --hand (with --package-path, --root-link), --method, --top-k, --density, --mu,
-/// --seed, --threads, --units, --all, --no-volume, --backoffs, --robust and --pose-sigma to
-/// `command`.
+/// --seed, --threads, --units, --all, --no-volume, --backoffs, --robust, --pose-sigma and
+/// --table-clearance to `command`.
 void add_planning_options(CLI::App* command, PlanOptions& options);
+
+/// --table-clearance MM in metres (PlanRequest::table_clearance); throws InputError naming the
+/// flag for a negative or non-finite length.
+double table_clearance_from_mm(double mm);
 
 /// The flags as a PlanRequest, checked by the API's validate(); every bad value is reported
 /// with the flag's name.

@@ -69,6 +69,17 @@ Eigen::Matrix3d sampling_frame_for(const std::optional<Table>& table) {
   return frame;
 }
 
+/// The table the planner plans against: the scene's raised along its normal by
+/// request.table_clearance, so every candidate, approach and closing keeps that clearance
+/// from the real one (a link nearer than it touches the raised table); nullopt without one.
+std::optional<Table> planner_table(const std::optional<Table>& table, const PlanRequest& request) {
+  if (!table || request.table_clearance == 0.0) return table;
+  Table raised = *table;
+  // n . x + d = 0 with n of any length: the signed distance is (n . x + d) / |n|.
+  raised.offset -= request.table_clearance * raised.normal.norm();
+  return raised;
+}
+
 /// The box of a mesh along the principal axes of its vertices: the primitive a mesh-only
 /// object is sampled as.
 Box principal_axes_box(const TriangleMesh& mesh) {
@@ -259,13 +270,13 @@ Pregrasp pregrasp_of(const HandModel& hand, Pregrasp kind) {
 /// The antipodal sampling of a two-jaw hand: the hand's widths, grip point and reach; the
 /// plan's density, standoff and table; mu the plan's, else the first fingertip link's
 /// material against the object's.
-AntipodalRequest two_jaw_request(const Object& object, const Scene& scene, const HandModel& hand,
-                                 const PlanRequest& request) {
+AntipodalRequest two_jaw_request(const Object& object, const std::optional<Table>& table,
+                                 const HandModel& hand, const PlanRequest& request) {
   AntipodalRequest base;
   base.density = request.density;
   base.standoff = request.standoff;
-  base.sampling_frame = sampling_frame_for(scene.table);
-  base.table = scene.table;
+  base.sampling_frame = sampling_frame_for(table);
+  base.table = table;
   const Material pad =
       hand.links()[static_cast<std::size_t>(hand.fingertips().front().link)].material;
   base.mu = request.mu ? *request.mu : friction_coefficient(pad, object.material);
@@ -273,20 +284,21 @@ AntipodalRequest two_jaw_request(const Object& object, const Scene& scene, const
 }
 
 /// The planner's candidates of a planning object (see plan_candidates()): Miller's, and for a
-/// two-jaw hand the antipodal ones after them.
-std::vector<GraspCandidate> object_candidates(const Object& object, const Scene& scene,
+/// two-jaw hand the antipodal ones after them. `table`: the planner's (planner_table()).
+std::vector<GraspCandidate> object_candidates(const Object& object,
+                                              const std::optional<Table>& table,
                                               const HandModel& hand, const PlanRequest& request) {
   CandidateRequest candidate_request;
   candidate_request.density = request.density;
   candidate_request.standoff = request.standoff;
-  candidate_request.sampling_frame = sampling_frame_for(scene.table);
+  candidate_request.sampling_frame = sampling_frame_for(table);
   candidate_request.max_span = request.max_span ? *request.max_span : open_hand_span(hand);
-  candidate_request.table = scene.table;    // raised variants of top grasps on low objects
+  candidate_request.table = table;          // raised variants of top grasps on low objects
   candidate_request.box_face_flips = true;  // the hand's roll matters on flat faces
   std::vector<GraspCandidate> candidates = sample_candidates(object, candidate_request);
   if (is_two_jaw(hand)) {
     const std::vector<GraspCandidate> antipodal =
-        antipodal_candidates(object, two_jaw_request(object, scene, hand, request));
+        antipodal_candidates(object, two_jaw_request(object, table, hand, request));
     candidates.insert(candidates.end(), antipodal.begin(), antipodal.end());
   }
   for (GraspCandidate& candidate : candidates)
@@ -441,6 +453,10 @@ struct ObjectPlanning {
   const ClosingChains& chains;
   const PlanRequest& request;
   std::shared_ptr<const ObstacleCloud> obstacles;  ///< object_obstacles(); null: none
+  /// The table the planner's candidates are sampled and executed against: the scene's,
+  /// raised by PlanRequest::table_clearance (planner_table()). The heuristic keeps the
+  /// scene's: it is the thesis's rule.
+  std::optional<Table> planner_table;
 };
 
 /// The heuristic grasp of the object, executed: into result.heuristic, or why
@@ -498,7 +514,7 @@ ExecutedCandidates execute_with_decision_alone(const ObjectPlanning& p,
   outcomes.resize(candidates.size());
   keys.resize(candidates.size());
   for_each_index(candidates.size(), p.request.threads, [&](std::size_t i) {
-    GraspRequest r = execution_request(p.request, candidates[i], p.scene.table, p.obstacles);
+    GraspRequest r = execution_request(p.request, candidates[i], p.planner_table, p.obstacles);
     r.compute_volume = false;
     r.compute_epsilon = false;  // the decision alone; epsilon per class below
     outcomes[i] = execute_raised(p.grasp_object, p.collision, p.chains, candidates[i], r);
@@ -607,7 +623,7 @@ void score_volume_per_class(const std::vector<std::size_t>& keep, const Executed
 std::vector<PlannedGrasp> ranked_planner_grasps(const ObjectPlanning& p, ObjectPlan& result) {
   const HandModel& hand = p.collision.hand();
   const std::vector<GraspCandidate> candidates =
-      object_candidates(p.object, p.scene, hand, p.request);
+      object_candidates(p.object, p.planner_table, hand, p.request);
   result.candidates = candidates.size();
   const WrenchSpaceRequest key_request =
       quality_request_for(p.grasp_object, scoring_request(p.request));
@@ -703,7 +719,8 @@ ObjectPlan plan_object(std::size_t index, const Scene& scene, const HandCollisio
                                 collision,
                                 chains,
                                 request,
-                                object_obstacles(scene, index, object, request)};
+                                object_obstacles(scene, index, object, request),
+                                planner_table(scene.table, request)};
   if (request.method != PlanMethod::Planner) execute_heuristic(planning, result);
   std::vector<PlannedGrasp> kept;
   if (request.method != PlanMethod::Heuristic) kept = ranked_planner_grasps(planning, result);
@@ -786,6 +803,9 @@ void validate(const PlanRequest& request) {
   if (request.view_direction &&
       !(request.view_direction->allFinite() && request.view_direction->norm() > 1e-12))
     throw InputError("PlanRequest.view_direction: must be finite and non-zero");
+  if (!(std::isfinite(request.table_clearance) && request.table_clearance >= 0.0))
+    throw InputError("PlanRequest.table_clearance: must be finite and >= 0, got " +
+                     format_number(request.table_clearance));
   validate(request.obstacle);
   validate_robustness(request.robustness);
   if (request.observed && request.observed->owner.size() != request.observed->points.size())
@@ -797,12 +817,13 @@ void validate(const PlanRequest& request) {
 std::vector<GraspCandidate> plan_candidates(const Object& object, const Scene& scene,
                                             const HandModel& hand, const PlanRequest& request) {
   validate(request);
-  return object_candidates(planning_object(object), scene, hand, request);
+  return object_candidates(planning_object(object), planner_table(scene.table, request), hand,
+                           request);
 }
 
 GraspRequest candidate_grasp_request(const GraspCandidate& candidate, const Scene& scene,
                                      const PlanRequest& request) {
-  return execution_request(request, candidate, scene.table);
+  return execution_request(request, candidate, planner_table(scene.table, request));
 }
 
 GraspOutcome execute_candidate(const GraspObject& object, const HandCollisionModel& hand,

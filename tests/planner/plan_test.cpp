@@ -15,6 +15,7 @@
 
 #include "support/example_scenes.hpp"
 #include "support/grasp_fixtures.hpp"
+#include "support/hand_above_table.hpp"
 #include "support/planned_grasp_joints.hpp"
 #include "support/test_data.hpp"
 
@@ -25,6 +26,7 @@ using testing::barrett;
 using testing::example_scenes;
 using ::testing::HasSubstr;
 using testing::joints_of;
+using testing::lowest_above_table;
 
 struct PlannedScene {
   Scene scene;
@@ -45,22 +47,6 @@ const std::map<std::string, PlannedScene>& planned_examples() {
     return out;
   }();
   return planned;
-}
-
-/// Lowest signed height (m) of the hand's link geometry above the table plane.
-double lowest_above_table(const Table& table, const HandModel& hand,
-                          const Eigen::Isometry3d& T_object_palm, const Eigen::VectorXd& joints) {
-  const std::vector<Eigen::Isometry3d> T_palm_link = hand.link_poses(joints);
-  double lowest = std::numeric_limits<double>::infinity();
-  for (size_t l = 0; l < hand.links().size(); ++l) {
-    const Eigen::Isometry3d T = T_object_palm * T_palm_link[l];
-    for (const Eigen::Vector3d& v : hand.links()[l].mesh.vertices)
-      lowest = std::min(lowest, table.normal.dot(T * v) + table.offset);
-    for (const LinkShape& s : hand.links()[l].shapes)
-      for (const Eigen::Vector3d& p : testing::shape_surface_points(s, 2e-3))
-        lowest = std::min(lowest, table.normal.dot(T * p) + table.offset);
-  }
-  return lowest;
 }
 
 TEST(Plan, EveryExampleObjectGetsAForceClosureGrasp) {

@@ -157,6 +157,15 @@ struct PlanRequest {
   /// half obstacle.resolution). A scene whose objects stand apart plans the same either way
   /// (nothing to avoid).
   bool neighbours_as_obstacles = true;
+  /// m, >= 0 and finite: the clearance from the table every planner grasp keeps, approach and
+  /// closing (its final hand pose too): the planner's candidates are sampled and executed
+  /// against the table raised along its normal by this much, so a link nearer the real table
+  /// touches the raised one (the grasp is dropped) and the raised top grasps of low objects
+  /// close that much higher. For a robot whose positioning error would put the hand on the
+  /// table: 5 mm and 2 deg reach about 10 mm at the fingertips of a Barrett hand. 0 (default):
+  /// the table itself, as GraspIt! plans. The heuristic grasp always plans against the table
+  /// itself (it is the thesis's rule).
+  double table_clearance = 0.0;
   /// Resolution and noise margin of the obstacle (observed points or neighbours).
   ObstacleRequest obstacle;
   /// Knobs of every execution (contact band, travel, back-offs, merge radius, cone edges).
