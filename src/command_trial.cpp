@@ -19,6 +19,7 @@
 #include "commands.hpp"
 #include "output.hpp"
 #include "plan_lift.hpp"
+#include "plan_options.hpp"
 #include "plan_verify.hpp"
 #include "view_output.hpp"
 
@@ -32,6 +33,8 @@ struct TrialOptions {
   std::string position_error = "5,2";  ///< MM,DEG
   std::string hand;                    ///< description or URDF; empty = the Barrett hand
   std::optional<double> mu;
+  /// --table-clearance MM: the planner's clearance from the table; nullopt: TrialRequest's.
+  std::optional<double> table_clearance_mm;
   unsigned long long seed = 1;
   int threads = 1;
   std::optional<int> robust;  ///< --robust [N]: the planner ranks robustly on N models
@@ -73,6 +76,8 @@ trial::TrialRequest trial_request(const TrialOptions& options) {
   if (options.mu && !(std::isfinite(*options.mu) && *options.mu > 0.0))
     throw InputError("--mu: must be a positive friction coefficient, got " + number(*options.mu));
   request.plan.mu = options.mu;
+  if (options.table_clearance_mm)
+    request.plan.table_clearance = table_clearance_from_mm(*options.table_clearance_mm);
   request.seed = options.seed;
   request.positioning_error = parse_position_error(options.position_error);
   if (options.verify) {
@@ -201,6 +206,7 @@ nlohmann::json trials_json(const trial::TrialResult& result, const trial::TrialR
                         {"position_error",
                          {{"distance", request.positioning_error.distance},
                           {"angle", request.positioning_error.angle}}},
+                        {"table_clearance", request.plan.table_clearance},
                         {"objects", objects}};
   if (verify)
     out["verify"] = {{"candidates", request.verify->candidates},
@@ -331,6 +337,11 @@ void add_trial_command(CLI::App& app) {
   command->add_option("--mu", options->mu,
                       "friction of every contact, planning and physics (default: the material "
                       "table)");
+  command->add_option("--table-clearance", options->table_clearance_mm,
+                      "MM: the clearance from the table the planner's grasps keep, so the "
+                      "robot's positioning error does not put the hand on it (default " +
+                          number(trial::TrialRequest{}.plan.table_clearance * 1e3) +
+                          "; 0: plan against the table itself)");
   command->add_option("--seed", options->seed, "seed of every randomised step (default 1)");
   command->add_option("--threads", options->threads,
                       "worker threads over trials, 0 = all cores (default 1); the result is the "

@@ -57,6 +57,14 @@ TEST(TrialCommand, MalformedPositionErrorIsOneLineExit2) {
   }
 }
 
+TEST(TrialCommand, NegativeTableClearanceIsOneLineExit2) {
+  const auto run = run_cli("trial '" + two_object_truth() + "' --table-clearance -1");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_THAT(run.err, HasSubstr("--table-clearance: must be a length in mm >= 0, got -1"));
+  EXPECT_EQ(lines(run.err), 1) << run.err;
+  EXPECT_TRUE(run.out.empty());
+}
+
 TEST(TrialCommand, TruthWithoutTableIsOneLineExit2) {
   const std::filesystem::path file = testing::scratch_dir("trial_cli") / "no_table.json";
   std::ofstream(file) << R"({ "frame": "table", "objects": [ { "name": "ball", "mass": 0.1,
@@ -104,6 +112,7 @@ TEST_F(TrialRuns, JsonHasTheDocumentedFieldsPerObjectAndTrial) {
   ASSERT_EQ(j["objects"].size(), 2u);
   EXPECT_EQ(j["trials"], 2);
   EXPECT_DOUBLE_EQ(j["position_error"]["distance"].get<double>(), 0.005);
+  EXPECT_GE(j["table_clearance"].get<double>(), 0.0);
   for (const nlohmann::json& object : j["objects"]) {
     EXPECT_TRUE(object["name"].is_string());
     EXPECT_FALSE(object["primitives_found"].empty()) << object["name"];

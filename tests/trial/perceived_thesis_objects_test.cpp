@@ -15,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "support/hand_above_table.hpp"
 #include "support/hand_view.hpp"
+#include "support/planned_grasp_joints.hpp"
 #include "support/test_data.hpp"
 
 namespace primgrasp::trial {
@@ -180,6 +182,27 @@ TEST(RunTrials, TheTrueObjectComesToRestBeforeTheCameraSeesIt) {
   request.settle = false;
   const TrialRun as_given = run_trial(thesis_scene(), object_index("cuddly_toy"), 0, hand, request);
   EXPECT_EQ(as_given.settle_moved, 0.0);
+}
+
+// The trial's planner keeps its table clearance (TrialRequest::plan, 5 mm) on the lying
+// spectacle case, whose grasp without it closes with the fingertips just above the table (the
+// trials' most frequent failure, the hand on the table under the positioning error). The
+// clearance is kept from the table perception fitted; the true one may lie 1 mm off it.
+TEST(RunTrials, ThePlannersGraspOfTheLyingSpectacleCaseKeepsTheTrialsTableClearance) {
+  const HandModel hand = HandModel::barrett();
+  TrialRequest request;
+  ASSERT_EQ(request.plan.table_clearance, 0.005);
+  auto lowest_hand = [&](const TrialRequest& r) {
+    const TrialRun run = run_trial(thesis_scene(), object_index("spectacle_case"), 0, hand, r);
+    EXPECT_TRUE(run.planner.planned) << run.planner.failure;
+    if (!run.planner.planned) return 0.0;
+    const PlannedGrasp& g = *run.planner.planned;
+    return testing::lowest_above_table(*thesis_scene().table, hand, g.pose,
+                                       testing::joints_of(g, hand));
+  };
+  EXPECT_GT(lowest_hand(request), 0.005 - 0.0015);
+  request.plan.table_clearance = 0.0;
+  EXPECT_LT(lowest_hand(request), 0.005 - 0.0015);
 }
 
 // Verified selection adds a third grasp; the planner needs more of its ranking for it (top_k),

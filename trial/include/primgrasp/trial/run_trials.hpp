@@ -57,10 +57,16 @@ struct TrialRequest {
   /// Perception's options; its seed and threads are set per trial.
   perception::PerceptionRequest perception;
   /// The planner's options; method (both), seed and threads are set per trial. top_k 1: only
-  /// the best planner grasp is executed.
+  /// the best planner grasp is executed. table_clearance 5 mm: the planner's grasps keep that
+  /// far from the table, so the positioning error rarely puts the hand on it. At 9 trials of
+  /// the thesis objects (seeds 1 and 2) the hand is on the table in 3 and 2 of the planner's
+  /// 81 trials against 17 and 15 with 0, held 32 and 31 against 31 and 31; 3 mm (seed 1): 13
+  /// and 30; 10 mm: 0 and 29, the fingers then closing so high on the low objects that these
+  /// slip or squeeze out. The heuristic plans against the table itself, as the thesis did.
   PlanRequest plan = [] {
     PlanRequest r;
     r.top_k = 1;
+    r.table_clearance = 0.005;
     return r;
   }();
   /// The physics check's options; its object is set per trial, and its mu follows plan.mu
