@@ -97,6 +97,24 @@ TEST(RunTrials, ASceneWithoutATableIsRefused) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("needs a table")));
 }
 
+TEST(RunTrials, AnObjectPerceptionCannotSeeFailsEveryMethodForThatReasonWithVerifyToo) {
+  // A 4 mm ball lies below perception's 1 cm object-point floor: no perceived object.
+  Scene scene;
+  scene.table = Table{};
+  Object bead;
+  bead.name = "bead";
+  bead.primitives = {Sphere{Vector3d(0, 0, 0.004), 0.004}};
+  scene.objects = {bead};
+  TrialRequest request;
+  request.verify = VerifyRequest{};
+  const TrialRun run = run_trial(scene, 0, 0, HandModel::barrett(), request);
+  ASSERT_FALSE(run.perception_failure.empty());
+  for (const TrialGrasp* g : {&run.heuristic, &run.planner, &run.verified}) {
+    EXPECT_FALSE(g->held());
+    EXPECT_EQ(g->failure, "perception: " + run.perception_failure);
+  }
+}
+
 TEST(TruthScene, UnsetDataFolderIsNamed) {
   const char* saved = std::getenv("PRIMGRASP_DATA");
   const std::string keep = saved ? saved : "";

@@ -272,7 +272,9 @@ RenderedCloud render_trial_view(const Scene& world, const Vector3d& center, cons
 /// Records that perception gave nothing to plan for, and why, as both methods' failure.
 void fail_perception(const std::string& why, TrialRun& run) {
   run.perception_failure = why;
-  run.heuristic.failure = run.planner.failure = "perception: " + why;
+  // The verified column too: its row would otherwise say nothing (it is written only when
+  // TrialRequest::verify is set).
+  run.heuristic.failure = run.planner.failure = run.verified.failure = "perception: " + why;
 }
 
 /// What the robot believes: the scene of the perceived object `match` alone (with the table),
