@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <primgrasp/objects/seed_mix.hpp>
 #include <random>
 
@@ -180,7 +181,8 @@ std::optional<double> reference_travel(const RobustScene& scene, const PlannedGr
 
 SampleScore execute_perturbed(const RobustScene& scene, const PlannedGrasp& grasp,
                               const Eigen::Isometry3d& error,
-                              const std::optional<double>& reference, bool object_error) {
+                              const std::optional<double>& reference, bool object_error,
+                              bool need_epsilon) {
   const HandModel& hand = scene.collision.hand();
   const bool identity = error.matrix() == Eigen::Matrix4d::Identity();
   const ApproachPath path = planned_path(grasp, scene.grasp);
@@ -216,7 +218,9 @@ SampleScore execute_perturbed(const RobustScene& scene, const PlannedGrasp& gras
   }
   GraspRequest quality = scene.grasp;
   quality.compute_volume = false;  // epsilon alone: the volume is not a robust key
-  quality.compute_epsilon = true;
+  // Without epsilon the expanding polytope stops once it proves force closure: the same
+  // decision (WrenchSpaceRequest::compute_epsilon), a fraction of the cost.
+  quality.compute_epsilon = need_epsilon;
   const GraspQuality q = grasp_quality(closed.contacts, quality_request_for(scene.object, quality));
   score.force_closure = q.force_closure;
   score.epsilon = q.force_closure ? q.epsilon : 0.0;
@@ -279,23 +283,44 @@ std::optional<WaldTest> wald_test(const RobustnessRequest& request) {
                   std::log(error / (1.0 - error)), std::log((1.0 - error) / error)};
 }
 
+/// The fewest samples with epsilon 0 that fix the `quantile` of `samples` epsilons at 0
+/// (summarise()'s upper order statistic, plus one), and of any fewer samples too: the order
+/// statistics of fewer samples are no higher.
+int zeros_fixing_quantile(double quantile, std::size_t samples) {
+  if (samples == 0) return 0;
+  const double h = quantile * static_cast<double>(samples - 1);
+  const std::size_t hi = std::min(static_cast<std::size_t>(std::floor(h)) + 1, samples - 1);
+  return static_cast<int>(hi) + 1;
+}
+
 /// One grasp's sequential test: its samples executed in order until the rest can no longer
 /// change whether it clears a Bar, or (with a WaldTest) until Wald's test decides it.
 class SequentialTest {
  public:
   SequentialTest(const RobustScene& scene, const PlannedGrasp& grasp,
-                 const std::vector<Eigen::Isometry3d>& errors, bool object_error,
+                 const std::vector<Eigen::Isometry3d>& errors, const RobustnessRequest& request,
                  const std::optional<WaldTest>& wald)
-      : scene_(scene), grasp_(grasp), errors_(errors), object_error_(object_error), wald_(wald) {}
+      : scene_(scene),
+        grasp_(grasp),
+        errors_(errors),
+        object_error_(request.object_error),
+        wald_(wald),
+        zeros_fixing_quantile_(zeros_fixing_quantile(request.quantile, errors.size())) {}
 
-  /// Executes samples until clears(bar) is certain; without a bar, all of them.
-  void run(const std::optional<Bar>& bar) {
+  /// Executes samples until clears(bar) is certain (without a bar, all of them), or until
+  /// more than `max_failures` of them failed.
+  void run(const std::optional<Bar>& bar, int max_failures = std::numeric_limits<int>::max()) {
     if (scores_.empty() && !errors_.empty()) reference_ = reference_travel(scene_, grasp_);
-    while (scores_.size() < errors_.size() && !(bar && decided(*bar))) {
-      const SampleScore s =
-          execute_perturbed(scene_, grasp_, errors_[scores_.size()], reference_, object_error_);
+    while (scores_.size() < errors_.size() && !(bar && decided(*bar)) &&
+           failures_ <= max_failures) {
+      // Once enough samples have epsilon 0 the quantile is 0 whatever the rest give: their
+      // force closure alone still counts (p_force_closure), their epsilon is left 0.
+      const bool need_epsilon = zeros_ < zeros_fixing_quantile_;
+      const SampleScore s = execute_perturbed(scene_, grasp_, errors_[scores_.size()], reference_,
+                                              object_error_, need_epsilon);
       closures_ += s.force_closure ? 1 : 0;
       failures_ += s.failed ? 1 : 0;
+      zeros_ += s.epsilon == 0.0 ? 1 : 0;
       scores_.push_back(s);
     }
   }
@@ -331,15 +356,49 @@ class SequentialTest {
   const std::vector<Eigen::Isometry3d>& errors_;
   bool object_error_;
   std::optional<WaldTest> wald_;
+  int zeros_fixing_quantile_;    ///< zeros_fixing_quantile() of all the samples
   std::optional<bool> verdict_;  ///< Wald's test's decision, once it made one
   std::optional<double> reference_;
   std::vector<SampleScore> scores_;
   int closures_ = 0;
   int failures_ = 0;
+  int zeros_ = 0;  ///< samples with epsilon 0: failed, or without force closure
 };
 
-/// When no grasp clears the bar: those of the first `n` tests (all samples run) with the
-/// fewest failed samples, and of them the most closures, if any has a closure.
+/// How many tests the fallback completes first (complete_fallback()): a fixed count, so that
+/// what the others execute does not depend on the thread count.
+constexpr std::size_t kFallbackPilots = 2;
+
+/// When no grasp clears the bar, the first `n` tests run on for best_of(): the kFallbackPilots
+/// with the lowest failed share so far (ties: more samples, then the nominal order) complete
+/// their samples first; every other test then stops once its failures exceed the fewest of a
+/// pilot's, since it can no longer be among the best (exact: best_of() gives the same).
+void complete_fallback(std::vector<SequentialTest>& tests, std::size_t n, int threads) {
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  auto promising = [&](std::size_t a, std::size_t b) {
+    const SequentialTest& ta = tests[a];
+    const SequentialTest& tb = tests[b];
+    // Cross-multiplied shares: exact, and a test without samples counts as none failed.
+    const std::size_t na = ta.scores().size(), nb = tb.scores().size();
+    const std::size_t fa = static_cast<std::size_t>(ta.failures()) * nb;
+    const std::size_t fb = static_cast<std::size_t>(tb.failures()) * na;
+    if (fa != fb) return fa < fb;
+    if (na != nb) return na > nb;
+    return a < b;
+  };
+  const std::size_t pilots = std::min(kFallbackPilots, n);
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(pilots), order.end(),
+                    promising);
+  for_each_index(pilots, threads, [&](std::size_t i) { tests[order[i]].run(std::nullopt); });
+  int fewest = std::numeric_limits<int>::max();
+  for (std::size_t i = 0; i < pilots; ++i) fewest = std::min(fewest, tests[order[i]].failures());
+  for_each_index(n - pilots, threads,
+                 [&](std::size_t i) { tests[order[pilots + i]].run(std::nullopt, fewest); });
+}
+
+/// When no grasp clears the bar: those of the first `n` tests (complete_fallback() run) with
+/// the fewest failed samples, and of them the most closures, if any has a closure.
 std::vector<bool> best_of(const std::vector<SequentialTest>& tests, std::size_t n) {
   auto better = [](const SequentialTest& a, const SequentialTest& b) {
     if (a.failures() != b.failures()) return a.failures() < b.failures();
@@ -364,7 +423,7 @@ void score_robustness(const std::vector<PlannedGrasp*>& grasps, PlannedGrasp* he
   std::vector<SequentialTest> tests;
   tests.reserve(order.size());
   const std::optional<WaldTest> wald = wald_test(request);
-  for (PlannedGrasp* g : order) tests.emplace_back(scene, *g, errors, request.object_error, wald);
+  for (PlannedGrasp* g : order) tests.emplace_back(scene, *g, errors, request, wald);
   const Bar bar = bar_of(request, errors.size());
 
   // Waves in the nominal order, each as many grasps as the top k still lacks: a grasp after
@@ -384,7 +443,7 @@ void score_robustness(const std::vector<PlannedGrasp*>& grasps, PlannedGrasp* he
   }
   std::vector<bool> on_list(next, false);
   if (listed == 0) {
-    for_each_index(next, threads, [&](std::size_t i) { tests[i].run(std::nullopt); });
+    complete_fallback(tests, next, threads);
     on_list = best_of(tests, next);
   } else {
     for (std::size_t i = 0; i < next; ++i) on_list[i] = tests[i].clears(bar);

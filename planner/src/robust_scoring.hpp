@@ -71,10 +71,13 @@ std::optional<double> reference_travel(const RobustScene& scene, const PlannedGr
 /// the approach by the difference of its travel to `reference` (reference_travel()), one
 /// closing there; with `object_error` the table is displaced with the hand (the object moved
 /// relative to both). Contacts bit for bit equal to the grasp's own take its reported quality
-/// (the same contacts have the same score; it keeps a zero spread exactly nominal).
+/// (the same contacts have the same score; it keeps a zero spread exactly nominal). Without
+/// `need_epsilon` other contacts get the force-closure decision alone (the same one) and
+/// epsilon 0.
 SampleScore execute_perturbed(const RobustScene& scene, const PlannedGrasp& grasp,
                               const Eigen::Isometry3d& error,
-                              const std::optional<double>& reference, bool object_error);
+                              const std::optional<double>& reference, bool object_error,
+                              bool need_epsilon = true);
 
 /// The robustness of scores of one grasp: the share with force closure and the `quantile` of
 /// their epsilons (linear between order statistics, numpy's default).
@@ -92,8 +95,12 @@ GraspRobustness summarise(const std::vector<SampleScore>& scores, double quantil
 /// - each grasp's samples in order until the rest cannot change whether it reaches the bar
 ///   (a sequential test that is exact: the shortlist is the one all the samples give);
 ///   its p_force_closure and quantile are of the samples executed (GraspRobustness::samples);
-/// - when no grasp reaches the bar, every executed one completes its samples and those with
-///   the best p_force_closure (above 0) are shortlisted.
+///   once enough of them have epsilon 0 to fix the quantile at 0, the rest decide force
+///   closure without computing epsilon;
+/// - when no grasp reaches the bar, those with the fewest failed samples, then the most
+///   closures (at least one) are shortlisted: every executed grasp completes its samples,
+///   except that one whose failures exceed those of a completed one stops there (it cannot be
+///   among the best; two completed first, the most promising so far).
 /// On `threads` workers (0: all cores); the same at any thread count (the waves depend on the
 /// results alone, a grasp's samples run in order in one task).
 void score_robustness(const std::vector<PlannedGrasp*>& grasps, PlannedGrasp* heuristic,

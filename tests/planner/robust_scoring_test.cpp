@@ -511,5 +511,82 @@ TEST(RobustScoring, BadRobustnessRequestIsRefusedNamingTheField) {
             "PlanRequest.robustness.min_p_force_closure: must be within [0, 1], got -0.5");
 }
 
+/// The robustness of `grasp`'s first `samples` of `errors`, each executed with its epsilon.
+GraspRobustness of_first_samples(const planner_detail::RobustScene& scene,
+                                 const PlannedGrasp& grasp,
+                                 const std::vector<Eigen::Isometry3d>& errors, int samples) {
+  const std::vector<Eigen::Isometry3d> first(errors.begin(), errors.begin() + samples);
+  return planner_detail::summarise(all_samples(scene, grasp, first), 0.25);
+}
+
+TEST(RobustScoring, FallbackStopsAGraspOnceItCannotBeAmongTheFewestFailuresAndKeepsTheShortlist) {
+  // No grasp clears a bar of no failure under a 4 cm spread (fewest failures: 1 of 16): the
+  // fallback shortlists those of the fewest failed samples of all 16 (then the most closures). A
+  // grasp whose failures pass a completed grasp's stops early, and every grasp's figures are those
+  // of the samples it ran, each scored with its epsilon (the run skips epsilons that cannot move
+  // the quantile).
+  const CylinderScene cylinder;
+  const planner_detail::RobustScene& scene = cylinder.scene;
+  const std::vector<Eigen::Isometry3d> errors = position_errors(scene, 0.04, 16);
+  const std::vector<PlannedGrasp> planned = rim_to_middle_grasps(cylinder);
+  std::vector<std::pair<int, int>> all;  // (failures, -closures) of all 16 samples
+  for (const PlannedGrasp& g : planned) {
+    const GraspRobustness r = of_first_samples(scene, g, errors, 16);
+    all.emplace_back(r.failed, -static_cast<int>(std::lround(r.p_force_closure * 16)));
+  }
+  const std::pair<int, int> best = *std::min_element(all.begin(), all.end());
+  ASSERT_GT(best.first, 0);   // the fallback, not the shortlist of the bar
+  ASSERT_LT(best.second, 0);  // with a closure
+  for (int threads : {1, 2}) {
+    std::vector<PlannedGrasp> grasps = planned;
+    std::vector<PlannedGrasp*> pool;
+    for (PlannedGrasp& g : grasps) pool.push_back(&g);
+    RobustnessRequest request;
+    request.max_failed = 0.0;
+    planner_detail::score_robustness(pool, nullptr, pool.size(), scene, errors, request, threads);
+    int stopped = 0;
+    for (std::size_t g = 0; g < grasps.size(); ++g) {
+      ASSERT_TRUE(grasps[g].robustness) << g;
+      const GraspRobustness& r = *grasps[g].robustness;
+      EXPECT_EQ(r.shortlisted, all[g] == best) << g << " threads " << threads;
+      const GraspRobustness expected = of_first_samples(scene, grasps[g], errors, r.samples);
+      EXPECT_EQ(r.failed, expected.failed) << g;
+      EXPECT_EQ(r.p_force_closure, expected.p_force_closure) << g;
+      EXPECT_EQ(r.epsilon_q25, expected.epsilon_q25) << g;
+      if (r.samples < 16) {
+        ++stopped;
+        EXPECT_GT(r.failed, best.first) << g;
+      }
+    }
+    EXPECT_GT(stopped, 0) << "threads " << threads;  // the early stop saved samples
+  }
+}
+
+TEST(RobustScoring, ASampleWithoutEpsilonHasTheSameOutcomeAndForceClosure) {
+  // need_epsilon = false decides force closure alone (the polytope stops once it proves it):
+  // the same failed and force_closure on every sample, epsilon 0 unless the contacts are the
+  // grasp's own (then its reported quality, as with epsilon).
+  const CylinderScene cylinder;
+  const planner_detail::RobustScene& scene = cylinder.scene;
+  const std::vector<Eigen::Isometry3d> errors = position_errors(scene, 0.01, 24);
+  int closures = 0, open = 0;
+  for (const PlannedGrasp& grasp : rim_to_middle_grasps(cylinder)) {
+    const std::optional<double> reference = planner_detail::reference_travel(scene, grasp);
+    for (const Eigen::Isometry3d& error : errors) {
+      const planner_detail::SampleScore with =
+          planner_detail::execute_perturbed(scene, grasp, error, reference, false, true);
+      const planner_detail::SampleScore without =
+          planner_detail::execute_perturbed(scene, grasp, error, reference, false, false);
+      EXPECT_EQ(without.failed, with.failed);
+      EXPECT_EQ(without.force_closure, with.force_closure);
+      EXPECT_TRUE(without.epsilon == 0.0 || without.epsilon == with.epsilon);
+      closures += with.force_closure ? 1 : 0;
+      open += !with.failed && !with.force_closure ? 1 : 0;
+    }
+  }
+  EXPECT_GT(closures, 20);  // both answers occur
+  EXPECT_GT(open, 0);
+}
+
 }  // namespace
 }  // namespace primgrasp
