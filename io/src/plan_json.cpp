@@ -96,6 +96,23 @@ nlohmann::json grasp_json(const PlannedGrasp& grasp, const std::string& object_n
   return out;
 }
 
+namespace {
+
+/// Only with robust ranking: where an object's perturbed models came from, and the spread
+/// they were drawn with (robust_spread: metres and radians) unless they are particles.
+void add_robust_source(nlohmann::json& object, const std::string& source,
+                       const std::optional<RobustSpread>& spread) {
+  if (source.empty()) return;
+  object["robust_source"] = source;
+  if (!spread) return;
+  const Eigen::Vector3d& p = spread->position_sigma;
+  object["robust_spread"] = {{"position_sigma", {p.x(), p.y(), p.z()}},
+                             {"angle_sigma", spread->angle_sigma},
+                             {"size_sigma", spread->size_sigma}};
+}
+
+}  // namespace
+
 nlohmann::json plan_json(const PlanInput& input, const PlanResult& result, const HandModel& hand,
                          std::uint64_t seed,
                          const std::vector<std::vector<nlohmann::json>>* lifts) {
@@ -120,9 +137,7 @@ nlohmann::json plan_json(const PlanInput& input, const PlanResult& result, const
                               {"primitives", primitives},
                               {"grasps", grasps},
                               {"no_grasp_reason", no_grasp_reason(plan)}});
-    // Only with robust ranking: where its perturbed models came from.
-    if (!plan.robustness_source.empty())
-      out["objects"].back()["robust_source"] = plan.robustness_source;
+    add_robust_source(out["objects"].back(), plan.robustness_source, plan.robustness_spread);
   }
   return out;
 }
@@ -143,6 +158,7 @@ nlohmann::json compare_json(const PlanInput& input, const Comparison& comparison
                                               : nlohmann::json(nullptr);
     object["planner_grasps"] = row.planner_grasps;
     object["beat_heuristic"] = row.beat_heuristic;
+    add_robust_source(object, row.robustness_source, row.robustness_spread);
     out["objects"].push_back(object);
   }
   return out;

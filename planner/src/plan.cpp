@@ -661,8 +661,12 @@ void rank_robustly(std::vector<PlannedGrasp>& kept, const ObjectPlanning& p, std
   const planner_detail::Perturbations models = planner_detail::object_perturbations(
       robust, p.object, index, p.request.observed.get(), p.request.obstacle.noise_margin, mass);
   result.robustness_source = models.source;
+  if (models.source != "particles")
+    result.robustness_spread = RobustSpread{models.request.position_sigma,
+                                            models.request.angle_sigma, models.request.size_sigma};
   planner_detail::score_robustness(rescored, heuristic, static_cast<std::size_t>(p.request.top_k),
-                                   scene, models.errors, models.request, p.request.threads);
+                                   scene, models.errors, models.request, p.request.threads,
+                                   models.objects);
   std::stable_sort(kept.begin(), kept.end(), ranks_robustly_before);
   if (!result.heuristic) return;
   result.beat_heuristic = 0;
@@ -744,6 +748,9 @@ void validate_robustness(const RobustnessRequest& robust) {
   if (!(robust.max_failed >= 0.0 && robust.max_failed <= 1.0))
     throw InputError("PlanRequest.robustness.max_failed: must be within [0, 1], got " +
                      format_number(robust.max_failed));
+  if (!(std::isfinite(robust.size_sigma) && robust.size_sigma >= 0.0))
+    throw InputError("PlanRequest.robustness.size_sigma: must be finite and >= 0, got " +
+                     format_number(robust.size_sigma));
   if (!(std::isfinite(robust.table_margin) && robust.table_margin >= 0.0))
     throw InputError("PlanRequest.robustness.table_margin: must be finite and >= 0, got " +
                      format_number(robust.table_margin));
@@ -866,6 +873,8 @@ Comparison compare(const Scene& scene, const HandModel& hand, const PlanRequest&
       }
     row.planner_grasps = object.planner_kept;
     row.beat_heuristic = object.beat_heuristic;
+    row.robustness_source = object.robustness_source;
+    row.robustness_spread = object.robustness_spread;
     comparison.objects.push_back(std::move(row));
   }
   return comparison;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <primgrasp/objects/overloaded.hpp>
 #include <primgrasp/objects/seed_mix.hpp>
 #include <random>
 
@@ -129,8 +130,82 @@ std::optional<RobustnessRequest> object_spread(const RobustnessRequest& request,
   const double rms = std::sqrt(sum_squares / static_cast<double>(explained));
   spread.position_sigma = Eigen::Vector3d::Constant(rms);
   spread.angle_sigma = max_radius > 0.0 ? rms / max_radius : 0.0;
+  spread.size_sigma = rms;     // each fitted face lies as far off as its points scatter
   spread.object_error = true;  // the fit's error is the object's
   return spread;
+}
+
+namespace {
+
+/// The smallest share of a dimension a resized primitive keeps (resized_objects()).
+constexpr double kMinSizeShare = 0.25;
+
+/// `size` with its two ends moved out by `near` and `far`: the new size, kept at least
+/// kMinSizeShare of `size` about the moved ends' middle, and how far that middle moved
+/// towards `far`.
+std::pair<double, double> moved_ends(double size, double near, double far) {
+  return {std::max(size + near + far, kMinSizeShare * size), 0.5 * (far - near)};
+}
+
+/// `primitive` with each face moved out along its normal by its own N(0, sigma) of `rng`.
+Primitive resized(const Primitive& primitive, std::mt19937_64& rng, double sigma) {
+  auto face = [&] { return sigma * standard_normal(rng); };
+  auto radius = [&](double r) { return std::max(r + face(), kMinSizeShare * r); };
+  return std::visit(Overloaded{[&](Sphere s) -> Primitive {
+                                 s.radius = radius(s.radius);
+                                 return s;
+                               },
+                               [&](Cylinder c) -> Primitive {
+                                 c.radius = radius(c.radius);
+                                 const double bottom = face(), top = face();
+                                 const auto [height, shift] = moved_ends(c.height, bottom, top);
+                                 c.height = height;
+                                 c.center += shift * c.axis;
+                                 return c;
+                               },
+                               [&](Cone c) -> Primitive {
+                                 // The near cap moves towards the apex, at most to it; the far cap
+                                 // away from it.
+                                 const double near = std::min(face(), c.offset), far = face();
+                                 const auto [height, shift] = moved_ends(c.height, near, far);
+                                 c.offset = std::max(
+                                     c.offset + 0.5 * c.height + shift - 0.5 * height, 0.0);
+                                 c.height = height;
+                                 return c;
+                               },
+                               [&](Box b) -> Primitive {
+                                 const Eigen::Matrix3d axes = b.orientation.toRotationMatrix();
+                                 for (int k = 0; k < 3; ++k) {
+                                   const double low = face(), high = face();
+                                   const auto [size, shift] = moved_ends(b.size[k], low, high);
+                                   b.size[k] = size;
+                                   b.center += shift * axes.col(k);
+                                 }
+                                 return b;
+                               },
+                               [&](const PlanePatch& p) -> Primitive { return p; }},
+                    primitive);
+}
+
+}  // namespace
+
+std::vector<GraspObject> resized_objects(const RobustnessRequest& request, const Object& body,
+                                         std::size_t object_index) {
+  std::vector<GraspObject> objects;
+  const bool has_faces =
+      std::any_of(body.primitives.begin(), body.primitives.end(),
+                  [](const Primitive& p) { return !std::holds_alternative<PlanePatch>(p); });
+  if (request.size_sigma == 0.0 || body.mesh || !has_faces) return objects;
+  for (std::size_t s = 0; s < static_cast<std::size_t>(std::max(request.samples, 0)); ++s) {
+    // Its own stream beside hand_errors()'s (seed, object, sample) one.
+    std::mt19937_64 rng(
+        mix_seed(mix_seed(mix_seed(mix_seed(request.seed) ^ object_index) ^ s) ^ 1));
+    Object model = body;
+    for (Primitive& primitive : model.primitives)
+      primitive = resized(primitive, rng, request.size_sigma);
+    objects.emplace_back(model);
+  }
+  return objects;
 }
 
 namespace {
@@ -168,6 +243,7 @@ Perturbations object_perturbations(const RobustnessRequest& request, const Objec
   result.request = fit ? *fit : request;
   result.source = fit ? "fit" : "pose_sigma";
   result.errors = hand_errors(result.request, object_index, mass.center_of_mass);
+  result.objects = resized_objects(result.request, body, object_index);
   return result;
 }
 
@@ -298,11 +374,13 @@ int zeros_fixing_quantile(double quantile, std::size_t samples) {
 class SequentialTest {
  public:
   SequentialTest(const RobustScene& scene, const PlannedGrasp& grasp,
-                 const std::vector<Eigen::Isometry3d>& errors, const RobustnessRequest& request,
+                 const std::vector<Eigen::Isometry3d>& errors,
+                 const std::vector<GraspObject>& resized, const RobustnessRequest& request,
                  const std::optional<WaldTest>& wald)
       : scene_(scene),
         grasp_(grasp),
         errors_(errors),
+        resized_(resized),
         object_error_(request.object_error),
         wald_(wald),
         zeros_fixing_quantile_(zeros_fixing_quantile(request.quantile, errors.size())) {}
@@ -316,8 +394,12 @@ class SequentialTest {
       // Once enough samples have epsilon 0 the quantile is 0 whatever the rest give: their
       // force closure alone still counts (p_force_closure), their epsilon is left 0.
       const bool need_epsilon = zeros_ < zeros_fixing_quantile_;
-      const SampleScore s = execute_perturbed(scene_, grasp_, errors_[scores_.size()], reference_,
-                                              object_error_, need_epsilon);
+      const std::size_t i = scores_.size();
+      const RobustScene sample = resized_.empty() ? scene_
+                                                  : RobustScene{resized_[i], scene_.collision,
+                                                                scene_.chains, scene_.grasp};
+      const SampleScore s =
+          execute_perturbed(sample, grasp_, errors_[i], reference_, object_error_, need_epsilon);
       closures_ += s.force_closure ? 1 : 0;
       failures_ += s.failed ? 1 : 0;
       zeros_ += s.epsilon == 0.0 ? 1 : 0;
@@ -354,6 +436,7 @@ class SequentialTest {
   const RobustScene& scene_;
   const PlannedGrasp& grasp_;
   const std::vector<Eigen::Isometry3d>& errors_;
+  const std::vector<GraspObject>& resized_;  ///< empty, or the object's model per error
   bool object_error_;
   std::optional<WaldTest> wald_;
   int zeros_fixing_quantile_;    ///< zeros_fixing_quantile() of all the samples
@@ -417,13 +500,14 @@ std::vector<bool> best_of(const std::vector<SequentialTest>& tests, std::size_t 
 void score_robustness(const std::vector<PlannedGrasp*>& grasps, PlannedGrasp* heuristic,
                       std::size_t top_k, const RobustScene& scene,
                       const std::vector<Eigen::Isometry3d>& errors,
-                      const RobustnessRequest& request, int threads) {
+                      const RobustnessRequest& request, int threads,
+                      const std::vector<GraspObject>& resized) {
   std::vector<PlannedGrasp*> order = grasps;
   if (heuristic) order.insert(order.begin(), heuristic);  // always scored: in the first wave
   std::vector<SequentialTest> tests;
   tests.reserve(order.size());
   const std::optional<WaldTest> wald = wald_test(request);
-  for (PlannedGrasp* g : order) tests.emplace_back(scene, *g, errors, request, wald);
+  for (PlannedGrasp* g : order) tests.emplace_back(scene, *g, errors, resized, request, wald);
   const Bar bar = bar_of(request, errors.size());
 
   // Waves in the nominal order, each as many grasps as the top k still lacks: a grasp after

@@ -30,18 +30,26 @@ std::vector<Eigen::Isometry3d> hand_errors(const RobustnessRequest& request,
                                            std::size_t object_index, const Eigen::Vector3d& centre);
 
 /// The spread of object `object_index`'s perturbations (RobustnessRequest::spread_from_fit):
-/// `request` with its sigmas from the residuals of the object's own points of `observed` within
-/// `noise_margin` of `body`, when the request asks for it and there are such points; else
-/// nullopt. `max_radius`: the object's (GraspObject's mass properties), > 0.
+/// `request` with its sigmas (position, angle and size) from the residuals of the object's own
+/// points of `observed` within `noise_margin` of `body`, when the request asks for it and there are
+/// such points; else nullopt. `max_radius`: the object's (GraspObject's mass properties), > 0.
 std::optional<RobustnessRequest> object_spread(const RobustnessRequest& request, const Object& body,
                                                std::size_t object_index,
                                                const ObservedPoints* observed, double noise_margin,
                                                double max_radius);
 
+/// Per sample, object `object_index`'s model with the faces of `body`'s primitives moved by
+/// request.size_sigma (RobustnessRequest::size_sigma), seeded by (request.seed, object_index,
+/// sample); empty when size_sigma is 0 or `body` has a mesh or no face to move (the nominal
+/// model in every sample). A dimension keeps at least a quarter of its size.
+std::vector<GraspObject> resized_objects(const RobustnessRequest& request, const Object& body,
+                                         std::size_t object_index);
+
 /// The perturbed models of one object (RobustnessRequest) as the hand's displacements, with
 /// the request they are executed under and where they came from.
 struct Perturbations {
   std::vector<Eigen::Isometry3d> errors;  ///< request.samples of them
+  std::vector<GraspObject> objects;       ///< resized_objects(): empty, or one per error
   RobustnessRequest request;  ///< with the object's spread (object_spread()) and object_error
   std::string source;         ///< ObjectPlan::robustness_source: particles, fit or pose_sigma
 };
@@ -49,7 +57,8 @@ struct Perturbations {
 /// Object `object_index`'s perturbations: its particles when the request has some for it
 /// (each object displacement T turned into the hand's, T^-1, with object_error set: moving the
 /// object relative to hand and table is moving both by the inverse), else the spread of
-/// object_spread() drawn by hand_errors() about `mass`'s centre. Arguments as object_spread().
+/// object_spread() drawn by hand_errors() about `mass`'s centre and by resized_objects().
+/// Arguments as object_spread().
 Perturbations object_perturbations(const RobustnessRequest& request, const Object& body,
                                    std::size_t object_index, const ObservedPoints* observed,
                                    double noise_margin, const MassProperties& mass);
@@ -103,9 +112,11 @@ GraspRobustness summarise(const std::vector<SampleScore>& scores, double quantil
 ///   among the best; two completed first, the most promising so far).
 /// On `threads` workers (0: all cores); the same at any thread count (the waves depend on the
 /// results alone, a grasp's samples run in order in one task).
+/// `resized`: empty, or per error the object's model in that sample (resized_objects()).
 void score_robustness(const std::vector<PlannedGrasp*>& grasps, PlannedGrasp* heuristic,
                       std::size_t top_k, const RobustScene& scene,
                       const std::vector<Eigen::Isometry3d>& errors,
-                      const RobustnessRequest& request, int threads);
+                      const RobustnessRequest& request, int threads,
+                      const std::vector<GraspObject>& resized = {});
 
 }  // namespace primgrasp::planner_detail

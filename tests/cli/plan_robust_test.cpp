@@ -48,6 +48,31 @@ TEST(CliPlanRobust, JsonGainsTheRobustScoresOfEveryGrasp) {
   EXPECT_FALSE(nominal_json["objects"][0].contains("robust_source"));
 }
 
+TEST(CliPlanRobust, ACloudsSpreadComesFromTheFitAndTheJsonSaysSoUnlessPoseSigmaSetsIt) {
+  // One cloud: the perturbed models' pose and size spread is the fit's (its residuals, a few
+  // mm at most), written with the source; --pose-sigma sets it by hand (no size spread).
+  const std::string cloud = "'" + kSource + "/examples/clouds/bottle.pcd'";
+  for (const char* command : {"plan", "compare"}) {
+    const auto fit = run_cli(std::string(command) + " " + cloud + " --json --top-k 2 --robust 4");
+    ASSERT_EQ(fit.status, 0) << fit.err;
+    const auto object = nlohmann::json::parse(fit.out)["objects"][0];
+    EXPECT_EQ(object["robust_source"], "fit") << command;
+    const auto& spread = object["robust_spread"];
+    const double size = spread["size_sigma"].get<double>();
+    EXPECT_GT(size, 0.0) << command;
+    EXPECT_LT(size, 0.005) << command;
+    EXPECT_EQ(spread["position_sigma"][0].get<double>(), size) << command;
+    EXPECT_GT(spread["angle_sigma"].get<double>(), 0.0) << command;
+    const auto by_hand = run_cli(std::string(command) + " " + cloud +
+                                 " --json --top-k 2 --robust 4 --pose-sigma 5,2");
+    ASSERT_EQ(by_hand.status, 0) << by_hand.err;
+    const auto hand_object = nlohmann::json::parse(by_hand.out)["objects"][0];
+    EXPECT_EQ(hand_object["robust_source"], "pose_sigma") << command;
+    EXPECT_EQ(hand_object["robust_spread"]["position_sigma"][2].get<double>(), 0.005) << command;
+    EXPECT_EQ(hand_object["robust_spread"]["size_sigma"].get<double>(), 0.0) << command;
+  }
+}
+
 TEST(CliPlanRobust, RobustWithoutANumberTakesSixteenSamples) {
   const auto run = run_cli("plan " + kBottle + " --json --top-k 1 --robust --pose-sigma 2,1");
   ASSERT_EQ(run.status, 0) << run.err;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/tessellate.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <random>
 
@@ -441,8 +442,8 @@ ObservedPoints noisy_side_points(double sigma, int count, unsigned seed) {
 
 TEST(RobustScoring, TheFitsSpreadGrowsWithTheNoiseOfTheObjectsPoints) {
   // From one cloud the spread is the RMS residual of the object's own points: a noisier cloud
-  // gives a larger position and angle sigma, each near the noise it was made with (400 points),
-  // and the error is the object's. A hand-set spread (spread_from_fit false) is kept.
+  // gives a larger position, angle and size sigma, each near the noise it was made with (400
+  // points), and the error is the object's. A hand-set spread (spread_from_fit false) is kept.
   const Object cylinder = testing::upright_cylinder();
   RobustnessRequest request;
   request.enabled = true;
@@ -455,6 +456,8 @@ TEST(RobustScoring, TheFitsSpreadGrowsWithTheNoiseOfTheObjectsPoints) {
     EXPECT_GT(fit->position_sigma.x(), previous) << sigma;
     EXPECT_NEAR(fit->position_sigma.x(), sigma, 0.15 * sigma) << sigma;
     EXPECT_DOUBLE_EQ(fit->angle_sigma, fit->position_sigma.x() / 0.08);
+    // The size spread too: each fitted face lies as far off as its points scatter.
+    EXPECT_EQ(fit->size_sigma, fit->position_sigma.x()) << sigma;
     EXPECT_TRUE(fit->object_error);
     previous = fit->position_sigma.x();
   }
@@ -464,6 +467,102 @@ TEST(RobustScoring, TheFitsSpreadGrowsWithTheNoiseOfTheObjectsPoints) {
   // Points of another object are not this one's residuals.
   request.spread_from_fit = true;
   EXPECT_FALSE(planner_detail::object_spread(request, cylinder, 1, &observed, 0.02, 0.08));
+}
+
+/// The standard deviation of `values`.
+double spread_of(const std::vector<double>& values) {
+  double mean = 0.0, squares = 0.0;
+  for (double v : values) mean += v / static_cast<double>(values.size());
+  for (double v : values) squares += (v - mean) * (v - mean);
+  return std::sqrt(squares / static_cast<double>(values.size() - 1));
+}
+
+TEST(RobustScoring, ResizedModelsMoveEveryFaceOfABoxAndACylinderBySizeSigma) {
+  // Each face moves along its normal by its own N(0, sigma): over 2000 samples a box edge and
+  // a cylinder's height spread by sqrt(2) sigma (two faces), their middle by sigma / sqrt(2),
+  // a radius by sigma; the axes stay. Seeded: the same seed gives the same models.
+  std::mt19937_64 rng(18);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    Box box;
+    box.size = Eigen::Vector3d(0.05 + 0.1 * std::abs(unit(rng)), 0.06, 0.04);
+    // Apart from the cylinder: primitives that overlap integrate their overlap's volume.
+    box.center =
+        Eigen::Vector3d(0.4, 0.0, 0.0) + Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 0.1;
+    box.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(
+        unit(rng) * M_PI, Eigen::Vector3d(unit(rng), 1.0, unit(rng)).normalized()));
+    Cylinder cylinder;
+    cylinder.radius = 0.03;
+    cylinder.height = 0.1;
+    cylinder.axis = Eigen::Vector3d(unit(rng), unit(rng), 1.0).normalized();
+    Object body;
+    body.name = "resized";
+    body.primitives = {box, cylinder};
+    RobustnessRequest request;
+    request.samples = 2000;
+    request.size_sigma = 0.002;
+    request.seed = static_cast<std::uint64_t>(trial);
+    const std::vector<GraspObject> models = planner_detail::resized_objects(request, body, 0);
+    ASSERT_EQ(models.size(), 2000u);
+    std::vector<double> edge, edge_middle, radius, height, height_middle;
+    const Eigen::Vector3d box_x = box.orientation * Eigen::Vector3d::UnitX();
+    for (const GraspObject& model : models) {
+      const Box& b = std::get<Box>(model.object().primitives[0]);
+      const Cylinder& c = std::get<Cylinder>(model.object().primitives[1]);
+      ASSERT_EQ(b.orientation.coeffs(), box.orientation.coeffs());
+      ASSERT_EQ(c.axis, cylinder.axis);
+      edge.push_back(b.size.x());
+      edge_middle.push_back((b.center - box.center).dot(box_x));
+      radius.push_back(c.radius);
+      height.push_back(c.height);
+      height_middle.push_back((c.center - cylinder.center).dot(cylinder.axis));
+    }
+    const double sigma = request.size_sigma;
+    EXPECT_NEAR(spread_of(edge), std::sqrt(2.0) * sigma, 0.1 * sigma) << trial;
+    EXPECT_NEAR(spread_of(edge_middle), sigma / std::sqrt(2.0), 0.05 * sigma) << trial;
+    EXPECT_NEAR(spread_of(radius), sigma, 0.07 * sigma) << trial;
+    EXPECT_NEAR(spread_of(height), std::sqrt(2.0) * sigma, 0.1 * sigma) << trial;
+    EXPECT_NEAR(spread_of(height_middle), sigma / std::sqrt(2.0), 0.05 * sigma) << trial;
+    const std::vector<GraspObject> again = planner_detail::resized_objects(request, body, 0);
+    EXPECT_EQ(std::get<Box>(again[7].object().primitives[0]).size,
+              std::get<Box>(models[7].object().primitives[0]).size);
+  }
+}
+
+TEST(RobustScoring, NoSizeSpreadOrAMeshKeepsTheNominalModelInEverySample) {
+  Object body = testing::upright_cylinder();
+  RobustnessRequest request;
+  request.size_sigma = 0.0;
+  EXPECT_TRUE(planner_detail::resized_objects(request, body, 0).empty());
+  request.size_sigma = 0.002;
+  EXPECT_EQ(planner_detail::resized_objects(request, body, 0).size(), 16u);
+  body.mesh = MeshBody{};
+  body.mesh->mesh = tessellate(body.primitives.front());
+  EXPECT_TRUE(planner_detail::resized_objects(request, body, 0).empty());
+}
+
+TEST(RobustScoring, ALargeSizeSpreadFailsMoreSamplesOfASideGraspThanNone) {
+  // The side grasp 8 mm under the cylinder's rim: with the faces moved by 6 mm the rim drops
+  // below the fingers in some models, so more samples lose force closure than without.
+  const CylinderScene cylinder;
+  const PlannedGrasp grasp = side_grasp(cylinder.model, cylinder.hand, 0.008);
+  RobustnessRequest request;
+  request.samples = 32;
+  request.size_sigma = 0.006;
+  const std::vector<GraspObject> models =
+      planner_detail::resized_objects(request, cylinder.cylinder, 0);
+  const std::optional<double> reference = planner_detail::reference_travel(cylinder.scene, grasp);
+  int resized_closures = 0;
+  for (const GraspObject& model : models) {
+    const planner_detail::RobustScene scene{model, cylinder.hand, cylinder.chains, cylinder.knobs};
+    resized_closures += planner_detail::execute_perturbed(
+                            scene, grasp, Eigen::Isometry3d::Identity(), reference, false)
+                                .force_closure
+                            ? 1
+                            : 0;
+  }
+  EXPECT_LT(resized_closures, 32);
+  EXPECT_GT(resized_closures, 0);
 }
 
 TEST(RobustScoring, BadRobustnessRequestIsRefusedNamingTheField) {
@@ -488,6 +587,10 @@ TEST(RobustScoring, BadRobustnessRequestIsRefusedNamingTheField) {
   request = robust_request(0.005, 0.035);
   request.robustness.max_failed = 2.0;
   EXPECT_EQ(message(request), "PlanRequest.robustness.max_failed: must be within [0, 1], got 2");
+  request = robust_request(0.005, 0.035);
+  request.robustness.size_sigma = -0.002;
+  EXPECT_EQ(message(request),
+            "PlanRequest.robustness.size_sigma: must be finite and >= 0, got -0.002");
   request = robust_request(0.005, 0.035);
   request.robustness.table_margin = -0.01;
   EXPECT_EQ(message(request),

@@ -62,11 +62,18 @@ struct RobustnessRequest {
   /// rad, >= 0 and finite: standard deviation of each component of the error's rotation
   /// vector (about the object's centre of mass). Default 2 deg.
   double angle_sigma = 2.0 * 3.14159265358979323846 / 180.0;
+  /// m, >= 0 and finite: standard deviation of each face of the object's primitives moving
+  /// along its normal, independently (a box's six faces, a cylinder's side and two caps, a
+  /// sphere's surface, a cone's caps): a size error of perception's model, drawn per sample
+  /// beside the pose error. Default 0: a robot's positioning error leaves the object's size.
+  /// An object with a mesh (or made of plane patches alone) keeps its size.
+  double size_sigma = 0.0;
   /// With observed points (PlanRequest::observed: a cloud), each object's spread comes from
-  /// its fit instead (default true): position sigma per axis the RMS distance of the object's
-  /// own explained points (within ObstacleRequest::noise_margin) to its body, angle sigma that
-  /// over the object's max radius (the turn that moves its surface as far). An object without
-  /// such points, false, or no observed points: position_sigma and angle_sigma.
+  /// its fit instead (default true): position sigma per axis and size_sigma the RMS distance
+  /// of the object's own explained points (within ObstacleRequest::noise_margin) to its body
+  /// (how far off the fitted surface lies), angle sigma that over the object's max radius
+  /// (the turn that moves its surface as far). An object without such points, false, or no
+  /// observed points: position_sigma, angle_sigma and size_sigma.
   bool spread_from_fit = true;
   /// What the error displaces: false (default), the hand relative to the object and the table
   /// (a robot's positioning error); true, the object relative to the hand and the table (a
@@ -110,6 +117,14 @@ struct RobustnessRequest {
   /// Seeds the perturbations (the CLI's --seed): sample s of object o draws its error from
   /// its own generator seeded by (seed, o, s), so the result is the same at any thread count.
   std::uint64_t seed = 1;
+};
+
+/// The spread an object's perturbed models were drawn with (RobustnessRequest's sigmas, or
+/// those of its fit).
+struct RobustSpread {
+  Eigen::Vector3d position_sigma = Eigen::Vector3d::Zero();  ///< m per input-frame axis
+  double angle_sigma = 0.0;                                  ///< rad
+  double size_sigma = 0.0;                                   ///< m per primitive face
 };
 
 /// How a grasp survived the perturbed models (RobustnessRequest).
@@ -238,6 +253,8 @@ struct ObjectPlan {
   /// (RobustnessRequest::particles), "fit" (spread_from_fit: the fit's residuals) or
   /// "pose_sigma" (position_sigma and angle_sigma); empty when off.
   std::string robustness_source;
+  /// With robustness_source "fit" or "pose_sigma": the spread drawn; unset otherwise.
+  std::optional<RobustSpread> robustness_spread;
   double planning_ms = 0.0;  ///< wall-clock time of this object (never asserted)
 };
 
@@ -309,12 +326,14 @@ GraspOutcome execute_candidate(const GraspObject& object, const HandCollisionMod
 /// The heuristic against the planner, per object.
 struct ObjectComparison {
   std::string name;
-  std::optional<PlannedGrasp> heuristic;     ///< the heuristic's grasp, when executed
-  std::string heuristic_failure;             ///< why there is none
-  std::string planner_failure;               ///< why planner_best is empty (ObjectPlan's)
-  std::optional<PlannedGrasp> planner_best;  ///< the planner's best grasp, when any
-  std::size_t planner_grasps = 0;            ///< planner grasps kept (before top_k)
-  std::size_t beat_heuristic = 0;            ///< of them, ranking before the heuristic's
+  std::optional<PlannedGrasp> heuristic;          ///< the heuristic's grasp, when executed
+  std::string heuristic_failure;                  ///< why there is none
+  std::string planner_failure;                    ///< why planner_best is empty (ObjectPlan's)
+  std::optional<PlannedGrasp> planner_best;       ///< the planner's best grasp, when any
+  std::size_t planner_grasps = 0;                 ///< planner grasps kept (before top_k)
+  std::size_t beat_heuristic = 0;                 ///< of them, ranking before the heuristic's
+  std::string robustness_source;                  ///< ObjectPlan's: empty without robust ranking
+  std::optional<RobustSpread> robustness_spread;  ///< ObjectPlan's
 };
 
 struct Comparison {
