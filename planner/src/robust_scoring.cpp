@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <primgrasp/objects/overloaded.hpp>
 #include <primgrasp/objects/seed_mix.hpp>
 #include <random>
 
@@ -128,8 +130,82 @@ std::optional<RobustnessRequest> object_spread(const RobustnessRequest& request,
   const double rms = std::sqrt(sum_squares / static_cast<double>(explained));
   spread.position_sigma = Eigen::Vector3d::Constant(rms);
   spread.angle_sigma = max_radius > 0.0 ? rms / max_radius : 0.0;
+  spread.size_sigma = rms;     // each fitted face lies as far off as its points scatter
   spread.object_error = true;  // the fit's error is the object's
   return spread;
+}
+
+namespace {
+
+/// The smallest share of a dimension a resized primitive keeps (resized_objects()).
+constexpr double kMinSizeShare = 0.25;
+
+/// `size` with its two ends moved out by `near` and `far`: the new size, kept at least
+/// kMinSizeShare of `size` about the moved ends' middle, and how far that middle moved
+/// towards `far`.
+std::pair<double, double> moved_ends(double size, double near, double far) {
+  return {std::max(size + near + far, kMinSizeShare * size), 0.5 * (far - near)};
+}
+
+/// `primitive` with each face moved out along its normal by its own N(0, sigma) of `rng`.
+Primitive resized(const Primitive& primitive, std::mt19937_64& rng, double sigma) {
+  auto face = [&] { return sigma * standard_normal(rng); };
+  auto radius = [&](double r) { return std::max(r + face(), kMinSizeShare * r); };
+  return std::visit(Overloaded{[&](Sphere s) -> Primitive {
+                                 s.radius = radius(s.radius);
+                                 return s;
+                               },
+                               [&](Cylinder c) -> Primitive {
+                                 c.radius = radius(c.radius);
+                                 const double bottom = face(), top = face();
+                                 const auto [height, shift] = moved_ends(c.height, bottom, top);
+                                 c.height = height;
+                                 c.center += shift * c.axis;
+                                 return c;
+                               },
+                               [&](Cone c) -> Primitive {
+                                 // The near cap moves towards the apex, at most to it; the far cap
+                                 // away from it.
+                                 const double near = std::min(face(), c.offset), far = face();
+                                 const auto [height, shift] = moved_ends(c.height, near, far);
+                                 c.offset = std::max(
+                                     c.offset + 0.5 * c.height + shift - 0.5 * height, 0.0);
+                                 c.height = height;
+                                 return c;
+                               },
+                               [&](Box b) -> Primitive {
+                                 const Eigen::Matrix3d axes = b.orientation.toRotationMatrix();
+                                 for (int k = 0; k < 3; ++k) {
+                                   const double low = face(), high = face();
+                                   const auto [size, shift] = moved_ends(b.size[k], low, high);
+                                   b.size[k] = size;
+                                   b.center += shift * axes.col(k);
+                                 }
+                                 return b;
+                               },
+                               [&](const PlanePatch& p) -> Primitive { return p; }},
+                    primitive);
+}
+
+}  // namespace
+
+std::vector<GraspObject> resized_objects(const RobustnessRequest& request, const Object& body,
+                                         std::size_t object_index) {
+  std::vector<GraspObject> objects;
+  const bool has_faces =
+      std::any_of(body.primitives.begin(), body.primitives.end(),
+                  [](const Primitive& p) { return !std::holds_alternative<PlanePatch>(p); });
+  if (request.size_sigma == 0.0 || body.mesh || !has_faces) return objects;
+  for (std::size_t s = 0; s < static_cast<std::size_t>(std::max(request.samples, 0)); ++s) {
+    // Its own stream beside hand_errors()'s (seed, object, sample) one.
+    std::mt19937_64 rng(
+        mix_seed(mix_seed(mix_seed(mix_seed(request.seed) ^ object_index) ^ s) ^ 1));
+    Object model = body;
+    for (Primitive& primitive : model.primitives)
+      primitive = resized(primitive, rng, request.size_sigma);
+    objects.emplace_back(model);
+  }
+  return objects;
 }
 
 namespace {
@@ -167,6 +243,7 @@ Perturbations object_perturbations(const RobustnessRequest& request, const Objec
   result.request = fit ? *fit : request;
   result.source = fit ? "fit" : "pose_sigma";
   result.errors = hand_errors(result.request, object_index, mass.center_of_mass);
+  result.objects = resized_objects(result.request, body, object_index);
   return result;
 }
 
@@ -180,7 +257,8 @@ std::optional<double> reference_travel(const RobustScene& scene, const PlannedGr
 
 SampleScore execute_perturbed(const RobustScene& scene, const PlannedGrasp& grasp,
                               const Eigen::Isometry3d& error,
-                              const std::optional<double>& reference, bool object_error) {
+                              const std::optional<double>& reference, bool object_error,
+                              bool need_epsilon) {
   const HandModel& hand = scene.collision.hand();
   const bool identity = error.matrix() == Eigen::Matrix4d::Identity();
   const ApproachPath path = planned_path(grasp, scene.grasp);
@@ -216,7 +294,9 @@ SampleScore execute_perturbed(const RobustScene& scene, const PlannedGrasp& gras
   }
   GraspRequest quality = scene.grasp;
   quality.compute_volume = false;  // epsilon alone: the volume is not a robust key
-  quality.compute_epsilon = true;
+  // Without epsilon the expanding polytope stops once it proves force closure: the same
+  // decision (WrenchSpaceRequest::compute_epsilon), a fraction of the cost.
+  quality.compute_epsilon = need_epsilon;
   const GraspQuality q = grasp_quality(closed.contacts, quality_request_for(scene.object, quality));
   score.force_closure = q.force_closure;
   score.epsilon = q.force_closure ? q.epsilon : 0.0;
@@ -279,23 +359,50 @@ std::optional<WaldTest> wald_test(const RobustnessRequest& request) {
                   std::log(error / (1.0 - error)), std::log((1.0 - error) / error)};
 }
 
+/// The fewest samples with epsilon 0 that fix the `quantile` of `samples` epsilons at 0
+/// (summarise()'s upper order statistic, plus one), and of any fewer samples too: the order
+/// statistics of fewer samples are no higher.
+int zeros_fixing_quantile(double quantile, std::size_t samples) {
+  if (samples == 0) return 0;
+  const double h = quantile * static_cast<double>(samples - 1);
+  const std::size_t hi = std::min(static_cast<std::size_t>(std::floor(h)) + 1, samples - 1);
+  return static_cast<int>(hi) + 1;
+}
+
 /// One grasp's sequential test: its samples executed in order until the rest can no longer
 /// change whether it clears a Bar, or (with a WaldTest) until Wald's test decides it.
 class SequentialTest {
  public:
   SequentialTest(const RobustScene& scene, const PlannedGrasp& grasp,
-                 const std::vector<Eigen::Isometry3d>& errors, bool object_error,
+                 const std::vector<Eigen::Isometry3d>& errors,
+                 const std::vector<GraspObject>& resized, const RobustnessRequest& request,
                  const std::optional<WaldTest>& wald)
-      : scene_(scene), grasp_(grasp), errors_(errors), object_error_(object_error), wald_(wald) {}
+      : scene_(scene),
+        grasp_(grasp),
+        errors_(errors),
+        resized_(resized),
+        object_error_(request.object_error),
+        wald_(wald),
+        zeros_fixing_quantile_(zeros_fixing_quantile(request.quantile, errors.size())) {}
 
-  /// Executes samples until clears(bar) is certain; without a bar, all of them.
-  void run(const std::optional<Bar>& bar) {
+  /// Executes samples until clears(bar) is certain (without a bar, all of them), or until
+  /// more than `max_failures` of them failed.
+  void run(const std::optional<Bar>& bar, int max_failures = std::numeric_limits<int>::max()) {
     if (scores_.empty() && !errors_.empty()) reference_ = reference_travel(scene_, grasp_);
-    while (scores_.size() < errors_.size() && !(bar && decided(*bar))) {
+    while (scores_.size() < errors_.size() && !(bar && decided(*bar)) &&
+           failures_ <= max_failures) {
+      // Once enough samples have epsilon 0 the quantile is 0 whatever the rest give: their
+      // force closure alone still counts (p_force_closure), their epsilon is left 0.
+      const bool need_epsilon = zeros_ < zeros_fixing_quantile_;
+      const std::size_t i = scores_.size();
+      const RobustScene sample = resized_.empty() ? scene_
+                                                  : RobustScene{resized_[i], scene_.collision,
+                                                                scene_.chains, scene_.grasp};
       const SampleScore s =
-          execute_perturbed(scene_, grasp_, errors_[scores_.size()], reference_, object_error_);
+          execute_perturbed(sample, grasp_, errors_[i], reference_, object_error_, need_epsilon);
       closures_ += s.force_closure ? 1 : 0;
       failures_ += s.failed ? 1 : 0;
+      zeros_ += s.epsilon == 0.0 ? 1 : 0;
       scores_.push_back(s);
     }
   }
@@ -329,17 +436,52 @@ class SequentialTest {
   const RobustScene& scene_;
   const PlannedGrasp& grasp_;
   const std::vector<Eigen::Isometry3d>& errors_;
+  const std::vector<GraspObject>& resized_;  ///< empty, or the object's model per error
   bool object_error_;
   std::optional<WaldTest> wald_;
+  int zeros_fixing_quantile_;    ///< zeros_fixing_quantile() of all the samples
   std::optional<bool> verdict_;  ///< Wald's test's decision, once it made one
   std::optional<double> reference_;
   std::vector<SampleScore> scores_;
   int closures_ = 0;
   int failures_ = 0;
+  int zeros_ = 0;  ///< samples with epsilon 0: failed, or without force closure
 };
 
-/// When no grasp clears the bar: those of the first `n` tests (all samples run) with the
-/// fewest failed samples, and of them the most closures, if any has a closure.
+/// How many tests the fallback completes first (complete_fallback()): a fixed count, so that
+/// what the others execute does not depend on the thread count.
+constexpr std::size_t kFallbackPilots = 2;
+
+/// When no grasp clears the bar, the first `n` tests run on for best_of(): the kFallbackPilots
+/// with the lowest failed share so far (ties: more samples, then the nominal order) complete
+/// their samples first; every other test then stops once its failures exceed the fewest of a
+/// pilot's, since it can no longer be among the best (exact: best_of() gives the same).
+void complete_fallback(std::vector<SequentialTest>& tests, std::size_t n, int threads) {
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  auto promising = [&](std::size_t a, std::size_t b) {
+    const SequentialTest& ta = tests[a];
+    const SequentialTest& tb = tests[b];
+    // Cross-multiplied shares: exact, and a test without samples counts as none failed.
+    const std::size_t na = ta.scores().size(), nb = tb.scores().size();
+    const std::size_t fa = static_cast<std::size_t>(ta.failures()) * nb;
+    const std::size_t fb = static_cast<std::size_t>(tb.failures()) * na;
+    if (fa != fb) return fa < fb;
+    if (na != nb) return na > nb;
+    return a < b;
+  };
+  const std::size_t pilots = std::min(kFallbackPilots, n);
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(pilots), order.end(),
+                    promising);
+  for_each_index(pilots, threads, [&](std::size_t i) { tests[order[i]].run(std::nullopt); });
+  int fewest = std::numeric_limits<int>::max();
+  for (std::size_t i = 0; i < pilots; ++i) fewest = std::min(fewest, tests[order[i]].failures());
+  for_each_index(n - pilots, threads,
+                 [&](std::size_t i) { tests[order[pilots + i]].run(std::nullopt, fewest); });
+}
+
+/// When no grasp clears the bar: those of the first `n` tests (complete_fallback() run) with
+/// the fewest failed samples, and of them the most closures, if any has a closure.
 std::vector<bool> best_of(const std::vector<SequentialTest>& tests, std::size_t n) {
   auto better = [](const SequentialTest& a, const SequentialTest& b) {
     if (a.failures() != b.failures()) return a.failures() < b.failures();
@@ -358,13 +500,14 @@ std::vector<bool> best_of(const std::vector<SequentialTest>& tests, std::size_t 
 void score_robustness(const std::vector<PlannedGrasp*>& grasps, PlannedGrasp* heuristic,
                       std::size_t top_k, const RobustScene& scene,
                       const std::vector<Eigen::Isometry3d>& errors,
-                      const RobustnessRequest& request, int threads) {
+                      const RobustnessRequest& request, int threads,
+                      const std::vector<GraspObject>& resized) {
   std::vector<PlannedGrasp*> order = grasps;
   if (heuristic) order.insert(order.begin(), heuristic);  // always scored: in the first wave
   std::vector<SequentialTest> tests;
   tests.reserve(order.size());
   const std::optional<WaldTest> wald = wald_test(request);
-  for (PlannedGrasp* g : order) tests.emplace_back(scene, *g, errors, request.object_error, wald);
+  for (PlannedGrasp* g : order) tests.emplace_back(scene, *g, errors, resized, request, wald);
   const Bar bar = bar_of(request, errors.size());
 
   // Waves in the nominal order, each as many grasps as the top k still lacks: a grasp after
@@ -384,7 +527,7 @@ void score_robustness(const std::vector<PlannedGrasp*>& grasps, PlannedGrasp* he
   }
   std::vector<bool> on_list(next, false);
   if (listed == 0) {
-    for_each_index(next, threads, [&](std::size_t i) { tests[i].run(std::nullopt); });
+    complete_fallback(tests, next, threads);
     on_list = best_of(tests, next);
   } else {
     for (std::size_t i = 0; i < next; ++i) on_list[i] = tests[i].clears(bar);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/tessellate.hpp>
 #include <primgrasp/planner/plan.hpp>
 #include <random>
 
@@ -441,8 +442,8 @@ ObservedPoints noisy_side_points(double sigma, int count, unsigned seed) {
 
 TEST(RobustScoring, TheFitsSpreadGrowsWithTheNoiseOfTheObjectsPoints) {
   // From one cloud the spread is the RMS residual of the object's own points: a noisier cloud
-  // gives a larger position and angle sigma, each near the noise it was made with (400 points),
-  // and the error is the object's. A hand-set spread (spread_from_fit false) is kept.
+  // gives a larger position, angle and size sigma, each near the noise it was made with (400
+  // points), and the error is the object's. A hand-set spread (spread_from_fit false) is kept.
   const Object cylinder = testing::upright_cylinder();
   RobustnessRequest request;
   request.enabled = true;
@@ -455,6 +456,8 @@ TEST(RobustScoring, TheFitsSpreadGrowsWithTheNoiseOfTheObjectsPoints) {
     EXPECT_GT(fit->position_sigma.x(), previous) << sigma;
     EXPECT_NEAR(fit->position_sigma.x(), sigma, 0.15 * sigma) << sigma;
     EXPECT_DOUBLE_EQ(fit->angle_sigma, fit->position_sigma.x() / 0.08);
+    // The size spread too: each fitted face lies as far off as its points scatter.
+    EXPECT_EQ(fit->size_sigma, fit->position_sigma.x()) << sigma;
     EXPECT_TRUE(fit->object_error);
     previous = fit->position_sigma.x();
   }
@@ -464,6 +467,102 @@ TEST(RobustScoring, TheFitsSpreadGrowsWithTheNoiseOfTheObjectsPoints) {
   // Points of another object are not this one's residuals.
   request.spread_from_fit = true;
   EXPECT_FALSE(planner_detail::object_spread(request, cylinder, 1, &observed, 0.02, 0.08));
+}
+
+/// The standard deviation of `values`.
+double spread_of(const std::vector<double>& values) {
+  double mean = 0.0, squares = 0.0;
+  for (double v : values) mean += v / static_cast<double>(values.size());
+  for (double v : values) squares += (v - mean) * (v - mean);
+  return std::sqrt(squares / static_cast<double>(values.size() - 1));
+}
+
+TEST(RobustScoring, ResizedModelsMoveEveryFaceOfABoxAndACylinderBySizeSigma) {
+  // Each face moves along its normal by its own N(0, sigma): over 2000 samples a box edge and
+  // a cylinder's height spread by sqrt(2) sigma (two faces), their middle by sigma / sqrt(2),
+  // a radius by sigma; the axes stay. Seeded: the same seed gives the same models.
+  std::mt19937_64 rng(18);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    Box box;
+    box.size = Eigen::Vector3d(0.05 + 0.1 * std::abs(unit(rng)), 0.06, 0.04);
+    // Apart from the cylinder: primitives that overlap integrate their overlap's volume.
+    box.center =
+        Eigen::Vector3d(0.4, 0.0, 0.0) + Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 0.1;
+    box.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(
+        unit(rng) * M_PI, Eigen::Vector3d(unit(rng), 1.0, unit(rng)).normalized()));
+    Cylinder cylinder;
+    cylinder.radius = 0.03;
+    cylinder.height = 0.1;
+    cylinder.axis = Eigen::Vector3d(unit(rng), unit(rng), 1.0).normalized();
+    Object body;
+    body.name = "resized";
+    body.primitives = {box, cylinder};
+    RobustnessRequest request;
+    request.samples = 2000;
+    request.size_sigma = 0.002;
+    request.seed = static_cast<std::uint64_t>(trial);
+    const std::vector<GraspObject> models = planner_detail::resized_objects(request, body, 0);
+    ASSERT_EQ(models.size(), 2000u);
+    std::vector<double> edge, edge_middle, radius, height, height_middle;
+    const Eigen::Vector3d box_x = box.orientation * Eigen::Vector3d::UnitX();
+    for (const GraspObject& model : models) {
+      const Box& b = std::get<Box>(model.object().primitives[0]);
+      const Cylinder& c = std::get<Cylinder>(model.object().primitives[1]);
+      ASSERT_EQ(b.orientation.coeffs(), box.orientation.coeffs());
+      ASSERT_EQ(c.axis, cylinder.axis);
+      edge.push_back(b.size.x());
+      edge_middle.push_back((b.center - box.center).dot(box_x));
+      radius.push_back(c.radius);
+      height.push_back(c.height);
+      height_middle.push_back((c.center - cylinder.center).dot(cylinder.axis));
+    }
+    const double sigma = request.size_sigma;
+    EXPECT_NEAR(spread_of(edge), std::sqrt(2.0) * sigma, 0.1 * sigma) << trial;
+    EXPECT_NEAR(spread_of(edge_middle), sigma / std::sqrt(2.0), 0.05 * sigma) << trial;
+    EXPECT_NEAR(spread_of(radius), sigma, 0.07 * sigma) << trial;
+    EXPECT_NEAR(spread_of(height), std::sqrt(2.0) * sigma, 0.1 * sigma) << trial;
+    EXPECT_NEAR(spread_of(height_middle), sigma / std::sqrt(2.0), 0.05 * sigma) << trial;
+    const std::vector<GraspObject> again = planner_detail::resized_objects(request, body, 0);
+    EXPECT_EQ(std::get<Box>(again[7].object().primitives[0]).size,
+              std::get<Box>(models[7].object().primitives[0]).size);
+  }
+}
+
+TEST(RobustScoring, NoSizeSpreadOrAMeshKeepsTheNominalModelInEverySample) {
+  Object body = testing::upright_cylinder();
+  RobustnessRequest request;
+  request.size_sigma = 0.0;
+  EXPECT_TRUE(planner_detail::resized_objects(request, body, 0).empty());
+  request.size_sigma = 0.002;
+  EXPECT_EQ(planner_detail::resized_objects(request, body, 0).size(), 16u);
+  body.mesh = MeshBody{};
+  body.mesh->mesh = tessellate(body.primitives.front());
+  EXPECT_TRUE(planner_detail::resized_objects(request, body, 0).empty());
+}
+
+TEST(RobustScoring, ALargeSizeSpreadFailsMoreSamplesOfASideGraspThanNone) {
+  // The side grasp 8 mm under the cylinder's rim: with the faces moved by 6 mm the rim drops
+  // below the fingers in some models, so more samples lose force closure than without.
+  const CylinderScene cylinder;
+  const PlannedGrasp grasp = side_grasp(cylinder.model, cylinder.hand, 0.008);
+  RobustnessRequest request;
+  request.samples = 32;
+  request.size_sigma = 0.006;
+  const std::vector<GraspObject> models =
+      planner_detail::resized_objects(request, cylinder.cylinder, 0);
+  const std::optional<double> reference = planner_detail::reference_travel(cylinder.scene, grasp);
+  int resized_closures = 0;
+  for (const GraspObject& model : models) {
+    const planner_detail::RobustScene scene{model, cylinder.hand, cylinder.chains, cylinder.knobs};
+    resized_closures += planner_detail::execute_perturbed(
+                            scene, grasp, Eigen::Isometry3d::Identity(), reference, false)
+                                .force_closure
+                            ? 1
+                            : 0;
+  }
+  EXPECT_LT(resized_closures, 32);
+  EXPECT_GT(resized_closures, 0);
 }
 
 TEST(RobustScoring, BadRobustnessRequestIsRefusedNamingTheField) {
@@ -489,6 +588,10 @@ TEST(RobustScoring, BadRobustnessRequestIsRefusedNamingTheField) {
   request.robustness.max_failed = 2.0;
   EXPECT_EQ(message(request), "PlanRequest.robustness.max_failed: must be within [0, 1], got 2");
   request = robust_request(0.005, 0.035);
+  request.robustness.size_sigma = -0.002;
+  EXPECT_EQ(message(request),
+            "PlanRequest.robustness.size_sigma: must be finite and >= 0, got -0.002");
+  request = robust_request(0.005, 0.035);
   request.robustness.table_margin = -0.01;
   EXPECT_EQ(message(request),
             "PlanRequest.robustness.table_margin: must be finite and >= 0, got -0.01");
@@ -509,6 +612,83 @@ TEST(RobustScoring, BadRobustnessRequestIsRefusedNamingTheField) {
   request.robustness.min_p_force_closure = -0.5;
   EXPECT_EQ(message(request),
             "PlanRequest.robustness.min_p_force_closure: must be within [0, 1], got -0.5");
+}
+
+/// The robustness of `grasp`'s first `samples` of `errors`, each executed with its epsilon.
+GraspRobustness of_first_samples(const planner_detail::RobustScene& scene,
+                                 const PlannedGrasp& grasp,
+                                 const std::vector<Eigen::Isometry3d>& errors, int samples) {
+  const std::vector<Eigen::Isometry3d> first(errors.begin(), errors.begin() + samples);
+  return planner_detail::summarise(all_samples(scene, grasp, first), 0.25);
+}
+
+TEST(RobustScoring, FallbackStopsAGraspOnceItCannotBeAmongTheFewestFailuresAndKeepsTheShortlist) {
+  // No grasp clears a bar of no failure under a 4 cm spread (fewest failures: 1 of 16): the
+  // fallback shortlists those of the fewest failed samples of all 16 (then the most closures). A
+  // grasp whose failures pass a completed grasp's stops early, and every grasp's figures are those
+  // of the samples it ran, each scored with its epsilon (the run skips epsilons that cannot move
+  // the quantile).
+  const CylinderScene cylinder;
+  const planner_detail::RobustScene& scene = cylinder.scene;
+  const std::vector<Eigen::Isometry3d> errors = position_errors(scene, 0.04, 16);
+  const std::vector<PlannedGrasp> planned = rim_to_middle_grasps(cylinder);
+  std::vector<std::pair<int, int>> all;  // (failures, -closures) of all 16 samples
+  for (const PlannedGrasp& g : planned) {
+    const GraspRobustness r = of_first_samples(scene, g, errors, 16);
+    all.emplace_back(r.failed, -static_cast<int>(std::lround(r.p_force_closure * 16)));
+  }
+  const std::pair<int, int> best = *std::min_element(all.begin(), all.end());
+  ASSERT_GT(best.first, 0);   // the fallback, not the shortlist of the bar
+  ASSERT_LT(best.second, 0);  // with a closure
+  for (int threads : {1, 2}) {
+    std::vector<PlannedGrasp> grasps = planned;
+    std::vector<PlannedGrasp*> pool;
+    for (PlannedGrasp& g : grasps) pool.push_back(&g);
+    RobustnessRequest request;
+    request.max_failed = 0.0;
+    planner_detail::score_robustness(pool, nullptr, pool.size(), scene, errors, request, threads);
+    int stopped = 0;
+    for (std::size_t g = 0; g < grasps.size(); ++g) {
+      ASSERT_TRUE(grasps[g].robustness) << g;
+      const GraspRobustness& r = *grasps[g].robustness;
+      EXPECT_EQ(r.shortlisted, all[g] == best) << g << " threads " << threads;
+      const GraspRobustness expected = of_first_samples(scene, grasps[g], errors, r.samples);
+      EXPECT_EQ(r.failed, expected.failed) << g;
+      EXPECT_EQ(r.p_force_closure, expected.p_force_closure) << g;
+      EXPECT_EQ(r.epsilon_q25, expected.epsilon_q25) << g;
+      if (r.samples < 16) {
+        ++stopped;
+        EXPECT_GT(r.failed, best.first) << g;
+      }
+    }
+    EXPECT_GT(stopped, 0) << "threads " << threads;  // the early stop saved samples
+  }
+}
+
+TEST(RobustScoring, ASampleWithoutEpsilonHasTheSameOutcomeAndForceClosure) {
+  // need_epsilon = false decides force closure alone (the polytope stops once it proves it):
+  // the same failed and force_closure on every sample, epsilon 0 unless the contacts are the
+  // grasp's own (then its reported quality, as with epsilon).
+  const CylinderScene cylinder;
+  const planner_detail::RobustScene& scene = cylinder.scene;
+  const std::vector<Eigen::Isometry3d> errors = position_errors(scene, 0.01, 24);
+  int closures = 0, open = 0;
+  for (const PlannedGrasp& grasp : rim_to_middle_grasps(cylinder)) {
+    const std::optional<double> reference = planner_detail::reference_travel(scene, grasp);
+    for (const Eigen::Isometry3d& error : errors) {
+      const planner_detail::SampleScore with =
+          planner_detail::execute_perturbed(scene, grasp, error, reference, false, true);
+      const planner_detail::SampleScore without =
+          planner_detail::execute_perturbed(scene, grasp, error, reference, false, false);
+      EXPECT_EQ(without.failed, with.failed);
+      EXPECT_EQ(without.force_closure, with.force_closure);
+      EXPECT_TRUE(without.epsilon == 0.0 || without.epsilon == with.epsilon);
+      closures += with.force_closure ? 1 : 0;
+      open += !with.failed && !with.force_closure ? 1 : 0;
+    }
+  }
+  EXPECT_GT(closures, 20);  // both answers occur
+  EXPECT_GT(open, 0);
 }
 
 }  // namespace
