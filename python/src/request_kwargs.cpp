@@ -72,6 +72,8 @@ Setters<RobustnessRequest> robustness_setters() {
        }},
       {"angle_sigma",
        [](RobustnessRequest& r, const py::handle& v) { r.angle_sigma = v.cast<double>(); }},
+      {"size_sigma",
+       [](RobustnessRequest& r, const py::handle& v) { r.size_sigma = v.cast<double>(); }},
       {"spread_from_fit",
        [](RobustnessRequest& r, const py::handle& v) { r.spread_from_fit = v.cast<bool>(); }},
       {"object_error",
@@ -121,6 +123,8 @@ Setters<PlanRequest> plan_setters() {
            r.view_direction = vector3("PlanRequest.view_direction", v);
        }},
       {"standoff", [](PlanRequest& r, const py::handle& v) { r.standoff = v.cast<double>(); }},
+      {"table_clearance",
+       [](PlanRequest& r, const py::handle& v) { r.table_clearance = v.cast<double>(); }},
       {"max_span",
        [](PlanRequest& r, const py::handle& v) {
          r.max_span = v.is_none() ? std::nullopt : std::optional<double>(v.cast<double>());

@@ -136,6 +136,30 @@ def test_scene_and_input_objects_plan_like_their_files():
     assert without_timing(from_scene.to_json()) == without_timing(from_input.to_json())
 
 
+def test_table_clearance_keyword_plans_as_the_cli_option_and_keeps_the_contacts_above_it():
+    case = os.path.join(SOURCE, "examples", "scenes", "spectacle_case.json")
+    raised = primgrasp.plan(case, table_clearance=0.01)
+    assert without_timing(raised.to_json()) == without_timing(
+        cli_json("plan", case, "--json", "--table-clearance", "10"))
+    grasps = raised.objects[0].grasps
+    assert grasps
+    # Fingers 10 mm clear of the table (z = 0 in the scene's frame) touch it no lower.
+    assert min(c.position[2] for g in grasps for c in g.contacts) >= 0.01 - 1e-9
+    assert min(c.position[2] for g in primgrasp.plan(case).objects[0].grasps
+               for c in g.contacts) < 0.01
+    with pytest.raises(ValueError, match="PlanRequest.table_clearance: must be finite and >= 0"):
+        primgrasp.plan(case, table_clearance=-0.001)
+
+
+def test_robustness_size_sigma_keyword_is_the_spread_the_json_reports():
+    robust = primgrasp.plan(BOTTLE_SCENE, top_k=3,
+                            robustness={"samples": 4, "size_sigma": 0.002})
+    spread = json.loads(robust.to_json())["objects"][0]["robust_spread"]
+    assert spread["size_sigma"] == 0.002
+    with pytest.raises(ValueError, match="PlanRequest.robustness.size_sigma: must be finite"):
+        primgrasp.plan(BOTTLE_SCENE, robustness={"size_sigma": -1.0})
+
+
 def test_robustness_keyword_adds_the_robust_scores_to_every_grasp():
     nominal = primgrasp.plan(BOTTLE_SCENE, top_k=3)
     assert all(g.p_force_closure is None for g in nominal.objects[0].grasps)
