@@ -95,6 +95,11 @@ std::string read_header_lines(const std::filesystem::path& file, std::istream& i
     for (std::string w; words >> w;) values.push_back(w);
     if (std::find(std::begin(kKeywords), std::end(kKeywords), keyword) == std::end(kKeywords))
       refuse(file, "unknown keyword '" + keyword + "' on line " + std::to_string(n + 1));
+    // PCL applies each line as it comes, so a repeated FIELDS, SIZE or TYPE line redefines the
+    // fields between the lines that size them: a fuzz find crashed PCL's reader that way. PCD
+    // 0.7 gives each keyword once.
+    if (entries.count(keyword))
+      refuse(file, keyword + " appears a second time on line " + std::to_string(n + 1));
     if (keyword == "DATA") {
       if (values.size() != 1) refuse(file, "DATA needs one of ascii, binary, binary_compressed");
       data = values[0];

@@ -100,6 +100,8 @@ TEST(CloudInputBounds, HeadersThatLieAreRefusedNamingTheFileAndTheLine) {
       {"FIELDS x y z\n", "", "no FIELDS line"},
       {"VERSION 0.7", "VERSIO\"N 0.7", "unknown keyword 'VERSIO\"N' on line 2"},
       {"VERSION 0.7", "VERSION 0.5", "VERSION must be 0.7"},
+      {"SIZE 4 4 4", "SIZE 4 4 4\nFIELDS x y z", "FIELDS appears a second time on line"},
+      {"TYPE F F F", "TYPE F F F\nTYPE F F F", "TYPE appears a second time on line"},
   };
   for (const auto& [from, to, problem] : lies) {
     std::string text = good;
