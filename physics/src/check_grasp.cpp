@@ -92,7 +92,11 @@ class LiftRun {
     const Eigen::Isometry3d T = hand_.palm_pose();
     const int max_steps = steps_for(request_.max_closing_time);
     for (int k = 0; k < max_steps && !hand_.all_stalled(); ++k) {
-      step(T, [this] { hand_.close(dt_); });
+      step(T, [this] {
+        hand_.close(dt_, hand_.senses_load()
+                             ? object_pushes(*world_.world().getDispatcher(), hand_, dt_)
+                             : std::vector<ObjectPush>{});
+      });
       if (world_.hand_touches_table(hand_, request_.table_penetration) && fail(LiftStage::Table))
         return false;
     }
@@ -191,10 +195,11 @@ LiftResult check_grasp(const Scene& truth, const HandModel& hand, const PlannedG
   LiftWorld world(truth, request.object,
                   object_mass(object, request.density, request.default_density),
                   SolverSettings{request.solver_iterations, request.solver_residual});
-  const FingerDrive drive{request.proximal_torque, request.distal_torque,
-                          request.closing_speed,   request.stall_lag,
-                          request.finger_force,    request.linear_closing_speed,
-                          request.linear_stall_lag};
+  FingerDrive drive{request.proximal_torque, request.distal_torque, request.closing_speed,
+                    request.stall_lag,       request.finger_force,  request.linear_closing_speed,
+                    request.linear_stall_lag};
+  if (request.stall_torque) drive.stall_torque = *request.stall_torque;
+  drive.stall_time = request.stall_time;
   HandRig rig(hand, start_dofs(hand, grasp), T_start, link_friction(hand, object, request), drive);
   const HandInWorld hand_in_world(rig, world);
 

@@ -65,6 +65,7 @@ HandRig::HandRig(const HandModel& hand, const Eigen::VectorXd& dofs,
   for (std::size_t d = 0; d < hand.dofs().size(); ++d) {
     dof_command_.push_back(state_.dofs()[Eigen::Index(d)]);
     dof_stalled_.push_back(hand.dofs()[d].closes() ? 0 : 1);
+    dof_loaded_time_.push_back(0.0);
   }
   build_bodies(mu_of_link);
   build_hinges();
@@ -232,10 +233,19 @@ void HandRig::drive_hinges(double dt) {
 
 void HandRig::hold(double dt) { drive_hinges(dt); }
 
-void HandRig::close(double dt) {
+void HandRig::close(double dt, const std::vector<ObjectPush>& pushes) {
   const auto& joints = hand_.joints();
   for (std::size_t d = 0; d < hand_.dofs().size(); ++d) {
     if (dof_stalled_[d]) continue;
+    const HandDof& dof = hand_.dofs()[d];
+    if (drive_.senses_load()) {
+      const bool loaded = closing_load(d, pushes) > drive_.stall_torque;
+      dof_loaded_time_[d] = loaded ? dof_loaded_time_[d] + dt : 0.0;
+      if (loaded && dof_loaded_time_[d] >= drive_.stall_time - 1e-9) {
+        stall_loaded(d);
+        continue;
+      }
+    }
     bool all_done = true;
     bool prismatic = false;
     for (const FingerJoint& h : hinges_) {
@@ -249,7 +259,6 @@ void HandRig::close(double dt) {
       const double closed_end = h.direction > 0 ? joint.upper : joint.lower;
       all_done = all_done && (blocked || std::abs(target - closed_end) < 1e-12);
     }
-    const HandDof& dof = hand_.dofs()[d];
     if (all_done) {
       dof_stalled_[d] = 1;
       continue;
@@ -264,6 +273,35 @@ void HandRig::close(double dt) {
   drive_hinges(dt);
 }
 
+double HandRig::closing_load(std::size_t d, const std::vector<ObjectPush>& pushes) const {
+  const HandDof& dof = hand_.dofs()[d];
+  if (dof.joints.empty()) return 0.0;
+  const auto first = std::find_if(hinges_.begin(), hinges_.end(), [&](const FingerJoint& h) {
+    return h.joint == dof.joints.front();
+  });
+  if (first == hinges_.end() || first->hinge == nullptr) return 0.0;
+  const btTransform frame =
+      first->hinge->getRigidBodyA().getCenterOfMassTransform() * first->hinge->getAFrame();
+  const Eigen::Vector3d origin = to_eigen(frame.getOrigin());
+  const Eigen::Vector3d axis = to_eigen(frame.getBasis().getColumn(2));
+  double load = 0.0;
+  for (const ObjectPush& push : pushes) {
+    const bool moved_by_dof = std::any_of(dof.joints.begin(), dof.joints.end(), [&](int j) {
+      return hand_.joints()[std::size_t(j)].child_link == push.link;
+    });
+    if (moved_by_dof) load -= first->direction * (push.point - origin).cross(push.force).dot(axis);
+  }
+  return load;
+}
+
+void HandRig::stall_loaded(std::size_t d) {
+  const HandDof& dof = hand_.dofs()[d];
+  dof_command_[d] =
+      std::clamp(dof_command_[d] + dof.closing_sign * drive_.stall_lag, dof.lower, dof.upper);
+  state_.set_dof(hand_, int(d), dof_command_[d]);
+  dof_stalled_[d] = 1;
+}
+
 bool HandRig::all_stalled() const {
   return std::all_of(dof_stalled_.begin(), dof_stalled_.end(), [](char s) { return s != 0; });
 }
@@ -271,6 +309,33 @@ bool HandRig::all_stalled() const {
 const HandBody* HandRig::body_of(const btCollisionObject* object) const {
   if (object == nullptr || object->getUserIndex() != kHandGroup) return nullptr;
   return static_cast<const HandBody*>(object->getUserPointer());
+}
+
+std::vector<ObjectPush> object_pushes(btDispatcher& dispatcher, const HandRig& hand, double dt) {
+  std::vector<ObjectPush> pushes;
+  for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
+    const bool object_is_a = manifold->getBody0()->getUserIndex() == kObjectGroup;
+    const bool object_is_b = manifold->getBody1()->getUserIndex() == kObjectGroup;
+    if (object_is_a == object_is_b) continue;
+    const HandBody* body = hand.body_of(object_is_a ? manifold->getBody1() : manifold->getBody0());
+    if (body == nullptr) continue;
+    for (int i = 0; i < manifold->getNumContacts(); ++i) {
+      const btManifoldPoint& p = manifold->getContactPoint(i);
+      if (p.getAppliedImpulse() <= 0) continue;
+      const int child = object_is_a ? p.m_index1 : p.m_index0;
+      ObjectPush push;
+      push.link = (child >= 0 && std::size_t(child) < body->child_link.size())
+                      ? body->child_link[std::size_t(child)]
+                      : body->root_link;
+      // m_normalWorldOnB points from B towards A: into the hand when the object is B.
+      const Eigen::Vector3d into_hand = to_eigen(p.m_normalWorldOnB) * (object_is_a ? -1.0 : 1.0);
+      push.point = to_eigen(object_is_a ? p.getPositionWorldOnB() : p.getPositionWorldOnA());
+      push.force = into_hand * (double(p.getAppliedImpulse()) / dt);
+      pushes.push_back(push);
+    }
+  }
+  return pushes;
 }
 
 }  // namespace primgrasp::physics_detail

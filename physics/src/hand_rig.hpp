@@ -12,6 +12,7 @@
 /// step, and each hinge motor takes its torque limit directly as a maximum
 /// impulse per step, which is the Barrett's motor-and-clutch behaviour we need (the coupling and
 /// breakaway come from the HandModel, commanded as per-joint targets).
+#include <BulletCollision/BroadphaseCollision/btDispatcher.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletDynamics/ConstraintSolver/btHingeConstraint.h>
 #include <BulletDynamics/ConstraintSolver/btSliderConstraint.h>
@@ -20,6 +21,8 @@
 #include <LinearMath/btDefaultMotionState.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/hands/hand_state.hpp>
@@ -44,6 +47,13 @@ struct FingerDrive {
   double finger_force = 40.0;          ///< N, a prismatic joint's motor
   double linear_closing_speed = 0.05;  ///< m/s of a prismatic DOF's command
   double linear_stall_lag = 2e-3;      ///< m
+  /// N m: a revolute DOF stalls once the object's push on its links has loaded its first joint
+  /// with more than this torque against closing for stall_time (the motor's current threshold);
+  /// infinity: never (the lag alone stalls it).
+  double stall_torque = std::numeric_limits<double>::infinity();
+  double stall_time = 0.02;  ///< s
+  /// The load rule is on (close() needs the object's pushes).
+  bool senses_load() const { return std::isfinite(stall_torque); }
 };
 
 /// One hand body: its shape and, per compound child, the link it belongs to and that link's
@@ -57,6 +67,13 @@ struct HandBody {
   std::unique_ptr<btRigidBody> body;
   int root_link = -1;
   Eigen::Isometry3d T_hand_root = Eigen::Isometry3d::Identity();  ///< at the start posture
+};
+
+/// One contact's normal force of the object on a hand link.
+struct ObjectPush {
+  int link = -1;                                    ///< the hand link's index
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< m, on the link, world frame
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< N, on the link, world frame
 };
 
 class HandRig {
@@ -80,15 +97,22 @@ class HandRig {
   void hold(double dt);
   /// Advances every closing DOF that has not stalled by closing_speed * dt, latches blocked
   /// breakaway joints, and sets each hinge motor towards its coupled target.
-  void close(double dt);
+  /// `pushes`: the object's contact forces on the hand over the last step (object_pushes()).
+  void close(double dt, const std::vector<ObjectPush>& pushes);
   /// Every closing DOF stalled (all its joints blocked) or at its limit.
   bool all_stalled() const;
+  /// close() stalls a DOF on its load too (FingerDrive::stall_torque is set).
+  bool senses_load() const { return drive_.senses_load(); }
+  /// The torque (N m) the pushes put on DOF d's first joint against closing; 0 for a DOF whose
+  /// first joint is not a hinge.
+  double closing_load(std::size_t d, const std::vector<ObjectPush>& pushes) const;
 
   const std::vector<HandBody>& bodies() const { return bodies_; }
   const btRigidBody& palm_body() const { return *bodies_[palm_body_].body; }
   /// The hand body of a collision object, or nullptr for one that is not the hand's.
   const HandBody* body_of(const btCollisionObject* object) const;
   const std::string& link_name(int link) const { return hand_.links()[std::size_t(link)].name; }
+  std::size_t link_count() const { return hand_.links().size(); }
 
  private:
   /// A driven joint: a hinge (revolute) or a slider (prismatic) with its motor.
@@ -110,6 +134,9 @@ class HandRig {
   void build_bodies(const std::vector<double>& mu_of_link);
   void build_hinges();
   void drive_hinges(double dt);
+  /// Stalls DOF d with its command stall_lag past where it is, so its motor keeps squeezing at
+  /// its torque limit as a DOF stalled by its lag does.
+  void stall_loaded(std::size_t d);
 
   const HandModel& hand_;
   FingerDrive drive_;
@@ -122,6 +149,10 @@ class HandRig {
   std::vector<FingerJoint> hinges_;
   std::vector<double> dof_command_;
   std::vector<char> dof_stalled_;
+  std::vector<double> dof_loaded_time_;  ///< s: how long each DOF's load has exceeded stall_torque
 };
+
+/// The contact forces the object put on the hand's links over the last step of dt seconds.
+std::vector<ObjectPush> object_pushes(btDispatcher& dispatcher, const HandRig& hand, double dt);
 
 }  // namespace primgrasp::physics_detail

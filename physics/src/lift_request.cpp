@@ -51,6 +51,8 @@ void validate(const LiftRequest& r) {
   require_positive(r.finger_force, "finger_force");
   require_positive(r.linear_closing_speed, "linear_closing_speed");
   require_positive(r.linear_stall_lag, "linear_stall_lag");
+  if (r.stall_torque) require_positive(*r.stall_torque, "stall_torque");
+  require_non_negative(r.stall_time, "stall_time");
   require_positive(r.max_closing_time, "max_closing_time");
   require_non_negative(r.grip_time, "grip_time");
 }

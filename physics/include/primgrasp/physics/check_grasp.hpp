@@ -96,7 +96,18 @@ struct LiftRequest {
   /// m/s, > 0: a prismatic DOF's command rate (the Panda hand's jaws: 0.05 m/s each).
   double linear_closing_speed = 0.05;
   double linear_stall_lag = 0.002;  ///< m, > 0: stall_lag of a prismatic joint
-  double max_closing_time = 2.5;    ///< s, > 0: closing ends here even if a DOF still moves
+  /// N m, > 0: when set, a revolute DOF also stalls once the object's contact forces on its
+  /// links have loaded its first joint with more than this torque against closing for
+  /// stall_time, even while the finger still moves (the BH8's motor current threshold; a light
+  /// object squeezed out of the grip moves the fingers on at their torque limits, and only
+  /// a load sensor sees it); its command then stays stall_lag ahead, so the motor squeezes on
+  /// as after a lag stall. nullopt (default): the lag alone stalls a DOF. physics/README.md,
+  /// "Closing", gives what each rule does to the held counts.
+  std::optional<double> stall_torque;
+  /// s, >= 0: how long the load must stay above stall_torque (0: one step), so the impulse of
+  /// a fingertip's first touch does not stall a finger that then drags the object into the palm.
+  double stall_time = 0.02;
+  double max_closing_time = 2.5;  ///< s, > 0: closing ends here even if a DOF still moves
   /// s, >= 0: after every DOF stalled, the grip builds for this long before the lift.
   double grip_time = 0.1;
   /// Stop the simulation at the first failure (then slip_m, slip_rad and final_contacts are
