@@ -35,6 +35,8 @@ struct TrialOptions {
   std::optional<double> mu;
   /// --table-clearance MM: the planner's clearance from the table; nullopt: TrialRequest's.
   std::optional<double> table_clearance_mm;
+  /// --stall-torque NM: the physics check's load stall (LiftRequest::stall_torque); nullopt: off.
+  std::optional<double> stall_torque;
   unsigned long long seed = 1;
   int threads = 1;
   std::optional<int> robust;  ///< --robust [N]: the planner ranks robustly on N models
@@ -78,6 +80,11 @@ trial::TrialRequest trial_request(const TrialOptions& options) {
   request.plan.mu = options.mu;
   if (options.table_clearance_mm)
     request.plan.table_clearance = table_clearance_from_mm(*options.table_clearance_mm);
+  if (options.stall_torque &&
+      !(std::isfinite(*options.stall_torque) && *options.stall_torque > 0.0))
+    throw InputError("--stall-torque: must be a torque in N m > 0, got " +
+                     number(*options.stall_torque));
+  request.lift.stall_torque = options.stall_torque;
   request.seed = options.seed;
   request.positioning_error = parse_position_error(options.position_error);
   if (options.verify) {
@@ -208,6 +215,7 @@ nlohmann::json trials_json(const trial::TrialResult& result, const trial::TrialR
                           {"angle", request.positioning_error.angle}}},
                         {"table_clearance", request.plan.table_clearance},
                         {"objects", objects}};
+  if (request.lift.stall_torque) out["stall_torque"] = *request.lift.stall_torque;
   if (verify)
     out["verify"] = {{"candidates", request.verify->candidates},
                      {"samples", request.verify->samples}};
@@ -342,6 +350,10 @@ void add_trial_command(CLI::App& app) {
                       "robot's positioning error does not put the hand on it (default " +
                           number(trial::TrialRequest{}.plan.table_clearance * 1e3) +
                           "; 0: plan against the table itself)");
+  command->add_option("--stall-torque", options->stall_torque,
+                      "N M: the physics check's fingers also stall once the object loads a "
+                      "finger's first joint with more than this for 20 ms (default: off, the "
+                      "lag alone stalls them; physics/README.md, \"Closing\")");
   command->add_option("--seed", options->seed, "seed of every randomised step (default 1)");
   command->add_option("--threads", options->threads,
                       "worker threads over trials, 0 = all cores (default 1); the result is the "

@@ -65,6 +65,24 @@ TEST(TrialCommand, NegativeTableClearanceIsOneLineExit2) {
   EXPECT_TRUE(run.out.empty());
 }
 
+TEST(TrialCommand, NonPositiveStallTorqueIsOneLineExit2) {
+  const auto run = run_cli("trial '" + two_object_truth() + "' --stall-torque 0");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_THAT(run.err, HasSubstr("--stall-torque: must be a torque in N m > 0, got 0"));
+  EXPECT_EQ(lines(run.err), 1) << run.err;
+  EXPECT_TRUE(run.out.empty());
+}
+
+TEST(TrialCommand, StallTorqueIsInTheJsonOnlyWhenGiven) {
+  const auto with =
+      run_cli("trial '" + two_object_truth() + "' --trials 1 --stall-torque 1.5 --json");
+  ASSERT_EQ(with.status, 0) << with.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(with.out).at("stall_torque").get<double>(), 1.5);
+  const auto without = run_cli("trial '" + two_object_truth() + "' --trials 1 --json");
+  ASSERT_EQ(without.status, 0) << without.err;
+  EXPECT_FALSE(nlohmann::json::parse(without.out).contains("stall_torque"));
+}
+
 TEST(TrialCommand, TruthWithoutTableIsOneLineExit2) {
   const std::filesystem::path file = testing::scratch_dir("trial_cli") / "no_table.json";
   std::ofstream(file) << R"({ "frame": "table", "objects": [ { "name": "ball", "mass": 0.1,
