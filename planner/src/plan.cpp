@@ -669,10 +669,17 @@ void rank_robustly(std::vector<PlannedGrasp>& kept, const ObjectPlanning& p, std
   GraspRequest grasp = scoring_request(p.request);  // as the candidates were executed
   grasp.mu = p.request.mu;
   grasp.table = p.scene.table;
-  // Raised by the margin: a hand link nearer the table than that touches it.
-  if (grasp.table) grasp.table->offset -= robust.table_margin;
   grasp.obstacles = p.obstacles;
-  const planner_detail::RobustScene scene{p.grasp_object, p.collision, p.chains, grasp};
+  GraspRequest heuristic_grasp = grasp;
+  // Raised by the margin: a hand link nearer the table than that touches it. The heuristic
+  // plans against the table itself, so it meets the whole margin; the planner's grasps keep
+  // PlanRequest::table_clearance at zero error, which is that much of the margin already
+  // (robust_table_margin()).
+  if (grasp.table)
+    grasp.table->offset -= planner_detail::robust_table_margin(robust, p.request.table_clearance);
+  if (heuristic_grasp.table) heuristic_grasp.table->offset -= robust.table_margin;
+  const planner_detail::RobustScene scene{p.grasp_object, p.collision, p.chains, grasp,
+                                          &heuristic_grasp};
   const MassProperties& mass = p.grasp_object.mass_properties();
   const planner_detail::Perturbations models = planner_detail::object_perturbations(
       robust, p.object, index, p.request.observed.get(), p.request.obstacle.noise_margin, mass);

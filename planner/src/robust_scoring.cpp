@@ -89,6 +89,10 @@ std::optional<Table> displaced(const std::optional<Table>& table, const Eigen::I
 
 }  // namespace
 
+double robust_table_margin(const RobustnessRequest& request, double table_clearance) {
+  return std::max(0.0, request.table_margin - table_clearance);
+}
+
 std::vector<Eigen::Isometry3d> hand_errors(const RobustnessRequest& request,
                                            std::size_t object_index,
                                            const Eigen::Vector3d& centre) {
@@ -507,7 +511,11 @@ void score_robustness(const std::vector<PlannedGrasp*>& grasps, PlannedGrasp* he
   std::vector<SequentialTest> tests;
   tests.reserve(order.size());
   const std::optional<WaldTest> wald = wald_test(request);
-  for (PlannedGrasp* g : order) tests.emplace_back(scene, *g, errors, resized, request, wald);
+  const RobustScene heuristic_scene{scene.object, scene.collision, scene.chains,
+                                    scene.heuristic_grasp ? *scene.heuristic_grasp : scene.grasp};
+  for (PlannedGrasp* g : order)
+    tests.emplace_back(g == heuristic ? heuristic_scene : scene, *g, errors, resized, request,
+                       wald);
   const Bar bar = bar_of(request, errors.size());
 
   // Waves in the nominal order, each as many grasps as the top k still lacks: a grasp after

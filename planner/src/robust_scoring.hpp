@@ -21,7 +21,20 @@ struct RobustScene {
   const HandCollisionModel& collision;
   const ClosingChains& chains;
   const GraspRequest& grasp;  ///< contact band, merge radius, mu, cone edges, table, obstacles
+  /// The heuristic grasp's knobs when they differ from `grasp` (its table: the heuristic keeps
+  /// none of the planner's table clearance, so none of it comes off its margin); null: `grasp`.
+  const GraspRequest* heuristic_grasp = nullptr;
 };
+
+/// How far (m) a planner grasp's perturbed models raise the table: request.table_margin less
+/// the planner's `table_clearance` (PlanRequest::table_clearance), at least 0.
+/// The margin stands for the part of the positioning error's reach at the fingertips that a
+/// perturbed model hides: its guarded move takes up the error along the approach, the robot
+/// does not (it drives to the displaced pose). A planner grasp keeps `table_clearance` from
+/// the table at zero error already, so that much of the reach is covered; asking the whole
+/// margin on top refused the grasps at the clearance in nearly every sample (the trial's low
+/// objects: all of the sponge's top grasps, which Bullet holds). 0 clearance: the margin.
+double robust_table_margin(const RobustnessRequest& request, double table_clearance);
 
 /// The hand's displacement relative to the object and table in each of request.samples
 /// perturbed models of object `object_index` (see RobustnessRequest): the error's rotation is

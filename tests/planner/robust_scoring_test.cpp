@@ -208,6 +208,52 @@ TEST(RobustScoring, AHandWithinTheTableMarginFailsAndWiderMarginsFailMoreGrasps)
   EXPECT_GT(newly_failed, 0);
 }
 
+TEST(RobustScoring, ThePlannersTableClearanceIsPartOfTheMarginAndTheRestIsStillAsked) {
+  EXPECT_EQ(planner_detail::robust_table_margin(RobustnessRequest{}, 0.0), 0.01);
+  EXPECT_NEAR(planner_detail::robust_table_margin(RobustnessRequest{}, 0.004), 0.006, 1e-15);
+  EXPECT_EQ(planner_detail::robust_table_margin(RobustnessRequest{}, 0.02), 0.0);
+  // At zero spread every sample is the nominal model. The low objects' planner grasps keep
+  // the 5 mm clearance, which is half of the default 10 mm margin: none of them fails. A
+  // 30 mm margin still asks 25 mm of them, so some fail (the margin is not dropped), and the
+  // heuristic, planned against the table itself, meets the whole margin at any clearance.
+  int failed_at_wider_margin = 0, heuristic_failures = 0;
+  for (const char* file : {"sponge.json", "spectacle_case.json", "creme_tube.json"}) {
+    const Scene scene = example_scene(file);
+    for (double margin : {0.01, 0.03}) {
+      PlanRequest request = robust_request(0.0, 0.0, 4);
+      request.robustness.table_margin = margin;
+      request.robustness.max_failed = 0.0;  // a failed sample decides: all in the first wave
+      request.table_clearance = 0.005;
+      request.method = PlanMethod::Both;
+      const ObjectPlan robust = plan(scene, barrett(), request).objects.front();
+      PlanRequest without = request;
+      without.table_clearance = 0.0;
+      const ObjectPlan plain = plan(scene, barrett(), without).objects.front();
+      ASSERT_FALSE(robust.grasps.empty()) << file;
+      for (const PlannedGrasp& g : robust.grasps) {
+        ASSERT_TRUE(g.robustness) << file;
+        if (g.method == GraspMethod::Heuristic) {
+          const auto same = std::find_if(plain.grasps.begin(), plain.grasps.end(), [](auto& h) {
+            return h.method == GraspMethod::Heuristic;
+          });
+          ASSERT_NE(same, plain.grasps.end()) << file;
+          // At zero spread a grasp fails every sample or none (how many ran depends on the
+          // others: the fallback runs them all).
+          EXPECT_EQ(g.robustness->failed > 0, same->robustness->failed > 0)
+              << file << " " << margin;
+          heuristic_failures += g.robustness->failed > 0 ? 1 : 0;
+        } else if (margin == 0.01) {
+          EXPECT_EQ(g.robustness->failed, 0) << file << " candidate " << g.candidate;
+        } else {
+          failed_at_wider_margin += g.robustness->failed > 0 ? 1 : 0;
+        }
+      }
+    }
+  }
+  EXPECT_GT(failed_at_wider_margin, 0);
+  EXPECT_GT(heuristic_failures, 0);  // the heuristic's check is not vacuous
+}
+
 TEST(RobustScoring, ResultIsTheSameAtAnyThreadCount) {
   const Scene scene = example_scene("bottle.json");
   PlanRequest request = robust_request(0.005, 0.035, 8);

@@ -103,7 +103,12 @@ struct RobustnessRequest {
   /// the exact rule when the samples run out; exact when max_failed is 0 or >= 0.625.
   double stop_error = 0.1;
   /// m, >= 0 and finite: in the perturbed models a hand link nearer the table than this
-  /// counts as on it (default 10 mm): the table is raised by it.
+  /// counts as on it (default 10 mm): the table is raised by it. It stands for the reach at
+  /// the fingertips of the error along the approach, which a perturbed model's guarded move
+  /// takes up and a robot driving to its displaced pose does not (5 mm and 2 deg reach about
+  /// 10 mm on the Barrett hand). The planner's grasps keep PlanRequest::table_clearance of it
+  /// already, so theirs is raised by table_margin - table_clearance (at least 0); the
+  /// heuristic grasp, planned against the table itself, by the whole margin.
   double table_margin = 0.01;
   /// Per object (in the scene's order), its perturbed models given as samples of the belief,
   /// used instead of the spreads above (default empty: none). Each is the rigid displacement
