@@ -301,8 +301,10 @@ FingerClosing::FingerClosing(ContactWorld& world, const HandState& start,
 }
 
 CloseResult FingerClosing::run() {
-  for (int f = 0; f < static_cast<int>(dofs_.size()); ++f)
+  for (int f = 0; f < static_cast<int>(dofs_.size()); ++f) {
     if (dofs_[f].closes()) close_dof(f);
+    if (request_.stop_at_table && result_.touched_table) return std::move(result_);
+  }
   collect_contacts_known(world_, request_, &known_, result_.contacts, result_.contact_links,
                          result_.distance_queries);
   return std::move(result_);

@@ -285,8 +285,9 @@ SampleScore execute_perturbed(const RobustScene& scene, const PlannedGrasp& gras
   Eigen::Isometry3d pose = identity ? path.planned : error * path.planned;
   pose.translation() += (*travel - *reference) * pose.linear().col(2);
   world.set_configuration(pose, open);
-  const CloseResult closed =
-      close_fingers(world, open, close_request_for(scene.grasp), scene.chains);
+  CloseRequest close = close_request_for(scene.grasp);
+  close.stop_at_table = true;  // a sample on the table fails whatever else the fingers touch
+  const CloseResult closed = close_fingers(world, open, close, scene.chains);
   if (closed.touched_table || closed.contacts.empty()) {
     score.failed = true;
     return score;

@@ -144,5 +144,56 @@ TEST(CloseFingers, NoStepComesCloserThanHalfTheBandOnGraspItsMug) {
   EXPECT_GT(near, 5);
 }
 
+// CloseRequest::stop_at_table is exact for a caller that fails a closing on the table: over
+// seeded random top approaches to a ball (r 40 mm) with the table at a random height below it
+// (the fingers wrap below its equator and meet a table near it), the closing that stops
+// touches the table exactly when the whole closing does, and when neither does it is the
+// whole closing (DOFs and contacts).
+TEST(CloseFingers, StoppingAtTheTableTouchesItExactlyWhenTheWholeClosingDoesElseClosesTheSame) {
+  const HandCollisionModel hand(barrett());
+  const ClosingChains chains(hand);
+  const GraspObject model(testing::ball());  // r 40 mm, its bottom at z = 0
+  CloseRequest whole;
+  CloseRequest stopping = whole;
+  stopping.stop_at_table = true;
+  std::mt19937_64 rng(54);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> depth(0.0, 0.08);
+  const HandState open = barrett().state_at(barrett().pregrasp(Pregrasp::Cylindrical).dofs);
+  int on_table = 0, off_table = 0;
+  for (int pose = 0; pose < 60; ++pose) {
+    const Eigen::Vector3d towards = Eigen::Vector3d(0.3 * g(rng), 0.3 * g(rng), -1).normalized();
+    const Eigen::Vector3d centre(0.01 * g(rng), 0.01 * g(rng), 0.04);
+    ContactWorld free(model, hand);  // the approach meets the ball, not the table
+    const ApproachResult approach =
+        approach_to_contact(free, open,
+                            testing::palm_pose(centre - 0.25 * towards, towards,
+                                               Eigen::Vector3d(g(rng), g(rng), g(rng))),
+                            {});
+    if (!approach.rejected.empty() || !approach.made_contact) continue;
+    Table table;
+    table.offset = depth(rng);  // the plane z = -offset
+    ContactWorld world(model, hand, table);
+    world.set_configuration(approach.palm_pose, open);
+    const CloseResult all = close_fingers(world, open, whole, chains);
+    world.set_configuration(approach.palm_pose, open);
+    const CloseResult stopped = close_fingers(world, open, stopping, chains);
+    ASSERT_EQ(stopped.touched_table, all.touched_table) << "pose " << pose;
+    if (all.touched_table) {
+      ++on_table;
+      EXPECT_LE(stopped.steps, all.steps) << "pose " << pose;
+      continue;
+    }
+    ++off_table;
+    EXPECT_EQ(stopped.state.dofs(), all.state.dofs()) << "pose " << pose;
+    ASSERT_EQ(stopped.contacts.size(), all.contacts.size()) << "pose " << pose;
+    for (std::size_t c = 0; c < all.contacts.size(); ++c)
+      EXPECT_EQ(stopped.contacts[c].position, all.contacts[c].position) << "pose " << pose;
+  }
+  std::printf("%d closings on the table, %d off it\n", on_table, off_table);
+  EXPECT_GT(on_table, 5);  // both cases are exercised
+  EXPECT_GT(off_table, 5);
+}
+
 }  // namespace
 }  // namespace primgrasp

@@ -22,6 +22,11 @@ struct CloseRequest {
   /// far more of the object's hierarchy. Blocking and contacts are decided on exact distances
   /// whatever its value; 0: every query exact.
   double distance_tolerance = 0.2;
+  /// Ends the closing as soon as a link is stopped by the table (touched_table), with the
+  /// DOFs after it left open and no contacts collected. Default false: every DOF closes. For
+  /// a caller that counts a closing on the table as failed whatever it touches (robust
+  /// scoring's perturbed samples): the rest of the closing could not change that.
+  bool stop_at_table = false;
 };
 
 struct CloseResult {
