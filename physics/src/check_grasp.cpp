@@ -190,7 +190,8 @@ LiftResult check_grasp(const Scene& truth, const HandModel& hand, const PlannedG
 
   LiftWorld world(truth, request.object,
                   object_mass(object, request.density, request.default_density),
-                  SolverSettings{request.solver_iterations, request.solver_residual});
+                  SolverSettings{request.solver_iterations, request.solver_residual,
+                                 request.cull_compound_children});
   const FingerDrive drive{request.proximal_torque, request.distal_torque,
                           request.closing_speed,   request.stall_lag,
                           request.finger_force,    request.linear_closing_speed,

@@ -51,6 +51,8 @@ const HandBody* hand_body(const HandRig& hand, const btCollisionObject* object) 
 LiftWorld::LiftWorld(const Scene& truth, std::size_t grasped, double mass,
                      const SolverSettings& solver) {
   install_friction_callback();
+  if (solver.cull_compound_children)
+    culled_compounds_ = std::make_unique<CulledCompounds>(configuration_, dispatcher_);
   world_ = std::make_unique<btDiscreteDynamicsWorld>(&dispatcher_, &broadphase_, &solver_,
                                                      &configuration_);
   world_->getSolverInfo().m_numIterations = solver.iterations;

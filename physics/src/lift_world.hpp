@@ -16,6 +16,7 @@
 #include <primgrasp/physics/check_grasp.hpp>
 #include <vector>
 
+#include "culled_compound_algorithm.hpp"
 #include "hand_rig.hpp"
 #include "object_body.hpp"
 
@@ -25,6 +26,9 @@ namespace primgrasp::physics_detail {
 struct SolverSettings {
   int iterations = 20;
   double residual = 0.0;  ///< (N s)^2: stop a step's iterations early below this; 0: never
+  /// Compound children are culled by a bound before Bullet's own test
+  /// (culled_compound_algorithm.hpp): the same result; false: Bullet's compound algorithm.
+  bool cull_compound_children = true;
 };
 
 class LiftWorld {
@@ -80,8 +84,9 @@ class LiftWorld {
   std::unique_ptr<btRigidBody> make_static(btCollisionShape& shape, const btTransform& pose,
                                            double friction);
 
-  btDefaultCollisionConfiguration configuration_;
+  btDefaultCollisionConfiguration configuration_{culled_compound_construction_info()};
   btCollisionDispatcher dispatcher_{&configuration_};
+  std::unique_ptr<CulledCompounds> culled_compounds_;
   btDbvtBroadphase broadphase_;
   btSequentialImpulseConstraintSolver solver_;
   std::unique_ptr<btDiscreteDynamicsWorld> world_;

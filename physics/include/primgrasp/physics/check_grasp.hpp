@@ -61,6 +61,11 @@ struct LiftRequest {
   /// less than this (the sum of squares over every constraint row); 0: always all
   /// solver_iterations.
   double solver_residual = 0.0;
+  /// A compound body's children (a mesh body's convex pieces, a hand body's link shapes) that
+  /// are provably out of reach of the other body skip Bullet's per-child test: the same result
+  /// bit for bit, cheaper for many-piece bodies (physics/README.md, "Speed"). false: Bullet's
+  /// own compound algorithm, the reference this is tested against.
+  bool cull_compound_children = true;
   /// kg/m^3, > 0: when set, the object's mass is its volume x this density (overriding the
   /// scene's mass); nullopt (default): the scene's mass.
   std::optional<double> density;
