@@ -8,12 +8,13 @@
 /// within the broadphase's 2 cm pad) that is about 3500 AABB computations a step, most of them
 /// for pieces nowhere near the hand. Bullet's AABB tree in the compound avoids them but visits
 /// the children in tree order, which creates the children's contact manifolds in another order
-/// and so feeds the solver its rows in another order: the outcome moves (note11: measured).
-/// This algorithm keeps Bullet's construction (every child algorithm preallocated, in index
-/// order) and Bullet's per-child test and processing, in index order; it only skips a child
-/// whose centre is provably too far from the other body's AABB for that test to pass (a
-/// child's world AABB lies within its local AABB's half diagonal of its centre, at any turn).
-/// `CheckGraspCulledCompounds.*` in tests/physics keeps Bullet's algorithm as the reference.
+/// and so feeds the solver its rows in another order: the outcome moves (measured:
+/// physics/README.md, "One check's step"). This algorithm keeps Bullet's construction (every child
+/// algorithm preallocated, in index order) and Bullet's per-child test and processing, in index
+/// order; it only skips a child whose centre is provably too far from the other body's AABB for
+/// that test to pass (a child's world AABB lies within its local AABB's half diagonal of its
+/// centre, at any turn). `CulledCompounds.*` in tests/physics keeps Bullet's algorithm as the
+/// reference.
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 #include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
 #include <LinearMath/btTransform.h>

@@ -112,7 +112,6 @@ class HandRig {
   /// The hand body of a collision object, or nullptr for one that is not the hand's.
   const HandBody* body_of(const btCollisionObject* object) const;
   const std::string& link_name(int link) const { return hand_.links()[std::size_t(link)].name; }
-  std::size_t link_count() const { return hand_.links().size(); }
 
  private:
   /// A driven joint: a hinge (revolute) or a slider (prismatic) with its motor.

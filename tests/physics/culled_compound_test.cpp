@@ -17,6 +17,7 @@
 #include <set>
 
 #include "culled_compound_algorithm.hpp"
+#include "support/grasp_fixtures.hpp"
 #include "support/trial_grasps.hpp"
 
 namespace primgrasp {
@@ -25,10 +26,7 @@ namespace {
 using physics_detail::child_bound;
 using physics_detail::ChildBound;
 
-const HandModel& barrett() {
-  static const HandModel hand = HandModel::barrett();
-  return hand;
-}
+using testing::barrett;
 
 btTransform random_pose(std::mt19937& rng, float reach) {
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);

@@ -11,6 +11,7 @@
 
 #include "hand_rig.hpp"
 #include "support/example_scenes.hpp"
+#include "support/grasp_fixtures.hpp"
 #include "support/input_error_message.hpp"
 
 namespace primgrasp {
@@ -20,10 +21,7 @@ using physics_detail::FingerDrive;
 using physics_detail::HandRig;
 using physics_detail::ObjectPush;
 
-const HandModel& barrett() {
-  static const HandModel hand = HandModel::barrett();
-  return hand;
-}
+using testing::barrett;
 
 /// The rig of the open cylindrical pre-grasp with the palm turned and moved off the origin.
 struct OpenRig {
