@@ -128,6 +128,45 @@ TEST(Tessellate, VerticesWithinChordErrorOfTheSurface) {
   }
 }
 
+TEST(Tessellate, EverySphereTriangleStaysWithinChordErrorInsideTheSurface) {
+  // The resolution search looks at one longitude sector; this checks every triangle.
+  for (const double r : {0.005, 0.03, 0.11, 0.5, 2.0, 20.0}) {
+    const Sphere s{{0.1, -0.2, 0.3}, r};
+    const TessellationRequest request;
+    const TriangleMesh mesh = tessellate(s, request);
+    double deepest = r;
+    for (const auto& t : mesh.triangles)
+      deepest =
+          std::min(deepest, (closest_point_on_triangle(mesh.vertices[t[0]], mesh.vertices[t[1]],
+                                                       mesh.vertices[t[2]], s.center) -
+                             s.center)
+                                .norm());
+    EXPECT_LE(r - deepest, request.max_chord_error * (1.0 + 1e-9)) << r;
+    EXPECT_GT(r - deepest, 0.0) << r;  // chords do cut inside: the check can fail
+  }
+}
+
+TEST(Tessellate, HugeRadiiStopAtMaxSegmentsClosedAndWithTheirVolume) {
+  const TessellationRequest request;
+  const int n = request.max_segments;
+  const Sphere sphere{{0, 0, 0}, 1e6};
+  const Cylinder cylinder{{0, 0, 0}, {0, 0, 1}, 1e9, 1.0};
+  const Cone cone{{0, 0, 0}, {0, 0, 1}, 0.5, 0.0, 1e9};
+  const TriangleMesh s = tessellate(sphere, request);
+  const TriangleMesh c = tessellate(cylinder, request);
+  const TriangleMesh k = tessellate(cone, request);
+  // A sphere of m bands has 2m longitudes: (m - 1) rings of 2m vertices and two tips.
+  EXPECT_EQ(s.vertices.size(), static_cast<std::size_t>((n / 2 - 1) * n + 2));
+  EXPECT_EQ(c.vertices.size(), static_cast<std::size_t>(2 * n + 2));
+  EXPECT_EQ(k.vertices.size(), static_cast<std::size_t>(n + 2));
+  for (const TriangleMesh* mesh : {&s, &c, &k}) EXPECT_TRUE(is_closed(*mesh));
+  EXPECT_NEAR(signed_volume(s) / volume(sphere), 1.0, 1e-9);
+  EXPECT_NEAR(signed_volume(c) / volume(cylinder), 1.0, 1e-9);
+  EXPECT_NEAR(signed_volume(k) / volume(cone), 1.0, 1e-9);
+  // Below the cap the chord error decides: a 1 m sphere has fewer longitudes than the cap.
+  EXPECT_LT(tessellate(Sphere{{0, 0, 0}, 1.0}, request).vertices.size(), s.vertices.size());
+}
+
 TEST(Tessellate, FullConeHasOneApexVertexAndNoDegenerateTriangle) {
   const Cone cone{{0.1, 0.2, 0.3}, {0, 0, 1}, 0.5, 0.0, 0.1};
   const TriangleMesh mesh = tessellate(cone);
@@ -158,6 +197,14 @@ TEST(Tessellate, RejectsBadRequestAndPrimitive) {
       },
       ::testing::ThrowsMessage<InputError>(
           HasSubstr("max_chord_error: must be finite and positive, got 0")));
+  TessellationRequest inverted;
+  inverted.max_segments = inverted.min_segments - 1;
+  EXPECT_THAT(
+      [&] {
+        tessellate(Sphere{{0, 0, 0}, 0.1}, inverted);
+      },
+      ::testing::ThrowsMessage<InputError>(
+          HasSubstr("max_segments: must be in [min_segments (16), 100000], got 15")));
   EXPECT_THAT(
       [&] {
         tessellate(Sphere{{0, 0, 0}, -0.1});

@@ -12,6 +12,10 @@ struct TessellationRequest {
   double max_chord_error = 2e-4;
   /// Fewest segments around any circle, however coarse max_chord_error allows.
   int min_segments = 16;
+  /// Most segments around any circle (a sphere: around its equator), so that any radius ends
+  /// in bounded time and memory. Beyond it max_chord_error is not held: at the default chord
+  /// error a cylinder reaches 1024 segments at about 78 m radius, a sphere at about 36 m.
+  int max_segments = 1024;
 };
 
 /// A closed, consistently oriented (outward) 2-manifold mesh of the primitive's solid;
