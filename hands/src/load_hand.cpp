@@ -14,12 +14,15 @@
 #include <optional>
 #include <primgrasp/hands/hand_model.hpp>
 #include <primgrasp/objects/error.hpp>
+#include <primgrasp/objects/format_number.hpp>
 #include <primgrasp/objects/json_input.hpp>
+#include <primgrasp/objects/limits.hpp>
 #include <primgrasp/objects/xml_nesting.hpp>
 #include <sstream>
 
 #include "derive_description.hpp"
 #include "hand_model_impl.hpp"
+#include "joint_loop.hpp"
 #include "link_mesh.hpp"
 #include "mesh_cache.hpp"
 #include "package_uri.hpp"
@@ -68,6 +71,9 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const fs::path& file, const std::string
     throw InputError(file.string() + ":" + std::to_string(document.ErrorRow()) + ":" +
                      std::to_string(document.ErrorCol()) +
                      ": malformed XML: " + document.ErrorDesc());
+  if (const TiXmlElement* robot = document.FirstChildElement("robot"))
+    if (const auto loop = joint_loop(*robot))
+      throw InputError(file.string() + ": " + *loop + ": the joints must form a tree");
   static std::mutex console_mutex;
   std::lock_guard<std::mutex> lock(console_mutex);
   UrdfMessages messages;
@@ -147,6 +153,14 @@ void check_fields(const Description& d, const json& object, const std::string& w
     }
 }
 
+/// Refuses a primitive's size beyond what a hand link may be (kMaxHandLinkSize).
+void check_hand_sized(double size, const std::string& element, const std::string& what) {
+  if (!(size <= kMaxHandLinkSize))
+    throw InputError(element + ": " + what + " of " + format_number(size) +
+                     " m is larger than a hand link may be (" + format_number(kMaxHandLinkSize) +
+                     " m)");
+}
+
 /// One <collision> primitive as a LinkShape; nullopt for a <mesh>.
 std::optional<LinkShape> primitive_shape(const urdf::Collision& collision,
                                          const std::string& element) {
@@ -160,6 +174,7 @@ std::optional<LinkShape> primitive_shape(const urdf::Collision& collision,
       shape.box_size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
       if ((shape.box_size.array() <= 0.0).any())
         throw InputError(element + ": <box size> must be positive");
+      check_hand_sized(shape.box_size.maxCoeff(), element, "<box size>");
       return shape;
     }
     case urdf::Geometry::CYLINDER: {
@@ -169,12 +184,15 @@ std::optional<LinkShape> primitive_shape(const urdf::Collision& collision,
       shape.length = cylinder.length;
       if (shape.radius <= 0.0 || shape.length <= 0.0)
         throw InputError(element + ": <cylinder> radius and length must be positive");
+      check_hand_sized(2.0 * shape.radius, element, "<cylinder> diameter");
+      check_hand_sized(shape.length, element, "<cylinder> length");
       return shape;
     }
     case urdf::Geometry::SPHERE:
       shape.type = LinkShape::Type::Sphere;
       shape.radius = static_cast<const urdf::Sphere&>(*g).radius;
       if (shape.radius <= 0.0) throw InputError(element + ": <sphere radius> must be positive");
+      check_hand_sized(2.0 * shape.radius, element, "<sphere> diameter");
       return shape;
     default:
       return std::nullopt;

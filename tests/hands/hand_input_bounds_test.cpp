@@ -58,6 +58,13 @@ std::string chain_description(const std::string& joints) {
              "pregrasps": [{"name": "cylindrical", "dofs": {"d": 0}}]})";
 }
 
+/// The load message of `urdf` as chain.urdf beside the one-DOF chain description.
+std::string chain_load_message(const fs::path& dir, const std::string& urdf) {
+  std::ofstream(dir / "chain.urdf") << urdf;
+  std::ofstream(dir / "chain.hand.json") << chain_description(R"(["j_1"])");
+  return load_message(dir / "chain.hand.json");
+}
+
 TEST(HandInputBounds, AChainOf20000LinksLoadsInParentFirstOrder) {
   const fs::path dir = scratch("chain");
   std::ofstream(dir / "chain.urdf") << chain_urdf(20000);
@@ -99,6 +106,64 @@ TEST(HandInputBounds, AUrdfNested100000DeepIsRefusedBeforeTheXmlParser) {
   std::ofstream(dir / "chain.hand.json") << chain_description(R"(["j_1"])");
   EXPECT_THAT(load_message(dir / "chain.hand.json"),
               AllOf(HasSubstr("chain.urdf"), HasSubstr("XML nested deeper than 256")));
+}
+
+TEST(HandInputBounds, AJointWhoseChildIsItsParentIsRefusedNamingTheJoint) {
+  // urdfdom takes the self-loop (and leaks the model); the loader refuses it first.
+  const fs::path dir = scratch("self_loop");
+  std::string urdf = chain_urdf(4);
+  const std::string child = "<child link=\"link_3\"/>";
+  urdf.replace(urdf.find(child), child.size(), "<child link=\"link_2\"/>");
+  EXPECT_THAT(chain_load_message(dir, urdf),
+              AllOf(HasSubstr("chain.urdf: joint 'j_3': link 'link_2' is its own ancestor "
+                              "(link_2 -> link_2)"),
+                    HasSubstr("the joints must form a tree")));
+}
+
+TEST(HandInputBounds, ALoopOfLinksBesideTheTreeIsRefusedNamingTheLoop) {
+  // link_4 -> link_5 -> link_4 hangs off no root, so urdfdom sees one root (link_0) and would
+  // accept the model.
+  const fs::path dir = scratch("loop");
+  std::string urdf = chain_urdf(4);
+  const std::string loop =
+      "<link name=\"link_4\"/><link name=\"link_5\"/>"
+      "<joint name=\"k_1\" type=\"fixed\"><parent link=\"link_4\"/><child link=\"link_5\"/>"
+      "</joint><joint name=\"k_2\" type=\"fixed\"><parent link=\"link_5\"/>"
+      "<child link=\"link_4\"/></joint>\n";
+  urdf.insert(urdf.find("</robot>"), loop);
+  EXPECT_THAT(chain_load_message(dir, urdf),
+              AllOf(HasSubstr("chain.urdf: joint 'k_2': link 'link_4' is its own ancestor "
+                              "(link_4 -> link_5 -> link_4)"),
+                    HasSubstr("the joints must form a tree")));
+  // A fixed link hung off the chain instead (no loop) loads.
+  std::string tree = chain_urdf(4);
+  tree.insert(tree.find("</robot>"),
+              "<link name=\"link_4\"><collision><geometry><box size=\"0.01 0.01 0.01\"/>"
+              "</geometry></collision></link><joint name=\"k_1\" type=\"fixed\"><parent "
+              "link=\"link_3\"/><child link=\"link_4\"/></joint>\n");
+  EXPECT_EQ(chain_load_message(dir, tree), "(no error)");
+}
+
+TEST(HandInputBounds, ALinkPrimitiveLargerThanAHandIsRefusedBeforeItIsTessellated) {
+  // A 10 m sphere took seconds to tessellate; the loader refuses it in one line.
+  const fs::path dir = scratch("huge_link");
+  const std::string box = "<box size=\"0.01 0.01 0.01\"/>";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"<sphere radius=\"5\"/>", "<sphere> diameter of 10 m"},
+      {"<cylinder radius=\"0.01\" length=\"1e9\"/>", "<cylinder> length of 1e+09 m"},
+      {"<cylinder radius=\"0.6\" length=\"0.01\"/>", "<cylinder> diameter of 1.2 m"},
+      {"<box size=\"0.01 2 0.01\"/>", "<box size> of 2 m"}};
+  for (const auto& [shape, problem] : cases) {
+    std::string urdf = chain_urdf(4);
+    urdf.replace(urdf.rfind(box), box.size(), shape);
+    EXPECT_THAT(chain_load_message(dir, urdf),
+                AllOf(HasSubstr("chain.urdf: link 'link_3': <collision>: " + problem),
+                      HasSubstr("is larger than a hand link may be (1 m)")));
+  }
+  // At the limit it loads.
+  std::string urdf = chain_urdf(4);
+  urdf.replace(urdf.rfind(box), box.size(), "<sphere radius=\"0.5\"/>");
+  EXPECT_EQ(chain_load_message(dir, urdf), "(no error)");
 }
 
 // The shipped hands (description and URDF), each file mutated 300 times with seeds 0-299 beside

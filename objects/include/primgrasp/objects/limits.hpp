@@ -17,6 +17,11 @@ inline constexpr double kMaxImagePixels = 8192.0 * 8192.0;
 /// 1e308 makes the candidate grid and the hull sampling unbounded.
 inline constexpr double kMaxSceneExtent = 1000.0;
 
+/// Largest size of a hand link's collision primitive (metres: a box side, a cylinder's length
+/// or diameter, a sphere's diameter). A hand spans well under it (the BH8-282 about 0.3 m), and
+/// a link's tessellation grows with the square root of its size per circle.
+inline constexpr double kMaxHandLinkSize = 1.0;
+
 /// Most primitives one object of a scene may have (each grasp closing tests every one of them).
 inline constexpr int kMaxPrimitivesPerObject = 256;
 
