@@ -152,6 +152,10 @@ void check_ply_header(const fs::path& file) {
       if (!(words >> name >> element_count) || !(words >> std::ws).eof() ||
           !(element_count >= 0.0) || element_count != std::floor(element_count))
         refuse("malformed element '" + line + "'");
+      // assimp reads a name that starts with digits as the count (a fuzz find: an element
+      // "7777...vertex 4" made it allocate 45 GB).
+      if (!std::isalpha(static_cast<unsigned char>(name[0])) && name[0] != '_')
+        refuse("element name '" + name + "' must start with a letter");
       elements += element_count;
     } else if (keyword == "property") {
       std::string type, name;

@@ -87,6 +87,12 @@ std::string read_header_lines(const std::filesystem::path& file, std::istream& i
                                           "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
   std::string line, data;
   for (int n = 0; n < 64 && data.empty() && std::getline(in, line); ++n) {
+    // PCL skips an empty line, but a line of only whitespace (a lone carriage return: a fuzz
+    // find) makes its reader dereference null.
+    if (!line.empty() &&
+        std::all_of(line.begin(), line.end(), [](unsigned char c) { return std::isspace(c) != 0; }))
+      refuse(file, "line " + std::to_string(n + 1) +
+                       " holds only whitespace, which PCL's reader crashes on");
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream words(line);
     std::string keyword;

@@ -80,6 +80,16 @@ TEST(MeshInputBounds, HeaderLinesAssimpWouldMisreadAreRefusedByLineNumber) {
   }
 }
 
+TEST(MeshInputBounds, AnElementNameStartingWithDigitsIsRefusedBeforeAssimpTakesThemForItsCount) {
+  // fuzz_mesh: "element 7777...vertex 4" made assimp allocate 45 GB.
+  std::string text = kHeader;
+  text.replace(text.find("vertex 4"), 8, std::string(64, '7') + "vertex 4");
+  EXPECT_THAT(load_message(write("digits.ply", text + kBody)),
+              HasSubstr("digits.ply: PLY header line 3: element name '7777"));
+  EXPECT_THAT(load_message(write("digits.ply", text + kBody)),
+              HasSubstr("vertex' must start with a letter"));
+}
+
 TEST(MeshInputBounds, NegativeAndOutOfRangeFaceIndicesAreRefused) {
   for (const std::string face : {"3 -1 2 1", "3 0 2 4", "3 0 2 2147483647", "3 -2147483648 1 2"}) {
     std::string body = kBody;

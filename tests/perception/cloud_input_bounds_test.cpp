@@ -152,6 +152,22 @@ TEST(CloudInputBounds, DataStartingWithAHeaderKeywordIsRefusedBeforePclReadsItAs
   }
 }
 
+TEST(CloudInputBounds, AHeaderLineOfOnlyWhitespaceIsRefusedAndAnEmptyOneSkipped) {
+  // A lone carriage return in the header made PCL's reader read address 0 (a fuzz find).
+  const std::string good = pcd(kPoints, 4);
+  for (const std::string blank : {"\r\n", " \n", "\t\r\n"}) {
+    std::string text = good;
+    text.insert(good.find("VERSION"), blank);
+    EXPECT_THAT(load_message(write("blank.pcd", text)),
+                HasSubstr("blank.pcd: PCD header: line 2 holds only whitespace, which PCL's "
+                          "reader crashes on"))
+        << blank.size();
+  }
+  std::string empty_line = good;
+  empty_line.insert(good.find("VERSION"), "\n");
+  EXPECT_EQ(load_cloud(write("empty_line.pcd", empty_line)).size(), kPoints.size());
+}
+
 TEST(CloudInputBounds, BinaryDataStartingWithALineEndStillLoads) {
   // x = 0.0999999 has 0x0a ('\n') as its first byte: PCL reads an empty line there and the
   // next one as a header line, which must not be a keyword for the cloud to load.
