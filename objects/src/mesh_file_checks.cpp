@@ -62,9 +62,14 @@ double ascii_data_lines(const fs::path& file, std::size_t offset) {
   std::ifstream in(file, std::ios::binary);
   in.seekg(static_cast<std::streamoff>(offset));
   double lines = 0;
+  // Only numbers and the blanks between them: assimp 5.2 leaks the mesh it was building when a
+  // value holds another character (a fuzz find: 0.05"0).
+  const auto in_a_number_or_blank = [](char c) {
+    return (c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E' ||
+           c == ' ' || c == '\t' || c == '\r';
+  };
   for (std::string line; std::getline(in, line);) {
-    for (const char c : line)
-      if (c != '\t' && c != '\r' && !(c >= 0x20 && c < 0x7f)) return -1;
+    if (!std::all_of(line.begin(), line.end(), in_a_number_or_blank)) return -1;
     if (line.find_first_not_of(" \t\r") != std::string::npos) ++lines;
   }
   return lines;
@@ -185,7 +190,8 @@ void check_ply_header(const fs::path& file) {
   const double data_bytes = file_size - static_cast<double>(data);
   const double lines = ascii ? ascii_data_lines(file, data) : 0.0;
   if (ascii && lines < 0)
-    throw InputError(file.string() + ": ASCII PLY data holds a byte that is not text");
+    throw InputError(file.string() +
+                     ": ASCII PLY data holds a character that is not part of a number");
   if (ascii ? lines < elements : data_bytes < min_bytes)
     throw InputError(file.string() + ": PLY data is shorter than its header's " +
                      format_number(elements) + " elements need (a cut-off file?)");

@@ -90,6 +90,21 @@ TEST(MeshInputBounds, AnElementNameStartingWithDigitsIsRefusedBeforeAssimpTakesT
               HasSubstr("vertex' must start with a letter"));
 }
 
+TEST(MeshInputBounds, AsciiPlyDataWithACharacterOutsideANumberIsRefused) {
+  // fuzz_mesh: a vertex line "0 0.05\"0" made assimp leak the mesh it was reading.
+  for (const std::string bad : {"0 0.05\"0", "0 0.05 x", "0 0.05 nan"}) {
+    std::string body = kBody;
+    body.replace(body.find("0 0.05 0"), 8, bad);
+    EXPECT_THAT(load_message(write("letters.ply", kHeader + body)),
+                HasSubstr("letters.ply: ASCII PLY data holds a character that is not part of a "
+                          "number"))
+        << bad;
+  }
+  std::string exponents = kBody;
+  exponents.replace(exponents.find("0.05 0 0"), 8, "5e-2 -0 +0");
+  EXPECT_EQ(load_mesh(write("exponents.ply", kHeader + exponents)).triangles.size(), 4u);
+}
+
 TEST(MeshInputBounds, NegativeAndOutOfRangeFaceIndicesAreRefused) {
   for (const std::string face : {"3 -1 2 1", "3 0 2 4", "3 0 2 2147483647", "3 -2147483648 1 2"}) {
     std::string body = kBody;
