@@ -18,6 +18,8 @@
 #include <utility>
 #include <vector>
 
+#include "ply_ascii_data.hpp"
+
 namespace primgrasp {
 namespace {
 
@@ -54,25 +56,6 @@ int ply_type_size(const std::string& type) {
       {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   const auto it = sizes.find(type);
   return it == sizes.end() ? 0 : it->second;
-}
-
-/// Non-blank lines from `offset` to the end of the file; -1 when a byte there is not text (a
-/// NUL or another control byte in ASCII data makes assimp misread the numbers around it).
-double ascii_data_lines(const fs::path& file, std::size_t offset) {
-  std::ifstream in(file, std::ios::binary);
-  in.seekg(static_cast<std::streamoff>(offset));
-  double lines = 0;
-  // Only numbers and the blanks between them: assimp 5.2 leaks the mesh it was building when a
-  // value holds another character (a fuzz find: 0.05"0).
-  const auto in_a_number_or_blank = [](char c) {
-    return (c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E' ||
-           c == ' ' || c == '\t' || c == '\r';
-  };
-  for (std::string line; std::getline(in, line);) {
-    if (!std::all_of(line.begin(), line.end(), in_a_number_or_blank)) return -1;
-    if (line.find_first_not_of(" \t\r") != std::string::npos) ++lines;
-  }
-  return lines;
 }
 
 // The JSON of a glTF file: the whole .gltf, or the first chunk of a .glb (a 12-byte header,
@@ -126,7 +109,8 @@ void check_ply_header(const fs::path& file) {
   std::error_code ec;
   const auto file_size = static_cast<double>(fs::file_size(file, ec));
   std::istringstream header(head.substr(0, end));
-  double elements = 0.0, min_bytes = 0.0, element_count = 0.0;
+  std::vector<PlyElement> elements;
+  double min_bytes = 0.0, element_count = 0.0;
   bool ascii = false, has_format = false;
   int number = 0;
   for (std::string line; std::getline(header, line);) {
@@ -161,13 +145,13 @@ void check_ply_header(const fs::path& file) {
       // "7777...vertex 4" made it allocate 45 GB).
       if (!std::isalpha(static_cast<unsigned char>(name[0])) && name[0] != '_')
         refuse("element name '" + name + "' must start with a letter");
-      elements += element_count;
+      elements.push_back({name, element_count, {}});
     } else if (keyword == "property") {
       std::string type, name;
       if (!(words >> type)) refuse("property without a type");
       int bytes = 0;
+      std::string count_type;
       if (type == "list") {
-        std::string count_type;
         if (!(words >> count_type >> type) || ply_type_size(count_type) == 0)
           refuse("malformed list property '" + line + "'");
         bytes = ply_type_size(count_type);
@@ -176,6 +160,8 @@ void check_ply_header(const fs::path& file) {
       }
       if (ply_type_size(type) == 0 || !(words >> name) || !(words >> std::ws).eof())
         refuse("malformed property '" + line + "'");
+      if (elements.empty()) refuse("property before any element");
+      elements.back().properties.push_back({name, type, count_type});
       min_bytes += element_count * bytes;
     } else {
       refuse("unknown keyword '" + keyword + "'");
@@ -188,14 +174,16 @@ void check_ply_header(const fs::path& file) {
     throw InputError(file.string() + ": PLY header: end_header must end its line");
   ++data;
   const double data_bytes = file_size - static_cast<double>(data);
-  const double lines = ascii ? ascii_data_lines(file, data) : 0.0;
-  if (ascii && lines < 0)
-    throw InputError(file.string() +
-                     ": ASCII PLY data holds a character that is not part of a number");
-  if (ascii ? lines < elements : data_bytes < min_bytes)
+  if (ascii) {
+    check_ascii_ply_data(file, data, number + 2, elements);
+    return;
+  }
+  if (data_bytes < min_bytes) {
+    double instances = 0.0;
+    for (const PlyElement& e : elements) instances += e.count;
     throw InputError(file.string() + ": PLY data is shorter than its header's " +
-                     format_number(elements) + " elements need (a cut-off file?)");
-  if (ascii) return;
+                     format_number(instances) + " elements need (a cut-off file?)");
+  }
   if (data < head.size() && is_space_byte(static_cast<unsigned char>(head[data])))
     throw InputError(file.string() +
                      ": binary PLY whose data starts with a whitespace byte, which assimp 5.2 "

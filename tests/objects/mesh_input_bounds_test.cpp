@@ -95,14 +95,53 @@ TEST(MeshInputBounds, AsciiPlyDataWithACharacterOutsideANumberIsRefused) {
   for (const std::string bad : {"0 0.05\"0", "0 0.05 x", "0 0.05 nan"}) {
     std::string body = kBody;
     body.replace(body.find("0 0.05 0"), 8, bad);
-    EXPECT_THAT(load_message(write("letters.ply", kHeader + body)),
-                HasSubstr("letters.ply: ASCII PLY data holds a character that is not part of a "
-                          "number"))
+    EXPECT_THAT(
+        load_message(write("letters.ply", kHeader + body)),
+        AllOf(HasSubstr("letters.ply: ASCII PLY line 12: value '"),
+              HasSubstr("' is not a number of type float (ASCII PLY data holds numbers only)")))
         << bad;
   }
   std::string exponents = kBody;
   exponents.replace(exponents.find("0.05 0 0"), 8, "5e-2 -0 +0");
   EXPECT_EQ(load_mesh(write("exponents.ply", kHeader + exponents)).triangles.size(), 4u);
+}
+
+TEST(MeshInputBounds, EachAsciiPlyLineHoldsExactlyItsElementsValuesOrIsRefusedNamingTheLine) {
+  // assimp 5.2 leaks the mesh it was building whenever its PLY reader throws (fuzz_mesh: a face
+  // index of 60 digits, a lone "."), so each data line is read against the header first.
+  const struct {
+    std::string line, replacement, message;
+  } cases[] = {
+      {"0 0.05 0", "0 0.05", "line 12: element 'vertex' needs more than the 2 values"},
+      {"0 0.05 0", "0 0.05 0 1", "line 12: element 'vertex' has 3 values here, the line holds 4"},
+      {"0 0.05 0", ". 0.05 0", "line 12: value '.' of property 'x' is not a number of type float"},
+      {"0 0.05 0", "0 1e999 0",
+       "line 12: value '1e999' of property 'y' is not a number of type float"},
+      {"3 0 2 1", "3 0 2", "line 14: element 'face' needs more than the 3 values"},
+      {"3 0 2 1", "3 0 2 " + std::string(60, '1'),
+       "of property 'vertex_indices' is not a number of type int"},
+      {"3 0 2 1", "3 0 2 1.0",
+       "value '1.0' of property 'vertex_indices' is not a number of type int"},
+      {"3 0 2 1", "300 0 2 1",
+       "value '300' of property 'vertex_indices''s count is not a number of type uchar"},
+      {"3 0 2 1", "3 0 2 4", "line 14: vertex index 4 is outside the 4 vertices"},
+  };
+  for (const auto& c : cases) {
+    std::string body = kBody;
+    body.replace(body.find(c.line), c.line.size(), c.replacement);
+    EXPECT_THAT(load_message(write("lines.ply", kHeader + body)),
+                AllOf(HasSubstr("lines.ply: ASCII PLY "), HasSubstr(c.message)))
+        << c.replacement;
+  }
+  // Blanks around values are not values; a blank line is an instance to assimp, so it is
+  // refused.
+  std::string spaced = kBody;
+  spaced.replace(spaced.find("3 0 2 1\n"), 8, "  3\t0 2 1 \r\n");
+  EXPECT_EQ(load_mesh(write("spaced.ply", kHeader + spaced)).triangles.size(), 4u);
+  std::string blank = kBody;
+  blank.replace(blank.find("3 0 2 1\n"), 8, "\n3 0 2 1\n");
+  EXPECT_THAT(load_message(write("blank.ply", kHeader + blank)),
+              HasSubstr("blank.ply: ASCII PLY line 14: a blank line where element 'face' is"));
 }
 
 TEST(MeshInputBounds, NegativeAndOutOfRangeFaceIndicesAreRefused) {
