@@ -104,7 +104,8 @@ InputRecord plan_one(const BatchInput& input, const BatchOptions& options,
     const PlanResult result = plan(plan_input.scene, hand, input_request);
     std::vector<std::vector<nlohmann::json>> lifts;
     if (options.lift)
-      for (const auto& object : lift_checks(plan_input.scene, true, plan_input, result, hand, 1)) {
+      for (const auto& object :
+           lift_checks(plan_input.scene, true, plan_input, result, hand, LiftRequest{}, 1)) {
         lifts.emplace_back();
         for (const LiftResult& lift : object) lifts.back().push_back(lift_json(lift));
       }

@@ -24,6 +24,7 @@
 #include "plan_lift.hpp"
 #include "plan_options.hpp"
 #include "plan_verify.hpp"
+#include "solver_options.hpp"
 #include "view_output.hpp"
 
 namespace primgrasp::cli {
@@ -42,6 +43,7 @@ struct PlanCommandOptions : PlanOptions {
   std::string truth;                ///< the true scene or mesh for --lift (required for a cloud)
   std::optional<int> verify;        ///< --verify [K]: verified selection among the top K (plan)
   int verify_samples = VerifyRequest{}.samples;
+  SolverOptions solver;     ///< the physics solver of --lift and --verify (plan)
   ViewOptions view_output;  ///< --export, --html
 };
 
@@ -202,11 +204,17 @@ void run(const PlanCommandOptions& options, bool comparing) {
   const std::string format = output_format(options, comparing);
   PlanRequest request = plan_request(options);
   if (!options.truth.empty() && !options.lift) throw InputError("--truth: only with --lift");
+  if (options.solver.any() && !options.lift && !options.verify)
+    throw InputError(
+        "--solver-iterations, --solver-residual, --time-step: only with --lift or "
+        "--verify");
   // Checked before the plan's work, like the truth.
-  const std::optional<VerifyRequest> verify =
-      options.verify ? std::optional<VerifyRequest>(verify_request(
-                           *options.verify, options.verify_samples, options.seed, options.threads))
-                     : std::nullopt;
+  const LiftRequest lift = options.solver.applied_to(LiftRequest{});
+  std::optional<VerifyRequest> verify;
+  if (options.verify) {
+    verify = verify_request(*options.verify, options.verify_samples, options.seed, options.threads);
+    verify->lift = options.solver.applied_to(verify->lift);
+  }
   const HandModel hand = load_hand(options.hand);
   const PlanInput input = read_input(options, request);
   // A cloud's obstacle is what the camera saw; its neighbours' primitives are only a rough
@@ -231,7 +239,8 @@ void run(const PlanCommandOptions& options, bool comparing) {
     std::optional<LiftResults> lifts;
     std::vector<std::vector<nlohmann::json>> lift_jsons;
     if (truth) {
-      lifts = lift_checks(*truth, options.truth.empty(), input, result, hand, options.threads);
+      lifts =
+          lift_checks(*truth, options.truth.empty(), input, result, hand, lift, options.threads);
       for (const auto& object : *lifts) {
         lift_jsons.emplace_back();
         for (const LiftResult& lift : object) lift_jsons.back().push_back(lift_json(lift));
@@ -299,6 +308,7 @@ void add_options(CLI::App* command, PlanCommandOptions& options, bool planning) 
       ->default_str("5");
   command->add_option("--verify-samples", options.verify_samples,
                       "positioning errors sampled per grasp by --verify (default 3)");
+  options.solver.add_to(command);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "plan_lift.hpp"
 #include "plan_options.hpp"
 #include "plan_verify.hpp"
+#include "solver_options.hpp"
 #include "view_output.hpp"
 
 namespace primgrasp::cli {
@@ -42,6 +43,8 @@ struct TrialOptions {
   std::optional<int> robust;  ///< --robust [N]: the planner ranks robustly on N models
   std::optional<int> verify;  ///< --verify [K]: verified selection among the planner's top K
   int verify_samples = VerifyRequest{}.samples;
+  SolverOptions
+      solver;  ///< the physics check's solver (the settle before the camera keeps its own)
   bool json = false;
   std::string output;
   ViewOptions view_output;  ///< --export, --html: the executed grasps on the true scene
@@ -85,12 +88,16 @@ trial::TrialRequest trial_request(const TrialOptions& options) {
     throw InputError("--stall-torque: must be a torque in N m > 0, got " +
                      number(*options.stall_torque));
   request.lift.stall_torque = options.stall_torque;
+  // Only the checks: the settle before the camera keeps its solver, so every solver setting
+  // sees the same clouds and grasps and their verdicts can be compared one by one.
+  request.lift = options.solver.applied_to(request.lift);
   request.seed = options.seed;
   request.positioning_error = parse_position_error(options.position_error);
   if (options.verify) {
     // The robot assumes its own error is the trial's; the seed is set per trial.
     request.verify = verify_request(*options.verify, options.verify_samples, options.seed, 1);
     request.verify->positioning_error = request.positioning_error;
+    request.verify->lift = options.solver.applied_to(request.verify->lift);
   }
   if (options.robust) {
     if (*options.robust < 1)
@@ -184,8 +191,10 @@ std::string joined(const std::vector<std::string>& words) {
   return out.empty() ? "-" : out;
 }
 
+/// `solver_given`: the physics solver was set from the command line; its settings then go in
+/// the JSON ("solver"), which is otherwise what it was.
 nlohmann::json trials_json(const trial::TrialResult& result, const trial::TrialRequest& request,
-                           const HandModel& hand) {
+                           const HandModel& hand, bool solver_given) {
   const bool verify = request.verify.has_value();
   nlohmann::json objects = nlohmann::json::array();
   for (const trial::ObjectTrials& object : result.objects) {
@@ -216,6 +225,7 @@ nlohmann::json trials_json(const trial::TrialResult& result, const trial::TrialR
                         {"table_clearance", request.plan.table_clearance},
                         {"objects", objects}};
   if (request.lift.stall_torque) out["stall_torque"] = *request.lift.stall_torque;
+  if (solver_given) out["solver"] = solver_json(request.lift);
   if (verify)
     out["verify"] = {{"candidates", request.verify->candidates},
                      {"samples", request.verify->samples}};
@@ -320,7 +330,7 @@ void run(const TrialOptions& options) {
   const trial::TrialResult result = trial::run_trials(truth, hand, request);
   std::cerr << "primgrasp: " << options.truth << ": " << result.objects.size() << " object(s) x "
             << request.trials << " trial(s) in " << fixed(result.wall_ms / 1e3, 1) << " s\n";
-  const std::string json = trials_json(result, request, hand).dump(2) + "\n";
+  const std::string json = trials_json(result, request, hand, options.solver.any()).dump(2) + "\n";
   write_views(options.view_output, {truth, std::nullopt, executed_grasps_json(result, hand)}, hand);
   if (!options.output.empty()) write_output(options.output, json);
   write_output("-", options.json ? json : trials_text(result, request, hand));
@@ -374,6 +384,7 @@ void add_trial_command(CLI::App& app) {
       ->default_str("5");
   command->add_option("--verify-samples", options->verify_samples,
                       "positioning errors sampled per candidate by --verify (default 3)");
+  options->solver.add_to(command);
   command->add_flag("--json", options->json, "JSON on stdout instead of tables");
   command->add_option("-o,--output", options->output, "also write the JSON to this file");
   options->view_output.add_to(command);

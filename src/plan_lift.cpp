@@ -45,11 +45,12 @@ nlohmann::json vector_json(const Eigen::Vector3d& v) {
 }  // namespace
 
 LiftResults lift_checks(const Scene& truth, bool truth_is_input, const PlanInput& input,
-                        const PlanResult& result, const HandModel& hand, int threads) {
+                        const PlanResult& result, const HandModel& hand, const LiftRequest& lift,
+                        int threads) {
   if (truth.objects.empty()) throw InputError("--truth: the true scene has no object");
   LiftResults lifts;
   for (std::size_t o = 0; o < result.objects.size(); ++o) {
-    LiftRequest request;
+    LiftRequest request = lift;
     request.object = truth_is_input ? o : nearest_truth_object(truth, input.scene.objects[o]);
     lifts.push_back(check_grasps(truth, hand, result.objects[o].grasps, request, threads));
   }

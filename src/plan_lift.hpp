@@ -21,9 +21,10 @@ Scene lift_truth(const PlanInput& input, const std::string& truth_file, bool mil
 
 /// Checks every grasp of `result` on `truth`: a planned object is the truth object of the same
 /// index when the input is the truth, else the truth object whose centre of mass is nearest the
-/// planned object's.
+/// planned object's. Each check is `lift` with its object set.
 LiftResults lift_checks(const Scene& truth, bool truth_is_input, const PlanInput& input,
-                        const PlanResult& result, const HandModel& hand, int threads);
+                        const PlanResult& result, const HandModel& hand, const LiftRequest& lift,
+                        int threads);
 
 /// {"held", "stage", "slip_m", "slip_rad", "simulated_time", "contacts": [{link, position,
 /// normal, force}]}.

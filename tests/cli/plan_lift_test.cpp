@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "support/run_cli.hpp"
 
@@ -72,6 +73,51 @@ TEST(CliPlanLift, TruthWithoutLiftIsOneLineAndStatusTwo) {
   const auto run = run_cli("plan '" + kCan + "' --truth '" + kCan + "'");
   EXPECT_EQ(run.status, 2);
   EXPECT_EQ(run.err, "primgrasp: --truth: only with --lift\n");
+}
+
+TEST(CliPlanLift, BadSolverOptionsAreOneLineAndStatusTwo) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"--solver-iterations 0", "primgrasp: --solver-iterations: must be >= 1, got 0\n"},
+      {"--solver-residual -1", "primgrasp: --solver-residual: must be a number >= 0, got -1\n"},
+      {"--time-step 0", "primgrasp: --time-step: must be a step in ms > 0 and <= 10, got 0\n"},
+      {"--time-step 20", "primgrasp: --time-step: must be a step in ms > 0 and <= 10, got 20\n"},
+  };
+  for (const auto& [option, error] : cases) {
+    const auto run = run_cli("plan '" + kCan + "' --lift --top-k 1 " + option);
+    EXPECT_EQ(run.status, 2) << option;
+    EXPECT_EQ(run.err, error);
+    EXPECT_TRUE(run.out.empty()) << option;
+  }
+}
+
+TEST(CliPlanLift, SolverOptionsWithoutLiftOrVerifyAreOneLineAndStatusTwo) {
+  const auto run = run_cli("plan '" + kCan + "' --top-k 1 --solver-iterations 40");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.err,
+            "primgrasp: --solver-iterations, --solver-residual, --time-step: only with --lift or "
+            "--verify\n");
+}
+
+TEST(CliPlanLift, SolverOptionsReachTheCheckAndTheDefaultsChangeNothing) {
+  const std::string plan = "plan '" + kCan + "' --lift --top-k 2 --json";
+  const auto plain = run_cli(plan);
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  // LiftRequest's defaults, given explicitly.
+  const auto as_default =
+      run_cli(plan + " --solver-iterations 20 --time-step 1 --solver-residual 0");
+  ASSERT_EQ(as_default.status, 0) << as_default.err;
+  const auto lifts = [](const std::string& out) {
+    const nlohmann::json plan = nlohmann::json::parse(out);
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& g : plan.at("objects").at(0).at("grasps")) all.push_back(g.at("lift"));
+    return all;
+  };
+  ASSERT_EQ(lifts(plain.out).size(), 2u);
+  EXPECT_EQ(lifts(as_default.out), lifts(plain.out));
+  // One solver iteration a step at a 5 ms step resolves the grip differently: the slips move.
+  const auto coarse = run_cli(plan + " --solver-iterations 1 --time-step 5");
+  ASSERT_EQ(coarse.status, 0) << coarse.err;
+  EXPECT_NE(lifts(coarse.out), lifts(plain.out));
 }
 
 }  // namespace

@@ -83,6 +83,26 @@ TEST(TrialCommand, StallTorqueIsInTheJsonOnlyWhenGiven) {
   EXPECT_FALSE(nlohmann::json::parse(without.out).contains("stall_torque"));
 }
 
+TEST(TrialCommand, BadSolverIterationsIsOneLineExit2) {
+  const auto run = run_cli("trial '" + two_object_truth() + "' --solver-iterations 0");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.err, "primgrasp: --solver-iterations: must be >= 1, got 0\n");
+  EXPECT_TRUE(run.out.empty());
+}
+
+TEST(TrialCommand, SolverIsInTheJsonOnlyWhenGiven) {
+  const auto with = run_cli("trial '" + two_object_truth() +
+                            "' --trials 1 --solver-iterations 7 --time-step 0.5 --json");
+  ASSERT_EQ(with.status, 0) << with.err;
+  const nlohmann::json solver = nlohmann::json::parse(with.out).at("solver");
+  EXPECT_EQ(solver.at("solver_iterations").get<int>(), 7);
+  EXPECT_DOUBLE_EQ(solver.at("time_step").get<double>(), 0.5e-3);
+  EXPECT_DOUBLE_EQ(solver.at("solver_residual").get<double>(), 0.0);
+  const auto without = run_cli("trial '" + two_object_truth() + "' --trials 1 --json");
+  ASSERT_EQ(without.status, 0) << without.err;
+  EXPECT_FALSE(nlohmann::json::parse(without.out).contains("solver"));
+}
+
 TEST(TrialCommand, TruthWithoutTableIsOneLineExit2) {
   const std::filesystem::path file = testing::scratch_dir("trial_cli") / "no_table.json";
   std::ofstream(file) << R"({ "frame": "table", "objects": [ { "name": "ball", "mass": 0.1,

@@ -1,0 +1,61 @@
+#include "solver_options.hpp"
+
+#include <cmath>
+#include <primgrasp/objects/error.hpp>
+#include <sstream>
+#include <string>
+
+namespace primgrasp::cli {
+
+namespace {
+
+std::string number(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
+}  // namespace
+
+void SolverOptions::add_to(CLI::App* command) {
+  const LiftRequest defaults;
+  command->add_option("--solver-iterations", iterations,
+                      "physics: iterations of Bullet's solver per step, >= 1 (default " +
+                          std::to_string(defaults.solver_iterations) +
+                          "; physics/README.md, \"Convergence\")");
+  command->add_option("--solver-residual", residual,
+                      "physics: a step's solver iterations stop early once one changes the "
+                      "impulses by less than this, (N s)^2 >= 0 (default " +
+                          number(defaults.solver_residual) + ": always all iterations)");
+  command->add_option("--time-step", time_step_ms,
+                      "MS: physics: Bullet's fixed step, > 0 and <= 10 (default " +
+                          number(defaults.time_step * 1e3) + ")");
+}
+
+LiftRequest SolverOptions::applied_to(LiftRequest request) const {
+  if (iterations) {
+    if (*iterations < 1)
+      throw InputError("--solver-iterations: must be >= 1, got " + std::to_string(*iterations));
+    request.solver_iterations = *iterations;
+  }
+  if (residual) {
+    if (!(std::isfinite(*residual) && *residual >= 0.0))
+      throw InputError("--solver-residual: must be a number >= 0, got " + number(*residual));
+    request.solver_residual = *residual;
+  }
+  if (time_step_ms) {
+    if (!(std::isfinite(*time_step_ms) && *time_step_ms > 0.0 && *time_step_ms <= 10.0))
+      throw InputError("--time-step: must be a step in ms > 0 and <= 10, got " +
+                       number(*time_step_ms));
+    request.time_step = *time_step_ms * 1e-3;
+  }
+  return request;
+}
+
+nlohmann::json solver_json(const LiftRequest& request) {
+  return {{"solver_iterations", request.solver_iterations},
+          {"solver_residual", request.solver_residual},
+          {"time_step", request.time_step}};
+}
+
+}  // namespace primgrasp::cli
