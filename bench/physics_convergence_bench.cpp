@@ -2,7 +2,8 @@
 // trial_grasps.json) replayed at the default solver settings and at finer ones. A check that
 // judges grasps must not change its outcome when the solver gets more iterations or a finer
 // step. Prints, per grasp, the stage at each setting, and per setting the held count, the
-// outcomes (stages) that differ from the default setting's, and the CPU time of all checks.
+// outcomes (stages) that differ from the first setting's (the default before, 20 iterations), and
+// the CPU time of all checks.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -58,7 +59,7 @@ void BM_ReplayTrialGrasps(benchmark::State& state) {
   const LiftRequest request = setting(int(state.range(0)), double(state.range(1)) * 1e-6, residual);
   std::vector<LiftResult> results;
   for (auto _ : state) results = replay(request);
-  // Compared with the first setting run (the default, 20 iterations at 1 ms, unless filtered).
+  // Compared with the first setting run (20 iterations at 1 ms, unless filtered).
   const std::vector<LiftResult>& reference =
       order().empty() ? results : outcomes()[order().front()];
   int held = 0, changed_held = 0, changed_stage = 0;
@@ -76,9 +77,11 @@ void BM_ReplayTrialGrasps(benchmark::State& state) {
   outcomes()[order().back()] = results;
 }
 BENCHMARK(BM_ReplayTrialGrasps)
-    ->Args({20, 1000, 0})   // the default
-    ->Args({40, 1000, 0})   // twice the iterations
-    ->Args({40, 500, 0})    // twice the iterations, half the step
+    ->Args({20, 1000, 0})   // the default before 40
+    ->Args({40, 1000, 0})   // the default
+    ->Args({40, 500, 0})    // the default at half the step
+    ->Args({80, 1000, 0})   // the default's iterations doubled
+    ->Args({80, 500, 0})    // both: the pair tests/physics/convergence_test.cpp compares
     ->Args({100, 1000, 9})  // iterations until the residual is below 1e-9 (N s)^2, at most 100
     ->Args({200, 500, 9})   // the same doubled
     ->Iterations(1)
