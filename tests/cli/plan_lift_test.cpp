@@ -104,7 +104,7 @@ TEST(CliPlanLift, SolverOptionsReachTheCheckAndTheDefaultsChangeNothing) {
   ASSERT_EQ(plain.status, 0) << plain.err;
   // LiftRequest's defaults, given explicitly.
   const auto as_default =
-      run_cli(plan + " --solver-iterations 20 --time-step 1 --solver-residual 0");
+      run_cli(plan + " --solver-iterations 40 --time-step 1 --solver-residual 0");
   ASSERT_EQ(as_default.status, 0) << as_default.err;
   const auto lifts = [](const std::string& out) {
     const nlohmann::json plan = nlohmann::json::parse(out);

@@ -183,19 +183,27 @@ TEST(CheckGrasp, CanTwentyTimesHeavierSlipsOutOfTheCentredGrasp) {
   EXPECT_TRUE(slipped(r.stage)) << lift_stage_name(r.stage);
 }
 
-TEST(CheckGrasp, FingersAllOnOneSideWithNothingOppositeDropTheCanInTheLift) {
+TEST(CheckGrasp, FingersAllOnOneSideWithNothingOppositeDropTheCanOnceLifted) {
   // The centred grasp's palm pose with the hook pre-grasp (spread 180 deg): fingers 1 and 2
-  // turned beside the thumb, all on one side of the can and nothing opposite them; at the
-  // planned pose and 1 and 2 cm further back.
-  for (const double back : {0.0, 0.01, 0.02}) {
+  // turned beside the thumb, all on one side of the can, 1 and 2 cm further back than planned
+  // so that nothing is opposite them. At the planned pose itself the palm touches the can, and
+  // the curled fingers press it against the palm: that is a grip (a converged solver holds it,
+  // physics/README.md, "Convergence"), not fingers with nothing opposite.
+  for (const double back : {0.01, 0.02}) {
     SCOPED_TRACE(back);
     PlannedGrasp hook = centred_can_grasp();
     hook.pregrasp = Pregrasp::Hook;
     hook.pose.translation() -= back * hook.approach;
     hook.dofs = {{"spread", M_PI}, {"f1", 0.0}, {"f2", 0.0}, {"f3", 0.0}};
-    const LiftResult r = check_grasp(can().scene, barrett(), hook);
+    LiftRequest request;
+    request.stop_at_failure = false;  // run on past the failure: it must leave the hand
+    const LiftResult r = check_grasp(can().scene, barrett(), hook, request);
     EXPECT_FALSE(r.held);
-    EXPECT_EQ(r.stage, LiftStage::Lift) << lift_stage_name(r.stage);
+    EXPECT_TRUE(r.stage == LiftStage::Lift || r.stage == LiftStage::Hold)
+        << lift_stage_name(r.stage);
+    // Dropped, not slipped: it left the hand (the palm rose 0.15 m) and touches no link.
+    EXPECT_GT(r.slip_m, 0.1);
+    EXPECT_TRUE(r.final_contacts.empty());
   }
 }
 

@@ -16,9 +16,10 @@ const HandModel& barrett() {
   return hand;
 }
 
-// The goal is that almost no outcome changes (<= 2 of 51); at the default 20 iterations and
-// 1 ms, 7 do (physics/README.md, "Convergence"). The claim holds that line: more changes mean
-// the check got less converged.
+// The goal is that almost no outcome changes (<= 2 of 51); at the default 40 iterations and
+// 1 ms, 8 do against 80 at 0.5 ms, 7 of them to held (physics/README.md, "Convergence": on the
+// trial's 162 grasps a seed 40 is at the noise floor, where a 1 um nudge flips as many). The
+// claim holds that line: more changes mean the check got less converged.
 TEST(PhysicsConvergence, DoublingSolverAccuracyChangesAtMostEightOfTheTrialsFiftyOneHeldOutcomes) {
   const std::vector<testing::TrialGrasp> grasps = testing::trial_grasps();
   ASSERT_EQ(grasps.size(), 51u);

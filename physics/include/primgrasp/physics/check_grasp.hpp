@@ -54,9 +54,10 @@ struct LiftRequest {
   /// and keeps a fingertip closing at 1.5 rad/s (about 0.2 m/s) to 0.2 mm a step, below the
   /// 0.5 mm shape margins, so it cannot tunnel into the object; finer steps cost time linearly.
   double time_step = 1e-3;
-  /// >= 1: iterations of Bullet's sequential-impulse solver per step (physics/README.md,
-  /// "Convergence", for how the outcome depends on it).
-  int solver_iterations = 20;
+  /// >= 1: iterations of Bullet's sequential-impulse solver per step. 40: the fewest whose
+  /// verdicts agree with finer solvers about as well as a 1 um nudge of the grasp agrees with
+  /// itself; 20 under-resolves the grip (physics/README.md, "Convergence").
+  int solver_iterations = 40;
   /// (N s)^2, >= 0: a step's solver iterations stop early once one changes the impulses by
   /// less than this (the sum of squares over every constraint row); 0: always all
   /// solver_iterations.

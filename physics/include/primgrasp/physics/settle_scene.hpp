@@ -18,7 +18,9 @@ namespace primgrasp {
 struct SettleRequest {
   /// s, > 0 and <= 0.01: Bullet's fixed step, as LiftRequest::time_step (the check's default).
   double time_step = 1e-3;
-  int solver_iterations = 20;    ///< >= 1: as LiftRequest::solver_iterations (the check's default)
+  /// >= 1: as LiftRequest::solver_iterations. 20, not the check's 40: a body coming to rest
+  /// alone on the table has no grip to resolve, and the trial's clouds stay those measured.
+  int solver_iterations = 20;
   double solver_residual = 0.0;  ///< >= 0: as LiftRequest::solver_residual (the check's default)
   /// s, >= 0: each object falls and settles for at least this long ...
   double min_time = 0.3;
