@@ -15,12 +15,20 @@ std::string number(double value) {
   return s.str();
 }
 
+// A check's cost grows with its iterations and with 1 / step: beyond these bounds one check of
+// about 7 s simulated would run for minutes (at 1000 iterations and 0.05 ms, about 20 times
+// 40 iterations at 1 ms each), and no finer setting changes a verdict beyond the trial's noise
+// floor (physics/README.md, "Convergence").
+constexpr int kMaxSolverIterations = 1000;
+constexpr double kMinTimeStepMs = 0.05;
+
 }  // namespace
 
 void SolverOptions::add_to(CLI::App* command) {
   const LiftRequest defaults;
   command->add_option("--solver-iterations", iterations,
-                      "physics: iterations of Bullet's solver per step, >= 1 (default " +
+                      "physics: iterations of Bullet's solver per step, 1 to " +
+                          std::to_string(kMaxSolverIterations) + " (default " +
                           std::to_string(defaults.solver_iterations) +
                           "; physics/README.md, \"Convergence\")");
   command->add_option("--solver-residual", residual,
@@ -28,14 +36,15 @@ void SolverOptions::add_to(CLI::App* command) {
                       "impulses by less than this, (N s)^2 >= 0 (default " +
                           number(defaults.solver_residual) + ": always all iterations)");
   command->add_option("--time-step", time_step_ms,
-                      "MS: physics: Bullet's fixed step, > 0 and <= 10 (default " +
-                          number(defaults.time_step * 1e3) + ")");
+                      "MS: physics: Bullet's fixed step, " + number(kMinTimeStepMs) +
+                          " to 10 (default " + number(defaults.time_step * 1e3) + ")");
 }
 
 LiftRequest SolverOptions::applied_to(LiftRequest request) const {
   if (iterations) {
-    if (*iterations < 1)
-      throw InputError("--solver-iterations: must be >= 1, got " + std::to_string(*iterations));
+    if (*iterations < 1 || *iterations > kMaxSolverIterations)
+      throw InputError("--solver-iterations: must be 1 to " + std::to_string(kMaxSolverIterations) +
+                       ", got " + std::to_string(*iterations));
     request.solver_iterations = *iterations;
   }
   if (residual) {
@@ -44,9 +53,9 @@ LiftRequest SolverOptions::applied_to(LiftRequest request) const {
     request.solver_residual = *residual;
   }
   if (time_step_ms) {
-    if (!(std::isfinite(*time_step_ms) && *time_step_ms > 0.0 && *time_step_ms <= 10.0))
-      throw InputError("--time-step: must be a step in ms > 0 and <= 10, got " +
-                       number(*time_step_ms));
+    if (!(std::isfinite(*time_step_ms) && *time_step_ms >= kMinTimeStepMs && *time_step_ms <= 10.0))
+      throw InputError("--time-step: must be a step in ms from " + number(kMinTimeStepMs) +
+                       " to 10, got " + number(*time_step_ms));
     request.time_step = *time_step_ms * 1e-3;
   }
   return request;

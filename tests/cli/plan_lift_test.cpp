@@ -77,10 +77,14 @@ TEST(CliPlanLift, TruthWithoutLiftIsOneLineAndStatusTwo) {
 
 TEST(CliPlanLift, BadSolverOptionsAreOneLineAndStatusTwo) {
   const std::pair<const char*, const char*> cases[] = {
-      {"--solver-iterations 0", "primgrasp: --solver-iterations: must be >= 1, got 0\n"},
+      {"--solver-iterations 0", "primgrasp: --solver-iterations: must be 1 to 1000, got 0\n"},
+      {"--solver-iterations 2000000000",
+       "primgrasp: --solver-iterations: must be 1 to 1000, got 2000000000\n"},
       {"--solver-residual -1", "primgrasp: --solver-residual: must be a number >= 0, got -1\n"},
-      {"--time-step 0", "primgrasp: --time-step: must be a step in ms > 0 and <= 10, got 0\n"},
-      {"--time-step 20", "primgrasp: --time-step: must be a step in ms > 0 and <= 10, got 20\n"},
+      {"--time-step 0", "primgrasp: --time-step: must be a step in ms from 0.05 to 10, got 0\n"},
+      {"--time-step 1e-9",
+       "primgrasp: --time-step: must be a step in ms from 0.05 to 10, got 1e-09\n"},
+      {"--time-step 20", "primgrasp: --time-step: must be a step in ms from 0.05 to 10, got 20\n"},
   };
   for (const auto& [option, error] : cases) {
     const auto run = run_cli("plan '" + kCan + "' --lift --top-k 1 " + option);

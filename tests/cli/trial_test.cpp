@@ -86,7 +86,7 @@ TEST(TrialCommand, StallTorqueIsInTheJsonOnlyWhenGiven) {
 TEST(TrialCommand, BadSolverIterationsIsOneLineExit2) {
   const auto run = run_cli("trial '" + two_object_truth() + "' --solver-iterations 0");
   EXPECT_EQ(run.status, 2);
-  EXPECT_EQ(run.err, "primgrasp: --solver-iterations: must be >= 1, got 0\n");
+  EXPECT_EQ(run.err, "primgrasp: --solver-iterations: must be 1 to 1000, got 0\n");
   EXPECT_TRUE(run.out.empty());
 }
 
