@@ -13,8 +13,9 @@ inline constexpr int kMaxMeshNodeDepth = 1000;
 /// Whether assimp 5.2 would skip `c` after end_header (a whitespace byte).
 bool is_space_byte(unsigned char c);
 
-/// A file assimp takes for PLY (by the extension or a "ply" magic in any case): its header and
-/// data length. Throws InputError "<file>: <problem>"; other files pass untouched.
+/// A file assimp takes for PLY (by the extension or a "ply" magic in any case): its header, and
+/// its data against it (binary: long enough; ASCII: every value, ply_ascii_data.hpp). Throws
+/// InputError "<file>: <problem>"; other files pass untouched.
 void check_ply_header(const std::filesystem::path& file);
 
 /// A file assimp takes for OFF (by the extension or an "off" magic in any case): its vertex and
