@@ -43,8 +43,8 @@ struct TrialOptions {
   std::optional<int> robust;  ///< --robust [N]: the planner ranks robustly on N models
   std::optional<int> verify;  ///< --verify [K]: verified selection among the planner's top K
   int verify_samples = VerifyRequest{}.samples;
-  SolverOptions
-      solver;  ///< the physics check's solver (the settle before the camera keeps its own)
+  /// The physics check's solver (the settle before the camera keeps its own).
+  SolverOptions solver;
   bool json = false;
   std::string output;
   ViewOptions view_output;  ///< --export, --html: the executed grasps on the true scene

@@ -2,18 +2,12 @@
 
 #include <cmath>
 #include <primgrasp/objects/error.hpp>
-#include <sstream>
+#include <primgrasp/objects/format_number.hpp>
 #include <string>
 
 namespace primgrasp::cli {
 
 namespace {
-
-std::string number(double value) {
-  std::ostringstream s;
-  s << value;
-  return s.str();
-}
 
 // A check's cost grows with its iterations and with 1 / step: beyond these bounds one check of
 // about 7 s simulated would run for minutes (at 1000 iterations and 0.05 ms, about 20 times
@@ -34,10 +28,10 @@ void SolverOptions::add_to(CLI::App* command) {
   command->add_option("--solver-residual", residual,
                       "physics: a step's solver iterations stop early once one changes the "
                       "impulses by less than this, (N s)^2 >= 0 (default " +
-                          number(defaults.solver_residual) + ": always all iterations)");
+                          format_number(defaults.solver_residual) + ": always all iterations)");
   command->add_option("--time-step", time_step_ms,
-                      "MS: physics: Bullet's fixed step, " + number(kMinTimeStepMs) +
-                          " to 10 (default " + number(defaults.time_step * 1e3) + ")");
+                      "MS: physics: Bullet's fixed step, " + format_number(kMinTimeStepMs) +
+                          " to 10 (default " + format_number(defaults.time_step * 1e3) + ")");
 }
 
 LiftRequest SolverOptions::applied_to(LiftRequest request) const {
@@ -49,13 +43,13 @@ LiftRequest SolverOptions::applied_to(LiftRequest request) const {
   }
   if (residual) {
     if (!(std::isfinite(*residual) && *residual >= 0.0))
-      throw InputError("--solver-residual: must be a number >= 0, got " + number(*residual));
+      throw InputError("--solver-residual: must be a number >= 0, got " + format_number(*residual));
     request.solver_residual = *residual;
   }
   if (time_step_ms) {
     if (!(std::isfinite(*time_step_ms) && *time_step_ms >= kMinTimeStepMs && *time_step_ms <= 10.0))
-      throw InputError("--time-step: must be a step in ms from " + number(kMinTimeStepMs) +
-                       " to 10, got " + number(*time_step_ms));
+      throw InputError("--time-step: must be a step in ms from " + format_number(kMinTimeStepMs) +
+                       " to 10, got " + format_number(*time_step_ms));
     request.time_step = *time_step_ms * 1e-3;
   }
   return request;

@@ -19,7 +19,7 @@ struct SolverOptions {
   void add_to(CLI::App* command);
   bool any() const { return iterations || residual || time_step_ms; }
   /// `request` with the options given set. Throws InputError naming the option
-  /// ("--time-step: must be a step in ms > 0 and <= 10, got 0").
+  /// ("--time-step: must be a step in ms from 0.05 to 10, got 0").
   LiftRequest applied_to(LiftRequest request) const;
 };
 

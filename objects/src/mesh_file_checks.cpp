@@ -50,12 +50,8 @@ bool taken_for(const fs::path& file, const std::string& head, const std::string&
 
 /// The bytes of a PLY scalar type in binary data; 0 for a name that is not one.
 int ply_type_size(const std::string& type) {
-  static const std::map<std::string, int> sizes = {
-      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
-      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
-      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
-  const auto it = sizes.find(type);
-  return it == sizes.end() ? 0 : it->second;
+  const std::optional<PlyScalarType> scalar = ply_scalar_type(type);
+  return scalar ? scalar->bytes : 0;
 }
 
 // The JSON of a glTF file: the whole .gltf, or the first chunk of a .glb (a 12-byte header,

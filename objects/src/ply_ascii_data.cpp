@@ -15,26 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The range of a PLY integer type; nullopt for a float type.
-std::optional<std::pair<double, double>> integer_range(const std::string& type) {
-  static const std::map<std::string, std::pair<double, double>> ranges = {
-      {"char", {-128, 127}},
-      {"int8", {-128, 127}},
-      {"uchar", {0, 255}},
-      {"uint8", {0, 255}},
-      {"short", {-32768, 32767}},
-      {"int16", {-32768, 32767}},
-      {"ushort", {0, 65535}},
-      {"uint16", {0, 65535}},
-      {"int", {-2147483648.0, 2147483647.0}},
-      {"int32", {-2147483648.0, 2147483647.0}},
-      {"uint", {0, 4294967295.0}},
-      {"uint32", {0, 4294967295.0}}};
-  const auto it = ranges.find(type);
-  if (it == ranges.end()) return std::nullopt;
-  return it->second;
-}
-
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
 /// The blank-separated values of one data line.
@@ -59,12 +39,13 @@ std::optional<double> value_of(const std::string& text, const std::string& type)
   };
   for (char c : text)
     if (!in_a_number(c)) return std::nullopt;
-  if (const auto range = integer_range(type)) {
+  const std::optional<PlyScalarType> scalar = ply_scalar_type(type);
+  if (scalar && scalar->integer) {
     const std::size_t digits = text[0] == '+' || text[0] == '-' ? 1 : 0;
     if (digits == text.size() || text.find_first_not_of("0123456789", digits) != std::string::npos)
       return std::nullopt;
     const double value = std::strtod(text.c_str(), nullptr);
-    if (value < range->first || value > range->second) return std::nullopt;
+    if (value < scalar->min || value > scalar->max) return std::nullopt;
     return value;
   }
   char* end = nullptr;
@@ -129,6 +110,29 @@ double count_of(const std::vector<PlyElement>& elements, const std::string& name
 }
 
 }  // namespace
+
+std::optional<PlyScalarType> ply_scalar_type(const std::string& name) {
+  static const std::map<std::string, PlyScalarType> types = {
+      {"char", {1, true, -128, 127}},
+      {"int8", {1, true, -128, 127}},
+      {"uchar", {1, true, 0, 255}},
+      {"uint8", {1, true, 0, 255}},
+      {"short", {2, true, -32768, 32767}},
+      {"int16", {2, true, -32768, 32767}},
+      {"ushort", {2, true, 0, 65535}},
+      {"uint16", {2, true, 0, 65535}},
+      {"int", {4, true, -2147483648.0, 2147483647.0}},
+      {"int32", {4, true, -2147483648.0, 2147483647.0}},
+      {"uint", {4, true, 0, 4294967295.0}},
+      {"uint32", {4, true, 0, 4294967295.0}},
+      {"float", {4}},
+      {"float32", {4}},
+      {"double", {8}},
+      {"float64", {8}}};
+  const auto it = types.find(name);
+  if (it == types.end()) return std::nullopt;
+  return it->second;
+}
 
 void check_ascii_ply_data(const fs::path& file, std::size_t offset, int first_line,
                           const std::vector<PlyElement>& elements) {

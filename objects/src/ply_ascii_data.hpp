@@ -4,10 +4,21 @@
 // a number, an index too long for its type), so what it would throw on is refused here first.
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace primgrasp {
+
+/// A PLY scalar type: its bytes in binary data, and whether it is an integer with its range.
+struct PlyScalarType {
+  int bytes = 0;
+  bool integer = false;
+  double min = 0.0, max = 0.0;  ///< an integer type's range
+};
+
+/// The scalar type of that name ("uchar", "float32", ...); nullopt for a name that is not one.
+std::optional<PlyScalarType> ply_scalar_type(const std::string& name);
 
 /// One property of a PLY element: a scalar, or a list (its count, then that many values).
 struct PlyProperty {
