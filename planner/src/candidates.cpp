@@ -68,11 +68,11 @@ class CandidateSink {
     candidates_.push_back(std::move(candidate));
   }
 
-  /// R spherical candidates evenly rolled about the approach.
+  /// R candidates evenly rolled about the approach (spherical unless told otherwise).
   void add_rolls(const Vector3d& surface_point, const Vector3d& approach, const Vector3d& e0,
-                 int rolls, const std::string& label) {
+                 int rolls, const std::string& label, Pregrasp pregrasp = Pregrasp::Spherical) {
     for (int k = 0; k < rolls; ++k) {
-      add(surface_point, approach, e0, 2.0 * M_PI * k / rolls, Pregrasp::Spherical,
+      add(surface_point, approach, e0, 2.0 * M_PI * k / rolls, pregrasp,
           label + " r" + std::to_string(k));
     }
   }
@@ -88,6 +88,15 @@ class CandidateSink {
 void sample(const Sphere& sphere, const Density& d, CandidateSink& sink) {
   const CandidateRequest& request = sink.request();
   if (2.0 * sphere.radius > request.max_span) return;
+  // A small sphere is also wrapped: the thumb against two parallel fingers closes around it
+  // where three spread fingertips meet it low and roll it out (the thesis heuristic's rule).
+  const bool wraps = sphere.radius < request.small_sphere_wrap_radius;
+  const auto add_approach = [&](const Vector3d& out, const Vector3d& e0, const std::string& label) {
+    const Vector3d surface_point = sphere.center + sphere.radius * out;
+    sink.add_rolls(surface_point, -out, e0, d.rolls, label);
+    if (wraps)
+      sink.add_rolls(surface_point, -out, e0, d.rolls, label + " wrap", Pregrasp::Cylindrical);
+  };
   const Vector3d X = request.sampling_frame.col(0);
   const Vector3d Y = request.sampling_frame.col(1);
   const Vector3d Z = request.sampling_frame.col(2);
@@ -95,9 +104,8 @@ void sample(const Sphere& sphere, const Density& d, CandidateSink& sink) {
   for (int ring = 0; ring <= rings; ++ring) {
     const double theta = M_PI * ring / rings;
     if (ring == 0 || ring == rings) {
-      const Vector3d out = ring == 0 ? Z : Vector3d(-Z);
-      sink.add_rolls(sphere.center + sphere.radius * out, -out, X, d.rolls,
-                     ring == 0 ? "sphere pole top" : "sphere pole bottom");
+      add_approach(ring == 0 ? Z : Vector3d(-Z), X,
+                   ring == 0 ? "sphere pole top" : "sphere pole bottom");
       continue;
     }
     // GraspIt!'s azimuth count per ring, each azimuth once (GraspIt! repeats phi = 0 at 2 pi).
@@ -107,8 +115,7 @@ void sample(const Sphere& sphere, const Density& d, CandidateSink& sink) {
       const Vector3d out =
           std::sin(theta) * (std::cos(phi) * X + std::sin(phi) * Y) + std::cos(theta) * Z;
       const Vector3d east = -std::sin(phi) * X + std::cos(phi) * Y;
-      sink.add_rolls(sphere.center + sphere.radius * out, -out, east, d.rolls,
-                     "sphere ring" + std::to_string(ring) + " s" + std::to_string(step));
+      add_approach(out, east, "sphere ring" + std::to_string(ring) + " s" + std::to_string(step));
     }
   }
 }
@@ -286,6 +293,11 @@ void check_request(const CandidateRequest& request) {
   if (!(request.raise_max_tilt >= 0.0 && request.raise_max_tilt < M_PI_2)) {
     throw InputError("candidates: raise_max_tilt: must be in [0, pi/2), got " +
                      std::to_string(request.raise_max_tilt));
+  }
+  if (!(request.small_sphere_wrap_radius >= 0.0) ||
+      !std::isfinite(request.small_sphere_wrap_radius)) {
+    throw InputError("candidates: small_sphere_wrap_radius: must be finite and >= 0, got " +
+                     std::to_string(request.small_sphere_wrap_radius));
   }
   if (request.table && (!request.table->normal.allFinite() || request.table->normal.norm() < 1e-9 ||
                         !std::isfinite(request.table->offset))) {

@@ -295,6 +295,7 @@ std::vector<GraspCandidate> object_candidates(const Object& object,
   candidate_request.max_span = request.max_span ? *request.max_span : open_hand_span(hand);
   candidate_request.table = table;          // raised variants of top grasps on low objects
   candidate_request.box_face_flips = true;  // the hand's roll matters on flat faces
+  candidate_request.small_sphere_wrap_radius = HeuristicRequest{}.small_sphere_radius;
   std::vector<GraspCandidate> candidates = sample_candidates(object, candidate_request);
   if (is_two_jaw(hand)) {
     const std::vector<GraspCandidate> antipodal =

@@ -1,6 +1,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <primgrasp/objects/error.hpp>
@@ -146,6 +147,40 @@ TEST(Candidates, EveryCandidateApproachesTheSurfaceFromTheStandoff) {
     }
   }
   EXPECT_GT(checked, 5000);
+}
+
+// A sphere below small_sphere_wrap_radius gets, after each spherical candidate's rolls, the
+// same approaches and rolls again as cylindrical wraps; a sphere at the radius gets none.
+TEST(Candidates, SmallSpheresAreAlsoWrappedAtEveryApproachAndRoll) {
+  CandidateRequest request;
+  request.small_sphere_wrap_radius = 0.04;
+  const Sphere small{Eigen::Vector3d(0, 0, 0.035), 0.035};
+  const std::vector<GraspCandidate> plain = sample_candidates(small);
+  const std::vector<GraspCandidate> wrapped = sample_candidates(small, request);
+  ASSERT_EQ(wrapped.size(), 2 * plain.size());
+  std::size_t wraps = 0;
+  for (const GraspCandidate& c : wrapped) {
+    if (c.pregrasp != Pregrasp::Cylindrical) continue;
+    ++wraps;
+    EXPECT_NE(c.label.find(" wrap r"), std::string::npos) << c.label;
+  }
+  EXPECT_EQ(wraps, plain.size());
+  // Each spherical candidate has its wrap: the same start pose, rolled the same.
+  for (const GraspCandidate& spherical : plain) {
+    const std::string base = spherical.label.substr(0, spherical.label.rfind(" r"));
+    const std::string roll = spherical.label.substr(spherical.label.rfind(" r"));
+    const auto wrap = std::find_if(wrapped.begin(), wrapped.end(), [&](const GraspCandidate& c) {
+      return c.label == base + " wrap" + roll;
+    });
+    ASSERT_NE(wrap, wrapped.end()) << spherical.label;
+    EXPECT_TRUE(wrap->start_pose.isApprox(spherical.start_pose, 1e-12)) << spherical.label;
+    EXPECT_EQ(wrap->roll, spherical.roll);
+  }
+  const Sphere at_the_radius{Eigen::Vector3d(0, 0, 0.04), 0.04};
+  EXPECT_EQ(sample_candidates(at_the_radius, request).size(),
+            sample_candidates(at_the_radius).size());
+  request.small_sphere_wrap_radius = -0.01;
+  EXPECT_THROW(sample_candidates(small, request), InputError);
 }
 
 TEST(Candidates, PregraspsFollowThePrimitive) {

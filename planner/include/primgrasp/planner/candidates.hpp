@@ -99,6 +99,11 @@ struct CandidateRequest {
   /// Default 30 deg: the straight-down candidates of density 1 and 2 (azimuth steps are 45 deg
   /// or finer), not the oblique ones, whose low-side finger the margin does not cover.
   double raise_max_tilt = M_PI / 6.0;
+  /// m, >= 0: spheres of a smaller radius also get, at every approach and roll, a cylindrical
+  /// candidate (label + " wrap"): the thumb against two parallel fingers wraps a small ball
+  /// where a spherical pre-grasp's spread fingertips meet it below its equator. Default 0: none
+  /// (GraspIt!'s candidates). plan() sets it to the thesis heuristic's small-sphere radius.
+  double small_sphere_wrap_radius = 0.0;
 };
 
 /// The raised variant of a candidate (nullopt when it needs none): when the approach tilts by
@@ -120,7 +125,7 @@ std::optional<GraspCandidate> raised_variant(const GraspCandidate& candidate, co
 /// Per primitive (docs/design.md section 6):
 ///   sphere: approaches through the centre from latitude rings at polar angles k 2pi/S,
 ///     k = 0..S/2, the poles once, int(S sin theta) + 1 azimuths per ring (none repeated at
-///     2pi); spherical, R rolls.
+///     2pi); spherical, R rolls; below small_sphere_wrap_radius also cylindrical, R rolls.
 ///   cylinder: the two ends along the axis, spherical, R rolls; sides at P heights
 ///     -h/2 + k h/(P+1) times S azimuths, radially inward, cylindrical, thumb tangential
 ///     ("wrap") and along the axis ("axial").
