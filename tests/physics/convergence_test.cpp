@@ -5,7 +5,9 @@
 
 #include <primgrasp/objects/error.hpp>
 #include <primgrasp/physics/check_grasp.hpp>
+#include <primgrasp/planner/plan.hpp>
 
+#include "support/example_scenes.hpp"
 #include "support/trial_grasps.hpp"
 
 namespace primgrasp {
@@ -38,6 +40,33 @@ TEST(PhysicsConvergence, DoublingSolverAccuracyChangesAtMostEightOfTheTrialsFift
              lift_stage_name(b[i].stage) + ")";
   }
   EXPECT_LE(changed, 8) << "changed:" << which;
+}
+
+// A bias the nudge floor does not show (physics/README.md, "A fingertip grasp that 40
+// iterations do not resolve"): the planner's best grasp of the example massage ball, three
+// fingertips at its equator, sags through the 1 cm bound at the default 40 iterations and is
+// held with the ball still in its fingertips once the solver converges. Run to the end, so
+// the whole sag is measured. When the default resolves it, the first claim fails: then this
+// test, and the trial's figures, are to be redone.
+TEST(PhysicsConvergence, MassageBallFingertipGraspSagsAtTheDefaultAndIsHeldOnceConverged) {
+  const Scene scene = testing::example_scene("massage_ball.json");
+  const PlannedGrasp best = plan(scene, barrett()).objects.at(0).grasps.at(0);
+  ASSERT_EQ(best.pregrasp, Pregrasp::Spherical);
+  LiftRequest standard;
+  standard.stop_at_failure = false;
+  LiftRequest converged = standard;
+  converged.solver_iterations = 320;
+  const LiftResult sagging = check_grasp(scene, barrett(), best, standard);
+  const LiftResult held = check_grasp(scene, barrett(), best, converged);
+  EXPECT_FALSE(sagging.held);
+  EXPECT_GT(sagging.slip_m, 0.01);
+  EXPECT_TRUE(held.held) << lift_stage_name(held.stage) << ", slip " << held.slip_m << " m";
+  EXPECT_LT(held.slip_m, 0.002);
+  // Both end with the ball lifted in the hand: the default's failure is a sag, not a drop.
+  for (const LiftResult* r : {&sagging, &held}) {
+    EXPECT_GT(r->final_object_pose.translation().z(), 0.15);
+    EXPECT_GE(r->final_contacts.size(), 3u);
+  }
 }
 
 TEST(PhysicsConvergence, SolverFieldsOutOfRangeAreNamedInTheError) {
