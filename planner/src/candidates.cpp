@@ -88,8 +88,8 @@ class CandidateSink {
 void sample(const Sphere& sphere, const Density& d, CandidateSink& sink) {
   const CandidateRequest& request = sink.request();
   if (2.0 * sphere.radius > request.max_span) return;
-  // A small sphere is also wrapped: the thumb against two parallel fingers closes around it
-  // where three spread fingertips meet it low and roll it out (the thesis heuristic's rule).
+  // A small sphere is also wrapped (the thesis heuristic's grasp of it): its spherical
+  // candidates all close as three fingertips at its equator.
   const bool wraps = sphere.radius < request.small_sphere_wrap_radius;
   const auto add_approach = [&](const Vector3d& out, const Vector3d& e0, const std::string& label) {
     const Vector3d surface_point = sphere.center + sphere.radius * out;

@@ -1,5 +1,6 @@
 // The planner's wraps of a small ball (CandidateRequest::small_sphere_wrap_radius, set by
-// plan()): in physics they lift the ball where its spherical fingertip grasps let it sag out.
+// plan()): the check, at its default solver, holds them where the spherical fingertip grasps
+// let the ball sag out (converged, the best of those holds too: PhysicsConvergence.Massage*).
 #include <gtest/gtest.h>
 
 #include <primgrasp/physics/check_grasp.hpp>

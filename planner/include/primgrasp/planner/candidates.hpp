@@ -100,9 +100,11 @@ struct CandidateRequest {
   /// or finer), not the oblique ones, whose low-side finger the margin does not cover.
   double raise_max_tilt = M_PI / 6.0;
   /// m, >= 0: spheres of a smaller radius also get, at every approach and roll, a cylindrical
-  /// candidate (label + " wrap"): the thumb against two parallel fingers wraps a small ball
-  /// where a spherical pre-grasp's spread fingertips meet it below its equator. Default 0: none
-  /// (GraspIt!'s candidates). plan() sets it to the thesis heuristic's small-sphere radius.
+  /// candidate (label + " wrap"): on a ball smaller than the hand every spherical candidate
+  /// closes as three fingertips at its equator, and the wrap (the thumb against two parallel
+  /// fingers, the thesis heuristic's grasp of a small sphere) is the other grasp it has.
+  /// Default 0: none (GraspIt!'s candidates). plan() sets it to the heuristic's small-sphere
+  /// radius.
   double small_sphere_wrap_radius = 0.0;
 };
 
