@@ -15,6 +15,7 @@ namespace {
 // floor (physics/README.md, "Convergence").
 constexpr int kMaxSolverIterations = 1000;
 constexpr double kMinTimeStepMs = 0.05;
+constexpr double kMaxTimeStepMs = 10.0;  // LiftRequest::time_step <= 0.01 s
 
 }  // namespace
 
@@ -31,7 +32,8 @@ void SolverOptions::add_to(CLI::App* command) {
                           format_number(defaults.solver_residual) + ": always all iterations)");
   command->add_option("--time-step", time_step_ms,
                       "MS: physics: Bullet's fixed step, " + format_number(kMinTimeStepMs) +
-                          " to 10 (default " + format_number(defaults.time_step * 1e3) + ")");
+                          " to " + format_number(kMaxTimeStepMs) + " (default " +
+                          format_number(defaults.time_step * 1e3) + ")");
 }
 
 LiftRequest SolverOptions::applied_to(LiftRequest request) const {
@@ -47,9 +49,11 @@ LiftRequest SolverOptions::applied_to(LiftRequest request) const {
     request.solver_residual = *residual;
   }
   if (time_step_ms) {
-    if (!(std::isfinite(*time_step_ms) && *time_step_ms >= kMinTimeStepMs && *time_step_ms <= 10.0))
+    if (!(std::isfinite(*time_step_ms) && *time_step_ms >= kMinTimeStepMs &&
+          *time_step_ms <= kMaxTimeStepMs))
       throw InputError("--time-step: must be a step in ms from " + format_number(kMinTimeStepMs) +
-                       " to 10, got " + format_number(*time_step_ms));
+                       " to " + format_number(kMaxTimeStepMs) + ", got " +
+                       format_number(*time_step_ms));
     request.time_step = *time_step_ms * 1e-3;
   }
   return request;

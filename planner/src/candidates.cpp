@@ -294,8 +294,7 @@ void check_request(const CandidateRequest& request) {
     throw InputError("candidates: raise_max_tilt: must be in [0, pi/2), got " +
                      std::to_string(request.raise_max_tilt));
   }
-  if (!(request.small_sphere_wrap_radius >= 0.0) ||
-      !std::isfinite(request.small_sphere_wrap_radius)) {
+  if (!std::isfinite(request.small_sphere_wrap_radius) || request.small_sphere_wrap_radius < 0.0) {
     throw InputError("candidates: small_sphere_wrap_radius: must be finite and >= 0, got " +
                      std::to_string(request.small_sphere_wrap_radius));
   }
